@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(nsprc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NSPRC_BUILD_TESTS "Build the test suite" ON)
+option(NSPRC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(src/nsprc)
+add_subdirectory(models)
+add_subdirectory(apps/nsprc)
+
+if(NSPRC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NSPRC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/install.cmake)

@@ -1,0 +1,29 @@
+#include "models/registry.h"
+
+#include "models/sns_hip/sns_hip.h"
+#include "models/square_walls/square_walls.h"
+#include "models/stuart_landau/stuart_landau.h"
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+
+const std::vector<BuiltinModel>& BuiltinModels() {
+  static const std::vector<BuiltinModel> models = {
+      {"sns-hip", "SNS half-center CPG driving a DC hip motor (seed paper)", &MakeSnsHip},
+      {"stuart-landau", "Stuart-Landau oscillator, closed-form iPRC", &MakeStuartLandau},
+      {"square-walls", "Rotating field in a square with four hard walls (Wang et al.)",
+       &MakeSquareWalls},
+  };
+  return models;
+}
+
+std::unique_ptr<HybridModel> MakeModel(std::string_view name) {
+  std::string known;
+  for (const auto& m : BuiltinModels()) {
+    if (m.name == name) return m.make();
+    known += (known.empty() ? "" : ", ") + m.name;
+  }
+  throw InputError("unknown model '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace nsprc

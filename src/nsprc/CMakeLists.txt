@@ -1,0 +1,37 @@
+# One library target per layer; dependencies point one way: model <- sim <- io.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nsprc/version.h @ONLY)
+
+add_library(nsprc_model
+  model/hybrid_model.cpp
+  model/model_spec.cpp
+  model/active_field.cpp)
+target_include_directories(nsprc_model PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(nsprc_model PUBLIC Eigen3::Eigen)
+
+add_library(nsprc_sim
+  sim/accuracy.cpp
+  sim/cvode_solver.cpp
+  sim/dense_output.cpp
+  sim/hybrid_integrator.cpp
+  sim/rhythm.cpp
+  sim/saltation.cpp
+  sim/simulate.cpp)
+target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shared)
+
+add_library(nsprc_io
+  io/atomic_file.cpp
+  io/csv.cpp
+  io/gnuplot.cpp
+  io/parameter_file.cpp
+  io/provenance.cpp
+  io/simulation_output.cpp
+  io/summary_json.cpp)
+target_link_libraries(nsprc_io PUBLIC nsprc_sim PRIVATE nlohmann_json::nlohmann_json)
+
+foreach(layer model sim io)
+  set_target_properties(nsprc_${layer} PROPERTIES EXPORT_NAME ${layer})
+  add_library(nsprc::${layer} ALIAS nsprc_${layer})
+endforeach()

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace nsprc {
+
+// A stacked multi-panel plot of CSV columns, rendered by gnuplot to PNG. The .gp script is kept
+// beside the image and uses relative paths, so it can be edited and re-run in that folder.
+struct PlotSeries {
+  std::string file;        // CSV file name, relative to the plot's folder
+  int x_column = 1;        // 1-based
+  int y_column = 2;        // 1-based
+  double scale = 1.0;      // plotted value = column * scale
+  std::string title;
+  bool points = false;     // dots instead of lines
+};
+
+struct PlotPanel {
+  std::string y_label;
+  std::vector<PlotSeries> series;
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label;
+  std::vector<PlotPanel> panels;
+  std::filesystem::path script;  // e.g. DIR/trajectory.gp
+  std::filesystem::path image;   // e.g. DIR/trajectory.png (same folder as the script)
+};
+
+struct PlotResult {
+  bool rendered = false;
+  std::string message;  // why not, when not rendered
+};
+
+// Writes the script (always) and runs gnuplot on it (if installed). Never throws for a missing or
+// failing gnuplot: the data files stay valid and the message says what happened.
+PlotResult RenderPlot(const PlotSpec& spec);
+std::string GnuplotScript(const PlotSpec& spec);
+
+}  // namespace nsprc

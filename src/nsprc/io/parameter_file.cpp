@@ -1,0 +1,47 @@
+#include "nsprc/io/parameter_file.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+
+void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
+  const std::string where = "parameter file '" + path.string() + "'";
+  std::ifstream in(path);
+  if (!in) throw InputError(where + " cannot be read");
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(where + " is not valid JSON: " + e.what());
+  }
+  if (!document.is_object()) throw InputError(where + " must hold a JSON object of name: value");
+  for (const auto& [name, value] : document.items()) {
+    try {
+      if (value.is_number()) {
+        model.SetParameter(name, value.get<double>());
+      } else if (value.is_string()) {
+        model.SetChoice(name, value.get<std::string>());
+      } else {
+        throw InputError("'" + name + "' must be a number (or a string for a choice)");
+      }
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }
+}
+
+std::string ParametersJson(const HybridModel& model, int indent) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  const auto& spec = model.spec();
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    out[spec.parameters[i].name] = model.parameters()[i];
+  }
+  for (const auto& c : spec.choices) out[c.name] = model.choice(c.name);
+  return out.dump(indent);
+}
+
+}  // namespace nsprc

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "nsprc/io/gnuplot.h"
+#include "nsprc/io/provenance.h"
+#include "nsprc/sim/simulate.h"
+
+namespace nsprc {
+
+// Writes a simulation to `dir`: trajectory.csv (t,<states>), events.csv, summary.json and the
+// plot (trajectory.gp, trajectory.png). Each file is written whole or not at all.
+struct SimulationOutput {
+  std::vector<std::filesystem::path> files;
+  PlotResult plot;
+};
+
+SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const HybridModel& model,
+                                       const SimulationOptions& options,
+                                       const SimulationResult& result,
+                                       const Provenance& provenance);
+
+// The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs).
+std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
+                                   const std::string& suffix = "");
+
+}  // namespace nsprc

@@ -1,0 +1,35 @@
+#include "nsprc/io/summary_json.h"
+
+namespace nsprc {
+
+nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance& provenance,
+                                     const std::string& command) {
+  const ModelSpec& spec = model.spec();
+  nlohmann::ordered_json out;
+  out["provenance"] = {{"tool", provenance.tool},
+                       {"version", provenance.version},
+                       {"command", provenance.command},
+                       {"created_utc", provenance.created_utc}};
+  out["result"] = command;
+  out["model"] = spec.name;
+  out["title"] = spec.title;
+  out["time_unit"] = spec.time_unit;
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    const ParameterInfo& p = spec.parameters[i];
+    parameters[p.name] = {{"value", model.parameters()[i]}, {"unit", p.unit}};
+  }
+  out["parameters"] = parameters;
+  nlohmann::ordered_json choices = nlohmann::ordered_json::object();
+  for (const auto& c : spec.choices) choices[c.name] = model.choice(c.name);
+  out["choices"] = choices;
+  return out;
+}
+
+nlohmann::ordered_json StateObject(const ModelSpec& spec, const Vector& x) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (size_t k = 0; k < spec.states.size(); ++k) out[spec.states[k].name] = x[k];
+  return out;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,36 @@
+#pragma once
+
+#include "nsprc/model/hybrid_model.h"
+
+namespace nsprc {
+
+// The vector field the state actually follows in a discrete state: the free field, with the normal
+// component of every wall the state slides along projected out (F_slide = P F_free,
+// P = I - sum n n^T over an orthonormal basis of the active wall normals). Walls are affine, so P
+// is constant while sliding and the Jacobian of the sliding field is exactly P DF_free.
+// Holds preallocated workspace: one evaluator per thread.
+class ActiveField {
+ public:
+  explicit ActiveField(const HybridModel& model);
+
+  const HybridModel& model() const { return model_; }
+
+  void Field(const DiscreteState& d, const double* x, double* f);
+  void Jacobian(const DiscreteState& d, const double* x, double* dfdx);  // n x n column-major
+  // Jacobian for the adjoint while sliding, P DF_free P, which keeps the normal part of z zero.
+  void AdjointJacobian(const DiscreteState& d, const double* x, double* dfdx);
+
+  // n . F_free for wall j with its unit inward normal n: negative pushes into the wall.
+  double WallPush(int j, const DiscreteState& d, const double* x);
+  // Unit inward normal of wall j at x.
+  const Vector& WallNormal(int j, const DiscreteState& d, const double* x);
+  // Projector P onto the tangent space of every sliding wall (identity if none).
+  const Matrix& Projector(const DiscreteState& d, const double* x);
+
+ private:
+  const HybridModel& model_;
+  Vector free_, normal_;
+  Matrix jacobian_, basis_, projector_;
+};
+
+}  // namespace nsprc

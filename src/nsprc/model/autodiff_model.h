@@ -1,0 +1,113 @@
+#pragma once
+
+// Include this header only in the translation unit that defines a model: it instantiates the
+// model's templated equations with Eigen's forward-mode AutoDiffScalar.
+
+#include <algorithm>
+#include <memory>
+#include <unsupported/Eigen/AutoDiff>
+#include <vector>
+
+#include "nsprc/model/hybrid_model.h"
+
+namespace nsprc {
+
+// Derivatives are propagated in chunks of at most this many directions, in stack storage (no heap
+// allocation per evaluation); larger models simply take several chunks.
+inline constexpr int kAutoDiffChunk = 32;
+using AutoDiffDerivatives = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kAutoDiffChunk, 1>;
+using AutoDiff = Eigen::AutoDiffScalar<AutoDiffDerivatives>;
+
+// Wraps user equations into a HybridModel. `Equations` provides
+//   static ModelSpec Spec();
+//   template <class T> void Field(const DiscreteState&, const T* x, const T* p, T* dxdt) const;
+//   template <class T> T Surface(int k, const DiscreteState&, const T* x, const T* p) const;
+//   template <class T> T Wall(int j, const DiscreteState&, const T* x, const T* p) const;
+// written once for any scalar T (use `using std::exp;` etc. so that AutoDiff overloads are found).
+template <class Equations>
+class AutoDiffModel final : public HybridModel {
+ public:
+  explicit AutoDiffModel(Equations equations = {})
+      : HybridModel(Equations::Spec()), equations_(std::move(equations)) {}
+
+  void FreeField(const DiscreteState& d, const double* x, double* f) const override {
+    equations_.Field(d, x, parameters().data(), f);
+  }
+
+  void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const override {
+    const int n = num_states();
+    Differentiate(n, n, [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+      equations_.Field(d, xa, pa, out);
+    }, x, /*wrt_state=*/true, dfdx);
+  }
+
+  void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const override {
+    Differentiate(num_states(), num_parameters(),
+                  [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+                    equations_.Field(d, xa, pa, out);
+                  }, x, /*wrt_state=*/false, dfdp);
+  }
+
+  double Surface(int k, const DiscreteState& d, const double* x) const override {
+    return equations_.Surface(k, d, x, parameters().data());
+  }
+  void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const override {
+    Differentiate(1, num_states(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+      out[0] = equations_.Surface(k, d, xa, pa);
+    }, x, /*wrt_state=*/true, grad);
+  }
+  double Wall(int j, const DiscreteState& d, const double* x) const override {
+    return equations_.Wall(j, d, x, parameters().data());
+  }
+  void WallGradient(int j, const DiscreteState& d, const double* x, double* grad) const override {
+    Differentiate(1, num_states(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+      out[0] = equations_.Wall(j, d, xa, pa);
+    }, x, /*wrt_state=*/true, grad);
+  }
+
+  std::unique_ptr<HybridModel> Clone() const override {
+    return std::make_unique<AutoDiffModel>(*this);
+  }
+
+  const Equations& equations() const { return equations_; }
+
+ private:
+  // Column-major rows x cols derivative of `function` (rows outputs) with respect to the state
+  // (cols = n) or the parameters (cols = m), seeded kAutoDiffChunk directions at a time.
+  template <class Function>
+  void Differentiate(int rows, int cols, const Function& function, const double* x, bool wrt_state,
+                     double* out) const {
+    const int n = num_states();
+    const int m = num_parameters();
+    thread_local std::vector<AutoDiff> xa, pa, fa;
+    xa.resize(n);
+    pa.resize(m);
+    fa.resize(rows);
+    const double* p = parameters().data();
+    for (int first = 0; first < cols; first += kAutoDiffChunk) {
+      const int width = std::min(kAutoDiffChunk, cols - first);
+      auto seed = [&](std::vector<AutoDiff>& v, const double* values, int size, bool active) {
+        for (int i = 0; i < size; ++i) {
+          v[i].value() = values[i];
+          v[i].derivatives().setZero(width);
+          if (active && i >= first && i < first + width) v[i].derivatives()[i - first] = 1.0;
+        }
+      };
+      seed(xa, x, n, wrt_state);
+      seed(pa, p, m, !wrt_state);
+      for (auto& f : fa) f = AutoDiff(0.0, AutoDiffDerivatives::Zero(width));
+      function(xa.data(), pa.data(), fa.data());
+      for (int r = 0; r < rows; ++r) {
+        const auto& der = fa[r].derivatives();
+        for (int c = 0; c < width; ++c) {
+          // A result that does not depend on any input has empty derivatives.
+          out[r + static_cast<size_t>(rows) * (first + c)] = der.size() == 0 ? 0.0 : der[c];
+        }
+      }
+    }
+  }
+
+  Equations equations_;
+};
+
+}  // namespace nsprc

@@ -1,0 +1,114 @@
+#include "nsprc/model/hybrid_model.h"
+
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+std::string Quote(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+std::string KnownNames(const ModelSpec& spec) {
+  std::string names;
+  for (const auto& p : spec.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  for (const auto& c : spec.choices) names += (names.empty() ? "" : ", ") + c.name;
+  return names;
+}
+
+}  // namespace
+
+HybridModel::HybridModel(ModelSpec spec) : spec_(std::move(spec)) {
+  spec_.Validate();
+  parameters_.resize(num_parameters());
+  for (int i = 0; i < num_parameters(); ++i) parameters_[i] = spec_.parameters[i].value;
+  for (const auto& c : spec_.choices) choices_.push_back(c.value);
+}
+
+double HybridModel::parameter(std::string_view name) const {
+  const int i = spec_.ParameterIndex(name);
+  if (i < 0) throw InputError("unknown parameter " + Quote(name) + " of model " + Quote(spec_.name));
+  return parameters_[i];
+}
+
+void HybridModel::SetParameter(std::string_view name, double value) {
+  const int i = spec_.ParameterIndex(name);
+  if (i < 0) {
+    throw InputError("unknown parameter " + Quote(name) + " of model " + Quote(spec_.name) +
+                     " (known: " + KnownNames(spec_) + ")");
+  }
+  if (!std::isfinite(value)) {
+    throw InputError("parameter " + Quote(name) + " must be finite, got " + std::to_string(value));
+  }
+  const auto domain = spec_.parameters[i].domain;
+  if (domain == ParameterDomain::kPositive && !(value > 0)) {
+    throw InputError("parameter " + Quote(name) + " must be positive, got " + std::to_string(value));
+  }
+  if (domain == ParameterDomain::kNonNegative && !(value >= 0)) {
+    throw InputError("parameter " + Quote(name) + " must be non-negative, got " +
+                     std::to_string(value));
+  }
+  parameters_[i] = value;
+}
+
+std::string HybridModel::choice(std::string_view name) const {
+  const int i = spec_.ChoiceIndex(name);
+  if (i < 0) throw InputError("unknown choice " + Quote(name) + " of model " + Quote(spec_.name));
+  return spec_.choices[i].values[choices_[i]];
+}
+
+void HybridModel::SetChoice(std::string_view name, std::string_view value) {
+  const int i = spec_.ChoiceIndex(name);
+  if (i < 0) throw InputError("unknown choice " + Quote(name) + " of model " + Quote(spec_.name));
+  const auto& values = spec_.choices[i].values;
+  for (size_t v = 0; v < values.size(); ++v) {
+    if (values[v] == value) {
+      choices_[i] = static_cast<int>(v);
+      return;
+    }
+  }
+  std::string allowed;
+  for (const auto& v : values) allowed += (allowed.empty() ? "" : "|") + v;
+  throw InputError("choice " + Quote(name) + " cannot be " + Quote(value) + " (allowed: " + allowed +
+                   ")");
+}
+
+void HybridModel::SetFromText(std::string_view name, std::string_view text) {
+  if (spec_.ChoiceIndex(name) >= 0) {
+    SetChoice(name, text);
+    return;
+  }
+  if (spec_.ParameterIndex(name) < 0) {
+    throw InputError("unknown parameter " + Quote(name) + " of model " + Quote(spec_.name) +
+                     " (known: " + KnownNames(spec_) + ")");
+  }
+  // std::from_chars rejects leading '+', so allow it explicitly; also accept inf/nan text
+  // so that the finiteness check below can name the problem.
+  std::string_view digits = text;
+  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
+    throw InputError("parameter " + Quote(name) + ": " + Quote(text) + " is not a number");
+  }
+  SetParameter(name, value);
+}
+
+Vector HybridModel::InitialState() const {
+  return Eigen::Map<const Vector>(spec_.initial_state.data(), num_states());
+}
+
+DiscreteState HybridModel::DiscreteAt(const Vector& x) const {
+  DiscreteState d;
+  d.choice = choices_;
+  d.side.assign(num_surfaces(), 1);
+  d.sliding.assign(num_walls(), 0);
+  for (int k = 0; k < num_surfaces(); ++k) {
+    d.side[k] = Surface(k, d, x.data()) >= 0 ? 1 : -1;
+  }
+  return d;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "nsprc/model/discrete_state.h"
+#include "nsprc/model/model_spec.h"
+
+namespace nsprc {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+
+// A hybrid model instance: its spec, current parameter values and choices, and numeric evaluation
+// of the free vector field, its exact derivatives, the switching surfaces and the hard walls.
+// Evaluation is const and thread-safe; models are written against AutoDiffModel<Equations>,
+// which implements the virtual functions by automatic differentiation.
+class HybridModel {
+ public:
+  explicit HybridModel(ModelSpec spec);
+  virtual ~HybridModel() = default;
+
+  const ModelSpec& spec() const { return spec_; }
+  const std::string& name() const { return spec_.name; }
+  int num_states() const { return static_cast<int>(spec_.states.size()); }
+  int num_parameters() const { return static_cast<int>(spec_.parameters.size()); }
+  int num_surfaces() const { return static_cast<int>(spec_.surfaces.size()); }
+  int num_walls() const { return static_cast<int>(spec_.walls.size()); }
+
+  // Parameters and choices. Setters validate and throw InputError naming the input.
+  const Vector& parameters() const { return parameters_; }
+  double parameter(std::string_view name) const;
+  void SetParameter(std::string_view name, double value);
+  const std::vector<int>& choices() const { return choices_; }
+  std::string choice(std::string_view name) const;
+  void SetChoice(std::string_view name, std::string_view value);
+  // `name=value` text as given on a command line: a choice value or a number.
+  void SetFromText(std::string_view name, std::string_view value);
+
+  Vector InitialState() const;
+  // Discrete state for a point x: sides from the signs of g (g = 0 counts as +1), no sliding.
+  DiscreteState DiscreteAt(const Vector& x) const;
+
+  // --- numeric interface (x, f of length n; matrices column-major, n x n or n x m) ---
+  virtual void FreeField(const DiscreteState& d, const double* x, double* f) const = 0;
+  virtual void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const = 0;
+  virtual void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const = 0;
+  virtual double Surface(int k, const DiscreteState& d, const double* x) const = 0;
+  virtual void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const = 0;
+  virtual double Wall(int j, const DiscreteState& d, const double* x) const = 0;
+  virtual void WallGradient(int j, const DiscreteState& d, const double* x, double* grad) const = 0;
+  virtual std::unique_ptr<HybridModel> Clone() const = 0;
+
+ private:
+  ModelSpec spec_;
+  Vector parameters_;
+  std::vector<int> choices_;
+};
+
+}  // namespace nsprc

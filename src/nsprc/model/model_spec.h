@@ -1,0 +1,90 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nsprc {
+
+// Static description of a hybrid model: what its states, parameters, surfaces and walls are.
+// Pure data, written once per model; the numerics live in the model's templated equations.
+
+struct StateInfo {
+  std::string name;
+  std::string unit;
+  std::string description;
+  double display_scale = 1.0;  // plots and tables show value * display_scale ...
+  std::string display_unit;    // ... in this unit (empty: same as unit)
+};
+
+enum class ParameterDomain { kAny, kPositive, kNonNegative };
+
+struct ParameterInfo {
+  std::string name;
+  double value = 0.0;  // default
+  std::string unit;
+  std::string description;
+  ParameterDomain domain = ParameterDomain::kAny;
+};
+
+// A discrete model option fixed for a whole run, e.g. friction = theta|omega.
+struct ChoiceInfo {
+  std::string name;
+  std::vector<std::string> values;
+  int value = 0;  // default, index into values
+  std::string description;
+};
+
+enum class SurfaceKind {
+  kJump,    // the vector field jumps across g = 0: saltation matrix
+  kKink,    // field continuous, Jacobian not: identity jump, but integration must stop there
+  kMarker,  // the field ignores it: a section such as the phase reference
+};
+
+// Switching surface g_k(x) = 0; the discrete state records the side (sign of g).
+struct SurfaceInfo {
+  std::string name;
+  SurfaceKind kind = SurfaceKind::kJump;
+  std::string description;
+};
+
+// Hard wall c_j(x) >= 0. c must be affine in x (constant normal); the library derives landing,
+// sliding with the projected field, and liftoff.
+struct WallInfo {
+  std::string name;
+  std::string description;
+};
+
+// Phase zero: the trajectory crosses `surface` in `direction` (+1: g goes from negative to
+// positive), or, if `liftoff_wall` >= 0, it lifts off that hard wall.
+struct PhaseReference {
+  int surface = -1;
+  int direction = +1;
+  int liftoff_wall = -1;
+};
+
+struct ModelSpec {
+  std::string name;
+  std::string title;
+  std::string time_unit;
+  std::vector<StateInfo> states;
+  std::vector<ParameterInfo> parameters;
+  std::vector<ChoiceInfo> choices;
+  std::vector<SurfaceInfo> surfaces;
+  std::vector<WallInfo> walls;
+  PhaseReference phase_reference;
+  std::vector<double> initial_state;
+  double default_t_end = 0.0;
+  // Plot layout: each panel lists the states drawn together (empty: one panel per state).
+  std::vector<std::vector<std::string>> plot_panels;
+
+  int StateIndex(std::string_view name) const;      // -1 if absent
+  int ParameterIndex(std::string_view name) const;  // -1 if absent
+  int ChoiceIndex(std::string_view name) const;     // -1 if absent
+  // Checks internal consistency (sizes, indices, unique names); throws std::logic_error.
+  void Validate() const;
+};
+
+const char* ToString(SurfaceKind kind);
+
+}  // namespace nsprc

@@ -1,0 +1,20 @@
+#pragma once
+
+namespace nsprc {
+
+// The one accuracy knob. Every derived tolerance (event location, grazing, Newton, perturbation
+// sizes) is computed from it here, so there is no tolerance soup elsewhere.
+struct Accuracy {
+  double rtol = 1e-10;  // CVODE relative tolerance (the seed paper's)
+  double atol = 1e-10;  // CVODE absolute tolerance, for every state
+
+  // Throws InputError naming the bad field: both must be finite, positive and below 1.
+  void Validate() const;
+
+  // A crossing is grazing when |n . F| < GrazingTolerance() |n| |F| on either side.
+  double GrazingTolerance() const;
+  // A wall counts as touched when |c(x)| is below this (in units of c).
+  double WallContactTolerance() const;
+};
+
+}  // namespace nsprc

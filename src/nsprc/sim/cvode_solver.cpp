@@ -1,0 +1,195 @@
+#include "nsprc/sim/cvode_solver.h"
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace nsprc {
+
+SolverCounters& SolverCounters::operator+=(const SolverCounters& o) {
+  steps += o.steps;
+  rhs_evaluations += o.rhs_evaluations;
+  jacobian_evaluations += o.jacobian_evaluations;
+  root_evaluations += o.root_evaluations;
+  restarts += o.restarts;
+  return *this;
+}
+
+struct CvodeSolver::Impl {
+  int n;
+  int num_roots;
+  OdeSystem& system;
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  void* memory = nullptr;
+  bool initialised = false;
+  SolverCounters finished;  // counters of runs before the last restart
+  std::string last_error;
+
+  Impl(int n_, int roots, OdeSystem& s) : n(n_), num_roots(roots), system(s) {}
+
+  ~Impl() {
+    if (memory) CVodeFree(&memory);
+    if (linear_solver) SUNLinSolFree(linear_solver);
+    if (matrix) SUNMatDestroy(matrix);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+
+  SolverCounters Current() const {
+    SolverCounters c;
+    if (!initialised) return c;
+    long v = 0;
+    CVodeGetNumSteps(memory, &v);
+    c.steps = v;
+    CVodeGetNumRhsEvals(memory, &v);
+    c.rhs_evaluations = v;
+    CVodeGetNumJacEvals(memory, &v);
+    c.jacobian_evaluations = v;
+    CVodeGetNumGEvals(memory, &v);
+    c.root_evaluations = v;
+    return c;
+  }
+
+  static int Rhs(realtype t, N_Vector y, N_Vector f, void* data) {
+    return static_cast<Impl*>(data)->system.Rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(f));
+  }
+  static int Jac(realtype t, N_Vector y, N_Vector, SUNMatrix jac, void* data, N_Vector, N_Vector,
+                 N_Vector) {
+    return static_cast<Impl*>(data)->system.Jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jac));
+  }
+  static int Roots(realtype t, N_Vector y, realtype* g, void* data) {
+    return static_cast<Impl*>(data)->system.Roots(t, N_VGetArrayPointer(y), g);
+  }
+  static void Error(int, const char* module, const char* function, char* message, void* data) {
+    static_cast<Impl*>(data)->last_error =
+        std::string(module) + "/" + function + ": " + (message ? message : "");
+  }
+};
+
+namespace {
+
+void Check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODES setup failed in ") + what);
+}
+
+}  // namespace
+
+CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSystem& system)
+    : impl_(std::make_unique<Impl>(n, num_roots, system)) {
+  Impl& s = *impl_;
+  Check(SUNContext_Create(nullptr, &s.context), "SUNContext_Create");
+  s.y = N_VNew_Serial(n, s.context);
+  if (!s.y) throw std::runtime_error("CVODES: cannot allocate the state vector");
+  N_VConst(0.0, s.y);
+  s.memory = CVodeCreate(CV_BDF, s.context);
+  if (!s.memory) throw std::runtime_error("CVODES: CVodeCreate failed");
+  Check(CVodeSetErrHandlerFn(s.memory, &Impl::Error, &s), "CVodeSetErrHandlerFn");
+  Check(CVodeInit(s.memory, &Impl::Rhs, 0.0, s.y), "CVodeInit");
+  Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
+  Check(CVodeSStolerances(s.memory, accuracy.rtol, accuracy.atol), "CVodeSStolerances");
+  s.matrix = SUNDenseMatrix(n, n, s.context);
+  s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
+  if (!s.matrix || !s.linear_solver) throw std::runtime_error("CVODES: cannot create linear solver");
+  Check(CVodeSetLinearSolver(s.memory, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
+  Check(CVodeSetJacFn(s.memory, &Impl::Jac), "CVodeSetJacFn");
+  if (num_roots > 0) {
+    Check(CVodeRootInit(s.memory, num_roots, &Impl::Roots), "CVodeRootInit");
+    Check(CVodeSetNoInactiveRootWarn(s.memory), "CVodeSetNoInactiveRootWarn");
+  }
+}
+
+CvodeSolver::~CvodeSolver() = default;
+
+void CvodeSolver::Restart(double t0, const double* x0) {
+  Impl& s = *impl_;
+  double* y = N_VGetArrayPointer(s.y);
+  for (int i = 0; i < s.n; ++i) y[i] = x0[i];
+  if (s.initialised) {
+    s.finished += s.Current();
+    s.finished.restarts += 1;
+  }
+  Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
+  s.initialised = true;
+}
+
+void CvodeSolver::SetRootDirections(const std::vector<int>& directions) {
+  if (impl_->num_roots == 0) return;
+  std::vector<int> copy = directions;
+  Check(CVodeSetRootDirection(impl_->memory, copy.data()), "CVodeSetRootDirection");
+}
+
+void CvodeSolver::SetMaxStep(double h_max) {
+  Check(CVodeSetMaxStep(impl_->memory, h_max), "CVodeSetMaxStep");
+}
+
+CvodeSolver::StepResult CvodeSolver::Step(double t_stop) {
+  Impl& s = *impl_;
+  Check(CVodeSetStopTime(s.memory, t_stop), "CVodeSetStopTime");
+  double t = 0.0;
+  const int flag = CVode(s.memory, t_stop, s.y, &t, CV_ONE_STEP);
+  if (flag == CV_ROOT_RETURN) return {Outcome::kRoot, t, flag};
+  if (flag == CV_TSTOP_RETURN) return {Outcome::kStop, t, flag};
+  if (flag >= 0) return {Outcome::kStep, t, flag};
+  return {Outcome::kFailure, t, flag};
+}
+
+const double* CvodeSolver::state() const { return N_VGetArrayPointer(impl_->y); }
+
+std::vector<int> CvodeSolver::RootsFound() const {
+  std::vector<int> found(impl_->num_roots, 0);
+  if (impl_->num_roots > 0) CVodeGetRootInfo(impl_->memory, found.data());
+  return found;
+}
+
+void CvodeSolver::Derivative(double t, int k, double* out) const {
+  N_Vector v = N_VMake_Serial(impl_->n, out, impl_->context);
+  const int flag = CVodeGetDky(impl_->memory, t, k, v);
+  N_VDestroy(v);
+  Check(flag, "CVodeGetDky");
+}
+
+int CvodeSolver::LastOrder() const {
+  int q = 0;
+  CVodeGetLastOrder(impl_->memory, &q);
+  return q;
+}
+
+double CvodeSolver::CurrentTime() const {
+  double t = 0.0;
+  CVodeGetCurrentTime(impl_->memory, &t);
+  return t;
+}
+
+SolverCounters CvodeSolver::counters() const {
+  SolverCounters c = impl_->finished;
+  c += impl_->Current();
+  return c;
+}
+
+std::string CvodeSolver::Describe(int flag) const {
+  char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODES
+  std::string text = name ? name : "unknown flag";
+  free(name);
+  if (!impl_->last_error.empty()) text += " (" + impl_->last_error + ")";
+  return text;
+}
+
+bool CvodeSolver::IsStepSizeFailure(int flag) {
+  return flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE || flag == CV_TOO_CLOSE ||
+         flag == CV_LSETUP_FAIL || flag == CV_LSOLVE_FAIL;
+}
+bool CvodeSolver::IsCallbackFailure(int flag) {
+  return flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR ||
+         flag == CV_FIRST_RHSFUNC_ERR || flag == CV_RTFUNC_FAIL;
+}
+bool CvodeSolver::IsTooMuchWork(int flag) { return flag == CV_TOO_MUCH_WORK; }
+
+}  // namespace nsprc

@@ -1,0 +1,46 @@
+#include "nsprc/sim/dense_output.h"
+
+#include <algorithm>
+
+namespace nsprc {
+
+void DenseOutput::Append(double t_begin, double t_end, int order, const double* coefficients) {
+  t_begin_.push_back(t_begin);
+  t_end_.push_back(t_end);
+  order_.push_back(order);
+  offset_.push_back(coefficients_.size());
+  coefficients_.insert(coefficients_.end(), coefficients, coefficients + (order + 1) * n_);
+}
+
+int DenseOutput::FindPiece(double t, int first, int last) const {
+  // First piece whose end is >= t; pieces are contiguous and ordered in time.
+  const auto begin = t_end_.begin() + first;
+  const auto end = t_end_.begin() + last;
+  const auto it = std::lower_bound(begin, end, t);
+  if (it == end) return last - 1;
+  return static_cast<int>(it - t_end_.begin());
+}
+
+void DenseOutput::Evaluate(int piece, double t, double* x) const {
+  const double s = t - t_end_[piece];
+  const int q = order_[piece];
+  const double* c = coefficients_.data() + offset_[piece];
+  for (int i = 0; i < n_; ++i) {
+    double v = c[q * n_ + i];
+    for (int k = q - 1; k >= 0; --k) v = v * s + c[k * n_ + i];  // Horner
+    x[i] = v;
+  }
+}
+
+void DenseOutput::EvaluateDerivative(int piece, double t, double* dxdt) const {
+  const double s = t - t_end_[piece];
+  const int q = order_[piece];
+  const double* c = coefficients_.data() + offset_[piece];
+  for (int i = 0; i < n_; ++i) {
+    double v = q * c[q * n_ + i];
+    for (int k = q - 1; k >= 1; --k) v = v * s + k * c[k * n_ + i];
+    dxdt[i] = q >= 1 ? v : 0.0;
+  }
+}
+
+}  // namespace nsprc

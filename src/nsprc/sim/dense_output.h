@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace nsprc {
+
+// Continuous trajectory built from the integrator's own interpolating polynomials: one piece per
+// integration step, stored as Taylor coefficients about the piece's end. Its accuracy is the
+// integrator's, which is what a backward adjoint sweep along the stored cycle needs.
+class DenseOutput {
+ public:
+  explicit DenseOutput(int n = 0) : n_(n) {}
+
+  int dimension() const { return n_; }
+  int num_pieces() const { return static_cast<int>(t_begin_.size()); }
+  bool empty() const { return t_begin_.empty(); }
+  double t_begin(int piece) const { return t_begin_[piece]; }
+  double t_end(int piece) const { return t_end_[piece]; }
+
+  // Appends the piece [t_begin, t_end] with coefficients c_k (k = 0..order, each of length n),
+  // x(t) = sum_k c_k (t - t_end)^k.
+  void Append(double t_begin, double t_end, int order, const double* coefficients);
+
+  // Index of the piece within [first, last) that contains t (clamped to that range).
+  int FindPiece(double t, int first, int last) const;
+  int FindPiece(double t) const { return FindPiece(t, 0, num_pieces()); }
+
+  void Evaluate(int piece, double t, double* x) const;
+  void EvaluateDerivative(int piece, double t, double* dxdt) const;
+  void Evaluate(double t, double* x) const { Evaluate(FindPiece(t), t, x); }
+
+ private:
+  int n_;
+  std::vector<double> t_begin_, t_end_;
+  std::vector<int> order_;
+  std::vector<std::size_t> offset_;  // into coefficients_
+  std::vector<double> coefficients_;
+};
+
+}  // namespace nsprc

@@ -1,0 +1,399 @@
+#include "nsprc/sim/hybrid_integrator.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "nsprc/model/errors.h"
+#include "nsprc/sim/cvode_solver.h"
+
+namespace nsprc {
+namespace {
+
+bool AllFinite(const double* v, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+std::string At(double t) {
+  std::ostringstream s;
+  s.precision(12);
+  s << "t = " << t;
+  return s.str();
+}
+
+}  // namespace
+
+// The frozen-discrete-state ODE CVODES sees: active field, its Jacobian, and the event functions
+// (every surface g_k, then per wall: c_j while free, n . F_free while sliding).
+class HybridIntegrator::System final : public OdeSystem {
+ public:
+  System(const HybridModel& model, ActiveField& active, const DiscreteState& discrete)
+      : model_(model), active_(active), discrete_(discrete) {}
+
+  int Rhs(double, const double* x, double* f) override {
+    active_.Field(discrete_, x, f);
+    return AllFinite(f, model_.num_states()) ? 0 : 1;  // recoverable: CVODES retries smaller
+  }
+  int Jacobian(double, const double* x, double* dfdx) override {
+    active_.Jacobian(discrete_, x, dfdx);
+    const int n = model_.num_states();
+    return AllFinite(dfdx, n * n) ? 0 : 1;
+  }
+  int Roots(double, const double* x, double* g) override {
+    const int ns = model_.num_surfaces();
+    for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
+    for (int j = 0; j < model_.num_walls(); ++j) {
+      g[ns + j] = discrete_.Sliding(j) ? active_.WallPush(j, discrete_, x)
+                                       : model_.Wall(j, discrete_, x);
+    }
+    return 0;
+  }
+
+ private:
+  const HybridModel& model_;
+  ActiveField& active_;
+  const DiscreteState& discrete_;
+};
+
+HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOptions& options)
+    : model_(model), options_(options), active_(model) {
+  options_.Validate();
+  const int n = model.num_states();
+  x_.resize(n);
+  work_.resize(n);
+  work2_.resize(n);
+  trajectory_.dense = DenseOutput(n);
+  system_ = std::make_unique<System>(model_, active_, discrete_);
+  solver_ = std::make_unique<CvodeSolver>(n, model.num_surfaces() + model.num_walls(),
+                                          options_.accuracy, *system_);
+  if (options_.max_step > 0) solver_->SetMaxStep(options_.max_step);
+}
+
+HybridIntegrator::~HybridIntegrator() = default;
+
+void HybridIntegrator::Start(double t0, const Vector& x0, double horizon) {
+  if (x0.size() != model_.num_states()) {
+    throw InputError("initial state has " + std::to_string(x0.size()) + " values, model '" +
+                     model_.name() + "' has " + std::to_string(model_.num_states()) + " states");
+  }
+  DiscreteState d = model_.DiscreteAt(x0);
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    const double c = model_.Wall(j, d, x0.data());
+    if (std::abs(c) <= contact && active_.WallPush(j, d, x0.data()) < 0) d.sliding[j] = 1;
+  }
+  Start(t0, x0, d, horizon);
+  ResolveStartSides();
+}
+
+void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& discrete,
+                             double horizon) {
+  const int n = model_.num_states();
+  if (x0.size() != n || !AllFinite(x0.data(), n)) {
+    throw InputError("initial state must have " + std::to_string(n) + " finite values");
+  }
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    const double c = model_.Wall(j, discrete, x0.data());
+    if (c < -contact) {
+      throw InputError("initial state violates hard wall '" + model_.spec().walls[j].name + "'");
+    }
+  }
+  t_ = t0;
+  x_ = x0;
+  discrete_ = discrete;
+  horizon_ = horizon > 0 ? horizon : 1.0;
+  status_ = SimulationStatus::kOk;
+  message_.clear();
+  new_events_ = 0;
+  trajectory_ = Trajectory{};
+  trajectory_.dense = DenseOutput(n);
+  if (options_.recording == Recording::kFull) {
+    trajectory_.times.push_back(t_);
+    trajectory_.states.push_back(x_);
+  }
+  Restart();
+}
+
+// A start exactly on a surface (g = 0) takes the side the active field moves into. When the field
+// is tangent there, the side stays as DiscreteAt chose (g >= 0) and CheckSides() settles it.
+void HybridIntegrator::ResolveStartSides() {
+  bool changed = false;
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    if (model_.Surface(k, discrete_, x_.data()) != 0.0) continue;
+    model_.SurfaceGradient(k, discrete_, x_.data(), work_.data());
+    active_.Field(discrete_, x_.data(), work2_.data());
+    const double rate = work_.dot(work2_);
+    if (rate < 0) {
+      discrete_.side[k] = -1;
+      changed = true;
+    }
+  }
+  if (changed) {
+    trajectory_.segments.clear();
+    Restart();
+  }
+}
+
+void HybridIntegrator::Restart() {
+  solver_->Restart(t_, x_.data());
+  solver_->SetRootDirections(RootDirections());
+  OpenSegment();
+}
+
+std::vector<int> HybridIntegrator::RootDirections() const {
+  const int ns = model_.num_surfaces();
+  std::vector<int> directions(ns + model_.num_walls(), 0);
+  for (int k = 0; k < ns; ++k) {
+    // A marker is tracked both ways; a surface that changes the field only away from its side.
+    directions[k] = model_.spec().surfaces[k].kind == SurfaceKind::kMarker ? 0 : -discrete_.side[k];
+  }
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    directions[ns + j] = discrete_.Sliding(j) ? +1 : -1;  // liftoff: push rises; landing: c falls
+  }
+  return directions;
+}
+
+void HybridIntegrator::OpenSegment() {
+  if (options_.recording != Recording::kFull) return;
+  Segment s;
+  s.t_begin = t_;
+  s.t_end = t_;
+  s.discrete = discrete_;
+  s.first_piece = s.end_piece = trajectory_.dense.num_pieces();
+  trajectory_.segments.push_back(std::move(s));
+}
+
+void HybridIntegrator::CloseSegment() {
+  if (options_.recording != Recording::kFull || trajectory_.segments.empty()) return;
+  Segment& s = trajectory_.segments.back();
+  s.t_end = t_;
+  s.end_piece = trajectory_.dense.num_pieces();
+}
+
+void HybridIntegrator::RecordStep(double t_previous) {
+  if (options_.recording != Recording::kFull) return;
+  const int n = model_.num_states();
+  const int q = solver_->LastOrder();
+  taylor_.resize(static_cast<size_t>(q + 1) * n);
+  double factorial = 1.0;
+  for (int k = 0; k <= q; ++k) {
+    if (k > 0) factorial *= k;
+    solver_->Derivative(t_, k, taylor_.data() + static_cast<size_t>(k) * n);
+    for (int i = 0; i < n; ++i) taylor_[static_cast<size_t>(k) * n + i] /= factorial;
+  }
+  trajectory_.dense.Append(t_previous, t_, q, taylor_.data());
+  trajectory_.times.push_back(t_);
+  trajectory_.states.push_back(x_);
+  CloseSegment();
+}
+
+HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
+  new_events_ = 0;
+  if (status_ != SimulationStatus::kOk) return Progress::kFailed;
+  const int n = model_.num_states();
+  while (true) {
+    if (t_ >= t_stop) return Progress::kReached;
+    const double t_previous = t_;
+    const auto step = solver_->Step(t_stop);
+    if (step.outcome == CvodeSolver::Outcome::kFailure) {
+      const int flag = step.flag;
+      const std::string what = solver_->Describe(flag) + " at " + At(solver_->CurrentTime());
+      if (CvodeSolver::IsCallbackFailure(flag)) {
+        Fail(SimulationStatus::kNonFinite, "the vector field became non-finite: " + what);
+      } else if (CvodeSolver::IsStepSizeFailure(flag)) {
+        Fail(SimulationStatus::kStepTooSmall, "step size too small: " + what);
+      } else if (CvodeSolver::IsTooMuchWork(flag)) {
+        Fail(SimulationStatus::kTooManySteps, "too much work: " + what);
+      } else {
+        Fail(SimulationStatus::kSolverFailure, "integration failed: " + what);
+      }
+      return Progress::kFailed;
+    }
+    t_ = step.t;
+    x_ = Eigen::Map<const Vector>(solver_->state(), n);
+    if (!AllFinite(x_.data(), n)) {
+      Fail(SimulationStatus::kNonFinite, "the state became non-finite at " + At(t_));
+      return Progress::kFailed;
+    }
+    RecordStep(t_previous);
+    if (solver_->counters().steps > options_.max_steps) {
+      Fail(SimulationStatus::kTooManySteps,
+           "more than " + std::to_string(options_.max_steps) + " steps at " + At(t_));
+      return Progress::kFailed;
+    }
+    if (step.outcome == CvodeSolver::Outcome::kRoot) {
+      if (!HandleRoots()) return Progress::kFailed;
+      if (new_events_ > 0) return Progress::kEvent;
+      continue;
+    }
+    if (!CheckSides()) return Progress::kFailed;
+    if (new_events_ > 0) return Progress::kEvent;
+    if (step.outcome == CvodeSolver::Outcome::kStop) return Progress::kReached;
+  }
+}
+
+Event HybridIntegrator::BeginEvent(EventKind kind, int index, int direction) {
+  const int n = model_.num_states();
+  Event e;
+  e.t = t_;
+  e.kind = kind;
+  e.index = index;
+  e.direction = direction;
+  e.before = discrete_;
+  e.field_before.resize(n);
+  active_.Field(discrete_, x_.data(), e.field_before.data());
+  e.normal.resize(n);
+  if (kind == EventKind::kCrossing) {
+    model_.SurfaceGradient(index, discrete_, x_.data(), e.normal.data());
+  } else if (kind == EventKind::kLanding) {
+    model_.WallGradient(index, discrete_, x_.data(), e.normal.data());
+  } else {
+    // Liftoff function h = n . F_free, n constant: grad h = DF_free^T n.
+    const Vector wall_normal = active_.WallNormal(index, discrete_, x_.data());
+    Matrix jac(n, n);
+    model_.FreeJacobian(discrete_, x_.data(), jac.data());
+    e.normal = jac.transpose() * wall_normal;
+  }
+  return e;
+}
+
+bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
+  const int n = model_.num_states();
+  const double graze = options_.accuracy.GrazingTolerance();
+  Event e = BeginEvent(kind, index, direction);
+  const auto& spec = model_.spec();
+  if (kind == EventKind::kCrossing) {
+    discrete_.side[index] = static_cast<int8_t>(direction);
+  } else if (kind == EventKind::kLanding) {
+    // Project onto the wall (exact for an affine c) and slide if the free field pushes into it.
+    const double c = model_.Wall(index, discrete_, x_.data());
+    const double g2 = e.normal.squaredNorm();
+    if (g2 > 0) x_ -= (c / g2) * e.normal;
+    e.x = x_;
+    model_.FreeField(discrete_, x_.data(), work_.data());
+    const double push = e.normal.dot(work_);
+    if (std::abs(push) < graze * e.normal.norm() * work_.norm()) {
+      return Fail(SimulationStatus::kGrazing, "grazing contact with hard wall '" +
+                                                  spec.walls[index].name + "' at " + At(t_));
+    }
+    discrete_.sliding[index] = 1;
+  } else {
+    discrete_.sliding[index] = 0;
+  }
+  e.x = x_;
+  e.after = discrete_;
+  e.field_after.resize(n);
+  active_.Field(discrete_, x_.data(), e.field_after.data());
+
+  if (kind == EventKind::kCrossing && spec.surfaces[index].kind == SurfaceKind::kJump) {
+    const double scale = e.normal.norm();
+    const double before = e.normal.dot(e.field_before);
+    const double after = e.normal.dot(e.field_after);
+    if (std::abs(before) < graze * scale * e.field_before.norm() ||
+        std::abs(after) < graze * scale * e.field_after.norm()) {
+      return Fail(SimulationStatus::kGrazing,
+                  "grazing crossing of surface '" + spec.surfaces[index].name + "' at " + At(t_));
+    }
+    if (after * direction < 0) {
+      return Fail(SimulationStatus::kSurfaceSliding,
+                  "the field points back into surface '" + spec.surfaces[index].name +
+                      "' from both sides at " + At(t_) +
+                      " (sliding along a switching surface is not supported)");
+    }
+  }
+  trajectory_.events.push_back(std::move(e));
+  ++new_events_;
+  return CheckChattering();
+}
+
+bool HybridIntegrator::HandleRoots() {
+  const std::vector<int> found = solver_->RootsFound();
+  const int ns = model_.num_surfaces();
+  bool restart = false;
+  for (int i = 0; i < static_cast<int>(found.size()); ++i) {
+    if (found[i] == 0) continue;
+    bool ok = true;
+    if (i < ns) {
+      ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
+      restart |= model_.spec().surfaces[i].kind != SurfaceKind::kMarker;
+    } else {
+      const int j = i - ns;
+      ok = discrete_.Sliding(j) ? ApplyEvent(EventKind::kLiftoff, j, +1)
+                                : ApplyEvent(EventKind::kLanding, j, -1);
+      restart = true;
+    }
+    if (!ok) return false;
+  }
+  if (restart) {
+    // A jump in the field can make a wall stop pushing: lift off at once.
+    for (int j = 0; j < model_.num_walls(); ++j) {
+      if (discrete_.Sliding(j) && active_.WallPush(j, discrete_, x_.data()) > 0) {
+        if (!ApplyEvent(EventKind::kLiftoff, j, +1)) return false;
+      }
+    }
+    Restart();
+  } else if (new_events_ > 0) {
+    // Marker only: the field is unchanged, so the integrator keeps its history.
+    solver_->SetRootDirections(RootDirections());
+    OpenSegment();
+  }
+  return true;
+}
+
+// CVODES cannot see a sign change of a surface that was exactly zero at a restart (it deactivates
+// such roots); a mismatch between side and sign found after a step is resolved here, at the step.
+bool HybridIntegrator::CheckSides() {
+  bool restart = false;
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    const double g = model_.Surface(k, discrete_, x_.data());
+    const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
+    if (sign == discrete_.side[k]) continue;
+    if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
+    restart |= model_.spec().surfaces[k].kind != SurfaceKind::kMarker;
+  }
+  if (new_events_ == 0) return true;
+  if (restart) {
+    Restart();
+  } else {
+    solver_->SetRootDirections(RootDirections());
+    OpenSegment();
+  }
+  return true;
+}
+
+bool HybridIntegrator::CheckChattering() {
+  const auto& events = trajectory_.events;
+  const int k = options_.chatter_events;
+  if (static_cast<int>(events.size()) < k) return true;
+  const double span = events.back().t - events[events.size() - k].t;
+  if (span > options_.chatter_window * horizon_) return true;
+  std::ostringstream s;
+  s << "chattering: " << k << " events within " << span << " " << model_.spec().time_unit
+    << " up to " << At(t_);
+  return Fail(SimulationStatus::kChattering, s.str());
+}
+
+bool HybridIntegrator::Fail(SimulationStatus status, std::string message) {
+  status_ = status;
+  message_ = std::move(message);
+  return false;
+}
+
+Trajectory HybridIntegrator::TakeTrajectory() { return std::move(trajectory_); }
+
+SimulationCounters HybridIntegrator::counters() const {
+  const SolverCounters c = solver_->counters();
+  SimulationCounters out;
+  out.steps = c.steps;
+  out.rhs_evaluations = c.rhs_evaluations;
+  out.jacobian_evaluations = c.jacobian_evaluations;
+  out.root_evaluations = c.root_evaluations;
+  out.restarts = c.restarts;
+  out.events = static_cast<long>(trajectory_.events.size());
+  return out;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "nsprc/model/active_field.h"
+#include "nsprc/sim/simulate.h"
+
+namespace nsprc {
+
+class CvodeSolver;
+
+// Event-driven integration of a hybrid model: each segment runs on CVODES with the discrete state
+// frozen; every sign change of a switching surface, wall contact or liftoff function is located,
+// resolved (sides flipped, sliding started or ended, the state projected onto a wall) and logged,
+// and the integrator restarts. Callers drive it event by event with Advance().
+class HybridIntegrator {
+ public:
+  enum class Progress { kEvent, kReached, kFailed };
+
+  HybridIntegrator(const HybridModel& model, const SimulationOptions& options);
+  ~HybridIntegrator();
+  HybridIntegrator(const HybridIntegrator&) = delete;
+  HybridIntegrator& operator=(const HybridIntegrator&) = delete;
+
+  // Starts at (t0, x0) with the discrete state derived from x0: sides from the signs of g (a start
+  // exactly on a surface takes the side the field moves into), sliding where x0 is on a wall and
+  // pushed into it. `horizon` scales the chattering window. Throws InputError for a bad x0.
+  void Start(double t0, const Vector& x0, double horizon);
+  // Starts in a given discrete state (e.g. continuing a stored cycle).
+  void Start(double t0, const Vector& x0, const DiscreteState& discrete, double horizon);
+
+  // Integrates until t_stop, or until the next event is handled, whichever is first. The events
+  // handled (possibly several at one instant) are the last new_events() of trajectory().events.
+  Progress Advance(double t_stop);
+
+  double t() const { return t_; }
+  const Vector& x() const { return x_; }
+  const DiscreteState& discrete() const { return discrete_; }
+  SimulationStatus status() const { return status_; }
+  const std::string& message() const { return message_; }
+  int new_events() const { return new_events_; }
+  const Trajectory& trajectory() const { return trajectory_; }
+  Trajectory TakeTrajectory();
+  SimulationCounters counters() const;
+
+ private:
+  class System;
+
+  void Restart();
+  void ResolveStartSides();
+  std::vector<int> RootDirections() const;
+  void RecordStep(double t_previous);
+  void OpenSegment();
+  void CloseSegment();
+  bool HandleRoots();                            // false if it failed
+  bool ApplyEvent(EventKind kind, int index, int direction);  // logs one event
+  bool CheckSides();                             // fallback for crossings CVODES cannot see
+  bool CheckChattering();
+  bool Fail(SimulationStatus status, std::string message);
+  Event BeginEvent(EventKind kind, int index, int direction);
+
+  const HybridModel& model_;
+  SimulationOptions options_;
+  ActiveField active_;
+  std::unique_ptr<System> system_;
+  std::unique_ptr<CvodeSolver> solver_;
+
+  double t_ = 0.0;
+  double horizon_ = 1.0;
+  Vector x_;
+  DiscreteState discrete_;
+  SimulationStatus status_ = SimulationStatus::kOk;
+  std::string message_;
+  int new_events_ = 0;
+  Trajectory trajectory_;
+  std::vector<double> taylor_;  // workspace for dense-output coefficients
+  Vector work_, work2_;
+};
+
+}  // namespace nsprc

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <string>
+
+#include "nsprc/model/hybrid_model.h"
+#include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/trajectory.h"
+
+namespace nsprc {
+
+enum class SimulationStatus {
+  kOk,
+  kGrazing,         // a crossing or landing nearly tangent to its surface
+  kSurfaceSliding,  // the field points into a switching surface from both sides (Filippov sliding)
+  kChattering,      // too many events in too little time
+  kStepTooSmall,    // the integrator could not make progress
+  kNonFinite,       // the state or the field became NaN or infinite
+  kTooManySteps,
+  kSolverFailure,
+};
+const char* ToString(SimulationStatus status);
+
+enum class Recording {
+  kEvents,  // events only (cheap: brute force, transients)
+  kFull,    // step points, segments and dense output as well
+};
+
+struct SimulationOptions {
+  Accuracy accuracy;
+  Recording recording = Recording::kFull;
+  double max_step = 0.0;        // 0: no limit
+  long max_steps = 10'000'000;  // total internal steps
+  // Chattering: this many consecutive events within chatter_window x (t_end - t0).
+  int chatter_events = 50;
+  double chatter_window = 1e-9;
+
+  void Validate() const;  // throws InputError naming the bad option
+};
+
+struct SimulationCounters {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long root_evaluations = 0;
+  long restarts = 0;
+  long events = 0;
+};
+
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;  // empty when ok
+  double t_begin = 0.0;
+  double t_end = 0.0;   // where the run stopped (the requested end unless it failed)
+  Vector final_state;
+  DiscreteState final_discrete;
+  Trajectory trajectory;
+  SimulationCounters counters;
+  double seconds = 0.0;  // wall-clock time of the integration
+
+  bool ok() const { return status == SimulationStatus::kOk; }
+};
+
+// Integrates the hybrid model from (t0, x0) to t_end, locating and resolving every event.
+// Throws InputError for bad input (options, a non-finite or wall-violating x0, t_end <= t0);
+// expected numerical failures come back in the result's status and message.
+SimulationResult Simulate(const HybridModel& model, const Vector& x0, double t0, double t_end,
+                          const SimulationOptions& options = {});
+
+}  // namespace nsprc

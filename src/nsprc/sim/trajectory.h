@@ -1,0 +1,58 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nsprc/model/discrete_state.h"
+#include "nsprc/model/hybrid_model.h"
+#include "nsprc/sim/dense_output.h"
+
+namespace nsprc {
+
+enum class EventKind {
+  kCrossing,  // a switching surface g_k = 0
+  kLanding,   // the state reaches a hard wall and starts sliding along it
+  kLiftoff,   // the free field turns inward again and the state leaves the wall
+};
+const char* ToString(EventKind kind);
+
+struct Event {
+  double t = 0.0;
+  EventKind kind = EventKind::kCrossing;
+  int index = -1;      // surface (crossing) or wall (landing, liftoff)
+  int direction = 0;   // crossing: the new side (+1: into g > 0); landing -1; liftoff +1
+  Vector x;            // state at the event (after projection onto the wall for a landing)
+  Vector field_before; // active field just before, in the old discrete state
+  Vector field_after;  // active field just after, in the new discrete state
+  Vector normal;       // gradient of the event function at x: grad g, grad c, or grad(n . F_free)
+  DiscreteState before, after;
+};
+
+// One piece of the trajectory with the discrete state frozen; its dense output pieces are
+// [first_piece, end_piece) of Trajectory::dense.
+struct Segment {
+  double t_begin = 0.0;
+  double t_end = 0.0;
+  DiscreteState discrete;
+  int first_piece = 0;
+  int end_piece = 0;
+};
+
+// Everything recorded of one simulation: the integrator's step points, the events, the segments
+// and the dense output.
+struct Trajectory {
+  std::vector<double> times;
+  std::vector<Vector> states;
+  std::vector<Event> events;
+  std::vector<Segment> segments;
+  DenseOutput dense;
+};
+
+}  // namespace nsprc
+
+namespace nsprc {
+
+// True if the event is the model's phase-reference event (phase zero).
+bool IsPhaseReference(const ModelSpec& spec, const Event& event);
+
+}  // namespace nsprc
