@@ -18,7 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(src/nsprc)
 add_subdirectory(models)

@@ -3,6 +3,7 @@
 // Include this header only in the translation unit that defines a model: it instantiates the
 // model's templated equations with Eigen's forward-mode AutoDiffScalar.
 
+#include <Eigen/Core>  // before the AutoDiff module, which does not include it itself
 #include <algorithm>
 #include <memory>
 #include <unsupported/Eigen/AutoDiff>

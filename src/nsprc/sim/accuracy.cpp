@@ -22,9 +22,10 @@ void Accuracy::Validate() const {
   CheckTolerance("atol", atol);
 }
 
-// The field is known to about rtol, so a transversality much above rtol is meaningful;
-// sqrt(rtol)/10 keeps the saltation matrix accurate to about sqrt(rtol).
-double Accuracy::GrazingTolerance() const { return 0.1 * std::sqrt(rtol); }
+// 1/sqrt(rtol): a rate accepted is known to sqrt(rtol) relative, and so is the saltation matrix.
+double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
+
+double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }
 
 // CVODE places a root within a few ulps of t, so c at a located landing is of order atol.
 double Accuracy::WallContactTolerance() const { return 10 * atol; }

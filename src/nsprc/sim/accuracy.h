@@ -11,8 +11,12 @@ struct Accuracy {
   // Throws InputError naming the bad field: both must be finite, positive and below 1.
   void Validate() const;
 
-  // A crossing is grazing when |n . F| < GrazingTolerance() |n| |F| on either side.
-  double GrazingTolerance() const;
+  // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
+  // at this accuracy (so the saltation matrix would be known to worse than 1 / margin).
+  double GrazingMargin() const;
+  // Smallest step the integrator may take over a run spanning `horizon`: below it, t + h cannot
+  // be told from t at double precision anyway.
+  double MinStep(double horizon) const;
   // A wall counts as touched when |c(x)| is below this (in units of c).
   double WallContactTolerance() const;
 };

@@ -130,6 +130,10 @@ void CvodeSolver::SetMaxStep(double h_max) {
   Check(CVodeSetMaxStep(impl_->memory, h_max), "CVodeSetMaxStep");
 }
 
+void CvodeSolver::SetMinStep(double h_min) {
+  Check(CVodeSetMinStep(impl_->memory, h_min), "CVodeSetMinStep");
+}
+
 CvodeSolver::StepResult CvodeSolver::Step(double t_stop) {
   Impl& s = *impl_;
   Check(CVodeSetStopTime(s.memory, t_stop), "CVodeSetStopTime");

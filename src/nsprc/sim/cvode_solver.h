@@ -48,6 +48,8 @@ class CvodeSolver {
   void Restart(double t0, const double* x0);
   void SetRootDirections(const std::vector<int>& directions);
   void SetMaxStep(double h_max);
+  // Without a floor CVODES can spin forever with t + h == t (e.g. where the field is undefined).
+  void SetMinStep(double h_min);
 
   // One internal step towards t_stop (never past it). The state at the returned t is in state().
   StepResult Step(double t_stop);

@@ -10,7 +10,8 @@ namespace nsprc {
 // integrator's, which is what a backward adjoint sweep along the stored cycle needs.
 class DenseOutput {
  public:
-  explicit DenseOutput(int n = 0) : n_(n) {}
+  DenseOutput() = default;
+  explicit DenseOutput(int n) : n_(n) {}
 
   int dimension() const { return n_; }
   int num_pieces() const { return static_cast<int>(t_begin_.size()); }
@@ -31,7 +32,7 @@ class DenseOutput {
   void Evaluate(double t, double* x) const { Evaluate(FindPiece(t), t, x); }
 
  private:
-  int n_;
+  int n_ = 0;
   std::vector<double> t_begin_, t_end_;
   std::vector<int> order_;
   std::vector<std::size_t> offset_;  // into coefficients_

@@ -64,6 +64,7 @@ HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOpt
   x_.resize(n);
   work_.resize(n);
   work2_.resize(n);
+  jacobian_.resize(n, n);
   trajectory_.dense = DenseOutput(n);
   system_ = std::make_unique<System>(model_, active_, discrete_);
   solver_ = std::make_unique<CvodeSolver>(n, model.num_surfaces() + model.num_walls(),
@@ -105,6 +106,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   x_ = x0;
   discrete_ = discrete;
   horizon_ = horizon > 0 ? horizon : 1.0;
+  solver_->SetMinStep(options_.accuracy.MinStep(horizon_));
   status_ = SimulationStatus::kOk;
   message_.clear();
   new_events_ = 0;
@@ -260,9 +262,26 @@ Event HybridIntegrator::BeginEvent(EventKind kind, int index, int direction) {
   return e;
 }
 
+// Uncertainty of n . F: sum_i |n_i| (rtol |F_i| + sum_k |DF_ik| (rtol |x_k| + atol)), the error of
+// the field itself and the error propagated from the state. Unit-consistent: every term has the
+// units of the event function per unit time.
+bool HybridIntegrator::IsGrazing(const Vector& normal, const Vector& field, const DiscreteState& d,
+                                 bool free) {
+  const Accuracy& a = options_.accuracy;
+  if (free) {
+    model_.FreeJacobian(d, x_.data(), jacobian_.data());
+  } else {
+    active_.Jacobian(d, x_.data(), jacobian_.data());
+  }
+  const Vector state_error = (a.rtol * x_.array().abs() + a.atol).matrix();
+  const Vector field_error =
+      a.rtol * field.cwiseAbs() + jacobian_.cwiseAbs() * state_error;
+  const double uncertainty = normal.cwiseAbs().dot(field_error);
+  return std::abs(normal.dot(field)) <= a.GrazingMargin() * uncertainty;
+}
+
 bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   const int n = model_.num_states();
-  const double graze = options_.accuracy.GrazingTolerance();
   Event e = BeginEvent(kind, index, direction);
   const auto& spec = model_.spec();
   if (kind == EventKind::kCrossing) {
@@ -274,12 +293,12 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
     if (g2 > 0) x_ -= (c / g2) * e.normal;
     e.x = x_;
     model_.FreeField(discrete_, x_.data(), work_.data());
-    const double push = e.normal.dot(work_);
-    if (std::abs(push) < graze * e.normal.norm() * work_.norm()) {
+    if (IsGrazing(e.normal, work_, discrete_, /*free=*/true)) {
       return Fail(SimulationStatus::kGrazing, "grazing contact with hard wall '" +
                                                   spec.walls[index].name + "' at " + At(t_));
     }
     discrete_.sliding[index] = 1;
+    if (options_.recording == Recording::kFull) trajectory_.states.back() = x_;
   } else {
     discrete_.sliding[index] = 0;
   }
@@ -289,11 +308,9 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   active_.Field(discrete_, x_.data(), e.field_after.data());
 
   if (kind == EventKind::kCrossing && spec.surfaces[index].kind == SurfaceKind::kJump) {
-    const double scale = e.normal.norm();
-    const double before = e.normal.dot(e.field_before);
     const double after = e.normal.dot(e.field_after);
-    if (std::abs(before) < graze * scale * e.field_before.norm() ||
-        std::abs(after) < graze * scale * e.field_after.norm()) {
+    if (IsGrazing(e.normal, e.field_before, e.before, false) ||
+        IsGrazing(e.normal, e.field_after, e.after, false)) {
       return Fail(SimulationStatus::kGrazing,
                   "grazing crossing of surface '" + spec.surfaces[index].name + "' at " + At(t_));
     }

@@ -59,6 +59,8 @@ class HybridIntegrator {
   bool CheckChattering();
   bool Fail(SimulationStatus status, std::string message);
   Event BeginEvent(EventKind kind, int index, int direction);
+  // True if the rate normal . field cannot be told from zero at the integration accuracy.
+  bool IsGrazing(const Vector& normal, const Vector& field, const DiscreteState& d, bool free);
 
   const HybridModel& model_;
   SimulationOptions options_;
@@ -76,6 +78,7 @@ class HybridIntegrator {
   Trajectory trajectory_;
   std::vector<double> taylor_;  // workspace for dense-output coefficients
   Vector work_, work2_;
+  Matrix jacobian_;
 };
 
 }  // namespace nsprc

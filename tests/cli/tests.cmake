@@ -1,0 +1,4 @@
+# The CLI binary, run as a user would: listings, one short simulation, bad input -> exit code 2.
+nsprc_add_test(cli_test cli/cli_test.cpp LABEL unit LIBS nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
+add_dependencies(cli_test nsprc)

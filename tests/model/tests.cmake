@@ -1,0 +1,3 @@
+# Model layer: AD derivatives against finite differences; parameters and choices by name.
+nsprc_add_test(model_derivatives_test model/derivatives_test.cpp)
+nsprc_add_test(model_parameters_test model/parameters_test.cpp LIBS GTest::gmock)

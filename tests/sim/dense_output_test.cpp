@@ -1,0 +1,63 @@
+// Dense output reproduces the exact solution between steps to the integration accuracy.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "models/registry.h"
+#include "nsprc/sim/simulate.h"
+
+namespace nsprc {
+namespace {
+
+TEST(DenseOutput, MatchesTheExactStuartLandauCycleBetweenSteps) {
+  auto model = MakeModel("stuart-landau");
+  const double omega = model->parameter("w") - model->parameter("b");
+  Vector x0(2);
+  x0 << 1.0, 0.0;  // on the cycle: x = cos(omega t), y = sin(omega t)
+  const SimulationResult r = Simulate(*model, x0, 0.0, 10.0);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const DenseOutput& dense = r.trajectory.dense;
+  ASSERT_GT(dense.num_pieces(), 100);
+  auto error = [&](double t, const Vector& x) {
+    return std::hypot(x[0] - std::cos(omega * t), x[1] - std::sin(omega * t));
+  };
+  double worst_at_steps = 0.0;
+  for (size_t i = 0; i < r.trajectory.times.size(); ++i) {
+    worst_at_steps = std::max(worst_at_steps, error(r.trajectory.times[i], r.trajectory.states[i]));
+  }
+  double worst = 0.0, worst_rate = 0.0;
+  Vector x(2), dx(2);
+  for (int piece = 0; piece < dense.num_pieces(); piece += 7) {
+    const double t = 0.5 * (dense.t_begin(piece) + dense.t_end(piece));  // mid-step
+    dense.Evaluate(piece, t, x.data());
+    worst = std::max(worst, error(t, x));
+    dense.EvaluateDerivative(piece, t, dx.data());
+    worst_rate = std::max(worst_rate, std::hypot(dx[0] + omega * std::sin(omega * t),
+                                                 dx[1] - omega * std::cos(omega * t)));
+  }
+  // The interpolant is of the method's order: mid-step values are as accurate as the steps
+  // themselves (whose global error, rtol = 1e-10 over 10 time units, is ~1e-8).
+  EXPECT_LT(worst, 1.5 * worst_at_steps + 1e-10) << "at steps " << worst_at_steps;
+  EXPECT_LT(worst_at_steps, 1e-7);
+  EXPECT_LT(worst_rate, 1e-6);  // one order less for the derivative of the interpolant
+}
+
+TEST(DenseOutput, SegmentsTileTheRunAndSplitAtEvents) {
+  auto model = MakeModel("square-walls");
+  const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 7.0);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto& segments = r.trajectory.segments;
+  ASSERT_EQ(segments.size(), r.trajectory.events.size() + 1);
+  EXPECT_EQ(segments.front().t_begin, 0.0);
+  EXPECT_EQ(segments.back().t_end, 7.0);
+  for (size_t i = 0; i + 1 < segments.size(); ++i) {
+    EXPECT_EQ(segments[i].t_end, segments[i + 1].t_begin);
+    EXPECT_EQ(segments[i].t_end, r.trajectory.events[i].t);
+    EXPECT_EQ(segments[i].end_piece, segments[i + 1].first_piece);
+    EXPECT_LT(segments[i].first_piece, segments[i].end_piece);
+  }
+}
+
+}  // namespace
+}  // namespace nsprc

@@ -1,0 +1,93 @@
+// Expected numerical failures come back as statuses with messages; bad input throws InputError.
+
+#include <gtest/gtest.h>
+
+#include "models/registry.h"
+#include "models/sns_hip/sns_hip.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/sim/simulate.h"
+#include "sim/test_models.h"
+#include "test_util.h"
+
+namespace nsprc {
+namespace {
+
+// The paper's literal start (I = 0 at theta = omega = 0): the motor torque is below tau_ext, so
+// the hip cannot leave theta = 0 transversally (it would stick there): reported, not guessed.
+TEST(Status, SnsHipFromZeroCurrentCannotLeaveTheFrictionSurface) {
+  auto model = MakeModel("sns-hip");
+  Vector x0 = model->InitialState();
+  x0[sns_hip::kI] = 0.0;
+  const SimulationResult r = Simulate(*model, x0, 0.0, 100.0);
+  EXPECT_EQ(r.status, SimulationStatus::kGrazing);
+  EXPECT_NE(r.message.find("friction sign"), std::string::npos) << r.message;
+  EXPECT_LT(r.t_end, 1e-3);  // found at once, not after a long wrong run
+}
+
+// Parabola y = k x^2 - depth, k = 1e6, from x = -1e-3: the crossing rate is 2 sqrt(k depth), its
+// uncertainty about 2 k atol = 2e-4, so the grazing threshold (margin 1e5) is a rate of about 20.
+SimulationResult RunParabola(double depth) {
+  auto model = testing::Make<testing::Parabola>();
+  Vector x0(2);
+  x0 << -1e-3, 1.0 - depth;
+  SimulationOptions options;
+  options.max_step = 1e-7;  // resolve a dip below the wall that lasts microseconds
+  return Simulate(*model, x0, 0.0, 2e-3, options);
+}
+
+TEST(Status, NearlyTangentWallContactIsGrazing) {
+  const SimulationResult r = RunParabola(1e-6);  // rate 2
+  EXPECT_EQ(r.status, SimulationStatus::kGrazing);
+  EXPECT_NE(r.message.find("y >= 0"), std::string::npos) << r.message;
+}
+
+TEST(Status, TransversalWallContactOfTheSameShapeSlides) {
+  const SimulationResult r = RunParabola(1e-2);  // rate 200
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.trajectory.events.size(), 2u);
+  EXPECT_EQ(r.trajectory.events[0].kind, EventKind::kLanding);
+  // Where k x^2 = depth; y is known to ~atol at a rate of 200, plus the run's global error.
+  EXPECT_NEAR(r.trajectory.events[0].x[0], -1e-4, 1e-10);
+  EXPECT_EQ(r.trajectory.events[1].kind, EventKind::kLiftoff);
+  EXPECT_NEAR(r.trajectory.events[1].x[0], 0.0, 1e-12);  // y' = 2 k x turns inward at x = 0
+}
+
+TEST(Status, ManyEventsInAShortWindowIsChattering) {
+  auto model = MakeModel("stuart-landau");
+  SimulationOptions options;
+  options.chatter_events = 3;
+  options.chatter_window = 0.5;  // 3 events within half the horizon: a period is 2 pi
+  const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 50.0, options);
+  EXPECT_EQ(r.status, SimulationStatus::kChattering);
+  EXPECT_NE(r.message.find("3 events"), std::string::npos) << r.message;
+}
+
+TEST(Status, NonFiniteFieldStopsWithAStatus) {
+  auto model = testing::Make<testing::SquareRootOfNegative>();
+  const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 3.0);
+  EXPECT_EQ(r.status, SimulationStatus::kNonFinite);
+  EXPECT_NEAR(r.t_end, 1.0, 1e-3);  // sqrt(x) is undefined once x = 1 - t < 0
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Status, BadInputThrowsInputError) {
+  auto model = MakeModel("square-walls");
+  const Vector x0 = model->InitialState();
+  EXPECT_THROW(Simulate(*model, x0, 1.0, 1.0), InputError);
+  EXPECT_THROW(Simulate(*model, x0, 0.0, std::nan("")), InputError);
+  EXPECT_THROW(Simulate(*model, Vector::Zero(3), 0.0, 1.0), InputError);
+  Vector outside(2);
+  outside << 1.5, 0.0;
+  EXPECT_THROW(Simulate(*model, outside, 0.0, 1.0), InputError);
+  Vector not_finite(2);
+  not_finite << 0.0, std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Simulate(*model, not_finite, 0.0, 1.0), InputError);
+  SimulationOptions bad;
+  bad.accuracy.rtol = 0.0;
+  EXPECT_THROW(Simulate(*model, x0, 0.0, 1.0, bad), InputError);
+  bad.accuracy = {1e-8, -1.0};
+  EXPECT_THROW(Simulate(*model, x0, 0.0, 1.0, bad), InputError);
+}
+
+}  // namespace
+}  // namespace nsprc

@@ -1,0 +1,107 @@
+#pragma once
+
+// Small hybrid models written against the public API, for tests with known answers.
+
+#include <cmath>
+#include <memory>
+
+#include "nsprc/model/autodiff_model.h"
+
+namespace nsprc::testing {
+
+// Piecewise-constant field across the curved jump surface g = x + k y^2 - c: the flow map is a
+// translation on each side, so its derivative across the surface is exactly the saltation matrix.
+struct ConstantFieldsAcrossCurve {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "constant-fields";
+    s.title = "constant fields on both sides of a curve";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    s.parameters = {{"k", 0.2, "1", "curvature"}, {"c", 0.5, "1", "offset"}};
+    s.surfaces = {{"curve", SurfaceKind::kJump, ""}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {0.0, 0.3};
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState& d, const T*, const T*, T* f) const {
+    f[0] = T(d.Above(0) ? 0.3 : 1.0);
+    f[1] = T(d.Above(0) ? 2.0 : 0.5);
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T* p) const {
+    return x[0] + p[0] * x[1] * x[1] - p[1];
+  }
+  template <class T>
+  T Wall(int, const DiscreteState&, const T*, const T*) const {
+    return T(1.0);
+  }
+};
+
+// x' = 1, y' = 2 k x: parabolas y = k x^2 - depth with their minimum at x = 0; the wall y >= 0 is
+// crossed at the rate 2 sqrt(k depth), almost tangentially when the depth is small. A large k
+// keeps y well above the absolute tolerance while the rate is small.
+struct Parabola {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "parabola";
+    s.title = "parabola against a wall";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    s.parameters = {{"k", 1e6, "1", "curvature"}};
+    s.walls = {{"y >= 0", ""}};
+    s.phase_reference.liftoff_wall = 0;
+    s.initial_state = {-1e-3, 1.0};
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
+    f[0] = T(1.0);
+    f[1] = 2.0 * p[0] * x[0];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T*, const T*) const {
+    return T(1.0);
+  }
+  template <class T>
+  T Wall(int, const DiscreteState&, const T* x, const T*) const {
+    return x[1];
+  }
+};
+
+// x' = -1, y' = sqrt(x): the field becomes NaN once x < 0 (at t = 1 from x = 1).
+struct SquareRootOfNegative {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "sqrt";
+    s.title = "field undefined past x = 0";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    s.surfaces = {{"marker", SurfaceKind::kMarker, ""}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {1.0, 0.0};
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T*, T* f) const {
+    using std::sqrt;
+    f[0] = T(-1.0);
+    f[1] = sqrt(x[0]);
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T*) const {
+    return x[1] - 100.0;
+  }
+  template <class T>
+  T Wall(int, const DiscreteState&, const T*, const T*) const {
+    return T(1.0);
+  }
+};
+
+template <class Equations>
+std::unique_ptr<HybridModel> Make() {
+  return std::make_unique<AutoDiffModel<Equations>>();
+}
+
+}  // namespace nsprc::testing

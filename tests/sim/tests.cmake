@@ -1,0 +1,6 @@
+nsprc_add_test(sim_event_location_test sim/event_location_test.cpp)
+nsprc_add_test(sim_sliding_test sim/sliding_test.cpp)
+nsprc_add_test(sim_saltation_test sim/saltation_test.cpp)
+nsprc_add_test(sim_status_test sim/status_test.cpp)
+nsprc_add_test(sim_dense_output_test sim/dense_output_test.cpp)
+nsprc_add_test(sim_sns_hip_rhythm_test sim/sns_hip_rhythm_test.cpp LABEL validation)

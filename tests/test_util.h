@@ -1,0 +1,24 @@
+#pragma once
+
+// Shared helpers for the test suite.
+
+#include <cmath>
+#include <limits>
+#include <ostream>
+
+#include "nsprc/sim/simulate.h"
+
+namespace nsprc::testing {
+
+// Step for a central finite difference of a smooth function at x: the error is
+// O(h^2 f''') + O(eps f / h), balanced at h ~ cbrt(eps) |x|.
+inline double CentralStep(double x) {
+  return std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(x));
+}
+
+}  // namespace nsprc::testing
+
+namespace nsprc {
+// Readable gtest output for statuses.
+inline void PrintTo(SimulationStatus status, std::ostream* os) { *os << ToString(status); }
+}  // namespace nsprc
