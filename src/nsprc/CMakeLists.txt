@@ -4,7 +4,8 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nsprc/version.
 add_library(nsprc_model
   model/hybrid_model.cpp
   model/model_spec.cpp
-  model/active_field.cpp)
+  model/active_field.cpp
+  model/format.cpp)
 target_include_directories(nsprc_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>

@@ -155,11 +155,10 @@ TEST_F(CliTest, BadTolerance) {
   ExpectBadInput("simulate square-walls --atol nan", "atol must be a finite number in (0, 1)");
 }
 
-// Known bug (see the report): a negative or NaN --t-end is taken as "not given" and the model's
-// default end time is used silently (exit 0). Enable once fixed.
-TEST_F(CliTest, DISABLED_BadEndTime) {
-  ExpectBadInput("simulate square-walls --t-end -5", "end time");
-  ExpectBadInput("simulate square-walls --t-end nan", "end time");
+// A negative or NaN --t-end is an error, not "use the default".
+TEST_F(CliTest, BadEndTime) {
+  ExpectBadInput("simulate square-walls --t-end -5", "--t-end must be a positive finite time");
+  ExpectBadInput("simulate square-walls --t-end nan", "--t-end must be a positive finite time");
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -116,10 +116,9 @@ TEST_F(ParameterFileTest, DomainViolation) {
   EXPECT_EQ(model_->parameter("L"), 0.000463);
 }
 
-// Known bug (see the report): nlohmann::json throws out_of_range (406, "number overflow"), not
-// parse_error, for a number beyond the double range, and ApplyParameterFile lets it escape, so the
-// CLI reports an internal error (exit 1) instead of bad input. Enable once fixed.
-TEST_F(ParameterFileTest, DISABLED_NumberBeyondDoubleRange) {
+// nlohmann::json throws out_of_range (not parse_error) for a number beyond the double range: it
+// must still come back as bad input naming the file.
+TEST_F(ParameterFileTest, NumberBeyondDoubleRange) {
   const auto path = Write("huge.json", R"({"gfb": 1e400})");
   EXPECT_THAT(ErrorFor(path), AllOf(HasSubstr(path.string()), HasSubstr("1e400")));
 }

@@ -21,7 +21,7 @@ Command AddParamsCommand(CLI::App& app) {
               const ParameterInfo& p = spec.parameters[i];
               std::cout << "  " << std::left << std::setw(10) << p.name << std::right
                         << std::setw(12) << model->parameters()[i] << "  " << std::left
-                        << std::setw(11) << p.unit << p.description << "\n";
+                        << std::setw(13) << p.unit << p.description << "\n";
             }
             if (!spec.choices.empty()) std::cout << "\nChoices:\n";
             for (const auto& c : spec.choices) {
@@ -29,14 +29,14 @@ Command AddParamsCommand(CLI::App& app) {
               for (const auto& v : c.values) values += (values.empty() ? "" : "|") + v;
               std::cout << "  " << std::left << std::setw(10) << c.name << std::right
                         << std::setw(12) << model->choice(c.name) << "  " << std::left
-                        << std::setw(11) << values << c.description << "\n";
+                        << std::setw(13) << values << c.description << "\n";
             }
             std::cout << "\nStates:\n";
             for (int k = 0; k < model->num_states(); ++k) {
               const StateInfo& s = spec.states[k];
               std::cout << "  " << std::left << std::setw(10) << s.name << std::right
                         << std::setw(12) << model->InitialState()[k] << "  " << std::left
-                        << std::setw(11) << s.unit << s.description << " (initial value)\n";
+                        << std::setw(13) << s.unit << s.description << " (initial value)\n";
             }
             return kExitOk;
           }};

@@ -1,9 +1,12 @@
+#include <cmath>
 #include <iostream>
 #include <memory>
 
 #include "command.h"
 #include "model_arguments.h"
 #include "nsprc/io/simulation_output.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/sim/rhythm.h"
 
 namespace nsprc::cli {
@@ -13,6 +16,7 @@ struct SimulateArguments {
   ModelArguments model;
   AccuracyArguments accuracy;
   double t_end = 0.0;
+  CLI::Option* t_end_option = nullptr;
   std::string out;
 };
 
@@ -21,7 +25,11 @@ int RunSimulate(const SimulateArguments& args, const Provenance& provenance) {
   SimulationOptions options;
   options.accuracy = args.accuracy.accuracy;
   options.Validate();
-  const double t_end = args.t_end > 0 ? args.t_end : model->spec().default_t_end;
+  const bool given = args.t_end_option->count() > 0;
+  if (given && !(std::isfinite(args.t_end) && args.t_end > 0)) {
+    throw InputError("--t-end must be a positive finite time, got " + FormatNumber(args.t_end));
+  }
+  const double t_end = given ? args.t_end : model->spec().default_t_end;
   const std::string dir = args.out.empty() ? DefaultOutputDir(model->name()) : args.out;
   const SimulationResult result = Simulate(*model, model->InitialState(), 0.0, t_end, options);
   const SimulationOutput output =
@@ -56,7 +64,7 @@ Command AddSimulateCommand(CLI::App& app) {
   auto args = std::make_shared<SimulateArguments>();
   args->model.AddTo(*command);
   args->accuracy.AddTo(*command);
-  command->add_option("--t-end", args->t_end, "End time in the model's time unit (default: the "
+  args->t_end_option = command->add_option("--t-end", args->t_end, "End time in the model's time unit (default: the "
                                               "model's, 5000 ms for sns-hip)");
   command->add_option("--out", args->out, "Output folder (default: nsprc-out/MODEL)");
   return {command, [args](const Provenance& p) { return RunSimulate(*args, p); }};

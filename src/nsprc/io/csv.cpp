@@ -1,7 +1,5 @@
 #include "nsprc/io/csv.h"
 
-#include <charconv>
-#include <cmath>
 #include <stdexcept>
 
 namespace nsprc {
@@ -18,14 +16,6 @@ std::string EscapeCell(const std::string& cell) {
 }
 
 }  // namespace
-
-std::string FormatNumber(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 CsvTable::CsvTable(std::vector<std::string> header) : columns_(header.size()) {
   AddRow(header);

@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
+#include "nsprc/model/format.h"  // FormatNumber
+
 namespace nsprc {
 
-// Shortest text that reads back as the same double ("nan"/"inf" for non-finite values).
-std::string FormatNumber(double value);
 
 // Builds a CSV table in memory (written in one piece by WriteFileAtomically).
 class CsvTable {

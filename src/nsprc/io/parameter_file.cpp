@@ -15,18 +15,21 @@ void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
     throw InputError(where + " is not valid JSON: " + e.what());
   }
   if (!document.is_object()) throw InputError(where + " must hold a JSON object of name: value");
   for (const auto& [name, value] : document.items()) {
     try {
-      if (value.is_number()) {
-        model.SetParameter(name, value.get<double>());
-      } else if (value.is_string()) {
+      const bool is_choice = model.spec().ChoiceIndex(name) >= 0;
+      if (is_choice && value.is_string()) {
         model.SetChoice(name, value.get<std::string>());
+      } else if (is_choice) {
+        throw InputError("choice '" + name + "' must be a string, got " + value.dump());
+      } else if (model.spec().ParameterIndex(name) < 0 || value.is_number()) {
+        model.SetParameter(name, value.is_number() ? value.get<double>() : 0.0);  // names unknowns
       } else {
-        throw InputError("'" + name + "' must be a number (or a string for a choice)");
+        throw InputError("parameter '" + name + "' must be a number, got " + value.dump());
       }
     } catch (const InputError& e) {
       throw InputError(where + ": " + e.what());

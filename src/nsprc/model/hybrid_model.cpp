@@ -5,6 +5,7 @@
 #include <string>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -40,15 +41,15 @@ void HybridModel::SetParameter(std::string_view name, double value) {
                      " (known: " + KnownNames(spec_) + ")");
   }
   if (!std::isfinite(value)) {
-    throw InputError("parameter " + Quote(name) + " must be finite, got " + std::to_string(value));
+    throw InputError("parameter " + Quote(name) + " must be finite, got " + FormatNumber(value));
   }
   const auto domain = spec_.parameters[i].domain;
   if (domain == ParameterDomain::kPositive && !(value > 0)) {
-    throw InputError("parameter " + Quote(name) + " must be positive, got " + std::to_string(value));
+    throw InputError("parameter " + Quote(name) + " must be positive, got " + FormatNumber(value));
   }
   if (domain == ParameterDomain::kNonNegative && !(value >= 0)) {
     throw InputError("parameter " + Quote(name) + " must be non-negative, got " +
-                     std::to_string(value));
+                     FormatNumber(value));
   }
   parameters_[i] = value;
 }
@@ -90,6 +91,10 @@ void HybridModel::SetFromText(std::string_view name, std::string_view text) {
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    throw InputError("parameter " + Quote(name) + ": " + Quote(text) +
+                     " is out of the range of a double");
+  }
   if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
     throw InputError("parameter " + Quote(name) + ": " + Quote(text) + " is not a number");
   }

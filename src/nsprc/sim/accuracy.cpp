@@ -4,6 +4,7 @@
 #include <string>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -11,7 +12,7 @@ namespace {
 void CheckTolerance(const char* name, double value) {
   if (!std::isfinite(value) || !(value > 0) || !(value < 1)) {
     throw InputError(std::string(name) + " must be a finite number in (0, 1), got " +
-                     std::to_string(value));
+                     FormatNumber(value));
   }
 }
 
