@@ -70,6 +70,15 @@ TEST(Status, NonFiniteFieldStopsWithAStatus) {
   EXPECT_FALSE(r.message.empty());
 }
 
+TEST(Status, FiniteTimeBlowUpStopsNearTheSingularity) {
+  auto model = testing::Make<testing::BlowUp>();
+  const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 2.0);
+  // The error test fails with h at its floor (1e-13 of the span) just before t = 1.
+  EXPECT_EQ(r.status, SimulationStatus::kStepTooSmall) << r.message;
+  EXPECT_NEAR(r.t_end, 1.0, 1e-6);
+  EXPECT_FALSE(r.message.empty());
+}
+
 TEST(Status, BadInputThrowsInputError) {
   auto model = MakeModel("square-walls");
   const Vector x0 = model->InitialState();

@@ -99,6 +99,33 @@ struct SquareRootOfNegative {
   }
 };
 
+// x' = x^2 from x = 1: blows up at t = 1, where no step is small enough.
+struct BlowUp {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "blow-up";
+    s.title = "finite-time blow-up";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}};
+    s.surfaces = {{"marker", SurfaceKind::kMarker, ""}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {1.0};
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T*, T* f) const {
+    f[0] = x[0] * x[0];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T*) const {
+    return x[0] + 1.0;
+  }
+  template <class T>
+  T Wall(int, const DiscreteState&, const T*, const T*) const {
+    return T(1.0);
+  }
+};
+
 template <class Equations>
 std::unique_ptr<HybridModel> Make() {
   return std::make_unique<AutoDiffModel<Equations>>();
