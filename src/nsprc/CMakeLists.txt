@@ -1,4 +1,4 @@
-# One library target per layer; dependencies point one way: model <- sim <- io.
+# One library target per layer; dependencies point one way: model <- sim <- orbit <- prc <- io.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nsprc/version.h @ONLY)
 
 add_library(nsprc_model
@@ -17,10 +17,20 @@ add_library(nsprc_sim
   sim/cvode_solver.cpp
   sim/dense_output.cpp
   sim/hybrid_integrator.cpp
+  sim/linear_flow.cpp
   sim/rhythm.cpp
   sim/saltation.cpp
   sim/simulate.cpp)
 target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shared)
+
+add_library(nsprc_orbit
+  orbit/limit_cycle.cpp
+  orbit/monodromy.cpp)
+target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
+
+add_library(nsprc_prc
+  prc/adjoint_iprc.cpp)
+target_link_libraries(nsprc_prc PUBLIC nsprc_orbit PRIVATE SUNDIALS::cvodes_shared)
 
 add_library(nsprc_io
   io/atomic_file.cpp
@@ -30,9 +40,9 @@ add_library(nsprc_io
   io/provenance.cpp
   io/simulation_output.cpp
   io/summary_json.cpp)
-target_link_libraries(nsprc_io PUBLIC nsprc_sim PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 
-foreach(layer model sim io)
+foreach(layer model sim orbit prc io)
   set_target_properties(nsprc_${layer} PROPERTIES EXPORT_NAME ${layer})
   add_library(nsprc::${layer} ALIAS nsprc_${layer})
 endforeach()

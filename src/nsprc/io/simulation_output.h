@@ -22,8 +22,11 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
                                        const SimulationResult& result,
                                        const Provenance& provenance);
 
-// The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs).
+// The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs). With
+// `per_state` (e.g. "z"), the columns are a time per unit of each state, such as an iPRC: drawn
+// per display unit and labelled "z_theta [ms/deg]".
 std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
-                                   const std::string& suffix = "");
+                                   const std::string& suffix = "",
+                                   const std::string& per_state = "");
 
 }  // namespace nsprc

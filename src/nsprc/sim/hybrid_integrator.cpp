@@ -165,6 +165,7 @@ void HybridIntegrator::OpenSegment() {
   s.t_end = t_;
   s.discrete = discrete_;
   s.first_piece = s.end_piece = trajectory_.dense.num_pieces();
+  s.first_event = static_cast<int>(trajectory_.events.size());
   trajectory_.segments.push_back(std::move(s));
 }
 
@@ -400,6 +401,19 @@ bool HybridIntegrator::Fail(SimulationStatus status, std::string message) {
 }
 
 Trajectory HybridIntegrator::TakeTrajectory() { return std::move(trajectory_); }
+
+SimulationResult HybridIntegrator::TakeResult(double t_begin) {
+  SimulationResult result;
+  result.status = status_;
+  result.message = message_;
+  result.t_begin = t_begin;
+  result.t_end = t_;
+  result.final_state = x_;
+  result.final_discrete = discrete_;
+  result.counters = counters();
+  result.trajectory = TakeTrajectory();
+  return result;
+}
 
 SimulationCounters HybridIntegrator::counters() const {
   const SolverCounters c = solver_->counters();

@@ -42,6 +42,8 @@ class HybridIntegrator {
   int new_events() const { return new_events_; }
   const Trajectory& trajectory() const { return trajectory_; }
   Trajectory TakeTrajectory();
+  // Status, final state, counters and the recorded trajectory (moved out) of the run since t_begin.
+  SimulationResult TakeResult(double t_begin);
   SimulationCounters counters() const;
 
  private:

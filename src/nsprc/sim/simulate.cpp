@@ -31,6 +31,16 @@ const char* ToString(EventKind kind) {
   return "?";
 }
 
+SimulationCounters& SimulationCounters::operator+=(const SimulationCounters& o) {
+  steps += o.steps;
+  rhs_evaluations += o.rhs_evaluations;
+  jacobian_evaluations += o.jacobian_evaluations;
+  root_evaluations += o.root_evaluations;
+  restarts += o.restarts;
+  events += o.events;
+  return *this;
+}
+
 void SimulationOptions::Validate() const {
   accuracy.Validate();
   if (!std::isfinite(max_step) || max_step < 0) {
@@ -53,15 +63,7 @@ SimulationResult Simulate(const HybridModel& model, const Vector& x0, double t0,
   integrator.Start(t0, x0, t_end - t0);
   while (integrator.Advance(t_end) == HybridIntegrator::Progress::kEvent) {
   }
-  SimulationResult result;
-  result.status = integrator.status();
-  result.message = integrator.message();
-  result.t_begin = t0;
-  result.t_end = integrator.t();
-  result.final_state = integrator.x();
-  result.final_discrete = integrator.discrete();
-  result.counters = integrator.counters();
-  result.trajectory = integrator.TakeTrajectory();
+  SimulationResult result = integrator.TakeResult(t0);
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return result;

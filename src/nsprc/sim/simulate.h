@@ -44,6 +44,7 @@ struct SimulationCounters {
   long root_evaluations = 0;
   long restarts = 0;
   long events = 0;
+  SimulationCounters& operator+=(const SimulationCounters& other);
 };
 
 struct SimulationResult {

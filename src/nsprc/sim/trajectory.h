@@ -29,13 +29,15 @@ struct Event {
 };
 
 // One piece of the trajectory with the discrete state frozen; its dense output pieces are
-// [first_piece, end_piece) of Trajectory::dense.
+// [first_piece, end_piece) of Trajectory::dense. The events that end it (several if they happen
+// at one instant) are [first_event, next segment's first_event) of Trajectory::events.
 struct Segment {
   double t_begin = 0.0;
   double t_end = 0.0;
   DiscreteState discrete;
   int first_piece = 0;
   int end_piece = 0;
+  int first_event = 0;  // number of events before this segment began
 };
 
 // Everything recorded of one simulation: the integrator's step points, the events, the segments

@@ -1,0 +1,27 @@
+#include "nsprc/io/output_folder.h"
+
+#include <utility>
+
+#include "nsprc/io/atomic_file.h"
+
+namespace nsprc {
+
+OutputFolder::OutputFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
+  EnsureDirectory(dir_);
+}
+
+void OutputFolder::Write(const std::string& name, const std::string& text) {
+  WriteFileAtomically(dir_ / name, text);
+  files_.push_back(dir_ / name);
+}
+
+PlotResult OutputFolder::Plot(PlotSpec spec, const std::string& name) {
+  spec.script = dir_ / (name + ".gp");
+  spec.image = dir_ / (name + ".png");
+  const PlotResult result = RenderPlot(spec);
+  files_.push_back(spec.script);
+  if (result.rendered) files_.push_back(spec.image);
+  return result;
+}
+
+}  // namespace nsprc

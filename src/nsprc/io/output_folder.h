@@ -1,0 +1,32 @@
+#pragma once
+
+// Internal to the io layer: one command's output folder, so that every writer writes each file
+// whole or not at all and reports the same list of what it wrote.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "nsprc/io/gnuplot.h"
+
+namespace nsprc {
+
+class OutputFolder {
+ public:
+  // Creates the folder if needed; throws InputError if the path is not a folder.
+  explicit OutputFolder(std::filesystem::path dir);
+
+  // Writes DIR/name atomically.
+  void Write(const std::string& name, const std::string& text);
+  // Writes DIR/name.gp and, if gnuplot runs, DIR/name.png; `spec`'s script and image are set here.
+  PlotResult Plot(PlotSpec spec, const std::string& name);
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::vector<std::filesystem::path>& files() const { return files_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<std::filesystem::path> files_;
+};
+
+}  // namespace nsprc

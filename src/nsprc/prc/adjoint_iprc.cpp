@@ -1,0 +1,121 @@
+#include "nsprc/prc/adjoint_iprc.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "nsprc/model/active_field.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/sim/linear_flow.h"
+#include "nsprc/sim/saltation.h"
+
+namespace nsprc {
+namespace {
+
+// z at phase zero: the left eigenvector of the monodromy for the multiplier nearest 1,
+// scaled so that z . F(x0) = 1.
+Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
+  Eigen::EigenSolver<Matrix> eigen(cycle.monodromy.transpose());
+  int best = 0;
+  for (int i = 1; i < eigen.eigenvalues().size(); ++i) {
+    if (std::abs(eigen.eigenvalues()[i] - 1.0) < std::abs(eigen.eigenvalues()[best] - 1.0)) best = i;
+  }
+  Vector z = eigen.eigenvectors().col(best).real();
+  Vector f(z.size());
+  active.Field(cycle.discrete0, cycle.x0.data(), f.data());
+  return z / z.dot(f);
+}
+
+// Backward jump across an event: z- = P_before S^T z+, where P_before projects out the normals of
+// the walls slid along before the event. Crossing: S^T; landing: S = P, nothing jumps since z+
+// has no normal part; liftoff: S = I and P sets the normal part to zero.
+Vector JumpBackward(const Event& event, const Vector& z_after, ActiveField& active) {
+  Vector z = SaltationMatrix(event).transpose() * z_after;
+  if (event.before.AnySliding()) z = active.Projector(event.before, event.x.data()) * z;
+  return z;
+}
+
+}  // namespace
+
+void IprcOptions::Validate() const {
+  if (phases < 1) throw InputError("phases must be at least 1, got " + std::to_string(phases));
+  accuracy.Validate();
+}
+
+Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOptions& options) {
+  options.Validate();
+  if (!cycle.ok()) throw std::logic_error("ComputeIprc needs a converged, stable cycle");
+  const auto clock_start = std::chrono::steady_clock::now();
+  const int n = model.num_states();
+  const Trajectory& tr = cycle.trajectory;
+  const double period = cycle.period;
+  ActiveField active(model);
+  Iprc result;
+  result.z0 = InitialAdjoint(cycle, active);
+  result.trivial_multiplier_error = cycle.trivial_multiplier_error;
+
+  // dz/dt = -A^T z with A = P DF P (= DF off the walls).
+  Matrix a(n, n);
+  LinearFlow flow(n, 1, options.accuracy,
+                  [&](const DiscreteState& d, const double* x, double* out) {
+                    active.AdjointJacobian(d, x, a.data());
+                    Eigen::Map<Matrix>(out, n, n) = -a.transpose();
+                  });
+
+  // Samples are collected backward in time and reversed at the end; at an event the after-side
+  // comes first going backward, so the before-side comes first once reversed.
+  std::vector<IprcSample> backward;
+  Vector field(n), x(n);
+  auto add = [&](double t, const Vector& z, int event, const Vector& f) {
+    backward.push_back({t, z, event});
+    result.max_normalization_error =
+        std::max(result.max_normalization_error, std::abs(z.dot(f) - 1.0));
+  };
+  auto events_of = [&](size_t s) {
+    const size_t end = s + 1 < tr.segments.size() ? tr.segments[s + 1].first_event : tr.events.size();
+    return std::pair<size_t, size_t>(tr.segments[s].first_event, end);
+  };
+
+  Vector z = result.z0;  // z(T+) = z(0+) by periodicity
+  for (size_t s = tr.segments.size(); s-- > 0;) {
+    const Segment& seg = tr.segments[s];
+    // Events at the end of this segment, latest first.
+    const auto [first, end] = events_of(s);
+    for (size_t e = end; e-- > first;) {
+      const Event& event = tr.events[e];
+      add(event.t, z, static_cast<int>(e), event.field_after);
+      z = JumpBackward(event, z, active);
+      add(event.t, z, static_cast<int>(e), event.field_before);
+    }
+    // Output phases strictly inside the segment, descending.
+    std::vector<double> times;
+    for (int i = options.phases - 1; i >= 0; --i) {
+      const double t = period * i / options.phases;
+      if (t > seg.t_begin && t < seg.t_end) times.push_back(t);
+    }
+    Matrix zm = z;
+    const bool ok = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, zm, times,
+                                   [&](double t, const Matrix& value) {
+                                     const int piece =
+                                         tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
+                                     tr.dense.Evaluate(piece, t, x.data());
+                                     active.Field(seg.discrete, x.data(), field.data());
+                                     add(t, value.col(0), -1, field);
+                                   });
+    if (!ok) throw std::runtime_error("adjoint sweep: " + flow.message());
+    z = zm.col(0);
+  }
+  // z(0+) after one full backward sweep: must reproduce z0.
+  active.Field(cycle.discrete0, cycle.x0.data(), field.data());
+  add(0.0, z, -1, field);
+  result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+
+  result.samples.assign(backward.rbegin(), backward.rend());
+  result.counters = flow.counters();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return result;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nsprc/orbit/limit_cycle.h"
+
+namespace nsprc {
+
+struct IprcOptions {
+  int phases = 250;  // equally spaced output phases (plus both sides of every event)
+  Accuracy accuracy;  // of the backward adjoint integration
+
+  void Validate() const;  // throws InputError naming the bad option
+};
+
+// One output point of the iPRC: time since phase zero and z there. At an event there are two
+// points with the same t: the side before the event (in forward time) first.
+struct IprcSample {
+  double t = 0.0;
+  Vector z;
+  int event = -1;  // index into the cycle's events for the two event-side samples, else -1
+};
+
+struct Iprc {
+  std::vector<IprcSample> samples;  // ordered by t in [0, period]
+  Vector z0;                         // z at phase zero: left eigenvector of the monodromy, z . F = 1
+  // Diagnostics carried by every result.
+  double max_normalization_error = 0.0;  // max |z . F - 1| over the samples
+  double periodicity_error = 0.0;        // |z(0) after one backward sweep - z0| / |z0|
+  double trivial_multiplier_error = 0.0; // copied from the cycle
+  SimulationCounters counters;           // the backward sweep's integration work
+  double seconds = 0.0;
+};
+
+// The infinitesimal phase response curve of a stable limit cycle, by the adjoint method:
+// dz/dt = -DF^T z backward over one period from the left eigenvector of the monodromy, with
+// z- = S^T z+ at crossings, (P DF P)^T while sliding and z- = P z+ at liftoffs. Works for any
+// model written against the public API. The cycle must be ok().
+Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOptions& options = {});
+
+}  // namespace nsprc

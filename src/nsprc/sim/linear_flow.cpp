@@ -1,0 +1,96 @@
+#include "nsprc/sim/linear_flow.h"
+
+#include <cmath>
+
+#include "nsprc/sim/cvode_solver.h"
+
+namespace nsprc {
+
+class LinearFlow::System final : public OdeSystem {
+ public:
+  System(int n, int columns, Coefficient coefficient)
+      : n_(n), columns_(columns), coefficient_(std::move(coefficient)), x_(n), a_(n, n) {}
+
+  void Bind(const Trajectory& trajectory, int segment) {
+    trajectory_ = &trajectory;
+    segment_ = &trajectory.segments[segment];
+  }
+
+  int Rhs(double t, const double* y, double* f) override {
+    Evaluate(t);
+    Eigen::Map<const Matrix> in(y, n_, columns_);
+    Eigen::Map<Matrix> out(f, n_, columns_);
+    out.noalias() = a_ * in;
+    return out.allFinite() ? 0 : 1;
+  }
+  int Jacobian(double t, const double*, double* jac) override {
+    Evaluate(t);
+    const int size = n_ * columns_;
+    Eigen::Map<Matrix> out(jac, size, size);
+    out.setZero();
+    for (int c = 0; c < columns_; ++c) out.block(c * n_, c * n_, n_, n_) = a_;  // block diagonal
+    return a_.allFinite() ? 0 : 1;
+  }
+  int Roots(double, const double*, double*) override { return 0; }
+
+ private:
+  // A(t) at gamma(t), from the dense output pieces of the bound segment.
+  void Evaluate(double t) {
+    const DenseOutput& dense = trajectory_->dense;
+    const int piece = dense.FindPiece(t, segment_->first_piece, segment_->end_piece);
+    dense.Evaluate(piece, t, x_.data());
+    coefficient_(segment_->discrete, x_.data(), a_.data());
+  }
+
+  int n_, columns_;
+  Coefficient coefficient_;
+  const Trajectory* trajectory_ = nullptr;
+  const Segment* segment_ = nullptr;
+  Vector x_;
+  Matrix a_;
+};
+
+LinearFlow::LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient)
+    : system_(std::make_unique<System>(n, columns, std::move(coefficient))),
+      solver_(std::make_unique<CvodeSolver>(n * columns, 0, accuracy, *system_)) {}
+
+LinearFlow::~LinearFlow() = default;
+
+bool LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to,
+                           Matrix& y, const std::vector<double>& output_times,
+                           const Observer& observer) {
+  if (t_from == t_to) return true;
+  system_->Bind(trajectory, segment);
+  solver_->Restart(t_from, y.data());
+  const double direction = t_to > t_from ? 1.0 : -1.0;
+  size_t next_output = 0;
+  Matrix interpolated(y.rows(), y.cols());
+  double t = t_from;
+  while (direction * (t_to - t) > 0) {
+    const auto step = solver_->Step(t_to);
+    if (step.outcome == CvodeSolver::Outcome::kFailure) {
+      message_ = "linear flow failed: " + solver_->Describe(step.flag);
+      return false;
+    }
+    t = step.t;
+    while (next_output < output_times.size() && direction * (t - output_times[next_output]) >= 0) {
+      solver_->Derivative(output_times[next_output], 0, interpolated.data());
+      if (observer) observer(output_times[next_output], interpolated);
+      ++next_output;
+    }
+  }
+  y = Eigen::Map<const Matrix>(solver_->state(), y.rows(), y.cols());
+  return true;
+}
+
+SimulationCounters LinearFlow::counters() const {
+  const SolverCounters c = solver_->counters();
+  SimulationCounters out;
+  out.steps = c.steps;
+  out.rhs_evaluations = c.rhs_evaluations;
+  out.jacobian_evaluations = c.jacobian_evaluations;
+  out.restarts = c.restarts;
+  return out;
+}
+
+}  // namespace nsprc

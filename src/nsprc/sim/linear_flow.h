@@ -1,0 +1,45 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/simulate.h"
+
+namespace nsprc {
+
+class CvodeSolver;
+
+// Integrates a linear ODE dY/dt = A(t) Y (Y an n x k matrix) along one segment of a stored
+// trajectory, forward (variational equation) or backward (adjoint), with CVODES (BDF, exact
+// Jacobian). A(t) comes from `coefficient` at the state gamma(t) of the trajectory's dense output
+// and the segment's frozen discrete state.
+class LinearFlow {
+ public:
+  // Writes the n x n column-major matrix A at state x in discrete state d.
+  using Coefficient = std::function<void(const DiscreteState& d, const double* x, double* a)>;
+  using Observer = std::function<void(double t, const Matrix& y)>;
+
+  LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient);
+  ~LinearFlow();
+  LinearFlow(const LinearFlow&) = delete;
+  LinearFlow& operator=(const LinearFlow&) = delete;
+
+  // Integrates y (n x k) from t_from to t_to (either direction) along `segment` of `trajectory`.
+  // `output_times` (strictly between, ordered in the direction of integration) are reported to
+  // `observer` with interpolated values. Returns false, with a message, if CVODES fails.
+  bool Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to, Matrix& y,
+                 const std::vector<double>& output_times = {}, const Observer& observer = {});
+
+  const std::string& message() const { return message_; }
+  SimulationCounters counters() const;
+
+ private:
+  class System;
+  std::unique_ptr<System> system_;
+  std::unique_ptr<CvodeSolver> solver_;
+  std::string message_;
+};
+
+}  // namespace nsprc
