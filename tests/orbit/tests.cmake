@@ -1,0 +1,1 @@
+nsprc_add_test(orbit_limit_cycle_test orbit/limit_cycle_test.cpp LIBS nsprc_orbit)

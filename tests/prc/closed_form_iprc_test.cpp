@@ -1,0 +1,172 @@
+// The adjoint iPRC against the closed forms of method.md, and its invariants.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "models/registry.h"
+#include "nsprc/model/active_field.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/prc/adjoint_iprc.h"
+
+namespace nsprc {
+namespace {
+
+struct Computed {
+  std::unique_ptr<HybridModel> model;
+  LimitCycle cycle;
+  Iprc iprc;
+};
+
+Computed Compute(const std::string& name, int phases) {
+  Computed c;
+  c.model = MakeModel(name);
+  c.cycle = FindLimitCycle(*c.model, c.model->InitialState());
+  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
+  IprcOptions options;
+  options.phases = phases;
+  if (c.cycle.ok()) c.iprc = ComputeIprc(*c.model, c.cycle, options);
+  return c;
+}
+
+// --- Stuart-Landau: z = (-sin th - b cos th, cos th - b sin th) / (w - b), th = (w - b) t. ---
+
+TEST(ClosedFormIprc, StuartLandauMatchesAtEveryOutputPhase) {
+  const Computed c = Compute("stuart-landau", 250);
+  ASSERT_TRUE(c.cycle.ok());
+  const double w = c.model->parameter("w"), b = c.model->parameter("b");
+  ASSERT_GE(c.iprc.samples.size(), 250u);
+  for (const IprcSample& s : c.iprc.samples) {
+    const double th = (w - b) * s.t;
+    const Vector exact = (Vector(2) << -std::sin(th) - b * std::cos(th),
+                          std::cos(th) - b * std::sin(th)).finished() / (w - b);
+    // The acceptance: 1e-7 relative at every output phase.
+    EXPECT_LT((s.z - exact).norm(), 1e-7 * exact.norm()) << "t = " << s.t;
+  }
+}
+
+// --- Square with hard walls (Wang et al. section 4), phase zero at liftoff from x = 1. ---
+
+constexpr double kA = 0.2, kW = 1.0;
+constexpr double kLanding = 0.79373167047037;  // t1
+constexpr double kLandingX = 0.65469560881530;
+constexpr double kPeriod = 6.76618295818624;
+
+Vector Rotate(const Vector& v, double q) {
+  return (Vector(2) << std::cos(q) * v[0] - std::sin(q) * v[1],
+          std::sin(q) * v[0] + std::cos(q) * v[1]).finished();
+}
+
+// The closed form of method.md on the first quarter, rotated by +90 deg per quarter.
+Vector SquareWallsIprc(double t) {
+  const int quarter = static_cast<int>(std::floor(t / (kPeriod / 4)));
+  const double s = t - quarter * kPeriod / 4;
+  Vector z(2);
+  if (s < kLanding) {
+    const Vector landing = (Vector(2) << 1.0 / (kA * kLandingX - kW), 0.0).finished();
+    z = std::exp(-kA * (s - kLanding)) * Rotate(landing, kW * (s - kLanding));
+  } else {
+    const double x_s = kW / kA + (kLandingX - kW / kA) * std::exp(kA * (s - kLanding));
+    z << 1.0 / (kA * x_s - kW), 0.0;
+  }
+  return Rotate(z, quarter * std::numbers::pi / 2);
+}
+
+TEST(ClosedFormIprc, SquareWallsClosedFormReproducesTheSpecificationSamples) {
+  // Guards the test's own formula: method.md's sample values to their 12 digits.
+  EXPECT_NEAR(SquareWallsIprc(0.3)[0], -1.118404534580, 1e-11);
+  EXPECT_NEAR(SquareWallsIprc(0.3)[1], 0.601915333612, 1e-11);
+  EXPECT_NEAR(SquareWallsIprc(2.0)[0], -0.591437772617, 1e-11);
+  EXPECT_NEAR(SquareWallsIprc(2.0)[1], -1.121555266263, 1e-11);
+}
+
+TEST(ClosedFormIprc, SquareWallsMatchesEverywhereIncludingEventSides) {
+  const Computed c = Compute("square-walls", 250);
+  ASSERT_TRUE(c.cycle.ok());
+  EXPECT_NEAR(c.cycle.period, kPeriod, 1e-6);
+  const auto& events = c.cycle.trajectory.events;
+  EXPECT_NEAR(events[0].t, kLanding, 1e-6);  // the first landing, on y = 1
+  // Event k of the cycle: even k lands (quarter k/2, at t1), odd k lifts off (end of the quarter).
+  auto exact_event_time = [](int k) {
+    return k % 2 == 0 ? k / 2 * kPeriod / 4 + kLanding : (k + 1) / 2 * kPeriod / 4;
+  };
+  for (size_t i = 0; i < c.iprc.samples.size(); ++i) {
+    const IprcSample& s = c.iprc.samples[i];
+    double t = s.t;
+    if (s.event >= 0) {
+      // Both sides of an event: the closed form just before or after the exact event time.
+      const bool before = i + 1 < c.iprc.samples.size() && c.iprc.samples[i + 1].t == s.t &&
+                          c.iprc.samples[i + 1].event == s.event;
+      t = exact_event_time(s.event) + (before ? -1e-12 : 1e-12);
+    } else {
+      // Event times are located to ~1e-8: a sample that close to one could be on either side.
+      bool near_event = false;
+      for (const Event& e : events) near_event |= std::abs(e.t - s.t) < 1e-6;
+      if (near_event) continue;
+    }
+    if (t >= kPeriod) t -= kPeriod;  // just after the liftoff at T is phase 0+
+    t = std::max(t, 0.0);
+    const Vector exact = SquareWallsIprc(t);
+    EXPECT_LT((s.z - exact).cwiseAbs().maxCoeff(), 1e-6) << "t = " << s.t << " z = "
+                                                          << s.z.transpose();
+  }
+}
+
+TEST(ClosedFormIprc, SquareWallsLiftoffJump) {
+  const Computed c = Compute("square-walls", 50);
+  ASSERT_TRUE(c.cycle.ok());
+  // The last two samples: both sides of the liftoff from x = 1 at t = T (phase zero).
+  const auto& samples = c.iprc.samples;
+  ASSERT_GE(samples.size(), 2u);
+  const IprcSample& before = samples[samples.size() - 2];
+  const IprcSample& after = samples.back();
+  ASSERT_EQ(before.t, after.t);
+  EXPECT_NEAR(before.z[0], 0.0, 1e-12);  // sliding: the normal component is exactly zero
+  EXPECT_NEAR(before.z[1], 0.961538461538, 1e-6);
+  EXPECT_NEAR(after.z[0], -0.945644570322, 1e-6);
+  EXPECT_NEAR(after.z[1], 0.961538461538, 1e-6);
+}
+
+// --- Invariants, for every built-in model. ---
+
+class IprcInvariants : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(IprcInvariants, InitialValueIsTheNormalisedLeftEigenvectorAndZDotFIsOne) {
+  const Computed c = Compute(GetParam(), 60);
+  ASSERT_TRUE(c.cycle.ok());
+  const Vector& z0 = c.iprc.z0;
+  // Left eigenvector for the multiplier 1: M^T z0 = z0 (to the monodromy's accuracy).
+  EXPECT_LT((c.cycle.monodromy.transpose() * z0 - z0).norm(), 1e-6 * z0.norm());
+  ActiveField active(*c.model);
+  Vector f(c.model->num_states());
+  active.Field(c.cycle.discrete0, c.cycle.x0.data(), f.data());
+  EXPECT_NEAR(z0.dot(f), 1.0, 1e-12);  // imposed exactly
+  // Conserved along the sweep and across every jump: the reported diagnostics are small...
+  EXPECT_LT(c.iprc.max_normalization_error, 1e-6);
+  EXPECT_LT(c.iprc.periodicity_error, 1e-6);
+  // ... and honest: recompute z . F at the interior samples from the stored cycle.
+  const Trajectory& tr = c.cycle.trajectory;
+  Vector x(c.model->num_states());
+  for (const IprcSample& s : c.iprc.samples) {
+    if (s.event >= 0 || s.t <= 0) continue;
+    for (const Segment& seg : tr.segments) {
+      if (s.t <= seg.t_begin || s.t >= seg.t_end) continue;
+      tr.dense.Evaluate(tr.dense.FindPiece(s.t, seg.first_piece, seg.end_piece), s.t, x.data());
+      active.Field(seg.discrete, x.data(), f.data());
+      EXPECT_NEAR(s.z.dot(f), 1.0, 1e-6) << "t = " << s.t;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, IprcInvariants,
+                         ::testing::Values("stuart-landau", "square-walls", "sns-hip"));
+
+TEST(IprcOptions, BadPhaseCountIsRejected) {
+  IprcOptions options;
+  options.phases = 0;
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace nsprc
