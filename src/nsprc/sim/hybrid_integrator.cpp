@@ -149,8 +149,7 @@ std::vector<int> HybridIntegrator::RootDirections() const {
   const int ns = model_.num_surfaces();
   std::vector<int> directions(ns + model_.num_walls(), 0);
   for (int k = 0; k < ns; ++k) {
-    // A marker is tracked both ways; a surface that changes the field only away from its side.
-    directions[k] = model_.spec().surfaces[k].kind == SurfaceKind::kMarker ? 0 : -discrete_.side[k];
+    directions[k] = -discrete_.side[k];  // only sign changes that leave the current side
   }
   for (int j = 0; j < model_.num_walls(); ++j) {
     directions[ns + j] = discrete_.Sliding(j) ? +1 : -1;  // liftoff: push rises; landing: c falls
@@ -330,55 +329,40 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
 bool HybridIntegrator::HandleRoots() {
   const std::vector<int> found = solver_->RootsFound();
   const int ns = model_.num_surfaces();
-  bool restart = false;
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
     bool ok = true;
     if (i < ns) {
       ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
-      restart |= model_.spec().surfaces[i].kind != SurfaceKind::kMarker;
     } else {
       const int j = i - ns;
       ok = discrete_.Sliding(j) ? ApplyEvent(EventKind::kLiftoff, j, +1)
                                 : ApplyEvent(EventKind::kLanding, j, -1);
-      restart = true;
     }
     if (!ok) return false;
   }
-  if (restart) {
-    // A jump in the field can make a wall stop pushing: lift off at once.
-    for (int j = 0; j < model_.num_walls(); ++j) {
-      if (discrete_.Sliding(j) && active_.WallPush(j, discrete_, x_.data()) > 0) {
-        if (!ApplyEvent(EventKind::kLiftoff, j, +1)) return false;
-      }
+  // A jump in the field can make a wall stop pushing: lift off at once.
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    if (discrete_.Sliding(j) && active_.WallPush(j, discrete_, x_.data()) > 0) {
+      if (!ApplyEvent(EventKind::kLiftoff, j, +1)) return false;
     }
-    Restart();
-  } else if (new_events_ > 0) {
-    // Marker only: the field is unchanged, so the integrator keeps its history.
-    solver_->SetRootDirections(RootDirections());
-    OpenSegment();
   }
+  // Restart even at a marker: continuing CVODES past a located root that stays near zero can
+  // fail its root check ("root found at and very near t").
+  if (new_events_ > 0) Restart();
   return true;
 }
 
 // CVODES cannot see a sign change of a surface that was exactly zero at a restart (it deactivates
 // such roots); a mismatch between side and sign found after a step is resolved here, at the step.
 bool HybridIntegrator::CheckSides() {
-  bool restart = false;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     const double g = model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
-    restart |= model_.spec().surfaces[k].kind != SurfaceKind::kMarker;
   }
-  if (new_events_ == 0) return true;
-  if (restart) {
-    Restart();
-  } else {
-    solver_->SetRootDirections(RootDirections());
-    OpenSegment();
-  }
+  if (new_events_ > 0) Restart();
   return true;
 }
 

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "nsprc/orbit/limit_cycle.h"
+
+namespace nsprc {
+
+// The direct (brute-force) iPRC, for validation as in the seed paper (section 2.4): at each of N
+// equally spaced phases, perturb each state component, integrate until the asymptotic phase shift
+// has settled, and divide the shift (advance positive, in time units) by the perturbation.
+struct BruteForceOptions {
+  int phases = 250;
+  double eps_rel = 1e-2;   // eps_i = eps_rel * mean over one period of |x_i|
+  int settle_periods = 10; // at most this many returns to the section after the perturbation
+  bool central = false;    // central differences (the seed's are one-sided, +eps)
+  int threads = 0;         // 0: every hardware thread
+  SimulationOptions simulation;  // recording is ignored: only events are kept
+
+  void Validate() const;  // throws InputError naming the bad option
+};
+
+struct BruteForceSample {
+  double t = 0.0;  // time since phase zero
+  Vector z;        // the direct iPRC
+  // Per component: how the difference was taken (+1 forward, -1 backward, 0 central) and whether
+  // the shift settled within settle_periods.
+  std::vector<int> side;
+  std::vector<bool> settled;
+};
+
+struct BruteForceIprc {
+  std::vector<BruteForceSample> samples;  // t_j = j T / N, j = 0 .. N-1
+  Vector eps;                             // the perturbation of each component
+  int simulations = 0;
+  int unsettled = 0;  // component samples whose shift had not settled (still reported)
+  int failed = 0;     // perturbed runs that stopped with a failure status (sample is NaN)
+  std::string first_failure;
+  SimulationCounters counters;
+  double seconds = 0.0;
+  int threads = 1;
+};
+
+// Called from worker threads (serialised) as phases complete.
+using ProgressCallback = std::function<void(int done, int total)>;
+
+// Deterministic whatever the thread count: each phase is computed independently.
+BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle& cycle,
+                                     const BruteForceOptions& options = {},
+                                     const ProgressCallback& progress = {});
+
+}  // namespace nsprc
