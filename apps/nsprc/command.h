@@ -17,6 +17,8 @@ struct Command {
 Command AddModelsCommand(CLI::App& app);
 Command AddParamsCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
+Command AddCycleCommand(CLI::App& app);
+Command AddIprcCommand(CLI::App& app);
 
 // Exit codes shared by all commands.
 inline constexpr int kExitOk = 0;

@@ -13,8 +13,9 @@ int main(int argc, char** argv) {
       "hard walls with sliding), by the adjoint method with jump conditions."};
   app.set_version_flag("--version", std::string("nsprc ") + kVersion);
   app.require_subcommand(1);
-  const std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app),
-                                      cli::AddSimulateCommand(app)};
+  const std::vector<cli::Command> commands = {
+      cli::AddModelsCommand(app), cli::AddParamsCommand(app), cli::AddSimulateCommand(app),
+      cli::AddCycleCommand(app), cli::AddIprcCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

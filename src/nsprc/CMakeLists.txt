@@ -29,16 +29,22 @@ add_library(nsprc_orbit
 target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
 
 add_library(nsprc_prc
-  prc/adjoint_iprc.cpp)
-target_link_libraries(nsprc_prc PUBLIC nsprc_orbit PRIVATE SUNDIALS::cvodes_shared)
+  prc/adjoint_iprc.cpp
+  prc/bruteforce_iprc.cpp)
+target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io
   io/atomic_file.cpp
   io/csv.cpp
+  io/cycle_output.cpp
   io/gnuplot.cpp
+  io/iprc_output.cpp
+  io/output_folder.cpp
   io/parameter_file.cpp
   io/provenance.cpp
+  io/result_json.cpp
   io/simulation_output.cpp
+  io/state_tables.cpp
   io/summary_json.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 

@@ -1,15 +1,8 @@
 // The nsprc command line: listings, one short simulation and its files, and bad input, which must
 // exit with code 2 and a message "nsprc: error: ..." naming the problem (never a crash).
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "cli/cli_runner.h"
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -20,65 +13,12 @@ using ::testing::AllOf;
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-constexpr int kExitBadInput = 2;
-
-struct CliRun {
-  int exit_code = -1;  // 128 + signal if the process was killed
-  std::string output;  // stdout and stderr together
-};
-
-std::string ShellQuote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Runs `nsprc ARGUMENTS` (arguments already shell-quoted where needed).
-CliRun RunCli(const std::string& arguments) {
-  const std::string command = ShellQuote(NSPRC_CLI) + " " + arguments + " 2>&1";
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "popen failed for " << command;
-    return run;
-  }
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) run.output.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  CliTest() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("nsprc_cli_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  ~CliTest() override { std::filesystem::remove_all(dir_); }
-
-  std::string Quoted(const std::string& name) const { return ShellQuote((dir_ / name).string()); }
-
-  // A command given bad input must exit 2 with "nsprc: error:" and `problem`. Simulations are
-  // pointed at a temporary folder, which must stay unwritten.
-  void ExpectBadInput(const std::string& arguments, const std::string& problem) {
-    SCOPED_TRACE("nsprc " + arguments);
-    const bool simulate = arguments.starts_with("simulate");
-    const CliRun run = RunCli(arguments + (simulate ? " --out " + Quoted("out") : ""));
-    EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
-    EXPECT_THAT(run.output, AllOf(HasSubstr("nsprc: error:"), HasSubstr(problem)));
-    EXPECT_THAT(run.output, Not(HasSubstr("internal error")));
-    // Bad input is rejected before anything is written.
-    EXPECT_FALSE(std::filesystem::exists(dir_ / "out")) << run.output;
-  }
-
-  std::filesystem::path dir_;
-};
+using cli_test::CliRun;
+using cli_test::CliTest;
+using cli_test::kExitBadInput;
+using cli_test::ReadFile;
+using cli_test::RunCli;
+using cli_test::ShellQuote;
 
 TEST_F(CliTest, HelpListsTheSubcommands) {
   const CliRun run = RunCli("--help");
@@ -159,11 +99,6 @@ TEST_F(CliTest, BadTolerance) {
 TEST_F(CliTest, BadEndTime) {
   ExpectBadInput("simulate square-walls --t-end -5", "--t-end must be a positive finite time");
   ExpectBadInput("simulate square-walls --t-end nan", "--t-end must be a positive finite time");
-}
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 TEST_F(CliTest, SimulateWritesItsFiles) {

@@ -8,6 +8,7 @@
 #include "models/registry.h"
 #include "nsprc/model/active_field.h"
 #include "nsprc/orbit/limit_cycle.h"
+#include "nsprc/orbit/monodromy.h"
 
 namespace nsprc {
 namespace {
@@ -60,6 +61,21 @@ TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
   EXPECT_LT(cycle.closure_residual, 1e-8);
   for (size_t i = 1; i < cycle.multipliers.size(); ++i) {
     EXPECT_LT(std::abs(cycle.multipliers[i]), 0.01) << "multiplier " << i;  // strongly stable
+  }
+}
+
+// Two methods: CVODES forward sensitivities during the integration (what FindLimitCycle uses)
+// and a separate variational sweep along the stored dense output.
+TEST(LimitCycle, MonodromyBySensitivitiesMatchesAVariationalSweepAlongTheStoredCycle) {
+  for (const char* name : {"sns-hip", "square-walls", "stuart-landau"}) {
+    auto model = MakeModel(name);
+    const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+    ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
+    const Matrix sweep = Monodromy(*model, cycle.trajectory, Accuracy{});
+    const double scale = cycle.monodromy.cwiseAbs().maxCoeff();
+    // Both are integrated to rtol = 1e-10; the sweep also carries the dense output's error.
+    EXPECT_LT((sweep - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale)
+        << name << "\nsensitivities:\n" << cycle.monodromy << "\nsweep:\n" << sweep;
   }
 }
 

@@ -53,7 +53,10 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       const StateInfo& s = spec.states[k];
       const std::string state_unit = s.display_unit.empty() ? s.unit : s.display_unit;
       const std::string unit = per_state.empty() ? state_unit : PerUnit(spec.time_unit, state_unit);
-      const std::string label = (per_state.empty() ? "" : per_state + "_") + name + suffix;
+      // gnuplot's enhanced text: "z_{theta}" draws theta as z's subscript ("z_theta" would
+      // subscript only the t).
+      const std::string label =
+          (per_state.empty() ? name : per_state + "_{" + name + "}") + suffix;
       if (!panel.y_label.empty()) panel.y_label += ", ";
       panel.y_label += label;
       PlotSeries series;

@@ -9,7 +9,6 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
-#include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/hybrid_integrator.h"
 
 namespace nsprc {
@@ -164,12 +163,15 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
   const int n = model.num_states();
   const double newton_tolerance = 100 * options.simulation.accuracy.rtol;
   double previous_residual = INFINITY;
+  SimulationOptions with_variational = options.simulation;
+  with_variational.recording = Recording::kFull;
+  with_variational.variational = true;
   SimulationResult one;
   for (int iteration = 0;; ++iteration) {
-    one = IntegrateOnePeriod(model, x, d, 3 * period_guess, options.simulation);
+    one = IntegrateOnePeriod(model, x, d, 3 * period_guess, with_variational);
     cycle.counters += one.counters;
     if (!one.ok()) return finish(CycleStatus::kSimulationFailed, "one period: " + one.message);
-    cycle.monodromy = Monodromy(model, one.trajectory, options.simulation.accuracy);
+    cycle.monodromy = one.variational;
     const Event& back = one.trajectory.events.back();
     const double residual = RelativeDistance(back.x, x);
     cycle.newton_iterations = iteration;

@@ -30,6 +30,8 @@ struct CvodeSolver::Impl {
   SUNLinearSolver linear_solver = nullptr;
   void* memory = nullptr;
   bool initialised = false;
+  int ns = 0;                        // number of sensitivity vectors (0: none)
+  N_Vector* sensitivities = nullptr;
   SolverCounters finished;  // counters of runs before the last restart
   std::string last_error;
 
@@ -37,6 +39,7 @@ struct CvodeSolver::Impl {
 
   ~Impl() {
     if (memory) CVodeFree(&memory);
+    if (sensitivities) N_VDestroyVectorArray(sensitivities, ns);
     if (linear_solver) SUNLinSolFree(linear_solver);
     if (matrix) SUNMatDestroy(matrix);
     if (y) N_VDestroy(y);
@@ -67,6 +70,25 @@ struct CvodeSolver::Impl {
   }
   static int Roots(realtype t, N_Vector y, realtype* g, void* data) {
     return static_cast<Impl*>(data)->system.Roots(t, N_VGetArrayPointer(y), g);
+  }
+  static int SensRhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* s, N_Vector* s_dot,
+                     void* data, N_Vector, N_Vector) {
+    thread_local std::vector<const double*> in;
+    thread_local std::vector<double*> out;
+    in.resize(ns);
+    out.resize(ns);
+    for (int i = 0; i < ns; ++i) {
+      in[i] = N_VGetArrayPointer(s[i]);
+      out[i] = N_VGetArrayPointer(s_dot[i]);
+    }
+    return static_cast<Impl*>(data)->system.SensitivityRhs(t, N_VGetArrayPointer(y), ns, in.data(),
+                                                            out.data());
+  }
+  void Load(const double* s0) {
+    for (int i = 0; i < ns; ++i) {
+      double* v = N_VGetArrayPointer(sensitivities[i]);
+      for (int k = 0; k < n; ++k) v[k] = s0[static_cast<size_t>(i) * n + k];
+    }
   }
   static void Error(int, const char* module, const char* function, char* message, void* data) {
     static_cast<Impl*>(data)->last_error =
@@ -128,6 +150,33 @@ void CvodeSolver::SetRootDirections(const std::vector<int>& directions) {
 
 void CvodeSolver::SetMaxStep(double h_max) {
   Check(CVodeSetMaxStep(impl_->memory, h_max), "CVodeSetMaxStep");
+}
+
+void CvodeSolver::EnableSensitivities(int ns, const double* s0) {
+  Impl& s = *impl_;
+  s.ns = ns;
+  s.sensitivities = N_VCloneVectorArray(ns, s.y);
+  if (!s.sensitivities) throw std::runtime_error("CVODES: cannot allocate sensitivities");
+  s.Load(s0);
+  Check(CVodeSensInit(s.memory, ns, CV_STAGGERED, &Impl::SensRhs, s.sensitivities),
+        "CVodeSensInit");
+  Check(CVodeSensEEtolerances(s.memory), "CVodeSensEEtolerances");
+  Check(CVodeSetSensErrCon(s.memory, SUNTRUE), "CVodeSetSensErrCon");
+}
+
+void CvodeSolver::RestartSensitivities(const double* s0) {
+  Impl& s = *impl_;
+  s.Load(s0);
+  Check(CVodeSensReInit(s.memory, CV_STAGGERED, s.sensitivities), "CVodeSensReInit");
+}
+
+void CvodeSolver::Sensitivities(double t, double* out) const {
+  const Impl& s = *impl_;
+  Check(CVodeGetSensDky(s.memory, t, 0, s.sensitivities), "CVodeGetSensDky");
+  for (int i = 0; i < s.ns; ++i) {
+    const double* v = N_VGetArrayPointer(s.sensitivities[i]);
+    for (int k = 0; k < s.n; ++k) out[static_cast<size_t>(i) * s.n + k] = v[k];
+  }
 }
 
 void CvodeSolver::SetMinStep(double h_min) {

@@ -18,6 +18,12 @@ class OdeSystem {
   virtual int Rhs(double t, const double* x, double* f) = 0;
   virtual int Jacobian(double t, const double* x, double* dfdx) = 0;  // column-major n x n
   virtual int Roots(double t, const double* x, double* g) = 0;
+  // Forward sensitivities s_i' = DF s_i (i < ns), for systems that enable them.
+  virtual int SensitivityRhs(double t, const double* x, int ns, const double* const* s,
+                             double* const* s_dot) {
+    (void)t, (void)x, (void)ns, (void)s, (void)s_dot;
+    return -1;
+  }
 };
 
 struct SolverCounters {
@@ -50,6 +56,14 @@ class CvodeSolver {
   void SetMaxStep(double h_max);
   // Without a floor CVODES can spin forever with t + h == t (e.g. where the field is undefined).
   void SetMinStep(double h_min);
+
+  // Forward sensitivities (the variational equation) with the staggered corrector, which reuses
+  // the Newton matrix of the state; they take part in the error test. `s0` is n x ns, column-major.
+  void EnableSensitivities(int ns, const double* s0);
+  // After Restart(): restart the sensitivities from s0.
+  void RestartSensitivities(const double* s0);
+  // Sensitivities at t within the last step, n x ns column-major.
+  void Sensitivities(double t, double* s) const;
 
   // One internal step towards t_stop (never past it). The state at the returned t is in state().
   StepResult Step(double t_stop);

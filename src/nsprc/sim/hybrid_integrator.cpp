@@ -5,6 +5,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/sim/cvode_solver.h"
+#include "nsprc/sim/saltation.h"
 
 namespace nsprc {
 namespace {
@@ -41,6 +42,16 @@ class HybridIntegrator::System final : public OdeSystem {
     const int n = model_.num_states();
     return AllFinite(dfdx, n * n) ? 0 : 1;
   }
+  int SensitivityRhs(double, const double* x, int ns, const double* const* s,
+                     double* const* s_dot) override {
+    const int n = model_.num_states();
+    jacobian_.resize(n, n);
+    active_.Jacobian(discrete_, x, jacobian_.data());
+    for (int i = 0; i < ns; ++i) {
+      Eigen::Map<Vector>(s_dot[i], n).noalias() = jacobian_ * Eigen::Map<const Vector>(s[i], n);
+    }
+    return jacobian_.allFinite() ? 0 : 1;
+  }
   int Roots(double, const double* x, double* g) override {
     const int ns = model_.num_surfaces();
     for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
@@ -55,6 +66,7 @@ class HybridIntegrator::System final : public OdeSystem {
   const HybridModel& model_;
   ActiveField& active_;
   const DiscreteState& discrete_;
+  Matrix jacobian_;
 };
 
 HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOptions& options)
@@ -70,6 +82,10 @@ HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOpt
   solver_ = std::make_unique<CvodeSolver>(n, model.num_surfaces() + model.num_walls(),
                                           options_.accuracy, *system_);
   if (options_.max_step > 0) solver_->SetMaxStep(options_.max_step);
+  if (options_.variational) {
+    variational_ = Matrix::Identity(n, n);
+    solver_->EnableSensitivities(n, variational_.data());
+  }
 }
 
 HybridIntegrator::~HybridIntegrator() = default;
@@ -112,6 +128,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   new_events_ = 0;
   trajectory_ = Trajectory{};
   trajectory_.dense = DenseOutput(n);
+  if (options_.variational) variational_ = Matrix::Identity(n, n);
   if (options_.recording == Recording::kFull) {
     trajectory_.times.push_back(t_);
     trajectory_.states.push_back(x_);
@@ -141,6 +158,8 @@ void HybridIntegrator::ResolveStartSides() {
 
 void HybridIntegrator::Restart() {
   solver_->Restart(t_, x_.data());
+  if (options_.variational) solver_->RestartSensitivities(variational_.data());
+  at_restart_ = true;
   solver_->SetRootDirections(RootDirections());
   OpenSegment();
 }
@@ -215,6 +234,7 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       return Progress::kFailed;
     }
     t_ = step.t;
+    at_restart_ = false;
     x_ = Eigen::Map<const Vector>(solver_->state(), n);
     if (!AllFinite(x_.data(), n)) {
       Fail(SimulationStatus::kNonFinite, "the state became non-finite at " + At(t_));
@@ -329,6 +349,8 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
 bool HybridIntegrator::HandleRoots() {
   const std::vector<int> found = solver_->RootsFound();
   const int ns = model_.num_surfaces();
+  const int first_new = static_cast<int>(trajectory_.events.size());
+  LoadVariational();
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
     bool ok = true;
@@ -349,6 +371,7 @@ bool HybridIntegrator::HandleRoots() {
   }
   // Restart even at a marker: continuing CVODES past a located root that stays near zero can
   // fail its root check ("root found at and very near t").
+  JumpVariational(first_new);
   if (new_events_ > 0) Restart();
   return true;
 }
@@ -356,14 +379,38 @@ bool HybridIntegrator::HandleRoots() {
 // CVODES cannot see a sign change of a surface that was exactly zero at a restart (it deactivates
 // such roots); a mismatch between side and sign found after a step is resolved here, at the step.
 bool HybridIntegrator::CheckSides() {
+  const int first_new = static_cast<int>(trajectory_.events.size());
+  bool loaded = false;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     const double g = model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
+    if (!loaded) LoadVariational();
+    loaded = true;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
   }
+  JumpVariational(first_new);
   if (new_events_ > 0) Restart();
   return true;
+}
+
+void HybridIntegrator::LoadVariational() {
+  if (options_.variational && !at_restart_) solver_->Sensitivities(t_, variational_.data());
+}
+
+void HybridIntegrator::JumpVariational(int first_new_event) {
+  if (!options_.variational) return;
+  for (size_t e = first_new_event; e < trajectory_.events.size(); ++e) {
+    variational_ = SaltationMatrix(trajectory_.events[e]) * variational_;
+  }
+}
+
+Matrix HybridIntegrator::Variational() const {
+  if (!options_.variational) return Matrix();
+  if (at_restart_) return variational_;
+  Matrix u(variational_.rows(), variational_.cols());
+  solver_->Sensitivities(t_, u.data());
+  return u;
 }
 
 bool HybridIntegrator::CheckChattering() {
@@ -395,6 +442,7 @@ SimulationResult HybridIntegrator::TakeResult(double t_begin) {
   result.final_state = x_;
   result.final_discrete = discrete_;
   result.counters = counters();
+  result.variational = Variational();
   result.trajectory = TakeTrajectory();
   return result;
 }

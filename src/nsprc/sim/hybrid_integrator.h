@@ -45,6 +45,8 @@ class HybridIntegrator {
   // Status, final state, counters and the recorded trajectory (moved out) of the run since t_begin.
   SimulationResult TakeResult(double t_begin);
   SimulationCounters counters() const;
+  // d x(t) / d x(t0) with every saltation matrix (only with SimulationOptions::variational).
+  Matrix Variational() const;
 
  private:
   class System;
@@ -59,6 +61,9 @@ class HybridIntegrator {
   bool ApplyEvent(EventKind kind, int index, int direction);  // logs one event
   bool CheckSides();                             // fallback for crossings CVODES cannot see
   bool CheckChattering();
+  // Variational: read U- before the events of this instant, apply their saltation matrices after.
+  void LoadVariational();
+  void JumpVariational(int first_new_event);
   bool Fail(SimulationStatus status, std::string message);
   Event BeginEvent(EventKind kind, int index, int direction);
   // True if the rate normal . field cannot be told from zero at the integration accuracy.
@@ -81,6 +86,8 @@ class HybridIntegrator {
   std::vector<double> taylor_;  // workspace for dense-output coefficients
   Vector work_, work2_;
   Matrix jacobian_;
+  Matrix variational_;       // U at the last restart (identity at the start)
+  bool at_restart_ = true;   // no step taken since the last restart
 };
 
 }  // namespace nsprc

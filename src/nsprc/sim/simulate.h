@@ -28,6 +28,9 @@ enum class Recording {
 struct SimulationOptions {
   Accuracy accuracy;
   Recording recording = Recording::kFull;
+  // Also integrate the variational equation (CVODES forward sensitivities, saltation matrices at
+  // every event): SimulationResult::variational is then d x(t_end) / d x(t_begin).
+  bool variational = false;
   double max_step = 0.0;        // 0: no limit
   long max_steps = 10'000'000;  // total internal steps
   // Chattering: this many consecutive events within chatter_window x (t_end - t0).
@@ -55,6 +58,7 @@ struct SimulationResult {
   Vector final_state;
   DiscreteState final_discrete;
   Trajectory trajectory;
+  Matrix variational;  // only with SimulationOptions::variational
   SimulationCounters counters;
   double seconds = 0.0;  // wall-clock time of the integration
 

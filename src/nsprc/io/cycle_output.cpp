@@ -1,0 +1,70 @@
+#include "nsprc/io/cycle_output.h"
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "nsprc/io/output_folder.h"
+#include "nsprc/io/result_json.h"
+#include "nsprc/io/simulation_output.h"
+#include "nsprc/io/state_tables.h"
+#include "nsprc/io/summary_json.h"
+
+namespace nsprc {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json CycleSummary(const HybridModel& model, const CycleOptions& options, const LimitCycle& cycle,
+                  const Provenance& provenance) {
+  const ModelSpec& spec = model.spec();
+  Json summary = SummaryHeader(model, provenance, "cycle");
+  summary["accuracy"] = AccuracyJson(options.simulation.accuracy);
+  summary["status"] = ToString(cycle.status);
+  if (!cycle.message.empty()) summary["message"] = cycle.message;
+  if (cycle.period > 0) summary["period"] = cycle.period;  // none if the search failed early
+  // A failed search may stop before it has a phase-zero state or multipliers.
+  if (cycle.x0.size() == model.num_states()) summary["x0"] = StateObject(spec, cycle.x0);
+  summary["multipliers"] = ComplexListJson(cycle.multipliers);
+  summary["trivial_multiplier"] = ComplexJson(cycle.trivial_multiplier);
+  summary["diagnostics"] = {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
+                            {"closure_residual", cycle.closure_residual},
+                            {"newton_iterations", cycle.newton_iterations}};
+  summary["transient"] = {{"time", cycle.transient_time}, {"periods", cycle.transient_periods}};
+  summary["counts"] = CountsJson(cycle.counters);
+  summary["counts"]["events_per_period_by_kind"] = EventsByKindJson(cycle.trajectory.events);
+  summary["timing"] = {{"seconds", cycle.seconds}};
+  return summary;
+}
+
+PlotSpec CyclePlot(const ModelSpec& spec, double period) {
+  std::ostringstream title;
+  title.precision(9);
+  title << spec.title << ": limit cycle, T = " << period << " " << spec.time_unit;
+  PlotSpec plot;
+  plot.title = title.str();
+  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.panels = StatePanels(spec, "cycle.csv");
+  return plot;
+}
+
+}  // namespace
+
+CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel& model,
+                             const CycleOptions& options, const LimitCycle& cycle,
+                             const Provenance& provenance) {
+  const ModelSpec& spec = model.spec();
+  OutputFolder folder(dir);
+  Json summary = CycleSummary(model, options, cycle, provenance);
+  CycleOutput out;
+  if (!cycle.trajectory.times.empty()) {
+    folder.Write("cycle.csv", TrajectoryCsv(spec, cycle.trajectory));
+    folder.Write("events.csv", EventsCsv(spec, cycle.trajectory.events));
+    out.plot = folder.Plot(CyclePlot(spec, cycle.period), "cycle");
+    summary["plot"] = out.plot.rendered ? Json("cycle.png") : Json(out.plot.message);
+  }
+  folder.Write("summary.json", summary.dump(2) + "\n");
+  out.files = folder.files();
+  return out;
+}
+
+}  // namespace nsprc

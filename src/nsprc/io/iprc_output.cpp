@@ -1,0 +1,88 @@
+#include "nsprc/io/iprc_output.h"
+
+#include <nlohmann/json.hpp>
+
+#include "nsprc/io/output_folder.h"
+#include "nsprc/io/result_json.h"
+#include "nsprc/io/simulation_output.h"
+#include "nsprc/io/state_tables.h"
+#include "nsprc/io/summary_json.h"
+
+namespace nsprc {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// The part of the summary known once the cycle is found, whether or not an iPRC follows.
+Json IprcSummary(const HybridModel& model, const CycleOptions& cycle_options,
+                 const IprcOptions& iprc_options, const LimitCycle& cycle,
+                 const Provenance& provenance) {
+  Json summary = SummaryHeader(model, provenance, "iprc");
+  summary["accuracy"] = {{"cycle", AccuracyJson(cycle_options.simulation.accuracy)},
+                         {"adjoint", AccuracyJson(iprc_options.accuracy)}};
+  summary["status"] = ToString(cycle.status);
+  if (!cycle.message.empty()) summary["message"] = cycle.message;
+  if (cycle.period > 0) summary["period"] = cycle.period;  // none if the search failed early
+  summary["multipliers"] = ComplexListJson(cycle.multipliers);
+  summary["phases"] = iprc_options.phases;
+  return summary;
+}
+
+std::string IprcCsv(const ModelSpec& spec, const Iprc& iprc) {
+  CsvTable table(StateHeader(spec, {"t"}));
+  for (const IprcSample& sample : iprc.samples) AddStateRow(table, sample.t, sample.z);
+  return table.text();
+}
+
+PlotSpec IprcPlot(const ModelSpec& spec) {
+  PlotSpec plot;
+  plot.title = spec.title + ": infinitesimal phase response curve (z . F = 1)";
+  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.panels = StatePanels(spec, "iprc.csv", "", "z");
+  return plot;
+}
+
+}  // namespace
+
+IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& model,
+                           const CycleOptions& cycle_options, const IprcOptions& iprc_options,
+                           const LimitCycle& cycle, const Iprc& iprc,
+                           const Provenance& provenance) {
+  const ModelSpec& spec = model.spec();
+  OutputFolder folder(dir);
+  folder.Write("iprc.csv", IprcCsv(spec, iprc));
+
+  Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
+  summary["samples"] = iprc.samples.size();
+  summary["z0"] = StateObject(spec, iprc.z0);
+  summary["diagnostics"] = {{"max_normalization_error", iprc.max_normalization_error},
+                            {"periodicity_error", iprc.periodicity_error},
+                            {"trivial_multiplier_error", iprc.trivial_multiplier_error}};
+  summary["counts"] = {{"cycle", CountsJson(cycle.counters)},
+                       {"adjoint", CountsJson(iprc.counters)}};
+  summary["timing"] = {{"cycle_seconds", cycle.seconds},
+                       {"adjoint_seconds", iprc.seconds},
+                       {"total_seconds", cycle.seconds + iprc.seconds}};
+
+  IprcOutput out;
+  out.plot = folder.Plot(IprcPlot(spec), "iprc");
+  summary["plot"] = out.plot.rendered ? Json("iprc.png") : Json(out.plot.message);
+  folder.Write("summary.json", summary.dump(2) + "\n");
+  out.files = folder.files();
+  return out;
+}
+
+IprcOutput WriteIprcCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
+                                 const CycleOptions& cycle_options, const IprcOptions& iprc_options,
+                                 const LimitCycle& cycle, const Provenance& provenance) {
+  OutputFolder folder(dir);
+  Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
+  summary["diagnostics"] = {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
+                            {"closure_residual", cycle.closure_residual}};
+  summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
+  summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
+  folder.Write("summary.json", summary.dump(2) + "\n");
+  return {folder.files(), {}};
+}
+
+}  // namespace nsprc
