@@ -30,7 +30,8 @@ target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
 
 add_library(nsprc_prc
   prc/adjoint_iprc.cpp
-  prc/bruteforce_iprc.cpp)
+  prc/bruteforce_iprc.cpp
+  prc/iprc_agreement.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io
