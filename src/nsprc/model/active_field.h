@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+
 #include "nsprc/model/hybrid_model.h"
 
 namespace nsprc {
@@ -8,7 +10,8 @@ namespace nsprc {
 // component of every wall the state slides along projected out (F_slide = P F_free,
 // P = I - sum n n^T over an orthonormal basis of the active wall normals). Walls are affine, so P
 // is constant while sliding and the Jacobian of the sliding field is exactly P DF_free.
-// Holds preallocated workspace: one evaluator per thread.
+// Walls are affine, so their unit normals and the projector of each set of sliding walls are
+// computed once (per parameter values) and cached. Holds workspace: one evaluator per thread.
 class ActiveField {
  public:
   explicit ActiveField(const HybridModel& model);
@@ -28,9 +31,16 @@ class ActiveField {
   const Matrix& Projector(const DiscreteState& d, const double* x);
 
  private:
+  void RefreshCache(const DiscreteState& d, const double* x);
+
   const HybridModel& model_;
   Vector free_, normal_;
   Matrix jacobian_, basis_, projector_;
+  // Cache: unit normals (one column per wall), valid for `cached_version_` of the parameters,
+  // and the projector for the sliding set `projector_mask_`.
+  Matrix normals_;
+  std::uint64_t cached_version_ = 0;
+  std::uint64_t projector_mask_ = ~std::uint64_t{0};
 };
 
 }  // namespace nsprc

@@ -52,6 +52,7 @@ void HybridModel::SetParameter(std::string_view name, double value) {
                      FormatNumber(value));
   }
   parameters_[i] = value;
+  ++parameter_version_;
 }
 
 std::string HybridModel::choice(std::string_view name) const {
@@ -67,6 +68,7 @@ void HybridModel::SetChoice(std::string_view name, std::string_view value) {
   for (size_t v = 0; v < values.size(); ++v) {
     if (values[v] == value) {
       choices_[i] = static_cast<int>(v);
+      ++parameter_version_;
       return;
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -32,6 +33,8 @@ class HybridModel {
 
   // Parameters and choices. Setters validate and throw InputError naming the input.
   const Vector& parameters() const { return parameters_; }
+  // Changes whenever a parameter or choice is set: lets evaluators cache parameter-only values.
+  std::uint64_t parameter_version() const { return parameter_version_; }
   double parameter(std::string_view name) const;
   void SetParameter(std::string_view name, double value);
   const std::vector<int>& choices() const { return choices_; }
@@ -58,6 +61,7 @@ class HybridModel {
   ModelSpec spec_;
   Vector parameters_;
   std::vector<int> choices_;
+  std::uint64_t parameter_version_ = 1;
 };
 
 }  // namespace nsprc

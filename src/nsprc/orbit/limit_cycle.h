@@ -21,8 +21,9 @@ const char* ToString(CycleStatus status);
 struct CycleOptions {
   SimulationOptions simulation;
   // The transient ends when successive returns to the phase section agree to this, relative to
-  // the state's size (then Newton shooting refines the cycle to the integration accuracy).
-  double transient_tolerance = 1e-6;
+  // the state's size; Newton shooting then closes the cycle to the integration accuracy (for a
+  // strongly contracting cycle the next return is already closed, and no Newton step is needed).
+  double transient_tolerance = 1e-4;
   int max_transient_periods = 500;
   // No phase-reference event within this many times the model's default run time: no oscillation.
   double max_quiet_time_factor = 10.0;

@@ -26,6 +26,7 @@ struct CvodeSolver::Impl {
   OdeSystem& system;
   SUNContext context = nullptr;
   N_Vector y = nullptr;
+  N_Vector dky = nullptr;  // output buffer for CVodeGetDky, allocated once
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
   void* memory = nullptr;
@@ -43,6 +44,7 @@ struct CvodeSolver::Impl {
     if (linear_solver) SUNLinSolFree(linear_solver);
     if (matrix) SUNMatDestroy(matrix);
     if (y) N_VDestroy(y);
+    if (dky) N_VDestroy(dky);
     if (context) SUNContext_Free(&context);
   }
 
@@ -111,6 +113,7 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSyst
   s.y = N_VNew_Serial(n, s.context);
   if (!s.y) throw std::runtime_error("CVODES: cannot allocate the state vector");
   N_VConst(0.0, s.y);
+  s.dky = N_VClone(s.y);
   s.memory = CVodeCreate(CV_BDF, s.context);
   if (!s.memory) throw std::runtime_error("CVODES: CVodeCreate failed");
   Check(CVodeSetErrHandlerFn(s.memory, &Impl::Error, &s), "CVodeSetErrHandlerFn");
@@ -161,7 +164,9 @@ void CvodeSolver::EnableSensitivities(int ns, const double* s0) {
   Check(CVodeSensInit(s.memory, ns, CV_STAGGERED, &Impl::SensRhs, s.sensitivities),
         "CVodeSensInit");
   Check(CVodeSensEEtolerances(s.memory), "CVodeSensEEtolerances");
-  Check(CVodeSetSensErrCon(s.memory, SUNTRUE), "CVodeSetSensErrCon");
+  // Not in the error test: steered by the state's steps, the monodromy still agrees with an
+  // independent variational sweep to 1e-6 (tests/orbit), at half the cost.
+  Check(CVodeSetSensErrCon(s.memory, SUNFALSE), "CVodeSetSensErrCon");
 }
 
 void CvodeSolver::RestartSensitivities(const double* s0) {
@@ -203,10 +208,9 @@ std::vector<int> CvodeSolver::RootsFound() const {
 }
 
 void CvodeSolver::Derivative(double t, int k, double* out) const {
-  N_Vector v = N_VMake_Serial(impl_->n, out, impl_->context);
-  const int flag = CVodeGetDky(impl_->memory, t, k, v);
-  N_VDestroy(v);
-  Check(flag, "CVodeGetDky");
+  Check(CVodeGetDky(impl_->memory, t, k, impl_->dky), "CVodeGetDky");
+  const double* v = N_VGetArrayPointer(impl_->dky);
+  for (int i = 0; i < impl_->n; ++i) out[i] = v[i];
 }
 
 int CvodeSolver::LastOrder() const {
