@@ -9,9 +9,16 @@
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/prc/adjoint_iprc.h"
+#include "prc/closed_forms.h"
 
 namespace nsprc {
 namespace {
+
+using nsprc::testing::kLanding;
+using nsprc::testing::kLandingX;
+using nsprc::testing::kPeriod;
+using nsprc::testing::SquareWallsIprc;
+using nsprc::testing::StuartLandauIprc;
 
 struct Computed {
   std::unique_ptr<HybridModel> model;
@@ -38,40 +45,13 @@ TEST(ClosedFormIprc, StuartLandauMatchesAtEveryOutputPhase) {
   const double w = c.model->parameter("w"), b = c.model->parameter("b");
   ASSERT_GE(c.iprc.samples.size(), 250u);
   for (const IprcSample& s : c.iprc.samples) {
-    const double th = (w - b) * s.t;
-    const Vector exact = (Vector(2) << -std::sin(th) - b * std::cos(th),
-                          std::cos(th) - b * std::sin(th)).finished() / (w - b);
+    const Vector exact = StuartLandauIprc(w, b, s.t);
     // The acceptance: 1e-7 relative at every output phase.
     EXPECT_LT((s.z - exact).norm(), 1e-7 * exact.norm()) << "t = " << s.t;
   }
 }
 
 // --- Square with hard walls (Wang et al. section 4), phase zero at liftoff from x = 1. ---
-
-constexpr double kA = 0.2, kW = 1.0;
-constexpr double kLanding = 0.79373167047037;  // t1
-constexpr double kLandingX = 0.65469560881530;
-constexpr double kPeriod = 6.76618295818624;
-
-Vector Rotate(const Vector& v, double q) {
-  return (Vector(2) << std::cos(q) * v[0] - std::sin(q) * v[1],
-          std::sin(q) * v[0] + std::cos(q) * v[1]).finished();
-}
-
-// The closed form of method.md on the first quarter, rotated by +90 deg per quarter.
-Vector SquareWallsIprc(double t) {
-  const int quarter = static_cast<int>(std::floor(t / (kPeriod / 4)));
-  const double s = t - quarter * kPeriod / 4;
-  Vector z(2);
-  if (s < kLanding) {
-    const Vector landing = (Vector(2) << 1.0 / (kA * kLandingX - kW), 0.0).finished();
-    z = std::exp(-kA * (s - kLanding)) * Rotate(landing, kW * (s - kLanding));
-  } else {
-    const double x_s = kW / kA + (kLandingX - kW / kA) * std::exp(kA * (s - kLanding));
-    z << 1.0 / (kA * x_s - kW), 0.0;
-  }
-  return Rotate(z, quarter * std::numbers::pi / 2);
-}
 
 TEST(ClosedFormIprc, SquareWallsClosedFormReproducesTheSpecificationSamples) {
   // Guards the test's own formula: method.md's sample values to their 12 digits.
