@@ -35,10 +35,6 @@ struct Equations {
     dxdt[kY] = p[kW] * x[kX] + p[kA] * x[kY];
   }
   template <class T>
-  T Surface(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);  // no switching surfaces
-  }
-  template <class T>
   T Wall(int j, const DiscreteState&, const T* x, const T*) const {
     switch (j) {
       case kRight: return 1.0 - x[kX];

@@ -35,10 +35,6 @@ struct Equations {
   T Surface(int, const DiscreteState&, const T* x, const T*) const {
     return x[kY];
   }
-  template <class T>
-  T Wall(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);  // no walls
-  }
 };
 
 }  // namespace

@@ -33,10 +33,6 @@ struct ConstantFieldsAcrossCurve {
   T Surface(int, const DiscreteState&, const T* x, const T* p) const {
     return x[0] + p[0] * x[1] * x[1] - p[1];
   }
-  template <class T>
-  T Wall(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);
-  }
 };
 
 // x' = 1, y' = 2 k x: parabolas y = k x^2 - depth with their minimum at x = 0; the wall y >= 0 is
@@ -59,10 +55,6 @@ struct Parabola {
   void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
     f[0] = T(1.0);
     f[1] = 2.0 * p[0] * x[0];
-  }
-  template <class T>
-  T Surface(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);
   }
   template <class T>
   T Wall(int, const DiscreteState&, const T* x, const T*) const {
@@ -93,10 +85,6 @@ struct SquareRootOfNegative {
   T Surface(int, const DiscreteState&, const T* x, const T*) const {
     return x[1] - 100.0;
   }
-  template <class T>
-  T Wall(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);
-  }
 };
 
 // x' = x^2 from x = 1: blows up at t = 1, where no step is small enough.
@@ -119,10 +107,6 @@ struct BlowUp {
   template <class T>
   T Surface(int, const DiscreteState&, const T* x, const T*) const {
     return x[0] + 1.0;
-  }
-  template <class T>
-  T Wall(int, const DiscreteState&, const T*, const T*) const {
-    return T(1.0);
   }
 };
 

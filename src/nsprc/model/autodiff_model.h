@@ -22,6 +22,7 @@ using AutoDiff = Eigen::AutoDiffScalar<AutoDiffDerivatives>;
 // Wraps user equations into a HybridModel. `Equations` provides
 //   static ModelSpec Spec();
 //   template <class T> void Field(const DiscreteState&, const T* x, const T* p, T* dxdt) const;
+// and, if its spec declares switching surfaces or hard walls,
 //   template <class T> T Surface(int k, const DiscreteState&, const T* x, const T* p) const;
 //   template <class T> T Wall(int j, const DiscreteState&, const T* x, const T* p) const;
 // written once for any scalar T (use `using std::exp;` etc. so that AutoDiff overloads are found).
@@ -50,19 +51,19 @@ class AutoDiffModel final : public HybridModel {
   }
 
   double Surface(int k, const DiscreteState& d, const double* x) const override {
-    return equations_.Surface(k, d, x, parameters().data());
+    return SurfaceOf(k, d, x, parameters().data());
   }
   void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const override {
     Differentiate(1, num_states(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
-      out[0] = equations_.Surface(k, d, xa, pa);
+      out[0] = SurfaceOf(k, d, xa, pa);
     }, x, /*wrt_state=*/true, grad);
   }
   double Wall(int j, const DiscreteState& d, const double* x) const override {
-    return equations_.Wall(j, d, x, parameters().data());
+    return WallOf(j, d, x, parameters().data());
   }
   void WallGradient(int j, const DiscreteState& d, const double* x, double* grad) const override {
     Differentiate(1, num_states(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
-      out[0] = equations_.Wall(j, d, xa, pa);
+      out[0] = WallOf(j, d, xa, pa);
     }, x, /*wrt_state=*/true, grad);
   }
 
@@ -105,6 +106,24 @@ class AutoDiffModel final : public HybridModel {
           out[r + static_cast<size_t>(rows) * (first + c)] = der.size() == 0 ? 0.0 : der[c];
         }
       }
+    }
+  }
+
+  // Models without surfaces or walls need not write those functions (never called then).
+  template <class T>
+  T SurfaceOf(int k, const DiscreteState& d, const T* x, const T* p) const {
+    if constexpr (requires { equations_.Surface(k, d, x, p); }) {
+      return equations_.Surface(k, d, x, p);
+    } else {
+      return T(1.0);
+    }
+  }
+  template <class T>
+  T WallOf(int j, const DiscreteState& d, const T* x, const T* p) const {
+    if constexpr (requires { equations_.Wall(j, d, x, p); }) {
+      return equations_.Wall(j, d, x, p);
+    } else {
+      return T(1.0);
     }
   }
 

@@ -11,15 +11,6 @@
 
 namespace nsprc {
 
-SolverCounters& SolverCounters::operator+=(const SolverCounters& o) {
-  steps += o.steps;
-  rhs_evaluations += o.rhs_evaluations;
-  jacobian_evaluations += o.jacobian_evaluations;
-  root_evaluations += o.root_evaluations;
-  restarts += o.restarts;
-  return *this;
-}
-
 struct CvodeSolver::Impl {
   int n;
   int num_roots;
@@ -33,7 +24,7 @@ struct CvodeSolver::Impl {
   bool initialised = false;
   int ns = 0;                        // number of sensitivity vectors (0: none)
   N_Vector* sensitivities = nullptr;
-  SolverCounters finished;  // counters of runs before the last restart
+  SimulationCounters finished;  // counters of runs before the last restart
   std::string last_error;
 
   Impl(int n_, int roots, OdeSystem& s) : n(n_), num_roots(roots), system(s) {}
@@ -48,8 +39,8 @@ struct CvodeSolver::Impl {
     if (context) SUNContext_Free(&context);
   }
 
-  SolverCounters Current() const {
-    SolverCounters c;
+  SimulationCounters Current() const {
+    SimulationCounters c;
     if (!initialised) return c;
     long v = 0;
     CVodeGetNumSteps(memory, &v);
@@ -225,8 +216,8 @@ double CvodeSolver::CurrentTime() const {
   return t;
 }
 
-SolverCounters CvodeSolver::counters() const {
-  SolverCounters c = impl_->finished;
+SimulationCounters CvodeSolver::counters() const {
+  SimulationCounters c = impl_->finished;
   c += impl_->Current();
   return c;
 }

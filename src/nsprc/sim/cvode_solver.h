@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/counters.h"
 
 namespace nsprc {
 
@@ -24,15 +25,6 @@ class OdeSystem {
     (void)t, (void)x, (void)ns, (void)s, (void)s_dot;
     return -1;
   }
-};
-
-struct SolverCounters {
-  long steps = 0;
-  long rhs_evaluations = 0;
-  long jacobian_evaluations = 0;
-  long root_evaluations = 0;
-  long restarts = 0;
-  SolverCounters& operator+=(const SolverCounters& o);
 };
 
 class CvodeSolver {
@@ -74,8 +66,8 @@ class CvodeSolver {
   int LastOrder() const;
   double CurrentTime() const;
 
-  // Counters since construction (accumulated across restarts).
-  SolverCounters counters() const;
+  // Counters since construction (accumulated across restarts); events are not the solver's.
+  SimulationCounters counters() const;
   // The flag's name and CVODES' last error message.
   std::string Describe(int flag) const;
   static bool IsStepSizeFailure(int flag);

@@ -448,13 +448,7 @@ SimulationResult HybridIntegrator::TakeResult(double t_begin) {
 }
 
 SimulationCounters HybridIntegrator::counters() const {
-  const SolverCounters c = solver_->counters();
-  SimulationCounters out;
-  out.steps = c.steps;
-  out.rhs_evaluations = c.rhs_evaluations;
-  out.jacobian_evaluations = c.jacobian_evaluations;
-  out.root_evaluations = c.root_evaluations;
-  out.restarts = c.restarts;
+  SimulationCounters out = solver_->counters();
   out.events = static_cast<long>(trajectory_.events.size());
   return out;
 }

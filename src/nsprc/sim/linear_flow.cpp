@@ -83,14 +83,6 @@ bool LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_f
   return true;
 }
 
-SimulationCounters LinearFlow::counters() const {
-  const SolverCounters c = solver_->counters();
-  SimulationCounters out;
-  out.steps = c.steps;
-  out.rhs_evaluations = c.rhs_evaluations;
-  out.jacobian_evaluations = c.jacobian_evaluations;
-  out.restarts = c.restarts;
-  return out;
-}
+SimulationCounters LinearFlow::counters() const { return solver_->counters(); }
 
 }  // namespace nsprc

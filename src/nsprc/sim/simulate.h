@@ -4,6 +4,7 @@
 
 #include "nsprc/model/hybrid_model.h"
 #include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/counters.h"
 #include "nsprc/sim/trajectory.h"
 
 namespace nsprc {
@@ -38,16 +39,6 @@ struct SimulationOptions {
   double chatter_window = 1e-9;
 
   void Validate() const;  // throws InputError naming the bad option
-};
-
-struct SimulationCounters {
-  long steps = 0;
-  long rhs_evaluations = 0;
-  long jacobian_evaluations = 0;
-  long root_evaluations = 0;
-  long restarts = 0;
-  long events = 0;
-  SimulationCounters& operator+=(const SimulationCounters& other);
 };
 
 struct SimulationResult {
