@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job: the SNS hip model's rhythm (the seed paper's Fig. 1) with its report and plot.
+# The main job: the SNS hip model's iPRC, adjoint against brute force (the seed paper's Fig. 2),
+# with the agreement, the time of each method and the plot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-build/apps/nsprc/nsprc simulate sns-hip --out nsprc-out/sns-hip
+build/apps/nsprc/nsprc compare sns-hip --out nsprc-out/sns-hip

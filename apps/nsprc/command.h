@@ -19,6 +19,9 @@ Command AddParamsCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
 Command AddCycleCommand(CLI::App& app);
 Command AddIprcCommand(CLI::App& app);
+Command AddBruteForceCommand(CLI::App& app);
+Command AddCompareCommand(CLI::App& app);
+Command AddBenchCommand(CLI::App& app);
 
 // Exit codes shared by all commands.
 inline constexpr int kExitOk = 0;

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<cli::Command> commands = {
       cli::AddModelsCommand(app), cli::AddParamsCommand(app), cli::AddSimulateCommand(app),
-      cli::AddCycleCommand(app), cli::AddIprcCommand(app)};
+      cli::AddCycleCommand(app), cli::AddIprcCommand(app), cli::AddBruteForceCommand(app),
+      cli::AddCompareCommand(app), cli::AddBenchCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

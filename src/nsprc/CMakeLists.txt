@@ -36,6 +36,9 @@ target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io
   io/atomic_file.cpp
+  io/bench_output.cpp
+  io/bruteforce_output.cpp
+  io/compare_output.cpp
   io/csv.cpp
   io/cycle_output.cpp
   io/gnuplot.cpp

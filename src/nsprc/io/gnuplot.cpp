@@ -48,6 +48,7 @@ std::string GnuplotScript(const PlotSpec& spec) {
       s << Quote(line.file) << " using " << line.x_column << ":($" << line.y_column << "*"
         << line.scale << ")";
       s << (line.points ? " with points pt 7 ps 0.4" : " with lines lw 1.5");
+      if (line.line_type != 0) s << " lt " << line.line_type;
       s << " title " << Quote(line.title);
     }
     s << "\n";

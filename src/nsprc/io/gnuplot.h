@@ -13,8 +13,9 @@ struct PlotSeries {
   int x_column = 1;        // 1-based
   int y_column = 2;        // 1-based
   double scale = 1.0;      // plotted value = column * scale
-  std::string title;
+  std::string title;       // empty: no entry in the key
   bool points = false;     // dots instead of lines
+  int line_type = 0;       // 0: gnuplot's next colour; else this gnuplot line type (-1: black)
 };
 
 struct PlotPanel {

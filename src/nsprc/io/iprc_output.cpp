@@ -28,12 +28,6 @@ Json IprcSummary(const HybridModel& model, const CycleOptions& cycle_options,
   return summary;
 }
 
-std::string IprcCsv(const ModelSpec& spec, const Iprc& iprc) {
-  CsvTable table(StateHeader(spec, {"t"}));
-  for (const IprcSample& sample : iprc.samples) AddStateRow(table, sample.t, sample.z);
-  return table.text();
-}
-
 PlotSpec IprcPlot(const ModelSpec& spec) {
   PlotSpec plot;
   plot.title = spec.title + ": infinitesimal phase response curve (z . F = 1)";
@@ -43,6 +37,12 @@ PlotSpec IprcPlot(const ModelSpec& spec) {
 }
 
 }  // namespace
+
+std::string IprcCsv(const ModelSpec& spec, const Iprc& iprc) {
+  CsvTable table(StateHeader(spec, {"t"}));
+  for (const IprcSample& sample : iprc.samples) AddStateRow(table, sample.t, sample.z);
+  return table.text();
+}
 
 IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& model,
                            const CycleOptions& cycle_options, const IprcOptions& iprc_options,
@@ -55,9 +55,7 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
   Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
   summary["samples"] = iprc.samples.size();
   summary["z0"] = StateObject(spec, iprc.z0);
-  summary["diagnostics"] = {{"max_normalization_error", iprc.max_normalization_error},
-                            {"periodicity_error", iprc.periodicity_error},
-                            {"trivial_multiplier_error", iprc.trivial_multiplier_error}};
+  summary["diagnostics"] = IprcDiagnosticsJson(iprc);
   summary["counts"] = {{"cycle", CountsJson(cycle.counters)},
                        {"adjoint", CountsJson(iprc.counters)}};
   summary["timing"] = {{"cycle_seconds", cycle.seconds},

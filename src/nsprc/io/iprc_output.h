@@ -1,12 +1,16 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "nsprc/io/cycle_output.h"
 #include "nsprc/io/provenance.h"
 #include "nsprc/prc/adjoint_iprc.h"
 
 namespace nsprc {
+
+// The text of iprc.csv: t,<states>, one row per sample (both sides of every event).
+std::string IprcCsv(const ModelSpec& spec, const Iprc& iprc);
 
 using IprcOutput = CycleOutput;  // the same: files written and the plot's outcome
 

@@ -3,6 +3,8 @@
 #include <map>
 #include <string>
 
+#include "nsprc/io/summary_json.h"
+
 namespace nsprc {
 
 using Json = nlohmann::ordered_json;
@@ -34,6 +36,40 @@ Json ComplexListJson(const std::vector<std::complex<double>>& values) {
   Json out = Json::array();
   for (const auto& v : values) out.push_back(ComplexJson(v));
   return out;
+}
+
+Json CycleDiagnosticsJson(const LimitCycle& cycle) {
+  return {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
+          {"closure_residual", cycle.closure_residual},
+          {"newton_iterations", cycle.newton_iterations}};
+}
+
+Json IprcDiagnosticsJson(const Iprc& iprc) {
+  return {{"max_normalization_error", iprc.max_normalization_error},
+          {"periodicity_error", iprc.periodicity_error},
+          {"trivial_multiplier_error", iprc.trivial_multiplier_error}};
+}
+
+Json BruteForceOptionsJson(const BruteForceOptions& options) {
+  return {{"phases", options.phases},
+          {"eps_rel", options.eps_rel},
+          {"settle_periods", options.settle_periods},
+          {"central", options.central},
+          {"threads", options.threads}};
+}
+
+Json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce) {
+  Json out = {{"eps", StateObject(spec, bruteforce.eps)},
+              {"simulations", bruteforce.simulations},
+              {"unsettled", bruteforce.unsettled},
+              {"failed", bruteforce.failed}};
+  if (!bruteforce.first_failure.empty()) out["first_failure"] = bruteforce.first_failure;
+  out["threads"] = bruteforce.threads;
+  return out;
+}
+
+const char* BruteForceStatus(const BruteForceIprc& bruteforce) {
+  return bruteforce.failed > 0 ? "perturbed_runs_failed" : "ok";
 }
 
 }  // namespace nsprc

@@ -1,12 +1,15 @@
 #pragma once
 
 // Internal to the io layer: JSON pieces of results that several summary.json files carry (the
-// accuracy, the integration work, Floquet multipliers), written one way everywhere.
+// accuracy, the integration work, Floquet multipliers, the diagnostics of a cycle and of an iPRC,
+// the brute force's options and work), written one way everywhere.
 
 #include <complex>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/sim/simulate.h"
 
 namespace nsprc {
@@ -19,5 +22,17 @@ nlohmann::ordered_json EventsByKindJson(const std::vector<Event>& events);
 // {"re", "im", "abs"}; a list of them for the multipliers.
 nlohmann::ordered_json ComplexJson(std::complex<double> value);
 nlohmann::ordered_json ComplexListJson(const std::vector<std::complex<double>>& values);
+
+// Trivial multiplier error, closure residual, Newton iterations.
+nlohmann::ordered_json CycleDiagnosticsJson(const LimitCycle& cycle);
+// Max |z . F - 1|, periodicity error, trivial multiplier error.
+nlohmann::ordered_json IprcDiagnosticsJson(const Iprc& iprc);
+// The options as given: phases, eps_rel, settle_periods, central, threads (0: all).
+nlohmann::ordered_json BruteForceOptionsJson(const BruteForceOptions& options);
+// What the brute force did: eps per state, simulations, unsettled, failed, first failure,
+// threads used.
+nlohmann::ordered_json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce);
+// The status of a result with a brute force: "ok", or "perturbed_runs_failed" (see first_failure).
+const char* BruteForceStatus(const BruteForceIprc& bruteforce);
 
 }  // namespace nsprc

@@ -40,7 +40,8 @@ std::string PerUnit(const std::string& numerator, const std::string& denominator
 }  // namespace
 
 std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
-                                   const std::string& suffix, const std::string& per_state) {
+                                   const std::string& suffix, const std::string& per_state,
+                                   bool points) {
   std::vector<std::vector<std::string>> layout = spec.plot_panels;
   if (layout.empty()) {
     for (const auto& s : spec.states) layout.push_back({s.name});
@@ -66,6 +67,7 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       // A time per state unit is shown per display unit: ms/deg = (ms/rad) / (deg/rad).
       series.scale = per_state.empty() ? s.display_scale : 1.0 / s.display_scale;
       series.title = label;
+      series.points = points;
       panel.series.push_back(series);
       if (&name == &names.back()) panel.y_label += " [" + unit + "]";
     }

@@ -24,9 +24,10 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
 
 // The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs). With
 // `per_state` (e.g. "z"), the columns are a time per unit of each state, such as an iPRC: drawn
-// per display unit and labelled z_theta [ms/deg] (as "z_{theta}", gnuplot's subscript).
+// per display unit and labelled z_theta [ms/deg] (as "z_{theta}", gnuplot's subscript). With
+// `points`, each series is drawn as dots (a curve known only at sampled phases).
 std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
                                    const std::string& suffix = "",
-                                   const std::string& per_state = "");
+                                   const std::string& per_state = "", bool points = false);
 
 }  // namespace nsprc

@@ -1,0 +1,32 @@
+#include "nsprc/io/bench_output.h"
+
+#include <nlohmann/json.hpp>
+
+#include "nsprc/io/output_folder.h"
+#include "nsprc/io/result_json.h"
+#include "nsprc/io/summary_json.h"
+
+namespace nsprc {
+
+std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const HybridModel& model,
+                                     const BenchReport& report, const Provenance& provenance) {
+  nlohmann::ordered_json bench = SummaryHeader(model, provenance, "bench");
+  bench["accuracy"] = AccuracyJson(report.bruteforce_options.simulation.accuracy);
+  bench["hardware_threads"] = report.hardware_threads;
+  bench["period"] = report.period;
+  bench["one_period"] = {{"runs", report.runs},
+                         {"events_only_seconds", report.one_period_events_seconds},
+                         {"dense_output_seconds", report.one_period_dense_seconds},
+                         {"counts", CountsJson(report.one_period_counters)}};
+  bench["adjoint"] = {{"runs", report.runs}, {"seconds", report.adjoint_seconds}};
+  bench["bruteforce"] = {{"options", BruteForceOptionsJson(report.bruteforce_options)},
+                         {"threads", report.bruteforce_threads},
+                         {"simulations", report.bruteforce_simulations},
+                         {"seconds", report.bruteforce_seconds}};
+  bench["ratio"] = report.ratio;
+  OutputFolder folder(dir);
+  folder.Write("bench.json", bench.dump(2) + "\n");
+  return folder.files().back();
+}
+
+}  // namespace nsprc

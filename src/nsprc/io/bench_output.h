@@ -1,0 +1,33 @@
+#pragma once
+
+#include <filesystem>
+
+#include "nsprc/io/provenance.h"
+#include "nsprc/prc/bruteforce_iprc.h"
+
+namespace nsprc {
+
+// What `nsprc bench` measured on this machine, in one run.
+struct BenchReport {
+  int hardware_threads = 0;
+  int runs = 0;  // repetitions behind each median
+  double period = 0.0;
+  // One period from phase zero, median wall-clock seconds, and the work of one such run.
+  double one_period_events_seconds = 0.0;
+  double one_period_dense_seconds = 0.0;
+  SimulationCounters one_period_counters;
+  // The analytical iPRC end to end (cycle from the default initial state + adjoint), median.
+  double adjoint_seconds = 0.0;
+  // One brute-force run on that cycle.
+  BruteForceOptions bruteforce_options;
+  double bruteforce_seconds = 0.0;
+  int bruteforce_threads = 0;
+  int bruteforce_simulations = 0;
+  double ratio = 0.0;  // brute force / adjoint
+};
+
+// Writes DIR/bench.json (provenance, model, accuracy, the timings) and returns its path.
+std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const HybridModel& model,
+                                     const BenchReport& report, const Provenance& provenance);
+
+}  // namespace nsprc
