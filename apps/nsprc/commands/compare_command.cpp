@@ -16,7 +16,8 @@ namespace {
 
 struct CompareArguments {
   BruteForceArguments bruteforce;
-  double event_window = 0.5;
+  double event_window = 0.0;  // if not given: 0.1% of the period
+  CLI::Option* event_window_option = nullptr;
 };
 
 IprcOptions MakeIprcOptions(const BruteForceOptions& options) {
@@ -31,7 +32,7 @@ std::string Percent(double fraction) { return Significant(100 * fraction, 2) + "
 
 void PrintAgreement(const HybridModel& model, const IprcAgreement& agreement) {
   const ModelSpec& spec = model.spec();
-  const std::string window = WithUnit(FormatNumber(agreement.event_window), spec.time_unit);
+  const std::string window = WithUnit(Significant(agreement.event_window, 3), spec.time_unit);
   std::cout << "  agreement, % of each state's max |z|, at " << agreement.phases_compared << " of "
             << agreement.phases_compared + agreement.phases_near_events << " phases ("
             << agreement.phases_near_events << " within " << window << " of an event set apart):\n";
@@ -71,7 +72,8 @@ int RunCompare(const CompareArguments& args, const Provenance& provenance) {
   const auto model = args.bruteforce.cycle.model.Build();
   const CycleOptions cycle_options = args.bruteforce.cycle.Options();
   const BruteForceOptions options = args.bruteforce.Options();
-  if (!(std::isfinite(args.event_window) && args.event_window >= 0)) {
+  const bool window_given = args.event_window_option->count() > 0;
+  if (window_given && !(std::isfinite(args.event_window) && args.event_window >= 0)) {
     throw InputError("--event-window must be a finite time >= 0, got " +
                      FormatNumber(args.event_window));
   }
@@ -92,7 +94,9 @@ int RunCompare(const CompareArguments& args, const Provenance& provenance) {
             << Significant(adjoint.max_normalization_error, 2) << ")\n";
   const BruteForceIprc bruteforce = RunBruteForce(*model, cycle, options);
   PrintBruteForce(*model, options, bruteforce);
-  const IprcAgreement agreement = CompareIprcs(cycle, adjoint, bruteforce, args.event_window);
+  // The window scales with the rhythm: 0.1% of the period (0.54 ms for sns-hip).
+  const double window = window_given ? args.event_window : 1e-3 * cycle.period;
+  const IprcAgreement agreement = CompareIprcs(cycle, adjoint, bruteforce, window);
   const CompareOutput output =
       WriteCompareOutput(dir, *model, options, cycle, adjoint, bruteforce, agreement, provenance);
   PrintAgreement(*model, agreement);
@@ -110,11 +114,9 @@ Command AddCompareCommand(CLI::App& app) {
       "method, and the seed's Fig. 2 (adjoint lines, brute-force dots)");
   auto args = std::make_shared<CompareArguments>();
   args->bruteforce.AddTo(*command);
-  command
-      ->add_option("--event-window", args->event_window,
+  args->event_window_option = command->add_option("--event-window", args->event_window,
                    "Phases this near an event (model time units) are reported apart: there a "
-                   "finite perturbation straddles the discontinuity")
-      ->capture_default_str();
+                   "finite perturbation straddles the discontinuity (default: 0.1% of the period)");
   return {command, [args](const Provenance& p) { return RunCompare(*args, p); }};
 }
 
