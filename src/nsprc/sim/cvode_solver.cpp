@@ -104,6 +104,9 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSyst
   s.y = N_VNew_Serial(n, s.context);
   if (!s.y) throw std::runtime_error("CVODES: cannot allocate the state vector");
   N_VConst(0.0, s.y);
+  // Fused vector operations work on arrays of vectors in one call: CVODES uses them for the
+  // Nordsieck history and the sensitivities, where per-call overhead dominates at small n.
+  Check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   s.dky = N_VClone(s.y);
   s.memory = CVodeCreate(CV_BDF, s.context);
   if (!s.memory) throw std::runtime_error("CVODES: CVodeCreate failed");
@@ -152,7 +155,7 @@ void CvodeSolver::EnableSensitivities(int ns, const double* s0) {
   s.sensitivities = N_VCloneVectorArray(ns, s.y);
   if (!s.sensitivities) throw std::runtime_error("CVODES: cannot allocate sensitivities");
   s.Load(s0);
-  Check(CVodeSensInit(s.memory, ns, CV_STAGGERED, &Impl::SensRhs, s.sensitivities),
+  Check(CVodeSensInit(s.memory, ns, CV_SIMULTANEOUS, &Impl::SensRhs, s.sensitivities),
         "CVodeSensInit");
   Check(CVodeSensEEtolerances(s.memory), "CVodeSensEEtolerances");
   // Not in the error test: steered by the state's steps, the monodromy still agrees with an
@@ -163,7 +166,7 @@ void CvodeSolver::EnableSensitivities(int ns, const double* s0) {
 void CvodeSolver::RestartSensitivities(const double* s0) {
   Impl& s = *impl_;
   s.Load(s0);
-  Check(CVodeSensReInit(s.memory, CV_STAGGERED, s.sensitivities), "CVodeSensReInit");
+  Check(CVodeSensReInit(s.memory, CV_SIMULTANEOUS, s.sensitivities), "CVodeSensReInit");
 }
 
 void CvodeSolver::Sensitivities(double t, double* out) const {
