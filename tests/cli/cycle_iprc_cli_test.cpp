@@ -61,7 +61,7 @@ TEST_F(CycleIprcCliTest, HelpListsTheCommands) {
 TEST_F(CycleIprcCliTest, IprcOfStuartLandau) {
   const CliRun run = RunInto("iprc stuart-landau --phases 20");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("period: 6.28318530"));  // printed to 9 significant digits
+  EXPECT_THAT(run.output, HasSubstr("period: 6.283185"));  // 2 pi to the 1e-7 asked of the cycle
 
   const nlohmann::json summary = Summary();
   EXPECT_EQ(summary.at("result"), "iprc");
