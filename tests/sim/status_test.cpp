@@ -5,6 +5,7 @@
 #include "models/registry.h"
 #include "models/sns_hip/sns_hip.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/sim/hybrid_integrator.h"
 #include "nsprc/sim/simulate.h"
 #include "sim/test_models.h"
 #include "test_util.h"
@@ -96,6 +97,33 @@ TEST(Status, BadInputThrowsInputError) {
   EXPECT_THROW(Simulate(*model, x0, 0.0, 1.0, bad), InputError);
   bad.accuracy = {1e-8, -1.0};
   EXPECT_THROW(Simulate(*model, x0, 0.0, 1.0, bad), InputError);
+}
+
+}  // namespace
+}  // namespace nsprc
+
+namespace nsprc {
+namespace {
+
+// An integrator reused for many runs (as the brute force does) limits each run, not its lifetime.
+TEST(Status, StepLimitCountsEachRunNotTheIntegratorsLifetime) {
+  auto model = MakeModel("stuart-landau");
+  SimulationOptions options;
+  options.recording = Recording::kEvents;
+  HybridIntegrator probe(*model, options);
+  probe.Start(0.0, model->InitialState(), 10.0);
+  while (probe.Advance(10.0) == HybridIntegrator::Progress::kEvent) {
+  }
+  const long steps_per_run = probe.counters().steps;
+  options.max_steps = steps_per_run + 100;  // enough for one run, not for three
+  HybridIntegrator integrator(*model, options);
+  for (int run = 0; run < 3; ++run) {
+    integrator.Start(0.0, model->InitialState(), 10.0);
+    while (integrator.Advance(10.0) == HybridIntegrator::Progress::kEvent) {
+    }
+    EXPECT_EQ(integrator.status(), SimulationStatus::kOk) << "run " << run << ": "
+                                                          << integrator.message();
+  }
 }
 
 }  // namespace

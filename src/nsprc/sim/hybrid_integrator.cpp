@@ -122,6 +122,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   x_ = x0;
   discrete_ = discrete;
   horizon_ = horizon > 0 ? horizon : 1.0;
+  steps_at_start_ = solver_->counters().steps;
   solver_->SetMinStep(options_.accuracy.MinStep(horizon_));
   status_ = SimulationStatus::kOk;
   message_.clear();
@@ -241,7 +242,7 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       return Progress::kFailed;
     }
     RecordStep(t_previous);
-    if (solver_->counters().steps > options_.max_steps) {
+    if (solver_->counters().steps - steps_at_start_ > options_.max_steps) {
       Fail(SimulationStatus::kTooManySteps,
            "more than " + std::to_string(options_.max_steps) + " steps at " + At(t_));
       return Progress::kFailed;

@@ -88,6 +88,7 @@ class HybridIntegrator {
   Matrix jacobian_;
   Matrix variational_;       // U at the last restart (identity at the start)
   bool at_restart_ = true;   // no step taken since the last restart
+  long steps_at_start_ = 0;  // the solver's step count when this run started (it is reused)
 };
 
 }  // namespace nsprc

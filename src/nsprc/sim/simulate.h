@@ -33,7 +33,7 @@ struct SimulationOptions {
   // every event): SimulationResult::variational is then d x(t_end) / d x(t_begin).
   bool variational = false;
   double max_step = 0.0;        // 0: no limit
-  long max_steps = 10'000'000;  // total internal steps
+  long max_steps = 10'000'000;  // internal steps per run
   // Chattering: this many consecutive events within chatter_window x (t_end - t0).
   int chatter_events = 50;
   double chatter_window = 1e-9;
