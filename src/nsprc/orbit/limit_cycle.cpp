@@ -55,11 +55,16 @@ struct SectionReturn {
 
 const char* ToString(CycleStatus status) {
   switch (status) {
-    case CycleStatus::kOk: return "ok";
-    case CycleStatus::kNoOscillation: return "no_oscillation";
-    case CycleStatus::kNotConverged: return "not_converged";
-    case CycleStatus::kUnstable: return "unstable";
-    case CycleStatus::kSimulationFailed: return "simulation_failed";
+    case CycleStatus::kOk:
+      return "ok";
+    case CycleStatus::kNoOscillation:
+      return "no_oscillation";
+    case CycleStatus::kNotConverged:
+      return "not_converged";
+    case CycleStatus::kUnstable:
+      return "unstable";
+    case CycleStatus::kSimulationFailed:
+      return "simulation_failed";
   }
   return "?";
 }
@@ -97,8 +102,7 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
   return result;
 }
 
-LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
-                          const CycleOptions& options) {
+LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const CycleOptions& options) {
   options.Validate();
   const auto clock_start = Clock::now();
   const ModelSpec& spec = model.spec();
@@ -110,49 +114,68 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
     return cycle;
   };
 
-  // 1. Transient: run until successive returns to the section agree.
+  // 1. Transient: run until successive returns to the section agree, first at a coarse accuracy
+  // (it only has to approach the cycle), then for one more return at the requested accuracy,
+  // compared with the last coarse one.
   const double time_scale = spec.default_t_end > 0 ? spec.default_t_end : 100.0;
   const double quiet_limit = options.max_quiet_time_factor * time_scale;
-  SimulationOptions transient_options = options.simulation;
-  transient_options.recording = Recording::kEvents;
-  HybridIntegrator transient(model, transient_options);
-  transient.Start(0.0, x0, quiet_limit);
   std::vector<SectionReturn> returns;
-  bool settled = false;
-  while (!settled) {
-    const double last = returns.empty() ? 0.0 : returns.back().t;
-    const auto progress = transient.Advance(last + quiet_limit);
-    if (progress == HybridIntegrator::Progress::kFailed) {
-      cycle.counters = transient.counters();
-      return finish(CycleStatus::kSimulationFailed, "transient: " + transient.message());
+  bool coarse_failed = false;
+  for (const bool coarse : {true, false}) {
+    SimulationOptions transient_options = options.simulation;
+    transient_options.recording = Recording::kEvents;
+    if (coarse) transient_options.accuracy = transient_options.accuracy.Coarse();
+    HybridIntegrator transient(model, transient_options);
+    if (coarse || coarse_failed) {
+      transient.Start(0.0, x0, quiet_limit);
+    } else {
+      transient.Start(returns.back().t, returns.back().x, returns.back().discrete, quiet_limit);
     }
-    if (progress == HybridIntegrator::Progress::kReached) {
-      cycle.counters = transient.counters();
-      std::ostringstream s;
-      s << "no phase-reference event (" << PhaseReferenceName(spec) << ") for " << quiet_limit << " "
-        << spec.time_unit << " after t = " << last
-        << ": the model settles to a fixed point or wanders off without oscillating";
-      return finish(CycleStatus::kNoOscillation, s.str());
-    }
-    const auto& events = transient.trajectory().events;
-    for (size_t i = events.size() - transient.new_events(); i < events.size() && !settled; ++i) {
-      if (!IsPhaseReference(spec, events[i])) continue;
-      returns.push_back({events[i].t, events[i].x, events[i].after});
-      const size_t k = returns.size();
-      settled = k >= 3 && RelativeDistance(returns[k - 1].x, returns[k - 2].x) <
-                              options.transient_tolerance;
-      if (!settled && static_cast<int>(k) > options.max_transient_periods) {
-        cycle.counters = transient.counters();
-        return finish(CycleStatus::kNotConverged,
-                      "the transient did not settle within " +
-                          std::to_string(options.max_transient_periods) +
-                          " periods (returns to the section still differ by " +
-                          std::to_string(RelativeDistance(returns[k - 1].x, returns[k - 2].x)) +
-                          ")");
+    const size_t first_return = returns.size();
+    const size_t needed = coarse || coarse_failed ? 3 : 1;
+    bool settled = false;
+    while (!settled) {
+      const double last = returns.empty() ? 0.0 : returns.back().t;
+      const auto progress = transient.Advance(last + quiet_limit);
+      if (coarse && progress != HybridIntegrator::Progress::kEvent) {
+        // The coarse pass is only a shortcut: if it fails, the transient runs again, accurately.
+        coarse_failed = true;
+        returns.clear();
+        break;
+      }
+      if (progress == HybridIntegrator::Progress::kFailed) {
+        cycle.counters += transient.counters();
+        return finish(CycleStatus::kSimulationFailed, "transient: " + transient.message());
+      }
+      if (progress == HybridIntegrator::Progress::kReached) {
+        cycle.counters += transient.counters();
+        std::ostringstream s;
+        s << "no phase-reference event (" << PhaseReferenceName(spec) << ") for " << quiet_limit
+          << " " << spec.time_unit << " after t = " << last
+          << ": the model settles to a fixed point or wanders off without oscillating";
+        return finish(CycleStatus::kNoOscillation, s.str());
+      }
+      const auto& events = transient.trajectory().events;
+      for (size_t i = events.size() - transient.new_events(); i < events.size() && !settled; ++i) {
+        if (!IsPhaseReference(spec, events[i])) continue;
+        returns.push_back({events[i].t, events[i].x, events[i].after});
+        const size_t k = returns.size();
+        settled =
+            k - first_return >= needed &&
+            RelativeDistance(returns[k - 1].x, returns[k - 2].x) < options.transient_tolerance;
+        if (!settled && static_cast<int>(k) > options.max_transient_periods) {
+          cycle.counters += transient.counters();
+          return finish(CycleStatus::kNotConverged,
+                        "the transient did not settle within " +
+                            std::to_string(options.max_transient_periods) +
+                            " periods (returns to the section still differ by " +
+                            std::to_string(RelativeDistance(returns[k - 1].x, returns[k - 2].x)) +
+                            ")");
+        }
       }
     }
+    cycle.counters += transient.counters();
   }
-  cycle.counters = transient.counters();
   cycle.transient_time = returns.back().t;
   cycle.transient_periods = static_cast<int>(returns.size()) - 1;
   const double period_guess = returns.back().t - returns[returns.size() - 2].t;
@@ -178,9 +201,9 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
     if (residual < newton_tolerance || iteration >= options.max_newton_iterations ||
         residual > 0.5 * previous_residual) {
       if (residual > std::sqrt(options.simulation.accuracy.rtol)) {
-        return finish(CycleStatus::kNotConverged,
-                      "Newton shooting stalled with a closure residual of " +
-                          std::to_string(residual));
+        return finish(
+            CycleStatus::kNotConverged,
+            "Newton shooting stalled with a closure residual of " + std::to_string(residual));
       }
       break;  // converged, or as close as the integration accuracy allows
     }
@@ -202,16 +225,16 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
   for (int i = 0; i < n; ++i) cycle.multipliers.push_back(eigen.eigenvalues()[i]);
   std::sort(cycle.multipliers.begin(), cycle.multipliers.end(),
             [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-  const auto trivial = std::min_element(
-      cycle.multipliers.begin(), cycle.multipliers.end(),
-      [](auto a, auto b) { return std::abs(a - 1.0) < std::abs(b - 1.0); });
+  const auto trivial =
+      std::min_element(cycle.multipliers.begin(), cycle.multipliers.end(),
+                       [](auto a, auto b) { return std::abs(a - 1.0) < std::abs(b - 1.0); });
   cycle.trivial_multiplier = *trivial;
   cycle.trivial_multiplier_error = std::abs(*trivial - 1.0);
   for (auto it = cycle.multipliers.begin(); it != cycle.multipliers.end(); ++it) {
     if (it != trivial && std::abs(*it) >= 1.0) {
       std::ostringstream s;
-      s << "the cycle is not stable: Floquet multiplier " << *it << " has modulus "
-        << std::abs(*it) << " >= 1";
+      s << "the cycle is not stable: Floquet multiplier " << *it << " has modulus " << std::abs(*it)
+        << " >= 1";
       return finish(CycleStatus::kUnstable, s.str());
     }
   }

@@ -11,6 +11,9 @@ struct Accuracy {
   // Throws InputError naming the bad field: both must be finite, positive and below 1.
   void Validate() const;
 
+  // For work that only has to approach an answer (a transient): at most 1e-6.
+  Accuracy Coarse() const;
+
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
   // at this accuracy (so the saltation matrix would be known to worse than 1 / margin).
   double GrazingMargin() const;
