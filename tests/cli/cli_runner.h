@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace nsprc::cli_test {
 
@@ -86,5 +88,24 @@ class CliTest : public ::testing::Test {
 
   std::filesystem::path dir_;
 };
+
+// A numeric CSV file: its header line and its rows.
+struct Csv {
+  std::string header;
+  std::vector<std::vector<double>> rows;
+};
+
+inline Csv ReadCsv(const std::filesystem::path& path) {
+  std::istringstream in(ReadFile(path));
+  Csv csv;
+  std::getline(in, csv.header);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
 
 }  // namespace nsprc::cli_test

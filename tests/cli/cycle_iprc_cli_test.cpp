@@ -34,24 +34,6 @@ class CycleIprcCliTest : public cli_test::CliTest {
   nlohmann::json Summary() const { return nlohmann::json::parse(ReadFile(Out("summary.json"))); }
 };
 
-struct Csv {
-  std::string header;
-  std::vector<std::vector<double>> rows;
-};
-
-Csv ReadCsv(const std::filesystem::path& path) {
-  std::istringstream in(ReadFile(path));
-  Csv csv;
-  std::getline(in, csv.header);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<double> row;
-    std::istringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
-
 TEST_F(CycleIprcCliTest, HelpListsTheCommands) {
   const CliRun run = RunCli("--help");
   EXPECT_EQ(run.exit_code, 0) << run.output;
