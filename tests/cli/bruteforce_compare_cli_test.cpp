@@ -15,6 +15,8 @@ namespace nsprc {
 namespace {
 
 using cli_test::CliRun;
+using cli_test::Csv;
+using cli_test::ReadCsv;
 using cli_test::kExitNumericalFailure;
 using cli_test::ReadFile;
 using cli_test::RunCli;
