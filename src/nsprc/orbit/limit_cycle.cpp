@@ -150,8 +150,10 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
       if (progress == HybridIntegrator::Progress::kReached) {
         cycle.counters += transient.counters();
         std::ostringstream s;
+        const std::string unit =
+            spec.time_unit == "1" ? "" : " " + spec.time_unit;  // dimensionless
         s << "no phase-reference event (" << PhaseReferenceName(spec) << ") for " << quiet_limit
-          << " " << spec.time_unit << " after t = " << last
+          << unit << " after t = " << last
           << ": the model settles to a fixed point or wanders off without oscillating";
         return finish(CycleStatus::kNoOscillation, s.str());
       }
