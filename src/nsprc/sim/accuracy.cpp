@@ -27,7 +27,7 @@ void Accuracy::Validate() const {
 // 1/sqrt(rtol): a rate accepted is known to sqrt(rtol) relative, and so is the saltation matrix.
 double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 
-Accuracy Accuracy::Coarse() const { return {std::max(rtol, 1e-6), std::max(atol, 1e-6)}; }
+Accuracy Accuracy::Coarse() const { return {std::max(rtol, 1e-5), std::max(atol, 1e-5)}; }
 
 double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }
 

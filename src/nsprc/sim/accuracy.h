@@ -11,7 +11,7 @@ struct Accuracy {
   // Throws InputError naming the bad field: both must be finite, positive and below 1.
   void Validate() const;
 
-  // For work that only has to approach an answer (a transient): at most 1e-6.
+  // For work that only has to approach an answer (a transient): at most 1e-5.
   Accuracy Coarse() const;
 
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
