@@ -118,7 +118,7 @@ CompareOutput WriteCompareOutput(const std::filesystem::path& dir, const HybridM
 
   CompareOutput out;
   out.plot = folder.Plot(ComparePlot(spec, options), "compare");
-  summary["plot"] = out.plot.rendered ? Json("compare.png") : Json(out.plot.message);
+  summary["plot"] = PlotJson(out.plot, "compare");
   folder.Write("summary.json", summary.dump(2) + "\n");
   out.files = folder.files();
   return out;

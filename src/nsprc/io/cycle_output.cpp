@@ -60,7 +60,7 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
     folder.Write("cycle.csv", TrajectoryCsv(spec, cycle.trajectory));
     folder.Write("events.csv", EventsCsv(spec, cycle.trajectory.events));
     out.plot = folder.Plot(CyclePlot(spec, cycle.period), "cycle");
-    summary["plot"] = out.plot.rendered ? Json("cycle.png") : Json(out.plot.message);
+    summary["plot"] = PlotJson(out.plot, "cycle");
   }
   folder.Write("summary.json", summary.dump(2) + "\n");
   out.files = folder.files();

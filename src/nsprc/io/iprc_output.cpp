@@ -64,7 +64,7 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
 
   IprcOutput out;
   out.plot = folder.Plot(IprcPlot(spec), "iprc");
-  summary["plot"] = out.plot.rendered ? Json("iprc.png") : Json(out.plot.message);
+  summary["plot"] = PlotJson(out.plot, "iprc");
   folder.Write("summary.json", summary.dump(2) + "\n");
   out.files = folder.files();
   return out;

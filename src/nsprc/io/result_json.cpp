@@ -72,4 +72,9 @@ const char* BruteForceStatus(const BruteForceIprc& bruteforce) {
   return bruteforce.failed > 0 ? "perturbed_runs_failed" : "ok";
 }
 
+nlohmann::ordered_json PlotJson(const PlotResult& plot, const std::string& name) {
+  return plot.rendered ? nlohmann::ordered_json(name + ".png")
+                       : nlohmann::ordered_json(plot.message);
+}
+
 }  // namespace nsprc

@@ -6,6 +6,8 @@
 
 #include <complex>
 #include <nlohmann/json.hpp>
+
+#include "nsprc/io/gnuplot.h"
 #include <vector>
 
 #include "nsprc/prc/adjoint_iprc.h"
@@ -34,5 +36,8 @@ nlohmann::ordered_json BruteForceOptionsJson(const BruteForceOptions& options);
 nlohmann::ordered_json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce);
 // The status of a result with a brute force: "ok", or "perturbed_runs_failed" (see first_failure).
 const char* BruteForceStatus(const BruteForceIprc& bruteforce);
+
+// The summary's "plot" entry: the image's file name, or why there is none.
+nlohmann::ordered_json PlotJson(const PlotResult& plot, const std::string& name);
 
 }  // namespace nsprc

@@ -106,7 +106,7 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
   plot.panels = StatePanels(spec, "trajectory.csv");
   SimulationOutput out;
   out.plot = folder.Plot(plot, "trajectory");
-  summary["plot"] = out.plot.rendered ? Json("trajectory.png") : Json(out.plot.message);
+  summary["plot"] = PlotJson(out.plot, "trajectory");
   folder.Write("summary.json", summary.dump(2) + "\n");
   out.files = folder.files();
   return out;
