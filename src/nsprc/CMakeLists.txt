@@ -31,7 +31,12 @@ target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
 add_library(nsprc_prc
   prc/adjoint_iprc.cpp
   prc/bruteforce_iprc.cpp
-  prc/iprc_agreement.cpp)
+  prc/event_jumps.cpp
+  prc/finite_difference_sensitivity.cpp
+  prc/iprc_agreement.cpp
+  prc/parameter_forcing.cpp
+  prc/period_sensitivity.cpp
+  prc/shape_response.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io

@@ -145,6 +145,33 @@ void CheckDerivatives(const HybridModel& model, const DiscreteState& d, const Ve
     ExpectMatricesNear(grad, CentralDifference(wall, x, StateSteps(x)),
                        "grad of wall " + model.spec().walls[j].name);
   }
+
+  // How parameters move the surfaces and walls.
+  const auto set_parameters = [&](const Vector& p) {
+    for (int i = 0; i < m; ++i) perturbed->SetParameter(model.spec().parameters[i].name, p[i]);
+  };
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    Matrix grad(1, m);
+    model.SurfaceParameterGradient(k, d, x.data(), grad.data());
+    const auto surface = [&](const Vector& p) {
+      set_parameters(p);
+      return Vector::Constant(1, perturbed->Surface(k, d, x.data()));
+    };
+    ExpectMatricesNear(grad, CentralDifference(surface, model.parameters(),
+                                               ParameterSteps(model.parameters())),
+                       "dg/dp of surface " + model.spec().surfaces[k].name);
+  }
+  for (int j = 0; j < model.num_walls(); ++j) {
+    Matrix grad(1, m);
+    model.WallParameterGradient(j, d, x.data(), grad.data());
+    const auto wall = [&](const Vector& p) {
+      set_parameters(p);
+      return Vector::Constant(1, perturbed->Wall(j, d, x.data()));
+    };
+    ExpectMatricesNear(grad, CentralDifference(wall, model.parameters(),
+                                               ParameterSteps(model.parameters())),
+                       "dc/dp of wall " + model.spec().walls[j].name);
+  }
 }
 
 Vector MakeVector(std::initializer_list<double> values) {

@@ -67,6 +67,19 @@ class AutoDiffModel final : public HybridModel {
     }, x, /*wrt_state=*/true, grad);
   }
 
+  void SurfaceParameterGradient(int k, const DiscreteState& d, const double* x,
+                                double* grad) const override {
+    Differentiate(1, num_parameters(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+      out[0] = SurfaceOf(k, d, xa, pa);
+    }, x, /*wrt_state=*/false, grad);
+  }
+  void WallParameterGradient(int j, const DiscreteState& d, const double* x,
+                             double* grad) const override {
+    Differentiate(1, num_parameters(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+      out[0] = WallOf(j, d, xa, pa);
+    }, x, /*wrt_state=*/false, grad);
+  }
+
   std::unique_ptr<HybridModel> Clone() const override {
     return std::make_unique<AutoDiffModel>(*this);
   }

@@ -55,6 +55,12 @@ class HybridModel {
   virtual void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const = 0;
   virtual double Wall(int j, const DiscreteState& d, const double* x) const = 0;
   virtual void WallGradient(int j, const DiscreteState& d, const double* x, double* grad) const = 0;
+  // Derivatives of g_k and c_j with respect to the parameters (length m): how a parameter moves
+  // a switching surface or a wall, which static parameter sensitivities need.
+  virtual void SurfaceParameterGradient(int k, const DiscreteState& d, const double* x,
+                                        double* grad) const = 0;
+  virtual void WallParameterGradient(int j, const DiscreteState& d, const double* x,
+                                     double* grad) const = 0;
   virtual std::unique_ptr<HybridModel> Clone() const = 0;
 
  private:

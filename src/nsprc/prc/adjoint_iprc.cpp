@@ -7,8 +7,8 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/prc/event_jumps.h"
 #include "nsprc/sim/linear_flow.h"
-#include "nsprc/sim/saltation.h"
 
 namespace nsprc {
 namespace {
@@ -25,15 +25,6 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
   Vector f(z.size());
   active.Field(cycle.discrete0, cycle.x0.data(), f.data());
   return z / z.dot(f);
-}
-
-// Backward jump across an event: z- = P_before S^T z+, where P_before projects out the normals of
-// the walls slid along before the event. Crossing: S^T; landing: S = P, nothing jumps since z+
-// has no normal part; liftoff: S = I and P sets the normal part to zero.
-Vector JumpBackward(const Event& event, const Vector& z_after, ActiveField& active) {
-  Vector z = SaltationMatrix(event).transpose() * z_after;
-  if (event.before.AnySliding()) z = active.Projector(event.before, event.x.data()) * z;
-  return z;
 }
 
 }  // namespace
@@ -85,7 +76,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     for (size_t e = end; e-- > first;) {
       const Event& event = tr.events[e];
       add(event.t, z, static_cast<int>(e), event.field_after);
-      z = JumpBackward(event, z, active);
+      z = AdjointJump(event, z, active);
       add(event.t, z, static_cast<int>(e), event.field_before);
     }
     // Output phases strictly inside the segment, descending.

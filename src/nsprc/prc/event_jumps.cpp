@@ -1,0 +1,13 @@
+#include "nsprc/prc/event_jumps.h"
+
+#include "nsprc/sim/saltation.h"
+
+namespace nsprc {
+
+Vector AdjointJump(const Event& event, const Vector& z_after, ActiveField& active) {
+  Vector z = SaltationMatrix(event).transpose() * z_after;
+  if (event.before.AnySliding()) z = active.Projector(event.before, event.x.data()) * z;
+  return z;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,50 @@
+#include "nsprc/prc/finite_difference_sensitivity.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+
+FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& model,
+                                                          const LimitCycle& cycle, int parameter,
+                                                          const std::vector<double>& times,
+                                                          const CycleOptions& options,
+                                                          double relative_step) {
+  if (!cycle.ok()) throw std::logic_error("FiniteDifferenceSensitivityOf needs a stable cycle");
+  if (!(relative_step > 0.0 && relative_step < 1.0)) {
+    throw InputError("the finite-difference step must be in (0, 1), got " +
+                     std::to_string(relative_step));
+  }
+  const std::string& name = model.spec().parameters.at(parameter).name;
+  const double p = model.parameters()[parameter];
+  FiniteDifferenceSensitivity result;
+  result.parameter = parameter;
+  result.step = p != 0.0 ? relative_step * std::abs(p) : relative_step;
+  result.times = times;
+
+  LimitCycle sides[2];
+  for (int side = 0; side < 2; ++side) {
+    const std::unique_ptr<HybridModel> perturbed = model.Clone();
+    perturbed->SetParameter(name, p + (side == 0 ? result.step : -result.step));
+    sides[side] = FindLimitCycle(*perturbed, cycle.x0, options);
+    if (!sides[side].ok()) {
+      result.status = sides[side].status;
+      result.message = name + (side == 0 ? " + h: " : " - h: ") + sides[side].message;
+      return result;
+    }
+  }
+  const double h2 = 2.0 * result.step;
+  result.dT_dp = (sides[0].period - sides[1].period) / h2;
+  const int n = model.num_states();
+  Vector plus(n), minus(n);
+  for (double t : times) {
+    sides[0].trajectory.dense.Evaluate(t * sides[0].period / cycle.period, plus.data());
+    sides[1].trajectory.dense.Evaluate(t * sides[1].period / cycle.period, minus.data());
+    result.gamma1.push_back((plus - minus) / h2);
+  }
+  return result;
+}
+
+}  // namespace nsprc

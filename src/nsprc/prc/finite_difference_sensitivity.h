@@ -1,0 +1,33 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nsprc/orbit/limit_cycle.h"
+
+namespace nsprc {
+
+// The brute-force counterpart of the static sensitivities, to check them: two more limit cycles at
+// p +- h, their periods' central difference, and the central difference of their shapes in time
+// rescaled to the unperturbed period (each from its own phase zero).
+struct FiniteDifferenceSensitivity {
+  int parameter = -1;
+  double step = 0.0;          // h
+  double dT_dp = 0.0;         // (T(p + h) - T(p - h)) / 2h
+  std::vector<double> times;  // as asked for, in [0, T]
+  std::vector<Vector> gamma1;  // (gamma_+(t T+ / T) - gamma_-(t T- / T)) / 2h at those times
+  CycleStatus status = CycleStatus::kOk;  // the first perturbed cycle that failed, if any
+  std::string message;
+
+  bool ok() const { return status == CycleStatus::kOk; }
+};
+
+// h = relative_step |p| (relative_step itself if p = 0). Both cycles start from the unperturbed
+// cycle's phase-zero state.
+FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& model,
+                                                          const LimitCycle& cycle, int parameter,
+                                                          const std::vector<double>& times,
+                                                          const CycleOptions& options = {},
+                                                          double relative_step = 1e-4);
+
+}  // namespace nsprc

@@ -1,0 +1,137 @@
+#include "nsprc/prc/shape_response.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "nsprc/prc/parameter_forcing.h"
+#include "nsprc/sim/linear_flow.h"
+#include "nsprc/sim/saltation.h"
+
+namespace nsprc {
+namespace {
+
+// The augmented flow Y = [[Phi, u], [0, 1]] at one output time, kept until gamma_1(0) is known.
+struct RawSample {
+  double t;
+  Matrix y;
+  Vector field;  // F(gamma(t)) on the sample's side
+  int event;
+};
+
+// The phase-zero condition c . gamma_1(0) = r: the perturbed cycle's phase-reference event
+// happens at its phase zero. Crossing of g: grad g . gamma_1 = -dg/dp; liftoff from a wall:
+// grad(n . F_free) . gamma_1 = -n . dF_free/dp.
+void PhaseCondition(const Event& reference, ParameterForcing& forcing, Vector& c, double& r) {
+  c = reference.normal;
+  const Matrix shift =
+      reference.kind == EventKind::kLiftoff
+          ? forcing.LiftoffShift(reference.index, reference.before, reference.x.data())
+          : forcing.SurfaceShift(reference.index, reference.before, reference.x.data());
+  r = -shift(0, 0);
+}
+
+}  // namespace
+
+ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& cycle,
+                                   const Iprc& iprc, int parameter,
+                                   const SensitivityOptions& options) {
+  options.Validate();
+  if (!cycle.ok()) throw std::logic_error("ComputeShapeResponse needs a stable cycle");
+  if (parameter < 0 || parameter >= model.num_parameters()) {
+    throw std::logic_error("parameter index out of range: " + std::to_string(parameter));
+  }
+  const auto clock_start = std::chrono::steady_clock::now();
+  const int n = model.num_states();
+  const Trajectory& tr = cycle.trajectory;
+  const double period = cycle.period;
+  ParameterForcing forcing(model, {parameter});
+  ActiveField& active = forcing.active();
+
+  // dY/dt = [[A, B], [0, 0]] Y with A = P DF (the variational equation) and B = P dF/dp.
+  Matrix a(n, n);
+  LinearFlow flow(n + 1, n + 1, options.accuracy,
+                  [&](const DiscreteState& d, const double* x, double* out) {
+                    Eigen::Map<Matrix> coefficient(out, n + 1, n + 1);
+                    coefficient.setZero();
+                    active.Jacobian(d, x, a.data());
+                    coefficient.topLeftCorner(n, n) = a;
+                    coefficient.topRightCorner(n, 1) = forcing.FieldDerivative(d, x);
+                  });
+
+  std::vector<RawSample> raw;
+  Vector x(n), field(n);
+  Matrix y = Matrix::Identity(n + 1, n + 1);
+  for (size_t s = 0; s < tr.segments.size(); ++s) {
+    const Segment& seg = tr.segments[s];
+    std::vector<double> times;
+    for (int i = 0; i < options.phases; ++i) {
+      const double t = period * i / options.phases;
+      if (t > seg.t_begin && t < seg.t_end) times.push_back(t);
+    }
+    if (s == 0) raw.push_back({0.0, y, tr.events.back().field_after, -1});
+    const bool ok = flow.Integrate(tr, static_cast<int>(s), seg.t_begin, seg.t_end, y, times,
+                                   [&](double t, const Matrix& value) {
+                                     const int piece =
+                                         tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
+                                     tr.dense.Evaluate(piece, t, x.data());
+                                     active.Field(seg.discrete, x.data(), field.data());
+                                     raw.push_back({t, value, field, -1});
+                                   });
+    if (!ok) throw std::runtime_error("shape response sweep: " + flow.message());
+    const size_t end = s + 1 < tr.segments.size() ? tr.segments[s + 1].first_event : tr.events.size();
+    for (size_t e = seg.first_event; e < end; ++e) {
+      const Event& event = tr.events[e];
+      raw.push_back({event.t, y, event.field_before, static_cast<int>(e)});
+      Matrix jump = Matrix::Identity(n + 1, n + 1);
+      jump.topLeftCorner(n, n) = SaltationMatrix(event);
+      jump.topRightCorner(n, 1) = forcing.EventImpulse(event);
+      y = jump * y;
+      raw.push_back({event.t, y, event.field_after, static_cast<int>(e)});
+    }
+  }
+
+  ShapeResponse result;
+  result.parameter = parameter;
+  const Matrix monodromy = y.topLeftCorner(n, n);
+  const Vector forced = y.topRightCorner(n, 1);
+  const Vector& f0 = tr.events.back().field_after;
+  result.dT_dp = -iprc.z0.dot(forced);
+
+  // (I - M) gamma_1(0) = u(T) + T_1 F(x0), singular along F, completed by the phase condition.
+  Vector c;
+  double r = 0.0;
+  PhaseCondition(tr.events.back(), forcing, c, r);
+  Matrix system(n + 1, n);
+  Vector rhs(n + 1);
+  system.topRows(n) = Matrix::Identity(n, n) - monodromy;
+  rhs.head(n) = forced + result.dT_dp * f0;
+  system.row(n) = c.transpose();
+  rhs[n] = r;
+  const Vector gamma0 = system.colPivHouseholderQr().solve(rhs);
+
+  // gamma_1(t) = Phi(t) gamma_1(0) + u(t) + (T_1 / T) t F(t): F is carried by the variational
+  // flow across every event, so the response to the forcing (T_1 / T) F is t F.
+  Vector start(n + 1);
+  start << gamma0, 1.0;
+  double max_norm = 0.0;
+  for (const RawSample& sample : raw) {
+    Vector g = (sample.y * start).head(n);
+    g += result.dT_dp / period * sample.t * sample.field;
+    max_norm = std::max(max_norm, g.cwiseAbs().maxCoeff());
+    result.samples.push_back({sample.t, g, sample.event});
+  }
+  const Vector gamma_end = result.samples.back().gamma1;
+  // Scaled by gamma_1 or, where the shape hardly changes, by the forced response it balances.
+  const double scale = std::max({max_norm, forced.cwiseAbs().maxCoeff(), 1e-300});
+  result.periodicity_error = (gamma_end - gamma0).cwiseAbs().maxCoeff() / scale;
+  const double phase_scale = c.cwiseAbs().dot(gamma0.cwiseAbs()) + std::abs(r);
+  result.phase_condition_error = std::abs(c.dot(gamma0) - r) / std::max(phase_scale, 1e-300);
+  result.counters = flow.counters();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return result;
+}
+
+}  // namespace nsprc
