@@ -1,3 +1,4 @@
 # io layer: parameter files, CSV text and atomic file writes.
 nsprc_add_test(io_parameter_file_test io/parameter_file_test.cpp LIBS nsprc_io GTest::gmock)
 nsprc_add_test(io_csv_test io/csv_test.cpp LIBS nsprc_io GTest::gmock)
+nsprc_add_test(io_gnuplot_test io/gnuplot_test.cpp LIBS nsprc_io)

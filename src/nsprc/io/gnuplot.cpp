@@ -25,6 +25,17 @@ std::string ShellQuote(const std::string& text) {
 
 }  // namespace
 
+std::string EnhancedTextLiteral(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
 std::string GnuplotScript(const PlotSpec& spec) {
   const int panels = static_cast<int>(spec.panels.size());
   const std::string image = spec.image.filename().string();

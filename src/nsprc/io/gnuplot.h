@@ -36,6 +36,10 @@ struct PlotResult {
   std::string message;  // why not, when not rendered
 };
 
+// Text shown literally in gnuplot's enhanced mode, which titles and labels use (so that "z_{x}"
+// draws a subscript): a model's own names, such as "theta_flx", go through this.
+std::string EnhancedTextLiteral(const std::string& text);
+
 // Writes the script (always) and runs gnuplot on it (if installed). Never throws for a missing or
 // failing gnuplot: the data files stay valid and the message says what happened.
 PlotResult RenderPlot(const PlotSpec& spec);

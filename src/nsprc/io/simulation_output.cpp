@@ -56,8 +56,9 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       const std::string unit = per_state.empty() ? state_unit : PerUnit(spec.time_unit, state_unit);
       // gnuplot's enhanced text: "z_{theta}" draws theta as z's subscript ("z_theta" would
       // subscript only the t).
+      const std::string shown = EnhancedTextLiteral(name);
       const std::string label =
-          (per_state.empty() ? name : per_state + "_{" + name + "}") + suffix;
+          (per_state.empty() ? shown : per_state + "_{" + shown + "}") + suffix;
       if (!panel.y_label.empty()) panel.y_label += ", ";
       panel.y_label += label;
       PlotSeries series;
