@@ -35,7 +35,9 @@ add_library(nsprc_prc
   prc/finite_difference_sensitivity.cpp
   prc/iprc_agreement.cpp
   prc/parameter_forcing.cpp
+  prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
+  prc/rhythm_signature.cpp
   prc/shape_response.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 

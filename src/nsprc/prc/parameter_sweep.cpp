@@ -1,0 +1,396 @@
+#include "nsprc/prc/parameter_sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
+#include "nsprc/prc/rhythm_signature.h"
+
+namespace nsprc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Far beyond any sweep worth running, and small enough that a grid index fits an int.
+constexpr long kMaxPoints = 1'000'000;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+std::string Quote(std::string_view s) {
+  std::string out(1, '\'');  // appended, not "'" + s: GCC 12 warns falsely on that (-Wrestrict)
+  out += s;
+  out += '\'';
+  return out;
+}
+
+// A finite number as typed ('+' allowed), or InputError naming `what` and the sweep's text.
+double ParseNumber(std::string_view text, const char* what, std::string_view axis) {
+  std::string_view digits = text;
+  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
+    throw InputError("sweep " + Quote(axis) + ": " + what + " " + Quote(text) + " is not a number");
+  }
+  if (!std::isfinite(value)) {
+    throw InputError("sweep " + Quote(axis) + ": " + what + " must be finite, got " + Quote(text));
+  }
+  return value;
+}
+
+double RoundTo15Digits(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", value);
+  return std::strtod(text, nullptr);
+}
+
+std::string KnownParameters(const ModelSpec& spec) {
+  std::string names;
+  for (const auto& p : spec.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+// The grid point's value of each axis; the last axis varies fastest.
+std::vector<double> PointValues(const std::vector<std::vector<double>>& axis_values, int index) {
+  std::vector<double> values(axis_values.size());
+  for (size_t a = axis_values.size(); a-- > 0;) {
+    const int count = static_cast<int>(axis_values[a].size());
+    values[a] = axis_values[a][index % count];
+    index /= count;
+  }
+  return values;
+}
+
+double LargestNontrivial(const LimitCycle& cycle) {
+  // Sorted by decreasing modulus: the first that is not the trivial one.
+  const auto trivial =
+      std::find(cycle.multipliers.begin(), cycle.multipliers.end(), cycle.trivial_multiplier);
+  for (auto it = cycle.multipliers.begin(); it != cycle.multipliers.end(); ++it) {
+    if (it != trivial) return std::abs(*it);
+  }
+  return SweepPoint::kNaN;  // a one-state model has only the trivial multiplier
+}
+
+double ObservationTime(const ModelSpec& spec) {
+  return spec.default_t_end > 0 ? spec.default_t_end : 100.0;  // as the cycle search's scale
+}
+
+std::string Duration(double t, const std::string& unit) {
+  std::ostringstream s;
+  s.precision(6);
+  s << t << (unit == "1" ? "" : " " + unit);
+  return s.str();
+}
+
+// One grid point on `local`, the worker's own copy of the model.
+SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int index,
+                        std::vector<double> values) {
+  const auto start = Clock::now();
+  SweepPoint point;
+  point.index = index;
+  point.values = std::move(values);
+  const char* stage = "cycle search";
+  try {
+    for (size_t a = 0; a < options.axes.size(); ++a) {
+      local.SetParameter(options.axes[a].name, point.values[a]);
+    }
+    const LimitCycle cycle = FindLimitCycle(local, local.InitialState(), options.cycle);
+    point.status = FromCycleStatus(cycle.status);
+    point.message = cycle.message;
+    point.counters = cycle.counters;
+    if (cycle.period > 0 && !cycle.multipliers.empty()) {
+      point.period = cycle.period;
+      point.multipliers = cycle.multipliers;
+      point.max_multiplier = LargestNontrivial(cycle);
+      point.trivial_multiplier_error = cycle.trivial_multiplier_error;
+      point.rhythm = RhythmSignature(local.spec(), cycle.trajectory.events);
+      point.rhythm_period = cycle.period;
+    }
+    if (cycle.ok()) {
+      stage = "iPRC";
+      Iprc iprc = ComputeIprc(local, cycle, options.iprc);
+      point.max_normalization_error = iprc.max_normalization_error;
+      point.counters += iprc.counters;
+      point.iprc = std::move(iprc);
+    } else if (cycle.status == CycleStatus::kNoOscillation && options.observe_failed_rhythms) {
+      stage = "rhythm observation";
+      const double duration = ObservationTime(local.spec());
+      const ObservedRhythm seen =
+          ObserveRhythm(local, local.InitialState(), duration, options.cycle.simulation);
+      point.counters += seen.counters;
+      if (seen.found) {
+        point.rhythm = seen.signature;
+        point.rhythm_period = seen.period;
+        point.observed = true;
+        point.message += "; but a simulation of " + Duration(duration, local.spec().time_unit) +
+                         " from the initial state settles into a rhythm without it, repeating "
+                         "every " +
+                         Duration(seen.period, local.spec().time_unit) + " (see its rhythm)";
+      }
+    }
+  } catch (const std::exception& e) {
+    point.status = SweepStatus::kError;
+    point.message = std::string(stage) + ": " + e.what();
+    point.iprc.reset();
+  }
+  point.seconds = Seconds(start);
+  return point;
+}
+
+SweepReference ComputeReference(const HybridModel& model, const SweepOptions& options) {
+  const auto start = Clock::now();
+  SweepReference reference;
+  try {
+    const LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options.cycle);
+    reference.status = cycle.status;
+    reference.message = cycle.message;
+    if (cycle.ok()) {
+      reference.period = cycle.period;
+      reference.rhythm = RhythmSignature(model.spec(), cycle.trajectory.events);
+    }
+  } catch (const std::exception& e) {
+    reference.status = CycleStatus::kSimulationFailed;
+    reference.message = e.what();
+  }
+  reference.seconds = Seconds(start);
+  return reference;
+}
+
+RhythmMatch Match(const SweepPoint& point, const std::string& reference) {
+  if (reference.empty() || point.rhythm.empty()) return RhythmMatch::kUnknown;
+  return point.rhythm == reference ? RhythmMatch::kSame : RhythmMatch::kDifferent;
+}
+
+}  // namespace
+
+std::vector<double> SweepAxis::Values() const {
+  if (count <= 1) return {start};
+  std::vector<double> values(count);
+  for (int i = 0; i < count; ++i) {
+    values[i] = i == 0           ? start
+                : i == count - 1 ? stop
+                                 : RoundTo15Digits(start + (stop - start) * i / (count - 1));
+  }
+  return values;
+}
+
+std::string SweepAxis::Text() const {
+  return name + "=" + FormatNumber(start) + ":" + FormatNumber(stop) + ":" + std::to_string(count);
+}
+
+SweepAxis ParseSweepAxis(std::string_view text) {
+  const auto eq = text.find('=');
+  std::vector<std::string_view> fields;
+  if (eq != std::string_view::npos) {
+    std::string_view range = text.substr(eq + 1);
+    for (size_t colon; (colon = range.find(':')) != std::string_view::npos;) {
+      fields.push_back(range.substr(0, colon));
+      range.remove_prefix(colon + 1);
+    }
+    fields.push_back(range);
+  }
+  if (eq == std::string_view::npos || eq == 0 || fields.size() != 3) {
+    throw InputError("sweep " + Quote(text) +
+                     ": expected NAME=START:STOP:COUNT, e.g. gfb=0.02:0.4:20");
+  }
+  SweepAxis axis;
+  axis.name = std::string(text.substr(0, eq));
+  axis.start = ParseNumber(fields[0], "START", text);
+  axis.stop = ParseNumber(fields[1], "STOP", text);
+  const std::string_view count = fields[2];
+  long value = 0;
+  const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), value);
+  if (count.empty() || ec != std::errc() || end != count.data() + count.size()) {
+    throw InputError("sweep " + Quote(text) + ": COUNT " + Quote(count) + " is not a whole number");
+  }
+  if (value < 1 || value > kMaxPoints) {
+    throw InputError("sweep " + Quote(text) + ": COUNT must be from 1 to " +
+                     std::to_string(kMaxPoints) + ", got " + std::string(count));
+  }
+  axis.count = static_cast<int>(value);
+  return axis;
+}
+
+void SweepOptions::Validate(const HybridModel& model) const {
+  const ModelSpec& spec = model.spec();
+  if (axes.empty()) {
+    throw InputError("a sweep needs at least one parameter range NAME=START:STOP:COUNT");
+  }
+  std::set<std::string> seen;
+  long points = 1;
+  for (const SweepAxis& axis : axes) {
+    const std::string text = Quote(axis.Text());
+    if (spec.ChoiceIndex(axis.name) >= 0) {
+      throw InputError("sweep " + text + ": " + Quote(axis.name) +
+                       " is a choice, not a parameter; choices cannot be swept (set one for the "
+                       "whole sweep instead)");
+    }
+    if (spec.ParameterIndex(axis.name) < 0) {
+      throw InputError("sweep " + text + ": unknown parameter " + Quote(axis.name) + " of model " +
+                       Quote(spec.name) + " (known: " + KnownParameters(spec) + ")");
+    }
+    if (!seen.insert(axis.name).second) {
+      throw InputError("sweep " + text + ": parameter " + Quote(axis.name) + " is swept twice");
+    }
+    if (!std::isfinite(axis.start) || !std::isfinite(axis.stop)) {
+      throw InputError("sweep " + text + ": START and STOP must be finite");
+    }
+    if (axis.count < 1) {
+      throw InputError("sweep " + text + ": COUNT must be at least 1, got " +
+                       std::to_string(axis.count));
+    }
+    if (axis.count == 1 && axis.stop != axis.start) {
+      throw InputError("sweep " + text +
+                       ": with COUNT = 1 the only value is START, so STOP must "
+                       "equal START");
+    }
+    if (axis.count > 1 && axis.stop == axis.start) {
+      throw InputError("sweep " + text + ": START equals STOP, so COUNT must be 1");
+    }
+    points *= axis.count;
+    if (points > kMaxPoints) {
+      throw InputError("the sweep's grid has more than " + std::to_string(kMaxPoints) + " points");
+    }
+    // Every value, so that a point outside the parameter's domain stops the sweep before it
+    // starts, with the model's own message.
+    const auto probe = model.Clone();
+    for (const double value : axis.Values()) {
+      try {
+        probe->SetParameter(axis.name, value);
+      } catch (const InputError& e) {
+        throw InputError("sweep " + text + ": " + e.what());
+      }
+    }
+  }
+  if (threads < 0) {
+    throw InputError("threads must be 0 (every hardware thread) or positive, got " +
+                     std::to_string(threads));
+  }
+  cycle.Validate();
+  iprc.Validate();
+}
+
+int SweepOptions::NumPoints() const {
+  int points = 1;
+  for (const SweepAxis& axis : axes) points *= axis.count;
+  return points;
+}
+
+const char* ToString(SweepStatus status) {
+  switch (status) {
+    case SweepStatus::kOk:
+      return ToString(CycleStatus::kOk);
+    case SweepStatus::kNoOscillation:
+      return ToString(CycleStatus::kNoOscillation);
+    case SweepStatus::kNotConverged:
+      return ToString(CycleStatus::kNotConverged);
+    case SweepStatus::kUnstable:
+      return ToString(CycleStatus::kUnstable);
+    case SweepStatus::kSimulationFailed:
+      return ToString(CycleStatus::kSimulationFailed);
+    case SweepStatus::kError:
+      return "error";
+  }
+  return "?";
+}
+
+SweepStatus FromCycleStatus(CycleStatus status) {
+  switch (status) {
+    case CycleStatus::kOk:
+      return SweepStatus::kOk;
+    case CycleStatus::kNoOscillation:
+      return SweepStatus::kNoOscillation;
+    case CycleStatus::kNotConverged:
+      return SweepStatus::kNotConverged;
+    case CycleStatus::kUnstable:
+      return SweepStatus::kUnstable;
+    case CycleStatus::kSimulationFailed:
+      return SweepStatus::kSimulationFailed;
+  }
+  return SweepStatus::kError;
+}
+
+int ParameterSweep::Count(SweepStatus status) const {
+  return static_cast<int>(std::count_if(points.begin(), points.end(),
+                                        [&](const SweepPoint& p) { return p.status == status; }));
+}
+
+int ParameterSweep::CountDifferentRhythm() const {
+  return static_cast<int>(std::count_if(points.begin(), points.end(), [](const SweepPoint& p) {
+    return p.ok() && p.same_rhythm == RhythmMatch::kDifferent;
+  }));
+}
+
+ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& options,
+                                 const SweepCallback& callback) {
+  options.Validate(model);
+  const auto start = Clock::now();
+  const int total = options.NumPoints();
+  std::vector<std::vector<double>> axis_values;
+  for (const SweepAxis& axis : options.axes) axis_values.push_back(axis.Values());
+
+  ParameterSweep sweep;
+  sweep.axes = options.axes;
+  sweep.points.resize(total);
+  sweep.reference = ComputeReference(model, options);
+  const std::string& reference_rhythm = sweep.reference.rhythm;
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sweep.threads = std::min(options.threads > 0 ? options.threads : hardware, total);
+
+  std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;  // guards `done`, `failure` and the callback
+  int done = 0;
+  std::exception_ptr failure;
+  auto work = [&] {
+    const auto local = model.Clone();  // setting a point's values must not touch the others'
+    for (int j = next++; j < total && !stop; j = next++) {
+      SweepPoint point = ComputePoint(*local, options, j, PointValues(axis_values, j));
+      point.same_rhythm = Match(point, reference_rhythm);
+      std::lock_guard<std::mutex> lock(mutex);
+      sweep.points[j] = std::move(point);
+      ++done;
+      if (!callback) continue;
+      try {
+        callback(sweep.points[j], done, total);
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+        stop = true;
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int k = 1; k < sweep.threads; ++k) workers.emplace_back(work);
+  work();
+  for (auto& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+
+  if (reference_rhythm.empty()) {
+    // No cycle at the model's own values: compare with the first ok point instead.
+    const auto first = std::find_if(sweep.points.begin(), sweep.points.end(),
+                                    [](const SweepPoint& p) { return p.ok(); });
+    if (first != sweep.points.end()) {
+      sweep.reference.point = first->index;
+      sweep.reference.rhythm = first->rhythm;
+      for (SweepPoint& p : sweep.points) p.same_rhythm = Match(p, sweep.reference.rhythm);
+    }
+  }
+  for (const SweepPoint& p : sweep.points) sweep.counters += p.counters;
+  sweep.seconds = Seconds(start);
+  return sweep;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,125 @@
+#pragma once
+
+#include <complex>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "nsprc/prc/adjoint_iprc.h"
+
+namespace nsprc {
+
+// One swept parameter: `count` equally spaced values from `start` to `stop` inclusive.
+struct SweepAxis {
+  std::string name;
+  double start = 0.0;
+  double stop = 0.0;
+  int count = 1;
+
+  // The values, the end points exactly as given and the interior ones rounded to 15 significant
+  // digits, so that 0.02:0.4:20 gives 0.04 rather than 0.039999999999999994.
+  std::vector<double> Values() const;
+  std::string Text() const;  // NAME=START:STOP:COUNT
+};
+
+// Parses NAME=START:STOP:COUNT. COUNT = 1 means START alone, and then STOP must equal START;
+// COUNT > 1 needs STOP != START (either may be the larger). Throws InputError naming the text.
+SweepAxis ParseSweepAxis(std::string_view text);
+
+struct SweepOptions {
+  // The grid is the Cartesian product of the axes; the last axis varies fastest.
+  std::vector<SweepAxis> axes;
+  CycleOptions cycle;
+  IprcOptions iprc;
+  int threads = 0;  // 0: every hardware thread
+  // For a point whose cycle search finds no phase-reference event, simulate from the initial
+  // state and name the rhythm it settles into, if any (see ObserveRhythm).
+  bool observe_failed_rhythms = true;
+
+  // Throws InputError naming the problem: no axes, a name that is not a parameter of `model` (or
+  // is a choice), a name swept twice, a grid that is too large, a value outside the parameter's
+  // domain, or bad cycle / iPRC options.
+  void Validate(const HybridModel& model) const;
+  int NumPoints() const;
+};
+
+enum class SweepStatus {
+  kOk,
+  kNoOscillation,  // the CycleStatus values other than kOk ...
+  kNotConverged,
+  kUnstable,
+  kSimulationFailed,
+  kError,  // ... and an exception from the point's numerics (see the message)
+};
+const char* ToString(SweepStatus status);
+SweepStatus FromCycleStatus(CycleStatus status);
+inline constexpr int kNumSweepStatuses = 6;
+
+enum class RhythmMatch { kUnknown, kSame, kDifferent };
+
+struct SweepPoint {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  int index = 0;
+  std::vector<double> values;  // of the swept parameters, in axis order
+  SweepStatus status = SweepStatus::kError;
+  std::string message;
+  // From the cycle search, when it got that far (ok and unstable points), else NaN.
+  double period = kNaN;
+  std::vector<std::complex<double>> multipliers;
+  double max_multiplier = kNaN;  // largest modulus besides the trivial multiplier
+  double trivial_multiplier_error = kNaN;
+  // From the iPRC (ok points).
+  double max_normalization_error = kNaN;  // max |z . F - 1|
+  std::optional<Iprc> iprc;
+  // The rhythm: the event signature of the cycle (ok and unstable points), or of the rhythm
+  // observed in a simulation (no_oscillation points, `observed`); empty if none.
+  std::string rhythm;
+  double rhythm_period = kNaN;  // the period, or the observed rhythm's repeat time
+  bool observed = false;
+  RhythmMatch same_rhythm = RhythmMatch::kUnknown;  // as the reference's
+  SimulationCounters counters;
+  double seconds = 0.0;
+
+  bool ok() const { return status == SweepStatus::kOk; }
+};
+
+// What "same rhythm" is compared with: the cycle at the model's values without the sweep; if that
+// has no usable cycle, the first ok point.
+struct SweepReference {
+  CycleStatus status = CycleStatus::kOk;  // of the cycle at the model's own values
+  std::string message;
+  double period = 0.0;
+  std::string rhythm;  // empty if there is nothing to compare with
+  int point = -1;      // the point used instead when the model's own values fail
+  double seconds = 0.0;
+};
+
+struct ParameterSweep {
+  std::vector<SweepAxis> axes;
+  std::vector<SweepPoint> points;  // in grid order
+  SweepReference reference;
+  int threads = 1;
+  SimulationCounters counters;  // all points' work
+  double seconds = 0.0;         // wall-clock, reference included
+
+  int Count(SweepStatus status) const;
+  int CountDifferentRhythm() const;  // ok points whose rhythm differs from the reference's
+};
+
+// Called from worker threads (serialised) as each point completes, with its final result except
+// `same_rhythm` when the reference is a point not known yet (then kUnknown until the end).
+using SweepCallback = std::function<void(const SweepPoint& point, int done, int total)>;
+
+// At each grid point: the model with the point's values, FindLimitCycle from its initial state,
+// and if ok, ComputeIprc. Points run in parallel, each on its own copy of the model; the results
+// do not depend on the thread count. A point without a stable cycle, or whose numerics throw, is
+// recorded with its status and message. Bad options throw InputError before any computation; an
+// exception from the callback stops the sweep and is rethrown once the workers are done.
+ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& options,
+                                 const SweepCallback& callback = {});
+
+}  // namespace nsprc
