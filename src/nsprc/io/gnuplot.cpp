@@ -56,9 +56,17 @@ std::string GnuplotScript(const PlotSpec& spec) {
     for (size_t i = 0; i < panel.series.size(); ++i) {
       const PlotSeries& line = panel.series[i];
       if (i) s << ", \\\n     ";
-      s << Quote(line.file) << " using " << line.x_column << ":($" << line.y_column << "*"
-        << line.scale << ")";
-      s << (line.points ? " with points pt 7 ps 0.4" : " with lines lw 1.5");
+      s << Quote(line.file) << " using " << line.x_column << ":";
+      if (line.y_expression.empty()) {
+        s << "($" << line.y_column << "*" << line.scale << ")";
+      } else {
+        s << "(" << line.y_expression << ")";
+      }
+      if (line.points) {
+        s << " with points pt " << line.point_type << " ps " << line.point_size;
+      } else {
+        s << " with lines lw 1.5";
+      }
       if (line.line_type != 0) s << " lt " << line.line_type;
       s << " title " << Quote(line.title);
     }
@@ -75,7 +83,8 @@ PlotResult RenderPlot(const PlotSpec& spec) {
     return {false, "gnuplot is not installed; the script " + spec.script.filename().string() +
                        " is ready to render"};
   }
-  const std::string folder = spec.script.parent_path().empty() ? "." : spec.script.parent_path().string();
+  const std::string folder =
+      spec.script.parent_path().empty() ? "." : spec.script.parent_path().string();
   const std::string command = "cd " + ShellQuote(folder) + " && gnuplot " +
                               ShellQuote(spec.script.filename().string()) + " 2>gnuplot.log";
   if (std::system(command.c_str()) != 0) {

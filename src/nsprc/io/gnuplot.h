@@ -9,13 +9,18 @@ namespace nsprc {
 // A stacked multi-panel plot of CSV columns, rendered by gnuplot to PNG. The .gp script is kept
 // beside the image and uses relative paths, so it can be edited and re-run in that folder.
 struct PlotSeries {
-  std::string file;        // CSV file name, relative to the plot's folder
-  int x_column = 1;        // 1-based
-  int y_column = 2;        // 1-based
-  double scale = 1.0;      // plotted value = column * scale
-  std::string title;       // empty: no entry in the key
-  bool points = false;     // dots instead of lines
-  int line_type = 0;       // 0: gnuplot's next colour; else this gnuplot line type (-1: black)
+  std::string file;         // CSV file name, relative to the plot's folder
+  int x_column = 1;         // 1-based
+  int y_column = 2;         // 1-based
+  double scale = 1.0;       // plotted value = column * scale
+  std::string title;        // empty: no entry in the key
+  bool points = false;      // dots instead of lines
+  int line_type = 0;        // 0: gnuplot's next colour; else this gnuplot line type (-1: black)
+  int point_type = 7;       // with `points`: gnuplot's point type (7: filled circle) ...
+  double point_size = 0.4;  // ... and size
+  // If set, the gnuplot expression plotted instead of column * scale, e.g. a filter on another
+  // column: (strcol(3) eq "ok" ? $5 : NaN).
+  std::string y_expression;
 };
 
 struct PlotPanel {
