@@ -136,8 +136,11 @@ TEST_F(CycleIprcCliTest, UnknownModel) {
 }
 
 // With b = w the rotation stops on the unit circle: no oscillation. The command says so, keeps
-// summary.json with the status and writes no iPRC.
+// summary.json with the status and writes no iPRC; an earlier run's iPRC in the folder goes, so
+// that it is not taken for this run's.
 TEST_F(CycleIprcCliTest, NoCycleExitsOneWithASummary) {
+  ASSERT_EQ(RunInto("iprc stuart-landau").exit_code, 0);
+  ASSERT_TRUE(std::filesystem::exists(Out("iprc.csv")));
   const CliRun run = RunInto("iprc stuart-landau --set b=2");
   EXPECT_EQ(run.exit_code, kExitNumericalFailure) << run.output;
   EXPECT_THAT(run.output, HasSubstr("no_oscillation"));

@@ -78,6 +78,8 @@ BruteForceOutput WriteBruteForceCycleFailure(const std::filesystem::path& dir,
                                              const LimitCycle& cycle, const Provenance& provenance,
                                              const std::string& command) {
   OutputFolder folder(dir);
+  folder.RemoveStale({command + ".csv", command + ".gp", command + ".png"});
+  if (command == "compare") folder.RemoveStale({"iprc.csv"});  // compare writes it too
   Json summary = BruteForceSummary(model, options, cycle, provenance, command);
   summary["diagnostics"] = CycleDiagnosticsJson(cycle);
   summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};

@@ -74,6 +74,7 @@ IprcOutput WriteIprcCycleFailure(const std::filesystem::path& dir, const HybridM
                                  const CycleOptions& cycle_options, const IprcOptions& iprc_options,
                                  const LimitCycle& cycle, const Provenance& provenance) {
   OutputFolder folder(dir);
+  folder.RemoveStale({"iprc.csv", "iprc.gp", "iprc.png"});
   Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
   summary["diagnostics"] = {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
                             {"closure_residual", cycle.closure_residual}};

@@ -24,4 +24,11 @@ PlotResult OutputFolder::Plot(PlotSpec spec, const std::string& name) {
   return result;
 }
 
+void OutputFolder::RemoveStale(const std::vector<std::string>& names) {
+  for (const auto& name : names) {
+    std::error_code ignored;  // absent is fine
+    std::filesystem::remove(dir_ / name, ignored);
+  }
+}
+
 }  // namespace nsprc

@@ -20,6 +20,9 @@ class OutputFolder {
   void Write(const std::string& name, const std::string& text);
   // Writes DIR/name.gp and, if gnuplot runs, DIR/name.png; `spec`'s script and image are set here.
   PlotResult Plot(PlotSpec spec, const std::string& name);
+  // Removes result files an earlier run left here (DIR/name for each name), so that a failed run's
+  // summary.json does not sit beside results it did not produce.
+  void RemoveStale(const std::vector<std::string>& names);
 
   const std::filesystem::path& dir() const { return dir_; }
   const std::vector<std::filesystem::path>& files() const { return files_; }
