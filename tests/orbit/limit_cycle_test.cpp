@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "models/registry.h"
 #include "nsprc/model/active_field.h"
+#include "nsprc/model/autodiff_model.h"
 #include "nsprc/orbit/limit_cycle.h"
 #include "nsprc/orbit/monodromy.h"
 
@@ -16,6 +20,60 @@ namespace {
 constexpr double kSquarePeriod = 6.76618295818624;
 
 void PrintTo(CycleStatus status, std::ostream* os) { *os << ToString(status); }
+
+// A Stuart-Landau oscillator (w = 2, b = 1) driving kChain decaying states z_i' = x - k_i z_i. The
+// Jacobian is block lower triangular, so the Floquet multipliers are the oscillator's, 1 and
+// exp(-2 T), and exp(-k_i T), with T = 2 pi. Past 8 states the monodromy takes its dynamic path.
+template <int kChain>
+struct DrivenChain {
+  static double Rate(int i) { return 0.1 * (i + 1); }
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "driven-chain";
+    s.title = "Stuart-Landau oscillator driving a chain of decaying states";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    for (int i = 0; i < kChain; ++i) s.states.push_back({"z" + std::to_string(i), "1", ""});
+    s.surfaces = {{"y = 0", SurfaceKind::kMarker, ""}};
+    s.phase_reference = {0, +1};
+    s.initial_state.assign(2 + kChain, 0.0);
+    s.initial_state[0] = 0.5;
+    s.default_t_end = 50.0;
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T*, T* f) const {
+    const T r2 = x[0] * x[0] + x[1] * x[1];
+    f[0] = x[0] - 2.0 * x[1] - r2 * (x[0] - x[1]);
+    f[1] = 2.0 * x[0] + x[1] - r2 * (x[0] + x[1]);
+    for (int i = 0; i < kChain; ++i) f[2 + i] = x[0] - Rate(i) * x[2 + i];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T*) const {
+    return x[1];
+  }
+};
+
+template <int kChain>
+void ExpectDrivenChainMultipliers() {
+  const AutoDiffModel<DrivenChain<kChain>> model;
+  const LimitCycle cycle = FindLimitCycle(model, model.InitialState());
+  ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
+  const double period = 2 * std::numbers::pi;
+  EXPECT_NEAR(cycle.period, period, 1e-8 * period);
+  std::vector<double> expected = {1.0, std::exp(-2 * period)};
+  for (int i = 0; i < kChain; ++i)
+    expected.push_back(std::exp(-DrivenChain<kChain>::Rate(i) * period));
+  std::sort(expected.rbegin(), expected.rend());
+  ASSERT_EQ(cycle.multipliers.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    // The trivial one as in StuartLandauHasItsExactPeriodAndMultipliers. The period's relative
+    // error e (1e-8 at most, as tested) moves exp(-k T) by k T exp(-k T) e < 0.4 e; the monodromy
+    // itself is known to better than that.
+    EXPECT_NEAR(std::abs(cycle.multipliers[i]), expected[i], i == 0 ? 1e-7 : 1e-8)
+        << "multiplier " << i;
+  }
+}
 
 TEST(LimitCycle, StuartLandauHasItsExactPeriodAndMultipliers) {
   auto model = MakeModel("stuart-landau");
@@ -64,20 +122,34 @@ TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
   }
 }
 
-// Two methods: CVODES forward sensitivities during the integration (what FindLimitCycle uses)
-// and a separate variational sweep along the stored dense output.
-TEST(LimitCycle, MonodromyBySensitivitiesMatchesAVariationalSweepAlongTheStoredCycle) {
+// Three methods: the Magnus sweep along the stored cycle (what FindLimitCycle uses), CVODES
+// forward sensitivities during the integration, and CVODES on the linear flow with its own steps.
+TEST(LimitCycle, MonodromyByMagnusMatchesSensitivitiesAndALinearFlowSweep) {
   for (const char* name : {"sns-hip", "square-walls", "stuart-landau"}) {
     auto model = MakeModel(name);
     const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
     ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
-    const Matrix sweep = Monodromy(*model, cycle.trajectory, Accuracy{});
+    SimulationOptions variational;
+    variational.variational = true;
+    const SimulationResult one =
+        IntegrateOnePeriod(*model, cycle.x0, cycle.discrete0, 3 * cycle.period, variational);
+    ASSERT_TRUE(one.ok()) << one.message;
+    const Matrix sweep = MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{});
     const double scale = cycle.monodromy.cwiseAbs().maxCoeff();
-    // Both are integrated to rtol = 1e-10; the sweep also carries the dense output's error.
+    // All three are integrated to rtol = 1e-10; the sweeps also carry the dense output's error.
+    EXPECT_LT((one.variational - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale)
+        << name << "\n"
+        << cycle.monodromy << "\nsensitivities:\n"
+        << one.variational;
     EXPECT_LT((sweep - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale)
-        << name << "\nsensitivities:\n" << cycle.monodromy << "\nsweep:\n" << sweep;
+        << name << "\n"
+        << cycle.monodromy << "\nlinear flow:\n"
+        << sweep;
   }
 }
+
+TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMultipliers<6>(); }
+TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
 
 TEST(LimitCycle, WithoutSodiumCurrentTheHipDoesNotOscillate) {
   auto model = MakeModel("sns-hip");

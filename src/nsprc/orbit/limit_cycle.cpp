@@ -9,6 +9,7 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/hybrid_integrator.h"
 
 namespace nsprc {
@@ -188,15 +189,20 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   const int n = model.num_states();
   const double newton_tolerance = 100 * options.simulation.accuracy.rtol;
   double previous_residual = INFINITY;
-  SimulationOptions with_variational = options.simulation;
-  with_variational.recording = Recording::kFull;
-  with_variational.variational = true;
+  // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
+  // cheaper than integrating the variational equation alongside.
+  SimulationOptions recorded = options.simulation;
+  recorded.recording = Recording::kFull;
+  recorded.variational = false;
   SimulationResult one;
   for (int iteration = 0;; ++iteration) {
-    one = IntegrateOnePeriod(model, x, d, 3 * period_guess, with_variational);
+    one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
     cycle.counters += one.counters;
     if (!one.ok()) return finish(CycleStatus::kSimulationFailed, "one period: " + one.message);
-    cycle.monodromy = one.variational;
+    cycle.monodromy = Monodromy(model, one.trajectory);
+    if (!cycle.monodromy.allFinite()) {
+      return finish(CycleStatus::kSimulationFailed, "the monodromy matrix is not finite");
+    }
     const Event& back = one.trajectory.events.back();
     const double residual = RelativeDistance(back.x, x);
     cycle.newton_iterations = iteration;

@@ -1,14 +1,233 @@
 #include "nsprc/orbit/monodromy.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/sim/linear_flow.h"
 #include "nsprc/sim/saltation.h"
 
 namespace nsprc {
+namespace {
 
-Matrix Monodromy(const HybridModel& model, const Trajectory& trajectory, const Accuracy& accuracy) {
+// The matrices here are n x n with n the number of states, a handful. Up to kPadded states they
+// are held zero-padded in fixed-size matrices, whose unrolled products are several times faster
+// than dynamic ones; the padding stays zero through every step and exp keeps it the identity.
+constexpr int kPadded = 8;
+using PaddedMatrix = Eigen::Matrix<double, kPadded, kPadded>;
+
+// Coefficient-based: no blocking or packing overhead at this size.
+template <class M>
+void Multiply(const M& a, const M& b, M& out) {
+  out.noalias() = a.lazyProduct(b);
+}
+
+// Solves q x = p for x, in place of p, by Gaussian elimination with partial pivoting (q is
+// overwritten). Plain loops: at a fixed size the compiler unrolls them, Eigen's LU is built for
+// larger matrices.
+template <class M>
+void SolveInPlace(M& q, M& p) {
+  const int n = static_cast<int>(q.rows());
+  for (int k = 0; k < n; ++k) {
+    int pivot = k;
+    for (int i = k + 1; i < n; ++i) {
+      if (std::abs(q(i, k)) > std::abs(q(pivot, k))) pivot = i;
+    }
+    if (pivot != k) {
+      for (int j = 0; j < n; ++j) {
+        std::swap(q(k, j), q(pivot, j));
+        std::swap(p(k, j), p(pivot, j));
+      }
+    }
+    const double inverse = 1.0 / q(k, k);
+    for (int i = k + 1; i < n; ++i) q(i, k) *= inverse;
+    for (int j = k + 1; j < n; ++j) {
+      for (int i = k + 1; i < n; ++i) q(i, j) -= q(i, k) * q(k, j);
+    }
+    for (int j = 0; j < n; ++j) {
+      for (int i = k + 1; i < n; ++i) p(i, j) -= q(i, k) * p(k, j);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int k = n - 1; k >= 0; --k) {
+      p(k, j) /= q(k, k);
+      for (int i = 0; i < k; ++i) p(i, j) -= q(i, k) * p(k, j);
+    }
+  }
+}
+
+// exp(a) by scaling and squaring with a diagonal Pade approximant of degree 3, 5, 7 or 9, chosen
+// by the 1-norm so that the approximation error is below double rounding (Higham, SIAM J. Matrix
+// Anal. Appl. 26 (2005) 1179-1193, whose thresholds these are).
+template <class M>
+class MatrixExponential {
+ public:
+  explicit MatrixExponential(int dim)
+      : a2_(dim, dim), power_(dim, dim), odd_(dim, dim), even_(dim, dim), u_(dim, dim) {}
+
+  void Compute(const M& a, M& result) {
+    static constexpr std::array<double, 4> kTheta = {1.495585217958292e-2, 2.539398330063230e-1,
+                                                     9.504178996162932e-1, 2.097847961257068};
+    static constexpr std::array<std::array<double, 10>, 4> kPade = {{
+        {120, 60, 12, 1},
+        {30240, 15120, 3360, 420, 30, 1},
+        {17297280, 8648640, 1995840, 277200, 25200, 1512, 56, 1},
+        {17643225600., 8821612800., 2075673600, 302702400, 30270240, 2162160, 110880, 3960, 90, 1},
+    }};
+    const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
+    if (!std::isfinite(norm)) {
+      result.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    int degree = 0;
+    while (degree < 3 && norm > kTheta[degree]) ++degree;
+    const int squarings =
+        norm > kTheta[3] ? static_cast<int>(std::ceil(std::log2(norm / kTheta[3]))) : 0;
+    const double scale = std::ldexp(1.0, -squarings);
+    const auto& b = kPade[degree];
+    const int m = 2 * degree + 3;
+    // With X = a / 2^s: U = X (b_m X^(m-1) + ... + b_1 I), V = b_(m-1) X^(m-1) + ... + b_0 I.
+    Multiply(a, a, a2_);
+    a2_ *= scale * scale;
+    odd_.setIdentity();
+    odd_ *= b[1];
+    even_.setIdentity();
+    even_ *= b[0];
+    power_ = a2_;
+    for (int k = 2; k < m; k += 2) {
+      odd_ += b[k + 1] * power_;
+      even_ += b[k] * power_;
+      if (k + 2 < m) {
+        Multiply(power_, a2_, u_);
+        power_ = u_;
+      }
+    }
+    Multiply(a, odd_, u_);
+    u_ *= scale;
+    // exp(X) ~ (V - U)^-1 (V + U), then squared s times.
+    result = even_ + u_;
+    even_ -= u_;
+    SolveInPlace(even_, result);
+    for (int i = 0; i < squarings; ++i) {
+      Multiply(result, result, u_);
+      result = u_;
+    }
+  }
+
+ private:
+  M a2_, power_, odd_, even_, u_;
+};
+
+// The variational flow by the sixth-order Magnus integrator with three Gauss-Legendre nodes
+// (Blanes, Casas and Ros, BIT 40 (2000) 434-450) on the trajectory's own steps, which CVODES chose
+// to resolve the state's variation, and so the variation of A(t). Sixth order against the
+// integrator's fifth at most: one Magnus step spans kPiecesPerStep steps of the integrator and
+// stays well within its error. The propagator is an exponential, exact for constant A and stable
+// however stiff A is.
+constexpr int kPiecesPerStep = 2;
+
+template <class M>
+class MagnusFlow {
+ public:
+  MagnusFlow(const HybridModel& model, const Trajectory& trajectory, int dim)
+      : trajectory_(trajectory), active_(model), n_(model.num_states()), exponential_(dim) {
+    x_.resize(n_);
+    jacobian_.resize(n_, n_);
+    for (M* m : {&a1_, &a2_, &a3_, &alpha2_, &alpha3_, &c1_, &left_, &right_, &omega_, &product_,
+                 &propagator_, &work_}) {
+      m->setZero(dim, dim);
+    }
+  }
+
+  // u <- U(t_end, t_begin) u over the dense output pieces [first, end) of a segment.
+  void Step(const Segment& segment, int first, int end, M& u) {
+    const DenseOutput& dense = trajectory_.dense;
+    const double t = dense.t_begin(first);
+    const double h = dense.t_end(end - 1) - t;
+    if (h == 0) return;
+    const double c = std::sqrt(15.0) / 10;
+    Coefficient(segment, first, end, t + (0.5 - c) * h, a1_);
+    Coefficient(segment, first, end, t + 0.5 * h, a2_);
+    Coefficient(segment, first, end, t + (0.5 + c) * h, a3_);
+    // alpha1 = h A2, alpha2 = sqrt(15) h / 3 (A3 - A1), alpha3 = 10 h / 3 (A3 - 2 A2 + A1);
+    // C1 = [alpha1, alpha2], C2 = -[alpha1, 2 alpha3 + C1] / 60,
+    // Omega = alpha1 + alpha3 / 12 + [-20 alpha1 - alpha3 + C1, alpha2 + C2] / 240.
+    a2_ *= h;  // alpha1
+    alpha2_ = (std::sqrt(15.0) * h / 3) * (a3_ - a1_);
+    alpha3_ = (10 * h / 3) * (a3_ + a1_) - (20.0 / 3) * a2_;
+    Commutator(a2_, alpha2_, c1_);
+    right_ = 2 * alpha3_ + c1_;
+    Commutator(a2_, right_, work_);
+    right_ = alpha2_ - work_ / 60;
+    left_ = c1_ - 20 * a2_ - alpha3_;
+    Commutator(left_, right_, work_);
+    omega_ = a2_ + alpha3_ / 12 + work_ / 240;
+    exponential_.Compute(omega_, propagator_);
+    Multiply(propagator_, u, product_);
+    u = product_;
+  }
+
+ private:
+  void Coefficient(const Segment& segment, int first, int end, double t, M& a) {
+    const DenseOutput& dense = trajectory_.dense;
+    dense.Evaluate(dense.FindPiece(t, first, end), t, x_.data());
+    active_.Jacobian(segment.discrete, x_.data(), jacobian_.data());
+    a.topLeftCorner(n_, n_) = jacobian_;
+  }
+  static void Commutator(const M& x, const M& y, M& out) {
+    out.noalias() = x.lazyProduct(y);
+    out.noalias() -= y.lazyProduct(x);
+  }
+
+  const Trajectory& trajectory_;
+  ActiveField active_;
+  const int n_;
+  MatrixExponential<M> exponential_;
+  Vector x_;
+  Matrix jacobian_;
+  M a1_, a2_, a3_, alpha2_, alpha3_, c1_, left_, right_, omega_, product_, propagator_, work_;
+};
+
+// Events that end segment s (several at one instant).
+std::pair<size_t, size_t> EventsOf(const Trajectory& trajectory, size_t s) {
+  const auto& segments = trajectory.segments;
+  const size_t end =
+      s + 1 < segments.size() ? segments[s + 1].first_event : trajectory.events.size();
+  return {static_cast<size_t>(segments[s].first_event), end};
+}
+
+template <class M>
+Matrix MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim) {
+  const int n = model.num_states();
+  MagnusFlow<M> flow(model, trajectory, dim);
+  M u = M::Identity(dim, dim);
+  for (size_t s = 0; s < trajectory.segments.size(); ++s) {
+    const Segment& segment = trajectory.segments[s];
+    for (int piece = segment.first_piece; piece < segment.end_piece; piece += kPiecesPerStep) {
+      flow.Step(segment, piece, std::min(piece + kPiecesPerStep, segment.end_piece), u);
+    }
+    const auto [first, end] = EventsOf(trajectory, s);
+    for (size_t e = first; e < end; ++e) {
+      u.topLeftCorner(n, n) = SaltationMatrix(trajectory.events[e]) * u.topLeftCorner(n, n);
+    }
+  }
+  return u.topLeftCorner(n, n);
+}
+
+}  // namespace
+
+Matrix Monodromy(const HybridModel& model, const Trajectory& trajectory) {
+  const int n = model.num_states();
+  if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded);
+  return MagnusMonodromy<Matrix>(model, trajectory, n);
+}
+
+Matrix MonodromyByLinearFlow(const HybridModel& model, const Trajectory& trajectory,
+                             const Accuracy& accuracy) {
   const int n = model.num_states();
   ActiveField active(model);
   LinearFlow flow(n, n, accuracy, [&active](const DiscreteState& d, const double* x, double* a) {
@@ -21,11 +240,8 @@ Matrix Monodromy(const HybridModel& model, const Trajectory& trajectory, const A
                         u)) {
       throw std::runtime_error("monodromy: " + flow.message());
     }
-    const size_t end_event =
-        s + 1 < segments.size() ? segments[s + 1].first_event : trajectory.events.size();
-    for (size_t e = segments[s].first_event; e < end_event; ++e) {
-      u = SaltationMatrix(trajectory.events[e]) * u;
-    }
+    const auto [first, end] = EventsOf(trajectory, s);
+    for (size_t e = first; e < end; ++e) u = SaltationMatrix(trajectory.events[e]) * u;
   }
   return u;
 }
