@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::AddModelsCommand(app), cli::AddParamsCommand(app), cli::AddSimulateCommand(app),
       cli::AddCycleCommand(app), cli::AddIprcCommand(app), cli::AddBruteForceCommand(app),
-      cli::AddCompareCommand(app), cli::AddBenchCommand(app)};
+      cli::AddCompareCommand(app), cli::AddBenchCommand(app),
+      cli::AddSweepCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -56,7 +56,8 @@ add_library(nsprc_io
   io/result_json.cpp
   io/simulation_output.cpp
   io/state_tables.cpp
-  io/summary_json.cpp)
+  io/summary_json.cpp
+  io/sweep_output.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 
 foreach(layer model sim orbit prc io)

@@ -53,8 +53,10 @@ TEST(ParameterSweep, StuartLandauPeriodAndIprcAtEveryPoint) {
   ASSERT_EQ(sweep.points.size(), 12u);
   EXPECT_EQ(sweep.Count(SweepStatus::kOk), 12);
   EXPECT_EQ(sweep.reference.status, CycleStatus::kOk);
-  // The marker is the only surface: down at x = -1, then up at phase zero.
-  EXPECT_EQ(sweep.reference.rhythm, "y = 0-; y = 0+");
+  // The marker is the only surface: down at x = -1, then up at phase zero, which alone shapes
+  // the rhythm.
+  EXPECT_EQ(sweep.reference.events, "y = 0-; y = 0+");
+  EXPECT_EQ(sweep.reference.rhythm, "y = 0+");
   for (const SweepPoint& p : sweep.points) {
     SCOPED_TRACE("point " + std::to_string(p.index));
     ASSERT_TRUE(p.ok()) << p.message;
@@ -90,10 +92,28 @@ TEST(ParameterSweep, SquareWallsPeriodScalesWithTheRates) {
   EXPECT_EQ(sweep.reference.rhythm,
             "landing y <= 1; liftoff y <= 1; landing x >= -1; liftoff x >= -1; "
             "landing y >= -1; liftoff y >= -1; landing x <= 1; liftoff x <= 1");
+  EXPECT_EQ(sweep.reference.events, sweep.reference.rhythm);  // walls only
   for (const SweepPoint& p : sweep.points) {
     EXPECT_EQ(p.same_rhythm, RhythmMatch::kSame) << p.index << ": " << p.rhythm;
     EXPECT_NEAR(p.max_multiplier, 0.0, 1e-12);  // the landing projects the variation away
   }
+}
+
+// At gfb = 0.16 the neurons cross their kinks (U = 0, U = R) in another order than at the
+// default 0.1, but the field's jumps and the walls come in the same order: the same rhythm.
+TEST(ParameterSweep, SnsHipKinksMovingDoNotChangeTheRhythm) {
+  const auto model = MakeModel("sns-hip");
+  const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"gfb=0.1:0.16:2"}));
+  ASSERT_EQ(sweep.Count(SweepStatus::kOk), 2);
+  const SweepPoint &at_default = sweep.points[0], &stronger = sweep.points[1];
+  EXPECT_EQ(at_default.events, sweep.reference.events);
+  EXPECT_NE(stronger.events, sweep.reference.events);
+  EXPECT_EQ(stronger.rhythm, sweep.reference.rhythm);
+  EXPECT_EQ(stronger.same_rhythm, RhythmMatch::kSame);
+  EXPECT_EQ(sweep.reference.rhythm,
+            "theta = theta_flx+; landing I >= -I_max; liftoff I >= -I_max; theta = theta_flx-; "
+            "friction sign-; theta = theta_ext+; landing I <= I_max; liftoff I <= I_max; "
+            "theta = theta_ext-; friction sign+; theta = 10 deg+");
 }
 
 // w = b: r = 1 is a circle of fixed points, so there is no oscillation; the point is recorded,
@@ -177,7 +197,8 @@ TEST(ParameterSweep, ObservedRhythmOfAModelWithoutItsPhaseReference) {
   const auto model = MakeModel("stuart-landau");
   const ObservedRhythm seen = ObserveRhythm(*model, model->InitialState(), 50.0, {});
   ASSERT_TRUE(seen.found) << seen.message;
-  EXPECT_EQ(seen.signature, "y = 0+; y = 0-");
+  EXPECT_EQ(seen.events, "y = 0+; y = 0-");
+  EXPECT_EQ(seen.signature, "y = 0+");
   EXPECT_NEAR(seen.period, 2 * kPi, 1e-6);
   // Square-walls: one repeat is the eight wall events, from the smallest token on.
   const auto square = MakeModel("square-walls");

@@ -46,7 +46,9 @@ std::string GnuplotScript(const PlotSpec& spec) {
   s << "set datafile separator ','\n";
   s << "set datafile columnheaders\n";
   s << "set multiplot layout " << panels << ",1 title " << Quote(spec.title) << "\n";
-  s << "set grid\nset key outside right top\nset lmargin 10\nset rmargin 14\n";
+  s << "set grid\nset key outside right top\nset lmargin 10\nset rmargin " << spec.right_margin
+    << "\n";
+  if (spec.pad) s << "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
   for (int p = 0; p < panels; ++p) {
     const PlotPanel& panel = spec.panels[p];
     s << "set ylabel " << Quote(panel.y_label) << "\n";

@@ -32,6 +32,8 @@ struct PlotSpec {
   std::string title;
   std::string x_label;
   std::vector<PlotPanel> panels;
+  int right_margin = 14;         // characters, where the key goes
+  bool pad = false;              // room around the data, so that points at the ends show whole
   std::filesystem::path script;  // e.g. DIR/trajectory.gp
   std::filesystem::path image;   // e.g. DIR/trajectory.png (same folder as the script)
 };

@@ -117,6 +117,7 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
       point.max_multiplier = LargestNontrivial(cycle);
       point.trivial_multiplier_error = cycle.trivial_multiplier_error;
       point.rhythm = RhythmSignature(local.spec(), cycle.trajectory.events);
+      point.events = EventSequence(local.spec(), cycle.trajectory.events);
       point.rhythm_period = cycle.period;
     }
     if (cycle.ok()) {
@@ -133,6 +134,7 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
       point.counters += seen.counters;
       if (seen.found) {
         point.rhythm = seen.signature;
+        point.events = seen.events;
         point.rhythm_period = seen.period;
         point.observed = true;
         point.message += "; but a simulation of " + Duration(duration, local.spec().time_unit) +
@@ -160,6 +162,7 @@ SweepReference ComputeReference(const HybridModel& model, const SweepOptions& op
     if (cycle.ok()) {
       reference.period = cycle.period;
       reference.rhythm = RhythmSignature(model.spec(), cycle.trajectory.events);
+      reference.events = EventSequence(model.spec(), cycle.trajectory.events);
     }
   } catch (const std::exception& e) {
     reference.status = CycleStatus::kSimulationFailed;
@@ -385,6 +388,7 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
     if (first != sweep.points.end()) {
       sweep.reference.point = first->index;
       sweep.reference.rhythm = first->rhythm;
+      sweep.reference.events = first->events;
       for (SweepPoint& p : sweep.points) p.same_rhythm = Match(p, sweep.reference.rhythm);
     }
   }

@@ -75,9 +75,11 @@ struct SweepPoint {
   // From the iPRC (ok points).
   double max_normalization_error = kNaN;  // max |z . F - 1|
   std::optional<Iprc> iprc;
-  // The rhythm: the event signature of the cycle (ok and unstable points), or of the rhythm
-  // observed in a simulation (no_oscillation points, `observed`); empty if none.
+  // The rhythm (RhythmSignature) and all its events in order (EventSequence): of the cycle (ok
+  // and unstable points), or of the rhythm observed in a simulation (no_oscillation points,
+  // `observed`); empty if none.
   std::string rhythm;
+  std::string events;
   double rhythm_period = kNaN;  // the period, or the observed rhythm's repeat time
   bool observed = false;
   RhythmMatch same_rhythm = RhythmMatch::kUnknown;  // as the reference's
@@ -94,7 +96,8 @@ struct SweepReference {
   std::string message;
   double period = 0.0;
   std::string rhythm;  // empty if there is nothing to compare with
-  int point = -1;      // the point used instead when the model's own values fail
+  std::string events;
+  int point = -1;  // the point used instead when the model's own values fail
   double seconds = 0.0;
 };
 

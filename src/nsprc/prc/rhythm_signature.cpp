@@ -1,6 +1,5 @@
 #include "nsprc/prc/rhythm_signature.h"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -52,9 +51,22 @@ std::string EventToken(const ModelSpec& spec, const Event& event) {
   return "?";
 }
 
-std::string RhythmSignature(const ModelSpec& spec, const std::vector<Event>& events) {
+std::string EventSequence(const ModelSpec& spec, const std::vector<Event>& events) {
   std::string out;
   for (const Event& e : events) out += (out.empty() ? "" : "; ") + EventToken(spec, e);
+  return out;
+}
+
+bool ShapesRhythm(const ModelSpec& spec, const Event& event) {
+  if (event.kind != EventKind::kCrossing) return true;
+  return spec.surfaces[event.index].kind == SurfaceKind::kJump || IsPhaseReference(spec, event);
+}
+
+std::string RhythmSignature(const ModelSpec& spec, const std::vector<Event>& events) {
+  std::string out;
+  for (const Event& e : events) {
+    if (ShapesRhythm(spec, e)) out += (out.empty() ? "" : "; ") + EventToken(spec, e);
+  }
   return out;
 }
 
@@ -96,11 +108,17 @@ ObservedRhythm ObserveRhythm(const HybridModel& model, const Vector& x0, double 
       const double last = late[n - 1]->t - late[n - 1 - q]->t;
       const double before = late[n - 1 - q]->t - late[n - 1 - 2 * q]->t;
       if (std::abs(last - before) > kRepeatTolerance * last) continue;
+      std::vector<const Event*> repeat(late.end() - q, late.end());
       std::vector<std::string> tokens;
-      for (size_t i = n - q; i < n; ++i) tokens.push_back(EventToken(model.spec(), *late[i]));
-      std::rotate(tokens.begin(), tokens.begin() + SmallestRotation(tokens), tokens.end());
-      for (const auto& token : tokens) {
-        rhythm.signature += (rhythm.signature.empty() ? "" : "; ") + token;
+      for (const Event* e : repeat) tokens.push_back(EventToken(model.spec(), *e));
+      const size_t first = SmallestRotation(tokens);
+      for (size_t i = 0; i < q; ++i) {
+        const Event& e = *repeat[(first + i) % q];
+        const std::string& token = tokens[(first + i) % q];
+        rhythm.events += (rhythm.events.empty() ? "" : "; ") + token;
+        if (ShapesRhythm(model.spec(), e)) {
+          rhythm.signature += (rhythm.signature.empty() ? "" : "; ") + token;
+        }
       }
       rhythm.found = true;
       rhythm.period = last;
