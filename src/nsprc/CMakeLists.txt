@@ -38,6 +38,8 @@ add_library(nsprc_prc
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
   prc/rhythm_signature.cpp
+  prc/sensitivity_analysis.cpp
+  prc/shape_agreement.cpp
   prc/shape_response.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 

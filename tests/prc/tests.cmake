@@ -3,3 +3,4 @@ nsprc_add_test(prc_sns_hip_iprc_test prc/sns_hip_iprc_test.cpp LIBS nsprc_prc LA
 nsprc_add_test(prc_bruteforce_iprc_test prc/bruteforce_iprc_test.cpp LIBS nsprc_prc LABEL validation)
 nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp LIBS nsprc_prc)

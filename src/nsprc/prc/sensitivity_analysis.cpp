@@ -1,0 +1,164 @@
+#include "nsprc/prc/sensitivity_analysis.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace nsprc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Runs one step; an integration that stops (std::runtime_error) becomes its status, prefixed by
+// `what` so that the message says which step it was.
+template <class Step>
+StepStatus RunStep(const std::string& what, Step&& step) {
+  const auto start = Clock::now();
+  StepStatus status;
+  try {
+    step();
+  } catch (const std::runtime_error& e) {
+    status.status = "failed";
+    status.message = what + ": " + e.what();
+  }
+  status.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return status;
+}
+
+void CheckIndices(const HybridModel& model, const std::vector<int>& parameters) {
+  for (int p : parameters) {
+    if (p < 0 || p >= model.num_parameters()) {
+      throw std::logic_error("parameter index out of range: " + std::to_string(p));
+    }
+  }
+}
+
+// Rows by |relative effect|, largest first; ties keep the order given.
+void SortByEffect(PeriodSensitivities& periods, std::vector<int>& table) {
+  std::stable_sort(periods.entries.begin(), periods.entries.end(),
+                   [](const PeriodSensitivity& a, const PeriodSensitivity& b) {
+                     return std::abs(a.relative_effect) > std::abs(b.relative_effect);
+                   });
+  for (size_t i = 0; i < table.size(); ++i) table[i] = periods.entries[i].parameter;
+}
+
+double RelativeDifference(double value, double reference) {
+  if (reference != 0.0) return std::abs(value - reference) / std::abs(reference);
+  return value == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+}
+
+ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
+                     const SensitivityAnalysis& analysis, const SensitivityRequest& request,
+                     int parameter) {
+  ParameterCheck check;
+  check.parameter = parameter;
+  const ShapeResult* shape = analysis.ShapeOf(parameter);
+  const bool with_shape = shape != nullptr && shape->step.ok();
+  const std::vector<double> times =
+      with_shape ? ShapeTimesAwayFromEvents(cycle, shape->response, analysis.event_window)
+                 : std::vector<double>{};
+  const std::string& name = model.spec().parameters[parameter].name;
+  check.step = RunStep(name + " finite differences", [&] {
+    check.fd = FiniteDifferenceSensitivityOf(model, cycle, parameter, times, request.check_cycle,
+                                             request.check_step);
+  });
+  if (check.step.ok() && !check.fd.ok()) {
+    check.step.status = ToString(check.fd.status);
+    check.step.message = check.fd.message;
+  }
+  if (!check.step.ok()) return check;
+  const PeriodSensitivity* period = analysis.PeriodOf(parameter);
+  check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp)
+                                                : std::numeric_limits<double>::quiet_NaN();
+  if (with_shape) {
+    check.has_shape = true;
+    check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
+  }
+  return check;
+}
+
+}  // namespace
+
+const PeriodSensitivity* SensitivityAnalysis::PeriodOf(int parameter) const {
+  if (!periods_step.ok()) return nullptr;
+  for (const PeriodSensitivity& e : periods.entries) {
+    if (e.parameter == parameter) return &e;
+  }
+  return nullptr;
+}
+
+const ShapeResult* SensitivityAnalysis::ShapeOf(int parameter) const {
+  for (const ShapeResult& s : shapes) {
+    if (s.parameter == parameter) return &s;
+  }
+  return nullptr;
+}
+
+const ParameterCheck* SensitivityAnalysis::CheckOf(int parameter) const {
+  for (const ParameterCheck& c : checks) {
+    if (c.parameter == parameter) return &c;
+  }
+  return nullptr;
+}
+
+StepStatus SensitivityAnalysis::Overall() const {
+  const auto failed = [](const char* status, const StepStatus& step) {
+    return StepStatus{status, step.message, step.seconds};
+  };
+  if (!iprc_step.ok()) return failed("iprc_failed", iprc_step);
+  if (!periods_step.ok()) return failed("period_sensitivity_failed", periods_step);
+  for (const ShapeResult& s : shapes) {
+    if (!s.step.ok()) return failed("isrc_failed", s.step);
+  }
+  for (const ParameterCheck& c : checks) {
+    if (!c.step.ok()) return failed("check_failed", c.step);
+  }
+  return {};
+}
+
+SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycle& cycle,
+                                       const SensitivityRequest& request) {
+  if (!cycle.ok()) throw std::logic_error("AnalyzeSensitivity needs a stable cycle");
+  request.options.Validate();
+  CheckIndices(model, request.table);
+  CheckIndices(model, request.shapes);
+  SensitivityAnalysis analysis;
+  analysis.event_window = request.event_window * cycle.period;
+  analysis.table = request.table;
+
+  IprcOptions iprc_options;
+  iprc_options.phases = request.options.phases;
+  iprc_options.accuracy = request.options.accuracy;
+  analysis.iprc_step =
+      RunStep("iPRC", [&] { analysis.iprc = ComputeIprc(model, cycle, iprc_options); });
+  if (!analysis.iprc_step.ok()) return analysis;  // every later step needs z
+
+  analysis.periods_step = RunStep("period sensitivities", [&] {
+    analysis.periods =
+        ComputePeriodSensitivities(model, cycle, analysis.iprc, request.table, request.options);
+  });
+  if (analysis.periods_step.ok() && request.sort_by_effect) {
+    SortByEffect(analysis.periods, analysis.table);
+  }
+
+  for (int p : request.shapes) {
+    ShapeResult shape;
+    shape.parameter = p;
+    shape.step = RunStep("iSRC of " + model.spec().parameters[p].name, [&] {
+      shape.response = ComputeShapeResponse(model, cycle, analysis.iprc, p, request.options);
+    });
+    analysis.shapes.push_back(std::move(shape));
+  }
+
+  if (request.check) {
+    for (int p : analysis.table) {
+      analysis.checks.push_back(Check(model, cycle, analysis, request, p));
+    }
+  }
+  return analysis;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nsprc/prc/finite_difference_sensitivity.h"
+#include "nsprc/prc/period_sensitivity.h"
+#include "nsprc/prc/shape_agreement.h"
+#include "nsprc/prc/shape_response.h"
+
+namespace nsprc {
+
+// What to compute from a limit cycle: dT/dp for a table of parameters, the iSRC of some of them,
+// and, to check both, the finite-difference sensitivities.
+struct SensitivityRequest {
+  std::vector<int> table;       // parameter indices, in the order given
+  std::vector<int> shapes;      // parameters with an iSRC
+  bool sort_by_effect = false;  // table rows by |relative effect|, largest first
+  bool check = false;           // finite differences of every table parameter
+  SensitivityOptions options;   // the iPRC uses the same accuracy and phases
+  CycleOptions check_cycle;     // for the perturbed cycles
+  double check_step = 1e-4;     // relative to |p|
+  double event_window = 1e-3;   // in periods: iSRC samples this near an event are not checked
+};
+
+// The outcome of one step that may fail without losing the others.
+struct StepStatus {
+  std::string status = "ok";  // or "failed" (the integration stopped), or a cycle status
+  std::string message;
+  double seconds = 0.0;
+  bool ok() const { return status == "ok"; }
+};
+
+struct ShapeResult {
+  int parameter = -1;
+  StepStatus step;
+  ShapeResponse response;  // when step.ok()
+};
+
+struct ParameterCheck {
+  int parameter = -1;
+  StepStatus step;                   // the perturbed cycles' status
+  FiniteDifferenceSensitivity fd;    // when step.ok()
+  double relative_difference = 0.0;  // |adjoint - fd| / |fd| of dT/dp (NaN without the adjoint)
+  bool has_shape = false;            // an iSRC was compared
+  ShapeAgreement shape;
+};
+
+struct SensitivityAnalysis {
+  StepStatus iprc_step;
+  Iprc iprc;
+  StepStatus periods_step;
+  PeriodSensitivities periods;         // entries in table order (sorted if asked)
+  std::vector<int> table;              // the table's parameters in that same order
+  std::vector<ShapeResult> shapes;     // in the order asked for
+  std::vector<ParameterCheck> checks;  // in table order; empty without a check
+  double event_window = 0.0;           // absolute, as used by the check
+
+  const PeriodSensitivity* PeriodOf(int parameter) const;  // nullptr if not computed
+  const ShapeResult* ShapeOf(int parameter) const;         // nullptr if not asked for
+  const ParameterCheck* CheckOf(int parameter) const;      // nullptr if not checked
+  // "ok", or the first failed step as "iprc_failed", "period_sensitivity_failed", "isrc_failed"
+  // or "check_failed", with that step's message.
+  StepStatus Overall() const;
+};
+
+// Every step after the cycle: the iPRC, the period sensitivities, each iSRC, each check. A step
+// that fails records its status and the others go on (those that need its result are skipped).
+// The cycle must be ok(); parameter indices are checked (std::logic_error).
+SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycle& cycle,
+                                       const SensitivityRequest& request);
+
+}  // namespace nsprc

@@ -1,0 +1,72 @@
+#include "nsprc/prc/shape_agreement.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace nsprc {
+namespace {
+
+bool NearEvent(const LimitCycle& cycle, const ShapeSample& s, double window) {
+  if (s.event >= 0) return true;
+  for (const Event& e : cycle.trajectory.events) {
+    if (std::abs(e.t - s.t) < window || std::abs(e.t - cycle.period - s.t) < window ||
+        std::abs(e.t + cycle.period - s.t) < window) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<double> ShapeTimesAwayFromEvents(const LimitCycle& cycle, const ShapeResponse& shape,
+                                             double event_window) {
+  std::vector<double> times;
+  for (const ShapeSample& s : shape.samples) {
+    if (!NearEvent(cycle, s, event_window)) times.push_back(s.t);
+  }
+  return times;
+}
+
+ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape,
+                             const FiniteDifferenceSensitivity& fd, double event_window) {
+  ShapeAgreement a;
+  a.event_window = event_window;
+  if (shape.samples.empty()) return a;
+  const int n = static_cast<int>(shape.samples.front().gamma1.size());
+  a.components.resize(n);
+  size_t k = 0;
+  for (const ShapeSample& s : shape.samples) {
+    for (int i = 0; i < n; ++i) {
+      a.components[i].max_abs_gamma1 =
+          std::max(a.components[i].max_abs_gamma1, std::abs(s.gamma1[i]));
+    }
+    if (NearEvent(cycle, s, event_window)) {
+      ++a.samples_near_events;
+      continue;
+    }
+    if (k >= fd.times.size() || fd.times[k] != s.t || k >= fd.gamma1.size()) {
+      throw std::logic_error("the finite-difference shape is not at the iSRC's sample times");
+    }
+    for (int i = 0; i < n; ++i) {
+      const double d = std::abs(s.gamma1[i] - fd.gamma1[k][i]);
+      // A non-finite difference is total disagreement, never agreement.
+      a.components[i].max_difference =
+          std::max(a.components[i].max_difference, std::isfinite(d) ? d : INFINITY);
+    }
+    ++k;
+    ++a.samples_compared;
+  }
+  if (k != fd.times.size()) {
+    throw std::logic_error("the finite-difference shape has more times than the iSRC's samples");
+  }
+  for (ShapeComponentAgreement& c : a.components) {
+    c.relative_difference = c.max_abs_gamma1 > 0   ? c.max_difference / c.max_abs_gamma1
+                            : c.max_difference > 0 ? INFINITY
+                                                   : 0.0;
+    a.worst = std::max(a.worst, c.relative_difference);
+  }
+  return a;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,88 @@
+// The steps after the cycle as the sensitivity command runs them: the table's order, the check
+// against finite differences, and a failed step recorded without losing the others.
+
+#include "nsprc/prc/sensitivity_analysis.h"
+
+#include <gtest/gtest.h>
+
+#include "models/registry.h"
+
+namespace nsprc {
+namespace {
+
+struct ModelCycle {
+  std::unique_ptr<HybridModel> model;
+  LimitCycle cycle;
+};
+
+ModelCycle Cycle(const std::string& name) {
+  ModelCycle s;
+  s.model = MakeModel(name);
+  s.cycle = FindLimitCycle(*s.model, s.model->InitialState());
+  EXPECT_TRUE(s.cycle.ok()) << s.cycle.message;
+  return s;
+}
+
+TEST(SensitivityAnalysis, SortsTheTableByRelativeEffect) {
+  const ModelCycle s = Cycle("square-walls");
+  ASSERT_TRUE(s.cycle.ok());
+  SensitivityRequest request;
+  request.table = {0, 1};  // a (p/T dT/dp about 0.1), w (about -1.1)
+  request.sort_by_effect = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*s.model, s.cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.periods.entries.size(), 2u);
+  EXPECT_EQ(analysis.table, (std::vector<int>{1, 0}));
+  EXPECT_EQ(analysis.periods.entries[0].parameter, 1);
+  EXPECT_EQ(analysis.PeriodOf(0), &analysis.periods.entries[1]);
+  EXPECT_EQ(analysis.ShapeOf(0), nullptr);
+  EXPECT_TRUE(analysis.checks.empty());
+}
+
+TEST(SensitivityAnalysis, ChecksPeriodAndShapeAgainstFiniteDifferences) {
+  const ModelCycle s = Cycle("square-walls");
+  ASSERT_TRUE(s.cycle.ok());
+  SensitivityRequest request;
+  request.table = {0, 1};
+  request.shapes = {0};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*s.model, s.cycle, request);
+  ASSERT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.checks.size(), 2u);
+  const ParameterCheck* a = analysis.CheckOf(0);
+  ASSERT_NE(a, nullptr);
+  EXPECT_LT(a->relative_difference, 1e-6);
+  ASSERT_TRUE(a->has_shape);
+  EXPECT_GT(a->shape.samples_compared, 200);
+  EXPECT_EQ(a->shape.samples_near_events, 250 + 16 - a->shape.samples_compared);
+  EXPECT_LT(a->shape.worst, 1e-3);
+  EXPECT_FALSE(analysis.CheckOf(1)->has_shape);  // w has no iSRC here
+  EXPECT_LT(analysis.CheckOf(1)->relative_difference, 1e-6);
+}
+
+// With b = 1.5 and w = 2, a step of a third of b takes b + h to w, where the rotation stops: the
+// check fails with that status, and the dT/dp and the iSRC computed before it are kept.
+TEST(SensitivityAnalysis, AFailedCheckKeepsTheRest) {
+  ModelCycle s = Cycle("stuart-landau");
+  s.model->SetParameter("b", 1.5);
+  s.cycle = FindLimitCycle(*s.model, s.model->InitialState());
+  ASSERT_TRUE(s.cycle.ok()) << s.cycle.message;
+  const int b = s.model->spec().ParameterIndex("b");
+  SensitivityRequest request;
+  request.table = {b};
+  request.shapes = {b};
+  request.check = true;
+  request.check_step = 1.0 / 3.0;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*s.model, s.cycle, request);
+  EXPECT_TRUE(analysis.periods_step.ok());
+  ASSERT_NE(analysis.PeriodOf(b), nullptr);
+  ASSERT_EQ(analysis.shapes.size(), 1u);
+  EXPECT_TRUE(analysis.shapes[0].step.ok());
+  ASSERT_NE(analysis.CheckOf(b), nullptr);
+  EXPECT_EQ(analysis.CheckOf(b)->step.status, "no_oscillation");
+  EXPECT_NE(analysis.CheckOf(b)->step.message.find("b + h"), std::string::npos);
+  EXPECT_EQ(analysis.Overall().status, "check_failed");
+}
+
+}  // namespace
+}  // namespace nsprc
