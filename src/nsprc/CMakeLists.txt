@@ -56,6 +56,7 @@ add_library(nsprc_io
   io/parameter_file.cpp
   io/provenance.cpp
   io/result_json.cpp
+  io/sensitivity_output.cpp
   io/simulation_output.cpp
   io/state_tables.cpp
   io/summary_json.cpp
