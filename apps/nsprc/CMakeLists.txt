@@ -11,6 +11,7 @@ add_executable(nsprc
   commands/iprc_command.cpp
   commands/bruteforce_command.cpp
   commands/compare_command.cpp
+  commands/sensitivity_command.cpp
   commands/sweep_command.cpp
   commands/bench_command.cpp)
 target_include_directories(nsprc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

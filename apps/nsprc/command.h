@@ -22,6 +22,7 @@ Command AddIprcCommand(CLI::App& app);
 Command AddBruteForceCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
 Command AddBenchCommand(CLI::App& app);
+Command AddSensitivityCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
 
 // Exit codes shared by all commands.

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       cli::AddModelsCommand(app), cli::AddParamsCommand(app), cli::AddSimulateCommand(app),
       cli::AddCycleCommand(app), cli::AddIprcCommand(app), cli::AddBruteForceCommand(app),
       cli::AddCompareCommand(app), cli::AddBenchCommand(app),
-      cli::AddSweepCommand(app)};
+      cli::AddSensitivityCommand(app), cli::AddSweepCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
