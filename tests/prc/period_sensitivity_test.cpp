@@ -88,6 +88,7 @@ TEST(PeriodSensitivity, ForwardSweepAgreesWithTheAdjoint) {
       EXPECT_NEAR(r.dT_dp * factor, e.dT_dp * factor, 1e-7 * scale)
           << c.model->spec().parameters[e.parameter].name;
       EXPECT_LT(r.periodicity_error, 1e-6) << c.model->spec().parameters[e.parameter].name;
+      EXPECT_LT(r.phase_condition_error, 1e-9) << c.model->spec().parameters[e.parameter].name;
     }
   }
 }

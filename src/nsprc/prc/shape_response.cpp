@@ -126,7 +126,9 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   // Scaled by gamma_1 or, where the shape hardly changes, by the forced response it balances.
   const double scale = std::max({max_norm, forced.cwiseAbs().maxCoeff(), 1e-300});
   result.periodicity_error = (gamma_end - gamma0).cwiseAbs().maxCoeff() / scale;
-  const double phase_scale = c.cwiseAbs().dot(gamma0.cwiseAbs()) + std::abs(r);
+  // Scaled by the sizes of the terms, not their product: a section along one state sees only
+  // that component of gamma_1(0), which may itself be roundoff.
+  const double phase_scale = c.cwiseAbs().sum() * gamma0.cwiseAbs().maxCoeff() + std::abs(r);
   result.phase_condition_error = std::abs(c.dot(gamma0) - r) / std::max(phase_scale, 1e-300);
   result.counters = flow.counters();
   result.seconds =
