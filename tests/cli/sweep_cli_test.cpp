@@ -191,7 +191,9 @@ TEST_F(SweepCliTest, SnsHipReboundRhythmAtStrongFeedback) {
   EXPECT_EQ(summary.at("status_counts").at("observed_rhythm"), 2);
   EXPECT_EQ(summary.at("files").at("iprc_files"), 4);
   EXPECT_TRUE(std::filesystem::exists(Out("sweep.gp")));
-  if (summary.at("plot") == "sweep.png") EXPECT_TRUE(std::filesystem::exists(Out("sweep.png")));
+  if (summary.at("plot") == "sweep.png") {  // else gnuplot is missing and the script is there
+    EXPECT_TRUE(std::filesystem::exists(Out("sweep.png")));
+  }
   EXPECT_THAT(ReadFile(Out("sweep.gp")), HasSubstr("title \"simulated\""));
 }
 
