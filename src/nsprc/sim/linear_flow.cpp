@@ -14,6 +14,7 @@ class LinearFlow::System final : public OdeSystem {
   void Bind(const Trajectory& trajectory, int segment) {
     trajectory_ = &trajectory;
     segment_ = &trajectory.segments[segment];
+    evaluated_ = false;
   }
 
   int Rhs(double t, const double* y, double* f) override {
@@ -34,8 +35,12 @@ class LinearFlow::System final : public OdeSystem {
   int Roots(double, const double*, double*) override { return 0; }
 
  private:
-  // A(t) at gamma(t), from the dense output pieces of the bound segment.
+  // A(t) at gamma(t), from the dense output pieces of the bound segment. CVODES evaluates the
+  // right-hand side at one t for every Newton iteration of a step: A is computed once per t.
   void Evaluate(double t) {
+    if (evaluated_ && t == t_) return;
+    evaluated_ = true;
+    t_ = t;
     const DenseOutput& dense = trajectory_->dense;
     const int piece = dense.FindPiece(t, segment_->first_piece, segment_->end_piece);
     dense.Evaluate(piece, t, x_.data());
@@ -48,6 +53,8 @@ class LinearFlow::System final : public OdeSystem {
   const Segment* segment_ = nullptr;
   Vector x_;
   Matrix a_;
+  bool evaluated_ = false;
+  double t_ = 0.0;  // where a_ was evaluated
 };
 
 LinearFlow::LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient)
