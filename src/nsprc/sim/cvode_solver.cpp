@@ -385,8 +385,8 @@ void CvodeSolver::EnableSensitivities(int ns, const double* s0) {
   Check(CVodeSensInit(s.memory, ns, CV_SIMULTANEOUS, &Impl::SensRhs, s.sensitivities),
         "CVodeSensInit");
   Check(CVodeSensEEtolerances(s.memory), "CVodeSensEEtolerances");
-  // Not in the error test: steered by the state's steps, the monodromy still agrees with an
-  // independent variational sweep to 1e-6 (tests/orbit), at half the cost.
+  // Not in the error test: steered by the state's steps, the sensitivities still agree with the
+  // monodromy of the Magnus and linear-flow sweeps to 1e-6 (tests/orbit), at half the cost.
   Check(CVodeSetSensErrCon(s.memory, SUNFALSE), "CVodeSetSensErrCon");
 }
 

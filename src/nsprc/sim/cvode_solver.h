@@ -49,8 +49,8 @@ class CvodeSolver {
   // Without a floor CVODES can spin forever with t + h == t (e.g. where the field is undefined).
   void SetMinStep(double h_min);
 
-  // Forward sensitivities (the variational equation) with the staggered corrector, which reuses
-  // the Newton matrix of the state; they take part in the error test. `s0` is n x ns, column-major.
+  // Forward sensitivities (the variational equation) with the simultaneous corrector, which reuses
+  // the Newton matrix of the state; they stay out of the error test. `s0` is n x ns, column-major.
   void EnableSensitivities(int ns, const double* s0);
   // After Restart(): restart the sensitivities from s0.
   void RestartSensitivities(const double* s0);
