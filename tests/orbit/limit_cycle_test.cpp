@@ -15,11 +15,13 @@
 #include "nsprc/orbit/monodromy.h"
 
 namespace nsprc {
+
+// Found by GoogleTest through argument-dependent lookup, so it must live in CycleStatus' namespace.
+void PrintTo(CycleStatus status, std::ostream* os) { *os << ToString(status); }
+
 namespace {
 
 constexpr double kSquarePeriod = 6.76618295818624;
-
-void PrintTo(CycleStatus status, std::ostream* os) { *os << ToString(status); }
 
 // A Stuart-Landau oscillator (w = 2, b = 1) driving kChain decaying states z_i' = x - k_i z_i. The
 // Jacobian is block lower triangular, so the Floquet multipliers are the oscillator's, 1 and
@@ -33,7 +35,10 @@ struct DrivenChain {
     s.title = "Stuart-Landau oscillator driving a chain of decaying states";
     s.time_unit = "1";
     s.states = {{"x", "1", ""}, {"y", "1", ""}};
-    for (int i = 0; i < kChain; ++i) s.states.push_back({"z" + std::to_string(i), "1", ""});
+    for (int i = 0; i < kChain; ++i) {
+      s.states.push_back({"z", "1", ""});
+      s.states.back().name += std::to_string(i);
+    }
     s.surfaces = {{"y = 0", SurfaceKind::kMarker, ""}};
     s.phase_reference = {0, +1};
     s.initial_state.assign(2 + kChain, 0.0);
