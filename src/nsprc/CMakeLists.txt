@@ -20,6 +20,7 @@ add_library(nsprc_sim
   sim/linear_flow.cpp
   sim/rhythm.cpp
   sim/saltation.cpp
+  sim/sundials_kernels.cpp
   sim/simulate.cpp)
 target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shared)
 

@@ -1,0 +1,220 @@
+#include "nsprc/sim/sundials_kernels.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace nsprc::sundials_kernels {
+
+
+realtype* Data(N_Vector v) { return NV_DATA_S(v); }
+sunindextype Size(N_Vector v) { return NV_LENGTH_S(v); }
+
+// z = a x + b y, rounded as N_VLinearSum_Serial rounds it: a (x + y) if a = b, a (x - y) if
+// a = -b; its other special cases (a or b = +-1, z aliasing x or y) round as the general formula.
+void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+  const realtype *xd = Data(x), *yd = Data(y);
+  realtype* zd = Data(z);
+  const sunindextype n = Size(x);
+  if (a == b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+  } else if (a == -b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
+}
+
+void Const(realtype c, N_Vector z) {
+  realtype* zd = Data(z);
+  const sunindextype n = Size(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c;
+}
+
+void Scale(realtype c, N_Vector x, N_Vector z) {
+  const realtype* xd = Data(x);
+  realtype* zd = Data(z);
+  const sunindextype n = Size(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+void Abs(N_Vector x, N_Vector z) {
+  const realtype* xd = Data(x);
+  realtype* zd = Data(z);
+  const sunindextype n = Size(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
+}
+
+void Inv(N_Vector x, N_Vector z) {
+  const realtype* xd = Data(x);
+  realtype* zd = Data(z);
+  const sunindextype n = Size(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
+}
+
+void AddConst(N_Vector x, realtype b, N_Vector z) {
+  const realtype* xd = Data(x);
+  realtype* zd = Data(z);
+  const sunindextype n = Size(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
+}
+
+realtype WSqrSumLocal(N_Vector x, N_Vector w) {
+  const realtype *xd = Data(x), *wd = Data(w);
+  const sunindextype n = Size(x);
+  realtype sum = 0.0;
+  for (sunindextype i = 0; i < n; ++i) {
+    const realtype p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+
+realtype WrmsNorm(N_Vector x, N_Vector w) {
+  const realtype mean = WSqrSumLocal(x, w) / Size(x);
+  return mean <= 0 ? 0.0 : std::sqrt(mean);
+}
+
+// z = sum c_i X_i, summed from i = 0 (z may be X[0]).
+int LinearCombination(int nvec, realtype* c, N_Vector* x, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) return Scale(c[0], x[0], z), 0;
+  if (nvec == 2) return LinearSum(c[0], x[0], c[1], x[1], z), 0;
+  realtype* zd = Data(z);
+  const realtype* x0 = Data(x[0]);
+  const sunindextype n = Size(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const realtype* xd = Data(x[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] += c[i] * xd[j];
+  }
+  return 0;
+}
+
+// Z_i = a_i x + Y_i.
+int ScaleAddMulti(int nvec, realtype* a, N_Vector x, N_Vector* y, N_Vector* z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) return LinearSum(a[0], x, 1.0, y[0], z[0]), 0;
+  const realtype* xd = Data(x);
+  const sunindextype n = Size(x);
+  for (int i = 0; i < nvec; ++i) {
+    const realtype* yd = Data(y[i]);
+    realtype* zd = Data(z[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a[i] * xd[j] + yd[j];
+  }
+  return 0;
+}
+
+// Z_i = c_i X_i.
+int ScaleVectorArray(int nvec, realtype* c, N_Vector* x, N_Vector* z) {
+  if (nvec < 1) return -1;
+  for (int i = 0; i < nvec; ++i) Scale(c[i], x[i], z[i]);
+  return 0;
+}
+
+void UseForVector(N_Vector v) {
+  v->ops->nvlinearsum = &LinearSum;
+  v->ops->nvconst = &Const;
+  v->ops->nvscale = &Scale;
+  v->ops->nvabs = &Abs;
+  v->ops->nvinv = &Inv;
+  v->ops->nvaddconst = &AddConst;
+  v->ops->nvwsqrsumlocal = &WSqrSumLocal;
+  v->ops->nvwrmsnorm = &WrmsNorm;
+  v->ops->nvlinearcombination = &LinearCombination;
+  v->ops->nvscaleaddmulti = &ScaleAddMulti;
+  v->ops->nvscalevectorarray = &ScaleVectorArray;
+}
+
+int CopyMatrix(SUNMatrix a, SUNMatrix b) {
+  std::memcpy(SM_DATA_D(b), SM_DATA_D(a), sizeof(realtype) * SM_LDATA_D(a));
+  return SUNMAT_SUCCESS;
+}
+
+// A = c A + I.
+int ScaleAddIdentity(realtype c, SUNMatrix a) {
+  for (sunindextype j = 0; j < SM_COLUMNS_D(a); ++j) {
+    realtype* column = SM_COLUMN_D(a, j);
+    for (sunindextype i = 0; i < SM_ROWS_D(a); ++i) column[i] *= c;
+    column[j] += 1.0;
+  }
+  return SUNMAT_SUCCESS;
+}
+
+void UseForMatrix(SUNMatrix a);
+
+SUNMatrix CloneMatrix(SUNMatrix a) {
+  SUNMatrix b = SUNMatClone_Dense(a);
+  if (b) UseForMatrix(b);
+  return b;
+}
+
+void UseForMatrix(SUNMatrix a) {
+  a->ops->copy = &CopyMatrix;
+  a->ops->scaleaddi = &ScaleAddIdentity;
+  a->ops->clone = &CloneMatrix;
+}
+
+// In-place LU factorisation with partial pivoting of the n x n matrix with columns a, step for
+// step as SUNDlsMat_denseGETRF: 0, or k + 1 if column k has no nonzero pivot.
+sunindextype Factor(realtype** a, sunindextype n, sunindextype* pivots) {
+  for (sunindextype k = 0; k < n; ++k) {
+    realtype* column_k = a[k];
+    sunindextype l = k;
+    for (sunindextype i = k + 1; i < n; ++i) {
+      if (std::abs(column_k[i]) > std::abs(column_k[l])) l = i;
+    }
+    pivots[k] = l;
+    if (column_k[l] == 0) return k + 1;
+    if (l != k) {
+      for (sunindextype j = 0; j < n; ++j) std::swap(a[j][l], a[j][k]);
+    }
+    const realtype multiplier = 1.0 / column_k[k];
+    for (sunindextype i = k + 1; i < n; ++i) column_k[i] *= multiplier;
+    for (sunindextype j = k + 1; j < n; ++j) {
+      realtype* column_j = a[j];
+      const realtype a_kj = column_j[k];
+      if (a_kj == 0) continue;
+      for (sunindextype i = k + 1; i < n; ++i) column_j[i] -= a_kj * column_k[i];
+    }
+  }
+  return 0;
+}
+
+// b <- A^-1 b from the factors, as SUNDlsMat_denseGETRS.
+void SolveFactored(realtype** a, sunindextype n, const sunindextype* pivots, realtype* b) {
+  for (sunindextype k = 0; k < n; ++k) {
+    if (pivots[k] != k) std::swap(b[k], b[pivots[k]]);
+  }
+  for (sunindextype k = 0; k < n - 1; ++k) {
+    for (sunindextype i = k + 1; i < n; ++i) b[i] -= a[k][i] * b[k];
+  }
+  for (sunindextype k = n - 1; k > 0; --k) {
+    b[k] /= a[k][k];
+    for (sunindextype i = 0; i < k; ++i) b[i] -= a[k][i] * b[k];
+  }
+  b[0] /= a[0][0];
+}
+
+SUNLinearSolverContent_Dense Content(SUNLinearSolver s) {
+  return static_cast<SUNLinearSolverContent_Dense>(s->content);
+}
+
+int SetupLinearSolver(SUNLinearSolver s, SUNMatrix a) {
+  Content(s)->last_flag = Factor(SM_COLS_D(a), SM_ROWS_D(a), Content(s)->pivots);
+  return Content(s)->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+int Solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, realtype) {
+  Scale(1.0, b, x);
+  SolveFactored(SM_COLS_D(a), SM_ROWS_D(a), Content(s)->pivots, Data(x));
+  Content(s)->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+void UseForLinearSolver(SUNLinearSolver s) {
+  s->ops->setup = &SetupLinearSolver;
+  s->ops->solve = &Solve;
+}
+
+
+}  // namespace nsprc::sundials_kernels
