@@ -1,10 +1,9 @@
 #include "nsprc/orbit/monodromy.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
 #include "nsprc/model/active_field.h"
@@ -26,102 +25,6 @@ void Multiply(const M& a, const M& b, M& out) {
   out.noalias() = a.lazyProduct(b);
 }
 
-// Solves q x = p for x, in place of p, by Gaussian elimination with partial pivoting (q is
-// overwritten). Plain loops: at a fixed size the compiler unrolls them, Eigen's LU is built for
-// larger matrices.
-template <class M>
-void SolveInPlace(M& q, M& p) {
-  const int n = static_cast<int>(q.rows());
-  for (int k = 0; k < n; ++k) {
-    int pivot = k;
-    for (int i = k + 1; i < n; ++i) {
-      if (std::abs(q(i, k)) > std::abs(q(pivot, k))) pivot = i;
-    }
-    if (pivot != k) {
-      for (int j = 0; j < n; ++j) {
-        std::swap(q(k, j), q(pivot, j));
-        std::swap(p(k, j), p(pivot, j));
-      }
-    }
-    const double inverse = 1.0 / q(k, k);
-    for (int i = k + 1; i < n; ++i) q(i, k) *= inverse;
-    for (int j = k + 1; j < n; ++j) {
-      for (int i = k + 1; i < n; ++i) q(i, j) -= q(i, k) * q(k, j);
-    }
-    for (int j = 0; j < n; ++j) {
-      for (int i = k + 1; i < n; ++i) p(i, j) -= q(i, k) * p(k, j);
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    for (int k = n - 1; k >= 0; --k) {
-      p(k, j) /= q(k, k);
-      for (int i = 0; i < k; ++i) p(i, j) -= q(i, k) * p(k, j);
-    }
-  }
-}
-
-// exp(a) by scaling and squaring with a diagonal Pade approximant of degree 3, 5, 7 or 9, chosen
-// by the 1-norm so that the approximation error is below double rounding (Higham, SIAM J. Matrix
-// Anal. Appl. 26 (2005) 1179-1193, whose thresholds these are).
-template <class M>
-class MatrixExponential {
- public:
-  explicit MatrixExponential(int dim)
-      : a2_(dim, dim), power_(dim, dim), odd_(dim, dim), even_(dim, dim), u_(dim, dim) {}
-
-  void Compute(const M& a, M& result) {
-    static constexpr std::array<double, 4> kTheta = {1.495585217958292e-2, 2.539398330063230e-1,
-                                                     9.504178996162932e-1, 2.097847961257068};
-    static constexpr std::array<std::array<double, 10>, 4> kPade = {{
-        {120, 60, 12, 1},
-        {30240, 15120, 3360, 420, 30, 1},
-        {17297280, 8648640, 1995840, 277200, 25200, 1512, 56, 1},
-        {17643225600., 8821612800., 2075673600, 302702400, 30270240, 2162160, 110880, 3960, 90, 1},
-    }};
-    const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
-    if (!std::isfinite(norm)) {
-      result.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
-    int degree = 0;
-    while (degree < 3 && norm > kTheta[degree]) ++degree;
-    const int squarings =
-        norm > kTheta[3] ? static_cast<int>(std::ceil(std::log2(norm / kTheta[3]))) : 0;
-    const double scale = std::ldexp(1.0, -squarings);
-    const auto& b = kPade[degree];
-    const int m = 2 * degree + 3;
-    // With X = a / 2^s: U = X (b_m X^(m-1) + ... + b_1 I), V = b_(m-1) X^(m-1) + ... + b_0 I.
-    Multiply(a, a, a2_);
-    a2_ *= scale * scale;
-    odd_.setIdentity();
-    odd_ *= b[1];
-    even_.setIdentity();
-    even_ *= b[0];
-    power_ = a2_;
-    for (int k = 2; k < m; k += 2) {
-      odd_ += b[k + 1] * power_;
-      even_ += b[k] * power_;
-      if (k + 2 < m) {
-        Multiply(power_, a2_, u_);
-        power_ = u_;
-      }
-    }
-    Multiply(a, odd_, u_);
-    u_ *= scale;
-    // exp(X) ~ (V - U)^-1 (V + U), then squared s times.
-    result = even_ + u_;
-    even_ -= u_;
-    SolveInPlace(even_, result);
-    for (int i = 0; i < squarings; ++i) {
-      Multiply(result, result, u_);
-      result = u_;
-    }
-  }
-
- private:
-  M a2_, power_, odd_, even_, u_;
-};
-
 // The variational flow by the sixth-order Magnus integrator with three Gauss-Legendre nodes
 // (Blanes, Casas and Ros, BIT 40 (2000) 434-450) on the trajectory's own steps, which CVODES chose
 // to resolve the state's variation, and so the variation of A(t). Sixth order against the
@@ -134,7 +37,7 @@ template <class M>
 class MagnusFlow {
  public:
   MagnusFlow(const HybridModel& model, const Trajectory& trajectory, int dim)
-      : trajectory_(trajectory), active_(model), n_(model.num_states()), exponential_(dim) {
+      : trajectory_(trajectory), active_(model), n_(model.num_states()) {
     x_.resize(n_);
     jacobian_.resize(n_, n_);
     for (M* m : {&a1_, &a2_, &a3_, &alpha2_, &alpha3_, &c1_, &left_, &right_, &omega_, &product_,
@@ -166,7 +69,8 @@ class MagnusFlow {
     left_ = c1_ - 20 * a2_ - alpha3_;
     Commutator(left_, right_, work_);
     omega_ = a2_ + alpha3_ / 12 + work_ / 240;
-    exponential_.Compute(omega_, propagator_);
+    // Eigen's scaling and squaring with Pade approximants (Higham 2005).
+    propagator_ = omega_.exp();
     Multiply(propagator_, u, product_);
     u = product_;
   }
@@ -186,7 +90,6 @@ class MagnusFlow {
   const Trajectory& trajectory_;
   ActiveField active_;
   const int n_;
-  MatrixExponential<M> exponential_;
   Vector x_;
   Matrix jacobian_;
   M a1_, a2_, a3_, alpha2_, alpha3_, c1_, left_, right_, omega_, product_, propagator_, work_;
