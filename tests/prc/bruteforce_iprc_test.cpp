@@ -1,30 +1,25 @@
 // The brute-force iPRC against the closed forms, its determinism across threads, and its
 // agreement with the adjoint on the flagship model.
 
+#include "nsprc/prc/bruteforce_iprc.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 
 #include "models/registry.h"
 #include "nsprc/model/errors.h"
-#include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
 #include "prc/closed_forms.h"
+#include "prc/computed_cycle.h"
 
 namespace nsprc {
 namespace {
 
-struct OnCycle {
-  std::unique_ptr<HybridModel> model;
-  LimitCycle cycle;
-};
+using OnCycle = nsprc::testing::ComputedCycle;
 
-OnCycle CycleOf(const std::string& name) {
-  OnCycle s{MakeModel(name), {}};
-  s.cycle = FindLimitCycle(*s.model, s.model->InitialState());
-  EXPECT_TRUE(s.cycle.ok()) << s.cycle.message;
-  return s;
-}
+// The cycle only: the brute force needs no adjoint.
+OnCycle CycleOf(const std::string& name) { return nsprc::testing::ComputeCycle(name, 0); }
 
 BruteForceOptions Central(int phases, double eps) {
   BruteForceOptions o;
@@ -60,7 +55,8 @@ TEST(BruteForceIprc, SquareWallsMatchesTheClosedFormAwayFromEvents) {
     // A finite perturbation within a few eps of a landing or liftoff straddles it.
     bool near_event = false;
     for (const Event& e : s.cycle.trajectory.events) {
-      near_event |= std::abs(e.t - sample.t) < 1e-2 || std::abs(e.t - s.cycle.period - sample.t) < 1e-2;
+      near_event |=
+          std::abs(e.t - sample.t) < 1e-2 || std::abs(e.t - s.cycle.period - sample.t) < 1e-2;
     }
     if (near_event) continue;
     ++compared;

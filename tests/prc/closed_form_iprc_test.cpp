@@ -10,6 +10,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/prc/adjoint_iprc.h"
 #include "prc/closed_forms.h"
+#include "prc/computed_cycle.h"
 
 namespace nsprc {
 namespace {
@@ -20,27 +21,13 @@ using nsprc::testing::kPeriod;
 using nsprc::testing::SquareWallsIprc;
 using nsprc::testing::StuartLandauIprc;
 
-struct Computed {
-  std::unique_ptr<HybridModel> model;
-  LimitCycle cycle;
-  Iprc iprc;
-};
-
-Computed Compute(const std::string& name, int phases) {
-  Computed c;
-  c.model = MakeModel(name);
-  c.cycle = FindLimitCycle(*c.model, c.model->InitialState());
-  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
-  IprcOptions options;
-  options.phases = phases;
-  if (c.cycle.ok()) c.iprc = ComputeIprc(*c.model, c.cycle, options);
-  return c;
-}
+using Computed = nsprc::testing::ComputedCycle;
+using nsprc::testing::ComputeCycle;
 
 // --- Stuart-Landau: z = (-sin th - b cos th, cos th - b sin th) / (w - b), th = (w - b) t. ---
 
 TEST(ClosedFormIprc, StuartLandauMatchesAtEveryOutputPhase) {
-  const Computed c = Compute("stuart-landau", 250);
+  const Computed c = ComputeCycle("stuart-landau", 250);
   ASSERT_TRUE(c.cycle.ok());
   const double w = c.model->parameter("w"), b = c.model->parameter("b");
   ASSERT_GE(c.iprc.samples.size(), 250u);
@@ -62,7 +49,7 @@ TEST(ClosedFormIprc, SquareWallsClosedFormReproducesTheSpecificationSamples) {
 }
 
 TEST(ClosedFormIprc, SquareWallsMatchesEverywhereIncludingEventSides) {
-  const Computed c = Compute("square-walls", 250);
+  const Computed c = ComputeCycle("square-walls", 250);
   ASSERT_TRUE(c.cycle.ok());
   EXPECT_NEAR(c.cycle.period, kPeriod, 1e-6);
   const auto& events = c.cycle.trajectory.events;
@@ -88,13 +75,13 @@ TEST(ClosedFormIprc, SquareWallsMatchesEverywhereIncludingEventSides) {
     if (t >= kPeriod) t -= kPeriod;  // just after the liftoff at T is phase 0+
     t = std::max(t, 0.0);
     const Vector exact = SquareWallsIprc(t);
-    EXPECT_LT((s.z - exact).cwiseAbs().maxCoeff(), 1e-6) << "t = " << s.t << " z = "
-                                                          << s.z.transpose();
+    EXPECT_LT((s.z - exact).cwiseAbs().maxCoeff(), 1e-6)
+        << "t = " << s.t << " z = " << s.z.transpose();
   }
 }
 
 TEST(ClosedFormIprc, SquareWallsLiftoffJump) {
-  const Computed c = Compute("square-walls", 50);
+  const Computed c = ComputeCycle("square-walls", 50);
   ASSERT_TRUE(c.cycle.ok());
   // The last two samples: both sides of the liftoff from x = 1 at t = T (phase zero).
   const auto& samples = c.iprc.samples;
@@ -113,7 +100,7 @@ TEST(ClosedFormIprc, SquareWallsLiftoffJump) {
 class IprcInvariants : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(IprcInvariants, InitialValueIsTheNormalisedLeftEigenvectorAndZDotFIsOne) {
-  const Computed c = Compute(GetParam(), 60);
+  const Computed c = ComputeCycle(GetParam(), 60);
   ASSERT_TRUE(c.cycle.ok());
   const Vector& z0 = c.iprc.z0;
   // Left eigenvector for the multiplier 1: M^T z0 = z0 (to the monodromy's accuracy).

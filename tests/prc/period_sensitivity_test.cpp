@@ -1,6 +1,8 @@
 // Period sensitivities and the iSRC against exact answers and against each other: the adjoint
 // quadrature, the forward sweep, and finite differences of simulated cycles.
 
+#include "nsprc/prc/period_sensitivity.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,26 +11,16 @@
 #include "models/registry.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/prc/finite_difference_sensitivity.h"
-#include "nsprc/prc/period_sensitivity.h"
+#include "nsprc/prc/shape_agreement.h"
 #include "nsprc/prc/shape_response.h"
+#include "prc/computed_cycle.h"
 
 namespace nsprc {
 namespace {
 
-struct Computed {
-  std::unique_ptr<HybridModel> model;
-  LimitCycle cycle;
-  Iprc iprc;
-};
+using Computed = nsprc::testing::ComputedCycle;
 
-Computed Compute(const std::string& name) {
-  Computed c;
-  c.model = MakeModel(name);
-  c.cycle = FindLimitCycle(*c.model, c.model->InitialState());
-  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
-  if (c.cycle.ok()) c.iprc = ComputeIprc(*c.model, c.cycle);
-  return c;
-}
+Computed Compute(const std::string& name) { return nsprc::testing::ComputeCycle(name); }
 
 std::vector<int> AllParameters(const HybridModel& model) {
   std::vector<int> all(model.num_parameters());
@@ -41,8 +33,8 @@ TEST(PeriodSensitivity, StuartLandauIsExact) {
   ASSERT_TRUE(c.cycle.ok());
   const double w = c.model->parameter("w"), b = c.model->parameter("b");
   const PeriodSensitivities s = ComputePeriodSensitivities(
-      *c.model, c.cycle, c.iprc, {ParameterIndexOrThrow(*c.model, "w"),
-                                  ParameterIndexOrThrow(*c.model, "b")});
+      *c.model, c.cycle, c.iprc,
+      {ParameterIndexOrThrow(*c.model, "w"), ParameterIndexOrThrow(*c.model, "b")});
   // T = 2 pi / (w - b).
   const double exact = 2 * std::numbers::pi / ((w - b) * (w - b));
   EXPECT_NEAR(s.entries[0].dT_dp, -exact, 1e-8 * exact);
@@ -100,30 +92,15 @@ void ExpectShapeMatchesFiniteDifference(const Computed& c, const std::string& na
   SCOPED_TRACE(name);
   const int p = ParameterIndexOrThrow(*c.model, name);
   const ShapeResponse r = ComputeShapeResponse(*c.model, c.cycle, c.iprc, p);
-  std::vector<double> times;
-  std::vector<const ShapeSample*> compared;
-  for (const ShapeSample& s : r.samples) {
-    if (s.event >= 0) continue;
-    bool near_event = false;
-    for (const Event& e : c.cycle.trajectory.events) {
-      near_event |= std::abs(e.t - s.t) < window || std::abs(e.t - c.cycle.period - s.t) < window;
-    }
-    if (near_event) continue;
-    times.push_back(s.t);
-    compared.push_back(&s);
-  }
+  const std::vector<double> times = ShapeTimesAwayFromEvents(c.cycle, r, window);
   ASSERT_GT(times.size(), r.samples.size() / 2);
-  const FiniteDifferenceSensitivity fd =
-      FiniteDifferenceSensitivityOf(*c.model, c.cycle, p, times);
+  const FiniteDifferenceSensitivity fd = FiniteDifferenceSensitivityOf(*c.model, c.cycle, p, times);
   ASSERT_TRUE(fd.ok()) << fd.message;
-  const int n = c.model->num_states();
-  for (int i = 0; i < n; ++i) {
-    double max_abs = 0.0, max_diff = 0.0;
-    for (const ShapeSample& s : r.samples) max_abs = std::max(max_abs, std::abs(s.gamma1[i]));
-    for (size_t k = 0; k < times.size(); ++k) {
-      max_diff = std::max(max_diff, std::abs(compared[k]->gamma1[i] - fd.gamma1[k][i]));
-    }
-    EXPECT_LE(max_diff, tolerance * max_abs) << "state " << c.model->spec().states[i].name;
+  const ShapeAgreement agreement = CompareShapes(c.cycle, r, fd, window);
+  for (int i = 0; i < c.model->num_states(); ++i) {
+    const ShapeComponentAgreement& a = agreement.components[i];
+    EXPECT_LE(a.max_difference, tolerance * a.max_abs_gamma1)
+        << "state " << c.model->spec().states[i].name;
   }
 }
 

@@ -6,22 +6,15 @@
 #include <gtest/gtest.h>
 
 #include "models/registry.h"
+#include "prc/computed_cycle.h"
 
 namespace nsprc {
 namespace {
 
-struct ModelCycle {
-  std::unique_ptr<HybridModel> model;
-  LimitCycle cycle;
-};
+using ModelCycle = nsprc::testing::ComputedCycle;
 
-ModelCycle Cycle(const std::string& name) {
-  ModelCycle s;
-  s.model = MakeModel(name);
-  s.cycle = FindLimitCycle(*s.model, s.model->InitialState());
-  EXPECT_TRUE(s.cycle.ok()) << s.cycle.message;
-  return s;
-}
+// The cycle only: the analysis computes its own iPRC.
+ModelCycle Cycle(const std::string& name) { return nsprc::testing::ComputeCycle(name, 0); }
 
 TEST(SensitivityAnalysis, SortsTheTableByRelativeEffect) {
   const ModelCycle s = Cycle("square-walls");

@@ -6,6 +6,7 @@
 #include "models/registry.h"
 #include "models/sns_hip/sns_hip.h"
 #include "nsprc/prc/adjoint_iprc.h"
+#include "prc/computed_cycle.h"
 
 namespace nsprc {
 namespace {
@@ -13,64 +14,54 @@ namespace {
 class SnsHipIprc : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = MakeModel("sns-hip").release();
-    cycle_ = new LimitCycle(FindLimitCycle(*model_, model_->InitialState()));
-    if (cycle_->ok()) iprc_ = new Iprc(ComputeIprc(*model_, *cycle_));
+    c_ = new testing::ComputedCycle(testing::ComputeCycle("sns-hip"));
   }
-  static void TearDownTestSuite() {
-    delete iprc_;
-    delete cycle_;
-    delete model_;
-  }
-  static HybridModel* model_;
-  static LimitCycle* cycle_;
-  static Iprc* iprc_;
+  static void TearDownTestSuite() { delete c_; }
+  static testing::ComputedCycle* c_;
 };
-HybridModel* SnsHipIprc::model_ = nullptr;
-LimitCycle* SnsHipIprc::cycle_ = nullptr;
-Iprc* SnsHipIprc::iprc_ = nullptr;
+testing::ComputedCycle* SnsHipIprc::c_ = nullptr;
 
 TEST_F(SnsHipIprc, DiagnosticsMeetTheSpecification) {
-  ASSERT_TRUE(cycle_->ok()) << cycle_->message;
-  EXPECT_NEAR(cycle_->period, 540.956, 0.01);
-  EXPECT_LT(iprc_->max_normalization_error, 1e-6);
-  EXPECT_LT(iprc_->periodicity_error, 1e-6);
-  EXPECT_LT(cycle_->trivial_multiplier_error, 1e-6);
+  ASSERT_TRUE(c_->cycle.ok()) << c_->cycle.message;
+  EXPECT_NEAR(c_->cycle.period, 540.956, 0.01);
+  EXPECT_LT(c_->iprc.max_normalization_error, 1e-6);
+  EXPECT_LT(c_->iprc.periodicity_error, 1e-6);
+  EXPECT_LT(c_->cycle.trivial_multiplier_error, 1e-6);
 }
 
 TEST_F(SnsHipIprc, JumpsAtTheFlexionExtensionAndFrictionSurfaces) {
-  ASSERT_TRUE(cycle_->ok()) << cycle_->message;
-  const auto& samples = iprc_->samples;
+  ASSERT_TRUE(c_->cycle.ok()) << c_->cycle.message;
+  const auto& samples = c_->iprc.samples;
   int jumps[sns_hip::kNumSurfaces] = {};
   for (size_t i = 0; i + 1 < samples.size(); ++i) {
     const IprcSample& before = samples[i];
     const IprcSample& after = samples[i + 1];
     if (before.event < 0 || after.event != before.event) continue;
-    const Event& e = cycle_->trajectory.events[before.event];
+    const Event& e = c_->cycle.trajectory.events[before.event];
     if (e.kind != EventKind::kCrossing) continue;
     const double jump = std::abs(after.z[sns_hip::kTheta] - before.z[sns_hip::kTheta]);
     if (e.index == sns_hip::kFlexion || e.index == sns_hip::kExtension ||
         e.index == sns_hip::kFrictionSign) {
       // The field jumps across these: z_theta jumps by a visible amount (ms/rad).
-      EXPECT_GT(jump, 0.1) << model_->spec().surfaces[e.index].name << " at t = " << e.t;
+      EXPECT_GT(jump, 0.1) << c_->model->spec().surfaces[e.index].name << " at t = " << e.t;
       ++jumps[e.index];
     } else {
       // Kinks and the phase marker: continuous field, no jump.
       EXPECT_LT(jump, 1e-6 * std::abs(before.z[sns_hip::kTheta]) + 1e-9)
-          << model_->spec().surfaces[e.index].name << " at t = " << e.t;
+          << c_->model->spec().surfaces[e.index].name << " at t = " << e.t;
     }
     ++i;  // skip the after-side sample
   }
-  EXPECT_EQ(jumps[sns_hip::kFlexion], 2);       // on and off once per cycle
+  EXPECT_EQ(jumps[sns_hip::kFlexion], 2);  // on and off once per cycle
   EXPECT_EQ(jumps[sns_hip::kExtension], 2);
   EXPECT_EQ(jumps[sns_hip::kFrictionSign], 2);  // theta = 0 crossed both ways
 }
 
 TEST_F(SnsHipIprc, CurrentComponentIsZeroWhileSliding) {
-  ASSERT_TRUE(cycle_->ok()) << cycle_->message;
+  ASSERT_TRUE(c_->cycle.ok()) << c_->cycle.message;
   int sliding_samples = 0;
-  for (const IprcSample& s : iprc_->samples) {
-    for (const Segment& seg : cycle_->trajectory.segments) {
+  for (const IprcSample& s : c_->iprc.samples) {
+    for (const Segment& seg : c_->cycle.trajectory.segments) {
       if (!seg.discrete.AnySliding() || s.t <= seg.t_begin || s.t >= seg.t_end) continue;
       EXPECT_EQ(s.z[sns_hip::kI], 0.0) << "t = " << s.t;  // projected exactly
       ++sliding_samples;

@@ -95,14 +95,6 @@ class MagnusFlow {
   M a1_, a2_, a3_, alpha2_, alpha3_, c1_, left_, right_, omega_, product_, propagator_, work_;
 };
 
-// Events that end segment s (several at one instant).
-std::pair<size_t, size_t> EventsOf(const Trajectory& trajectory, size_t s) {
-  const auto& segments = trajectory.segments;
-  const size_t end =
-      s + 1 < segments.size() ? segments[s + 1].first_event : trajectory.events.size();
-  return {static_cast<size_t>(segments[s].first_event), end};
-}
-
 template <class M>
 Matrix MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim) {
   const int n = model.num_states();
@@ -113,7 +105,7 @@ Matrix MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, i
     for (int piece = segment.first_piece; piece < segment.end_piece; piece += kPiecesPerStep) {
       flow.Step(segment, piece, std::min(piece + kPiecesPerStep, segment.end_piece), u);
     }
-    const auto [first, end] = EventsOf(trajectory, s);
+    const auto [first, end] = trajectory.EventsEnding(s);
     for (size_t e = first; e < end; ++e) {
       u.topLeftCorner(n, n) = SaltationMatrix(trajectory.events[e]) * u.topLeftCorner(n, n);
     }
@@ -143,7 +135,7 @@ Matrix MonodromyByLinearFlow(const HybridModel& model, const Trajectory& traject
                         u)) {
       throw std::runtime_error("monodromy: " + flow.message());
     }
-    const auto [first, end] = EventsOf(trajectory, s);
+    const auto [first, end] = trajectory.EventsEnding(s);
     for (size_t e = first; e < end; ++e) u = SaltationMatrix(trajectory.events[e]) * u;
   }
   return u;

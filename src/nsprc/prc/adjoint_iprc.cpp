@@ -19,7 +19,8 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
   Eigen::EigenSolver<Matrix> eigen(cycle.monodromy.transpose());
   int best = 0;
   for (int i = 1; i < eigen.eigenvalues().size(); ++i) {
-    if (std::abs(eigen.eigenvalues()[i] - 1.0) < std::abs(eigen.eigenvalues()[best] - 1.0)) best = i;
+    if (std::abs(eigen.eigenvalues()[i] - 1.0) < std::abs(eigen.eigenvalues()[best] - 1.0))
+      best = i;
   }
   Vector z = eigen.eigenvectors().col(best).real();
   Vector f(z.size());
@@ -63,16 +64,12 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     result.max_normalization_error =
         std::max(result.max_normalization_error, std::abs(z.dot(f) - 1.0));
   };
-  auto events_of = [&](size_t s) {
-    const size_t end = s + 1 < tr.segments.size() ? tr.segments[s + 1].first_event : tr.events.size();
-    return std::pair<size_t, size_t>(tr.segments[s].first_event, end);
-  };
 
   Vector z = result.z0;  // z(T+) = z(0+) by periodicity
   for (size_t s = tr.segments.size(); s-- > 0;) {
     const Segment& seg = tr.segments[s];
     // Events at the end of this segment, latest first.
-    const auto [first, end] = events_of(s);
+    const auto [first, end] = tr.EventsEnding(s);
     for (size_t e = end; e-- > first;) {
       const Event& event = tr.events[e];
       add(event.t, z, static_cast<int>(e), event.field_after);

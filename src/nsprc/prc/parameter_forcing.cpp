@@ -50,7 +50,8 @@ Matrix ParameterForcing::EventImpulse(const Event& event) {
     model_.WallParameterGradient(event.index, d, event.x.data(), full_grad_.data());
   }
   // The integrator refuses grazing events, so n . F- is bounded away from zero here.
-  const Vector jump = (event.field_after - event.field_before) / event.normal.dot(event.field_before);
+  const Vector jump =
+      (event.field_after - event.field_before) / event.normal.dot(event.field_before);
   for (int c = 0; c < size(); ++c) impulse.col(c) = jump * full_grad_[parameters_[c]];
   return impulse;
 }

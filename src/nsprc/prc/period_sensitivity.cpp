@@ -20,8 +20,8 @@ int ParameterIndexOrThrow(const HybridModel& model, const std::string& name) {
   if (index >= 0) return index;
   std::string known;
   for (const auto& p : model.spec().parameters) known += (known.empty() ? "" : ", ") + p.name;
-  throw InputError("model " + model.name() + " has no parameter '" + name + "' (parameters: " +
-                   known + ")");
+  throw InputError("model " + model.name() + " has no parameter '" + name +
+                   "' (parameters: " + known + ")");
 }
 
 PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const LimitCycle& cycle,
@@ -58,8 +58,7 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
   y.topRows(n) = iprc.z0;  // z(T+) = z(0+)
   for (size_t s = tr.segments.size(); s-- > 0;) {
     const Segment& seg = tr.segments[s];
-    const size_t first = seg.first_event;
-    const size_t end = s + 1 < tr.segments.size() ? tr.segments[s + 1].first_event : tr.events.size();
+    const auto [first, end] = tr.EventsEnding(s);
     for (size_t e = end; e-- > first;) {
       const Event& event = tr.events[e];
       const Vector z_after = y.topRows(n);

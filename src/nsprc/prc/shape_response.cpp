@@ -80,8 +80,8 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
                                      raw.push_back({t, value, field, -1});
                                    });
     if (!ok) throw std::runtime_error("shape response sweep: " + flow.message());
-    const size_t end = s + 1 < tr.segments.size() ? tr.segments[s + 1].first_event : tr.events.size();
-    for (size_t e = seg.first_event; e < end; ++e) {
+    const auto [first, end] = tr.EventsEnding(s);
+    for (size_t e = first; e < end; ++e) {
       const Event& event = tr.events[e];
       raw.push_back({event.t, y, event.field_before, static_cast<int>(e)});
       Matrix jump = Matrix::Identity(n + 1, n + 1);

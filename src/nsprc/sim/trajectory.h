@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nsprc/model/discrete_state.h"
@@ -19,12 +20,12 @@ const char* ToString(EventKind kind);
 struct Event {
   double t = 0.0;
   EventKind kind = EventKind::kCrossing;
-  int index = -1;      // surface (crossing) or wall (landing, liftoff)
-  int direction = 0;   // crossing: the new side (+1: into g > 0); landing -1; liftoff +1
-  Vector x;            // state at the event (after projection onto the wall for a landing)
-  Vector field_before; // active field just before, in the old discrete state
-  Vector field_after;  // active field just after, in the new discrete state
-  Vector normal;       // gradient of the event function at x: grad g, grad c, or grad(n . F_free)
+  int index = -1;       // surface (crossing) or wall (landing, liftoff)
+  int direction = 0;    // crossing: the new side (+1: into g > 0); landing -1; liftoff +1
+  Vector x;             // state at the event (after projection onto the wall for a landing)
+  Vector field_before;  // active field just before, in the old discrete state
+  Vector field_after;   // active field just after, in the new discrete state
+  Vector normal;        // gradient of the event function at x: grad g, grad c, or grad(n . F_free)
   DiscreteState before, after;
 };
 
@@ -48,6 +49,12 @@ struct Trajectory {
   std::vector<Event> events;
   std::vector<Segment> segments;
   DenseOutput dense;
+
+  // [first, end) indices into `events` of the events that end segment s.
+  std::pair<size_t, size_t> EventsEnding(size_t s) const {
+    const size_t end = s + 1 < segments.size() ? segments[s + 1].first_event : events.size();
+    return {static_cast<size_t>(segments[s].first_event), end};
+  }
 };
 
 }  // namespace nsprc
