@@ -34,7 +34,7 @@ PlotSpec BruteForcePlot(const ModelSpec& spec, const BruteForceOptions& options)
                " phases, eps = " + FormatNumber(options.eps_rel) + " x mean |x_i| (" +
                (options.central ? "central" : "one-sided") + ")";
   plot.x_label = "t since phase zero [" + spec.time_unit + "]";
-  plot.panels = StatePanels(spec, "bruteforce.csv", "", "z", /*points=*/true);
+  plot.panels = StatePanels(spec, "bruteforce.csv", {.per_state = "z", .points = true});
   return plot;
 }
 

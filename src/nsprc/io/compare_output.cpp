@@ -40,8 +40,8 @@ PlotSpec ComparePlot(const ModelSpec& spec, const BruteForceOptions& options) {
   plot.title = spec.title + ": iPRC, adjoint (lines) and brute force at " +
                std::to_string(options.phases) + " phases (dots)";
   plot.x_label = "t since phase zero [" + spec.time_unit + "]";
-  plot.panels = StatePanels(spec, "iprc.csv", "", "z");
-  const std::vector<PlotPanel> dots = StatePanels(spec, "bruteforce.csv", "", "z", true);
+  plot.panels = StatePanels(spec, "iprc.csv", {.per_state = "z"});
+  const std::vector<PlotPanel> dots = StatePanels(spec, "bruteforce.csv", {.per_state = "z", .points = true});
   for (size_t p = 0; p < plot.panels.size(); ++p) {
     for (size_t i = 0; i < dots[p].series.size(); ++i) {
       PlotSeries dot = dots[p].series[i];

@@ -32,7 +32,7 @@ PlotSpec IprcPlot(const ModelSpec& spec) {
   PlotSpec plot;
   plot.title = spec.title + ": infinitesimal phase response curve (z . F = 1)";
   plot.x_label = "t since phase zero [" + spec.time_unit + "]";
-  plot.panels = StatePanels(spec, "iprc.csv", "", "z");
+  plot.panels = StatePanels(spec, "iprc.csv", {.per_state = "z"});
   return plot;
 }
 

@@ -7,23 +7,16 @@
 #include <sstream>
 
 #include "nsprc/io/output_folder.h"
+#include "nsprc/io/simulation_output.h"
 #include "nsprc/io/result_json.h"
 #include "nsprc/io/state_tables.h"
 #include "nsprc/io/summary_json.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-// "ms/mV", "1/A", "(rad/s)/A"; a dimensionless denominator ("1") drops out.
-std::string PerUnit(const std::string& numerator, const std::string& denominator) {
-  if (denominator == "1") return numerator;
-  const auto compound = [](const std::string& u) {
-    return u.find_first_of("/ *") != std::string::npos ? "(" + u + ")" : u;
-  };
-  return compound(numerator) + "/" + compound(denominator);
-}
 
 double RelativeDifference(double value, double reference) {
   if (reference != 0.0) return std::abs(value - reference) / std::abs(reference);
@@ -137,37 +130,6 @@ Json SensitivitySummary(const HybridModel& model, const CycleOptions& cycle_opti
   return summary;
 }
 
-// gamma_1 per state in display units (theta in deg per unit of p), in the model's panels.
-std::vector<PlotPanel> ShapePanels(const ModelSpec& spec, int parameter, const std::string& file) {
-  std::vector<std::vector<std::string>> layout = spec.plot_panels;
-  if (layout.empty()) {
-    for (const auto& s : spec.states) layout.push_back({s.name});
-  }
-  const std::string& parameter_unit = spec.parameters[parameter].unit;
-  std::vector<PlotPanel> panels;
-  for (const auto& names : layout) {
-    PlotPanel panel;
-    for (const auto& name : names) {
-      const int k = spec.StateIndex(name);
-      const StateInfo& s = spec.states[k];
-      const std::string state_unit = s.display_unit.empty() ? s.unit : s.display_unit;
-      const std::string label = EnhancedTextLiteral(name);
-      panel.y_label += (panel.y_label.empty() ? "" : ", ") + label;
-      PlotSeries series;
-      series.file = file;
-      series.y_column = k + 2;
-      series.scale = s.display_scale;  // a state change per unit of p: shown like the state
-      series.title = label;
-      panel.series.push_back(series);
-      if (&name == &names.back()) {
-        panel.y_label += " [" + EnhancedTextLiteral(PerUnit(state_unit, parameter_unit)) + "]";
-      }
-    }
-    panels.push_back(std::move(panel));
-  }
-  return panels;
-}
-
 PlotSpec ShapePlot(const ModelSpec& spec, int parameter, double dT_dp, const std::string& file) {
   const std::string name = EnhancedTextLiteral(spec.parameters[parameter].name);
   std::ostringstream title;
@@ -179,7 +141,8 @@ PlotSpec ShapePlot(const ModelSpec& spec, int parameter, double dT_dp, const std
   PlotSpec plot;
   plot.title = title.str();
   plot.x_label = "t since phase zero [" + spec.time_unit + "] (time rescaled to the period)";
-  plot.panels = ShapePanels(spec, parameter, file);
+  // gamma_1 per state in display units (theta in deg per unit of p), in the model's panels.
+  plot.panels = StatePanels(spec, file, {.per_unit = spec.parameters[parameter].unit});
   return plot;
 }
 

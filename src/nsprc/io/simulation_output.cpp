@@ -6,6 +6,7 @@
 #include "nsprc/io/result_json.h"
 #include "nsprc/io/state_tables.h"
 #include "nsprc/io/summary_json.h"
+#include "nsprc/model/format.h"
 #include "nsprc/sim/rhythm.h"
 
 namespace nsprc {
@@ -30,22 +31,15 @@ Json RhythmJson(const ModelSpec& spec, const RhythmSummary& rhythm) {
   return out;
 }
 
-// "ms/mV"; "ms/(rad/s)"; a dimensionless factor ("1") drops out.
-std::string PerUnit(const std::string& numerator, const std::string& denominator) {
-  if (denominator == "1") return numerator;
-  const bool compound = denominator.find_first_of("/ *") != std::string::npos;
-  return numerator + "/" + (compound ? "(" + denominator + ")" : denominator);
-}
-
 }  // namespace
 
 std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
-                                   const std::string& suffix, const std::string& per_state,
-                                   bool points) {
+                                   const StatePanelStyle& style) {
   std::vector<std::vector<std::string>> layout = spec.plot_panels;
   if (layout.empty()) {
     for (const auto& s : spec.states) layout.push_back({s.name});
   }
+  const bool per_state = !style.per_state.empty();
   std::vector<PlotPanel> panels;
   for (const auto& names : layout) {
     PlotPanel panel;
@@ -53,12 +47,13 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       const int k = spec.StateIndex(name);
       const StateInfo& s = spec.states[k];
       const std::string state_unit = s.display_unit.empty() ? s.unit : s.display_unit;
-      const std::string unit = per_state.empty() ? state_unit : PerUnit(spec.time_unit, state_unit);
+      std::string unit = state_unit;
+      if (per_state) unit = PerUnit(spec.time_unit, state_unit);
+      if (!style.per_unit.empty()) unit = EnhancedTextLiteral(PerUnit(state_unit, style.per_unit));
       // gnuplot's enhanced text: "z_{theta}" draws theta as z's subscript ("z_theta" would
       // subscript only the t).
       const std::string shown = EnhancedTextLiteral(name);
-      const std::string label =
-          (per_state.empty() ? shown : per_state + "_{" + shown + "}") + suffix;
+      const std::string label = per_state ? style.per_state + "_{" + shown + "}" : shown;
       if (!panel.y_label.empty()) panel.y_label += ", ";
       panel.y_label += label;
       PlotSeries series;
@@ -66,9 +61,9 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       series.x_column = 1;
       series.y_column = k + 2;
       // A time per state unit is shown per display unit: ms/deg = (ms/rad) / (deg/rad).
-      series.scale = per_state.empty() ? s.display_scale : 1.0 / s.display_scale;
+      series.scale = per_state ? 1.0 / s.display_scale : s.display_scale;
       series.title = label;
-      series.points = points;
+      series.points = style.points;
       panel.series.push_back(series);
       if (&name == &names.back()) panel.y_label += " [" + unit + "]";
     }

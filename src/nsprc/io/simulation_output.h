@@ -22,12 +22,20 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
                                        const SimulationResult& result,
                                        const Provenance& provenance);
 
-// The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs). With
-// `per_state` (e.g. "z"), the columns are a time per unit of each state, such as an iPRC: drawn
-// per display unit and labelled z_theta [ms/deg] (as "z_{theta}", gnuplot's subscript). With
-// `points`, each series is drawn as dots (a curve known only at sampled phases).
+// What the columns of a t,<states> CSV hold, for StatePanels.
+struct StatePanelStyle {
+  // e.g. "z": a time per unit of each state, such as an iPRC, drawn per display unit and labelled
+  // z_theta [ms/deg] (as "z_{theta}", gnuplot's subscript).
+  std::string per_state;
+  // e.g. a parameter's unit: a change of each state per unit of it, such as an iSRC, drawn like
+  // the state and labelled theta [deg/uS].
+  std::string per_unit;
+  bool points = false;  // dots instead of lines (a curve known only at sampled phases)
+};
+
+// The plot panels of a model for a CSV laid out as t,<states> (shared by later outputs): the
+// states themselves unless `style` says otherwise.
 std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& file,
-                                   const std::string& suffix = "",
-                                   const std::string& per_state = "", bool points = false);
+                                   const StatePanelStyle& style = {});
 
 }  // namespace nsprc

@@ -13,4 +13,12 @@ std::string FormatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string PerUnit(const std::string& numerator, const std::string& denominator) {
+  if (denominator == "1") return numerator;
+  const auto compound = [](const std::string& u) {
+    return u.find_first_of("/ *") != std::string::npos ? "(" + u + ")" : u;
+  };
+  return compound(numerator) + "/" + compound(denominator);
+}
+
 }  // namespace nsprc

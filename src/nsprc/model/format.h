@@ -9,4 +9,8 @@ namespace nsprc {
 // as 0.000000).
 std::string FormatNumber(double value);
 
+// A unit per another: "ms/mV", "ms/(rad/s)", "(rad/s)/A"; a dimensionless denominator ("1") drops
+// out.
+std::string PerUnit(const std::string& numerator, const std::string& denominator);
+
 }  // namespace nsprc
