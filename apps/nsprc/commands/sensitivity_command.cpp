@@ -144,11 +144,9 @@ void PrintShapes(const HybridModel& model, const SensitivityAnalysis& analysis) 
     if (!shape.step.ok()) continue;
     const ShapeResponse& r = shape.response;
     std::cout << "  iSRC of " << spec.parameters[shape.parameter].name << ": ";
-    if (const PeriodSensitivity* period = analysis.PeriodOf(shape.parameter)) {
-      const double diff = period->dT_dp != 0.0
-                              ? std::abs(r.dT_dp - period->dT_dp) / std::abs(period->dT_dp)
-                              : std::abs(r.dT_dp);
-      std::cout << "forward dT/dp within " << Significant(diff, 2) << " of the adjoint's, ";
+    if (analysis.PeriodOf(shape.parameter) != nullptr) {
+      std::cout << "forward dT/dp within " << Significant(shape.forward_relative_difference, 2)
+                << " of the adjoint's, ";
     }
     std::cout << "periodicity error " << Significant(r.periodicity_error, 2) << "\n";
     const ParameterCheck* check = analysis.CheckOf(shape.parameter);

@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -17,11 +16,6 @@ namespace nsprc {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-double RelativeDifference(double value, double reference) {
-  if (reference != 0.0) return std::abs(value - reference) / std::abs(reference);
-  return value == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
-}
 
 std::string Cell(double value) { return FormatNumber(value); }
 
@@ -55,9 +49,7 @@ Json ShapeJson(const ModelSpec& spec, const ShapeResult& shape, const PeriodSens
   out["samples"] = r.samples.size();
   out["gamma1_at_phase_zero"] = StateObject(spec, r.samples.front().gamma1);
   out["forward_dT_dp"] = r.dT_dp;
-  if (period != nullptr) {
-    out["forward_relative_difference"] = RelativeDifference(r.dT_dp, period->dT_dp);
-  }
+  if (period != nullptr) out["forward_relative_difference"] = shape.forward_relative_difference;
   out["diagnostics"] = {{"periodicity_error", r.periodicity_error},
                         {"phase_condition_error", r.phase_condition_error}};
   out["counts"] = CountsJson(r.counters);

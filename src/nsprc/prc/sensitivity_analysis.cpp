@@ -150,6 +150,9 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
     shape.step = RunStep("iSRC of " + model.spec().parameters[p].name, [&] {
       shape.response = ComputeShapeResponse(model, cycle, analysis.iprc, p, request.options);
     });
+    if (const PeriodSensitivity* period = analysis.PeriodOf(p); shape.step.ok() && period) {
+      shape.forward_relative_difference = RelativeDifference(shape.response.dT_dp, period->dT_dp);
+    }
     analysis.shapes.push_back(std::move(shape));
   }
 

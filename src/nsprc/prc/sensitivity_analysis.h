@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct ShapeResult {
   int parameter = -1;
   StepStatus step;
   ShapeResponse response;  // when step.ok()
+  // |forward dT/dp - adjoint dT/dp| / |adjoint dT/dp| (NaN without both)
+  double forward_relative_difference = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ParameterCheck {
