@@ -9,7 +9,7 @@ namespace nsprc {
 
 const std::vector<BuiltinModel>& BuiltinModels() {
   static const std::vector<BuiltinModel> models = {
-      {"sns-hip", "SNS half-center CPG driving a DC hip motor (seed paper)", &MakeSnsHip},
+      {"sns-hip", "SNS half-center CPG driving a DC hip motor (Fitzpatrick et al.)", &MakeSnsHip},
       {"stuart-landau", "Stuart-Landau oscillator, closed-form iPRC", &MakeStuartLandau},
       {"square-walls", "Rotating field in a square with four hard walls (Wang et al.)",
        &MakeSquareWalls},

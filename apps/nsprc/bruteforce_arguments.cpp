@@ -18,7 +18,7 @@ void BruteForceArguments::AddTo(CLI::App& command) {
   command.add_option("--settle", settle, "At most this many periods for the phase shift to settle")
       ->capture_default_str();
   command.add_flag("--central", central,
-                   "Central differences (default: one-sided, +eps, as in the seed paper)");
+                   "Central differences (default: one-sided, +eps, as in Fitzpatrick et al.)");
   command.add_option("--threads", threads, "Worker threads (0: every hardware thread)")
       ->capture_default_str();
 }

@@ -124,7 +124,7 @@ ModelSpec Equations::Spec() {
       {"dEfb", -100.0, "mV", "feedback reversal potential"},
   };
   s.choices = {{"friction", {"theta", "omega"}, kFrictionTheta,
-                "sign of the friction torque: sign(theta) (as printed in the seed) or "
+                "sign of the friction torque: sign(theta) (as printed in Fitzpatrick et al.) or "
                 "sign(omega) (Coulomb friction)"}};
   s.surfaces = {
       {"theta = theta_flx", SurfaceKind::kJump, "feedback onto neuron 1 on/off"},

@@ -6,7 +6,7 @@
 
 namespace nsprc {
 
-// The seed paper's hip joint: half-center CPG of two persistent-sodium neurons driving a DC motor
+// Fitzpatrick et al.'s hip joint: half-center CPG of two persistent-sodium neurons driving a DC motor
 // with a current limit, with hip-angle feedback. See models/sns_hip/README.md.
 std::unique_ptr<HybridModel> MakeSnsHip();
 

@@ -59,7 +59,7 @@ int RunBench(const BenchArguments& args, const Provenance& provenance) {
   BenchReport report;
   report.hardware_threads = static_cast<int>(std::thread::hardware_concurrency());
   report.runs = kRuns;
-  report.bruteforce_options.phases = args.phases;  // the rest: the seed's one-sided defaults
+  report.bruteforce_options.phases = args.phases;  // the rest: Fitzpatrick et al.'s one-sided defaults
   const std::string dir = args.out.empty() ? DefaultOutputDir(model->name()) : args.out;
 
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
@@ -122,7 +122,7 @@ Command AddBenchCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "bench",
       "Time, on this machine: one period, the analytical iPRC end to end and the brute-force "
-      "iPRC (the seed's settings); writes bench.json");
+      "iPRC (Fitzpatrick et al.'s settings); writes bench.json");
   auto args = std::make_shared<BenchArguments>();
   command->add_option("model", args->model, "Model name")->capture_default_str();
   command->add_option("--phases", args->phases, "Phases of both iPRCs (fewer: a quicker run)")

@@ -111,7 +111,7 @@ Command AddCompareCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "compare",
       "Adjoint and brute-force iPRCs on the same phases: agreement per state, the time of each "
-      "method, and the seed's Fig. 2 (adjoint lines, brute-force dots)");
+      "method, and Fitzpatrick et al.'s Fig. 2 (adjoint lines, brute-force dots)");
   auto args = std::make_shared<CompareArguments>();
   args->bruteforce.AddTo(*command);
   args->event_window_option = command->add_option("--event-window", args->event_window,

@@ -33,7 +33,7 @@ Json AgreementJson(const ModelSpec& spec, const IprcAgreement& agreement) {
           {"components", components}};
 }
 
-// The seed's Fig. 2: per panel, the adjoint iPRC as coloured lines and the brute force as black
+// Fitzpatrick et al.'s Fig. 2: per panel, the adjoint iPRC as coloured lines and the brute force as black
 // dots over them (dots of the line's colour would vanish into it); one key entry for the dots.
 PlotSpec ComparePlot(const ModelSpec& spec, const BruteForceOptions& options) {
   PlotSpec plot;

@@ -167,7 +167,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
         minus[i] -= result.eps[i];
         const bool plus_ok = InsideWalls(model, plus, contact);
         const bool minus_ok = InsideWalls(model, minus, contact);
-        // One-sided forward as in the seed; inward only where a wall forbids the other side.
+        // One-sided forward as in Fitzpatrick et al.; inward only where a wall forbids the other side.
         int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
         if ((!plus_ok && !minus_ok) || reference.failed) continue;
         sample.side[i] = side;

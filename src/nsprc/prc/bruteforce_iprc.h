@@ -8,14 +8,14 @@
 
 namespace nsprc {
 
-// The direct (brute-force) iPRC, for validation as in the seed paper (section 2.4): at each of N
+// The direct (brute-force) iPRC, for validation as in Fitzpatrick et al. (section 2.4): at each of N
 // equally spaced phases, perturb each state component, integrate until the asymptotic phase shift
 // has settled, and divide the shift (advance positive, in time units) by the perturbation.
 struct BruteForceOptions {
   int phases = 250;
   double eps_rel = 1e-2;   // eps_i = eps_rel * mean over one period of |x_i|
   int settle_periods = 10; // at most this many returns to the section after the perturbation
-  bool central = false;    // central differences (the seed's are one-sided, +eps)
+  bool central = false;    // central differences (Fitzpatrick et al.'s are one-sided, +eps)
   int threads = 0;         // 0: every hardware thread
   SimulationOptions simulation;  // recording is ignored: only events are kept
 

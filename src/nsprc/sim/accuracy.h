@@ -5,7 +5,7 @@ namespace nsprc {
 // The one accuracy knob. Every derived tolerance (event location, grazing, Newton, perturbation
 // sizes) is computed from it here, so there is no tolerance soup elsewhere.
 struct Accuracy {
-  double rtol = 1e-10;  // CVODE relative tolerance (the seed paper's)
+  double rtol = 1e-10;  // CVODE relative tolerance (Fitzpatrick et al.'s)
   double atol = 1e-10;  // CVODE absolute tolerance, for every state
 
   // Throws InputError naming the bad field: both must be finite, positive and below 1.
