@@ -11,7 +11,7 @@ namespace nsprc {
 namespace {
 
 void BM_SnsHipIprcEndToEnd(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   for (auto _ : state) {
     const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
     if (!cycle.ok()) state.SkipWithError(cycle.message.c_str());
@@ -24,7 +24,7 @@ BENCHMARK(BM_SnsHipIprcEndToEnd)->Unit(benchmark::kMillisecond);
 // The parts: the cycle (transient, Newton shooting, monodromy, multipliers), then on a cycle found
 // once, the monodromy alone (a Magnus sweep along the stored period) and the adjoint sweep.
 void BM_SnsHipLimitCycle(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   for (auto _ : state) {
     const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
     if (!cycle.ok()) state.SkipWithError(cycle.message.c_str());
@@ -34,7 +34,7 @@ void BM_SnsHipLimitCycle(benchmark::State& state) {
 BENCHMARK(BM_SnsHipLimitCycle)->Unit(benchmark::kMillisecond);
 
 void BM_SnsHipMonodromy(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   for (auto _ : state) {
     const Matrix m = Monodromy(*model, cycle.trajectory);
@@ -45,7 +45,7 @@ void BM_SnsHipMonodromy(benchmark::State& state) {
 BENCHMARK(BM_SnsHipMonodromy)->Unit(benchmark::kMillisecond);
 
 void BM_SnsHipAdjointSweep(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   for (auto _ : state) {
     const Iprc iprc = ComputeIprc(*model, cycle);

@@ -29,7 +29,7 @@ const OnCycle& SnsHipOnCycle(const HybridModel& model) {
 }
 
 void BM_SnsHipOnePeriod(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const OnCycle& c = SnsHipOnCycle(*model);
   SimulationOptions options;
   options.recording = state.range(0) ? Recording::kFull : Recording::kEvents;
@@ -49,7 +49,7 @@ void BM_SnsHipOnePeriod(benchmark::State& state) {
 BENCHMARK(BM_SnsHipOnePeriod)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_SnsHipJacobian(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const Vector x = SnsHipOnCycle(*model).x0;
   const DiscreteState d = model->DiscreteAt(x);
   Matrix jac(model->num_states(), model->num_states());
@@ -61,7 +61,7 @@ void BM_SnsHipJacobian(benchmark::State& state) {
 BENCHMARK(BM_SnsHipJacobian);
 
 void BM_SnsHipField(benchmark::State& state) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const Vector x = SnsHipOnCycle(*model).x0;
   const DiscreteState d = model->DiscreteAt(x);
   Vector f(model->num_states());

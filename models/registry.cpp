@@ -17,7 +17,7 @@ const std::vector<BuiltinModel>& BuiltinModels() {
   return models;
 }
 
-std::unique_ptr<HybridModel> MakeModel(std::string_view name) {
+std::unique_ptr<HybridModel> MakeBuiltinModel(std::string_view name) {
   std::string known;
   for (const auto& m : BuiltinModels()) {
     if (m.name == name) return m.make();

@@ -17,6 +17,6 @@ struct BuiltinModel {
 
 const std::vector<BuiltinModel>& BuiltinModels();
 // Throws InputError naming the unknown model and listing the known ones.
-std::unique_ptr<HybridModel> MakeModel(std::string_view name);
+std::unique_ptr<HybridModel> MakeBuiltinModel(std::string_view name);
 
 }  // namespace nsprc

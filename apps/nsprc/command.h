@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <vector>
 
 #include "nsprc/io/provenance.h"
 
@@ -16,18 +17,14 @@ struct Command {
 
 Command AddModelsCommand(CLI::App& app);
 Command AddParamsCommand(CLI::App& app);
-Command AddSimulateCommand(CLI::App& app);
-Command AddCycleCommand(CLI::App& app);
-Command AddIprcCommand(CLI::App& app);
-Command AddBruteForceCommand(CLI::App& app);
-Command AddCompareCommand(CLI::App& app);
-Command AddBenchCommand(CLI::App& app);
-Command AddSensitivityCommand(CLI::App& app);
-Command AddSweepCommand(CLI::App& app);
+Command AddRerunCommand(CLI::App& app);
+// One subcommand per analysis of the api's list.
+std::vector<Command> AddAnalysisCommands(CLI::App& app);
 
-// Exit codes shared by all commands.
+// Exit codes shared by all commands (the README and --help list them).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNumericalFailure = 1;  // ran, but the result has a failure status
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternalError = 3;  // a bug
 
 }  // namespace nsprc::cli

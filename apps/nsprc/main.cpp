@@ -4,20 +4,23 @@
 
 #include "command.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/option_fields.h"
 #include "nsprc/version.h"
 
 int main(int argc, char** argv) {
   using namespace nsprc;
+  SetOptionNaming(OptionNaming::kCommandLine);  // messages name options as typed: --phases
   CLI::App app{
       "nsprc: infinitesimal phase response curves of non-smooth oscillators (switching surfaces, "
       "hard walls with sliding), by the adjoint method with jump conditions."};
+  app.footer(
+      "Exit codes: 0 ok; 1 a numerical failure (no stable cycle, grazing, chattering, ...: what "
+      "was computed is written, with its status); 2 bad input; 3 an internal error (a bug).");
   app.set_version_flag("--version", std::string("nsprc ") + kVersion);
   app.require_subcommand(1);
-  const std::vector<cli::Command> commands = {
-      cli::AddModelsCommand(app), cli::AddParamsCommand(app), cli::AddSimulateCommand(app),
-      cli::AddCycleCommand(app), cli::AddIprcCommand(app), cli::AddBruteForceCommand(app),
-      cli::AddCompareCommand(app), cli::AddBenchCommand(app),
-      cli::AddSensitivityCommand(app), cli::AddSweepCommand(app)};
+  std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app)};
+  for (auto& command : cli::AddAnalysisCommands(app)) commands.push_back(std::move(command));
+  commands.push_back(cli::AddRerunCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,8 +35,9 @@ int main(int argc, char** argv) {
       std::cerr << "nsprc: error: " << e.what() << "\n";
       return cli::kExitBadInput;
     } catch (const std::exception& e) {
-      std::cerr << "nsprc: internal error: " << e.what() << "\n";
-      return cli::kExitNumericalFailure;
+      std::cerr << "nsprc: internal error (a bug: please report it with the command line): "
+                << e.what() << "\n";
+      return cli::kExitInternalError;
     }
   }
   return cli::kExitBadInput;

@@ -1,41 +1,31 @@
 #include "model_arguments.h"
 
-#include "models/registry.h"
-#include "nsprc/io/parameter_file.h"
-#include "nsprc/model/errors.h"
-
 namespace nsprc::cli {
 
-void ModelArguments::AddTo(CLI::App& command) {
+void ModelArguments::AddTo(CLI::App& command, const char* default_model) {
   std::string names;
-  for (const auto& m : BuiltinModels()) names += (names.empty() ? "" : ", ") + m.name;
-  command.add_option("model", model, "Model name (" + names + ")")->required();
+  for (const auto& m : CatalogueModels()) names += (names.empty() ? "" : ", ") + m.name;
+  auto* option = command.add_option("model", model, "Model name (" + names + ")");
+  if (default_model != nullptr) {
+    model = default_model;
+    option->capture_default_str();
+  } else {
+    option->required();
+  }
   command.add_option("--params", params_file,
                      "JSON file of parameter values, e.g. {\"gfb\": 0.2, \"friction\": \"omega\"}");
   command.add_option("--set", sets, "Set a parameter or choice, e.g. --set gfb=0.2 (repeatable)")
       ->type_name("NAME=VALUE");
 }
 
-std::unique_ptr<HybridModel> ModelArguments::Build() const {
-  auto instance = MakeModel(model);
-  if (!params_file.empty()) ApplyParameterFile(*instance, params_file);
-  for (const auto& assignment : sets) {
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--set expects NAME=VALUE, got '" + assignment + "'");
-    }
-    instance->SetFromText(assignment.substr(0, eq), assignment.substr(eq + 1));
-  }
-  return instance;
+ModelRequest ModelArguments::Request() const {
+  ModelRequest request{model, params_file, {}};
+  for (const auto& text : sets) request.settings.push_back(ParseSetting(text, "--set"));
+  return request;
 }
 
-void AccuracyArguments::AddTo(CLI::App& command) {
-  command.add_option("--rtol", accuracy.rtol, "Relative tolerance of the integrator")
-      ->capture_default_str();
-  command.add_option("--atol", accuracy.atol, "Absolute tolerance of the integrator")
-      ->capture_default_str();
+std::string OutputDir(const std::string& out, const std::string& model_name) {
+  return out.empty() ? "nsprc-out/" + model_name : out;
 }
-
-std::string DefaultOutputDir(const std::string& model) { return "nsprc-out/" + model; }
 
 }  // namespace nsprc::cli

@@ -1,12 +1,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "nsprc/model/hybrid_model.h"
-#include "nsprc/sim/accuracy.h"
+#include "nsprc/api/model_catalogue.h"
 
 namespace nsprc::cli {
 
@@ -17,16 +15,12 @@ struct ModelArguments {
   std::string params_file;
   std::vector<std::string> sets;
 
-  void AddTo(CLI::App& command);
-  std::unique_ptr<HybridModel> Build() const;  // throws InputError
+  // `default_model` makes MODEL optional.
+  void AddTo(CLI::App& command, const char* default_model = nullptr);
+  ModelRequest Request() const;  // throws InputError for a malformed --set
 };
 
-// --rtol, --atol with the library defaults.
-struct AccuracyArguments {
-  Accuracy accuracy;
-  void AddTo(CLI::App& command);
-};
-
-std::string DefaultOutputDir(const std::string& model);
+// --out DIR, else nsprc-out/MODEL.
+std::string OutputDir(const std::string& out, const std::string& model_name);
 
 }  // namespace nsprc::cli

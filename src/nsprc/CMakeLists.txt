@@ -5,7 +5,8 @@ add_library(nsprc_model
   model/hybrid_model.cpp
   model/model_spec.cpp
   model/active_field.cpp
-  model/format.cpp)
+  model/format.cpp
+  model/option_fields.cpp)
 target_include_directories(nsprc_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
@@ -56,6 +57,7 @@ add_library(nsprc_io
   io/output_folder.cpp
   io/parameter_file.cpp
   io/provenance.cpp
+  io/run_summary.cpp
   io/result_json.cpp
   io/sensitivity_output.cpp
   io/simulation_output.cpp
@@ -68,3 +70,21 @@ foreach(layer model sim orbit prc io)
   set_target_properties(nsprc_${layer} PROPERTIES EXPORT_NAME ${layer})
   add_library(nsprc::${layer} ALIAS nsprc_${layer})
 endforeach()
+
+# The api layer: one call per analysis, returning a run record; the model catalogue.
+add_library(nsprc_api
+  api/bench_run.cpp
+  api/bruteforce_run.cpp
+  api/compare_run.cpp
+  api/cycle_run.cpp
+  api/iprc_run.cpp
+  api/model_catalogue.cpp
+  api/report_text.cpp
+  api/rerun.cpp
+  api/run_steps.cpp
+  api/sensitivity_run.cpp
+  api/simulate_run.cpp
+  api/sweep_run.cpp)
+target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models)
+set_target_properties(nsprc_api PROPERTIES EXPORT_NAME api)
+add_library(nsprc::api ALIAS nsprc_api)

@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 
 class ParameterFileTest : public ::testing::Test {
  protected:
-  ParameterFileTest() : model_(MakeModel("sns-hip")) {
+  ParameterFileTest() : model_(MakeBuiltinModel("sns-hip")) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::path(::testing::TempDir()) /
            ("nsprc_parameter_file_" + std::string(info->name()) + "_" + std::to_string(getpid()));

@@ -25,19 +25,19 @@ std::string ReadText(const std::filesystem::path& path) {
 }
 
 TEST(SensitivityOutputTest, UnitOfDtDp) {
-  const auto hip = MakeModel("sns-hip");
+  const auto hip = MakeBuiltinModel("sns-hip");
   const ModelSpec& spec = hip->spec();
   EXPECT_EQ(PeriodSensitivityUnit(spec, spec.ParameterIndex("I_max")), "ms/A");
   EXPECT_EQ(PeriodSensitivityUnit(spec, spec.ParameterIndex("Kv")), "ms/(V/(rad/s))");
   EXPECT_EQ(PeriodSensitivityUnit(spec, spec.ParameterIndex("J")), "ms/(kg m^2)");
   EXPECT_EQ(ShapeResponseFileStem(spec, spec.ParameterIndex("I_max")), "isrc_I_max");
   // Dimensionless time and parameter: a bare ratio.
-  EXPECT_EQ(PeriodSensitivityUnit(MakeModel("square-walls")->spec(), 0), "1");
+  EXPECT_EQ(PeriodSensitivityUnit(MakeBuiltinModel("square-walls")->spec(), 0), "1");
 }
 
 // b + h = w stops the rotation, so the check of b fails (see sensitivity_analysis_test.cpp).
 TEST(SensitivityOutputTest, AFailedCheckIsRecordedAndTheRestWritten) {
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   model->SetParameter("b", 1.5);
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_TRUE(cycle.ok()) << cycle.message;

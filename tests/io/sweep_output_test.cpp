@@ -63,7 +63,7 @@ TEST(SweepOutput, WritesAsItRunsAndCompletesAtTheEnd) {
   std::ofstream(dir / "iprc" / "point_0099.csv") << "from an earlier sweep\n";
   std::ofstream(dir / "iprc" / "notes.txt") << "the user's\n";
 
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   SweepOptions options;
   options.axes = {ParseSweepAxis("w=1.5:2:2")};
   SweepWriter writer(dir, *model, options, Provenance{});

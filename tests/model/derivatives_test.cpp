@@ -182,7 +182,7 @@ Vector MakeVector(std::initializer_list<double> values) {
 }
 
 TEST(DerivativesTest, SnsHipInEveryBranch) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   // The initial state; one flexed with U2 saturated; one extended with U1 inhibited.
   const std::vector<Vector> states = {
       model->InitialState(),
@@ -210,7 +210,7 @@ TEST(DerivativesTest, SnsHipInEveryBranch) {
 
 TEST(DerivativesTest, SnsHipAwayFromDefaultParameters) {
   // Parameters changed by orders of magnitude, so no term hides behind a large default.
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   model->SetParameter("L", 0.05);
   model->SetParameter("S", 0.3);
   model->SetParameter("I_app", 1.5);
@@ -221,7 +221,7 @@ TEST(DerivativesTest, SnsHipAwayFromDefaultParameters) {
 }
 
 TEST(DerivativesTest, StuartLandau) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   const std::vector<Vector> states = {model->InitialState(), MakeVector({1.3, -0.7}),
                                       MakeVector({-2.0, 3.5})};
   for (const Vector& x : states) {
@@ -233,7 +233,7 @@ TEST(DerivativesTest, StuartLandau) {
 }
 
 TEST(DerivativesTest, SquareWalls) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const std::vector<Vector> states = {model->InitialState(), MakeVector({0.3, -0.8}),
                                       MakeVector({-1.0, 1.0})};
   for (const Vector& x : states) {
@@ -252,7 +252,7 @@ TEST(DerivativesTest, SquareWalls) {
 class SquareWallsSlidingTest : public ::testing::Test {
  protected:
   SquareWallsSlidingTest()
-      : model_(MakeModel("square-walls")), field_(*model_), x_(MakeVector({1.0, 0.1})) {
+      : model_(MakeBuiltinModel("square-walls")), field_(*model_), x_(MakeVector({1.0, 0.1})) {
     sliding_ = model_->DiscreteAt(x_);
     sliding_.sliding = {1, 0, 0, 0};
   }

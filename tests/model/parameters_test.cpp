@@ -35,18 +35,18 @@ std::string InputErrorMessage(Action action) {
 
 TEST(ParametersTest, DefaultsComeFromTheSpec) {
   for (const auto& builtin : BuiltinModels()) {
-    auto model = MakeModel(builtin.name);
+    auto model = MakeBuiltinModel(builtin.name);
     EXPECT_EQ(model->name(), builtin.name);
     for (const auto& p : model->spec().parameters) EXPECT_EQ(model->parameter(p.name), p.value) << p.name;
   }
-  auto sns = MakeModel("sns-hip");
+  auto sns = MakeBuiltinModel("sns-hip");
   EXPECT_EQ(sns->parameter("gfb"), 0.1);
   EXPECT_EQ(sns->parameter("L"), 0.000463);
   EXPECT_EQ(sns->choice("friction"), "theta");
 }
 
 TEST(ParametersTest, SetByNameReadsBack) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   model->SetParameter("gfb", 0.25);
   EXPECT_EQ(model->parameter("gfb"), 0.25);
   EXPECT_EQ(model->parameters()[sns_hip::kGfb], 0.25);
@@ -69,7 +69,7 @@ TEST(ParametersTest, SetByNameReadsBack) {
 }
 
 TEST(ParametersTest, CloneIsIndependent) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   auto copy = model->Clone();
   copy->SetParameter("gfb", 0.5);
   copy->SetChoice("friction", "omega");
@@ -80,7 +80,7 @@ TEST(ParametersTest, CloneIsIndependent) {
 
 TEST(ParametersTest, ParameterChangesTheField) {
   // dU1/dt contains I_app / Cm, so raising I_app by 1 nA raises it by exactly 1/5 mV/ms.
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const Vector x = model->InitialState();
   const DiscreteState d = model->DiscreteAt(x);
   Vector before(model->num_states()), after(model->num_states());
@@ -92,7 +92,7 @@ TEST(ParametersTest, ParameterChangesTheField) {
 }
 
 TEST(ParametersTest, FrictionChoiceSelectsTheFrictionSurface) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   Vector x = model->InitialState();
   x[sns_hip::kTheta] = 0.3;
   x[sns_hip::kOmega] = -2.0;
@@ -109,7 +109,7 @@ TEST(ParametersTest, FrictionChoiceSelectsTheFrictionSurface) {
 }
 
 TEST(ParametersTest, UnknownNameIsNamed) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const auto names_it = AllOf(HasSubstr("'nope'"), HasSubstr("'sns-hip'"));
   EXPECT_THAT(InputErrorMessage([&] { model->SetParameter("nope", 1.0); }),
               AllOf(names_it, HasSubstr("gfb"), HasSubstr("friction")));
@@ -121,7 +121,7 @@ TEST(ParametersTest, UnknownNameIsNamed) {
 }
 
 TEST(ParametersTest, NonFiniteValueIsRejected) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto finite = AllOf(HasSubstr("'gfb'"), HasSubstr("finite"));
@@ -137,7 +137,7 @@ TEST(ParametersTest, NonFiniteValueIsRejected) {
 }
 
 TEST(ParametersTest, TextThatIsNotANumberIsRejected) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   for (const std::string_view text : {"abc", "1.5x", "", " 1", "1 ", "+", "0x10", "1,5", "--1"}) {
     std::string quoted = "'";
     quoted.append(text).append("'");
@@ -149,7 +149,7 @@ TEST(ParametersTest, TextThatIsNotANumberIsRejected) {
 }
 
 TEST(ParametersTest, DomainViolationIsRejected) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const auto positive = AllOf(HasSubstr("'L'"), HasSubstr("positive"));
   EXPECT_THAT(InputErrorMessage([&] { model->SetParameter("L", 0.0); }), positive);
   EXPECT_THAT(InputErrorMessage([&] { model->SetParameter("L", -1.0); }), positive);
@@ -159,13 +159,13 @@ TEST(ParametersTest, DomainViolationIsRejected) {
   EXPECT_EQ(model->parameter("L"), 0.000463);
   EXPECT_EQ(model->parameter("gfb"), 0.1);
 
-  auto square = MakeModel("square-walls");
+  auto square = MakeBuiltinModel("square-walls");
   EXPECT_THAT(InputErrorMessage([&] { square->SetFromText("w", "-1"); }),
               AllOf(HasSubstr("'w'"), HasSubstr("positive")));
 }
 
 TEST(ParametersTest, ChoiceValueMustBeAllowed) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   EXPECT_THAT(InputErrorMessage([&] { model->SetChoice("friction", "foo"); }),
               AllOf(HasSubstr("'friction'"), HasSubstr("'foo'"), HasSubstr("theta|omega")));
   EXPECT_THAT(InputErrorMessage([&] { model->SetFromText("friction", "1"); }),
@@ -174,7 +174,7 @@ TEST(ParametersTest, ChoiceValueMustBeAllowed) {
 }
 
 TEST(ParametersTest, UnknownModelListsTheKnownOnes) {
-  EXPECT_THAT(InputErrorMessage([] { MakeModel("nope"); }),
+  EXPECT_THAT(InputErrorMessage([] { MakeBuiltinModel("nope"); }),
               AllOf(HasSubstr("'nope'"), HasSubstr("sns-hip"), HasSubstr("stuart-landau"),
                     HasSubstr("square-walls")));
 }

@@ -81,7 +81,7 @@ void ExpectDrivenChainMultipliers() {
 }
 
 TEST(LimitCycle, StuartLandauHasItsExactPeriodAndMultipliers) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   const double w = model->parameter("w"), b = model->parameter("b");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
@@ -97,7 +97,7 @@ TEST(LimitCycle, StuartLandauHasItsExactPeriodAndMultipliers) {
 }
 
 TEST(LimitCycle, SquareWallsPeriodAndSuperstableMultiplier) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
   EXPECT_NEAR(cycle.period, kSquarePeriod, 1e-8 * kSquarePeriod);
@@ -111,7 +111,7 @@ TEST(LimitCycle, SquareWallsPeriodAndSuperstableMultiplier) {
 }
 
 TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
   ActiveField active(*model);
@@ -131,7 +131,7 @@ TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
 // forward sensitivities during the integration, and CVODES on the linear flow with its own steps.
 TEST(LimitCycle, MonodromyByMagnusMatchesSensitivitiesAndALinearFlowSweep) {
   for (const char* name : {"sns-hip", "square-walls", "stuart-landau"}) {
-    auto model = MakeModel(name);
+    auto model = MakeBuiltinModel(name);
     const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
     ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
     SimulationOptions variational;
@@ -157,7 +157,7 @@ TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMulti
 TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
 
 TEST(LimitCycle, WithoutSodiumCurrentTheHipDoesNotOscillate) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   model->SetParameter("GNa", 0.0);  // no persistent sodium: the CPG decays to rest
   CycleOptions options;
   options.max_quiet_time_factor = 0.4;  // give up after 2000 ms without a phase event
@@ -168,7 +168,7 @@ TEST(LimitCycle, WithoutSodiumCurrentTheHipDoesNotOscillate) {
 }
 
 TEST(LimitCycle, TransientBudgetTooShortIsNotConverged) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   CycleOptions options;
   options.max_transient_periods = 2;
   options.transient_tolerance = 1e-14;  // unreachable in two periods from r = 0.5

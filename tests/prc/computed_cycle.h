@@ -22,7 +22,7 @@ struct ComputedCycle {
 // `phases` > 0, its iPRC at that many phases.
 inline ComputedCycle ComputeCycle(const std::string& name, int phases = IprcOptions{}.phases) {
   ComputedCycle c;
-  c.model = MakeModel(name);
+  c.model = MakeBuiltinModel(name);
   c.cycle = FindLimitCycle(*c.model, c.model->InitialState());
   EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
   if (c.cycle.ok() && phases > 0) {

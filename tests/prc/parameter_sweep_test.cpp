@@ -48,7 +48,7 @@ TEST(ParameterSweep, AxisValuesAreEquallySpacedAndRounded) {
 // Stuart-Landau: T = 2 pi / (w - b) and z in closed form at every point of a 4 x 3 grid, whose
 // last axis varies fastest.
 TEST(ParameterSweep, StuartLandauPeriodAndIprcAtEveryPoint) {
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"w=1.5:3:4", "b=0:0.5:3"}));
   ASSERT_EQ(sweep.points.size(), 12u);
   EXPECT_EQ(sweep.Count(SweepStatus::kOk), 12);
@@ -82,7 +82,7 @@ TEST(ParameterSweep, StuartLandauPeriodAndIprcAtEveryPoint) {
 // Square-walls: the field is linear and the walls fixed, so (a, w) -> (a c, w c) divides the
 // period by c: T(0.1, 0.5) = 2 T(0.2, 1), and T(0.2, 1) is the closed form.
 TEST(ParameterSweep, SquareWallsPeriodScalesWithTheRates) {
-  const auto model = MakeModel("square-walls");
+  const auto model = MakeBuiltinModel("square-walls");
   const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"a=0.1:0.2:2", "w=0.5:1:2"}));
   ASSERT_EQ(sweep.points.size(), 4u);
   ASSERT_EQ(sweep.Count(SweepStatus::kOk), 4);
@@ -102,7 +102,7 @@ TEST(ParameterSweep, SquareWallsPeriodScalesWithTheRates) {
 // At gfb = 0.16 the neurons cross their kinks (U = 0, U = R) in another order than at the
 // default 0.1, but the field's jumps and the walls come in the same order: the same rhythm.
 TEST(ParameterSweep, SnsHipKinksMovingDoNotChangeTheRhythm) {
-  const auto model = MakeModel("sns-hip");
+  const auto model = MakeBuiltinModel("sns-hip");
   const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"gfb=0.1:0.16:2"}));
   ASSERT_EQ(sweep.Count(SweepStatus::kOk), 2);
   const SweepPoint &at_default = sweep.points[0], &stronger = sweep.points[1];
@@ -119,7 +119,7 @@ TEST(ParameterSweep, SnsHipKinksMovingDoNotChangeTheRhythm) {
 // w = b: r = 1 is a circle of fixed points, so there is no oscillation; the point is recorded,
 // the others are computed as usual.
 TEST(ParameterSweep, PointWithoutOscillationIsRecorded) {
-  const auto model = MakeModel("stuart-landau");  // b = 1
+  const auto model = MakeBuiltinModel("stuart-landau");  // b = 1
   std::vector<int> reported;
   const ParameterSweep sweep = RunParameterSweep(
       *model, Sweep({"w=0.5:2:4"}), [&](const SweepPoint& p, int done, int total) {
@@ -146,7 +146,7 @@ TEST(ParameterSweep, PointWithoutOscillationIsRecorded) {
 }
 
 TEST(ParameterSweep, WithoutAReferenceCycleTheFirstOkPointIsTheReference) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   model->SetParameter("w", 1.0);  // = b: no cycle at the model's own values
   const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"w=1:3:3"}));
   EXPECT_EQ(sweep.reference.status, CycleStatus::kNoOscillation);
@@ -157,7 +157,7 @@ TEST(ParameterSweep, WithoutAReferenceCycleTheFirstOkPointIsTheReference) {
 }
 
 TEST(ParameterSweep, ResultsDoNotDependOnTheThreadCount) {
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   const ParameterSweep one = RunParameterSweep(*model, Sweep({"w=0.5:2.5:5", "b=1:1.5:2"}, 1));
   const ParameterSweep two = RunParameterSweep(*model, Sweep({"w=0.5:2.5:5", "b=1:1.5:2"}, 2));
   EXPECT_EQ(one.threads, 1);
@@ -185,7 +185,7 @@ TEST(ParameterSweep, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(ParameterSweep, ExceptionFromTheCallbackStopsTheSweep) {
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   EXPECT_THROW(
       RunParameterSweep(*model, Sweep({"w=2:3:4"}, 2),
                         [](const SweepPoint&, int, int) { throw std::runtime_error("disk full"); }),
@@ -194,14 +194,14 @@ TEST(ParameterSweep, ExceptionFromTheCallbackStopsTheSweep) {
 
 TEST(ParameterSweep, ObservedRhythmOfAModelWithoutItsPhaseReference) {
   // The default Stuart-Landau settles on r = 1 within the first half of 50 time units.
-  const auto model = MakeModel("stuart-landau");
+  const auto model = MakeBuiltinModel("stuart-landau");
   const ObservedRhythm seen = ObserveRhythm(*model, model->InitialState(), 50.0, {});
   ASSERT_TRUE(seen.found) << seen.message;
   EXPECT_EQ(seen.events, "y = 0+; y = 0-");
   EXPECT_EQ(seen.signature, "y = 0+");
   EXPECT_NEAR(seen.period, 2 * kPi, 1e-6);
   // Square-walls: one repeat is the eight wall events, from the smallest token on.
-  const auto square = MakeModel("square-walls");
+  const auto square = MakeBuiltinModel("square-walls");
   const ObservedRhythm walls = ObserveRhythm(*square, square->InitialState(), 60.0, {});
   ASSERT_TRUE(walls.found) << walls.message;
   EXPECT_EQ(walls.signature,
@@ -237,7 +237,7 @@ TEST(ParameterSweep, BadRangesAreRejectedNamingTheProblem) {
   expect_parse_error("gfb=0.1:0.3:2.5", "COUNT '2.5' is not a whole number");
   expect_parse_error("gfb=0.1:0.3:0", "COUNT must be from 1");
 
-  const auto hip = MakeModel("sns-hip");
+  const auto hip = MakeBuiltinModel("sns-hip");
   ExpectInputError(*hip, {}, "at least one parameter");
   ExpectInputError(*hip, Sweep({"friction=0:1:2"}), "'friction' is a choice");
   ExpectInputError(*hip, Sweep({"gfx=0:1:2"}), "unknown parameter 'gfx'");

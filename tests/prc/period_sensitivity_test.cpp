@@ -113,7 +113,7 @@ TEST(ShapeResponse, SquareWallsMatchesFiniteDifferences) {
 }
 
 TEST(PeriodSensitivity, UnknownParameterIsAnInputError) {
-  const auto model = MakeModel("square-walls");
+  const auto model = MakeBuiltinModel("square-walls");
   EXPECT_THROW(ParameterIndexOrThrow(*model, "nope"), InputError);
 }
 

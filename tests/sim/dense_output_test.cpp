@@ -11,7 +11,7 @@ namespace nsprc {
 namespace {
 
 TEST(DenseOutput, MatchesTheExactStuartLandauCycleBetweenSteps) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   const double omega = model->parameter("w") - model->parameter("b");
   Vector x0(2);
   x0 << 1.0, 0.0;  // on the cycle: x = cos(omega t), y = sin(omega t)
@@ -44,7 +44,7 @@ TEST(DenseOutput, MatchesTheExactStuartLandauCycleBetweenSteps) {
 }
 
 TEST(DenseOutput, SegmentsTileTheRunAndSplitAtEvents) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 7.0);
   ASSERT_TRUE(r.ok()) << r.message;
   const auto& segments = r.trajectory.segments;

@@ -18,7 +18,7 @@ constexpr double kSquareLandingX = 0.65469560881530;
 constexpr double kSquarePeriod = 6.76618295818624;
 
 TEST(EventLocation, StuartLandauPhaseCrossingsAreMultiplesOfThePeriod) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   const double w = model->parameter("w"), b = model->parameter("b");
   const double period = 2 * std::numbers::pi / (w - b);
   Vector on_cycle(2);
@@ -34,7 +34,7 @@ TEST(EventLocation, StuartLandauPhaseCrossingsAreMultiplesOfThePeriod) {
 }
 
 TEST(EventLocation, SquareWallsLandingAndPeriodMatchTheClosedForm) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 3 * kSquarePeriod);
   ASSERT_TRUE(r.ok()) << r.message;
   const auto& events = r.trajectory.events;
@@ -55,7 +55,7 @@ TEST(EventLocation, SquareWallsLandingAndPeriodMatchTheClosedForm) {
 }
 
 TEST(EventLocation, TighterToleranceLocatesTheLandingMoreAccurately) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   auto landing_error = [&](double tol) {
     SimulationOptions options;
     options.accuracy = {tol, tol};

@@ -55,7 +55,7 @@ TEST(Saltation, EqualsTheFlowMapDerivativeForConstantFields) {
 // On the real model: across theta = theta_flx, D(flow over [tc - d, tc + d]) equals
 // exp(J+ d) S exp(J- d) up to O(d^2) terms from the Jacobians varying along the path.
 TEST(Saltation, MatchesTheFlowMapOfSnsHipAcrossTheFlexionSurface) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const SimulationResult warm = Simulate(*model, model->InitialState(), 0.0, 1500.0);
   ASSERT_TRUE(warm.ok()) << warm.message;
   const Event* crossing = nullptr;

@@ -15,7 +15,7 @@ class SquareWallsSliding : public ::testing::TestWithParam<std::pair<double, dou
 
 TEST_P(SquareWallsSliding, LandsSlidesAndLiftsOffWhereTheFreeFieldTurnsInward) {
   const auto [a, w] = GetParam();
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   model->SetParameter("a", a);
   model->SetParameter("w", w);
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 20.0);
@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(Parameters, SquareWallsSliding,
                                            std::pair{0.1, 2.0}));
 
 TEST(Sliding, StateStaysExactlyOnTheWallWhileSliding) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 7.0);
   ASSERT_TRUE(r.ok()) << r.message;
   const Trajectory& tr = r.trajectory;
@@ -74,7 +74,7 @@ TEST(Sliding, StateStaysExactlyOnTheWallWhileSliding) {
 }
 
 TEST(Sliding, SnsHipCurrentIsFlatAtTheLimitWhileSliding) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const double i_max = model->parameter("I_max");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 1200.0);
   ASSERT_TRUE(r.ok()) << r.message;

@@ -13,7 +13,7 @@ namespace nsprc {
 namespace {
 
 TEST(SnsHipRhythm, SettlesOnThePeriodCurrentLimitAndAngleRangeOfTheSpecification) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 5000.0);
   ASSERT_TRUE(r.ok()) << r.message;
   const RhythmSummary rhythm = SummarizeRhythm(model->spec(), r.trajectory);
@@ -29,7 +29,7 @@ TEST(SnsHipRhythm, SettlesOnThePeriodCurrentLimitAndAngleRangeOfTheSpecification
 }
 
 TEST(SnsHipRhythm, CoulombFrictionOptionAlsoOscillates) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   model->SetChoice("friction", "omega");
   const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 3000.0);
   ASSERT_TRUE(r.ok()) << r.message;

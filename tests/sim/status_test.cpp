@@ -16,7 +16,7 @@ namespace {
 // The paper's literal start (I = 0 at theta = omega = 0): the motor torque is below tau_ext, so
 // the hip cannot leave theta = 0 transversally (it would stick there): reported, not guessed.
 TEST(Status, SnsHipFromZeroCurrentCannotLeaveTheFrictionSurface) {
-  auto model = MakeModel("sns-hip");
+  auto model = MakeBuiltinModel("sns-hip");
   Vector x0 = model->InitialState();
   x0[sns_hip::kI] = 0.0;
   const SimulationResult r = Simulate(*model, x0, 0.0, 100.0);
@@ -54,7 +54,7 @@ TEST(Status, TransversalWallContactOfTheSameShapeSlides) {
 }
 
 TEST(Status, ManyEventsInAShortWindowIsChattering) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   SimulationOptions options;
   options.chatter_events = 3;
   options.chatter_window = 0.5;  // 3 events within half the horizon: a period is 2 pi
@@ -81,7 +81,7 @@ TEST(Status, FiniteTimeBlowUpStopsNearTheSingularity) {
 }
 
 TEST(Status, BadInputThrowsInputError) {
-  auto model = MakeModel("square-walls");
+  auto model = MakeBuiltinModel("square-walls");
   const Vector x0 = model->InitialState();
   EXPECT_THROW(Simulate(*model, x0, 1.0, 1.0), InputError);
   EXPECT_THROW(Simulate(*model, x0, 0.0, std::nan("")), InputError);
@@ -107,7 +107,7 @@ namespace {
 
 // An integrator reused for many runs (as the brute force does) limits each run, not its lifetime.
 TEST(Status, StepLimitCountsEachRunNotTheIntegratorsLifetime) {
-  auto model = MakeModel("stuart-landau");
+  auto model = MakeBuiltinModel("stuart-landau");
   SimulationOptions options;
   options.recording = Recording::kEvents;
   HybridIntegrator probe(*model, options);

@@ -13,7 +13,7 @@ Command AddParamsCommand(CLI::App& app) {
   auto args = std::make_shared<ModelArguments>();
   args->AddTo(*command);
   return {command, [args](const Provenance&) {
-            const auto model = args->Build();
+            const auto model = LoadModel(args->Request());
             const ModelSpec& spec = model->spec();
             std::cout << spec.name << ": " << spec.title << "\n(time in " << spec.time_unit
                       << ")\n\nParameters:\n";

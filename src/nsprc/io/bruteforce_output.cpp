@@ -24,7 +24,6 @@ Json BruteForceSummary(const HybridModel& model, const BruteForceOptions& option
   if (!cycle.message.empty()) summary["message"] = cycle.message;
   if (cycle.period > 0) summary["period"] = cycle.period;  // none if the search failed early
   summary["multipliers"] = ComplexListJson(cycle.multipliers);
-  summary["options"] = BruteForceOptionsJson(options);
   return summary;
 }
 

@@ -55,15 +55,6 @@ PlotSpec ComparePlot(const ModelSpec& spec, const BruteForceOptions& options) {
 
 }  // namespace
 
-MethodTimes CompareMethodTimes(const LimitCycle& cycle, const Iprc& adjoint,
-                               const BruteForceIprc& bruteforce) {
-  MethodTimes times;
-  times.adjoint_seconds = cycle.seconds + adjoint.seconds;
-  times.bruteforce_seconds = bruteforce.seconds;
-  times.speedup = times.adjoint_seconds > 0 ? times.bruteforce_seconds / times.adjoint_seconds : 0;
-  return times;
-}
-
 std::string CompareCsv(const ModelSpec& spec, const Iprc& adjoint,
                        const BruteForceIprc& bruteforce) {
   std::vector<std::string> header = {"t"};
@@ -100,8 +91,6 @@ CompareOutput WriteCompareOutput(const std::filesystem::path& dir, const HybridM
   summary["status"] = BruteForceStatus(bruteforce);
   summary["period"] = cycle.period;
   summary["multipliers"] = ComplexListJson(cycle.multipliers);
-  summary["options"] = BruteForceOptionsJson(options);
-  summary["options"]["event_window"] = agreement.event_window;
   summary["agreement"] = AgreementJson(spec, agreement);
   summary["bruteforce"] = BruteForceRunJson(spec, bruteforce);
   summary["diagnostics"] = {{"cycle", CycleDiagnosticsJson(cycle)},

@@ -11,16 +11,6 @@ namespace nsprc {
 
 using CompareOutput = CycleOutput;  // the same: files written and the plot's outcome
 
-// Wall-clock time of each method. The adjoint's includes finding the cycle, which the brute
-// force reuses, so the speed-up (brute force / adjoint) errs on the low side.
-struct MethodTimes {
-  double adjoint_seconds = 0.0;
-  double bruteforce_seconds = 0.0;
-  double speedup = 0.0;
-};
-MethodTimes CompareMethodTimes(const LimitCycle& cycle, const Iprc& adjoint,
-                               const BruteForceIprc& bruteforce);
-
 // The text of compare.csv: t,<state>_adjoint,<state>_bruteforce,... at the brute-force phases.
 std::string CompareCsv(const ModelSpec& spec, const Iprc& adjoint,
                        const BruteForceIprc& bruteforce);

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "nsprc/model/option_fields.h"
+
 namespace nsprc {
 
 // Where a result came from: recorded in every summary.json.
@@ -10,6 +12,9 @@ struct Provenance {
   std::string version;
   std::string command;  // the command line as typed (program name without its directory)
   std::string created_utc;
+  // The options the run was given, from their field lists: summary.json's "options", which
+  // `nsprc rerun` reads back.
+  OptionList options;
 };
 
 Provenance MakeProvenance(int argc, const char* const* argv);

@@ -1,5 +1,8 @@
 #include "nsprc/io/summary_json.h"
 
+#include <type_traits>
+#include <variant>
+
 namespace nsprc {
 
 nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance& provenance,
@@ -23,6 +26,24 @@ nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance&
   nlohmann::ordered_json choices = nlohmann::ordered_json::object();
   for (const auto& c : spec.choices) choices[c.name] = model.choice(c.name);
   out["choices"] = choices;
+  out["options"] = OptionsJson(provenance.options);
+  return out;
+}
+
+nlohmann::ordered_json OptionsJson(const OptionList& options) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const OptionEntry& entry : options) {
+    std::visit(
+        [&](const auto& value) {
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, std::monostate>) {
+            out[entry.name] = nullptr;
+          } else {
+            out[entry.name] = value;
+          }
+        },
+        entry.value);
+  }
   return out;
 }
 

@@ -13,6 +13,8 @@ namespace nsprc {
 
 nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance& provenance,
                                      const std::string& command);
+// The options as a JSON object, in field-list order (null for an optional field left unset).
+nlohmann::ordered_json OptionsJson(const OptionList& options);
 nlohmann::ordered_json StateObject(const ModelSpec& spec, const Vector& x);
 
 }  // namespace nsprc

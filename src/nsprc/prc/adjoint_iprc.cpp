@@ -31,7 +31,7 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
 }  // namespace
 
 void IprcOptions::Validate() const {
-  if (phases < 1) throw InputError("phases must be at least 1, got " + std::to_string(phases));
+  ValidateFields(*this);
   accuracy.Validate();
 }
 

@@ -11,6 +11,12 @@ struct IprcOptions {
   int phases = 250;  // equally spaced output phases (plus both sides of every event)
   Accuracy accuracy;  // of the backward adjoint integration
 
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"phases", "Equally spaced output phases (plus both sides of every event)", AtLeast(1)},
+          self.phases);
+  }
+
   void Validate() const;  // throws InputError naming the bad option
 };
 

@@ -112,12 +112,7 @@ bool InsideWalls(const HybridModel& model, const Vector& x, double contact) {
 }  // namespace
 
 void BruteForceOptions::Validate() const {
-  if (phases < 1) throw InputError("phases must be at least 1, got " + std::to_string(phases));
-  if (!std::isfinite(eps_rel) || !(eps_rel > 0)) {
-    throw InputError("eps must be a positive number, got " + std::to_string(eps_rel));
-  }
-  if (settle_periods < 1) throw InputError("settle must be at least 1 period");
-  if (threads < 0) throw InputError("threads must be 0 (all) or positive");
+  ValidateFields(*this);
   simulation.Validate();
 }
 

@@ -19,6 +19,21 @@ struct BruteForceOptions {
   int threads = 0;         // 0: every hardware thread
   SimulationOptions simulation;  // recording is ignored: only events are kept
 
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"phases", "Equally spaced phases over one period", AtLeast(1)}, self.phases);
+    visit({"eps", "Perturbation of each state, relative to its mean |x| over one period",
+           Positive()},
+          self.eps_rel);
+    visit({"settle", "At most this many periods for the phase shift to settle", AtLeast(1)},
+          self.settle_periods);
+    visit({"central",
+           "Central differences (default: one-sided, +eps, as in Fitzpatrick et al.; where a "
+           "hard wall forbids one side, the other is used)"},
+          self.central);
+    visit({"threads", "Worker threads (0: every hardware thread)", NonNegative()}, self.threads);
+  }
+
   void Validate() const;  // throws InputError naming the bad option
 };
 

@@ -62,4 +62,13 @@ IprcAgreement CompareIprcs(const LimitCycle& cycle, const Iprc& adjoint,
   return a;
 }
 
+MethodTimes CompareMethodTimes(const LimitCycle& cycle, const Iprc& adjoint,
+                               const BruteForceIprc& bruteforce) {
+  MethodTimes times;
+  times.adjoint_seconds = cycle.seconds + adjoint.seconds;
+  times.bruteforce_seconds = bruteforce.seconds;
+  times.speedup = times.adjoint_seconds > 0 ? times.bruteforce_seconds / times.adjoint_seconds : 0;
+  return times;
+}
+
 }  // namespace nsprc

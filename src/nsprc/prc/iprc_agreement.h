@@ -26,6 +26,16 @@ struct IprcAgreement {
   double worst = 0.0;           // max over components of max_difference
 };
 
+// Wall-clock time of each method. The adjoint's includes finding the cycle, which the brute
+// force reuses, so the speed-up (brute force / adjoint) errs on the low side.
+struct MethodTimes {
+  double adjoint_seconds = 0.0;
+  double bruteforce_seconds = 0.0;
+  double speedup = 0.0;
+};
+MethodTimes CompareMethodTimes(const LimitCycle& cycle, const Iprc& adjoint,
+                               const BruteForceIprc& bruteforce);
+
 // Adjoint values at the brute-force phases come from its samples at the same times (both use
 // t_j = j T / N); `adjoint` must have been computed with the same number of phases.
 IprcAgreement CompareIprcs(const LimitCycle& cycle, const Iprc& adjoint,

@@ -278,10 +278,7 @@ void SweepOptions::Validate(const HybridModel& model) const {
       }
     }
   }
-  if (threads < 0) {
-    throw InputError("threads must be 0 (every hardware thread) or positive, got " +
-                     std::to_string(threads));
-  }
+  ValidateFields(*this);
   cycle.Validate();
   iprc.Validate();
 }

@@ -39,6 +39,11 @@ struct SweepOptions {
   // state and name the rhythm it settles into, if any (see ObserveRhythm).
   bool observe_failed_rhythms = true;
 
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"threads", "Worker threads (0: every hardware thread)", NonNegative()}, self.threads);
+  }
+
   // Throws InputError naming the problem: no axes, a name that is not a parameter of `model` (or
   // is a choice), a name swept twice, a grid that is too large, a value outside the parameter's
   // domain, or bad cycle / iPRC options.

@@ -11,7 +11,7 @@
 namespace nsprc {
 
 void SensitivityOptions::Validate() const {
-  if (phases < 1) throw InputError("phases must be at least 1, got " + std::to_string(phases));
+  ValidateFields(*this);
   accuracy.Validate();
 }
 

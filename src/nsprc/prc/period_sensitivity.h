@@ -11,6 +11,11 @@ struct SensitivityOptions {
   Accuracy accuracy;  // of the linear sweeps along the stored cycle
   int phases = 250;   // iSRC output phases (plus both sides of every event)
 
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"phases", "iSRC output phases (plus both sides of every event)", AtLeast(1)},
+          self.phases);
+  }
   void Validate() const;  // throws InputError naming the bad option
 };
 

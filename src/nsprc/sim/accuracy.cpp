@@ -8,22 +8,6 @@
 #include "nsprc/model/format.h"
 
 namespace nsprc {
-namespace {
-
-void CheckTolerance(const char* name, double value) {
-  if (!std::isfinite(value) || !(value > 0) || !(value < 1)) {
-    throw InputError(std::string(name) + " must be a finite number in (0, 1), got " +
-                     FormatNumber(value));
-  }
-}
-
-}  // namespace
-
-void Accuracy::Validate() const {
-  CheckTolerance("rtol", rtol);
-  CheckTolerance("atol", atol);
-}
-
 // 1/sqrt(rtol): a rate accepted is known to sqrt(rtol) relative, and so is the saltation matrix.
 double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "nsprc/model/option_fields.h"
+
 namespace nsprc {
 
 // The one accuracy knob. Every derived tolerance (event location, grazing, Newton, perturbation
@@ -8,8 +10,14 @@ struct Accuracy {
   double rtol = 1e-10;  // CVODE relative tolerance (Fitzpatrick et al.'s)
   double atol = 1e-10;  // CVODE absolute tolerance, for every state
 
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"rtol", "Relative tolerance of the integrator", OpenInterval(0, 1)}, self.rtol);
+    visit({"atol", "Absolute tolerance of the integrator, for every state", OpenInterval(0, 1)},
+          self.atol);
+  }
   // Throws InputError naming the bad field: both must be finite, positive and below 1.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this); }
 
   // For work that only has to approach an answer (a transient): at most 1e-5.
   Accuracy Coarse() const;

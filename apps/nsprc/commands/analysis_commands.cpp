@@ -1,0 +1,45 @@
+// One subcommand per analysis: MODEL, --params, --set, the analysis' own options (from its field
+// list), --out; the run is one api call, then the report and the exit code.
+
+#include <memory>
+
+#include "command.h"
+#include "model_arguments.h"
+#include "nsprc/api/analyses.h"
+#include "option_binder.h"
+#include "run_printer.h"
+
+namespace nsprc::cli {
+namespace {
+
+template <class Options, class Run>
+Command AddAnalysisCommand(CLI::App& app, const Analysis<Options, Run>& analysis) {
+  struct Arguments {
+    ModelArguments model;
+    Options options;
+    std::string out;
+  };
+  auto* command = app.add_subcommand(analysis.name, analysis.description);
+  auto args = std::make_shared<Arguments>();
+  args->model.AddTo(*command, analysis.default_model);
+  BindOptions(*command, args->options);
+  command->add_option("--out", args->out, "Output folder (default: nsprc-out/MODEL)");
+  return {command, [args, analysis](const Provenance& provenance) {
+            const auto model = LoadModel(args->model.Request());
+            RunPrinter printer(analysis.name, analysis.progress_unit);
+            const Run run = analysis.run(
+                *model, args->options,
+                printer.Context({OutputDir(args->out, model->name()), provenance}));
+            return printer.Finish(run);
+          }};
+}
+
+}  // namespace
+
+std::vector<Command> AddAnalysisCommands(CLI::App& app) {
+  std::vector<Command> commands;
+  VisitAnalyses([&](const auto& analysis) { commands.push_back(AddAnalysisCommand(app, analysis)); });
+  return commands;
+}
+
+}  // namespace nsprc::cli

@@ -1,0 +1,133 @@
+#include "nsprc/api/bench_run.h"
+
+#include <algorithm>
+#include <functional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/model/format.h"
+#include "nsprc/prc/adjoint_iprc.h"
+
+namespace nsprc {
+namespace {
+
+constexpr int kRuns = 5;  // the median of five shrugs off one run disturbed by the machine
+
+double MedianSeconds(const std::function<void()>& work) {
+  std::vector<double> seconds;
+  for (int i = 0; i < kRuns; ++i) {
+    const Stopwatch clock;
+    work();
+    seconds.push_back(clock.Seconds());
+  }
+  std::nth_element(seconds.begin(), seconds.begin() + kRuns / 2, seconds.end());
+  return seconds[kRuns / 2];
+}
+
+std::string Milliseconds(double seconds) { return Significant(seconds * 1e3, 3) + " ms"; }
+
+SimulationResult OnePeriod(const HybridModel& model, const LimitCycle& cycle, Recording recording) {
+  SimulationOptions options;
+  options.recording = recording;
+  return IntegrateOnePeriod(model, cycle.x0, cycle.discrete0, 3 * cycle.period, options);
+}
+
+}  // namespace
+
+BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
+                  const RunContext& context) {
+  const Stopwatch clock;
+  ValidateFields(options);
+  auto run = StartRecord<BenchRun>("bench", model);
+  run.options = options;
+  BenchReport& report = run.bench;
+  report.hardware_threads = static_cast<int>(std::thread::hardware_concurrency());
+  report.runs = kRuns;
+  report.bruteforce_options.phases = options.phases;  // the rest: the one-sided defaults
+
+  run.cycle = FindLimitCycle(model, model.InitialState());
+  if (!run.cycle.ok()) {
+    run.status = CycleFailureStatus(run.cycle);
+    run.seconds = clock.Seconds();
+    return run;
+  }
+  report.period = run.cycle.period;
+  const SimulationResult period = OnePeriod(model, run.cycle, Recording::kEvents);
+  if (!period.ok()) {
+    run.status = {ToString(period.status), "one period from phase zero: " + period.message};
+    run.seconds = clock.Seconds();
+    return run;
+  }
+  report.one_period_counters = period.counters;
+  report.one_period_events_seconds =
+      MedianSeconds([&] { OnePeriod(model, run.cycle, Recording::kEvents); });
+  report.one_period_dense_seconds =
+      MedianSeconds([&] { OnePeriod(model, run.cycle, Recording::kFull); });
+
+  IprcOptions iprc_options;
+  iprc_options.phases = options.phases;
+  report.adjoint_seconds = MedianSeconds([&] {
+    // The cycle found above, found again: the same deterministic work each time.
+    const LimitCycle found = FindLimitCycle(model, model.InitialState());
+    ComputeIprc(model, found, iprc_options);
+  });
+
+  const BruteForceIprc bruteforce =
+      ComputeBruteForceIprc(model, run.cycle, report.bruteforce_options, context.progress);
+  report.bruteforce_seconds = bruteforce.seconds;
+  report.bruteforce_threads = bruteforce.threads;
+  report.bruteforce_simulations = bruteforce.simulations;
+  report.ratio = bruteforce.seconds / report.adjoint_seconds;
+  if (bruteforce.failed > 0) {
+    run.status = {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
+                                               " perturbed runs failed; the first: " +
+                                               bruteforce.first_failure};
+  }
+  if (context.output) {
+    Provenance provenance = ProvenanceOf(*context.output, options);
+    const auto file = WriteBenchJson(context.output->dir, model, report, provenance);
+    run.output = {context.output->dir, {file}, {}};
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string BenchRun::Report(const ReportParts& parts) const {
+  std::ostringstream out;
+  const BenchReport& r = bench;
+  if (cycle.ok() && r.period > 0) {
+    const Accuracy& accuracy = r.bruteforce_options.simulation.accuracy;
+    const BruteForceOptions& bf = r.bruteforce_options;
+    out << "nsprc bench " << model->name() << ": " << r.hardware_threads
+        << " hardware threads, rtol " << FormatNumber(accuracy.rtol) << ", atol "
+        << FormatNumber(accuracy.atol) << "\n";
+    out << "  one period of " << WithUnit(Significant(cycle.period, 6), model->spec().time_unit)
+        << " (" << r.one_period_counters.steps << " steps, " << r.one_period_counters.events
+        << " events), median of " << r.runs << ": events only "
+        << Milliseconds(r.one_period_events_seconds) << ", with dense output "
+        << Milliseconds(r.one_period_dense_seconds) << "\n";
+    if (r.adjoint_seconds > 0) {
+      out << "  analytical iPRC end to end (cycle from the initial state + adjoint, "
+          << options.phases << " phases), median of " << r.runs << ": "
+          << Milliseconds(r.adjoint_seconds) << "\n";
+      out << "  brute-force iPRC (" << bf.phases << " phases, "
+          << (bf.central ? "central" : "one-sided") << ", eps " << FormatNumber(bf.eps_rel)
+          << ", settle " << bf.settle_periods << ", " << r.bruteforce_threads
+          << " threads): " << SecondsText(r.bruteforce_seconds) << "\n";
+      out << "  brute force / analytical: " << Significant(r.ratio, 3) << "x\n";
+    }
+  }
+  if (parts.files && output.written()) out << "  output: " << output.files.front().string() << "\n";
+  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
+  return out.str();
+}
+
+std::string BenchRun::BriefReport() const {
+  if (!ok()) return model->name() + ": bench: " + StatusLine(*this);
+  return model->name() + ": brute force / analytical " + Significant(bench.ratio, 3) + "x";
+}
+
+}  // namespace nsprc

@@ -1,0 +1,32 @@
+#pragma once
+
+#include "nsprc/api/run_record.h"
+#include "nsprc/io/bench_output.h"
+
+namespace nsprc {
+
+// nsprc bench: speed on this machine, measured in one run, so that the ratios hold whatever the
+// machine's load: one period, the analytical iPRC end to end, the brute force.
+struct BenchRunOptions {
+  int phases = 250;  // of both iPRCs
+
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"phases", "Phases of both iPRCs (fewer: a quicker run)", AtLeast(1)}, self.phases);
+  }
+};
+
+struct BenchRun : RunRecord {
+  BenchRunOptions options;
+  LimitCycle cycle;
+  BenchReport bench;
+
+  std::string Report(const ReportParts& parts = {}) const override;
+  std::string BriefReport() const override;
+};
+
+// Writes bench.json. The brute force uses Fitzpatrick et al.'s one-sided settings.
+BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options = {},
+                  const RunContext& context = {});
+
+}  // namespace nsprc

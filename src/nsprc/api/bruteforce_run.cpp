@@ -1,0 +1,90 @@
+#include "nsprc/api/bruteforce_run.h"
+
+#include <sstream>
+
+#include "nsprc/api/cycle_run.h"
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/bruteforce_output.h"
+#include "nsprc/model/format.h"
+
+namespace nsprc {
+
+BruteForceOptions BruteForceRunOptions::ToBruteForceOptions() const {
+  ValidateFields(*this);
+  BruteForceOptions options = bruteforce;
+  options.simulation.accuracy = accuracy;
+  options.Validate();
+  return options;
+}
+
+RunStatus BruteForceRunStatus(const BruteForceIprc& bruteforce) {
+  if (bruteforce.failed == 0) return {};
+  return {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
+                                       " perturbed runs failed (nan in bruteforce.csv); the first: " +
+                                       bruteforce.first_failure};
+}
+
+BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions& options,
+                            const RunContext& context) {
+  const Stopwatch clock;
+  const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
+  const BruteForceOptions bruteforce_options = options.ToBruteForceOptions();
+  auto run = StartRecord<BruteForceRun>("bruteforce", model);
+  run.options = options;
+  run.cycle = FindCycleFor(model, cycle_options, context);
+  if (!run.cycle.ok()) {
+    run.status = CycleFailureStatus(run.cycle);
+    if (context.output) {
+      run.output = Written(*context.output,
+                           WriteBruteForceCycleFailure(context.output->dir, model,
+                                                       bruteforce_options, run.cycle,
+                                                       ProvenanceOf(*context.output, options)));
+    }
+  } else {
+    run.bruteforce =
+        ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);
+    run.status = BruteForceRunStatus(run.bruteforce);
+    if (context.output) {
+      run.output = Written(*context.output,
+                           WriteBruteForceOutput(context.output->dir, model, bruteforce_options,
+                                                 run.cycle, run.bruteforce,
+                                                 ProvenanceOf(*context.output, options)));
+    }
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string BruteForceReport(const HybridModel& model, const BruteForceOptions& options,
+                             const BruteForceIprc& bruteforce) {
+  std::ostringstream out;
+  out << model.name() << ": brute-force iPRC at " << options.phases << " phases in "
+      << SecondsText(bruteforce.seconds) << " (" << bruteforce.simulations << " simulations on "
+      << bruteforce.threads << (bruteforce.threads == 1 ? " thread" : " threads")
+      << "; eps = " << FormatNumber(options.eps_rel) << " x mean |x_i|, "
+      << (options.central ? "central" : "one-sided") << ")\n";
+  if (bruteforce.unsettled > 0) {
+    out << "  note: " << bruteforce.unsettled << " samples had not settled within "
+        << options.settle_periods << " periods (reported as they were)\n";
+  }
+  return out.str();
+}
+
+std::string BruteForceRun::Report(const ReportParts& parts) const {
+  std::string text;
+  if (parts.cycle && cycle.ok()) text += CycleReport(*model, cycle);
+  if (cycle.ok()) text += BruteForceReport(*model, options.bruteforce, bruteforce);
+  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
+  if (parts.files) text += FilesReport(output);
+  return text;
+}
+
+std::string BruteForceRun::BriefReport() const {
+  if (!ok()) return model->name() + ": bruteforce: " + StatusLine(*this);
+  return model->name() + ": brute-force iPRC ok at " +
+         std::to_string(options.bruteforce.phases) + " phases in " +
+         SecondsText(bruteforce.seconds);
+}
+
+}  // namespace nsprc

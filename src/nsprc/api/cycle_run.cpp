@@ -1,0 +1,48 @@
+#include "nsprc/api/cycle_run.h"
+
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/cycle_output.h"
+
+namespace nsprc {
+
+CycleOptions CycleRunOptions::ToCycleOptions() const {
+  ValidateFields(*this);
+  CycleOptions options;
+  options.simulation.accuracy = accuracy;
+  options.Validate();
+  return options;
+}
+
+CycleRun RunCycle(const HybridModel& model, const CycleRunOptions& options,
+                  const RunContext& context) {
+  const Stopwatch clock;
+  const CycleOptions cycle_options = options.ToCycleOptions();
+  auto run = StartRecord<CycleRun>("cycle", model);
+  run.options = options;
+  run.cycle = FindCycleFor(model, cycle_options, context);
+  if (!run.cycle.ok()) run.status = CycleFailureStatus(run.cycle);
+  if (context.output) {
+    run.output = Written(*context.output,
+                         WriteCycleOutput(context.output->dir, model, cycle_options, run.cycle,
+                                          ProvenanceOf(*context.output, options)));
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string CycleRun::Report(const ReportParts& parts) const {
+  std::string text;
+  if (parts.cycle && cycle.ok()) text += CycleReport(*model, cycle);
+  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
+  if (parts.files) text += FilesReport(output);
+  return text;
+}
+
+std::string CycleRun::BriefReport() const {
+  if (!ok()) return model->name() + ": cycle: " + StatusLine(*this);
+  return model->name() + ": cycle ok, period " +
+         WithUnit(Significant(cycle.period, 9, true), model->spec().time_unit);
+}
+
+}  // namespace nsprc

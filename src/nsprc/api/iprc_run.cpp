@@ -1,0 +1,66 @@
+#include "nsprc/api/iprc_run.h"
+
+#include <sstream>
+
+#include "nsprc/api/cycle_run.h"
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/iprc_output.h"
+
+namespace nsprc {
+
+IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
+                const RunContext& context) {
+  const Stopwatch clock;
+  const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
+  IprcOptions iprc_options = options.iprc;
+  iprc_options.accuracy = options.accuracy;
+  iprc_options.Validate();
+  auto run = StartRecord<IprcRun>("iprc", model);
+  run.options = options;
+  run.cycle = FindCycleFor(model, cycle_options, context);
+  if (!run.cycle.ok()) {
+    run.status = CycleFailureStatus(run.cycle);
+    if (context.output) {
+      run.output = Written(*context.output,
+                           WriteIprcCycleFailure(context.output->dir, model, cycle_options,
+                                                 iprc_options, run.cycle,
+                                                 ProvenanceOf(*context.output, options)));
+    }
+  } else {
+    run.iprc = ComputeIprc(model, run.cycle, iprc_options);
+    if (context.output) {
+      run.output = Written(*context.output,
+                           WriteIprcOutput(context.output->dir, model, cycle_options, iprc_options,
+                                           run.cycle, run.iprc,
+                                           ProvenanceOf(*context.output, options)));
+    }
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string IprcRun::Report(const ReportParts& parts) const {
+  std::ostringstream out;
+  if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
+  if (cycle.ok()) {
+    out << model->name() << ": iPRC at " << options.iprc.phases << " phases ("
+        << iprc.samples.size() << " samples with both sides of each event) in "
+        << Significant(iprc.seconds * 1e3, 3) << " ms ("
+        << Significant((cycle.seconds + iprc.seconds) * 1e3, 3) << " ms in all)\n";
+    out << "  diagnostics: max |z . F - 1| " << Significant(iprc.max_normalization_error, 2)
+        << ", periodicity error " << Significant(iprc.periodicity_error, 2) << "\n";
+  }
+  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
+  if (parts.files) out << FilesReport(output);
+  return out.str();
+}
+
+std::string IprcRun::BriefReport() const {
+  if (!ok()) return model->name() + ": iprc: " + StatusLine(*this);
+  return model->name() + ": iPRC ok at " + std::to_string(options.iprc.phases) +
+         " phases, period " + WithUnit(Significant(cycle.period, 9, true), model->spec().time_unit) +
+         ", max |z . F - 1| " + Significant(iprc.max_normalization_error, 2);
+}
+
+}  // namespace nsprc

@@ -1,0 +1,35 @@
+#include "nsprc/api/model_catalogue.h"
+
+#include "models/registry.h"
+#include "nsprc/io/parameter_file.h"
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+
+std::vector<CatalogueEntry> CatalogueModels() {
+  std::vector<CatalogueEntry> entries;
+  for (const BuiltinModel& m : BuiltinModels()) entries.push_back({m.name, m.title});
+  return entries;
+}
+
+std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
+  return MakeBuiltinModel(name_or_path);
+}
+
+std::unique_ptr<HybridModel> LoadModel(const ModelRequest& request) {
+  auto model = MakeModel(request.model);
+  if (!request.parameter_file.empty()) ApplyParameterFile(*model, request.parameter_file);
+  for (const auto& [name, value] : request.settings) model->SetFromText(name, value);
+  return model;
+}
+
+std::pair<std::string, std::string> ParseSetting(const std::string& text,
+                                                 const std::string& option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(option + " expects NAME=VALUE, got '" + text + "'");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace nsprc

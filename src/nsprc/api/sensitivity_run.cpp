@@ -1,0 +1,220 @@
+#include "nsprc/api/sensitivity_run.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "nsprc/api/cycle_run.h"
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/sensitivity_output.h"
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+std::string ParameterList(const ModelSpec& spec) {
+  std::string names;
+  for (const auto& p : spec.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+// The index of a named parameter; a choice is named as such, since it has no derivative.
+int ParameterIndex(const HybridModel& model, const std::string& name) {
+  const ModelSpec& spec = model.spec();
+  if (spec.ChoiceIndex(name) >= 0) {
+    throw InputError("'" + name + "' is a choice of " + model.name() +
+                     ", not a parameter: a discrete option has no sensitivity (set it with " +
+                     OptionName("set") + " " + name + "=VALUE; parameters: " +
+                     ParameterList(spec) + ")");
+  }
+  return ParameterIndexOrThrow(model, name);
+}
+
+SensitivityRequest MakeRequest(const SensitivityRunOptions& options, const HybridModel& model,
+                               const CycleOptions& cycle_options) {
+  if (options.params.empty() && !options.all) {
+    throw InputError("give the parameters: " + OptionName(Field{.name = "params", .flag = "--param"}) +
+                     " NAME (repeatable) for dT/dp and the iSRC of each, or " +
+                     OptionName("all") + " for the table of dT/dp over every parameter (" +
+                     model.name() + ": " + ParameterList(model.spec()) + ")");
+  }
+  SensitivityRequest request;
+  for (const auto& name : options.params) {
+    const int p = ParameterIndex(model, name);
+    if (std::find(request.shapes.begin(), request.shapes.end(), p) == request.shapes.end()) {
+      request.shapes.push_back(p);
+    }
+  }
+  if (options.all) {
+    for (int p = 0; p < model.num_parameters(); ++p) request.table.push_back(p);
+  } else {
+    request.table = request.shapes;
+  }
+  request.sort_by_effect = options.all;
+  request.check = options.check;
+  request.options = options.sensitivity;
+  request.options.accuracy = options.accuracy;
+  request.options.Validate();
+  request.check_cycle = cycle_options;
+  return request;
+}
+
+void WorkReport(std::ostream& out, const HybridModel& model, const SensitivityRequest& request,
+                const SensitivityAnalysis& analysis) {
+  out << model.name() << ": iPRC in " << DurationText(analysis.iprc_step.seconds);
+  if (analysis.iprc_step.ok()) {
+    out << ", dT/dp of " << request.table.size() << " parameter"
+        << (request.table.size() == 1 ? "" : "s") << " in "
+        << DurationText(analysis.periods_step.seconds);
+  }
+  if (!analysis.shapes.empty()) {
+    double seconds = 0.0;
+    for (const ShapeResult& s : analysis.shapes) seconds += s.step.seconds;
+    out << ", iSRC of " << analysis.shapes.size() << " in " << DurationText(seconds);
+  }
+  if (!analysis.checks.empty()) {
+    double seconds = 0.0;
+    for (const ParameterCheck& c : analysis.checks) seconds += c.step.seconds;
+    out << ", finite differences in " << DurationText(seconds);
+  }
+  out << "\n";
+}
+
+// parameter, value, dT/dp with its unit, relative effect and, with a check, the difference from
+// the finite differences; in the analysis' order.
+void TableReport(std::ostream& out, const HybridModel& model, const SensitivityAnalysis& analysis) {
+  const ModelSpec& spec = model.spec();
+  struct Row {
+    std::string name, value, dT_dp, effect, check;
+  };
+  std::vector<Row> rows = {{"parameter", "value", "dT/dp", "p/T dT/dp", "FD rel. diff."}};
+  for (const PeriodSensitivity& e : analysis.periods.entries) {
+    const ParameterInfo& info = spec.parameters[e.parameter];
+    Row row{info.name, WithUnit(Significant(model.parameters()[e.parameter], 6), info.unit),
+            WithUnit(Significant(e.dT_dp, 7), PeriodSensitivityUnit(spec, e.parameter)),
+            Significant(e.relative_effect, 4), ""};
+    if (const ParameterCheck* check = analysis.CheckOf(e.parameter)) {
+      row.check =
+          check->step.ok() ? Significant(check->relative_difference, 2) : check->step.status;
+    }
+    rows.push_back(row);
+  }
+  size_t width[4] = {0, 0, 0, 0};
+  for (const Row& r : rows) {
+    width[0] = std::max(width[0], r.name.size());
+    width[1] = std::max(width[1], r.value.size());
+    width[2] = std::max(width[2], r.dT_dp.size());
+    width[3] = std::max(width[3], r.effect.size());
+  }
+  const bool checked = !analysis.checks.empty();
+  for (const Row& r : rows) {
+    out << "    " << std::left << std::setw(width[0] + 2) << r.name << std::setw(width[1] + 2)
+        << r.value << std::setw(width[2] + 2) << r.dT_dp;
+    if (checked) {
+      out << std::setw(width[3] + 2) << r.effect << r.check;
+    } else {
+      out << r.effect;
+    }
+    out << "\n";
+  }
+  out << std::right;
+}
+
+// One line per iSRC: its own dT/dp against the adjoint's, its diagnostics, and the check.
+void ShapesReport(std::ostream& out, const HybridModel& model,
+                  const SensitivityAnalysis& analysis) {
+  const ModelSpec& spec = model.spec();
+  for (const ShapeResult& shape : analysis.shapes) {
+    if (!shape.step.ok()) continue;
+    const ShapeResponse& r = shape.response;
+    out << "  iSRC of " << spec.parameters[shape.parameter].name << ": ";
+    if (analysis.PeriodOf(shape.parameter) != nullptr) {
+      out << "forward dT/dp within " << Significant(shape.forward_relative_difference, 2)
+          << " of the adjoint's, ";
+    }
+    out << "periodicity error " << Significant(r.periodicity_error, 2) << "\n";
+    const ParameterCheck* check = analysis.CheckOf(shape.parameter);
+    if (check == nullptr || !check->has_shape) continue;
+    const ShapeAgreement& a = check->shape;
+    size_t worst = 0;
+    for (size_t k = 0; k < a.components.size(); ++k) {
+      if (a.components[k].relative_difference > a.components[worst].relative_difference) {
+        worst = k;
+      }
+    }
+    out << "    against finite differences: max difference " << Significant(a.worst, 2)
+        << " of the state's max |gamma_1| (" << spec.states[worst].name << "), at "
+        << a.samples_compared << " samples (" << a.samples_near_events << " within "
+        << WithUnit(Significant(a.event_window, 3), spec.time_unit)
+        << " of an event set apart)\n";
+  }
+}
+
+// Every step that failed: the rest was kept.
+std::string FailedSteps(const SensitivityAnalysis& analysis) {
+  std::string text;
+  const auto add = [&](const StepStatus& step) {
+    if (!step.ok()) text += (text.empty() ? "" : "\n") + step.status + ": " + step.message;
+  };
+  add(analysis.iprc_step);
+  add(analysis.periods_step);
+  for (const ShapeResult& s : analysis.shapes) add(s.step);
+  for (const ParameterCheck& c : analysis.checks) add(c.step);
+  return text;
+}
+
+}  // namespace
+
+SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOptions& options,
+                              const RunContext& context) {
+  const Stopwatch clock;
+  ValidateFields(options);
+  const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
+  auto run = StartRecord<SensitivityRun>("sensitivity", model);
+  run.options = options;
+  run.request = MakeRequest(options, model, cycle_options);
+  run.cycle = FindCycleFor(model, cycle_options, context);
+  if (!run.cycle.ok()) {
+    run.status = CycleFailureStatus(run.cycle);
+    if (context.output) {
+      run.output = Written(*context.output, WriteSensitivityCycleFailure(
+                                                context.output->dir, model, cycle_options,
+                                                run.request, run.cycle,
+                                                ProvenanceOf(*context.output, options)));
+    }
+  } else {
+    run.analysis = AnalyzeSensitivity(model, run.cycle, run.request);
+    const StepStatus overall = run.analysis.Overall();
+    if (!overall.ok()) run.status = {overall.status, FailedSteps(run.analysis)};
+    if (context.output) {
+      run.output = Written(*context.output,
+                           WriteSensitivityOutput(context.output->dir, model, cycle_options,
+                                                  run.request, run.cycle, run.analysis,
+                                                  ProvenanceOf(*context.output, options)));
+    }
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string SensitivityRun::Report(const ReportParts& parts) const {
+  std::ostringstream out;
+  if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
+  if (cycle.ok()) {
+    WorkReport(out, *model, request, analysis);
+    if (analysis.periods_step.ok()) TableReport(out, *model, analysis);
+    ShapesReport(out, *model, analysis);
+  }
+  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
+  if (parts.files) out << FilesReport(output);
+  return out.str();
+}
+
+std::string SensitivityRun::BriefReport() const {
+  if (!ok()) return model->name() + ": sensitivity: " + StatusLine(*this);
+  return model->name() + ": sensitivity ok, dT/dp of " + std::to_string(request.table.size()) +
+         " parameters, " + std::to_string(analysis.shapes.size()) + " iSRCs";
+}
+
+}  // namespace nsprc

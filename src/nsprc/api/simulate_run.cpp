@@ -1,0 +1,60 @@
+#include "nsprc/api/simulate_run.h"
+
+#include <sstream>
+
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/simulation_output.h"
+
+namespace nsprc {
+
+SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& options,
+                        const RunContext& context) {
+  const Stopwatch clock;
+  ValidateFields(options);
+  SimulationOptions simulation;
+  simulation.accuracy = options.accuracy;
+  simulation.Validate();
+  const double t_end = options.t_end.value_or(model.spec().default_t_end);
+  auto run = StartRecord<SimulateRun>("simulate", model);
+  run.options = options;
+  run.result = Simulate(model, model.InitialState(), 0.0, t_end, simulation);
+  run.rhythm = SummarizeRhythm(model.spec(), run.result.trajectory);
+  if (!run.result.ok()) {
+    run.status = {ToString(run.result.status), "simulation stopped early (" +
+                                                   std::string(ToString(run.result.status)) +
+                                                   "): " + run.result.message};
+  }
+  if (context.output) {
+    const SimulationOutput written =
+        WriteSimulationOutput(context.output->dir, model, simulation, run.result,
+                              ProvenanceOf(*context.output, options));
+    run.output = {context.output->dir, written.files, written.plot};
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string SimulateRun::Report(const ReportParts& parts) const {
+  std::ostringstream out;
+  const std::string& unit = model->spec().time_unit;
+  out << model->name() << ": simulated 0 to " << result.t_end << " " << unit << " in "
+      << result.seconds * 1e3 << " ms (" << result.counters.steps << " steps, "
+      << result.counters.events << " events)\n";
+  if (rhythm.last_period > 0) {
+    out.precision(9);
+    out << "  period between the last two phase-reference events: " << rhythm.last_period << " "
+        << unit << "\n";
+  }
+  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
+  if (parts.files) out << FilesReport(output);
+  return out.str();
+}
+
+std::string SimulateRun::BriefReport() const {
+  if (!ok()) return model->name() + ": simulate: " + StatusLine(*this);
+  return model->name() + ": simulated to " + Significant(result.t_end, 6) + " " +
+         model->spec().time_unit + ", " + std::to_string(result.counters.events) + " events";
+}
+
+}  // namespace nsprc

@@ -1,0 +1,155 @@
+#include "nsprc/api/sweep_run.h"
+
+#include <algorithm>
+#include <optional>
+#include <sstream>
+
+#include "nsprc/api/cycle_run.h"
+#include "nsprc/api/report_text.h"
+#include "nsprc/api/run_steps.h"
+#include "nsprc/io/sweep_output.h"
+#include "nsprc/model/format.h"
+
+namespace nsprc {
+namespace {
+
+// At most this many points are named in the report; sweep.csv has them all.
+constexpr int kNamedPoints = 6;
+
+std::string Values(const SweepPoint& point) {
+  std::string out;
+  for (size_t a = 0; a < point.values.size(); ++a) {
+    out += (a ? ", " : "") + FormatNumber(point.values[a]);
+  }
+  return point.values.size() == 1 ? out : "(" + out + ")";
+}
+
+std::string Names(const ParameterSweep& sweep) {
+  std::string out;
+  for (size_t a = 0; a < sweep.axes.size(); ++a) out += (a ? ", " : "") + sweep.axes[a].name;
+  return sweep.axes.size() == 1 ? out : "(" + out + ")";
+}
+
+// "gfb = 0.26" or "(gfb, dEfb) = (0.1, -80)".
+std::string PointLabel(const ParameterSweep& sweep, const SweepPoint& point) {
+  return Names(sweep) + " = " + Values(point);
+}
+
+// "at gfb = 0.28, 0.3, 0.32": the first few points for which `pick` holds.
+template <class Pick>
+std::string PointList(const ParameterSweep& sweep, Pick pick) {
+  std::string out;
+  int named = 0;
+  for (const SweepPoint& p : sweep.points) {
+    if (!pick(p)) continue;
+    if (named++ == kNamedPoints) return out + ", ...";
+    out += (out.empty() ? "at " + Names(sweep) + " = " : ", ") + Values(p);
+  }
+  return out;
+}
+
+std::string SweepReport(const HybridModel& model, const ParameterSweep& sweep) {
+  std::ostringstream out;
+  const std::string& unit = model.spec().time_unit;
+  std::string axes;
+  for (const SweepAxis& a : sweep.axes) {
+    axes += (axes.empty() ? "" : " x ") + a.name + " from " + FormatNumber(a.start) + " to " +
+            FormatNumber(a.stop);
+  }
+  const int total = static_cast<int>(sweep.points.size());
+  out << model.name() << ": sweep of " << axes << " (" << total
+      << (total == 1 ? " point" : " points") << ") in " << SecondsText(sweep.seconds) << " on "
+      << sweep.threads << (sweep.threads == 1 ? " thread" : " threads") << "\n";
+
+  const SweepReference& ref = sweep.reference;
+  if (ref.status == CycleStatus::kOk) {
+    out << "  reference, the model's values without the sweep: period "
+        << WithUnit(Significant(ref.period, 9, true), unit) << "\n";
+  } else {
+    out << "  reference: no usable cycle at the model's values without the sweep ("
+        << ToString(ref.status) << "); rhythms are compared with "
+        << (ref.point >= 0 ? "the first ok point, " + PointLabel(sweep, sweep.points[ref.point])
+                           : std::string("nothing (no point is ok)"))
+        << "\n";
+  }
+
+  const int ok = sweep.Count(SweepStatus::kOk);
+  const int different = sweep.CountDifferentRhythm();
+  out << "  " << ok << " ok: " << ok - different << " of the reference's rhythm";
+  if (different > 0) {
+    out << ", " << different << " of another (" << PointList(sweep, [](const SweepPoint& p) {
+      return p.ok() && p.same_rhythm != RhythmMatch::kSame;
+    }) << ")";
+  }
+  out << "\n";
+  for (int s = 0; s < kNumSweepStatuses; ++s) {
+    const auto status = static_cast<SweepStatus>(s);
+    const int count = sweep.Count(status);
+    if (status == SweepStatus::kOk || count == 0) continue;
+    out << "  " << count << " " << ToString(status) << " ("
+        << PointList(sweep, [&](const SweepPoint& p) { return p.status == status; }) << ")";
+    const auto observed =
+        std::count_if(sweep.points.begin(), sweep.points.end(),
+                      [&](const SweepPoint& p) { return p.status == status && p.observed; });
+    if (observed > 0) out << "; " << observed << " of them oscillate without the phase reference";
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+SweepOptions SweepRunOptions::ToSweepOptions(const HybridModel& model) const {
+  ValidateFields(*this);
+  SweepOptions options = sweep;
+  for (const auto& text : params) options.axes.push_back(ParseSweepAxis(text));
+  options.cycle = CycleRunOptions{accuracy}.ToCycleOptions();
+  options.iprc = iprc;
+  options.iprc.accuracy = accuracy;
+  options.Validate(model);
+  return options;
+}
+
+SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
+                  const RunContext& context) {
+  const Stopwatch clock;
+  const SweepOptions sweep_options = options.ToSweepOptions(model);
+  auto run = StartRecord<SweepRun>("sweep", model);
+  run.options = options;
+  std::optional<SweepWriter> writer;
+  if (context.output) {
+    writer.emplace(context.output->dir, model, sweep_options,
+                   ProvenanceOf(*context.output, options));
+  }
+  if (context.progress) context.progress(0, sweep_options.NumPoints());  // the reference first
+  run.sweep = RunParameterSweep(model, sweep_options,
+                                [&](const SweepPoint& point, int done, int total) {
+                                  if (writer) writer->Add(point);
+                                  if (context.progress) context.progress(done, total);
+                                });
+  if (writer) run.output = Written(*context.output, writer->Finish(run.sweep));
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string SweepRun::Report(const ReportParts& parts) const {
+  std::string text = SweepReport(*model, sweep);
+  if (parts.files && output.written()) {
+    std::string files = FilesReport(output, "iprc");
+    const int iprcs = sweep.Count(SweepStatus::kOk);
+    if (iprcs > 0 && files.size() > 2) {
+      // "... summary.json)" -> "... summary.json, 3 iPRCs in iprc/)"
+      files.insert(files.size() - 2,
+                   ", " + std::to_string(iprcs) + (iprcs == 1 ? " iPRC" : " iPRCs") + " in iprc/");
+    }
+    text += files;
+  }
+  return text;
+}
+
+std::string SweepRun::BriefReport() const {
+  return model->name() + ": sweep of " + std::to_string(sweep.points.size()) + " points, " +
+         std::to_string(sweep.Count(SweepStatus::kOk)) + " ok";
+}
+
+}  // namespace nsprc

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nsprc/api/run_record.h"
+#include "nsprc/prc/parameter_sweep.h"
+
+namespace nsprc {
+
+// nsprc sweep: period, Floquet multipliers, rhythm and adjoint iPRC at every point of a grid.
+struct SweepRunOptions {
+  Accuracy accuracy;
+  std::vector<std::string> params;  // NAME=START:STOP:COUNT each; the grid is their product
+  IprcOptions iprc;                 // its accuracy is set from `accuracy`
+  SweepOptions sweep;               // only its own fields (threads) are read from here
+
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    Accuracy::Fields(self.accuracy, visit);
+    visit({.name = "params",
+           .doc = "A swept parameter: COUNT equally spaced values from START to STOP inclusive "
+                  "(repeatable: the grid is the product, the last varying fastest)",
+           .flag = "--param",
+           .type_name = "NAME=START:STOP:COUNT",
+           .required = true},
+          self.params);
+    IprcOptions::Fields(self.iprc, visit);
+    SweepOptions::Fields(self.sweep, visit);
+  }
+  // The library's options for `model`, validated: throws InputError naming the problem.
+  SweepOptions ToSweepOptions(const HybridModel& model) const;
+};
+
+struct SweepRun : RunRecord {
+  SweepRunOptions options;
+  ParameterSweep sweep;
+
+  std::string Report(const ReportParts& parts = {}) const override;
+  std::string BriefReport() const override;
+};
+
+// Points without a stable cycle are results of the sweep, not its failure: the run is ok unless
+// it was stopped. With an output target it writes as points complete (sweep.csv every few
+// seconds, one iPRC file per ok point) and at the end sweep.csv, summary.json and the plot.
+SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
+                  const RunContext& context = {});
+
+}  // namespace nsprc

@@ -1,0 +1,93 @@
+#include "nsprc/io/run_summary.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+using Json = nlohmann::json;
+
+// Nesting depth beyond which a document is refused before parsing it recursively.
+constexpr int kMaxDepth = 64;
+
+bool TooDeep(const std::string& text) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth) return true;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return false;
+}
+
+OptionValue ToOptionValue(const Json& value, const std::string& where) {
+  if (value.is_null()) return std::monostate{};
+  if (value.is_boolean()) return value.get<bool>();
+  if (value.is_number_integer()) return value.get<long>();
+  if (value.is_number()) return value.get<double>();
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_array()) {
+    std::vector<std::string> items;
+    for (const Json& item : value) {
+      if (!item.is_string()) throw InputError(where + " must be a list of strings");
+      items.push_back(item.get<std::string>());
+    }
+    return items;
+  }
+  throw InputError(where + " must be a number, a string, true/false, null or a list of strings");
+}
+
+}  // namespace
+
+RunInputs ReadRunInputs(const std::filesystem::path& path) {
+  const std::string where = "'" + path.string() + "'";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where + " cannot be read");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (TooDeep(text)) throw InputError(where + " is nested too deeply to be a summary.json");
+  Json document;
+  try {
+    document = Json::parse(text);
+  } catch (const Json::exception& e) {
+    throw InputError(where + " is not valid JSON: " + e.what());
+  }
+  const auto field = [&](const char* key, bool (Json::*is)() const, const char* what) -> const Json& {
+    if (!document.is_object() || !document.contains(key) || !(document.at(key).*is)()) {
+      throw InputError(where + " is not a summary.json of nsprc: no \"" + key + "\" (" + what + ")");
+    }
+    return document.at(key);
+  };
+  RunInputs inputs;
+  inputs.result = field("result", &Json::is_string, "the analysis").get<std::string>();
+  inputs.model = field("model", &Json::is_string, "the model").get<std::string>();
+  for (const auto& [name, entry] :
+       field("parameters", &Json::is_object, "the parameter values").items()) {
+    const Json* value = entry.is_object() && entry.contains("value") ? &entry.at("value") : &entry;
+    if (!value->is_number()) {
+      throw InputError(where + ": parameter '" + name + "' has no numeric value");
+    }
+    inputs.parameters.emplace_back(name, value->get<double>());
+  }
+  for (const auto& [name, value] : field("choices", &Json::is_object, "the choices").items()) {
+    if (!value.is_string()) throw InputError(where + ": choice '" + name + "' must be a string");
+    inputs.choices.emplace_back(name, value.get<std::string>());
+  }
+  for (const auto& [name, value] : field("options", &Json::is_object, "the options").items()) {
+    inputs.options.push_back({name, ToOptionValue(value, where + ": option '" + name + "'")});
+  }
+  return inputs;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "nsprc/model/option_fields.h"
+
+namespace nsprc {
+
+// What a summary.json says a run was given: enough to repeat it (nsprc rerun).
+struct RunInputs {
+  std::string result;  // the analysis: "iprc", "compare", ...
+  std::string model;
+  std::vector<std::pair<std::string, double>> parameters;   // every parameter's value
+  std::vector<std::pair<std::string, std::string>> choices;  // every choice's value
+  OptionList options;
+};
+
+// Reads the inputs of a summary.json written by nsprc. Throws InputError naming the file and what
+// is missing or malformed.
+RunInputs ReadRunInputs(const std::filesystem::path& path);
+
+}  // namespace nsprc

@@ -1,0 +1,200 @@
+#include "nsprc/model/option_fields.h"
+
+#include <atomic>
+#include <cmath>
+
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
+
+namespace nsprc {
+namespace {
+
+// Set once by the front end before any run; atomic only so that worker threads read it safely.
+std::atomic<OptionNaming> naming{OptionNaming::kPlain};
+
+std::string RangeText(const Bounds& b, std::string_view noun) {
+  const std::string finite = "finite " + std::string(noun);
+  const bool has_min = std::isfinite(b.min);
+  const bool has_max = std::isfinite(b.max);
+  if (has_min && has_max) {
+    return "a " + finite + " in " + (b.min_exclusive ? "(" : "[") +
+           FormatNumber(b.min) + ", " + FormatNumber(b.max) + (b.max_exclusive ? ")" : "]");
+  }
+  if (has_min) {
+    if (b.min == 0) return b.min_exclusive ? "a positive " + finite : "a " + finite + " >= 0";
+    return "a " + finite + (b.min_exclusive ? " > " : " >= ") + FormatNumber(b.min);
+  }
+  if (has_max) {
+    return "a " + finite + (b.max_exclusive ? " < " : " <= ") + FormatNumber(b.max);
+  }
+  return "a " + finite;
+}
+
+bool InBounds(const Bounds& b, double value) {
+  if (!std::isfinite(value)) return false;
+  if (b.min_exclusive ? !(value > b.min) : !(value >= b.min)) return false;
+  if (b.max_exclusive ? !(value < b.max) : !(value <= b.max)) return false;
+  return true;
+}
+
+void CheckInteger(const Field& field, long value) {
+  if (InBounds(field.bounds, static_cast<double>(value))) return;
+  const Bounds& b = field.bounds;
+  std::string range;
+  if (std::isfinite(b.min) && !std::isfinite(b.max) && !b.min_exclusive) {
+    range = "at least " + FormatNumber(b.min);
+  } else {
+    range = RangeText(b, field.noun);
+  }
+  throw InputError(OptionName(field) + " must be " + range + ", got " + std::to_string(value));
+}
+
+const char* TypeName(const OptionValue& value) {
+  switch (value.index()) {
+    case 0: return "null";
+    case 1: return "a boolean";
+    case 2: return "an integer";
+    case 3: return "a number";
+    case 4: return "a string";
+    default: return "a list of strings";
+  }
+}
+
+}  // namespace
+
+void SetOptionNaming(OptionNaming value) { naming = value; }
+
+std::string CommandLineFlag(const Field& field) {
+  if (!field.flag.empty()) return std::string(field.flag);
+  std::string flag = "--" + std::string(field.name);
+  for (char& c : flag) {
+    if (c == '_') c = '-';
+  }
+  return flag;
+}
+
+std::string OptionName(const Field& field) {
+  return naming == OptionNaming::kCommandLine ? CommandLineFlag(field) : std::string(field.name);
+}
+
+std::string OptionName(std::string_view name) { return OptionName(Field{.name = name}); }
+
+void FieldValidator::operator()(const Field& field, int value) const { CheckInteger(field, value); }
+void FieldValidator::operator()(const Field& field, long value) const { CheckInteger(field, value); }
+
+void FieldValidator::operator()(const Field& field, double value) const {
+  if (InBounds(field.bounds, value)) return;
+  throw InputError(OptionName(field) + " must be " + RangeText(field.bounds, field.noun) + ", got " +
+                   FormatNumber(value));
+}
+
+void FieldValidator::operator()(const Field& field, const std::optional<double>& value) const {
+  if (value) (*this)(field, *value);
+}
+
+void FieldValidator::operator()(const Field& field, const std::vector<std::string>& value) const {
+  if (field.required && value.empty()) throw InputError(OptionName(field) + " is required");
+}
+
+OptionApplier::OptionApplier(const OptionList& list, std::string source)
+    : list_(list), source_(std::move(source)), used_(list.size(), false) {}
+
+const OptionValue* OptionApplier::Find(const Field& field) {
+  for (size_t i = 0; i < list_.size(); ++i) {
+    if (list_[i].name == field.name) {
+      used_[i] = true;
+      return &list_[i].value;
+    }
+  }
+  return nullptr;
+}
+
+void OptionApplier::WrongType(const Field& field, const char* expected) const {
+  for (const OptionEntry& entry : list_) {
+    if (entry.name != field.name) continue;
+    throw InputError(source_ + ": option '" + entry.name + "' must be " + expected + ", got " +
+                     TypeName(entry.value));
+  }
+  throw InputError(source_ + ": option '" + std::string(field.name) + "' must be " + expected);
+}
+
+void OptionApplier::operator()(const Field& field, long& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const long* x = std::get_if<long>(v)) {
+    value = *x;
+    return;
+  }
+  WrongType(field, "an integer");
+}
+
+void OptionApplier::operator()(const Field& field, int& value) {
+  long wide = value;
+  (*this)(field, wide);
+  if (wide < std::numeric_limits<int>::min() || wide > std::numeric_limits<int>::max()) {
+    throw InputError(source_ + ": option '" + std::string(field.name) + "' is out of range");
+  }
+  value = static_cast<int>(wide);
+}
+
+void OptionApplier::operator()(const Field& field, double& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const double* x = std::get_if<double>(v)) {
+    value = *x;
+  } else if (const long* i = std::get_if<long>(v)) {
+    value = static_cast<double>(*i);  // JSON writes 2.0 as 2
+  } else {
+    WrongType(field, "a number");
+  }
+}
+
+void OptionApplier::operator()(const Field& field, bool& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const bool* x = std::get_if<bool>(v)) {
+    value = *x;
+    return;
+  }
+  WrongType(field, "true or false");
+}
+
+void OptionApplier::operator()(const Field& field, std::string& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const std::string* x = std::get_if<std::string>(v)) {
+    value = *x;
+    return;
+  }
+  WrongType(field, "a string");
+}
+
+void OptionApplier::operator()(const Field& field, std::vector<std::string>& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const auto* x = std::get_if<std::vector<std::string>>(v)) {
+    value = *x;
+    return;
+  }
+  WrongType(field, "a list of strings");
+}
+
+void OptionApplier::operator()(const Field& field, std::optional<double>& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (std::holds_alternative<std::monostate>(*v)) {
+    value.reset();
+    return;
+  }
+  double x = 0.0;
+  (*this)(field, x);
+  value = x;
+}
+
+void OptionApplier::CheckAllUsed() const {
+  for (size_t i = 0; i < list_.size(); ++i) {
+    if (!used_[i]) throw InputError(source_ + ": unknown option '" + list_[i].name + "'");
+  }
+}
+
+}  // namespace nsprc

@@ -1,0 +1,144 @@
+#pragma once
+
+// Options listed once. Every options struct has one field list, a static member template
+//
+//   template <class Self, class Visitor> static void Fields(Self& self, Visitor& visit) {
+//     visit({"phases", "Equally spaced output phases", AtLeast(1)}, self.phases);
+//   }
+//
+// (Self is the struct, const or not). Visitors walk that list to validate the fields (here), to
+// write and read them as JSON (io), to bind command-line flags (the CLI) and, later, Python
+// attributes; so a field's name, doc, default (the struct's initialiser) and bounds are written
+// in one place only.
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace nsprc {
+
+// The range a numeric field must lie in; numbers must also be finite.
+struct Bounds {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+};
+inline Bounds AtLeast(double min) { return {.min = min}; }
+inline Bounds Positive() { return {.min = 0, .min_exclusive = true}; }
+inline Bounds NonNegative() { return {.min = 0}; }
+inline Bounds OpenInterval(double min, double max) {
+  return {.min = min, .max = max, .min_exclusive = true, .max_exclusive = true};
+}
+
+// One entry of a field list.
+struct Field {
+  std::string_view name;  // JSON key and Python attribute, lower_snake: "event_window"
+  std::string_view doc;   // one line, for --help and docstrings
+  Bounds bounds = {};
+  // The command-line flag when it is not "--" + name with '-' for '_' ("--param" for "params").
+  std::string_view flag = {};
+  std::string_view type_name = {};  // what --help shows for the value, e.g. "NAME=START:STOP:COUNT"
+  std::string_view noun = "number";  // in messages: "must be a positive finite time"
+  bool required = false;             // a list that must not be empty
+};
+
+// How a front end names options in its messages: "event_window" (the library, Python) or
+// "--event-window" (the command line). Set once by the front end, before any run.
+enum class OptionNaming { kPlain, kCommandLine };
+void SetOptionNaming(OptionNaming naming);
+// The option as the user typed it, in the front end's naming.
+std::string OptionName(const Field& field);
+std::string OptionName(std::string_view name);
+std::string CommandLineFlag(const Field& field);  // "--event-window"
+
+// Throws InputError naming the option when a value is outside its bounds or not finite.
+class FieldValidator {
+ public:
+  void operator()(const Field& field, int value) const;
+  void operator()(const Field& field, long value) const;
+  void operator()(const Field& field, double value) const;
+  void operator()(const Field& field, const std::optional<double>& value) const;
+  void operator()(const Field&, bool) const {}
+  void operator()(const Field&, const std::string&) const {}
+  void operator()(const Field& field, const std::vector<std::string>& value) const;
+};
+
+template <class Options>
+void ValidateFields(const Options& options) {
+  FieldValidator validator;
+  Options::Fields(options, validator);
+}
+
+// A field's value as data, for writing summaries and reading them back (std::monostate: an
+// optional field left unset, written as null).
+using OptionValue =
+    std::variant<std::monostate, bool, long, double, std::string, std::vector<std::string>>;
+struct OptionEntry {
+  std::string name;
+  OptionValue value;
+};
+using OptionList = std::vector<OptionEntry>;
+
+// Collects the fields of one or more options structs, in list order.
+class OptionCollector {
+ public:
+  void operator()(const Field& field, int value) { Add(field, static_cast<long>(value)); }
+  void operator()(const Field& field, long value) { Add(field, value); }
+  void operator()(const Field& field, double value) { Add(field, value); }
+  void operator()(const Field& field, bool value) { Add(field, value); }
+  void operator()(const Field& field, const std::string& value) { Add(field, value); }
+  void operator()(const Field& field, const std::vector<std::string>& value) { Add(field, value); }
+  void operator()(const Field& field, const std::optional<double>& value) {
+    if (value) Add(field, *value); else Add(field, std::monostate{});
+  }
+  OptionList list;
+
+ private:
+  void Add(const Field& field, OptionValue value) {
+    list.push_back({std::string(field.name), std::move(value)});
+  }
+};
+
+template <class Options>
+OptionList CollectOptions(const Options& options) {
+  OptionCollector collector;
+  Options::Fields(options, collector);
+  return collector.list;
+}
+
+// Sets the fields named in `list` (fields it does not name keep their values); throws InputError
+// naming `source` and the entry for an unknown name or a value of the wrong type.
+class OptionApplier {
+ public:
+  OptionApplier(const OptionList& list, std::string source);
+  void operator()(const Field& field, int& value);
+  void operator()(const Field& field, long& value);
+  void operator()(const Field& field, double& value);
+  void operator()(const Field& field, bool& value);
+  void operator()(const Field& field, std::string& value);
+  void operator()(const Field& field, std::vector<std::string>& value);
+  void operator()(const Field& field, std::optional<double>& value);
+  // Throws InputError if an entry of the list named no field.
+  void CheckAllUsed() const;
+
+ private:
+  const OptionValue* Find(const Field& field);
+  [[noreturn]] void WrongType(const Field& field, const char* expected) const;
+
+  const OptionList& list_;
+  std::string source_;
+  std::vector<bool> used_;
+};
+
+template <class Options>
+void ApplyOptions(const OptionList& list, const std::string& source, Options& options) {
+  OptionApplier applier(list, source);
+  Options::Fields(options, applier);
+  applier.CheckAllUsed();
+}
+
+}  // namespace nsprc
