@@ -2,3 +2,8 @@
 nsprc_add_test(cli_test cli/cli_test.cpp LABEL unit LIBS nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
 add_dependencies(cli_test nsprc)
+# nsprc rerun: every command repeated from its summary.json writes the same files.
+nsprc_add_test(rerun_cli_test cli/rerun_cli_test.cpp LABEL unit
+               LIBS nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(rerun_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
+add_dependencies(rerun_cli_test nsprc)

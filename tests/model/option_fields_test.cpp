@@ -1,0 +1,129 @@
+// Options listed once: the field list validates, names the option as the front end types it,
+// and round-trips through an option list (what summary.json stores and rerun reads back).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nsprc/model/errors.h"
+#include "nsprc/model/option_fields.h"
+
+namespace nsprc {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct ExampleOptions {
+  int phases = 250;
+  double eps = 1e-2;
+  bool central = false;
+  std::optional<double> event_window;
+  std::vector<std::string> params;
+  std::string label = "x";
+
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"phases", "phases", AtLeast(1)}, self.phases);
+    visit({"eps", "perturbation", Positive()}, self.eps);
+    visit({"central", "central differences"}, self.central);
+    visit({.name = "event_window", .doc = "window", .bounds = NonNegative(), .noun = "time"},
+          self.event_window);
+    visit({.name = "params", .doc = "names", .flag = "--param", .required = true}, self.params);
+    visit({"label", "a label"}, self.label);
+  }
+};
+
+ExampleOptions Valid() {
+  ExampleOptions o;
+  o.params = {"w"};
+  return o;
+}
+
+template <class Action>
+std::string InputErrorMessage(Action action) {
+  try {
+    action();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected InputError";
+  return "";
+}
+
+// Restores the library's naming after a test that switches to the command line's.
+class OptionFieldsTest : public ::testing::Test {
+ protected:
+  ~OptionFieldsTest() override { SetOptionNaming(OptionNaming::kPlain); }
+};
+
+TEST_F(OptionFieldsTest, BoundsAreCheckedAndNamedAsTyped) {
+  EXPECT_NO_THROW(ValidateFields(Valid()));
+  ExampleOptions o = Valid();
+  o.phases = 0;
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }), "phases must be at least 1, got 0");
+  SetOptionNaming(OptionNaming::kCommandLine);
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }), "--phases must be at least 1, got 0");
+  o = Valid();
+  o.eps = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "--eps must be a positive finite number, got nan");
+  o = Valid();
+  o.event_window = -1.0;
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "--event-window must be a finite time >= 0, got -1");
+  o = Valid();
+  o.params.clear();
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }), "--param is required");
+}
+
+TEST_F(OptionFieldsTest, ABoundaryValueIsAccepted) {
+  ExampleOptions o = Valid();
+  o.phases = 1;
+  o.event_window = 0.0;  // closed bound
+  EXPECT_NO_THROW(ValidateFields(o));
+  o.eps = 0.0;  // open bound
+  EXPECT_THAT(InputErrorMessage([&] { ValidateFields(o); }), HasSubstr("eps must be"));
+}
+
+TEST_F(OptionFieldsTest, AListRoundTripsEveryField) {
+  ExampleOptions given = Valid();
+  given.phases = 17;
+  given.eps = 3e-4;
+  given.central = true;
+  given.event_window = 0.25;
+  given.params = {"a", "b"};
+  given.label = "y";
+  const OptionList list = CollectOptions(given);
+  ASSERT_EQ(list.size(), 6u);
+  EXPECT_EQ(list[0].name, "phases");
+  ExampleOptions read;
+  ApplyOptions(list, "test", read);
+  EXPECT_EQ(read.phases, 17);
+  EXPECT_EQ(read.eps, 3e-4);
+  EXPECT_TRUE(read.central);
+  EXPECT_EQ(read.event_window, 0.25);
+  EXPECT_EQ(read.params, given.params);
+  EXPECT_EQ(read.label, "y");
+  // An unset optional is written as null and read back unset.
+  given.event_window.reset();
+  read.event_window = 1.0;
+  ApplyOptions(CollectOptions(given), "test", read);
+  EXPECT_FALSE(read.event_window.has_value());
+}
+
+TEST_F(OptionFieldsTest, AnUnknownNameOrAWrongTypeIsNamed) {
+  ExampleOptions o;
+  EXPECT_EQ(InputErrorMessage([&] { ApplyOptions({{"speed", 2.0}}, "'s.json'", o); }),
+            "'s.json': unknown option 'speed'");
+  EXPECT_EQ(InputErrorMessage([&] { ApplyOptions({{"phases", std::string("ten")}}, "'s.json'", o); }),
+            "'s.json': option 'phases' must be an integer, got a string");
+  // A whole number where a double is expected is fine (JSON writes 2.0 as 2).
+  ApplyOptions({{"eps", 2L}}, "'s.json'", o);
+  EXPECT_EQ(o.eps, 2.0);
+}
+
+}  // namespace
+}  // namespace nsprc
