@@ -7,15 +7,17 @@ include(CMakePackageConfigHelpers)
 # without setting CMAKE_CXX_STANDARD itself (GCC 12 and Clang 15 still default to C++17).
 target_compile_features(nsprc_model PUBLIC cxx_std_20)
 
-install(TARGETS nsprc_model nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_models EXPORT nsprcTargets
+install(TARGETS nsprc_model nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_models nsprc_api
+        EXPORT nsprcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS nsprc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/nsprc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
-        PATTERN "cvode_solver.h" EXCLUDE    # SUNDIALS stays behind the sim layer
-        PATTERN "summary_json.h" EXCLUDE     # nlohmann-json stays private to the io layer
-        PATTERN "result_json.h" EXCLUDE)
+        # Each layer's internal/ folder stays private (SUNDIALS behind sim, nlohmann-json behind io).
+        PATTERN "internal" EXCLUDE
+        PATTERN "cvode_solver.h" EXCLUDE
+        PATTERN "sundials_kernels.h" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/src/nsprc/generated/nsprc/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nsprc)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nsprc

@@ -1,4 +1,4 @@
-# One library target per layer; dependencies point one way: model <- sim <- orbit <- prc <- io.
+# One library target per layer; dependencies point one way: model <- sim <- orbit <- prc <- io <- api.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nsprc/version.h @ONLY)
 
 add_library(nsprc_model
@@ -54,14 +54,14 @@ add_library(nsprc_io
   io/cycle_output.cpp
   io/gnuplot.cpp
   io/iprc_output.cpp
-  io/output_folder.cpp
+  io/internal/output_folder.cpp
   io/parameter_file.cpp
   io/provenance.cpp
   io/run_summary.cpp
   io/result_json.cpp
   io/sensitivity_output.cpp
   io/simulation_output.cpp
-  io/state_tables.cpp
+  io/internal/state_tables.cpp
   io/summary_json.cpp
   io/sweep_output.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
@@ -81,7 +81,7 @@ add_library(nsprc_api
   api/model_catalogue.cpp
   api/report_text.cpp
   api/rerun.cpp
-  api/run_steps.cpp
+  api/internal/run_steps.cpp
   api/sensitivity_run.cpp
   api/simulate_run.cpp
   api/sweep_run.cpp)

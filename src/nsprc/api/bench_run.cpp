@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/adjoint_iprc.h"
 

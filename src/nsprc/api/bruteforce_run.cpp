@@ -4,8 +4,9 @@
 
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/bruteforce_output.h"
+#include "nsprc/io/cycle_output.h"
 #include "nsprc/model/format.h"
 
 namespace nsprc {
@@ -37,9 +38,10 @@ BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions
     run.status = CycleFailureStatus(run.cycle);
     if (context.output) {
       run.output = Written(*context.output,
-                           WriteBruteForceCycleFailure(context.output->dir, model,
-                                                       bruteforce_options, run.cycle,
-                                                       ProvenanceOf(*context.output, options)));
+                           WriteCycleFailure(context.output->dir, model, run.command,
+                                             options.accuracy, run.cycle,
+                                             ProvenanceOf(*context.output, options),
+                                             {"bruteforce.csv", "bruteforce.gp", "bruteforce.png"}));
     }
   } else {
     run.bruteforce =

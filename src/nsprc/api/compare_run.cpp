@@ -7,8 +7,8 @@
 
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
-#include "nsprc/io/bruteforce_output.h"
+#include "nsprc/api/internal/run_steps.h"
+#include "nsprc/io/cycle_output.h"
 #include "nsprc/io/compare_output.h"
 
 namespace nsprc {
@@ -75,11 +75,12 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
     if (context.output) {
-      run.output = Written(*context.output,
-                           WriteBruteForceCycleFailure(context.output->dir, model,
-                                                       bruteforce_options, run.cycle,
-                                                       ProvenanceOf(*context.output, options),
-                                                       "compare"));
+      run.output = Written(
+          *context.output,
+          WriteCycleFailure(context.output->dir, model, run.command, options.accuracy, run.cycle,
+                            ProvenanceOf(*context.output, options),
+                            {"compare.csv", "compare.gp", "compare.png", "iprc.csv",
+                             "bruteforce.csv"}));
     }
     run.seconds = clock.Seconds();
     return run;

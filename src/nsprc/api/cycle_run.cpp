@@ -1,7 +1,7 @@
 #include "nsprc/api/cycle_run.h"
 
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/cycle_output.h"
 
 namespace nsprc {

@@ -4,7 +4,8 @@
 
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
+#include "nsprc/io/cycle_output.h"
 #include "nsprc/io/iprc_output.h"
 
 namespace nsprc {
@@ -23,9 +24,10 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
     run.status = CycleFailureStatus(run.cycle);
     if (context.output) {
       run.output = Written(*context.output,
-                           WriteIprcCycleFailure(context.output->dir, model, cycle_options,
-                                                 iprc_options, run.cycle,
-                                                 ProvenanceOf(*context.output, options)));
+                           WriteCycleFailure(context.output->dir, model, run.command,
+                                             options.accuracy, run.cycle,
+                                             ProvenanceOf(*context.output, options),
+                                             {"iprc.csv", "iprc.gp", "iprc.png"}));
     }
   } else {
     run.iprc = ComputeIprc(model, run.cycle, iprc_options);

@@ -6,7 +6,8 @@
 
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
+#include "nsprc/io/cycle_output.h"
 #include "nsprc/io/sensitivity_output.h"
 #include "nsprc/model/errors.h"
 
@@ -178,10 +179,11 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
     if (context.output) {
-      run.output = Written(*context.output, WriteSensitivityCycleFailure(
-                                                context.output->dir, model, cycle_options,
-                                                run.request, run.cycle,
-                                                ProvenanceOf(*context.output, options)));
+      run.output = Written(*context.output,
+                           WriteCycleFailure(context.output->dir, model, run.command,
+                                             options.accuracy, run.cycle,
+                                             ProvenanceOf(*context.output, options),
+                                             SensitivityFiles(model.spec())));
     }
   } else {
     run.analysis = AnalyzeSensitivity(model, run.cycle, run.request);

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/simulation_output.h"
 
 namespace nsprc {

@@ -6,7 +6,7 @@
 
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/report_text.h"
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/sweep_output.h"
 #include "nsprc/model/format.h"
 

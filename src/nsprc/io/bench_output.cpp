@@ -2,9 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
+#include "nsprc/io/internal/summary_json.h"
 
 namespace nsprc {
 

@@ -2,11 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/simulation_output.h"
-#include "nsprc/io/state_tables.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/state_tables.h"
+#include "nsprc/io/internal/summary_json.h"
 #include "nsprc/model/format.h"
 
 namespace nsprc {
@@ -71,20 +71,5 @@ BruteForceOutput WriteBruteForceOutput(const std::filesystem::path& dir, const H
   return out;
 }
 
-BruteForceOutput WriteBruteForceCycleFailure(const std::filesystem::path& dir,
-                                             const HybridModel& model,
-                                             const BruteForceOptions& options,
-                                             const LimitCycle& cycle, const Provenance& provenance,
-                                             const std::string& command) {
-  OutputFolder folder(dir);
-  folder.RemoveStale({command + ".csv", command + ".gp", command + ".png"});
-  if (command == "compare") folder.RemoveStale({"iprc.csv"});  // compare writes it too
-  Json summary = BruteForceSummary(model, options, cycle, provenance, command);
-  summary["diagnostics"] = CycleDiagnosticsJson(cycle);
-  summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
-  summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
-  folder.Write("summary.json", summary.dump(2) + "\n");
-  return {folder.files(), {}};
-}
 
 }  // namespace nsprc

@@ -23,12 +23,5 @@ BruteForceOutput WriteBruteForceOutput(const std::filesystem::path& dir, const H
                                        const BruteForceIprc& bruteforce,
                                        const Provenance& provenance);
 
-// When the cycle failed there is nothing to perturb: summary.json only, with the cycle's status
-// and message. `command` is the result it stands for ("bruteforce", or "compare").
-BruteForceOutput WriteBruteForceCycleFailure(const std::filesystem::path& dir,
-                                             const HybridModel& model,
-                                             const BruteForceOptions& options,
-                                             const LimitCycle& cycle, const Provenance& provenance,
-                                             const std::string& command = "bruteforce");
 
 }  // namespace nsprc

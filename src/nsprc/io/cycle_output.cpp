@@ -3,11 +3,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/simulation_output.h"
-#include "nsprc/io/state_tables.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/state_tables.h"
+#include "nsprc/io/internal/summary_json.h"
 
 namespace nsprc {
 namespace {
@@ -65,6 +65,25 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
   folder.Write("summary.json", summary.dump(2) + "\n");
   out.files = folder.files();
   return out;
+}
+
+CycleOutput WriteCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
+                              const std::string& result, const Accuracy& accuracy,
+                              const LimitCycle& cycle, const Provenance& provenance,
+                              const std::vector<std::string>& stale) {
+  OutputFolder folder(dir);
+  folder.RemoveStale(stale);
+  Json summary = SummaryHeader(model, provenance, result);
+  summary["accuracy"] = AccuracyJson(accuracy);
+  summary["status"] = ToString(cycle.status);
+  if (!cycle.message.empty()) summary["message"] = cycle.message;
+  if (cycle.period > 0) summary["period"] = cycle.period;  // none if the search failed early
+  summary["multipliers"] = ComplexListJson(cycle.multipliers);
+  summary["diagnostics"] = CycleDiagnosticsJson(cycle);
+  summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
+  summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
+  folder.Write("summary.json", summary.dump(2) + "\n");
+  return {folder.files(), {}};
 }
 
 }  // namespace nsprc

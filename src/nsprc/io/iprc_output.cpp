@@ -2,11 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/simulation_output.h"
-#include "nsprc/io/state_tables.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/state_tables.h"
+#include "nsprc/io/internal/summary_json.h"
 
 namespace nsprc {
 namespace {
@@ -70,18 +70,5 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
   return out;
 }
 
-IprcOutput WriteIprcCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
-                                 const CycleOptions& cycle_options, const IprcOptions& iprc_options,
-                                 const LimitCycle& cycle, const Provenance& provenance) {
-  OutputFolder folder(dir);
-  folder.RemoveStale({"iprc.csv", "iprc.gp", "iprc.png"});
-  Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
-  summary["diagnostics"] = {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
-                            {"closure_residual", cycle.closure_residual}};
-  summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
-  summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
-  folder.Write("summary.json", summary.dump(2) + "\n");
-  return {folder.files(), {}};
-}
 
 }  // namespace nsprc

@@ -21,9 +21,5 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
                            const CycleOptions& cycle_options, const IprcOptions& iprc_options,
                            const LimitCycle& cycle, const Iprc& iprc, const Provenance& provenance);
 
-// When the cycle failed there is no iPRC: summary.json only, with the cycle's status and message.
-IprcOutput WriteIprcCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
-                                 const CycleOptions& cycle_options, const IprcOptions& iprc_options,
-                                 const LimitCycle& cycle, const Provenance& provenance);
 
 }  // namespace nsprc

@@ -1,9 +1,9 @@
-#include "nsprc/io/result_json.h"
+#include "nsprc/io/internal/result_json.h"
 
 #include <map>
 #include <string>
 
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/summary_json.h"
 
 namespace nsprc {
 

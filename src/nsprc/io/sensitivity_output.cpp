@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "nsprc/io/output_folder.h"
+#include "nsprc/io/internal/output_folder.h"
 #include "nsprc/io/simulation_output.h"
-#include "nsprc/io/result_json.h"
-#include "nsprc/io/state_tables.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/result_json.h"
+#include "nsprc/io/internal/state_tables.h"
+#include "nsprc/io/internal/summary_json.h"
 #include "nsprc/model/format.h"
 
 namespace nsprc {
@@ -154,6 +154,8 @@ Json TimingJson(const LimitCycle& cycle, const SensitivityAnalysis& analysis) {
 
 // Every file this command may write but summary.json: an earlier run's iSRC of a parameter not
 // asked for now would pass for this run's.
+}  // namespace
+
 std::vector<std::string> SensitivityFiles(const ModelSpec& spec) {
   std::vector<std::string> names = {"sensitivity.csv"};
   for (int p = 0; p < static_cast<int>(spec.parameters.size()); ++p) {
@@ -163,6 +165,8 @@ std::vector<std::string> SensitivityFiles(const ModelSpec& spec) {
   }
   return names;
 }
+
+namespace {
 
 Json FileNames(const std::vector<std::filesystem::path>& files) {
   Json out = Json::array();
@@ -275,18 +279,5 @@ SensitivityOutput WriteSensitivityOutput(const std::filesystem::path& dir, const
   return out;
 }
 
-SensitivityOutput WriteSensitivityCycleFailure(
-    const std::filesystem::path& dir, const HybridModel& model, const CycleOptions& cycle_options,
-    const SensitivityRequest& request, const LimitCycle& cycle, const Provenance& provenance) {
-  OutputFolder folder(dir);
-  folder.RemoveStale(SensitivityFiles(model.spec()));
-  Json summary = SensitivitySummary(model, cycle_options, request, cycle, provenance);
-  summary["diagnostics"] = {{"cycle", CycleDiagnosticsJson(cycle)}};
-  summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
-  summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
-  summary["files"] = FileNames(folder.files());
-  folder.Write("summary.json", summary.dump(2) + "\n");
-  return {folder.files(), {}};
-}
 
 }  // namespace nsprc

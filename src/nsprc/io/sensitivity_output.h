@@ -37,9 +37,8 @@ SensitivityOutput WriteSensitivityOutput(const std::filesystem::path& dir, const
                                          const SensitivityAnalysis& analysis,
                                          const Provenance& provenance);
 
-// When the cycle failed there is nothing else: summary.json only, with its status and message.
-SensitivityOutput WriteSensitivityCycleFailure(
-    const std::filesystem::path& dir, const HybridModel& model, const CycleOptions& cycle_options,
-    const SensitivityRequest& request, const LimitCycle& cycle, const Provenance& provenance);
+// The files a sensitivity run may write (sensitivity.csv, every parameter's isrc_NAME.*): removed
+// before it writes, so that a folder never mixes two runs' iSRCs.
+std::vector<std::string> SensitivityFiles(const ModelSpec& spec);
 
 }  // namespace nsprc

@@ -2,10 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
-#include "nsprc/io/state_tables.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
+#include "nsprc/io/internal/state_tables.h"
+#include "nsprc/io/internal/summary_json.h"
 #include "nsprc/model/format.h"
 #include "nsprc/sim/rhythm.h"
 

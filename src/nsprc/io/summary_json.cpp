@@ -1,4 +1,4 @@
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/summary_json.h"
 
 #include <type_traits>
 #include <variant>

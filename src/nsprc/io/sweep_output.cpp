@@ -11,9 +11,9 @@
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/io/csv.h"
 #include "nsprc/io/iprc_output.h"
-#include "nsprc/io/output_folder.h"
-#include "nsprc/io/result_json.h"
-#include "nsprc/io/summary_json.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
+#include "nsprc/io/internal/summary_json.h"
 
 namespace nsprc {
 namespace {

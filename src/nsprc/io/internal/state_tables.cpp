@@ -1,4 +1,4 @@
-#include "nsprc/io/state_tables.h"
+#include "nsprc/io/internal/state_tables.h"
 
 namespace nsprc {
 namespace {

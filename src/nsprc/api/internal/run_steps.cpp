@@ -1,4 +1,4 @@
-#include "nsprc/api/run_steps.h"
+#include "nsprc/api/internal/run_steps.h"
 
 namespace nsprc {
 

@@ -1,4 +1,4 @@
-#include "nsprc/io/output_folder.h"
+#include "nsprc/io/internal/output_folder.h"
 
 #include <utility>
 
