@@ -58,11 +58,11 @@ add_library(nsprc_io
   io/parameter_file.cpp
   io/provenance.cpp
   io/run_summary.cpp
-  io/result_json.cpp
+  io/internal/result_json.cpp
   io/sensitivity_output.cpp
   io/simulation_output.cpp
   io/internal/state_tables.cpp
-  io/summary_json.cpp
+  io/internal/summary_json.cpp
   io/sweep_output.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 

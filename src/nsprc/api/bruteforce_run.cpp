@@ -21,7 +21,7 @@ BruteForceOptions BruteForceRunOptions::ToBruteForceOptions() const {
 
 RunStatus BruteForceRunStatus(const BruteForceIprc& bruteforce) {
   if (bruteforce.failed == 0) return {};
-  return {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
+  return {bruteforce.StatusCode(), std::to_string(bruteforce.failed) +
                                        " perturbed runs failed (nan in bruteforce.csv); the first: " +
                                        bruteforce.first_failure};
 }

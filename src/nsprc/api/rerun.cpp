@@ -9,7 +9,10 @@ namespace nsprc {
 
 std::unique_ptr<RunRecord> Rerun(const std::filesystem::path& summary, const RunContext& context) {
   const RunInputs inputs = ReadRunInputs(summary);
-  const std::string source = "'" + summary.string() + "'";
+  // Built in steps: GCC 12 warns (-Wrestrict, a false positive) on "'" + path + "'".
+  std::string source = "'";
+  source += summary.string();
+  source += "'";
   auto model = MakeModel(inputs.model);
   try {
     for (const auto& [name, value] : inputs.parameters) model->SetParameter(name, value);

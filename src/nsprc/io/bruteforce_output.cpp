@@ -54,7 +54,7 @@ BruteForceOutput WriteBruteForceOutput(const std::filesystem::path& dir, const H
   folder.Write("bruteforce.csv", BruteForceCsv(spec, bruteforce));
 
   Json summary = BruteForceSummary(model, options, cycle, provenance, "bruteforce");
-  summary["status"] = BruteForceStatus(bruteforce);
+  summary["status"] = bruteforce.StatusCode();
   summary["bruteforce"] = BruteForceRunJson(spec, bruteforce);
   summary["diagnostics"] = CycleDiagnosticsJson(cycle);
   summary["counts"] = {{"cycle", CountsJson(cycle.counters)},

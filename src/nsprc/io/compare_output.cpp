@@ -88,7 +88,7 @@ CompareOutput WriteCompareOutput(const std::filesystem::path& dir, const HybridM
 
   Json summary = SummaryHeader(model, provenance, "compare");
   summary["accuracy"] = AccuracyJson(options.simulation.accuracy);
-  summary["status"] = BruteForceStatus(bruteforce);
+  summary["status"] = bruteforce.StatusCode();
   summary["period"] = cycle.period;
   summary["multipliers"] = ComplexListJson(cycle.multipliers);
   summary["agreement"] = AgreementJson(spec, agreement);

@@ -56,6 +56,9 @@ struct BruteForceIprc {
   SimulationCounters counters;
   double seconds = 0.0;
   int threads = 1;
+
+  // "ok", or "perturbed_runs_failed" when any perturbed run stopped (see first_failure).
+  const char* StatusCode() const { return failed > 0 ? "perturbed_runs_failed" : "ok"; }
 };
 
 // Called from worker threads (serialised) as phases complete.

@@ -34,8 +34,6 @@ nlohmann::ordered_json BruteForceOptionsJson(const BruteForceOptions& options);
 // What the brute force did: eps per state, simulations, unsettled, failed, first failure,
 // threads used.
 nlohmann::ordered_json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce);
-// The status of a result with a brute force: "ok", or "perturbed_runs_failed" (see first_failure).
-const char* BruteForceStatus(const BruteForceIprc& bruteforce);
 
 // The summary's "plot" entry: the image's file name, or why there is none.
 nlohmann::ordered_json PlotJson(const PlotResult& plot, const std::string& name);

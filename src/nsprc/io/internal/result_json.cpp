@@ -68,9 +68,6 @@ Json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce) 
   return out;
 }
 
-const char* BruteForceStatus(const BruteForceIprc& bruteforce) {
-  return bruteforce.failed > 0 ? "perturbed_runs_failed" : "ok";
-}
 
 nlohmann::ordered_json PlotJson(const PlotResult& plot, const std::string& name) {
   return plot.rendered ? nlohmann::ordered_json(name + ".png")
