@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
     } catch (const InputError& e) {
       std::cerr << "nsprc: error: " << e.what() << "\n";
       return cli::kExitBadInput;
+    } catch (const OutputError& e) {  // what was written before stays
+      std::cerr << "nsprc: error: " << e.what() << "\n";
+      return cli::kExitNumericalFailure;
     } catch (const std::exception& e) {
       std::cerr << "nsprc: internal error (a bug: please report it with the command line): "
                 << e.what() << "\n";

@@ -54,6 +54,7 @@ add_library(nsprc_io
   io/cycle_output.cpp
   io/gnuplot.cpp
   io/iprc_output.cpp
+  io/internal/json_text.cpp
   io/internal/output_folder.cpp
   io/parameter_file.cpp
   io/provenance.cpp

@@ -86,6 +86,26 @@ TEST_F(CliTest, BadParameterFile) {
                  (dir_ / "missing.json").string() + "' cannot be read");
   std::ofstream(dir_ / "wrong.json") << R"({"gfb": true})";
   ExpectBadInput("simulate sns-hip --params " + Quoted("wrong.json"), "'gfb' must be a number");
+  // A value is quoted as a short excerpt, never whole.
+  std::ofstream(dir_ / "long.json") << R"({"gfb": ")" << std::string(5000, 'x') << R"("})";
+  const CliRun run = RunCli("simulate sns-hip --params " + Quoted("long.json"));
+  EXPECT_EQ(run.exit_code, kExitBadInput);
+  EXPECT_LT(run.output.size(), 400u) << run.output;
+}
+
+// Inputs that used to crash, be called a bug, or be ignored: each is bad input, named.
+TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
+  // Nested deeper than any parameter file needs (it would exhaust the stack of a recursive walk).
+  std::ofstream(dir_ / "deep.json") << R"({"w": )" << std::string(100000, '[')
+                                    << std::string(100000, ']') << "}";
+  ExpectBadInput("simulate stuart-landau --params " + Quoted("deep.json"), "nested more than");
+  std::filesystem::create_directories(dir_ / "folder.json");
+  ExpectBadInput("simulate stuart-landau --params " + Quoted("folder.json"),
+                 "is a folder, not a file");
+  ExpectBadInput("simulate stuart-landau --params ''", "--params needs a file name");
+  const CliRun run = RunCli("simulate stuart-landau --out ''");
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--out needs a folder name"));
 }
 
 TEST_F(CliTest, BadTolerance) {

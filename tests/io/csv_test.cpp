@@ -17,10 +17,12 @@
 
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/io/csv.h"
+#include "nsprc/model/errors.h"
 
 namespace nsprc {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 TEST(FormatNumberTest, RoundTripsExactly) {
@@ -103,7 +105,6 @@ TEST_F(AtomicFileTest, WritesWholeContentAndCreatesParents) {
   const std::string written = Read(path);
   EXPECT_EQ(written.size(), content.size());
   EXPECT_EQ(written, content);
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "a" / "b" / "data.csv.partial"));
   // Nothing but the file itself is left in the folder.
   int entries = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(path.parent_path())) {
@@ -119,7 +120,21 @@ TEST_F(AtomicFileTest, ReplacesExistingContent) {
   EXPECT_EQ(Read(path), "short\n");
   WriteFileAtomically(path, "");
   EXPECT_EQ(Read(path), "");
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "summary.json.partial"));
+  // No temporary is left beside it.
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir_)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST_F(AtomicFileTest, AFolderThatCannotBeMadeIsBadInputWithTheSystemsReason) {
+  // /proc refuses new entries even to root, so this holds whoever runs the tests.
+  const std::filesystem::path path = "/proc/nsprc-no-such-folder/data.csv";
+  try {
+    WriteFileAtomically(path, "x");
+    ADD_FAILURE() << "writing below /proc should throw";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("/proc/nsprc-no-such-folder"), HasSubstr("cannot create")));
+  }
 }
 
 TEST_F(AtomicFileTest, ParentThatIsAFileIsNamed) {

@@ -17,19 +17,19 @@ Command AddAnalysisCommand(CLI::App& app, const Analysis<Options, Run>& analysis
   struct Arguments {
     ModelArguments model;
     Options options;
-    std::string out;
+    OutArgument out;
   };
   auto* command = app.add_subcommand(analysis.name, analysis.description);
   auto args = std::make_shared<Arguments>();
   args->model.AddTo(*command, analysis.default_model);
   BindOptions(*command, args->options);
-  command->add_option("--out", args->out, "Output folder (default: nsprc-out/MODEL)");
+  args->out.AddTo(*command, "nsprc-out/MODEL");
   return {command, [args, analysis](const Provenance& provenance) {
             const auto model = LoadModel(args->model.Request());
             RunPrinter printer(analysis.name, analysis.progress_unit);
             const Run run = analysis.run(
                 *model, args->options,
-                printer.Context({OutputDir(args->out, model->name()), provenance}));
+                printer.Context({args->out.DirOr("nsprc-out/" + model->name()), provenance}));
             return printer.Finish(run);
           }};
 }

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "command.h"
+#include "model_arguments.h"
 #include "nsprc/api/rerun.h"
 #include "run_printer.h"
 
@@ -14,16 +15,15 @@ Command AddRerunCommand(CLI::App& app) {
       "options, so that it writes the same result files");
   struct Arguments {
     std::string summary;
-    std::string out;
+    OutArgument out;
   };
   auto args = std::make_shared<Arguments>();
   command->add_option("summary", args->summary, "A summary.json written by nsprc")->required();
-  command->add_option("--out", args->out, "Output folder (default: the summary's own folder)");
+  args->out.AddTo(*command, "the summary's own folder");
   return {command, [args](const Provenance& provenance) {
             const std::filesystem::path summary(args->summary);
-            const std::filesystem::path dir =
-                args->out.empty() ? summary.parent_path().empty() ? "." : summary.parent_path()
-                                  : std::filesystem::path(args->out);
+            const std::filesystem::path own = summary.parent_path();
+            const std::filesystem::path dir = args->out.DirOr(own.empty() ? "." : own.string());
             RunPrinter printer("rerun", "items");
             const auto run = Rerun(summary, printer.Context({dir, provenance}));
             return printer.Finish(*run);

@@ -4,6 +4,7 @@
 #include "nsprc/api/model_catalogue.h"
 #include "nsprc/io/run_summary.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 
@@ -13,10 +14,15 @@ std::unique_ptr<RunRecord> Rerun(const std::filesystem::path& summary, const Run
   std::string source = "'";
   source += summary.string();
   source += "'";
-  auto model = MakeModel(inputs.model);
+  // Through the catalogue's one path, as --set would give them (FormatNumber reads back exactly).
+  ModelRequest request{inputs.model, "", {}};
+  for (const auto& [name, value] : inputs.parameters) {
+    request.settings.emplace_back(name, FormatNumber(value));
+  }
+  for (const auto& [name, value] : inputs.choices) request.settings.emplace_back(name, value);
+  std::unique_ptr<HybridModel> model;
   try {
-    for (const auto& [name, value] : inputs.parameters) model->SetParameter(name, value);
-    for (const auto& [name, value] : inputs.choices) model->SetChoice(name, value);
+    model = LoadModel(request);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }

@@ -2,22 +2,23 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <iterator>
+#include <string>
 
+#include "nsprc/io/internal/json_text.h"
 #include "nsprc/model/errors.h"
 
 namespace nsprc {
 
 void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
   const std::string where = "parameter file '" + path.string() + "'";
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(where + " cannot be read");
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
-    throw InputError(where + " is not valid JSON: " + e.what());
-  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(where + " cannot be read");
+  const nlohmann::json document = ParseJsonText(text, where);
   if (!document.is_object()) throw InputError(where + " must hold a JSON object of name: value");
   for (const auto& [name, value] : document.items()) {
     try {
@@ -25,11 +26,11 @@ void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
       if (is_choice && value.is_string()) {
         model.SetChoice(name, value.get<std::string>());
       } else if (is_choice) {
-        throw InputError("choice '" + name + "' must be a string, got " + value.dump());
+        throw InputError("choice '" + name + "' must be a string, got " + JsonExcerpt(value));
       } else if (model.spec().ParameterIndex(name) < 0 || value.is_number()) {
         model.SetParameter(name, value.is_number() ? value.get<double>() : 0.0);  // names unknowns
       } else {
-        throw InputError("parameter '" + name + "' must be a number, got " + value.dump());
+        throw InputError("parameter '" + name + "' must be a number, got " + JsonExcerpt(value));
       }
     } catch (const InputError& e) {
       throw InputError(where + ": " + e.what());

@@ -3,34 +3,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "nsprc/io/internal/json_text.h"
 #include "nsprc/model/errors.h"
 
 namespace nsprc {
 namespace {
 
 using Json = nlohmann::json;
-
-// Nesting depth beyond which a document is refused before parsing it recursively.
-constexpr int kMaxDepth = 64;
-
-bool TooDeep(const std::string& text) {
-  int depth = 0;
-  bool in_string = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxDepth) return true;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return false;
-}
 
 OptionValue ToOptionValue(const Json& value, const std::string& where) {
   if (value.is_null()) return std::monostate{};
@@ -52,17 +31,13 @@ OptionValue ToOptionValue(const Json& value, const std::string& where) {
 }  // namespace
 
 RunInputs ReadRunInputs(const std::filesystem::path& path) {
-  const std::string where = "'" + path.string() + "'";
+  const std::string where = "file '" + path.string() + "'";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(where + " cannot be read");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (TooDeep(text)) throw InputError(where + " is nested too deeply to be a summary.json");
-  Json document;
-  try {
-    document = Json::parse(text);
-  } catch (const Json::exception& e) {
-    throw InputError(where + " is not valid JSON: " + e.what());
-  }
+  const Json document = ParseJsonText(text, where);
   const auto field = [&](const char* key, bool (Json::*is)() const, const char* what) -> const Json& {
     if (!document.is_object() || !document.contains(key) || !(document.at(key).*is)()) {
       throw InputError(where + " is not a summary.json of nsprc: no \"" + key + "\" (" + what + ")");

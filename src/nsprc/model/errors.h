@@ -12,4 +12,11 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The environment refused to store a result (a full disk, a folder made read-only during the
+// run): not bad input and not a bug. The message names the path and the operating system's reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace nsprc

@@ -1,0 +1,54 @@
+#include "nsprc/io/internal/json_text.h"
+
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+constexpr int kMaxDepth = 64;
+constexpr size_t kExcerptLength = 40;
+
+// The deepest nesting of arrays and objects, strings skipped; stops counting past the limit.
+bool NestedTooDeep(const std::string& text) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth) return true;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
+  if (NestedTooDeep(text)) {
+    throw InputError(where + " is nested more than " + std::to_string(kMaxDepth) +
+                     " levels deep");
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
+    throw InputError(where + " is not valid JSON: " + e.what());
+  }
+}
+
+std::string JsonExcerpt(const nlohmann::json& value) {
+  std::string text = value.dump();  // shallow: the depth was checked on parsing
+  if (text.size() > kExcerptLength) text = text.substr(0, kExcerptLength) + "...";
+  return text;
+}
+
+}  // namespace nsprc

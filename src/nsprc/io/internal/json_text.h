@@ -1,0 +1,18 @@
+#pragma once
+
+// Internal to the io layer: reading a JSON document that a user gave, safely.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace nsprc {
+
+// Parses `text` from the file `where` names; throws InputError naming it if the text is not JSON
+// or is nested deeper than any nsprc file needs (which would exhaust the stack of whatever walks
+// it recursively).
+nlohmann::json ParseJsonText(const std::string& text, const std::string& where);
+
+// At most a short excerpt of a value, for an error message (never the whole input).
+std::string JsonExcerpt(const nlohmann::json& value);
+
+}  // namespace nsprc
