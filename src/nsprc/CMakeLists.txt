@@ -61,6 +61,7 @@ add_library(nsprc_io
   io/run_summary.cpp
   io/internal/result_json.cpp
   io/sensitivity_output.cpp
+  io/staged_folder.cpp
   io/simulation_output.cpp
   io/internal/state_tables.cpp
   io/internal/summary_json.cpp

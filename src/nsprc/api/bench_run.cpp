@@ -42,6 +42,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   const Stopwatch clock;
   ValidateFields(options);
   auto run = StartRecord<BenchRun>("bench", model);
+  StagedOutput stage(context);
   run.options = options;
   BenchReport& report = run.bench;
   report.hardware_threads = static_cast<int>(std::thread::hardware_concurrency());
@@ -86,10 +87,10 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
                                                " perturbed runs failed; the first: " +
                                                bruteforce.first_failure};
   }
-  if (context.output) {
+  if (stage.active()) {
     Provenance provenance = ProvenanceOf(*context.output, options);
-    const auto file = WriteBenchJson(context.output->dir, model, report, provenance);
-    run.output = {context.output->dir, {file}, {}};
+    const auto file = WriteBenchJson(stage.dir(), model, report, provenance);
+    run.output = stage.Commit({{file}, {}});
   }
   run.seconds = clock.Seconds();
   return run;

@@ -32,24 +32,22 @@ BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions
   const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
   const BruteForceOptions bruteforce_options = options.ToBruteForceOptions();
   auto run = StartRecord<BruteForceRun>("bruteforce", model);
+  StagedOutput stage(context);
   run.options = options;
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteCycleFailure(context.output->dir, model, run.command,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
                                              options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options),
-                                             {"bruteforce.csv", "bruteforce.gp", "bruteforce.png"}));
+                                             ProvenanceOf(*context.output, options)));
     }
   } else {
     run.bruteforce =
         ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);
     run.status = BruteForceRunStatus(run.bruteforce);
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteBruteForceOutput(context.output->dir, model, bruteforce_options,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteBruteForceOutput(stage.dir(), model, bruteforce_options,
                                                  run.cycle, run.bruteforce,
                                                  ProvenanceOf(*context.output, options)));
     }

@@ -70,17 +70,15 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   iprc_options.Validate();
 
   auto run = StartRecord<CompareRun>("compare", model);
+  StagedOutput stage(context);
   run.options = options;
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (context.output) {
-      run.output = Written(
-          *context.output,
-          WriteCycleFailure(context.output->dir, model, run.command, options.accuracy, run.cycle,
-                            ProvenanceOf(*context.output, options),
-                            {"compare.csv", "compare.gp", "compare.png", "iprc.csv",
-                             "bruteforce.csv"}));
+    if (stage.active()) {
+      run.output = stage.Commit(
+          WriteCycleFailure(stage.dir(), model, run.command, options.accuracy, run.cycle,
+                            ProvenanceOf(*context.output, options)));
     }
     run.seconds = clock.Seconds();
     return run;
@@ -91,10 +89,8 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   const double window = options.event_window.value_or(kDefaultEventWindow * run.cycle.period);
   run.agreement = CompareIprcs(run.cycle, run.adjoint, run.bruteforce, window);
   run.times = CompareMethodTimes(run.cycle, run.adjoint, run.bruteforce);
-  if (context.output) {
-    run.output = Written(
-        *context.output,
-        WriteCompareOutput(context.output->dir, model, bruteforce_options, run.cycle, run.adjoint,
+  if (stage.active()) {
+    run.output = stage.Commit(WriteCompareOutput(stage.dir(), model, bruteforce_options, run.cycle, run.adjoint,
                            run.bruteforce, run.agreement, ProvenanceOf(*context.output, options)));
   }
   run.seconds = clock.Seconds();

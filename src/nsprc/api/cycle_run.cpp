@@ -19,12 +19,12 @@ CycleRun RunCycle(const HybridModel& model, const CycleRunOptions& options,
   const Stopwatch clock;
   const CycleOptions cycle_options = options.ToCycleOptions();
   auto run = StartRecord<CycleRun>("cycle", model);
+  StagedOutput stage(context);
   run.options = options;
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) run.status = CycleFailureStatus(run.cycle);
-  if (context.output) {
-    run.output = Written(*context.output,
-                         WriteCycleOutput(context.output->dir, model, cycle_options, run.cycle,
+  if (stage.active()) {
+    run.output = stage.Commit(WriteCycleOutput(stage.dir(), model, cycle_options, run.cycle,
                                           ProvenanceOf(*context.output, options)));
   }
   run.seconds = clock.Seconds();

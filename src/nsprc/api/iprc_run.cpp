@@ -18,22 +18,20 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
   iprc_options.accuracy = options.accuracy;
   iprc_options.Validate();
   auto run = StartRecord<IprcRun>("iprc", model);
+  StagedOutput stage(context);
   run.options = options;
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteCycleFailure(context.output->dir, model, run.command,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
                                              options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options),
-                                             {"iprc.csv", "iprc.gp", "iprc.png"}));
+                                             ProvenanceOf(*context.output, options)));
     }
   } else {
     run.iprc = ComputeIprc(model, run.cycle, iprc_options);
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteIprcOutput(context.output->dir, model, cycle_options, iprc_options,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteIprcOutput(stage.dir(), model, cycle_options, iprc_options,
                                            run.cycle, run.iprc,
                                            ProvenanceOf(*context.output, options)));
     }

@@ -175,23 +175,21 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   auto run = StartRecord<SensitivityRun>("sensitivity", model);
   run.options = options;
   run.request = MakeRequest(options, model, cycle_options);
+  StagedOutput stage(context);
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteCycleFailure(context.output->dir, model, run.command,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
                                              options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options),
-                                             SensitivityFiles(model.spec())));
+                                             ProvenanceOf(*context.output, options)));
     }
   } else {
     run.analysis = AnalyzeSensitivity(model, run.cycle, run.request);
     const StepStatus overall = run.analysis.Overall();
     if (!overall.ok()) run.status = {overall.status, FailedSteps(run.analysis)};
-    if (context.output) {
-      run.output = Written(*context.output,
-                           WriteSensitivityOutput(context.output->dir, model, cycle_options,
+    if (stage.active()) {
+      run.output = stage.Commit(WriteSensitivityOutput(stage.dir(), model, cycle_options,
                                                   run.request, run.cycle, run.analysis,
                                                   ProvenanceOf(*context.output, options)));
     }

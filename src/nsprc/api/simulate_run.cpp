@@ -17,6 +17,7 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
   simulation.Validate();
   const double t_end = options.t_end.value_or(model.spec().default_t_end);
   auto run = StartRecord<SimulateRun>("simulate", model);
+  StagedOutput stage(context);
   run.options = options;
   run.result = Simulate(model, model.InitialState(), 0.0, t_end, simulation);
   run.rhythm = SummarizeRhythm(model.spec(), run.result.trajectory);
@@ -25,11 +26,11 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
                                                    std::string(ToString(run.result.status)) +
                                                    "): " + run.result.message};
   }
-  if (context.output) {
+  if (stage.active()) {
     const SimulationOutput written =
-        WriteSimulationOutput(context.output->dir, model, simulation, run.result,
+        WriteSimulationOutput(stage.dir(), model, simulation, run.result,
                               ProvenanceOf(*context.output, options));
-    run.output = {context.output->dir, written.files, written.plot};
+    run.output = stage.Commit({written.files, written.plot});
   }
   run.seconds = clock.Seconds();
   return run;

@@ -115,10 +115,11 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
   const Stopwatch clock;
   const SweepOptions sweep_options = options.ToSweepOptions(model);
   auto run = StartRecord<SweepRun>("sweep", model);
+  StagedOutput stage(context);
   run.options = options;
   std::optional<SweepWriter> writer;
-  if (context.output) {
-    writer.emplace(context.output->dir, model, sweep_options,
+  if (stage.active()) {
+    writer.emplace(stage.dir(), model, sweep_options,
                    ProvenanceOf(*context.output, options));
   }
   if (context.progress) context.progress(0, sweep_options.NumPoints());  // the reference first
@@ -127,7 +128,7 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                                   if (writer) writer->Add(point);
                                   if (context.progress) context.progress(done, total);
                                 });
-  if (writer) run.output = Written(*context.output, writer->Finish(run.sweep));
+  if (writer) run.output = stage.Commit(writer->Finish(run.sweep));
   run.seconds = clock.Seconds();
   return run;
 }

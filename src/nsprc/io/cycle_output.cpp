@@ -69,10 +69,8 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
 
 CycleOutput WriteCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
                               const std::string& result, const Accuracy& accuracy,
-                              const LimitCycle& cycle, const Provenance& provenance,
-                              const std::vector<std::string>& stale) {
+                              const LimitCycle& cycle, const Provenance& provenance) {
   OutputFolder folder(dir);
-  folder.RemoveStale(stale);
   Json summary = SummaryHeader(model, provenance, result);
   summary["accuracy"] = AccuracyJson(accuracy);
   summary["status"] = ToString(cycle.status);

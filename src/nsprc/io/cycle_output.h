@@ -25,11 +25,9 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
 
 // When the cycle of a run that starts from it (iprc, bruteforce, compare, sensitivity) failed,
 // there is nothing after it: summary.json alone, with the run's name, the cycle's status, message
-// and diagnostics, after removing the result files named in `stale` that an earlier run left, so
-// that the summary never sits beside results it did not produce.
+// and diagnostics.
 CycleOutput WriteCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
                               const std::string& result, const Accuracy& accuracy,
-                              const LimitCycle& cycle, const Provenance& provenance,
-                              const std::vector<std::string>& stale);
+                              const LimitCycle& cycle, const Provenance& provenance);
 
 }  // namespace nsprc

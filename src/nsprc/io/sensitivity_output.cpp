@@ -154,8 +154,6 @@ Json TimingJson(const LimitCycle& cycle, const SensitivityAnalysis& analysis) {
 
 // Every file this command may write but summary.json: an earlier run's iSRC of a parameter not
 // asked for now would pass for this run's.
-}  // namespace
-
 std::vector<std::string> SensitivityFiles(const ModelSpec& spec) {
   std::vector<std::string> names = {"sensitivity.csv"};
   for (int p = 0; p < static_cast<int>(spec.parameters.size()); ++p) {
@@ -165,8 +163,6 @@ std::vector<std::string> SensitivityFiles(const ModelSpec& spec) {
   }
   return names;
 }
-
-namespace {
 
 Json FileNames(const std::vector<std::filesystem::path>& files) {
   Json out = Json::array();

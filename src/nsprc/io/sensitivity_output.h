@@ -37,8 +37,4 @@ SensitivityOutput WriteSensitivityOutput(const std::filesystem::path& dir, const
                                          const SensitivityAnalysis& analysis,
                                          const Provenance& provenance);
 
-// The files a sensitivity run may write (sensitivity.csv, every parameter's isrc_NAME.*): removed
-// before it writes, so that a folder never mixes two runs' iSRCs.
-std::vector<std::string> SensitivityFiles(const ModelSpec& spec);
-
 }  // namespace nsprc

@@ -2,8 +2,19 @@
 
 namespace nsprc {
 
-WrittenFiles Written(const OutputTarget& target, const CycleOutput& output) {
-  return {target.dir, output.files, output.plot};
+StagedOutput::StagedOutput(const RunContext& context) {
+  if (!context.output) return;
+  shown_ = context.output->dir;
+  folder_ = std::make_unique<StagedFolder>(shown_);
+}
+
+WrittenFiles StagedOutput::Commit(const CycleOutput& written) {
+  folder_->Commit();
+  WrittenFiles out{shown_, {}, written.plot};
+  for (const auto& file : written.files) {
+    out.files.push_back(shown_ / std::filesystem::relative(file, folder_->staging()));
+  }
+  return out;
 }
 
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,

@@ -7,6 +7,7 @@
 
 #include "nsprc/api/run_record.h"
 #include "nsprc/io/cycle_output.h"
+#include "nsprc/io/staged_folder.h"
 
 namespace nsprc {
 
@@ -28,7 +29,21 @@ Provenance ProvenanceOf(const OutputTarget& target, const Options& options) {
   return provenance;
 }
 
-WrittenFiles Written(const OutputTarget& target, const CycleOutput& output);
+// A run's output folder, written all or nothing (see StagedFolder): writers write into dir(),
+// Commit() swaps it in. Made after the options are validated, so that bad input writes nothing;
+// it holds the target's lock for the rest of the run.
+class StagedOutput {
+ public:
+  explicit StagedOutput(const RunContext& context);  // nothing staged without an output target
+  bool active() const { return folder_ != nullptr; }
+  const std::filesystem::path& dir() const { return folder_->staging(); }
+  // Swaps the folder in; the files are named as the user named the target.
+  WrittenFiles Commit(const CycleOutput& written);
+
+ private:
+  std::unique_ptr<StagedFolder> folder_;
+  std::filesystem::path shown_;
+};
 
 // Finds the cycle from the model's initial state and tells the context as soon as it is found.
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,

@@ -1,0 +1,93 @@
+#include "nsprc/io/staged_folder.h"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <system_error>
+
+#include "nsprc/io/atomic_file.h"
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+std::filesystem::path Sibling(const std::filesystem::path& target, const std::string& suffix) {
+  return target.parent_path() / (target.filename().string() + suffix);
+}
+
+}  // namespace
+
+StagedFolder::StagedFolder(std::filesystem::path target) {
+  std::error_code ec;
+  // Absolute, so that "." or "out/" still has a parent to stage beside.
+  target_ = std::filesystem::weakly_canonical(std::filesystem::absolute(target), ec);
+  if (ec || target_.filename().empty()) target_ = std::filesystem::absolute(target);
+  if (target_.filename().empty()) target_ = target_.parent_path();
+  if (std::filesystem::exists(target_, ec) && !std::filesystem::is_directory(target_, ec)) {
+    throw InputError("output path '" + target.string() + "' exists and is not a folder");
+  }
+  EnsureDirectory(target_.parent_path());
+
+  std::string lock_name = ".";  // hidden; built in steps (GCC 12 -Wrestrict false positive)
+  lock_name += target_.filename().string();
+  lock_name += ".nsprc-lock";
+  const std::filesystem::path lock = target_.parent_path() / lock_name;
+  lock_fd_ = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) {
+    throw InputError("cannot lock output folder '" + target.string() + "': " +
+                     std::strerror(errno));
+  }
+  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(lock_fd_);
+    lock_fd_ = -1;
+    throw InputError("output folder '" + target.string() +
+                     "' is in use by another nsprc run; wait for it or choose another --out");
+  }
+  staging_ = Sibling(target_, ".nsprc-running-" + std::to_string(getpid()));
+  std::filesystem::remove_all(staging_, ec);
+  EnsureDirectory(staging_);
+}
+
+StagedFolder::~StagedFolder() {
+  if (!committed_) {
+    std::error_code ignored;
+    std::filesystem::remove_all(staging_, ignored);
+  }
+  if (lock_fd_ >= 0) close(lock_fd_);  // releases the lock; the empty lock file may stay
+}
+
+void StagedFolder::Commit() {
+  std::error_code ec;
+  if (!std::filesystem::exists(target_, ec)) {
+    if (rename(staging_.c_str(), target_.c_str()) != 0) {
+      throw OutputError("cannot move '" + staging_.string() + "' to '" + target_.string() +
+                        "': " + std::strerror(errno));
+    }
+    committed_ = true;
+    return;
+  }
+  // One atomic exchange: the target is never missing nor mixed. The old run's files end up in
+  // the staging path and go.
+  if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
+    // A file system without the exchange: two renames, the target briefly absent, never mixed.
+    const std::filesystem::path old = Sibling(target_, ".nsprc-old-" + std::to_string(getpid()));
+    std::filesystem::remove_all(old, ec);
+    if (rename(target_.c_str(), old.c_str()) != 0 ||
+        rename(staging_.c_str(), target_.c_str()) != 0) {
+      throw OutputError("cannot replace '" + target_.string() + "' by '" + staging_.string() +
+                        "': " + std::strerror(errno));
+    }
+    std::filesystem::remove_all(old, ec);
+    committed_ = true;
+    return;
+  }
+  std::filesystem::remove_all(staging_, ec);
+  committed_ = true;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,115 @@
+// An output folder is written all or nothing: a reader sees one run's files, never a mix, and a
+// second run into a folder in use is refused.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <unistd.h>
+
+#include "nsprc/io/atomic_file.h"
+#include "nsprc/io/staged_folder.h"
+#include "nsprc/model/errors.h"
+
+namespace nsprc {
+namespace {
+
+using ::testing::HasSubstr;
+
+class StagedFolderTest : public ::testing::Test {
+ protected:
+  StagedFolderTest() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("nsprc_staged_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  ~StagedFolderTest() override { std::filesystem::remove_all(dir_); }
+
+  // The names in a folder, hidden ones (the lock) left out.
+  static std::set<std::string> Names(const std::filesystem::path& folder) {
+    std::set<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+      const std::string name = entry.path().filename().string();
+      if (name[0] != '.') names.insert(name);
+    }
+    return names;
+  }
+  static std::string Read(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(StagedFolderTest, ANewFolderAppearsWholeOnCommit) {
+  const auto target = dir_ / "out";
+  {
+    StagedFolder folder(target);
+    WriteFileAtomically(folder.staging() / "a.csv", "1\n");
+    EXPECT_FALSE(std::filesystem::exists(target));  // nothing shows before the commit
+    folder.Commit();
+  }
+  EXPECT_EQ(Names(target), (std::set<std::string>{"a.csv"}));
+  EXPECT_EQ(Names(dir_), (std::set<std::string>{"out"}));  // no staging folder left beside it
+}
+
+TEST_F(StagedFolderTest, ACommitReplacesTheWholeOldRun) {
+  const auto target = dir_ / "out";
+  std::filesystem::create_directories(target / "iprc");
+  std::ofstream(target / "old.csv") << "old\n";
+  std::ofstream(target / "iprc" / "point_0001.csv") << "old\n";
+  std::ofstream(target / "summary.json") << "old\n";
+  {
+    StagedFolder folder(target);
+    WriteFileAtomically(folder.staging() / "summary.json", "new\n");
+    // Until the commit the old run is there, whole.
+    EXPECT_EQ(Names(target), (std::set<std::string>{"iprc", "old.csv", "summary.json"}));
+    folder.Commit();
+  }
+  EXPECT_EQ(Names(target), (std::set<std::string>{"summary.json"}));
+  EXPECT_EQ(Read(target / "summary.json"), "new\n");
+  EXPECT_EQ(Names(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(StagedFolderTest, WithoutACommitTheOldRunStays) {
+  const auto target = dir_ / "out";
+  std::filesystem::create_directories(target);
+  std::ofstream(target / "summary.json") << "old\n";
+  {
+    StagedFolder folder(target);
+    WriteFileAtomically(folder.staging() / "summary.json", "half\n");
+  }  // the run threw before it could commit
+  EXPECT_EQ(Read(target / "summary.json"), "old\n");
+  EXPECT_EQ(Names(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(StagedFolderTest, ASecondRunIntoTheSameFolderIsRefused) {
+  const auto target = dir_ / "out";
+  {
+    StagedFolder first(target);
+    try {
+      StagedFolder second(dir_ / "." / "out");  // the same folder, named another way
+      ADD_FAILURE() << "a second run into a folder in use should be refused";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("in use by another nsprc run"));
+    }
+    first.Commit();
+  }
+  EXPECT_NO_THROW(StagedFolder third(target));  // free again once the first is done
+}
+
+TEST_F(StagedFolderTest, ATargetThatIsAFileIsBadInput) {
+  std::ofstream(dir_ / "plain") << "x";
+  EXPECT_THROW(StagedFolder folder(dir_ / "plain"), InputError);
+  EXPECT_EQ(Read(dir_ / "plain"), "x");
+}
+
+}  // namespace
+}  // namespace nsprc
