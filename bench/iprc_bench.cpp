@@ -37,7 +37,7 @@ void BM_SnsHipMonodromy(benchmark::State& state) {
   const auto model = MakeModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   for (auto _ : state) {
-    const Matrix m = Monodromy(*model, cycle.trajectory);
+    const Matrix m = Monodromy(*model, cycle.trajectory).matrix;
     benchmark::DoNotOptimize(m.data());
   }
   state.counters["pieces"] = cycle.trajectory.dense.num_pieces();

@@ -109,6 +109,7 @@ int Run(const std::filesystem::path& out_dir) {
               cycle.trivial_multiplier_error, cycle.closure_residual);
 
   const nsprc::Iprc iprc = nsprc::ComputeIprc(model, cycle);
+  if (!iprc.ok()) return 1;
   std::printf("  iPRC: %zu samples, z0 = (%.12f, %.12f)\n", iprc.samples.size(), iprc.z0[kX],
               iprc.z0[kY]);
   std::printf("  max |z.F - 1| %.3e, periodicity error %.3e\n", iprc.max_normalization_error,

@@ -1,9 +1,12 @@
 // Limit cycles: periods against closed forms, the monodromy's invariants, and clear statuses when
 // there is no stable cycle.
 
+#include "nsprc/orbit/limit_cycle.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -11,8 +14,8 @@
 #include "models/registry.h"
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/autodiff_model.h"
-#include "nsprc/orbit/limit_cycle.h"
 #include "nsprc/orbit/monodromy.h"
+#include "sim/test_models.h"
 
 namespace nsprc {
 
@@ -139,7 +142,10 @@ TEST(LimitCycle, MonodromyByMagnusMatchesSensitivitiesAndALinearFlowSweep) {
     const SimulationResult one =
         IntegrateOnePeriod(*model, cycle.x0, cycle.discrete0, 3 * cycle.period, variational);
     ASSERT_TRUE(one.ok()) << one.message;
-    const Matrix sweep = MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{});
+    const MonodromyResult by_linear_flow =
+        MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{});
+    ASSERT_TRUE(by_linear_flow.ok()) << by_linear_flow.message;
+    const Matrix& sweep = by_linear_flow.matrix;
     const double scale = cycle.monodromy.cwiseAbs().maxCoeff();
     // All three are integrated to rtol = 1e-10; the sweeps also carry the dense output's error.
     EXPECT_LT((one.variational - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale)
@@ -175,6 +181,46 @@ TEST(LimitCycle, TransientBudgetTooShortIsNotConverged) {
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState(), options);
   EXPECT_EQ(cycle.status, CycleStatus::kNotConverged);
   EXPECT_FALSE(cycle.message.empty());
+}
+
+// With a = 1 the variational flow stays bounded and the multipliers are the closed forms; with
+// a = 1000 the same multipliers are exact, but the flow of z grows to e^998 on the way, which no
+// double holds: the cycle search reports a linear-flow failure naming the sweep, not a number.
+TEST(LimitCycle, TransientGrowthBeyondDoubleRangeIsALinearFlowFailure) {
+  auto model = testing::Make<testing::TransientGrowth>();
+  const LimitCycle bounded = FindLimitCycle(*model, model->InitialState());
+  ASSERT_EQ(bounded.status, CycleStatus::kOk) << bounded.message;
+  EXPECT_NEAR(bounded.period, 2 * std::numbers::pi, 1e-8);
+  ASSERT_EQ(bounded.multipliers.size(), 3u);
+  // The three multipliers, by decreasing modulus, each to the integration accuracy (rtol 1e-10
+  // over one period, and the dense output's error in the Magnus sweep).
+  EXPECT_NEAR(std::abs(bounded.multipliers[0] - 1.0), 0.0, 1e-6);
+  EXPECT_NEAR(bounded.multipliers[1].real(), std::exp(-2 * std::numbers::pi), 1e-6);
+  EXPECT_NEAR(bounded.multipliers[2].real(), std::exp(-4 * std::numbers::pi), 1e-6);
+
+  model->SetParameter("a", 1000.0);
+  const LimitCycle overflowed = FindLimitCycle(*model, model->InitialState());
+  EXPECT_EQ(overflowed.status, CycleStatus::kLinearFlowFailed);
+  EXPECT_STREQ(ToString(overflowed.status), "linear_flow_failed");
+  EXPECT_NE(overflowed.message.find("monodromy (Magnus sweep) stopped in segment"),
+            std::string::npos)
+      << overflowed.message;
+  EXPECT_NE(overflowed.message.find("not finite"), std::string::npos) << overflowed.message;
+}
+
+// CVODES refuses a tolerance below what double precision resolves (CV_TOO_MUCH_ACC): the
+// linear-flow monodromy reports it on its first segment instead of throwing.
+TEST(LimitCycle, MonodromyByLinearFlowReportsASolverFailure) {
+  auto model = MakeModel("stuart-landau");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const MonodromyResult m = MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{1e-20, 1e-20});
+  EXPECT_EQ(m.status, LinearFlowStatus::kSolverFailure);
+  EXPECT_STREQ(ToString(m.status), "solver_failure");
+  EXPECT_NE(m.message.find("monodromy (linear-flow sweep) stopped in segment 1 of"),
+            std::string::npos)
+      << m.message;
+  EXPECT_NE(m.message.find("CV_TOO_MUCH_ACC"), std::string::npos) << m.message;
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ inline ComputedCycle ComputeCycle(const std::string& name, int phases = IprcOpti
     IprcOptions options;
     options.phases = phases;
     c.iprc = ComputeIprc(*c.model, c.cycle, options);
+    EXPECT_TRUE(c.iprc.ok()) << c.iprc.message;
   }
   return c;
 }

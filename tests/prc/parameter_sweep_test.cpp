@@ -15,6 +15,7 @@
 #include "nsprc/model/format.h"
 #include "nsprc/prc/rhythm_signature.h"
 #include "prc/closed_forms.h"
+#include "sim/test_models.h"
 
 namespace nsprc {
 namespace {
@@ -190,6 +191,49 @@ TEST(ParameterSweep, ExceptionFromTheCallbackStopsTheSweep) {
       RunParameterSweep(*model, Sweep({"w=2:3:4"}, 2),
                         [](const SweepPoint&, int, int) { throw std::runtime_error("disk full"); }),
       std::runtime_error);
+}
+
+// a = 1000: the cycle exists and is stable, but its variational flow leaves double range on the
+// way (see TransientGrowth); the point says so, and the a = 1 point is computed as usual.
+TEST(ParameterSweep, PointWhoseMonodromyOverflowsIsALinearFlowFailure) {
+  const auto model = testing::Make<testing::TransientGrowth>();
+  const ParameterSweep sweep = RunParameterSweep(*model, Sweep({"a=1:1000:2"}));
+  ASSERT_EQ(sweep.points.size(), 2u);
+  EXPECT_TRUE(sweep.points[0].ok()) << sweep.points[0].message;
+  EXPECT_NEAR(sweep.points[0].period, 2 * kPi, 1e-8 * 2 * kPi);
+  const SweepPoint& overflowed = sweep.points[1];
+  EXPECT_EQ(overflowed.status, SweepStatus::kLinearFlowFailed);
+  EXPECT_STREQ(ToString(overflowed.status), "linear_flow_failed");
+  EXPECT_NE(overflowed.message.find("monodromy"), std::string::npos) << overflowed.message;
+  EXPECT_FALSE(overflowed.iprc.has_value());
+  EXPECT_EQ(sweep.Count(SweepStatus::kLinearFlowFailed), 1);
+}
+
+// Every cycle is found, but an adjoint tolerance finer than double precision resolves stops each
+// iPRC (CV_TOO_MUCH_ACC): the points keep their cycle's numbers and say which step failed.
+TEST(ParameterSweep, PointWhoseAdjointStopsIsAnAdjointFailure) {
+  const auto model = MakeModel("stuart-landau");
+  SweepOptions options = Sweep({"w=2:3:2"});
+  options.iprc.accuracy = Accuracy{1e-20, 1e-20};
+  const ParameterSweep sweep = RunParameterSweep(*model, options);
+  EXPECT_EQ(sweep.Count(SweepStatus::kAdjointFailed), 2);
+  for (const SweepPoint& p : sweep.points) {
+    EXPECT_STREQ(ToString(p.status), "adjoint_failed");
+    EXPECT_EQ(p.message.rfind("iPRC: adjoint sweep stopped in segment", 0), 0u) << p.message;
+    const double period = 2 * kPi / (p.values[0] - 1.0);
+    EXPECT_NEAR(p.period, period, 1e-8 * period);  // the cycle is still reported
+    EXPECT_FALSE(p.iprc.has_value());
+    EXPECT_TRUE(std::isnan(p.max_normalization_error));
+  }
+}
+
+// An exception inside a point's numerics is a bug, not a status: it leaves the sweep once the
+// workers have stopped, whatever the thread count.
+TEST(ParameterSweep, ExceptionFromAPointPropagates) {
+  const auto model = testing::Make<testing::BuggyAtOne>();
+  for (int threads : {1, 2}) {
+    EXPECT_THROW(RunParameterSweep(*model, Sweep({"bug=0:1:4"}, threads)), std::logic_error);
+  }
 }
 
 TEST(ParameterSweep, ObservedRhythmOfAModelWithoutItsPhaseReference) {

@@ -4,3 +4,4 @@ nsprc_add_test(prc_bruteforce_iprc_test prc/bruteforce_iprc_test.cpp LIBS nsprc_
 nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_linear_flow_status_test prc/linear_flow_status_test.cpp LIBS nsprc_prc)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "nsprc/model/autodiff_model.h"
 
@@ -107,6 +108,68 @@ struct BlowUp {
   template <class T>
   T Surface(int, const DiscreteState&, const T* x, const T*) const {
     return x[0] + 1.0;
+  }
+};
+
+// The Stuart-Landau cycle with w = 1, b = 0 (the unit circle, period 2 pi) and a third state z,
+// z' = (a x - 1) z, which stays exactly 0 on the cycle. Its Floquet multipliers are 1, exp(-2 pi)
+// (z: the integral of a cos t - 1 over a period) and exp(-4 pi) (radial), whatever a; but on the
+// way from phase zero the variational flow of z grows as exp(a sin t - t), beyond double range
+// (e^709) for a = 1000.
+struct TransientGrowth {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "transient-growth";
+    s.title = "unit circle with a transiently growing transverse direction";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}, {"z", "1", ""}};
+    s.parameters = {{"a", 1.0, "1", "growth rate of z at x = 1"}};
+    s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {0.5, 0.0, 0.0};
+    s.default_t_end = 50.0;
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
+    const T r2 = x[0] * x[0] + x[1] * x[1];
+    f[0] = x[0] - x[1] - r2 * x[0];
+    f[1] = x[0] + x[1] - r2 * x[1];
+    f[2] = (p[0] * x[0] - 1.0) * x[2];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T*) const {
+    return x[1];
+  }
+};
+
+// The Stuart-Landau cycle of TransientGrowth without z, whose surface throws std::logic_error
+// (standing for a bug in a model) when the parameter `bug` is not 0. The first evaluation, from
+// C++ at the start of an integration, throws, so no exception crosses CVODES.
+struct BuggyAtOne {
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "buggy";
+    s.title = "unit circle whose surface throws for bug != 0";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    s.parameters = {{"bug", 0.0, "1", "throw when not 0"}};
+    s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {0.5, 0.0};
+    s.default_t_end = 50.0;
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T*, T* f) const {
+    const T r2 = x[0] * x[0] + x[1] * x[1];
+    f[0] = x[0] - x[1] - r2 * x[0];
+    f[1] = x[0] + x[1] - r2 * x[1];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T* p) const {
+    if (p[0] != 0.0) throw std::logic_error("buggy model: surface evaluated with bug != 0");
+    return x[1];
   }
 };
 

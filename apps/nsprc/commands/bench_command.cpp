@@ -79,7 +79,8 @@ int RunBench(const BenchArguments& args, const Provenance& provenance) {
   report.adjoint_seconds = MedianSeconds([&] {
     const LimitCycle found = FindLimitCycle(*model, model->InitialState());
     if (!found.ok()) throw std::runtime_error("cycle: " + found.message);
-    ComputeIprc(*model, found, iprc_options);
+    const Iprc iprc = ComputeIprc(*model, found, iprc_options);
+    if (!iprc.ok()) throw std::runtime_error("iPRC: " + iprc.message);
   });
 
   const BruteForceIprc bruteforce = RunBruteForce(*model, cycle, report.bruteforce_options);

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "bruteforce_arguments.h"
 #include "command.h"
@@ -89,6 +90,7 @@ int RunCompare(const CompareArguments& args, const Provenance& provenance) {
   }
   PrintCycle(*model, cycle);
   const Iprc adjoint = ComputeIprc(*model, cycle, iprc_options);
+  if (!adjoint.ok()) throw std::runtime_error("iPRC: " + adjoint.message);
   std::cout << model->name() << ": adjoint iPRC at " << options.phases << " phases in "
             << SecondsText(adjoint.seconds) << " (max |z . F - 1| "
             << Significant(adjoint.max_normalization_error, 2) << ")\n";

@@ -1,5 +1,6 @@
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "command.h"
 #include "cycle_arguments.h"
@@ -40,6 +41,7 @@ int RunIprc(const IprcArguments& args, const Provenance& provenance) {
     return kExitNumericalFailure;
   }
   const Iprc iprc = ComputeIprc(*model, cycle, iprc_options);
+  if (!iprc.ok()) throw std::runtime_error("iPRC: " + iprc.message);
   const IprcOutput output =
       WriteIprcOutput(dir, *model, cycle_options, iprc_options, cycle, iprc, provenance);
 

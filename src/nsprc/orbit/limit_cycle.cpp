@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
@@ -66,6 +67,8 @@ const char* ToString(CycleStatus status) {
       return "unstable";
     case CycleStatus::kSimulationFailed:
       return "simulation_failed";
+    case CycleStatus::kLinearFlowFailed:
+      return "linear_flow_failed";
   }
   return "?";
 }
@@ -199,10 +202,9 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
     one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
     cycle.counters += one.counters;
     if (!one.ok()) return finish(CycleStatus::kSimulationFailed, "one period: " + one.message);
-    cycle.monodromy = Monodromy(model, one.trajectory);
-    if (!cycle.monodromy.allFinite()) {
-      return finish(CycleStatus::kSimulationFailed, "the monodromy matrix is not finite");
-    }
+    MonodromyResult monodromy = Monodromy(model, one.trajectory);
+    if (!monodromy.ok()) return finish(CycleStatus::kLinearFlowFailed, monodromy.message);
+    cycle.monodromy = std::move(monodromy.matrix);
     const Event& back = one.trajectory.events.back();
     const double residual = RelativeDistance(back.x, x);
     cycle.newton_iterations = iteration;

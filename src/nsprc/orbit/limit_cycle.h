@@ -15,6 +15,7 @@ enum class CycleStatus {
   kNotConverged,      // the transient did not settle, or Newton shooting did not converge
   kUnstable,          // the cycle has a Floquet multiplier of modulus >= 1 besides the trivial one
   kSimulationFailed,  // the integration stopped (grazing, chattering, ...): see message
+  kLinearFlowFailed,  // the monodromy (variational flow over the period) could not be computed
 };
 const char* ToString(CycleStatus status);
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
@@ -96,10 +96,11 @@ class MagnusFlow {
 };
 
 template <class M>
-Matrix MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim) {
+MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim) {
   const int n = model.num_states();
   MagnusFlow<M> flow(model, trajectory, dim);
   M u = M::Identity(dim, dim);
+  MonodromyResult result;
   for (size_t s = 0; s < trajectory.segments.size(); ++s) {
     const Segment& segment = trajectory.segments[s];
     for (int piece = segment.first_piece; piece < segment.end_piece; piece += kPiecesPerStep) {
@@ -109,20 +110,29 @@ Matrix MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, i
     for (size_t e = first; e < end; ++e) {
       u.topLeftCorner(n, n) = SaltationMatrix(trajectory.events[e]) * u.topLeftCorner(n, n);
     }
+    // Once NaN or infinite, it stays so: stop at the segment where it happened.
+    if (!u.allFinite()) {
+      result.status = LinearFlowStatus::kNonFinite;
+      result.message = "monodromy (Magnus sweep) stopped in " +
+                       DescribeSegment(trajectory, static_cast<int>(s)) +
+                       ": the variational flow is not finite (it left double range)";
+      return result;
+    }
   }
-  return u.topLeftCorner(n, n);
+  result.matrix = u.topLeftCorner(n, n);
+  return result;
 }
 
 }  // namespace
 
-Matrix Monodromy(const HybridModel& model, const Trajectory& trajectory) {
+MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory) {
   const int n = model.num_states();
   if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded);
   return MagnusMonodromy<Matrix>(model, trajectory, n);
 }
 
-Matrix MonodromyByLinearFlow(const HybridModel& model, const Trajectory& trajectory,
-                             const Accuracy& accuracy) {
+MonodromyResult MonodromyByLinearFlow(const HybridModel& model, const Trajectory& trajectory,
+                                      const Accuracy& accuracy) {
   const int n = model.num_states();
   ActiveField active(model);
   LinearFlow flow(n, n, accuracy, [&active](const DiscreteState& d, const double* x, double* a) {
@@ -130,15 +140,20 @@ Matrix MonodromyByLinearFlow(const HybridModel& model, const Trajectory& traject
   });
   Matrix u = Matrix::Identity(n, n);
   const auto& segments = trajectory.segments;
+  MonodromyResult result;
   for (size_t s = 0; s < segments.size(); ++s) {
-    if (!flow.Integrate(trajectory, static_cast<int>(s), segments[s].t_begin, segments[s].t_end,
-                        u)) {
-      throw std::runtime_error("monodromy: " + flow.message());
+    result.status =
+        flow.Integrate(trajectory, static_cast<int>(s), segments[s].t_begin, segments[s].t_end, u);
+    if (!result.ok()) {
+      result.message = "monodromy (linear-flow sweep) stopped in " +
+                       DescribeSegment(trajectory, static_cast<int>(s)) + " " + flow.message();
+      return result;
     }
     const auto [first, end] = trajectory.EventsEnding(s);
     for (size_t e = first; e < end; ++e) u = SaltationMatrix(trajectory.events[e]) * u;
   }
-  return u;
+  result.matrix = std::move(u);
+  return result;
 }
 
 }  // namespace nsprc

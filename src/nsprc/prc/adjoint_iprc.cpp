@@ -83,7 +83,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
       if (t > seg.t_begin && t < seg.t_end) times.push_back(t);
     }
     Matrix zm = z;
-    const bool ok = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, zm, times,
+    result.status = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, zm, times,
                                    [&](double t, const Matrix& value) {
                                      const int piece =
                                          tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
@@ -91,13 +91,19 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                                      active.Field(seg.discrete, x.data(), field.data());
                                      add(t, value.col(0), -1, field);
                                    });
-    if (!ok) throw std::runtime_error("adjoint sweep: " + flow.message());
+    if (!result.ok()) {
+      result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
+                       " " + flow.message();
+      break;
+    }
     z = zm.col(0);
   }
-  // z(0+) after one full backward sweep: must reproduce z0.
-  active.Field(cycle.discrete0, cycle.x0.data(), field.data());
-  add(0.0, z, -1, field);
-  result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+  if (result.ok()) {
+    // z(0+) after one full backward sweep: must reproduce z0.
+    active.Field(cycle.discrete0, cycle.x0.data(), field.data());
+    add(0.0, z, -1, field);
+    result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+  }
 
   result.samples.assign(backward.rbegin(), backward.rend());
   result.counters = flow.counters();

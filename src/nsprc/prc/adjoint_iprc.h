@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "nsprc/orbit/limit_cycle.h"
+#include "nsprc/sim/linear_flow_status.h"
 
 namespace nsprc {
 
@@ -23,6 +24,9 @@ struct IprcSample {
 };
 
 struct Iprc {
+  // Whether the backward sweep reached phase zero; if not, samples and diagnostics are partial.
+  LinearFlowStatus status = LinearFlowStatus::kOk;
+  std::string message;              // empty when ok: the segment where the sweep stopped and why
   std::vector<IprcSample> samples;  // ordered by t in [0, period]
   Vector z0;                         // z at phase zero: left eigenvector of the monodromy, z . F = 1
   // Diagnostics carried by every result.
@@ -31,12 +35,15 @@ struct Iprc {
   double trivial_multiplier_error = 0.0; // copied from the cycle
   SimulationCounters counters;           // the backward sweep's integration work
   double seconds = 0.0;
+
+  bool ok() const { return status == LinearFlowStatus::kOk; }
 };
 
 // The infinitesimal phase response curve of a stable limit cycle, by the adjoint method:
 // dz/dt = -DF^T z backward over one period from the left eigenvector of the monodromy, with
 // z- = S^T z+ at crossings, (P DF P)^T while sliding and z- = P z+ at liftoffs. Works for any
-// model written against the public API. The cycle must be ok().
+// model written against the public API. The cycle must be ok() (std::logic_error); a sweep that
+// stops comes back as the result's status.
 Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOptions& options = {});
 
 }  // namespace nsprc

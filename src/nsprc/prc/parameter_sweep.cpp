@@ -102,51 +102,47 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
   SweepPoint point;
   point.index = index;
   point.values = std::move(values);
-  const char* stage = "cycle search";
-  try {
-    for (size_t a = 0; a < options.axes.size(); ++a) {
-      local.SetParameter(options.axes[a].name, point.values[a]);
-    }
-    const LimitCycle cycle = FindLimitCycle(local, local.InitialState(), options.cycle);
-    point.status = FromCycleStatus(cycle.status);
-    point.message = cycle.message;
-    point.counters = cycle.counters;
-    if (cycle.period > 0 && !cycle.multipliers.empty()) {
-      point.period = cycle.period;
-      point.multipliers = cycle.multipliers;
-      point.max_multiplier = LargestNontrivial(cycle);
-      point.trivial_multiplier_error = cycle.trivial_multiplier_error;
-      point.rhythm = RhythmSignature(local.spec(), cycle.trajectory.events);
-      point.events = EventSequence(local.spec(), cycle.trajectory.events);
-      point.rhythm_period = cycle.period;
-    }
-    if (cycle.ok()) {
-      stage = "iPRC";
-      Iprc iprc = ComputeIprc(local, cycle, options.iprc);
+  for (size_t a = 0; a < options.axes.size(); ++a) {
+    local.SetParameter(options.axes[a].name, point.values[a]);
+  }
+  const LimitCycle cycle = FindLimitCycle(local, local.InitialState(), options.cycle);
+  point.status = FromCycleStatus(cycle.status);
+  point.message = cycle.message;
+  point.counters = cycle.counters;
+  if (cycle.period > 0 && !cycle.multipliers.empty()) {
+    point.period = cycle.period;
+    point.multipliers = cycle.multipliers;
+    point.max_multiplier = LargestNontrivial(cycle);
+    point.trivial_multiplier_error = cycle.trivial_multiplier_error;
+    point.rhythm = RhythmSignature(local.spec(), cycle.trajectory.events);
+    point.events = EventSequence(local.spec(), cycle.trajectory.events);
+    point.rhythm_period = cycle.period;
+  }
+  if (cycle.ok()) {
+    Iprc iprc = ComputeIprc(local, cycle, options.iprc);
+    point.counters += iprc.counters;
+    if (iprc.ok()) {
       point.max_normalization_error = iprc.max_normalization_error;
-      point.counters += iprc.counters;
       point.iprc = std::move(iprc);
-    } else if (cycle.status == CycleStatus::kNoOscillation && options.observe_failed_rhythms) {
-      stage = "rhythm observation";
-      const double duration = ObservationTime(local.spec());
-      const ObservedRhythm seen =
-          ObserveRhythm(local, local.InitialState(), duration, options.cycle.simulation);
-      point.counters += seen.counters;
-      if (seen.found) {
-        point.rhythm = seen.signature;
-        point.events = seen.events;
-        point.rhythm_period = seen.period;
-        point.observed = true;
-        point.message += "; but a simulation of " + Duration(duration, local.spec().time_unit) +
-                         " from the initial state settles into a rhythm without it, repeating "
-                         "every " +
-                         Duration(seen.period, local.spec().time_unit) + " (see its rhythm)";
-      }
+    } else {
+      point.status = SweepStatus::kAdjointFailed;
+      point.message = "iPRC: " + iprc.message;
     }
-  } catch (const std::exception& e) {
-    point.status = SweepStatus::kError;
-    point.message = std::string(stage) + ": " + e.what();
-    point.iprc.reset();
+  } else if (cycle.status == CycleStatus::kNoOscillation && options.observe_failed_rhythms) {
+    const double duration = ObservationTime(local.spec());
+    const ObservedRhythm seen =
+        ObserveRhythm(local, local.InitialState(), duration, options.cycle.simulation);
+    point.counters += seen.counters;
+    if (seen.found) {
+      point.rhythm = seen.signature;
+      point.events = seen.events;
+      point.rhythm_period = seen.period;
+      point.observed = true;
+      point.message += "; but a simulation of " + Duration(duration, local.spec().time_unit) +
+                       " from the initial state settles into a rhythm without it, repeating "
+                       "every " +
+                       Duration(seen.period, local.spec().time_unit) + " (see its rhythm)";
+    }
   }
   point.seconds = Seconds(start);
   return point;
@@ -155,18 +151,13 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
 SweepReference ComputeReference(const HybridModel& model, const SweepOptions& options) {
   const auto start = Clock::now();
   SweepReference reference;
-  try {
-    const LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options.cycle);
-    reference.status = cycle.status;
-    reference.message = cycle.message;
-    if (cycle.ok()) {
-      reference.period = cycle.period;
-      reference.rhythm = RhythmSignature(model.spec(), cycle.trajectory.events);
-      reference.events = EventSequence(model.spec(), cycle.trajectory.events);
-    }
-  } catch (const std::exception& e) {
-    reference.status = CycleStatus::kSimulationFailed;
-    reference.message = e.what();
+  const LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options.cycle);
+  reference.status = cycle.status;
+  reference.message = cycle.message;
+  if (cycle.ok()) {
+    reference.period = cycle.period;
+    reference.rhythm = RhythmSignature(model.spec(), cycle.trajectory.events);
+    reference.events = EventSequence(model.spec(), cycle.trajectory.events);
   }
   reference.seconds = Seconds(start);
   return reference;
@@ -304,8 +295,10 @@ const char* ToString(SweepStatus status) {
       return ToString(CycleStatus::kUnstable);
     case SweepStatus::kSimulationFailed:
       return ToString(CycleStatus::kSimulationFailed);
-    case SweepStatus::kError:
-      return "error";
+    case SweepStatus::kLinearFlowFailed:
+      return ToString(CycleStatus::kLinearFlowFailed);
+    case SweepStatus::kAdjointFailed:
+      return "adjoint_failed";
   }
   return "?";
 }
@@ -322,8 +315,10 @@ SweepStatus FromCycleStatus(CycleStatus status) {
       return SweepStatus::kUnstable;
     case CycleStatus::kSimulationFailed:
       return SweepStatus::kSimulationFailed;
+    case CycleStatus::kLinearFlowFailed:
+      return SweepStatus::kLinearFlowFailed;
   }
-  return SweepStatus::kError;
+  throw std::logic_error("FromCycleStatus: unknown CycleStatus");
 }
 
 int ParameterSweep::Count(SweepStatus status) const {
@@ -361,7 +356,15 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   auto work = [&] {
     const auto local = model.Clone();  // setting a point's values must not touch the others'
     for (int j = next++; j < total && !stop; j = next++) {
-      SweepPoint point = ComputePoint(*local, options, j, PointValues(axis_values, j));
+      SweepPoint point;
+      try {
+        point = ComputePoint(*local, options, j, PointValues(axis_values, j));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        break;
+      }
       point.same_rhythm = Match(point, reference_rhythm);
       std::lock_guard<std::mutex> lock(mutex);
       sweep.points[j] = std::move(point);

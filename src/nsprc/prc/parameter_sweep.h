@@ -52,11 +52,13 @@ enum class SweepStatus {
   kNotConverged,
   kUnstable,
   kSimulationFailed,
-  kError,  // ... and an exception from the point's numerics (see the message)
+  kLinearFlowFailed,  // ... (the monodromy could not be computed)
+  kAdjointFailed,     // the cycle is ok but the iPRC's adjoint sweep stopped (see the message)
 };
+// snake_case codes: those of CycleStatus, and "adjoint_failed".
 const char* ToString(SweepStatus status);
 SweepStatus FromCycleStatus(CycleStatus status);
-inline constexpr int kNumSweepStatuses = 6;
+inline constexpr int kNumSweepStatuses = 7;
 
 enum class RhythmMatch { kUnknown, kSame, kDifferent };
 
@@ -65,7 +67,7 @@ struct SweepPoint {
 
   int index = 0;
   std::vector<double> values;  // of the swept parameters, in axis order
-  SweepStatus status = SweepStatus::kError;
+  SweepStatus status = SweepStatus::kOk;
   std::string message;
   // From the cycle search, when it got that far (ok and unstable points), else NaN.
   double period = kNaN;
@@ -119,9 +121,10 @@ using SweepCallback = std::function<void(const SweepPoint& point, int done, int 
 
 // At each grid point: the model with the point's values, FindLimitCycle from its initial state,
 // and if ok, ComputeIprc. Points run in parallel, each on its own copy of the model; the results
-// do not depend on the thread count. A point without a stable cycle, or whose numerics throw, is
-// recorded with its status and message. Bad options throw InputError before any computation; an
-// exception from the callback stops the sweep and is rethrown once the workers are done.
+// do not depend on the thread count. A point without a stable cycle or a complete iPRC is recorded
+// with its status and message. Bad options throw InputError before any computation; an exception
+// from a point's numerics (a bug) or from the callback stops the sweep and is rethrown once the
+// workers are done.
 ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& options,
                                  const SweepCallback& callback = {});
 

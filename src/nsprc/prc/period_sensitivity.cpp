@@ -29,6 +29,7 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
                                                const SensitivityOptions& options) {
   options.Validate();
   if (!cycle.ok()) throw std::logic_error("ComputePeriodSensitivities needs a stable cycle");
+  if (!iprc.ok()) throw std::logic_error("ComputePeriodSensitivities needs a complete iPRC");
   for (int p : parameters) {
     if (p < 0 || p >= model.num_parameters()) {
       throw std::logic_error("parameter index out of range: " + std::to_string(p));
@@ -53,6 +54,7 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
                     coefficient.bottomLeftCorner(m, n) = forcing.AdjointForcing(d, x).transpose();
                   });
 
+  PeriodSensitivities result;
   Vector event_terms = Vector::Zero(m);
   Matrix y = Matrix::Zero(n + m, 1);
   y.topRows(n) = iprc.z0;  // z(T+) = z(0+)
@@ -69,12 +71,17 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
       }
       y.topRows(n) = AdjointJump(event, z_after, active);
     }
-    if (!flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, y)) {
-      throw std::runtime_error("period sensitivity sweep: " + flow.message());
+    result.status = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, y);
+    if (!result.ok()) {
+      result.message = "period sensitivity sweep stopped in " +
+                       DescribeSegment(tr, static_cast<int>(s)) + " " + flow.message();
+      result.counters = flow.counters();
+      result.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+      return result;
     }
   }
 
-  PeriodSensitivities result;
   result.periodicity_error = (y.topRows(n) - iprc.z0).norm() / iprc.z0.norm();
   for (int c = 0; c < m; ++c) {
     PeriodSensitivity entry;

@@ -25,17 +25,23 @@ struct PeriodSensitivity {
 };
 
 struct PeriodSensitivities {
+  // Whether the backward sweep reached phase zero; entries are empty if not.
+  LinearFlowStatus status = LinearFlowStatus::kOk;
+  std::string message;  // empty when ok: the segment where the sweep stopped and why
   std::vector<PeriodSensitivity> entries;  // in the order asked for
   double periodicity_error = 0.0;  // z(0) after this sweep against the iPRC's z0, relative
   SimulationCounters counters;
   double seconds = 0.0;
+
+  bool ok() const { return status == LinearFlowStatus::kOk; }
 };
 
 // Period sensitivities dT/dp = -integral_0^T z . dF/dp dt - sum over events of z+ . b, by one
 // backward adjoint sweep with a quadrature per parameter, split at every event. The events add
 // the impulse b of a parameter that moves a switching surface or a wall (docs/method.md derives
 // them); while sliding the integrand includes the wall's displacement, and a liftoff adds
-// z+ . w_p. `iprc` gives z0; the cycle must be ok(). Parameter indices are checked.
+// z+ . w_p. `iprc` gives z0; the cycle and the iPRC must be ok() and the parameter indices valid
+// (std::logic_error); a sweep that stops comes back as the result's status.
 PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const LimitCycle& cycle,
                                                const Iprc& iprc, const std::vector<int>& parameters,
                                                const SensitivityOptions& options = {});

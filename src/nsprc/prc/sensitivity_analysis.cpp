@@ -6,26 +6,31 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace nsprc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Runs one step; an integration that stops (std::runtime_error) becomes its status, prefixed by
-// `what` so that the message says which step it was.
+// Runs one step, timed. `step` returns the result's status code ("ok" or a snake_case failure
+// code) and message; the message is prefixed by `what` so that it says which step it was.
 template <class Step>
 StepStatus RunStep(const std::string& what, Step&& step) {
   const auto start = Clock::now();
   StepStatus status;
-  try {
-    step();
-  } catch (const std::runtime_error& e) {
-    status.status = "failed";
-    status.message = what + ": " + e.what();
-  }
+  auto [code, message] = step();
+  status.status = code;
+  if (status.status != "ok") status.message = what + ": " + message;
   status.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return status;
+}
+
+// What RunStep needs of a result with a status enum and a message.
+template <class Result>
+std::pair<std::string, std::string> Outcome(const Result& result) {
+  return {ToString(result.status), result.message};
 }
 
 void CheckIndices(const HybridModel& model, const std::vector<int>& parameters) {
@@ -64,11 +69,8 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
   check.step = RunStep(name + " finite differences", [&] {
     check.fd = FiniteDifferenceSensitivityOf(model, cycle, parameter, times, request.check_cycle,
                                              request.check_step);
+    return Outcome(check.fd);
   });
-  if (check.step.ok() && !check.fd.ok()) {
-    check.step.status = ToString(check.fd.status);
-    check.step.message = check.fd.message;
-  }
   if (!check.step.ok()) return check;
   const PeriodSensitivity* period = analysis.PeriodOf(parameter);
   check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp)
@@ -132,13 +134,16 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
   IprcOptions iprc_options;
   iprc_options.phases = request.options.phases;
   iprc_options.accuracy = request.options.accuracy;
-  analysis.iprc_step =
-      RunStep("iPRC", [&] { analysis.iprc = ComputeIprc(model, cycle, iprc_options); });
+  analysis.iprc_step = RunStep("iPRC", [&] {
+    analysis.iprc = ComputeIprc(model, cycle, iprc_options);
+    return Outcome(analysis.iprc);
+  });
   if (!analysis.iprc_step.ok()) return analysis;  // every later step needs z
 
   analysis.periods_step = RunStep("period sensitivities", [&] {
     analysis.periods =
         ComputePeriodSensitivities(model, cycle, analysis.iprc, request.table, request.options);
+    return Outcome(analysis.periods);
   });
   if (analysis.periods_step.ok() && request.sort_by_effect) {
     SortByEffect(analysis.periods, analysis.table);
@@ -149,6 +154,7 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
     shape.parameter = p;
     shape.step = RunStep("iSRC of " + model.spec().parameters[p].name, [&] {
       shape.response = ComputeShapeResponse(model, cycle, analysis.iprc, p, request.options);
+      return Outcome(shape.response);
     });
     if (const PeriodSensitivity* period = analysis.PeriodOf(p); shape.step.ok() && period) {
       shape.forward_relative_difference = RelativeDifference(shape.response.dT_dp, period->dT_dp);

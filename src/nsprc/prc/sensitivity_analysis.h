@@ -26,7 +26,9 @@ struct SensitivityRequest {
 
 // The outcome of one step that may fail without losing the others.
 struct StepStatus {
-  std::string status = "ok";  // or "failed" (the integration stopped), or a cycle status
+  // "ok", or the failed result's own code: a LinearFlowStatus for the iPRC, period sensitivity
+  // and iSRC steps, a CycleStatus for a check's perturbed cycles.
+  std::string status = "ok";
   std::string message;
   double seconds = 0.0;
   bool ok() const { return status == "ok"; }

@@ -39,6 +39,7 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
                                    const SensitivityOptions& options) {
   options.Validate();
   if (!cycle.ok()) throw std::logic_error("ComputeShapeResponse needs a stable cycle");
+  if (!iprc.ok()) throw std::logic_error("ComputeShapeResponse needs a complete iPRC");
   if (parameter < 0 || parameter >= model.num_parameters()) {
     throw std::logic_error("parameter index out of range: " + std::to_string(parameter));
   }
@@ -60,6 +61,8 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
                     coefficient.topRightCorner(n, 1) = forcing.FieldDerivative(d, x);
                   });
 
+  ShapeResponse result;
+  result.parameter = parameter;
   std::vector<RawSample> raw;
   Vector x(n), field(n);
   Matrix y = Matrix::Identity(n + 1, n + 1);
@@ -71,7 +74,7 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
       if (t > seg.t_begin && t < seg.t_end) times.push_back(t);
     }
     if (s == 0) raw.push_back({0.0, y, tr.events.back().field_after, -1});
-    const bool ok = flow.Integrate(tr, static_cast<int>(s), seg.t_begin, seg.t_end, y, times,
+    result.status = flow.Integrate(tr, static_cast<int>(s), seg.t_begin, seg.t_end, y, times,
                                    [&](double t, const Matrix& value) {
                                      const int piece =
                                          tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
@@ -79,7 +82,14 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
                                      active.Field(seg.discrete, x.data(), field.data());
                                      raw.push_back({t, value, field, -1});
                                    });
-    if (!ok) throw std::runtime_error("shape response sweep: " + flow.message());
+    if (!result.ok()) {
+      result.message = "shape response sweep stopped in " +
+                       DescribeSegment(tr, static_cast<int>(s)) + " " + flow.message();
+      result.counters = flow.counters();
+      result.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+      return result;
+    }
     const auto [first, end] = tr.EventsEnding(s);
     for (size_t e = first; e < end; ++e) {
       const Event& event = tr.events[e];
@@ -92,8 +102,6 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
     }
   }
 
-  ShapeResponse result;
-  result.parameter = parameter;
   const Matrix monodromy = y.topLeftCorner(n, n);
   const Vector forced = y.topRightCorner(n, 1);
   const Vector& f0 = tr.events.back().field_after;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "nsprc/prc/period_sensitivity.h"
@@ -18,6 +19,9 @@ struct ShapeSample {
 // rescaled to the unperturbed period, changes per unit change of p. Phase zero stays at the
 // phase-reference event, so gamma_1(0) is the derivative of that event's state.
 struct ShapeResponse {
+  // Whether the forward sweep reached the period's end; samples are empty if not.
+  LinearFlowStatus status = LinearFlowStatus::kOk;
+  std::string message;  // empty when ok: the segment where the sweep stopped and why
   int parameter = -1;
   double dT_dp = 0.0;  // from the forward sweep: -z0 . u(T), a second method for the period
                        // sensitivity (compare with ComputePeriodSensitivities)
@@ -27,6 +31,8 @@ struct ShapeResponse {
   double phase_condition_error = 0.0;  // residual of the phase-zero condition, relative
   SimulationCounters counters;
   double seconds = 0.0;
+
+  bool ok() const { return status == LinearFlowStatus::kOk; }
 };
 
 // gamma_1 solves d gamma_1/dt = DF gamma_1 + (T_1 / T) F + dF/dp with the saltation, landing and
@@ -34,6 +40,8 @@ struct ShapeResponse {
 // wall (see ParameterForcing), T-periodicity and the phase-zero condition. One forward sweep
 // gives the monodromy and the forced response u(T) from u(0) = 0; T_1 = -z0 . u(T) makes the
 // periodic problem solvable, and the phase condition picks its one solution. `iprc` gives z0.
+// The cycle and the iPRC must be ok() and the index valid (std::logic_error); a sweep that stops
+// comes back as the result's status.
 ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& cycle,
                                    const Iprc& iprc, int parameter,
                                    const SensitivityOptions& options = {});

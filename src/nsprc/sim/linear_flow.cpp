@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "nsprc/model/format.h"
 #include "nsprc/sim/cvode_solver.h"
 
 namespace nsprc {
@@ -63,10 +64,24 @@ LinearFlow::LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient
 
 LinearFlow::~LinearFlow() = default;
 
-bool LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to,
-                           Matrix& y, const std::vector<double>& output_times,
-                           const Observer& observer) {
-  if (t_from == t_to) return true;
+const char* ToString(LinearFlowStatus status) {
+  switch (status) {
+    case LinearFlowStatus::kOk:
+      return "ok";
+    case LinearFlowStatus::kNonFinite:
+      return "non_finite";
+    case LinearFlowStatus::kSolverFailure:
+      return "solver_failure";
+  }
+  return "?";
+}
+
+LinearFlowStatus LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_from,
+                                       double t_to, Matrix& y,
+                                       const std::vector<double>& output_times,
+                                       const Observer& observer) {
+  message_.clear();
+  if (t_from == t_to) return LinearFlowStatus::kOk;
   system_->Bind(trajectory, segment);
   solver_->Restart(t_from, y.data());
   const double direction = t_to > t_from ? 1.0 : -1.0;
@@ -76,8 +91,10 @@ bool LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_f
   while (direction * (t_to - t) > 0) {
     const auto step = solver_->Step(t_to);
     if (step.outcome == CvodeSolver::Outcome::kFailure) {
-      message_ = "linear flow failed: " + solver_->Describe(step.flag);
-      return false;
+      message_ = "at t = " + FormatNumber(step.t) + ": " + solver_->Describe(step.flag);
+      // The callbacks fail only where A or Y is not finite.
+      return CvodeSolver::IsCallbackFailure(step.flag) ? LinearFlowStatus::kNonFinite
+                                                       : LinearFlowStatus::kSolverFailure;
     }
     t = step.t;
     while (next_output < output_times.size() && direction * (t - output_times[next_output]) >= 0) {
@@ -87,9 +104,16 @@ bool LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_f
     }
   }
   y = Eigen::Map<const Matrix>(solver_->state(), y.rows(), y.cols());
-  return true;
+  return LinearFlowStatus::kOk;
 }
 
 SimulationCounters LinearFlow::counters() const { return solver_->counters(); }
+
+std::string DescribeSegment(const Trajectory& trajectory, int segment) {
+  const Segment& s = trajectory.segments[segment];
+  return "segment " + std::to_string(segment + 1) + " of " +
+         std::to_string(trajectory.segments.size()) + " (t = " + FormatNumber(s.t_begin) + " to " +
+         FormatNumber(s.t_end) + ")";
+}
 
 }  // namespace nsprc

@@ -2,9 +2,11 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/linear_flow_status.h"
 #include "nsprc/sim/simulate.h"
 
 namespace nsprc {
@@ -28,9 +30,10 @@ class LinearFlow {
 
   // Integrates y (n x k) from t_from to t_to (either direction) along `segment` of `trajectory`.
   // `output_times` (strictly between, ordered in the direction of integration) are reported to
-  // `observer` with interpolated values. Returns false, with a message, if CVODES fails.
-  bool Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to, Matrix& y,
-                 const std::vector<double>& output_times = {}, const Observer& observer = {});
+  // `observer` with interpolated values. Returns kOk, or why CVODES stopped (see message()).
+  LinearFlowStatus Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to,
+                             Matrix& y, const std::vector<double>& output_times = {},
+                             const Observer& observer = {});
 
   const std::string& message() const { return message_; }
   SimulationCounters counters() const;
@@ -41,5 +44,8 @@ class LinearFlow {
   std::unique_ptr<CvodeSolver> solver_;
   std::string message_;
 };
+
+// "segment 3 of 12 (t = 10.5 to 20.25)": where a linear-flow sweep stopped, for its message.
+std::string DescribeSegment(const Trajectory& trajectory, int segment);
 
 }  // namespace nsprc
