@@ -35,6 +35,7 @@ add_library(nsprc_prc
   prc/event_jumps.cpp
   prc/finite_difference_sensitivity.cpp
   prc/iprc_agreement.cpp
+  prc/parallel_for.cpp
   prc/parameter_forcing.cpp
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp

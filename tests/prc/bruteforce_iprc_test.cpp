@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <stdexcept>
+#include <vector>
 
 #include "models/registry.h"
 #include "nsprc/model/errors.h"
@@ -85,14 +87,39 @@ TEST(BruteForceIprc, IdenticalWithOneAndTwoThreads) {
   options.threads = 1;
   const BruteForceIprc one = ComputeBruteForceIprc(*s.model, s.cycle, options);
   options.threads = 2;
-  const BruteForceIprc two = ComputeBruteForceIprc(*s.model, s.cycle, options);
+  std::vector<int> done;  // serialised: no lock needed
+  const BruteForceIprc two =
+      ComputeBruteForceIprc(*s.model, s.cycle, options, [&](int d, int total) {
+        EXPECT_EQ(total, 16);
+        done.push_back(d);
+      });
   ASSERT_EQ(one.samples.size(), two.samples.size());
   EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(done, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}));
+  EXPECT_EQ(one.simulations, two.simulations);
+  EXPECT_EQ(one.unsettled, two.unsettled);
+  EXPECT_EQ(one.failed, two.failed);
+  EXPECT_EQ(one.first_failure, two.first_failure);
   for (size_t j = 0; j < one.samples.size(); ++j) {
     for (int i = 0; i < 2; ++i) {
       EXPECT_EQ(one.samples[j].z[i], two.samples[j].z[i]) << "phase " << j;  // bit for bit
     }
   }
+}
+
+// A caller cancels by throwing from the progress callback: the exception leaves the call.
+TEST(BruteForceIprc, ExceptionFromTheProgressCallbackCancels) {
+  const OnCycle s = CycleOf("square-walls");
+  ASSERT_TRUE(s.cycle.ok());
+  BruteForceOptions options = Central(16, 1e-3);
+  options.threads = 2;
+  int calls = 0;
+  EXPECT_THROW(ComputeBruteForceIprc(*s.model, s.cycle, options,
+                                     [&](int, int) {
+                                       if (++calls == 3) throw std::runtime_error("interrupted");
+                                     }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 3);  // stopped: no progress after the exception
 }
 
 TEST(BruteForceIprc, BadOptionsAreRejected) {

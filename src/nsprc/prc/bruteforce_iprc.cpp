@@ -1,13 +1,14 @@
 #include "nsprc/prc/bruteforce_iprc.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
-#include <thread>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/prc/parallel_for.h"
 #include "nsprc/sim/hybrid_integrator.h"
 
 namespace nsprc {
@@ -137,65 +138,61 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     if (!(result.eps[i] > 0)) result.eps[i] = options.eps_rel;  // a state that is always zero
   }
   result.samples.resize(options.phases);
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  result.threads = std::min(options.threads > 0 ? options.threads : hardware, options.phases);
-
-  std::atomic<int> next{0};
-  std::mutex mutex;  // guards the shared tallies and the progress callback
-  int done = 0;
-  auto work = [&] {
-    PhaseShiftMeter meter(model, options, period);
-    for (int j = next++; j < options.phases; j = next++) {
-      BruteForceSample& sample = result.samples[j];
-      sample.t = period * j / options.phases;
-      sample.z = Vector::Constant(n, kNaN);
-      sample.side.assign(n, 0);
-      sample.settled.assign(n, true);
-      const Vector x = CycleState(cycle.trajectory, sample.t);
-      int failures = 0, unsettled = 0;
-      std::string failure;
-      // The unperturbed run from the same point, by the same integrator: its (tiny) phase error
-      // cancels in the difference, instead of accumulating against multiples of T.
-      const Shift reference = meter.Measure(sample.t, x);
-      if (reference.failed) {
-        ++failures;
-        failure = reference.message;
-      }
-      for (int i = 0; i < n; ++i) {
-        Vector plus = x, minus = x;
-        plus[i] += result.eps[i];
-        minus[i] -= result.eps[i];
-        const bool plus_ok = InsideWalls(model, plus, contact);
-        const bool minus_ok = InsideWalls(model, minus, contact);
-        // One-sided forward as in Fitzpatrick et al.; inward only where a wall forbids the other side.
-        int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
-        if ((!plus_ok && !minus_ok) || reference.failed) continue;
-        sample.side[i] = side;
-        Shift a = side >= 0 ? meter.Measure(sample.t, plus) : meter.Measure(sample.t, minus);
-        const Shift b = side == 0 ? meter.Measure(sample.t, minus) : reference;
-        if (a.failed || b.failed) {
-          ++failures;
-          if (failure.empty()) failure = a.failed ? a.message : b.message;
-          continue;
-        }
-        sample.settled[i] = a.settled && b.settled;
-        unsettled += !sample.settled[i];
-        const double width = side == 0 ? 2 * result.eps[i] : result.eps[i];
-        sample.z[i] = (side >= 0 ? a.value - b.value : b.value - a.value) / width;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      result.failed += failures;
-      result.unsettled += unsettled;
-      if (result.first_failure.empty()) result.first_failure = failure;
-      if (progress) progress(++done, options.phases);
+  const int threads = ParallelThreads(options.phases, options.threads);
+  std::vector<std::unique_ptr<PhaseShiftMeter>> meters(threads);  // one per worker
+  // Per phase, so that the tallies and the first failure (by phase) do not depend on the order
+  // in which the workers finish.
+  std::vector<int> failures(options.phases, 0), unsettled(options.phases, 0);
+  std::vector<std::string> failure(options.phases);
+  auto measure = [&](int worker, int j) {
+    if (!meters[worker]) meters[worker] = std::make_unique<PhaseShiftMeter>(model, options, period);
+    PhaseShiftMeter& meter = *meters[worker];
+    BruteForceSample& sample = result.samples[j];
+    sample.t = period * j / options.phases;
+    sample.z = Vector::Constant(n, kNaN);
+    sample.side.assign(n, 0);
+    sample.settled.assign(n, true);
+    const Vector x = CycleState(cycle.trajectory, sample.t);
+    // The unperturbed run from the same point, by the same integrator: its (tiny) phase error
+    // cancels in the difference, instead of accumulating against multiples of T.
+    const Shift reference = meter.Measure(sample.t, x);
+    if (reference.failed) {
+      ++failures[j];
+      failure[j] = reference.message;
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    result.counters += meter.counters();
+    for (int i = 0; i < n; ++i) {
+      Vector plus = x, minus = x;
+      plus[i] += result.eps[i];
+      minus[i] -= result.eps[i];
+      const bool plus_ok = InsideWalls(model, plus, contact);
+      const bool minus_ok = InsideWalls(model, minus, contact);
+      // One-sided forward as in Fitzpatrick et al.; inward only where a wall forbids the other
+      // side.
+      int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
+      if ((!plus_ok && !minus_ok) || reference.failed) continue;
+      sample.side[i] = side;
+      Shift a = side >= 0 ? meter.Measure(sample.t, plus) : meter.Measure(sample.t, minus);
+      const Shift b = side == 0 ? meter.Measure(sample.t, minus) : reference;
+      if (a.failed || b.failed) {
+        ++failures[j];
+        if (failure[j].empty()) failure[j] = a.failed ? a.message : b.message;
+        continue;
+      }
+      sample.settled[i] = a.settled && b.settled;
+      unsettled[j] += !sample.settled[i];
+      const double width = side == 0 ? 2 * result.eps[i] : result.eps[i];
+      sample.z[i] = (side >= 0 ? a.value - b.value : b.value - a.value) / width;
+    }
   };
-  std::vector<std::thread> workers;
-  for (int k = 1; k < result.threads; ++k) workers.emplace_back(work);
-  work();
-  for (auto& w : workers) w.join();
+  result.threads = ParallelFor(options.phases, options.threads, measure, progress);
+  for (int j = 0; j < options.phases; ++j) {
+    result.failed += failures[j];
+    result.unsettled += unsettled[j];
+    if (result.first_failure.empty()) result.first_failure = failure[j];
+  }
+  for (const auto& meter : meters) {
+    if (meter) result.counters += meter->counters();
+  }
 
   for (const auto& s : result.samples) {
     result.simulations += 1;  // the reference run

@@ -1,20 +1,19 @@
 #include "nsprc/prc/parameter_sweep.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/prc/parallel_for.h"
 #include "nsprc/prc/rhythm_signature.h"
 
 namespace nsprc {
@@ -345,44 +344,20 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   sweep.points.resize(total);
   sweep.reference = ComputeReference(model, options);
   const std::string& reference_rhythm = sweep.reference.rhythm;
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  sweep.threads = std::min(options.threads > 0 ? options.threads : hardware, total);
-
-  std::atomic<int> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;  // guards `done`, `failure` and the callback
+  // Setting a point's values must not touch the other points': one model per worker.
+  std::vector<std::unique_ptr<HybridModel>> locals(ParallelThreads(total, options.threads));
+  std::mutex mutex;  // serialises the callback, with its count of points done
   int done = 0;
-  std::exception_ptr failure;
-  auto work = [&] {
-    const auto local = model.Clone();  // setting a point's values must not touch the others'
-    for (int j = next++; j < total && !stop; j = next++) {
-      SweepPoint point;
-      try {
-        point = ComputePoint(*local, options, j, PointValues(axis_values, j));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-        break;
-      }
-      point.same_rhythm = Match(point, reference_rhythm);
-      std::lock_guard<std::mutex> lock(mutex);
-      sweep.points[j] = std::move(point);
-      ++done;
-      if (!callback) continue;
-      try {
-        callback(sweep.points[j], done, total);
-      } catch (...) {
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
-    }
+  auto compute = [&](int worker, int j) {
+    if (!locals[worker]) locals[worker] = model.Clone();
+    SweepPoint point = ComputePoint(*locals[worker], options, j, PointValues(axis_values, j));
+    point.same_rhythm = Match(point, reference_rhythm);
+    sweep.points[j] = std::move(point);
+    if (!callback) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    callback(sweep.points[j], ++done, total);
   };
-  std::vector<std::thread> workers;
-  for (int k = 1; k < sweep.threads; ++k) workers.emplace_back(work);
-  work();
-  for (auto& w : workers) w.join();
-  if (failure) std::rethrow_exception(failure);
+  sweep.threads = ParallelFor(total, options.threads, compute);
 
   if (reference_rhythm.empty()) {
     // No cycle at the model's own values: compare with the first ok point instead.
