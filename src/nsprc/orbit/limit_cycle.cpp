@@ -43,6 +43,7 @@ void ProjectOntoSection(const HybridModel& model, const DiscreteState& d, Vector
   model.SurfaceGradient(ref.surface, d, x.data(), grad.data());
   x -= model.Surface(ref.surface, d, x.data()) / grad.squaredNorm() * grad;
   for (int i = 0; i < 8 && model.Surface(ref.surface, d, x.data()) * ref.direction < 0; ++i) {
+    // Doubling nudges from about an ulp of |x|: the smallest moves that can flip the sign of g.
     x += ref.direction * std::ldexp(1.0, i) * 1e-16 * std::max(1.0, x.norm()) * grad.normalized();
   }
 }
@@ -190,7 +191,7 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   Vector x = returns.back().x;
   DiscreteState d = returns.back().discrete;
   const int n = model.num_states();
-  const double newton_tolerance = 100 * options.simulation.accuracy.rtol;
+  const Accuracy& accuracy = options.simulation.accuracy;
   double previous_residual = INFINITY;
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
@@ -208,9 +209,10 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
     const Event& back = one.trajectory.events.back();
     const double residual = RelativeDistance(back.x, x);
     cycle.newton_iterations = iteration;
-    if (residual < newton_tolerance || iteration >= options.max_newton_iterations ||
+    // Newton converges quadratically: a residual that does not even halve has hit roundoff.
+    if (residual < accuracy.ReturnTolerance() || iteration >= options.max_newton_iterations ||
         residual > 0.5 * previous_residual) {
-      if (residual > std::sqrt(options.simulation.accuracy.rtol)) {
+      if (residual > accuracy.StallTolerance()) {
         return finish(
             CycleStatus::kNotConverged,
             "Newton shooting stalled with a closure residual of " + std::to_string(residual));

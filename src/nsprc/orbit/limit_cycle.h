@@ -24,6 +24,8 @@ struct CycleOptions {
   // The transient ends when successive returns to the phase section agree to this, relative to
   // the state's size; Newton shooting then closes the cycle to the integration accuracy (for a
   // strongly contracting cycle the next return is already closed, and no Newton step is needed).
+  // Not an accuracy: 1e-4 is close enough for Newton to converge in a few steps, and Newton
+  // (Accuracy::ReturnTolerance) sets how closed the cycle is.
   double transient_tolerance = 1e-4;
   int max_transient_periods = 500;
   // No phase-reference event within this many times the model's default run time: no oscillation.

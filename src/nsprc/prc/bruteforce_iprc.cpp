@@ -50,8 +50,11 @@ struct Shift {
 class PhaseShiftMeter {
  public:
   PhaseShiftMeter(const HybridModel& model, const BruteForceOptions& options, double period)
-      : model_(model), options_(options), period_(period), integrator_(model, EventsOnly(options)),
-        tolerance_(100 * options.simulation.accuracy.rtol * period) {}
+      : model_(model),
+        options_(options),
+        period_(period),
+        integrator_(model, EventsOnly(options)),
+        tolerance_(options.simulation.accuracy.ReturnTolerance() * period) {}
 
   Shift Measure(double t0, const Vector& x) {
     Shift shift;

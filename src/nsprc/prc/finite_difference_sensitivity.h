@@ -7,6 +7,11 @@
 
 namespace nsprc {
 
+// The default relative step h / |p|. Central differences err by about h^2 (truncation) plus
+// rtol / h (the cycles' integration error): the sum is least near rtol^(1/3), 5e-4 at the
+// default rtol of 1e-10, and 1e-4 keeps both terms near 1e-8.
+inline constexpr double kCheckStep = 1e-4;
+
 // The brute-force counterpart of the static sensitivities, to check them: two more limit cycles at
 // p +- h, their periods' central difference, and the central difference of their shapes in time
 // rescaled to the unperturbed period (each from its own phase zero).
@@ -28,6 +33,6 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
                                                           const LimitCycle& cycle, int parameter,
                                                           const std::vector<double>& times,
                                                           const CycleOptions& options = {},
-                                                          double relative_step = 1e-4);
+                                                          double relative_step = kCheckStep);
 
 }  // namespace nsprc

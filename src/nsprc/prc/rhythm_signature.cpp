@@ -6,10 +6,6 @@
 namespace nsprc {
 namespace {
 
-// Repeat times that agree to this, relative, count as settled: enough to name a rhythm and
-// estimate its period, which is all an observation is used for.
-constexpr double kRepeatTolerance = 1e-3;
-
 bool SameEvent(const Event& a, const Event& b) {
   return a.kind == b.kind && a.index == b.index && a.direction == b.direction;
 }
@@ -71,7 +67,7 @@ std::string RhythmSignature(const ModelSpec& spec, const std::vector<Event>& eve
 }
 
 ObservedRhythm ObserveRhythm(const HybridModel& model, const Vector& x0, double duration,
-                             const SimulationOptions& options) {
+                             const SimulationOptions& options, double repeat_tolerance) {
   SimulationOptions events_only = options;
   events_only.recording = Recording::kEvents;
   events_only.variational = false;
@@ -107,7 +103,7 @@ ObservedRhythm ObserveRhythm(const HybridModel& model, const Vector& x0, double 
     for (size_t q = p; 2 * q < n; q += p) {
       const double last = late[n - 1]->t - late[n - 1 - q]->t;
       const double before = late[n - 1 - q]->t - late[n - 1 - 2 * q]->t;
-      if (std::abs(last - before) > kRepeatTolerance * last) continue;
+      if (std::abs(last - before) > repeat_tolerance * last) continue;
       std::vector<const Event*> repeat(late.end() - q, late.end());
       std::vector<std::string> tokens;
       for (const Event* e : repeat) tokens.push_back(EventToken(model.spec(), *e));

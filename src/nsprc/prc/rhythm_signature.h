@@ -34,10 +34,16 @@ struct ObservedRhythm {
   SimulationCounters counters;
 };
 
+// Repeat times that agree to this, relative, count as settled: enough to name a rhythm and
+// estimate its period, which is all an observation is used for (not an integration accuracy:
+// the simulation need not have settled onto a cycle).
+inline constexpr double kObservedRepeatTolerance = 1e-3;
+
 // Simulates from x0 over `duration` (events only) and looks in the second half for the shortest
-// event sequence that repeats, with repeat times that agree. An observation, not a verified cycle:
-// no Newton closure and no stability.
+// event sequence that repeats, with repeat times that agree to `repeat_tolerance`. An
+// observation, not a verified cycle: no Newton closure and no stability.
 ObservedRhythm ObserveRhythm(const HybridModel& model, const Vector& x0, double duration,
-                             const SimulationOptions& options);
+                             const SimulationOptions& options,
+                             double repeat_tolerance = kObservedRepeatTolerance);
 
 }  // namespace nsprc

@@ -20,8 +20,11 @@ struct SensitivityRequest {
   bool check = false;           // finite differences of every table parameter
   SensitivityOptions options;   // the iPRC uses the same accuracy and phases
   CycleOptions check_cycle;     // for the perturbed cycles
-  double check_step = 1e-4;     // relative to |p|
-  double event_window = 1e-3;   // in periods: iSRC samples this near an event are not checked
+  double check_step = kCheckStep;  // relative to |p| (see kCheckStep for why this size)
+  // In periods: iSRC samples this near an event are not checked. The perturbed cycles cross an
+  // event at shifted times, so there the difference measures that shift, not the iSRC's error;
+  // 1e-3 periods covers the shift of a relative step 1e-4 with a wide margin.
+  double event_window = 1e-3;
 };
 
 // The outcome of one step that may fail without losing the others.

@@ -34,4 +34,11 @@ double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }
 // CVODE places a root within a few ulps of t, so c at a located landing is of order atol.
 double Accuracy::WallContactTolerance() const { return 10 * atol; }
 
+// One period integrated at rtol per step carries an error of some rtol: 100 rtol leaves room for
+// its growth over the period without accepting a return that is really different.
+double Accuracy::ReturnTolerance() const { return 100 * rtol; }
+
+// sqrt(rtol): half the integration's digits. A residual stuck above it is not roundoff.
+double Accuracy::StallTolerance() const { return std::sqrt(rtol); }
+
 }  // namespace nsprc

@@ -22,6 +22,13 @@ struct Accuracy {
   double MinStep(double horizon) const;
   // A wall counts as touched when |c(x)| is below this (in units of c).
   double WallContactTolerance() const;
+  // Two returns to the phase section are the same below this relative difference (of the states,
+  // or of the return times in units of the period): Newton shooting has closed the cycle, a
+  // perturbed run's phase shift has settled.
+  double ReturnTolerance() const;
+  // A Newton iteration that stopped improving has converged as far as the integration allows
+  // only if its residual is below this; above it the iteration stalled.
+  double StallTolerance() const;
 };
 
 }  // namespace nsprc
