@@ -13,7 +13,7 @@ install(TARGETS nsprc_model nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_model
 install(TARGETS nsprc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/nsprc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
-        PATTERN "cvode_solver.h" EXCLUDE    # SUNDIALS stays behind the sim layer
+        PATTERN "internal" EXCLUDE           # each layer's private headers (SUNDIALS stays in sim)
         PATTERN "summary_json.h" EXCLUDE     # nlohmann-json stays private to the io layer
         PATTERN "result_json.h" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/src/nsprc/generated/nsprc/version.h

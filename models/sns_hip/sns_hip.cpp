@@ -13,6 +13,13 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kPhaseAngle = 10.0 * kDegree;
 
 struct Equations {
+  // Checked against Spec() when the model is built.
+  static constexpr int kNumStates = sns_hip::kNumStates;
+  static constexpr int kNumParameters = sns_hip::kNumParameters;
+  static constexpr int kNumSurfaces = sns_hip::kNumSurfaces;
+  static constexpr int kNumWalls = sns_hip::kNumWalls;
+  static constexpr int kNumChoices = sns_hip::kNumChoices;
+
   static ModelSpec Spec();
 
   template <class T>

@@ -25,7 +25,7 @@ enum Surface {
   kNumSurfaces
 };
 enum Wall { kCurrentMax, kCurrentMin, kNumWalls };
-enum Choice { kFriction };
+enum Choice { kFriction, kNumChoices };
 enum FrictionChoice { kFrictionTheta, kFrictionOmega };
 }  // namespace sns_hip
 

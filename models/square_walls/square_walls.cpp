@@ -5,11 +5,16 @@
 namespace nsprc {
 namespace {
 
-enum State { kX, kY };
-enum Parameter { kA, kW };
-enum Wall { kRight, kTop, kLeft, kBottom };
+enum State { kX, kY, kNumStates };
+enum Parameter { kA, kW, kNumParameters };
+enum Wall { kRight, kTop, kLeft, kBottom, kNumWalls };
 
 struct Equations {
+  // Checked against Spec() when the model is built.
+  static constexpr int kNumStates = nsprc::kNumStates;
+  static constexpr int kNumParameters = nsprc::kNumParameters;
+  static constexpr int kNumWalls = nsprc::kNumWalls;
+
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "square-walls";

@@ -5,10 +5,14 @@
 namespace nsprc {
 namespace {
 
-enum State { kX, kY };
-enum Parameter { kW, kB };
+enum State { kX, kY, kNumStates };
+enum Parameter { kW, kB, kNumParameters };
 
 struct Equations {
+  // Checked against Spec() when the model is built.
+  static constexpr int kNumStates = nsprc::kNumStates;
+  static constexpr int kNumParameters = nsprc::kNumParameters;
+
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "stuart-landau";

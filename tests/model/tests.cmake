@@ -1,3 +1,4 @@
 # Model layer: AD derivatives against finite differences; parameters and choices by name.
 nsprc_add_test(model_derivatives_test model/derivatives_test.cpp)
 nsprc_add_test(model_parameters_test model/parameters_test.cpp LIBS GTest::gmock)
+nsprc_add_test(model_spec_counts_test model/spec_counts_test.cpp)

@@ -1,6 +1,7 @@
 #pragma once
 
-// Small hybrid models written against the public API, for tests with known answers.
+// Small hybrid models written against the public API, for tests with known answers. Each declares
+// the counts its equations index (AutoDiffModel checks them against the spec).
 
 #include <cmath>
 #include <memory>
@@ -13,6 +14,9 @@ namespace nsprc::testing {
 // Piecewise-constant field across the curved jump surface g = x + k y^2 - c: the flow map is a
 // translation on each side, so its derivative across the surface is exactly the saltation matrix.
 struct ConstantFieldsAcrossCurve {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumParameters = 2;
+  static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "constant-fields";
@@ -40,6 +44,9 @@ struct ConstantFieldsAcrossCurve {
 // crossed at the rate 2 sqrt(k depth), almost tangentially when the depth is small. A large k
 // keeps y well above the absolute tolerance while the rate is small.
 struct Parabola {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumParameters = 1;
+  static constexpr int kNumWalls = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "parabola";
@@ -65,6 +72,9 @@ struct Parabola {
 
 // x' = -1, y' = sqrt(x): the field becomes NaN once x < 0 (at t = 1 from x = 1).
 struct SquareRootOfNegative {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumParameters = 0;
+  static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "sqrt";
@@ -90,6 +100,9 @@ struct SquareRootOfNegative {
 
 // x' = x^2 from x = 1: blows up at t = 1, where no step is small enough.
 struct BlowUp {
+  static constexpr int kNumStates = 1;
+  static constexpr int kNumParameters = 0;
+  static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "blow-up";
@@ -117,6 +130,9 @@ struct BlowUp {
 // way from phase zero the variational flow of z grows as exp(a sin t - t), beyond double range
 // (e^709) for a = 1000.
 struct TransientGrowth {
+  static constexpr int kNumStates = 3;
+  static constexpr int kNumParameters = 1;
+  static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "transient-growth";
@@ -147,6 +163,9 @@ struct TransientGrowth {
 // (standing for a bug in a model) when the parameter `bug` is not 0. The first evaluation, from
 // C++ at the start of an integration, throws, so no exception crosses CVODES.
 struct BuggyAtOne {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumParameters = 1;
+  static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
     ModelSpec s;
     s.name = "buggy";

@@ -6,6 +6,8 @@
 #include <Eigen/Core>  // before the AutoDiff module, which does not include it itself
 #include <algorithm>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
@@ -26,11 +28,17 @@ using AutoDiff = Eigen::AutoDiffScalar<AutoDiffDerivatives>;
 //   template <class T> T Surface(int k, const DiscreteState&, const T* x, const T* p) const;
 //   template <class T> T Wall(int j, const DiscreteState&, const T* x, const T* p) const;
 // written once for any scalar T (use `using std::exp;` etc. so that AutoDiff overloads are found).
+// Equations that index x, p, surfaces, walls or choices by enums declare how many each enum has,
+//   static constexpr int kNumStates, kNumParameters, kNumSurfaces, kNumWalls, kNumChoices;
+// (any of them), and the constructor checks each against the spec: an enum that no longer
+// matches its list would read the wrong state or parameter without any error.
 template <class Equations>
 class AutoDiffModel final : public HybridModel {
  public:
   explicit AutoDiffModel(Equations equations = {})
-      : HybridModel(Equations::Spec()), equations_(std::move(equations)) {}
+      : HybridModel(Equations::Spec()), equations_(std::move(equations)) {
+    CheckCounts();
+  }
 
   void FreeField(const DiscreteState& d, const double* x, double* f) const override {
     equations_.Field(d, x, parameters().data(), f);
@@ -119,6 +127,32 @@ class AutoDiffModel final : public HybridModel {
           out[r + static_cast<size_t>(rows) * (first + c)] = der.size() == 0 ? 0.0 : der[c];
         }
       }
+    }
+  }
+
+  // std::logic_error naming the list whose size differs from the count the equations declare.
+  void CheckCounts() const {
+    const ModelSpec& s = spec();
+    auto check = [&](const char* what, int declared, size_t listed) {
+      if (declared == static_cast<int>(listed)) return;
+      throw std::logic_error("model '" + s.name + "': its equations index " +
+                             std::to_string(declared) + " " + what + " but its spec lists " +
+                             std::to_string(listed));
+    };
+    if constexpr (requires { Equations::kNumStates; }) {
+      check("states", Equations::kNumStates, s.states.size());
+    }
+    if constexpr (requires { Equations::kNumParameters; }) {
+      check("parameters", Equations::kNumParameters, s.parameters.size());
+    }
+    if constexpr (requires { Equations::kNumSurfaces; }) {
+      check("switching surfaces", Equations::kNumSurfaces, s.surfaces.size());
+    }
+    if constexpr (requires { Equations::kNumWalls; }) {
+      check("hard walls", Equations::kNumWalls, s.walls.size());
+    }
+    if constexpr (requires { Equations::kNumChoices; }) {
+      check("choices", Equations::kNumChoices, s.choices.size());
     }
   }
 

@@ -1,4 +1,4 @@
-#include "nsprc/sim/cvode_solver.h"
+#include "nsprc/sim/internal/cvode_solver.h"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "nsprc/sim/sundials_kernels.h"
+#include "nsprc/sim/internal/sundials_kernels.h"
 
 namespace nsprc {
 

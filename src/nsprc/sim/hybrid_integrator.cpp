@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "nsprc/model/errors.h"
-#include "nsprc/sim/cvode_solver.h"
+#include "nsprc/sim/internal/cvode_solver.h"
 #include "nsprc/sim/saltation.h"
 
 namespace nsprc {

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "nsprc/model/format.h"
-#include "nsprc/sim/cvode_solver.h"
+#include "nsprc/sim/internal/cvode_solver.h"
 
 namespace nsprc {
 

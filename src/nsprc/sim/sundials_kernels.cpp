@@ -1,4 +1,4 @@
-#include "nsprc/sim/sundials_kernels.h"
+#include "nsprc/sim/internal/sundials_kernels.h"
 
 #include <cmath>
 #include <cstring>
