@@ -14,10 +14,7 @@ install(TARGETS nsprc_model nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_model
 install(TARGETS nsprc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/nsprc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
-        # Each layer's internal/ folder stays private (SUNDIALS behind sim, nlohmann-json behind io).
-        PATTERN "internal" EXCLUDE
-        PATTERN "cvode_solver.h" EXCLUDE
-        PATTERN "sundials_kernels.h" EXCLUDE)
+        PATTERN "internal" EXCLUDE)  # each layer's private headers (SUNDIALS, nlohmann-json)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/src/nsprc/generated/nsprc/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nsprc)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nsprc

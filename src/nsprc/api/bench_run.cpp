@@ -70,6 +70,12 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
 
   IprcOptions iprc_options;
   iprc_options.phases = options.phases;
+  const Iprc iprc = ComputeIprc(model, run.cycle, iprc_options);
+  if (!iprc.ok()) {  // not timed: a failed sweep is no measure of the method
+    run.status = AdjointFailureStatus(iprc);
+    run.seconds = clock.Seconds();
+    return run;
+  }
   report.adjoint_seconds = MedianSeconds([&] {
     // The cycle found above, found again: the same deterministic work each time.
     const LimitCycle found = FindLimitCycle(model, model.InitialState());

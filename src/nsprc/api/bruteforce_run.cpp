@@ -37,11 +37,7 @@ BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (stage.active()) {
-      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
-                                             options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options)));
-    }
+    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
   } else {
     run.bruteforce =
         ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);

@@ -75,15 +75,17 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (stage.active()) {
-      run.output = stage.Commit(
-          WriteCycleFailure(stage.dir(), model, run.command, options.accuracy, run.cycle,
-                            ProvenanceOf(*context.output, options)));
-    }
+    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
     run.seconds = clock.Seconds();
     return run;
   }
   run.adjoint = ComputeIprc(model, run.cycle, iprc_options);
+  if (!run.adjoint.ok()) {  // nothing to compare the brute force with
+    run.status = AdjointFailureStatus(run.adjoint);
+    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
+    run.seconds = clock.Seconds();
+    return run;
+  }
   run.bruteforce = ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);
   run.status = BruteForceRunStatus(run.bruteforce);
   const double window = options.event_window.value_or(kDefaultEventWindow * run.cycle.period);
@@ -100,7 +102,7 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
 std::string CompareRun::Report(const ReportParts& parts) const {
   std::ostringstream out;
   if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
-  if (cycle.ok()) {
+  if (cycle.ok() && adjoint.ok()) {
     out << model->name() << ": adjoint iPRC at " << options.bruteforce.phases << " phases in "
         << SecondsText(adjoint.seconds) << " (max |z . F - 1| "
         << Significant(adjoint.max_normalization_error, 2) << ")\n";

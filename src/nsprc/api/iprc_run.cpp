@@ -23,13 +23,10 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (stage.active()) {
-      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
-                                             options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options)));
-    }
+    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
   } else {
     run.iprc = ComputeIprc(model, run.cycle, iprc_options);
+    if (!run.iprc.ok()) run.status = AdjointFailureStatus(run.iprc);  // its samples so far stay
     if (stage.active()) {
       run.output = stage.Commit(WriteIprcOutput(stage.dir(), model, cycle_options, iprc_options,
                                            run.cycle, run.iprc,

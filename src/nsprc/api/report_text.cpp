@@ -46,6 +46,11 @@ RunStatus CycleFailureStatus(const LimitCycle& cycle) {
           "no usable limit cycle (" + std::string(ToString(cycle.status)) + "): " + cycle.message};
 }
 
+RunStatus AdjointFailureStatus(const Iprc& iprc) {
+  return {"adjoint_failed", "adjoint iPRC failed (" + std::string(ToString(iprc.status)) +
+                                "): " + iprc.message};
+}
+
 std::string FilesReport(const WrittenFiles& output, const std::string& skip_folder) {
   if (!output.written()) return "";
   std::string text;

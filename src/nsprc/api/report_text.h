@@ -6,6 +6,7 @@
 
 #include "nsprc/api/run_record.h"
 #include "nsprc/orbit/limit_cycle.h"
+#include "nsprc/prc/adjoint_iprc.h"
 
 namespace nsprc {
 
@@ -24,6 +25,8 @@ std::string DurationText(double seconds);
 std::string CycleReport(const HybridModel& model, const LimitCycle& cycle);
 // Why there is no usable cycle: "no usable limit cycle (CODE): message".
 RunStatus CycleFailureStatus(const LimitCycle& cycle);
+// The adjoint sweep stopped: "adjoint_failed", and where and why.
+RunStatus AdjointFailureStatus(const Iprc& iprc);
 // "  output: DIR/ (files)", and why there is no plot if there is none; empty if nothing was
 // written. Plot scripts and, with `skip_folder`, files in that subfolder go unmentioned.
 std::string FilesReport(const WrittenFiles& output, const std::string& skip_folder = "");

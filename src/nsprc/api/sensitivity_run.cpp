@@ -179,11 +179,7 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
-    if (stage.active()) {
-      run.output = stage.Commit(WriteCycleFailure(stage.dir(), model, run.command,
-                                             options.accuracy, run.cycle,
-                                             ProvenanceOf(*context.output, options)));
-    }
+    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
   } else {
     run.analysis = AnalyzeSensitivity(model, run.cycle, run.request);
     const StepStatus overall = run.analysis.Overall();

@@ -67,14 +67,14 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
   return out;
 }
 
-CycleOutput WriteCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
-                              const std::string& result, const Accuracy& accuracy,
-                              const LimitCycle& cycle, const Provenance& provenance) {
+CycleOutput WriteStoppedRun(const std::filesystem::path& dir, const HybridModel& model,
+                            const RunStop& stop, const Accuracy& accuracy,
+                            const LimitCycle& cycle, const Provenance& provenance) {
   OutputFolder folder(dir);
-  Json summary = SummaryHeader(model, provenance, result);
+  Json summary = SummaryHeader(model, provenance, stop.result);
   summary["accuracy"] = AccuracyJson(accuracy);
-  summary["status"] = ToString(cycle.status);
-  if (!cycle.message.empty()) summary["message"] = cycle.message;
+  summary["status"] = stop.status;
+  if (!stop.message.empty()) summary["message"] = stop.message;
   if (cycle.period > 0) summary["period"] = cycle.period;  // none if the search failed early
   summary["multipliers"] = ComplexListJson(cycle.multipliers);
   summary["diagnostics"] = CycleDiagnosticsJson(cycle);

@@ -23,11 +23,16 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
                              const CycleOptions& options, const LimitCycle& cycle,
                              const Provenance& provenance);
 
-// When the cycle of a run that starts from it (iprc, bruteforce, compare, sensitivity) failed,
-// there is nothing after it: summary.json alone, with the run's name, the cycle's status, message
-// and diagnostics.
-CycleOutput WriteCycleFailure(const std::filesystem::path& dir, const HybridModel& model,
-                              const std::string& result, const Accuracy& accuracy,
-                              const LimitCycle& cycle, const Provenance& provenance);
+// A run that stopped after its cycle search (the cycle failed, or the step after it): summary.json
+// alone, with the run's name, its status and message, and the cycle's period, multipliers and
+// diagnostics as far as they go.
+struct RunStop {
+  std::string result;  // the analysis: "iprc", "compare", ...
+  std::string status;  // its status code
+  std::string message;
+};
+CycleOutput WriteStoppedRun(const std::filesystem::path& dir, const HybridModel& model,
+                            const RunStop& stop, const Accuracy& accuracy,
+                            const LimitCycle& cycle, const Provenance& provenance);
 
 }  // namespace nsprc

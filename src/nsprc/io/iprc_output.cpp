@@ -53,6 +53,10 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
   folder.Write("iprc.csv", IprcCsv(spec, iprc));
 
   Json summary = IprcSummary(model, cycle_options, iprc_options, cycle, provenance);
+  if (!iprc.ok()) {  // the samples written are those computed before the sweep stopped
+    summary["status"] = "adjoint_failed";
+    summary["message"] = iprc.message;
+  }
   summary["samples"] = iprc.samples.size();
   summary["z0"] = StateObject(spec, iprc.z0);
   summary["diagnostics"] = IprcDiagnosticsJson(iprc);

@@ -45,6 +45,16 @@ class StagedOutput {
   std::filesystem::path shown_;
 };
 
+// For a run that stopped at or after its cycle: summary.json alone, with the run's status.
+template <class Options>
+void WriteStopped(StagedOutput& stage, const RunContext& context, RunRecord& run,
+                  const Options& options, const Accuracy& accuracy, const LimitCycle& cycle) {
+  if (!stage.active()) return;
+  run.output = stage.Commit(WriteStoppedRun(stage.dir(), *run.model,
+                                            {run.command, run.status.code, run.status.message},
+                                            accuracy, cycle, ProvenanceOf(*context.output, options)));
+}
+
 // Finds the cycle from the model's initial state and tells the context as soon as it is found.
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,
                         const RunContext& context);
