@@ -6,6 +6,11 @@
 #include <limits>
 #include <ostream>
 
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "nsprc/model/errors.h"
 #include "nsprc/sim/simulate.h"
 
 namespace nsprc::testing {
@@ -14,6 +19,21 @@ namespace nsprc::testing {
 // O(h^2 f''') + O(eps f / h), balanced at h ~ cbrt(eps) |x|.
 inline double CentralStep(double x) {
   return std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(x));
+}
+
+// Runs `action`, expects an InputError and returns its message ("" and a failure otherwise).
+template <class Action>
+std::string InputErrorMessage(Action action) {
+  try {
+    action();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "expected InputError, nothing was thrown";
+  return "";
 }
 
 }  // namespace nsprc::testing

@@ -10,11 +10,13 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/option_fields.h"
+#include "test_util.h"
 
 namespace nsprc {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::InputErrorMessage;
 
 struct ExampleOptions {
   int phases = 250;
@@ -40,17 +42,6 @@ ExampleOptions Valid() {
   ExampleOptions o;
   o.params = {"w"};
   return o;
-}
-
-template <class Action>
-std::string InputErrorMessage(Action action) {
-  try {
-    action();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected InputError";
-  return "";
 }
 
 // Restores the library's naming after a test that switches to the command line's.

@@ -11,27 +11,15 @@
 #include "models/registry.h"
 #include "models/sns_hip/sns_hip.h"
 #include "nsprc/model/errors.h"
+#include "test_util.h"
 
 namespace nsprc {
 namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using testing::InputErrorMessage;
 
-// Runs `action`, expects an InputError and returns its message ("" and a failure otherwise).
-template <class Action>
-std::string InputErrorMessage(Action action) {
-  try {
-    action();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, nothing was thrown";
-  return "";
-}
 
 TEST(ParametersTest, DefaultsComeFromTheSpec) {
   for (const auto& builtin : BuiltinModels()) {

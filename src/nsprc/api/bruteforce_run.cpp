@@ -34,11 +34,7 @@ BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions
   auto run = StartRecord<BruteForceRun>("bruteforce", model);
   StagedOutput stage(context);
   run.options = options;
-  run.cycle = FindCycleFor(model, cycle_options, context);
-  if (!run.cycle.ok()) {
-    run.status = CycleFailureStatus(run.cycle);
-    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
-  } else {
+  if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.bruteforce =
         ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);
     run.status = BruteForceRunStatus(run.bruteforce);

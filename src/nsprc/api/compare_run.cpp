@@ -72,10 +72,7 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   auto run = StartRecord<CompareRun>("compare", model);
   StagedOutput stage(context);
   run.options = options;
-  run.cycle = FindCycleFor(model, cycle_options, context);
-  if (!run.cycle.ok()) {
-    run.status = CycleFailureStatus(run.cycle);
-    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
+  if (!FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.seconds = clock.Seconds();
     return run;
   }

@@ -20,11 +20,7 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
   auto run = StartRecord<IprcRun>("iprc", model);
   StagedOutput stage(context);
   run.options = options;
-  run.cycle = FindCycleFor(model, cycle_options, context);
-  if (!run.cycle.ok()) {
-    run.status = CycleFailureStatus(run.cycle);
-    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
-  } else {
+  if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.iprc = ComputeIprc(model, run.cycle, iprc_options);
     if (!run.iprc.ok()) run.status = AdjointFailureStatus(run.iprc);  // its samples so far stay
     if (stage.active()) {

@@ -176,11 +176,7 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   run.options = options;
   run.request = MakeRequest(options, model, cycle_options);
   StagedOutput stage(context);
-  run.cycle = FindCycleFor(model, cycle_options, context);
-  if (!run.cycle.ok()) {
-    run.status = CycleFailureStatus(run.cycle);
-    WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
-  } else {
+  if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.analysis = AnalyzeSensitivity(model, run.cycle, run.request);
     const StepStatus overall = run.analysis.Overall();
     if (!overall.ok()) run.status = {overall.status, FailedSteps(run.analysis)};

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <string>
 
+#include "nsprc/api/report_text.h"
 #include "nsprc/api/run_record.h"
 #include "nsprc/io/cycle_output.h"
 #include "nsprc/io/staged_folder.h"
@@ -58,6 +59,18 @@ void WriteStopped(StagedOutput& stage, const RunContext& context, RunRecord& run
 // Finds the cycle from the model's initial state and tells the context as soon as it is found.
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,
                         const RunContext& context);
+
+// The first step of every run that starts from the cycle: finds it into run.cycle; if there is
+// none, records the status, writes the summary and returns false.
+template <class Record, class Options>
+bool FindCycleOrStop(Record& run, StagedOutput& stage, const CycleOptions& cycle_options,
+                     const Options& options, const RunContext& context) {
+  run.cycle = FindCycleFor(*run.model, cycle_options, context);
+  if (run.cycle.ok()) return true;
+  run.status = CycleFailureStatus(run.cycle);
+  WriteStopped(stage, context, run, options, options.accuracy, run.cycle);
+  return false;
+}
 
 class Stopwatch {
  public:
