@@ -26,5 +26,6 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitNumericalFailure = 1;  // ran, but the result has a failure status
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternalError = 3;  // a bug
+inline constexpr int kExitInterrupted = 130;  // SIGINT or SIGTERM: what was done is written
 
 }  // namespace nsprc::cli

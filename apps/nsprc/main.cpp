@@ -3,6 +3,8 @@
 #include <iostream>
 
 #include "command.h"
+#include "nsprc/prc/parallel_for.h"
+#include "run_printer.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/option_fields.h"
 #include "nsprc/version.h"
@@ -15,7 +17,8 @@ int main(int argc, char** argv) {
       "hard walls with sliding), by the adjoint method with jump conditions."};
   app.footer(
       "Exit codes: 0 ok; 1 a numerical failure (no stable cycle, grazing, chattering, ...: what "
-      "was computed is written, with its status); 2 bad input; 3 an internal error (a bug).");
+      "was computed is written, with its status); 2 bad input; 3 an internal error (a bug); 130 "
+      "interrupted (Ctrl-C or SIGTERM: what was done is written, with status interrupted).");
   app.set_version_flag("--version", std::string("nsprc ") + kVersion);
   app.require_subcommand(1);
   std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app)};
@@ -27,6 +30,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? cli::kExitOk : cli::kExitBadInput;
   }
   const Provenance provenance = MakeProvenance(argc, argv);
+  cli::InstallInterruptHandlers();
   for (const auto& command : commands) {
     if (!command.app->parsed()) continue;
     try {
@@ -34,6 +38,9 @@ int main(int argc, char** argv) {
     } catch (const InputError& e) {
       std::cerr << "nsprc: error: " << e.what() << "\n";
       return cli::kExitBadInput;
+    } catch (const Interrupted&) {  // before there was anything to write
+      std::cerr << "nsprc: interrupted\n";
+      return cli::kExitInterrupted;
     } catch (const OutputError& e) {  // what was written before stays
       std::cerr << "nsprc: error: " << e.what() << "\n";
       return cli::kExitNumericalFailure;

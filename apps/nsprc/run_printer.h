@@ -11,6 +11,12 @@
 
 namespace nsprc::cli {
 
+// SIGINT and SIGTERM ask the run to stop: the workers finish their current item, what is done is
+// written with status "interrupted", and the process exits with kExitInterrupted. A second signal
+// ends the process at once.
+void InstallInterruptHandlers();
+bool InterruptRequested();
+
 class RunPrinter {
  public:
   // `progress_unit`: what the progress bar counts, or nullptr for none.

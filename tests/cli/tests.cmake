@@ -7,3 +7,8 @@ nsprc_add_test(rerun_cli_test cli/rerun_cli_test.cpp LABEL unit
                LIBS nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(rerun_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
 add_dependencies(rerun_cli_test nsprc)
+# SIGINT/SIGTERM at random moments: the output folder is one run's, whole (a few seconds).
+nsprc_add_test(interrupt_cli_test cli/interrupt_cli_test.cpp LABEL validation
+               LIBS nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(interrupt_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
+add_dependencies(interrupt_cli_test nsprc)

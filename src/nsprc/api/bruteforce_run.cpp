@@ -20,6 +20,11 @@ BruteForceOptions BruteForceRunOptions::ToBruteForceOptions() const {
 }
 
 RunStatus BruteForceRunStatus(const BruteForceIprc& bruteforce) {
+  if (bruteforce.interrupted) {
+    return {bruteforce.StatusCode(), "interrupted after " + std::to_string(bruteforce.phases_done) +
+                                         " of " + std::to_string(bruteforce.samples.size()) +
+                                         " phases (the others are nan)"};
+  }
   if (bruteforce.failed == 0) return {};
   return {bruteforce.StatusCode(), std::to_string(bruteforce.failed) +
                                        " perturbed runs failed (nan in bruteforce.csv); the first: " +

@@ -128,6 +128,12 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                                   if (writer) writer->Add(point);
                                   if (context.progress) context.progress(done, total);
                                 });
+  if (run.sweep.interrupted) {
+    run.status = {"interrupted", "interrupted after " +
+                                     std::to_string(run.sweep.points.size() -
+                                                    run.sweep.Count(SweepStatus::kInterrupted)) +
+                                     " of " + std::to_string(run.sweep.points.size()) + " points"};
+  }
   if (writer) run.output = stage.Commit(writer->Finish(run.sweep));
   run.seconds = clock.Seconds();
   return run;
@@ -135,6 +141,7 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
 
 std::string SweepRun::Report(const ReportParts& parts) const {
   std::string text = SweepReport(*model, sweep);
+  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
   if (parts.files && output.written()) {
     std::string files = FilesReport(output, "iprc");
     const int iprcs = sweep.Count(SweepStatus::kOk);

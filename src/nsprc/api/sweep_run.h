@@ -41,7 +41,7 @@ struct SweepRun : RunRecord {
 };
 
 // Points without a stable cycle are results of the sweep, not its failure: the run is ok unless
-// it was stopped. With an output target it writes as points complete (sweep.csv every few
+// it was interrupted (the progress callback threw Interrupted; the points done are kept). With an output target it writes as points complete (sweep.csv every few
 // seconds, one iPRC file per ok point) and at the end sweep.csv, summary.json and the plot.
 SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                   const RunContext& context = {});

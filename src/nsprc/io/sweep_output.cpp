@@ -347,7 +347,7 @@ SweepOutput SweepWriter::Finish(const ParameterSweep& sweep) {
   folder.Write("sweep.csv", SweepCsv(sweep.axes, sweep.points));
 
   Json summary = SweepSummary(model_, options_, provenance_);
-  summary["status"] = "complete";
+  summary["status"] = sweep.interrupted ? "interrupted" : "complete";
   summary["reference"] = ReferenceJson(sweep);
   summary["status_counts"] = StatusCountsJson(sweep);
   summary["rhythms"] = RhythmsJson(sweep);

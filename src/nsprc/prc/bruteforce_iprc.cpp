@@ -136,6 +136,13 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     if (!(result.eps[i] > 0)) result.eps[i] = options.eps_rel;  // a state that is always zero
   }
   result.samples.resize(options.phases);
+  for (int j = 0; j < options.phases; ++j) {  // as a phase not done reads, if interrupted
+    result.samples[j].t = period * j / options.phases;
+    result.samples[j].z = Vector::Constant(n, kNaN);
+    result.samples[j].side.assign(n, 0);
+    result.samples[j].settled.assign(n, false);
+  }
+  std::vector<char> done(options.phases, 0);
   const int threads = ParallelThreads(options.phases, options.threads);
   std::vector<std::unique_ptr<PhaseShiftMeter>> meters(threads);  // one per worker
   // Per phase, so that the tallies and the first failure (by phase) do not depend on the order
@@ -181,8 +188,15 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       const double width = side == 0 ? 2 * result.eps[i] : result.eps[i];
       sample.z[i] = (side >= 0 ? a.value - b.value : b.value - a.value) / width;
     }
+    done[j] = 1;
   };
-  result.threads = ParallelFor(options.phases, options.threads, measure, progress);
+  result.threads = threads;
+  try {
+    ParallelFor(options.phases, options.threads, measure, progress);
+  } catch (const Interrupted&) {
+    result.interrupted = true;
+  }
+  for (int j = 0; j < options.phases; ++j) result.phases_done += done[j];
   for (int j = 0; j < options.phases; ++j) {
     result.failed += failures[j];
     result.unsettled += unsettled[j];
@@ -192,7 +206,9 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     if (meter) result.counters += meter->counters();
   }
 
-  for (const auto& s : result.samples) {
+  for (int j = 0; j < options.phases; ++j) {
+    if (!done[j]) continue;
+    const BruteForceSample& s = result.samples[j];
     result.simulations += 1;  // the reference run
     for (int i = 0; i < n; ++i) result.simulations += s.side[i] == 0 && options.central ? 2 : 1;
   }

@@ -56,15 +56,22 @@ struct BruteForceIprc {
   SimulationCounters counters;
   double seconds = 0.0;
   int threads = 1;
+  // Stopped by Interrupted from the progress callback: the phases not done are NaN.
+  bool interrupted = false;
+  int phases_done = 0;
 
-  // "ok", or "perturbed_runs_failed" when any perturbed run stopped (see first_failure).
-  const char* StatusCode() const { return failed > 0 ? "perturbed_runs_failed" : "ok"; }
+  // "ok"; "interrupted"; or "perturbed_runs_failed" when any perturbed run stopped (see
+  // first_failure).
+  const char* StatusCode() const {
+    return interrupted ? "interrupted" : failed > 0 ? "perturbed_runs_failed" : "ok";
+  }
 };
 
 // Called from worker threads (serialised) as phases complete.
 using ProgressCallback = std::function<void(int done, int total)>;
 
-// Deterministic whatever the thread count: each phase is computed independently.
+// Deterministic whatever the thread count: each phase is computed independently. The progress
+// callback may throw Interrupted to stop early; the result then holds the phases done.
 BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle& cycle,
                                      const BruteForceOptions& options = {},
                                      const ProgressCallback& progress = {});

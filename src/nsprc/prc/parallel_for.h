@@ -1,8 +1,16 @@
 #pragma once
 
+#include <exception>
 #include <functional>
 
 namespace nsprc {
+
+// Thrown by a progress callback to stop a run early (Ctrl-C, a time limit): ParallelFor rethrows
+// it like any other exception, and the analyses that run in parallel catch it, keep the items
+// already done and mark their result interrupted.
+struct Interrupted : std::exception {
+  const char* what() const noexcept override { return "interrupted"; }
+};
 
 // Runs body(worker, index) for every index in [0, count) on `threads` workers (0: every hardware
 // thread; never more than count). The calling thread is worker 0; the others are 1 .. n - 1, so a

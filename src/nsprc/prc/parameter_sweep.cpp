@@ -295,6 +295,8 @@ const char* ToString(SweepStatus status) {
       return ToString(CycleStatus::kLinearFlowFailed);
     case SweepStatus::kAdjointFailed:
       return "adjoint_failed";
+    case SweepStatus::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -339,6 +341,12 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   ParameterSweep sweep;
   sweep.axes = options.axes;
   sweep.points.resize(total);
+  for (int j = 0; j < total; ++j) {  // as a point not reached reads, if interrupted
+    sweep.points[j].index = j;
+    sweep.points[j].values = PointValues(axis_values, j);
+    sweep.points[j].status = SweepStatus::kInterrupted;
+    sweep.points[j].message = "not computed: the sweep was interrupted";
+  }
   sweep.reference = ComputeReference(model, options);
   const std::string& reference_rhythm = sweep.reference.rhythm;
   // Setting a point's values must not touch the other points': one model per worker.
@@ -354,7 +362,12 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
     std::lock_guard<std::mutex> lock(mutex);
     callback(sweep.points[j], ++done, total);
   };
-  sweep.threads = ParallelFor(total, options.threads, compute);
+  sweep.threads = ParallelThreads(total, options.threads);
+  try {
+    ParallelFor(total, options.threads, compute);
+  } catch (const Interrupted&) {
+    sweep.interrupted = true;
+  }
 
   if (reference_rhythm.empty()) {
     // No cycle at the model's own values: compare with the first ok point instead.

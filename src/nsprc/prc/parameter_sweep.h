@@ -59,11 +59,12 @@ enum class SweepStatus {
   kSimulationFailed,
   kLinearFlowFailed,  // ... (the monodromy could not be computed)
   kAdjointFailed,     // the cycle is ok but the iPRC's adjoint sweep stopped (see the message)
+  kInterrupted,       // not computed: the sweep was stopped before this point
 };
-// snake_case codes: those of CycleStatus, and "adjoint_failed".
+// snake_case codes: those of CycleStatus, "adjoint_failed" and "interrupted".
 const char* ToString(SweepStatus status);
 SweepStatus FromCycleStatus(CycleStatus status);
-inline constexpr int kNumSweepStatuses = 7;
+inline constexpr int kNumSweepStatuses = 8;
 
 enum class RhythmMatch { kUnknown, kSame, kDifferent };
 
@@ -115,12 +116,14 @@ struct ParameterSweep {
   int threads = 1;
   SimulationCounters counters;  // all points' work
   double seconds = 0.0;         // wall-clock, reference included
+  bool interrupted = false;     // stopped by Interrupted from the callback: see kInterrupted
 
   int Count(SweepStatus status) const;
   int CountDifferentRhythm() const;  // ok points whose rhythm differs from the reference's
 };
 
-// Called from worker threads (serialised) as each point completes, with its final result except
+// Called from worker threads (serialised) as each point completes (it may throw Interrupted to
+// stop the sweep: the points not reached are then kInterrupted), with its final result except
 // `same_rhythm` when the reference is a point not known yet (then kUnknown until the end).
 using SweepCallback = std::function<void(const SweepPoint& point, int done, int total)>;
 

@@ -65,6 +65,10 @@ Json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce) 
               {"failed", bruteforce.failed}};
   if (!bruteforce.first_failure.empty()) out["first_failure"] = bruteforce.first_failure;
   out["threads"] = bruteforce.threads;
+  if (bruteforce.interrupted) {
+    out["interrupted"] = true;
+    out["phases_done"] = bruteforce.phases_done;
+  }
   return out;
 }
 

@@ -1,0 +1,141 @@
+// SIGINT and SIGTERM at random moments of a sweep and of a brute force: the output folder is
+// always one run's, whole (the previous run's, or the new one's complete or interrupted), never a
+// mix, and no staging folder is left behind.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "cli/cli_runner.h"
+
+namespace nsprc::cli_test {
+namespace {
+
+using Json = nlohmann::json;
+
+// Starts nsprc with `arguments`, sends `signal` after `delay`, and returns its exit code
+// (128 + signal if the signal ended it before nsprc could handle it).
+int RunAndSignal(const std::vector<std::string>& arguments, std::chrono::milliseconds delay,
+                 int signal) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv = {const_cast<char*>(NSPRC_CLI)};
+    for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(NSPRC_CLI, argv.data());
+    _exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  kill(pid, signal);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+class InterruptTest : public CliTest {
+ protected:
+  // Nothing but the folder (and its hidden lock) beside it: no staging folder left.
+  void ExpectNoStagingLeft(const std::filesystem::path& out) {
+    for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
+      const std::string name = entry.path().filename().string();
+      EXPECT_TRUE(name == out.filename().string() || name[0] == '.') << name;
+    }
+  }
+
+  // A sweep folder is whole: every point in sweep.csv, each iPRC file it names present, no other.
+  void ExpectWholeSweep(const std::filesystem::path& out, int exit_code) {
+    const Json summary = Json::parse(ReadFile(out / "summary.json"));
+    const std::string status = summary.at("status");
+    EXPECT_TRUE(status == "complete" || status == "interrupted") << status;
+    if (status == "interrupted") {
+      EXPECT_EQ(exit_code, 130);
+    }
+    const int points = summary.at("points");
+    std::istringstream csv(ReadFile(out / "sweep.csv"));
+    std::string line;
+    std::getline(csv, line);  // header
+    std::set<std::string> named;
+    int rows = 0;
+    for (; std::getline(csv, line); ++rows) {
+      const std::string file = line.substr(line.rfind(',') + 1);
+      if (!file.empty()) named.insert(file);
+    }
+    EXPECT_EQ(rows, points);
+    std::set<std::string> present;
+    if (std::filesystem::exists(out / "iprc")) {
+      for (const auto& entry : std::filesystem::directory_iterator(out / "iprc")) {
+        present.insert("iprc/" + entry.path().filename().string());
+      }
+    }
+    EXPECT_EQ(named, present);
+  }
+
+  void ExpectWholeBruteForce(const std::filesystem::path& out, int exit_code) {
+    const Json summary = Json::parse(ReadFile(out / "summary.json"));
+    const std::string status = summary.at("status");
+    EXPECT_TRUE(status == "ok" || status == "interrupted") << status;
+    const int phases = summary.at("options").at("phases");
+    const Csv csv = ReadCsv(out / "bruteforce.csv");
+    ASSERT_EQ(static_cast<int>(csv.rows.size()), phases);
+    int done = 0;
+    for (const auto& row : csv.rows) done += !std::isnan(row[1]);
+    if (status == "interrupted") {
+      EXPECT_EQ(exit_code, 130);
+      EXPECT_EQ(done, summary.at("bruteforce").at("phases_done").get<int>());
+    } else {
+      EXPECT_EQ(done, phases);
+    }
+  }
+};
+
+TEST_F(InterruptTest, ASweepFolderIsAlwaysOneRunWhole) {
+  const auto out = dir_ / "out";
+  // The previous run, which an interrupted one must not mix with.
+  ASSERT_EQ(RunCli("sweep stuart-landau --param w=1.5:3:7 --out " + Quoted("out")).exit_code, 0);
+  std::mt19937 random(12345);  // fixed: a failure can be repeated
+  std::uniform_int_distribution<int> delay_ms(0, 1500);
+  int interrupted = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const int signal = trial % 2 ? SIGTERM : SIGINT;
+    const int code = RunAndSignal(
+        {"sweep", "stuart-landau", "--param", "w=1.5:3:600", "--out", out.string()},
+        std::chrono::milliseconds(delay_ms(random)), signal);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", exit " + std::to_string(code));
+    EXPECT_TRUE(code == 0 || code == 130 || code == 128 + signal) << code;
+    interrupted += code == 130;
+    ExpectWholeSweep(out, code);
+    ExpectNoStagingLeft(out);
+  }
+  EXPECT_GE(interrupted, 1);  // the runs take longer than most delays
+}
+
+TEST_F(InterruptTest, ABruteForceFolderIsAlwaysOneRunWhole) {
+  const auto out = dir_ / "out";
+  ASSERT_EQ(RunCli("bruteforce stuart-landau --phases 5 --out " + Quoted("out")).exit_code, 0);
+  std::mt19937 random(54321);
+  std::uniform_int_distribution<int> delay_ms(0, 1500);
+  int interrupted = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const int signal = trial % 2 ? SIGINT : SIGTERM;
+    const int code = RunAndSignal(
+        {"bruteforce", "stuart-landau", "--phases", "1000", "--out", out.string()},
+        std::chrono::milliseconds(delay_ms(random)), signal);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", exit " + std::to_string(code));
+    EXPECT_TRUE(code == 0 || code == 130 || code == 128 + signal) << code;
+    interrupted += code == 130;
+    ExpectWholeBruteForce(out, code);
+    ExpectNoStagingLeft(out);
+  }
+  EXPECT_GE(interrupted, 1);  // the runs take longer than most delays
+}
+
+}  // namespace
+}  // namespace nsprc::cli_test
