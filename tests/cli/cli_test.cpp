@@ -93,6 +93,19 @@ TEST_F(CliTest, BadParameterFile) {
   EXPECT_LT(run.output.size(), 400u) << run.output;
 }
 
+// Limits that follow from the method: beyond them a run would fail or mislead, so it is refused.
+TEST_F(CliTest, LimitsAreBadInput) {
+  ExpectBadInput("simulate stuart-landau --t-end 1e9", "--t-end = 1e+09 is beyond 1000 times");
+  ExpectBadInput("iprc stuart-landau --phases 10000000",
+                 "--phases must be at least 1 and at most 100000, got 10000000");
+  const std::string out = " --out " + Quoted("out");
+  ExpectBadInput("bruteforce stuart-landau --eps 1e-300" + out, "--eps must be a finite number in");
+  ExpectBadInput("bruteforce stuart-landau --eps 1e-9" + out, "is below 1000 x --rtol");
+  ExpectBadInput("bruteforce stuart-landau --settle 100000" + out,
+                 "--settle must be at least 1 and at most 1000");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out"));
+}
+
 // Inputs that used to crash, be called a bug, or be ignored: each is bad input, named.
 TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
   // Nested deeper than any parameter file needs (it would exhaust the stack of a recursive walk).

@@ -12,7 +12,7 @@ struct BenchRunOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "Phases of both iPRCs (fewer: a quicker run)", AtLeast(1)}, self.phases);
+    visit({"phases", "Phases of both iPRCs (fewer: a quicker run)", PhaseCount()}, self.phases);
   }
 };
 

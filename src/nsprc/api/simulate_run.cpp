@@ -5,8 +5,15 @@
 #include "nsprc/api/report_text.h"
 #include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/simulation_output.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
+namespace {
+
+constexpr double kMaxRunsPerSimulation = 1000;
+
+}  // namespace
 
 SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& options,
                         const RunContext& context) {
@@ -16,6 +23,15 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
   simulation.accuracy = options.accuracy;
   simulation.Validate();
   const double t_end = options.t_end.value_or(model.spec().default_t_end);
+  // The integrator's smallest step is a fixed fraction of the horizon (Accuracy::MinStep): far
+  // beyond the model's own run time it grows coarser than its events need.
+  const double longest = kMaxRunsPerSimulation * model.spec().default_t_end;
+  if (t_end > longest) {
+    throw InputError(OptionName("t_end") + " = " + FormatNumber(t_end) + " is beyond " +
+                     FormatNumber(kMaxRunsPerSimulation) + " times " + model.name() +
+                     "'s run time (" + FormatNumber(longest) + " " + model.spec().time_unit +
+                     "): simulate in pieces, from the state where the last piece ended");
+  }
   auto run = StartRecord<SimulateRun>("simulate", model);
   StagedOutput stage(context);
   run.options = options;

@@ -17,7 +17,8 @@ struct SimulateRunOptions {
   static void Fields(Self& self, Visitor& visit) {
     Accuracy::Fields(self.accuracy, visit);
     visit({.name = "t_end",
-           .doc = "End time in the model's time unit (default: the model's, 5000 ms for sns-hip)",
+           .doc = "End time in the model's time unit (default: the model's, 5000 ms for sns-hip; "
+                  "at most 1000 times that)",
            .bounds = Positive(),
            .noun = "time"},
           self.t_end);

@@ -37,12 +37,18 @@ bool InBounds(const Bounds& b, double value) {
   return true;
 }
 
+// An integer field's bound as it is typed: 100000, not 1e+05.
+std::string WholeNumber(double value) { return std::to_string(static_cast<long>(value)); }
+
 void CheckInteger(const Field& field, long value) {
   if (InBounds(field.bounds, static_cast<double>(value))) return;
   const Bounds& b = field.bounds;
   std::string range;
   if (std::isfinite(b.min) && !std::isfinite(b.max) && !b.min_exclusive) {
-    range = "at least " + FormatNumber(b.min);
+    range = "at least " + WholeNumber(b.min);
+  } else if (std::isfinite(b.min) && std::isfinite(b.max) && !b.min_exclusive &&
+             !b.max_exclusive) {
+    range = "at least " + WholeNumber(b.min) + " and at most " + WholeNumber(b.max);
   } else {
     range = RangeText(b, field.noun);
   }

@@ -30,9 +30,14 @@ struct Bounds {
 inline Bounds AtLeast(double min) { return {.min = min}; }
 inline Bounds Positive() { return {.min = 0, .min_exclusive = true}; }
 inline Bounds NonNegative() { return {.min = 0}; }
+inline Bounds Between(double min, double max) { return {.min = min, .max = max}; }
 inline Bounds OpenInterval(double min, double max) {
   return {.min = min, .max = max, .min_exclusive = true, .max_exclusive = true};
 }
+
+// Output phases: at least 1, at most 100000 (beyond, the tables run to hundreds of MB while the
+// curve is already resolved, and both sides of every event are sampled anyway).
+inline Bounds PhaseCount() { return Between(1, 1e5); }
 
 // One entry of a field list.
 struct Field {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/prc/parallel_for.h"
 #include "nsprc/sim/hybrid_integrator.h"
 
@@ -118,6 +119,11 @@ bool InsideWalls(const HybridModel& model, const Vector& x, double contact) {
 void BruteForceOptions::Validate() const {
   ValidateFields(*this);
   simulation.Validate();
+  if (eps_rel < 1000 * simulation.accuracy.rtol) {
+    throw InputError(OptionName("eps") + " = " + FormatNumber(eps_rel) + " is below 1000 x " +
+                     OptionName("rtol") + " = " + FormatNumber(1000 * simulation.accuracy.rtol) +
+                     ": the phase shift it causes would not stand above the integration error");
+  }
 }
 
 BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle& cycle,

@@ -21,11 +21,17 @@ struct BruteForceOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "Equally spaced phases over one period", AtLeast(1)}, self.phases);
-    visit({"eps", "Perturbation of each state, relative to its mean |x| over one period",
-           Positive()},
+    visit({"phases", "Equally spaced phases over one period", PhaseCount()}, self.phases);
+    // Above 0.5 a perturbation is no longer small; below 1e-12 (and below 1000 rtol, checked in
+    // Validate) the phase shift it causes drowns in the integration error.
+    visit({"eps",
+           "Perturbation of each state, relative to its mean |x| over one period (1e-12 to 0.5, "
+           "and at least 1000 x rtol)",
+           Between(1e-12, 0.5)},
           self.eps_rel);
-    visit({"settle", "At most this many periods for the phase shift to settle", AtLeast(1)},
+    // A contracting cycle settles within a few periods; 1000 bounds the cost of one that does not.
+    visit({"settle", "At most this many periods for the phase shift to settle (1 to 1000)",
+           Between(1, 1000)},
           self.settle_periods);
     visit({"central",
            "Central differences (default: one-sided, +eps, as in Fitzpatrick et al.; where a "
