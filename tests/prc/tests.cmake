@@ -6,3 +6,4 @@ nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIB
 nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_linear_flow_status_test prc/linear_flow_status_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_parallel_for_test prc/parallel_for_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_iprc_status_test prc/iprc_status_test.cpp LIBS nsprc_prc)

@@ -1,5 +1,6 @@
 #include "nsprc/model/model_spec.h"
 
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -26,6 +27,9 @@ void ModelSpec::Validate() const {
   };
   if (states.empty()) fail("no states");
   if (initial_state.size() != states.size()) fail("initial_state has the wrong size");
+  for (const auto& s : states) {
+    if (!(s.atol >= 0) || !std::isfinite(s.atol)) fail("state '" + s.name + "' has a bad atol");
+  }
   std::set<std::string> names;
   for (const auto& s : states) names.insert(s.name);
   for (const auto& p : parameters) names.insert(p.name);

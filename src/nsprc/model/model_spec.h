@@ -15,6 +15,11 @@ struct StateInfo {
   std::string description;
   double display_scale = 1.0;  // plots and tables show value * display_scale ...
   std::string display_unit;    // ... in this unit (empty: same as unit)
+  // Absolute tolerance of the integrator for this state, in its unit (0: Accuracy::atol). For a
+  // state that lives far below 1 (e.g. near 1e-8), so that its error is controlled relative to
+  // its own size; distances between states (closure, transient) are measured with each state
+  // scaled by Accuracy::atol / atol.
+  double atol = 0.0;
 };
 
 enum class ParameterDomain { kAny, kPositive, kNonNegative };

@@ -18,8 +18,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double RelativeDistance(const Vector& a, const Vector& b) {
-  return (a - b).norm() / std::max(1.0, b.norm());
+// Distances between states are measured with state i scaled by W_i = atol / atol_i: the identity
+// unless the model gives a state its own absolute tolerance, which declares that state's scale.
+Vector StateWeights(const HybridModel& model, const Accuracy& accuracy) {
+  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
+  Vector w(model.num_states());
+  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.atol / atol[i];
+  return w;
+}
+
+double RelativeDistance(const Vector& a, const Vector& b, const Vector& w) {
+  return (w.cwiseProduct(a - b)).norm() / std::max(1.0, w.cwiseProduct(b).norm());
 }
 
 std::string PhaseReferenceName(const ModelSpec& spec) {
@@ -30,14 +39,40 @@ std::string PhaseReferenceName(const ModelSpec& spec) {
 }
 
 // Keeps a Newton iterate on the phase section, on the side the flow leaves it to, so that the
-// integration from it does not see the section again at once.
-void ProjectOntoSection(const HybridModel& model, const DiscreteState& d, Vector& x) {
+// integration from it does not see the section again at once. For a liftoff reference the section
+// is where the wall's push h = n . F_free vanishes on the wall c = 0: both are imposed (minimum-
+// norm Gauss-Newton steps), and the iterate is nudged along the wall to h >= 0, the free side.
+void ProjectOntoSection(const HybridModel& model, ActiveField& active, const DiscreteState& d,
+                        Vector& x) {
   const PhaseReference& ref = model.spec().phase_reference;
   const int n = model.num_states();
   Vector grad(n);
   if (ref.liftoff_wall >= 0) {
-    model.WallGradient(ref.liftoff_wall, d, x.data(), grad.data());
-    x -= model.Wall(ref.liftoff_wall, d, x.data()) / grad.squaredNorm() * grad;
+    const int j = ref.liftoff_wall;
+    Matrix jacobian(n, n), constraints(2, n);
+    Vector push_gradient(n);
+    Vector residual(2);
+    auto evaluate = [&] {
+      model.WallGradient(j, d, x.data(), grad.data());
+      model.FreeJacobian(d, x.data(), jacobian.data());
+      push_gradient = jacobian.transpose() * active.WallNormal(j, d, x.data());
+      constraints.row(0) = grad.transpose();
+      constraints.row(1) = push_gradient.transpose();
+      residual << model.Wall(j, d, x.data()), active.WallPush(j, d, x.data());
+    };
+    for (int i = 0; i < 3; ++i) {
+      evaluate();
+      x -= constraints.completeOrthogonalDecomposition().solve(residual);
+    }
+    evaluate();
+    // Along the wall: the push's gradient with the wall's normal part removed.
+    const Vector normal = grad.normalized();
+    Vector along = push_gradient - push_gradient.dot(normal) * normal;
+    if (along.norm() == 0) return;
+    along.normalize();
+    for (int i = 0; i < 8 && active.WallPush(j, d, x.data()) < 0; ++i) {
+      x += std::ldexp(1.0, i) * 1e-16 * std::max(1.0, x.norm()) * along;
+    }
     return;
   }
   model.SurfaceGradient(ref.surface, d, x.data(), grad.data());
@@ -46,6 +81,135 @@ void ProjectOntoSection(const HybridModel& model, const DiscreteState& d, Vector
     // Doubling nudges from about an ulp of |x|: the smallest moves that can flip the sign of g.
     x += ref.direction * std::ldexp(1.0, i) * 1e-16 * std::max(1.0, x.norm()) * grad.normalized();
   }
+}
+
+// Largest relative distance of the recorded states from x0.
+double Extent(const Trajectory& trajectory, const Vector& x0, const Vector& w) {
+  double extent = 0.0;
+  for (const Vector& x : trajectory.states) extent = std::max(extent, RelativeDistance(x, x0, w));
+  return extent;
+}
+
+// |g| / |grad g| and its threshold (see Clearance) for surface or wall `index` at x.
+struct Distance {
+  double distance = INFINITY;
+  double threshold = 0.0;
+};
+
+class ClearanceFinder {
+ public:
+  ClearanceFinder(const HybridModel& model, const Accuracy& accuracy, const Trajectory& trajectory)
+      : model_(model),
+        accuracy_(accuracy),
+        atol_(StateAbsoluteTolerances(model.spec(), accuracy)),
+        trajectory_(trajectory),
+        x_(model.num_states()),
+        grad_(model.num_states()) {}
+
+  // The smallest distance over the period: each dense-output piece sampled at five points, the
+  // best one refined by golden-section search over it and its neighbours in the segment.
+  Clearance Find(Clearance::Kind kind, int index) {
+    Clearance best;
+    best.kind = kind;
+    best.index = index;
+    best.distance = INFINITY;
+    int best_segment = -1, best_piece = -1;
+    const DenseOutput& dense = trajectory_.dense;
+    for (size_t s = 0; s < trajectory_.segments.size(); ++s) {
+      const Segment& seg = trajectory_.segments[s];
+      for (int p = seg.first_piece; p < seg.end_piece; ++p) {
+        for (int k = 0; k <= 4; ++k) {
+          const double t = dense.t_begin(p) + (dense.t_end(p) - dense.t_begin(p)) * k / 4;
+          const double d = At(kind, index, seg, p, t).distance;
+          if (d < best.distance) {
+            best.distance = d;
+            best.t = t;
+            best_segment = static_cast<int>(s);
+            best_piece = p;
+          }
+        }
+      }
+    }
+    if (best_segment < 0) return best;
+    const Segment& seg = trajectory_.segments[best_segment];
+    double a = dense.t_begin(std::max(best_piece - 1, seg.first_piece));
+    double b = dense.t_end(std::min(best_piece + 1, seg.end_piece - 1));
+    const double ratio = (std::sqrt(5.0) - 1) / 2;
+    auto f = [&](double t) {
+      return At(kind, index, seg, dense.FindPiece(t, seg.first_piece, seg.end_piece), t).distance;
+    };
+    double c = b - ratio * (b - a), d = a + ratio * (b - a);
+    double fc = f(c), fd = f(d);
+    for (int i = 0; i < 100 && b - a > 1e-15 * std::max(1.0, std::abs(b)); ++i) {
+      if (fc < fd) {
+        b = d, d = c, fd = fc;
+        c = b - ratio * (b - a), fc = f(c);
+      } else {
+        a = c, c = d, fc = fd;
+        d = a + ratio * (b - a), fd = f(d);
+      }
+    }
+    const double t = fc < fd ? c : d;
+    if (std::min(fc, fd) < best.distance) {
+      best.distance = std::min(fc, fd);
+      best.t = t;
+    }
+    const int piece = dense.FindPiece(best.t, seg.first_piece, seg.end_piece);
+    best.threshold = At(kind, index, seg, piece, best.t).threshold;
+    return best;
+  }
+
+ private:
+  Distance At(Clearance::Kind kind, int index, const Segment& seg, int piece, double t) {
+    trajectory_.dense.Evaluate(piece, t, x_.data());
+    double g = 0;
+    if (kind == Clearance::Kind::kSurface) {
+      g = model_.Surface(index, seg.discrete, x_.data());
+      model_.SurfaceGradient(index, seg.discrete, x_.data(), grad_.data());
+    } else {
+      g = model_.Wall(index, seg.discrete, x_.data());
+      model_.WallGradient(index, seg.discrete, x_.data(), grad_.data());
+    }
+    const double norm = grad_.norm();
+    Distance out;
+    if (!(norm > 0)) return out;
+    out.distance = std::abs(g) / norm;
+    double uncertainty = 0;
+    for (int i = 0; i < x_.size(); ++i) {
+      uncertainty += std::abs(grad_[i]) * (accuracy_.rtol * std::abs(x_[i]) + atol_[i]);
+    }
+    out.threshold = accuracy_.GrazingMargin() * uncertainty / norm;
+    return out;
+  }
+
+  const HybridModel& model_;
+  const Accuracy& accuracy_;
+  const std::vector<double> atol_;
+  const Trajectory& trajectory_;
+  Vector x_, grad_;
+};
+
+// Every surface the cycle does not cross and every wall it neither lands on nor slides along.
+std::vector<Clearance> FindClearances(const HybridModel& model, const Accuracy& accuracy,
+                                      const Trajectory& trajectory) {
+  std::vector<bool> surface_met(model.num_surfaces(), false), wall_met(model.num_walls(), false);
+  for (const Event& e : trajectory.events) {
+    (e.kind == EventKind::kCrossing ? surface_met : wall_met)[e.index] = true;
+  }
+  for (const Segment& seg : trajectory.segments) {
+    for (int j = 0; j < model.num_walls(); ++j) {
+      if (seg.discrete.Sliding(j)) wall_met[j] = true;
+    }
+  }
+  ClearanceFinder finder(model, accuracy, trajectory);
+  std::vector<Clearance> out;
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    if (!surface_met[k]) out.push_back(finder.Find(Clearance::Kind::kSurface, k));
+  }
+  for (int j = 0; j < model.num_walls(); ++j) {
+    if (!wall_met[j]) out.push_back(finder.Find(Clearance::Kind::kWall, j));
+  }
+  return out;
 }
 
 struct SectionReturn {
@@ -64,14 +228,28 @@ const char* ToString(CycleStatus status) {
       return "no_oscillation";
     case CycleStatus::kNotConverged:
       return "not_converged";
+    case CycleStatus::kConvergedToEquilibrium:
+      return "converged_to_equilibrium";
     case CycleStatus::kUnstable:
       return "unstable";
+    case CycleStatus::kNearGrazing:
+      return "near_grazing";
     case CycleStatus::kSimulationFailed:
       return "simulation_failed";
     case CycleStatus::kLinearFlowFailed:
       return "linear_flow_failed";
   }
   return "?";
+}
+
+const Clearance* LimitCycle::NearGrazing() const {
+  const Clearance* worst = nullptr;
+  for (const Clearance& c : clearances) {
+    if (c.near_grazing() && (!worst || c.distance * worst->threshold < worst->distance * c.threshold)) {
+      worst = &c;
+    }
+  }
+  return worst;
 }
 
 void CycleOptions::Validate() const {
@@ -112,6 +290,8 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   const auto clock_start = Clock::now();
   const ModelSpec& spec = model.spec();
   LimitCycle cycle;
+  const Accuracy& accuracy = options.simulation.accuracy;
+  const Vector weights = StateWeights(model, accuracy);
   auto finish = [&](CycleStatus status, std::string message) {
     cycle.status = status;
     cycle.message = std::move(message);
@@ -169,14 +349,14 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
         const size_t k = returns.size();
         settled =
             k - first_return >= needed &&
-            RelativeDistance(returns[k - 1].x, returns[k - 2].x) < options.transient_tolerance;
+            RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) < options.transient_tolerance;
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
           return finish(CycleStatus::kNotConverged,
                         "the transient did not settle within " +
                             std::to_string(options.max_transient_periods) +
                             " periods (returns to the section still differ by " +
-                            std::to_string(RelativeDistance(returns[k - 1].x, returns[k - 2].x)) +
+                            std::to_string(RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights)) +
                             ")");
         }
       }
@@ -187,52 +367,71 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   cycle.transient_periods = static_cast<int>(returns.size()) - 1;
   const double period_guess = returns.back().t - returns[returns.size() - 2].t;
 
-  // 2. Newton shooting on the section: solve P(x) = x with DP = (I - F n^T / n.F) M.
+  // 2. Newton shooting on the section: solve P(x) = x. The return map's derivative is
+  // DP = (I - F- n^T / n.F-) Phi- with Phi- the flow up to the return and F- the field that
+  // carries the state onto the section. The monodromy M = S Phi- includes the saltation matrix
+  // S of the return itself (the identity at a marker, kink or liftoff, not at a jump surface);
+  // since n^T S = (n.F+ / n.F-) n^T, (I - F- n^T / n.F-) = (I - F+ n^T / n.F+) S, so
+  // DP = (I - F+ n^T / n.F+) M: the section projector pairs with the field after the return.
   Vector x = returns.back().x;
   DiscreteState d = returns.back().discrete;
   const int n = model.num_states();
-  const Accuracy& accuracy = options.simulation.accuracy;
+  ActiveField active(model);
   double previous_residual = INFINITY;
+  double residual = INFINITY;
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
   SimulationOptions recorded = options.simulation;
   recorded.recording = Recording::kFull;
   recorded.variational = false;
   SimulationResult one;
+  bool shrunk = false;
   for (int iteration = 0;; ++iteration) {
     one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
     cycle.counters += one.counters;
     if (!one.ok()) return finish(CycleStatus::kSimulationFailed, "one period: " + one.message);
+    cycle.newton_iterations = iteration;
+    // Returns that have shrunk to a point: nothing for Newton to close.
+    if (Extent(one.trajectory, x, weights) < accuracy.StallTolerance()) {
+      shrunk = true;
+      break;
+    }
     MonodromyResult monodromy = Monodromy(model, one.trajectory);
     if (!monodromy.ok()) return finish(CycleStatus::kLinearFlowFailed, monodromy.message);
     cycle.monodromy = std::move(monodromy.matrix);
     const Event& back = one.trajectory.events.back();
-    const double residual = RelativeDistance(back.x, x);
-    cycle.newton_iterations = iteration;
+    residual = RelativeDistance(back.x, x, weights);
     // Newton converges quadratically: a residual that does not even halve has hit roundoff.
     if (residual < accuracy.ReturnTolerance() || iteration >= options.max_newton_iterations ||
         residual > 0.5 * previous_residual) {
-      if (residual > accuracy.StallTolerance()) {
-        return finish(
-            CycleStatus::kNotConverged,
-            "Newton shooting stalled with a closure residual of " + std::to_string(residual));
-      }
-      break;  // converged, or as close as the integration accuracy allows
+      break;
     }
     previous_residual = residual;
-    const Matrix section = Matrix::Identity(n, n) - back.field_before * back.normal.transpose() /
-                                                        back.normal.dot(back.field_before);
+    const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
+                                                        back.normal.dot(back.field_after);
     const Matrix jacobian = section * cycle.monodromy - Matrix::Identity(n, n);
     x -= jacobian.fullPivLu().solve(back.x - x);
-    ProjectOntoSection(model, d, x);
+    ProjectOntoSection(model, active, d, x);
   }
 
-  // 3. The cycle and its Floquet multipliers.
+  // 3. What was computed, kept whatever the status.
   cycle.x0 = x;
   cycle.discrete0 = d;
   cycle.period = one.trajectory.events.back().t;
-  cycle.closure_residual = RelativeDistance(one.trajectory.events.back().x, x);
+  cycle.closure_residual = RelativeDistance(one.trajectory.events.back().x, x, weights);
+  cycle.extent = Extent(one.trajectory, x, weights);
   cycle.trajectory = std::move(one.trajectory);
+  if (shrunk) {
+    std::ostringstream s;
+    s << "the returns to the phase section shrink to a point near x = (" << x.transpose()
+      << "): over one return the state moves by at most " << cycle.extent
+      << " (relative), below " << accuracy.StallTolerance()
+      << "; the transient converged to an equilibrium, and any cycle it circled is unstable";
+    cycle.period = 0.0;  // no number that could be mistaken for a period
+    return finish(CycleStatus::kConvergedToEquilibrium, s.str());
+  }
+
+  // 4. The Floquet multipliers.
   Eigen::EigenSolver<Matrix> eigen(cycle.monodromy, /*computeEigenvectors=*/false);
   for (int i = 0; i < n; ++i) cycle.multipliers.push_back(eigen.eigenvalues()[i]);
   std::sort(cycle.multipliers.begin(), cycle.multipliers.end(),
@@ -242,13 +441,40 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
                        [](auto a, auto b) { return std::abs(a - 1.0) < std::abs(b - 1.0); });
   cycle.trivial_multiplier = *trivial;
   cycle.trivial_multiplier_error = std::abs(*trivial - 1.0);
+  cycle.clearances = FindClearances(model, accuracy, cycle.trajectory);
+
+  // 5. The tests a cycle must pass, in the order of what they rule out.
+  if (!(residual < accuracy.ReturnTolerance())) {
+    std::ostringstream s;
+    s << "Newton shooting stopped after " << cycle.newton_iterations
+      << " steps with a closure residual of " << residual << ", above the tolerance "
+      << accuracy.ReturnTolerance();
+    return finish(CycleStatus::kNotConverged, s.str());
+  }
+  const double invariant = accuracy.InvariantTolerance();
+  if (!(cycle.trivial_multiplier_error <= invariant)) {
+    std::ostringstream s;
+    s << "no Floquet multiplier is 1 to " << invariant << ": the nearest, " << *trivial
+      << ", is off by " << cycle.trivial_multiplier_error << " (the orbit is not a periodic orbit "
+      << "of the flow to the requested accuracy)";
+    return finish(CycleStatus::kNotConverged, s.str());
+  }
   for (auto it = cycle.multipliers.begin(); it != cycle.multipliers.end(); ++it) {
-    if (it != trivial && std::abs(*it) >= 1.0) {
+    if (it != trivial && std::abs(*it) >= 1.0 - invariant) {
       std::ostringstream s;
-      s << "the cycle is not stable: Floquet multiplier " << *it << " has modulus " << std::abs(*it)
-        << " >= 1";
+      s << "the cycle is not stable: Floquet multiplier " << *it << " has modulus "
+        << std::abs(*it) << (std::abs(*it) >= 1.0 ? " >= 1" : ", within the tolerance of 1");
       return finish(CycleStatus::kUnstable, s.str());
     }
+  }
+  if (const Clearance* c = cycle.NearGrazing()) {
+    std::ostringstream s;
+    s << "the cycle comes within " << c->distance << " of "
+      << (c->kind == Clearance::Kind::kSurface ? "surface '" + spec.surfaces[c->index].name
+                                               : "hard wall '" + spec.walls[c->index].name)
+      << "' at t = " << c->t << " without crossing it, below what the integration resolves ("
+      << c->threshold << "): the iPRC is ill-defined where the cycle nearly grazes it";
+    return finish(CycleStatus::kNearGrazing, s.str());
   }
   return finish(CycleStatus::kOk, "");
 }

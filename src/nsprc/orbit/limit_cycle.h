@@ -12,8 +12,13 @@ namespace nsprc {
 enum class CycleStatus {
   kOk,
   kNoOscillation,     // no phase-reference event for a long time: a fixed point or divergence
-  kNotConverged,      // the transient did not settle, or Newton shooting did not converge
-  kUnstable,          // the cycle has a Floquet multiplier of modulus >= 1 besides the trivial one
+  kNotConverged,      // the transient did not settle, Newton shooting did not close the cycle to
+                      // Accuracy::ReturnTolerance, or no Floquet multiplier is 1 to
+                      // Accuracy::InvariantTolerance
+  kConvergedToEquilibrium,  // the returns to the section shrink to a point: an equilibrium
+  kUnstable,          // a Floquet multiplier besides the trivial one is not inside the unit circle
+  kNearGrazing,       // the cycle comes closer to a surface or wall it does not cross than the
+                      // integration can resolve (Clearance::threshold): the iPRC is ill-defined
   kSimulationFailed,  // the integration stopped (grazing, chattering, ...): see message
   kLinearFlowFailed,  // the monodromy (variational flow over the period) could not be computed
 };
@@ -35,6 +40,24 @@ struct CycleOptions {
   void Validate() const;  // throws InputError naming the bad option
 };
 
+// How close the cycle comes to a switching surface or hard wall that it never crosses, lands on
+// or slides along: the smallest |g| / |grad g| over the recorded period (a distance in the
+// state's units), found on the dense output.
+struct Clearance {
+  enum class Kind { kSurface, kWall };
+  Kind kind = Kind::kSurface;
+  int index = -1;         // into the spec's surfaces or walls
+  double distance = 0.0;  // smallest |g| / |grad g| over the period
+  double t = 0.0;         // where it is smallest, in [0, period]
+  // Below this distance the cycle is near grazing: GrazingMargin() times the uncertainty of g
+  // there, sum_i |dg/dx_i| (rtol |x_i| + atol_i), over |grad g|. Whether the cycle crosses the
+  // surface cannot be told with the confidence every located crossing is held to, and a
+  // perturbation of that size would change the sequence of events.
+  double threshold = 0.0;
+
+  bool near_grazing() const { return distance <= threshold; }
+};
+
 // A limit cycle with phase zero at the model's phase-reference event, and its linear stability.
 struct LimitCycle {
   CycleStatus status = CycleStatus::kOk;
@@ -50,7 +73,12 @@ struct LimitCycle {
   std::complex<double> trivial_multiplier;        // the one for the flow direction (ideally 1)
   // Diagnostics.
   double trivial_multiplier_error = 0.0;  // |trivial multiplier - 1|
-  double closure_residual = 0.0;          // |x(T) - x(0)| / max(1, |x(0)|)
+  double closure_residual = 0.0;          // |W (x(T) - x(0))| / max(1, |W x(0)|), W as below
+  // Largest |W (x(t) - x(0))| / max(1, |W x(0)|) over the period: below
+  // Accuracy::StallTolerance the returns have shrunk to a point. W scales each state by
+  // atol / atol_i (the identity unless the model gives a state its own absolute tolerance).
+  double extent = 0.0;
+  std::vector<Clearance> clearances;      // per surface and wall the cycle does not cross
   int newton_iterations = 0;
   double transient_time = 0.0;            // model time integrated before Newton shooting
   int transient_periods = 0;
@@ -58,12 +86,19 @@ struct LimitCycle {
   double seconds = 0.0;
 
   bool ok() const { return status == CycleStatus::kOk; }
+  // The clearance that makes the cycle near grazing, the smallest relative to its threshold
+  // (nullptr if none).
+  const Clearance* NearGrazing() const;
 };
 
 // Finds the stable limit cycle reached from x0: runs the transient until the phase-reference
 // events repeat, refines the cycle by Newton shooting on the section with the monodromy matrix,
-// and computes the Floquet multipliers. Expected failures come back as statuses, never as a wrong
-// period; bad input throws InputError.
+// and computes the Floquet multipliers. The status is kOk only when the cycle is closed to
+// Accuracy::ReturnTolerance, does not shrink to a point, has a multiplier within
+// Accuracy::InvariantTolerance of 1 and the others inside the unit circle, and clears every
+// surface and wall it does not cross. Otherwise the status says which test failed, with what was
+// computed kept (period, x0, trajectory, monodromy, multipliers, clearances when they exist).
+// Bad input throws InputError.
 LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
                           const CycleOptions& options = {});
 

@@ -7,6 +7,7 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/prc/event_jumps.h"
 #include "nsprc/sim/linear_flow.h"
 
@@ -30,6 +31,11 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
 
 }  // namespace
 
+const char* Iprc::code() const {
+  if (status != LinearFlowStatus::kOk) return ToString(status);
+  return normalization_ok() ? "ok" : "normalization_failed";
+}
+
 void IprcOptions::Validate() const {
   ValidateFields(*this);
   accuracy.Validate();
@@ -46,6 +52,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   Iprc result;
   result.z0 = InitialAdjoint(cycle, active);
   result.trivial_multiplier_error = cycle.trivial_multiplier_error;
+  result.normalization_tolerance = options.accuracy.InvariantTolerance();
 
   // dz/dt = -A^T z with A = P DF P (= DF off the walls).
   Matrix a(n, n);
@@ -103,6 +110,12 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+    if (!result.normalization_ok()) {
+      result.message = "max |z . F - 1| = " + FormatNumber(result.max_normalization_error) +
+                       " exceeds the tolerance " + FormatNumber(result.normalization_tolerance) +
+                       ": the iPRC is not normalised along the cycle (z . F is conserved, so the "
+                       "cycle or its monodromy is not accurate)";
+    }
   }
 
   result.samples.assign(backward.rbegin(), backward.rend());

@@ -287,8 +287,12 @@ const char* ToString(SweepStatus status) {
       return ToString(CycleStatus::kNoOscillation);
     case SweepStatus::kNotConverged:
       return ToString(CycleStatus::kNotConverged);
+    case SweepStatus::kConvergedToEquilibrium:
+      return ToString(CycleStatus::kConvergedToEquilibrium);
     case SweepStatus::kUnstable:
       return ToString(CycleStatus::kUnstable);
+    case SweepStatus::kNearGrazing:
+      return ToString(CycleStatus::kNearGrazing);
     case SweepStatus::kSimulationFailed:
       return ToString(CycleStatus::kSimulationFailed);
     case SweepStatus::kLinearFlowFailed:
@@ -307,8 +311,12 @@ SweepStatus FromCycleStatus(CycleStatus status) {
       return SweepStatus::kNoOscillation;
     case CycleStatus::kNotConverged:
       return SweepStatus::kNotConverged;
+    case CycleStatus::kConvergedToEquilibrium:
+      return SweepStatus::kConvergedToEquilibrium;
     case CycleStatus::kUnstable:
       return SweepStatus::kUnstable;
+    case CycleStatus::kNearGrazing:
+      return SweepStatus::kNearGrazing;
     case CycleStatus::kSimulationFailed:
       return SweepStatus::kSimulationFailed;
     case CycleStatus::kLinearFlowFailed:

@@ -55,7 +55,9 @@ enum class SweepStatus {
   kOk,
   kNoOscillation,  // the CycleStatus values other than kOk ...
   kNotConverged,
+  kConvergedToEquilibrium,
   kUnstable,
+  kNearGrazing,
   kSimulationFailed,
   kLinearFlowFailed,  // ... (the monodromy could not be computed)
   kAdjointFailed,     // the cycle is ok but the iPRC's adjoint sweep stopped (see the message)
@@ -63,7 +65,7 @@ enum class SweepStatus {
 // snake_case codes: those of CycleStatus, and "adjoint_failed".
 const char* ToString(SweepStatus status);
 SweepStatus FromCycleStatus(CycleStatus status);
-inline constexpr int kNumSweepStatuses = 7;
+inline constexpr int kNumSweepStatuses = 9;
 
 enum class RhythmMatch { kUnknown, kSame, kDifferent };
 

@@ -136,7 +136,7 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
   iprc_options.accuracy = request.options.accuracy;
   analysis.iprc_step = RunStep("iPRC", [&] {
     analysis.iprc = ComputeIprc(model, cycle, iprc_options);
-    return Outcome(analysis.iprc);
+    return std::pair<std::string, std::string>{analysis.iprc.code(), analysis.iprc.message};
   });
   if (!analysis.iprc_step.ok()) return analysis;  // every later step needs z
 

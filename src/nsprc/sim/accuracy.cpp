@@ -25,4 +25,18 @@ double Accuracy::ReturnTolerance() const { return 100 * rtol; }
 // sqrt(rtol): half the integration's digits. A residual stuck above it is not roundoff.
 double Accuracy::StallTolerance() const { return std::sqrt(rtol); }
 
+// sqrt(rtol), half the integration's digits, as the grazing margin and the stall: the monodromy
+// and the adjoint carry the integration error times the period's amplification (about 50 rtol for
+// sns-hip's trivial multiplier and z . F), and an eigenvalue's conditioning on top of it, but an
+// error of half the digits is no longer rounding. At rtol = 1e-10: 1e-5.
+double Accuracy::InvariantTolerance() const { return std::sqrt(rtol); }
+
+std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy) {
+  std::vector<double> atol(spec.states.size(), accuracy.atol);
+  for (size_t i = 0; i < atol.size(); ++i) {
+    if (spec.states[i].atol > 0) atol[i] = spec.states[i].atol;
+  }
+  return atol;
+}
+
 }  // namespace nsprc

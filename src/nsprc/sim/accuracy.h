@@ -1,5 +1,8 @@
 #pragma once
 
+#include <vector>
+
+#include "nsprc/model/model_spec.h"
 #include "nsprc/model/option_fields.h"
 
 namespace nsprc {
@@ -37,6 +40,14 @@ struct Accuracy {
   // A Newton iteration that stopped improving has converged as far as the integration allows
   // only if its residual is below this; above it the iteration stalled.
   double StallTolerance() const;
+  // An invariant that the exact cycle holds, and its computation only to the integration's
+  // accuracy amplified over a period (a Floquet multiplier equal to 1, z . F = 1 for the iPRC), is
+  // held to this: a result off by more is not right to the requested accuracy.
+  double InvariantTolerance() const;
 };
+
+// The absolute tolerance of each state: the state's own (StateInfo::atol) where the model gives
+// one, else accuracy.atol.
+std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy);
 
 }  // namespace nsprc
