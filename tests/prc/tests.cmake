@@ -7,3 +7,4 @@ nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp L
 nsprc_add_test(prc_linear_flow_status_test prc/linear_flow_status_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_parallel_for_test prc/parallel_for_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_iprc_status_test prc/iprc_status_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_small_states_test prc/small_states_test.cpp LIBS nsprc_prc)

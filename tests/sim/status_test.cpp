@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "models/registry.h"
 #include "models/sns_hip/sns_hip.h"
 #include "nsprc/model/errors.h"
@@ -25,21 +27,37 @@ TEST(Status, SnsHipFromZeroCurrentCannotLeaveTheFrictionSurface) {
   EXPECT_LT(r.t_end, 1e-3);  // found at once, not after a long wrong run
 }
 
-// Parabola y = k x^2 - depth, k = 1e6, from x = -1e-3: the crossing rate is 2 sqrt(k depth), its
-// uncertainty about 2 k atol = 2e-4, so the grazing threshold (margin 1e5) is a rate of about 20.
-SimulationResult RunParabola(double depth) {
+// Parabola y = k x^2 - depth from x = -1/sqrt(k) (where y = 1 - depth): the landing rate is
+// 2 sqrt(k depth), its uncertainty about 2 k atol. Walls are affine, so a landing is refused only
+// when its rate is within LandingMargin (10) times that uncertainty: its sign, whether the state
+// lands at all, must be known; the saltation (the projector onto the wall) does not involve it.
+SimulationResult RunParabola(double depth, double k = 1e6) {
   auto model = testing::Make<testing::Parabola>();
+  model->SetParameter("k", k);
+  const double x_start = -1 / std::sqrt(k);
   Vector x0(2);
-  x0 << -1e-3, 1.0 - depth;
+  x0 << x_start, 1.0 - depth;
   SimulationOptions options;
-  options.max_step = 1e-7;  // resolve a dip below the wall that lasts microseconds
-  return Simulate(*model, x0, 0.0, 2e-3, options);
+  options.max_step = 1e-4 * -x_start;  // resolve a dip below the wall that lasts 2 sqrt(depth/k)
+  return Simulate(*model, x0, 0.0, -2 * x_start, options);
 }
 
+// k = 1e12, depth 1e-7: rate 632, uncertainty 200: the sign of the rate is barely known.
 TEST(Status, NearlyTangentWallContactIsGrazing) {
-  const SimulationResult r = RunParabola(1e-6);  // rate 2
+  const SimulationResult r = RunParabola(1e-7, 1e12);
   EXPECT_EQ(r.status, SimulationStatus::kGrazing);
   EXPECT_NE(r.message.find("y >= 0"), std::string::npos) << r.message;
+}
+
+// k = 1e6, depth 1e-6: rate 2, uncertainty 2e-4. The crossing rule (GrazingMargin 1e5) would
+// refuse it; as a landing it is transversal, only slow, and the state slides.
+TEST(Status, SlowTransversalWallContactSlides) {
+  const SimulationResult r = RunParabola(1e-6);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.trajectory.events.size(), 2u);
+  EXPECT_EQ(r.trajectory.events[0].kind, EventKind::kLanding);
+  EXPECT_NEAR(r.trajectory.events[0].x[0], -1e-6, 1e-9);  // where k x^2 = depth
+  EXPECT_EQ(r.trajectory.events[1].kind, EventKind::kLiftoff);
 }
 
 TEST(Status, TransversalWallContactOfTheSameShapeSlides) {

@@ -135,9 +135,10 @@ MonodromyResult MonodromyByLinearFlow(const HybridModel& model, const Trajectory
                                       const Accuracy& accuracy) {
   const int n = model.num_states();
   ActiveField active(model);
-  LinearFlow flow(n, n, accuracy, [&active](const DiscreteState& d, const double* x, double* a) {
-    active.Jacobian(d, x, a);
-  });
+  LinearFlow flow(
+      n, n, accuracy,
+      [&active](const DiscreteState& d, const double* x, double* a) { active.Jacobian(d, x, a); },
+      VariationalTolerances(model.spec(), accuracy, n, n));
   Matrix u = Matrix::Identity(n, n);
   const auto& segments = trajectory.segments;
   MonodromyResult result;

@@ -60,7 +60,8 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                   [&](const DiscreteState& d, const double* x, double* out) {
                     active.AdjointJacobian(d, x, a.data());
                     Eigen::Map<Matrix>(out, n, n) = -a.transpose();
-                  });
+                  },
+                  AdjointTolerances(model.spec(), options.accuracy, n, 1));
 
   // Samples are collected backward in time and reversed at the end; at an event the after-side
   // comes first going backward, so the before-side comes first once reversed.
@@ -98,14 +99,14 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                                      active.Field(seg.discrete, x.data(), field.data());
                                      add(t, value.col(0), -1, field);
                                    });
-    if (!result.ok()) {
+    if (result.status != LinearFlowStatus::kOk) {
       result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
                        " " + flow.message();
       break;
     }
     z = zm.col(0);
   }
-  if (result.ok()) {
+  if (result.status == LinearFlowStatus::kOk) {
     // z(0+) after one full backward sweep: must reproduce z0.
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);

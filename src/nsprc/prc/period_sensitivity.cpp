@@ -52,7 +52,8 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
                     active.AdjointJacobian(d, x, a.data());
                     coefficient.topLeftCorner(n, n) = -a.transpose();
                     coefficient.bottomLeftCorner(m, n) = forcing.AdjointForcing(d, x).transpose();
-                  });
+                  },
+                  AdjointTolerances(model.spec(), options.accuracy, n + m, 1));
 
   PeriodSensitivities result;
   Vector event_terms = Vector::Zero(m);

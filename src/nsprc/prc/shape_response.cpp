@@ -59,7 +59,8 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
                     active.Jacobian(d, x, a.data());
                     coefficient.topLeftCorner(n, n) = a;
                     coefficient.topRightCorner(n, 1) = forcing.FieldDerivative(d, x);
-                  });
+                  },
+                  VariationalTolerances(model.spec(), options.accuracy, n + 1, n + 1));
 
   ShapeResponse result;
   result.parameter = parameter;

@@ -11,6 +11,10 @@ namespace nsprc {
 // 1/sqrt(rtol): a rate accepted is known to sqrt(rtol) relative, and so is the saltation matrix.
 double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 
+// 10: the rate is then known to 10%, so its sign is certain; below, a landing cannot be told
+// from a tangency that turns back.
+double Accuracy::LandingMargin() const { return 10.0; }
+
 Accuracy Accuracy::Coarse() const { return {std::max(rtol, 1e-5), std::max(atol, 1e-5)}; }
 
 double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }

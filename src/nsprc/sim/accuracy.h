@@ -28,6 +28,11 @@ struct Accuracy {
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
   // at this accuracy (so the saltation matrix would be known to worse than 1 / margin).
   double GrazingMargin() const;
+  // A landing on a hard wall is refused as grazing only when its rate is within this many times
+  // its uncertainty: walls are affine, so the landing's saltation matrix is the projector onto
+  // the wall whatever the rate, and only the rate's sign (whether the state lands at all) must be
+  // known.
+  double LandingMargin() const;
   // Smallest step the integrator may take over a run spanning `horizon`: below it, t + h cannot
   // be told from t at double precision anyway.
   double MinStep(double horizon) const;

@@ -101,7 +101,8 @@ void Check(int flag, const char* what) {
 
 }  // namespace
 
-CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSystem& system)
+CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSystem& system,
+                         const std::vector<double>& atol)
     : impl_(std::make_unique<Impl>(n, num_roots, system)) {
   Impl& s = *impl_;
   Check(SUNContext_Create(nullptr, &s.context), "SUNContext_Create");
@@ -118,7 +119,18 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSyst
   Check(CVodeSetErrHandlerFn(s.memory, &Impl::Error, &s), "CVodeSetErrHandlerFn");
   Check(CVodeInit(s.memory, &Impl::Rhs, 0.0, s.y), "CVodeInit");
   Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
-  Check(CVodeSStolerances(s.memory, accuracy.rtol, accuracy.atol), "CVodeSStolerances");
+  bool uniform = true;
+  for (double a : atol) uniform &= a == accuracy.atol;
+  if (uniform) {
+    Check(CVodeSStolerances(s.memory, accuracy.rtol, accuracy.atol), "CVodeSStolerances");
+  } else {
+    if (static_cast<int>(atol.size()) != n) throw std::logic_error("CvodeSolver: atol size");
+    N_Vector v = N_VClone(s.y);
+    for (int i = 0; i < n; ++i) N_VGetArrayPointer(v)[i] = atol[i];
+    const int flag = CVodeSVtolerances(s.memory, accuracy.rtol, v);  // CVODES keeps a copy
+    N_VDestroy(v);
+    Check(flag, "CVodeSVtolerances");
+  }
   s.matrix = SUNDenseMatrix(n, n, s.context);
   s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
   if (!s.matrix || !s.linear_solver) throw std::runtime_error("CVODES: cannot create linear solver");

@@ -79,8 +79,10 @@ HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOpt
   jacobian_.resize(n, n);
   trajectory_.dense = DenseOutput(n);
   system_ = std::make_unique<System>(model_, active_, discrete_);
+  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), options_.accuracy);
+  atol_ = Eigen::Map<const Vector>(atol.data(), n);
   solver_ = std::make_unique<CvodeSolver>(n, model.num_surfaces() + model.num_walls(),
-                                          options_.accuracy, *system_);
+                                          options_.accuracy, *system_, atol);
   if (options_.max_step > 0) solver_->SetMaxStep(options_.max_step);
   if (options_.variational) {
     variational_ = Matrix::Identity(n, n);
@@ -283,22 +285,22 @@ Event HybridIntegrator::BeginEvent(EventKind kind, int index, int direction) {
   return e;
 }
 
-// Uncertainty of n . F: sum_i |n_i| (rtol |F_i| + sum_k |DF_ik| (rtol |x_k| + atol)), the error of
-// the field itself and the error propagated from the state. Unit-consistent: every term has the
+// Uncertainty of n . F: sum_i |n_i| (rtol |F_i| + sum_k |DF_ik| (rtol |x_k| + atol_k)), the error
+// of the field itself and the error propagated from the state. Unit-consistent: every term has the
 // units of the event function per unit time.
 bool HybridIntegrator::IsGrazing(const Vector& normal, const Vector& field, const DiscreteState& d,
-                                 bool free) {
+                                 bool free, double margin) {
   const Accuracy& a = options_.accuracy;
   if (free) {
     model_.FreeJacobian(d, x_.data(), jacobian_.data());
   } else {
     active_.Jacobian(d, x_.data(), jacobian_.data());
   }
-  const Vector state_error = (a.rtol * x_.array().abs() + a.atol).matrix();
+  const Vector state_error = (a.rtol * x_.array().abs() + atol_.array()).matrix();
   const Vector field_error =
       a.rtol * field.cwiseAbs() + jacobian_.cwiseAbs() * state_error;
   const double uncertainty = normal.cwiseAbs().dot(field_error);
-  return std::abs(normal.dot(field)) <= a.GrazingMargin() * uncertainty;
+  return std::abs(normal.dot(field)) <= margin * uncertainty;
 }
 
 bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
@@ -314,7 +316,7 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
     if (g2 > 0) x_ -= (c / g2) * e.normal;
     e.x = x_;
     model_.FreeField(discrete_, x_.data(), work_.data());
-    if (IsGrazing(e.normal, work_, discrete_, /*free=*/true)) {
+    if (IsGrazing(e.normal, work_, discrete_, /*free=*/true, options_.accuracy.LandingMargin())) {
       return Fail(SimulationStatus::kGrazing, "grazing contact with hard wall '" +
                                                   spec.walls[index].name + "' at " + At(t_));
     }
@@ -330,8 +332,9 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
 
   if (kind == EventKind::kCrossing && spec.surfaces[index].kind == SurfaceKind::kJump) {
     const double after = e.normal.dot(e.field_after);
-    if (IsGrazing(e.normal, e.field_before, e.before, false) ||
-        IsGrazing(e.normal, e.field_after, e.after, false)) {
+    const double margin = options_.accuracy.GrazingMargin();
+    if (IsGrazing(e.normal, e.field_before, e.before, false, margin) ||
+        IsGrazing(e.normal, e.field_after, e.after, false, margin)) {
       return Fail(SimulationStatus::kGrazing,
                   "grazing crossing of surface '" + spec.surfaces[index].name + "' at " + At(t_));
     }

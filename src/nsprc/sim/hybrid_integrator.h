@@ -66,8 +66,10 @@ class HybridIntegrator {
   void JumpVariational(int first_new_event);
   bool Fail(SimulationStatus status, std::string message);
   Event BeginEvent(EventKind kind, int index, int direction);
-  // True if the rate normal . field cannot be told from zero at the integration accuracy.
-  bool IsGrazing(const Vector& normal, const Vector& field, const DiscreteState& d, bool free);
+  // True if the rate normal . field is within `margin` times its uncertainty at the integration
+  // accuracy.
+  bool IsGrazing(const Vector& normal, const Vector& field, const DiscreteState& d, bool free,
+                 double margin);
 
   const HybridModel& model_;
   SimulationOptions options_;
@@ -85,6 +87,7 @@ class HybridIntegrator {
   Trajectory trajectory_;
   std::vector<double> taylor_;  // workspace for dense-output coefficients
   Vector work_, work2_;
+  Vector atol_;  // per state (StateAbsoluteTolerances)
   Matrix jacobian_;
   Matrix variational_;       // U at the last restart (identity at the start)
   bool at_restart_ = true;   // no step taken since the last restart

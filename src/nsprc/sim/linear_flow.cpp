@@ -1,5 +1,6 @@
 #include "nsprc/sim/linear_flow.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nsprc/model/format.h"
@@ -58,9 +59,47 @@ class LinearFlow::System final : public OdeSystem {
   double t_ = 0.0;  // where a_ was evaluated
 };
 
-LinearFlow::LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient)
+LinearFlow::LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient,
+                       const std::vector<double>& atol)
     : system_(std::make_unique<System>(n, columns, std::move(coefficient))),
-      solver_(std::make_unique<CvodeSolver>(n * columns, 0, accuracy, *system_)) {}
+      solver_(std::make_unique<CvodeSolver>(n * columns, 0, accuracy, *system_, atol)) {}
+
+namespace {
+
+// s_i = atol_i / atol for the model's states.
+std::vector<double> Scales(const ModelSpec& spec, const Accuracy& accuracy) {
+  std::vector<double> s = StateAbsoluteTolerances(spec, accuracy);
+  for (double& v : s) v /= accuracy.atol;
+  return s;
+}
+
+}  // namespace
+
+std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                          int columns) {
+  const std::vector<double> s = Scales(spec, accuracy);
+  const int n = static_cast<int>(s.size());
+  std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol);
+  for (int j = 0; j < columns; ++j) {
+    for (int i = 0; i < std::min(rows, n); ++i) {
+      atol[static_cast<size_t>(j) * rows + i] = accuracy.atol * s[i] / (j < n ? s[j] : 1.0);
+    }
+  }
+  return atol;
+}
+
+std::vector<double> AdjointTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                      int columns) {
+  const std::vector<double> s = Scales(spec, accuracy);
+  const int n = static_cast<int>(s.size());
+  std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol);
+  for (int j = 0; j < columns; ++j) {
+    for (int i = 0; i < std::min(rows, n); ++i) {
+      atol[static_cast<size_t>(j) * rows + i] = accuracy.atol / s[i];
+    }
+  }
+  return atol;
+}
 
 LinearFlow::~LinearFlow() = default;
 

@@ -23,7 +23,10 @@ class LinearFlow {
   using Coefficient = std::function<void(const DiscreteState& d, const double* x, double* a)>;
   using Observer = std::function<void(double t, const Matrix& y)>;
 
-  LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient);
+  // `atol`: one absolute tolerance per entry of Y (n x columns, column-major; see
+  // VariationalTolerances and AdjointTolerances), or empty for accuracy.atol everywhere.
+  LinearFlow(int n, int columns, const Accuracy& accuracy, Coefficient coefficient,
+             const std::vector<double>& atol = {});
   ~LinearFlow();
   LinearFlow(const LinearFlow&) = delete;
   LinearFlow& operator=(const LinearFlow&) = delete;
@@ -44,6 +47,19 @@ class LinearFlow {
   std::unique_ptr<CvodeSolver> solver_;
   std::string message_;
 };
+
+// Absolute tolerances for a linear flow along a cycle of `spec`, from each state's own
+// (StateAbsoluteTolerances), for Y with `rows` >= n rows and `columns` columns; rows past the n
+// states (quadratures, the augmented constant row) take accuracy.atol. With s_i = atol_i / atol
+// the scale of state i:
+//   forward (variational, dx_i / dx_j): atol s_i / s_j in column j < n, atol_i in columns >= n
+//   (the response to a parameter, in state i's units);
+//   adjoint (z_i, per unit of state i): atol / s_i in every column.
+// Without per-state tolerances every entry is accuracy.atol.
+std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                          int columns);
+std::vector<double> AdjointTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                      int columns);
 
 // "segment 3 of 12 (t = 10.5 to 20.25)": where a linear-flow sweep stopped, for its message.
 std::string DescribeSegment(const Trajectory& trajectory, int segment);

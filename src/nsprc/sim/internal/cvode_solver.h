@@ -36,8 +36,10 @@ class CvodeSolver {
     int flag;  // the CVODES return flag
   };
 
-  // BDF with a dense direct linear solver and the system's exact Jacobian.
-  CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSystem& system);
+  // BDF with a dense direct linear solver and the system's exact Jacobian. `atol`: one absolute
+  // tolerance per variable (CVodeSVtolerances), or empty for accuracy.atol for every variable.
+  CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSystem& system,
+              const std::vector<double>& atol = {});
   ~CvodeSolver();
   CvodeSolver(const CvodeSolver&) = delete;
   CvodeSolver& operator=(const CvodeSolver&) = delete;
