@@ -5,3 +5,4 @@ nsprc_add_test(io_gnuplot_test io/gnuplot_test.cpp LIBS nsprc_io)
 nsprc_add_test(io_sensitivity_output_test io/sensitivity_output_test.cpp
                LIBS nsprc_io nlohmann_json::nlohmann_json GTest::gmock)
 nsprc_add_test(io_staged_folder_test io/staged_folder_test.cpp LIBS nsprc_io GTest::gmock)
+nsprc_add_test(io_cycle_output_test io/cycle_output_test.cpp LIBS nsprc_io nlohmann_json::nlohmann_json)

@@ -47,8 +47,8 @@ RunStatus CycleFailureStatus(const LimitCycle& cycle) {
 }
 
 RunStatus AdjointFailureStatus(const Iprc& iprc) {
-  return {"adjoint_failed", "adjoint iPRC failed (" + std::string(ToString(iprc.status)) +
-                                "): " + iprc.message};
+  return {"adjoint_failed", "adjoint iPRC failed (" + std::string(iprc.code()) + "): " +
+                                iprc.message};
 }
 
 std::string FilesReport(const WrittenFiles& output, const std::string& skip_folder) {

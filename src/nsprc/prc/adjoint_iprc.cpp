@@ -7,6 +7,7 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/prc/event_jumps.h"
 #include "nsprc/sim/linear_flow.h"
 
@@ -30,6 +31,11 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
 
 }  // namespace
 
+const char* Iprc::code() const {
+  if (status != LinearFlowStatus::kOk) return ToString(status);
+  return normalization_ok() ? "ok" : "normalization_failed";
+}
+
 void IprcOptions::Validate() const {
   ValidateFields(*this);
   accuracy.Validate();
@@ -46,6 +52,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   Iprc result;
   result.z0 = InitialAdjoint(cycle, active);
   result.trivial_multiplier_error = cycle.trivial_multiplier_error;
+  result.normalization_tolerance = options.accuracy.InvariantTolerance();
 
   // dz/dt = -A^T z with A = P DF P (= DF off the walls).
   Matrix a(n, n);
@@ -53,7 +60,8 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                   [&](const DiscreteState& d, const double* x, double* out) {
                     active.AdjointJacobian(d, x, a.data());
                     Eigen::Map<Matrix>(out, n, n) = -a.transpose();
-                  });
+                  },
+                  AdjointTolerances(model.spec(), options.accuracy, n, 1));
 
   // Samples are collected backward in time and reversed at the end; at an event the after-side
   // comes first going backward, so the before-side comes first once reversed.
@@ -91,18 +99,24 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                                      active.Field(seg.discrete, x.data(), field.data());
                                      add(t, value.col(0), -1, field);
                                    });
-    if (!result.ok()) {
+    if (result.status != LinearFlowStatus::kOk) {
       result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
                        " " + flow.message();
       break;
     }
     z = zm.col(0);
   }
-  if (result.ok()) {
+  if (result.status == LinearFlowStatus::kOk) {
     // z(0+) after one full backward sweep: must reproduce z0.
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+    if (!result.normalization_ok()) {
+      result.message = "max |z . F - 1| = " + FormatNumber(result.max_normalization_error) +
+                       " exceeds the tolerance " + FormatNumber(result.normalization_tolerance) +
+                       ": the iPRC is not normalised along the cycle (z . F is conserved, so the "
+                       "cycle or its monodromy is not accurate)";
+    }
   }
 
   result.samples.assign(backward.rbegin(), backward.rend());

@@ -11,6 +11,10 @@ namespace nsprc {
 // 1/sqrt(rtol): a rate accepted is known to sqrt(rtol) relative, and so is the saltation matrix.
 double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 
+// 10: the rate is then known to 10%, so its sign is certain; below, a landing cannot be told
+// from a tangency that turns back.
+double Accuracy::LandingMargin() const { return 10.0; }
+
 Accuracy Accuracy::Coarse() const { return {std::max(rtol, 1e-5), std::max(atol, 1e-5)}; }
 
 double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }
@@ -24,5 +28,19 @@ double Accuracy::ReturnTolerance() const { return 100 * rtol; }
 
 // sqrt(rtol): half the integration's digits. A residual stuck above it is not roundoff.
 double Accuracy::StallTolerance() const { return std::sqrt(rtol); }
+
+// sqrt(rtol), half the integration's digits, as the grazing margin and the stall: the monodromy
+// and the adjoint carry the integration error times the period's amplification (about 50 rtol for
+// sns-hip's trivial multiplier and z . F), and an eigenvalue's conditioning on top of it, but an
+// error of half the digits is no longer rounding. At rtol = 1e-10: 1e-5.
+double Accuracy::InvariantTolerance() const { return std::sqrt(rtol); }
+
+std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy) {
+  std::vector<double> atol(spec.states.size(), accuracy.atol);
+  for (size_t i = 0; i < atol.size(); ++i) {
+    if (spec.states[i].atol > 0) atol[i] = spec.states[i].atol;
+  }
+  return atol;
+}
 
 }  // namespace nsprc

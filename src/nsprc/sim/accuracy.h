@@ -1,5 +1,8 @@
 #pragma once
 
+#include <vector>
+
+#include "nsprc/model/model_spec.h"
 #include "nsprc/model/option_fields.h"
 
 namespace nsprc {
@@ -25,6 +28,11 @@ struct Accuracy {
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
   // at this accuracy (so the saltation matrix would be known to worse than 1 / margin).
   double GrazingMargin() const;
+  // A landing on a hard wall is refused as grazing only when its rate is within this many times
+  // its uncertainty: walls are affine, so the landing's saltation matrix is the projector onto
+  // the wall whatever the rate, and only the rate's sign (whether the state lands at all) must be
+  // known.
+  double LandingMargin() const;
   // Smallest step the integrator may take over a run spanning `horizon`: below it, t + h cannot
   // be told from t at double precision anyway.
   double MinStep(double horizon) const;
@@ -37,6 +45,14 @@ struct Accuracy {
   // A Newton iteration that stopped improving has converged as far as the integration allows
   // only if its residual is below this; above it the iteration stalled.
   double StallTolerance() const;
+  // An invariant that the exact cycle holds, and its computation only to the integration's
+  // accuracy amplified over a period (a Floquet multiplier equal to 1, z . F = 1 for the iPRC), is
+  // held to this: a result off by more is not right to the requested accuracy.
+  double InvariantTolerance() const;
 };
+
+// The absolute tolerance of each state: the state's own (StateInfo::atol) where the model gives
+// one, else accuracy.atol.
+std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy);
 
 }  // namespace nsprc

@@ -44,6 +44,20 @@ Json CycleDiagnosticsJson(const LimitCycle& cycle) {
           {"newton_iterations", cycle.newton_iterations}};
 }
 
+Json ClearancesJson(const ModelSpec& spec, const LimitCycle& cycle) {
+  Json out = Json::array();
+  for (const Clearance& c : cycle.clearances) {
+    const bool surface = c.kind == Clearance::Kind::kSurface;
+    out.push_back({{"kind", surface ? "surface" : "wall"},
+                   {"name", surface ? spec.surfaces[c.index].name : spec.walls[c.index].name},
+                   {"distance", c.distance},
+                   {"t", c.t},
+                   {"threshold", c.threshold},
+                   {"near_grazing", c.near_grazing()}});
+  }
+  return out;
+}
+
 Json IprcDiagnosticsJson(const Iprc& iprc) {
   return {{"max_normalization_error", iprc.max_normalization_error},
           {"periodicity_error", iprc.periodicity_error},

@@ -27,6 +27,9 @@ nlohmann::ordered_json ComplexListJson(const std::vector<std::complex<double>>& 
 
 // Trivial multiplier error, closure residual, Newton iterations.
 nlohmann::ordered_json CycleDiagnosticsJson(const LimitCycle& cycle);
+// For each surface and wall the cycle does not cross: its smallest distance, where, and the
+// near-grazing threshold.
+nlohmann::ordered_json ClearancesJson(const ModelSpec& spec, const LimitCycle& cycle);
 // Max |z . F - 1|, periodicity error, trivial multiplier error.
 nlohmann::ordered_json IprcDiagnosticsJson(const Iprc& iprc);
 // The options as given: phases, eps_rel, settle_periods, central, threads (0: all).
