@@ -18,6 +18,10 @@ void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
   if (!in) throw InputError(where + " cannot be read");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(where + " cannot be read");
+  ApplyParameterText(model, text, where);
+}
+
+void ApplyParameterText(HybridModel& model, const std::string& text, const std::string& where) {
   const nlohmann::json document = ParseJsonText(text, where);
   if (!document.is_object()) throw InputError(where + " must hold a JSON object of name: value");
   for (const auto& [name, value] : document.items()) {

@@ -1,6 +1,7 @@
 #include "nsprc/io/run_summary.h"
 
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "nsprc/io/internal/json_text.h"
@@ -37,6 +38,11 @@ RunInputs ReadRunInputs(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(where + " cannot be read");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(where + " cannot be read");
+  return RunInputsFromText(text, where);
+}
+
+RunInputs RunInputsFromText(const std::string& text, const std::string& where) {
   const Json document = ParseJsonText(text, where);
   const auto field = [&](const char* key, bool (Json::*is)() const, const char* what) -> const Json& {
     if (!document.is_object() || !document.contains(key) || !(document.at(key).*is)()) {

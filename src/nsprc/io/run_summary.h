@@ -22,4 +22,7 @@ struct RunInputs {
 // is missing or malformed.
 RunInputs ReadRunInputs(const std::filesystem::path& path);
 
+// The same for a summary's text; `where` names its origin in messages (e.g. "file 's.json'").
+RunInputs RunInputsFromText(const std::string& text, const std::string& where);
+
 }  // namespace nsprc
