@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian packages nsprc needs to build, test and plot. Idempotent: does nothing when
 # every package is already installed. Needs root (or sudo) only when something is missing.
+#
+#   scripts/install-deps.sh             the build, the tests, the plots
+#   scripts/install-deps.sh sanitizers  and the AddressSanitizer and UBSan runtimes (GCC's)
+#   scripts/install-deps.sh fuzzers     and clang with libFuzzer and llvm-symbolizer
 set -euo pipefail
 
 packages=(
@@ -9,6 +13,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
+for group in "$@"; do
+  case "$group" in
+    sanitizers) packages+=(libasan8 libubsan1) ;;
+    fuzzers) packages+=(clang-14 libclang-rt-14-dev llvm-14) ;;
+    *) echo "error: unknown package group '$group' (sanitizers, fuzzers)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
