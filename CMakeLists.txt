@@ -10,6 +10,9 @@ endif()
 
 option(NSPRC_BUILD_TESTS "Build the test suite" ON)
 option(NSPRC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# libFuzzer targets (clang only): instruments everything built with it, so give it its own build
+# folder (scripts/run-fuzzers.sh does) and build only the fuzz targets there.
+option(NSPRC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
@@ -19,6 +22,15 @@ find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+if(NSPRC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NSPRC_BUILD_FUZZERS needs clang for libFuzzer "
+                        "(configure with -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  set(nsprc_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=fuzzer-no-link ${nsprc_fuzz_sanitizers} -fno-omit-frame-pointer)
+  add_link_options(${nsprc_fuzz_sanitizers})
+endif()
 
 add_subdirectory(src/nsprc)
 add_subdirectory(models)
@@ -30,6 +42,9 @@ if(NSPRC_BUILD_TESTS)
 endif()
 if(NSPRC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(NSPRC_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/install.cmake)
