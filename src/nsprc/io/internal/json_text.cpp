@@ -31,6 +31,19 @@ bool NestedTooDeep(const std::string& text) {
   return false;
 }
 
+// A parser's message with at most an excerpt of the input it quotes: nlohmann's "last read: '...'"
+// holds the whole token read so far, which can be the rest of the file.
+std::string ShortParseMessage(const std::string& message) {
+  static const std::string kLastRead = "last read: '";
+  const size_t at = message.find(kLastRead);
+  if (at == std::string::npos) return message.substr(0, 4 * kExcerptLength);
+  std::string token = message.substr(at + kLastRead.size());
+  if (!token.empty() && token.back() == '\'') token.pop_back();
+  const bool cut = token.size() > kExcerptLength;
+  if (cut) token.resize(kExcerptLength);
+  return message.substr(0, at + kLastRead.size()) + token + (cut ? "...'" : "'");
+}
+
 }  // namespace
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
@@ -41,7 +54,7 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where) 
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
-    throw InputError(where + " is not valid JSON: " + e.what());
+    throw InputError(where + " is not valid JSON: " + ShortParseMessage(e.what()));
   }
 }
 
