@@ -25,9 +25,11 @@ void ApplyParameterText(HybridModel& model, const std::string& text, const std::
   const nlohmann::json document = ParseJsonText(text, where);
   if (!document.is_object()) throw InputError(where + " must hold a JSON object of name: value");
   for (const auto& [name, value] : document.items()) {
+    CheckNameLength(name, where);
     try {
       const bool is_choice = model.spec().ChoiceIndex(name) >= 0;
       if (is_choice && value.is_string()) {
+        CheckNameLength(value.get_ref<const std::string&>(), "choice '" + name + "'");
         model.SetChoice(name, value.get<std::string>());
       } else if (is_choice) {
         throw InputError("choice '" + name + "' must be a string, got " + JsonExcerpt(value));

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "nsprc/io/internal/json_text.h"
@@ -15,6 +16,9 @@ using Json = nlohmann::json;
 OptionValue ToOptionValue(const Json& value, const std::string& where) {
   if (value.is_null()) return std::monostate{};
   if (value.is_boolean()) return value.get<bool>();
+  if (value.is_number_unsigned() && value.get<unsigned long>() > std::numeric_limits<long>::max()) {
+    throw InputError(where + " is beyond the range of an integer");
+  }
   if (value.is_number_integer()) return value.get<long>();
   if (value.is_number()) return value.get<double>();
   if (value.is_string()) return value.get<std::string>();
@@ -52,9 +56,12 @@ RunInputs RunInputsFromText(const std::string& text, const std::string& where) {
   };
   RunInputs inputs;
   inputs.result = field("result", &Json::is_string, "the analysis").get<std::string>();
+  CheckNameLength(inputs.result, where);
   inputs.model = field("model", &Json::is_string, "the model").get<std::string>();
+  CheckNameLength(inputs.model, where);
   for (const auto& [name, entry] :
        field("parameters", &Json::is_object, "the parameter values").items()) {
+    CheckNameLength(name, where);
     const Json* value = entry.is_object() && entry.contains("value") ? &entry.at("value") : &entry;
     if (!value->is_number()) {
       throw InputError(where + ": parameter '" + name + "' has no numeric value");
@@ -62,10 +69,13 @@ RunInputs RunInputsFromText(const std::string& text, const std::string& where) {
     inputs.parameters.emplace_back(name, value->get<double>());
   }
   for (const auto& [name, value] : field("choices", &Json::is_object, "the choices").items()) {
+    CheckNameLength(name, where);
     if (!value.is_string()) throw InputError(where + ": choice '" + name + "' must be a string");
+    CheckNameLength(value.get_ref<const std::string&>(), where);
     inputs.choices.emplace_back(name, value.get<std::string>());
   }
   for (const auto& [name, value] : field("options", &Json::is_object, "the options").items()) {
+    CheckNameLength(name, where);
     inputs.options.push_back({name, ToOptionValue(value, where + ": option '" + name + "'")});
   }
   return inputs;

@@ -7,6 +7,7 @@ namespace {
 
 constexpr int kMaxDepth = 64;
 constexpr size_t kExcerptLength = 40;
+constexpr size_t kMaxNameLength = 100;
 
 // The deepest nesting of arrays and objects, strings skipped; stops counting past the limit.
 bool NestedTooDeep(const std::string& text) {
@@ -56,6 +57,13 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where) 
   } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
     throw InputError(where + " is not valid JSON: " + ShortParseMessage(e.what()));
   }
+}
+
+void CheckNameLength(const std::string& name, const std::string& where) {
+  if (name.size() <= kMaxNameLength) return;
+  throw InputError(where + ": " + JsonExcerpt(name) + " is too long for a name (" +
+                   std::to_string(name.size()) + " characters, at most " +
+                   std::to_string(kMaxNameLength) + ")");
 }
 
 std::string JsonExcerpt(const nlohmann::json& value) {

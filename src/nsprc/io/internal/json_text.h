@@ -12,6 +12,11 @@ namespace nsprc {
 // it recursively).
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where);
 
+// Throws InputError naming `where` if `name` (a key, or a value that names something: a model, a
+// choice's value) is longer than any name nsprc knows, quoting only an excerpt: the messages of
+// the layers it is passed on to quote a name whole.
+void CheckNameLength(const std::string& name, const std::string& where);
+
 // At most a short excerpt of a value, for an error message (never the whole input).
 std::string JsonExcerpt(const nlohmann::json& value);
 
