@@ -37,7 +37,7 @@ for target in "${targets[@]}"; do
   if build-fuzz/fuzz/"$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
        -dict=fuzz/"$name".dict -artifact_prefix=build-fuzz/artifacts/"$target"- \
        -print_final_stats=1 "$work/$name" >"$log" 2>&1; then
-    grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units)' "$log" | sed 's/^/  /' || true
+    grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units)' "$log" | sed 's/^/  /' || true
   else
     echo "  FAILED: $target found a problem (log: $log)"
     grep -E -A40 'FINDING|ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error' "$log" |
@@ -47,6 +47,7 @@ for target in "${targets[@]}"; do
 done
 done_at=$(date +%s)
 echo "fuzzers: build $((built - start)) s, runs $((done_at - built)) s"
+echo "fuzzing: $((${#targets[@]} - ${#failed[@]})) passed, ${#failed[@]} failed"
 if [ ${#failed[@]} -ne 0 ]; then
   echo "fuzzing failed: ${failed[*]} (inputs in build-fuzz/artifacts/)" >&2
   exit 1
