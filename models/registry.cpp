@@ -4,6 +4,7 @@
 #include "models/square_walls/square_walls.h"
 #include "models/stuart_landau/stuart_landau.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 
@@ -23,7 +24,7 @@ std::unique_ptr<HybridModel> MakeBuiltinModel(std::string_view name) {
     if (m.name == name) return m.make();
     known += (known.empty() ? "" : ", ") + m.name;
   }
-  throw InputError("unknown model '" + std::string(name) + "' (known: " + known + ")");
+  throw InputError("unknown model " + QuoteInput(name) + " (known: " + known + ")");
 }
 
 }  // namespace nsprc

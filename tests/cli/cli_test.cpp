@@ -106,6 +106,19 @@ TEST_F(CliTest, LimitsAreBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "out"));
 }
 
+// A long name given by the user is quoted as an excerpt, never whole.
+TEST_F(CliTest, LongNamesAreQuotedShort) {
+  const std::string name(5000, 'q');
+  for (const std::string& arguments :
+       {"simulate stuart-landau --set " + name + "=1", "simulate " + name,
+        "simulate stuart-landau --set " + name}) {
+    const CliRun run = RunCli(arguments + " --out " + Quoted("out"));
+    EXPECT_EQ(run.exit_code, kExitBadInput);
+    EXPECT_THAT(run.output, HasSubstr("qqq..."));
+    EXPECT_LT(run.output.size(), 400u) << run.output.substr(0, 400);
+  }
+}
+
 // Inputs that used to crash, be called a bug, or be ignored: each is bad input, named.
 TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
   // Nested deeper than any parameter file needs (it would exhaust the stack of a recursive walk).

@@ -3,6 +3,7 @@
 #include "models/registry.h"
 #include "nsprc/io/parameter_file.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 
@@ -27,7 +28,7 @@ std::pair<std::string, std::string> ParseSetting(const std::string& text,
                                                  const std::string& option) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError(option + " expects NAME=VALUE, got '" + text + "'");
+    throw InputError(option + " expects NAME=VALUE, got " + QuoteInput(text));
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
 }

@@ -21,4 +21,12 @@ std::string PerUnit(const std::string& numerator, const std::string& denominator
   return compound(numerator) + "/" + compound(denominator);
 }
 
+std::string QuoteInput(std::string_view text) {
+  constexpr size_t kLongest = 60;
+  std::string out(1, '\'');  // appended, not "'" + text: GCC 12 warns falsely on that
+  out += text.substr(0, kLongest);
+  out += text.size() > kLongest ? "...'" : "'";
+  return out;
+}
+
 }  // namespace nsprc

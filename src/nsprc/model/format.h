@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace nsprc {
 
@@ -8,6 +9,10 @@ namespace nsprc {
 // Used for CSV cells and for values quoted in error messages (std::to_string would print 1e-20
 // as 0.000000).
 std::string FormatNumber(double value);
+
+// Text a user gave, quoted for an error message: 'text', cut to its first 60 characters and
+// "..." when longer, so that a message never echoes a whole input.
+std::string QuoteInput(std::string_view text);
 
 // A unit per another: "ms/mV", "ms/(rad/s)", "(rad/s)/A"; a dimensionless denominator ("1") drops
 // out.

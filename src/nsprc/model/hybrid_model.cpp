@@ -10,7 +10,7 @@
 namespace nsprc {
 namespace {
 
-std::string Quote(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string Quote(std::string_view s) { return QuoteInput(s); }
 
 std::string KnownNames(const ModelSpec& spec) {
   std::string names;

@@ -199,7 +199,7 @@ void OptionApplier::operator()(const Field& field, std::optional<double>& value)
 
 void OptionApplier::CheckAllUsed() const {
   for (size_t i = 0; i < list_.size(); ++i) {
-    if (!used_[i]) throw InputError(source_ + ": unknown option '" + list_[i].name + "'");
+    if (!used_[i]) throw InputError(source_ + ": unknown option " + QuoteInput(list_[i].name));
   }
 }
 

@@ -28,12 +28,7 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-std::string Quote(std::string_view s) {
-  std::string out(1, '\'');  // appended, not "'" + s: GCC 12 warns falsely on that (-Wrestrict)
-  out += s;
-  out += '\'';
-  return out;
-}
+std::string Quote(std::string_view s) { return QuoteInput(s); }
 
 // A finite number as typed ('+' allowed), or InputError naming `what` and the sweep's text.
 double ParseNumber(std::string_view text, const char* what, std::string_view axis) {
