@@ -12,12 +12,7 @@ namespace nsprc {
 
 void ApplyParameterFile(HybridModel& model, const std::filesystem::path& path) {
   const std::string where = "parameter file '" + path.string() + "'";
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where + " cannot be read");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(where + " cannot be read");
+  const std::string text = ReadInputFile(path, where);
   ApplyParameterText(model, text, where);
 }
 

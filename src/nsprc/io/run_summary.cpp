@@ -37,12 +37,7 @@ OptionValue ToOptionValue(const Json& value, const std::string& where) {
 
 RunInputs ReadRunInputs(const std::filesystem::path& path) {
   const std::string where = "file '" + path.string() + "'";
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where + " cannot be read");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(where + " cannot be read");
+  const std::string text = ReadInputFile(path, where);
   return RunInputsFromText(text, where);
 }
 

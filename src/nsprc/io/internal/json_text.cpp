@@ -1,5 +1,8 @@
 #include "nsprc/io/internal/json_text.h"
 
+#include <fstream>
+#include <iterator>
+
 #include "nsprc/model/errors.h"
 
 namespace nsprc {
@@ -46,6 +49,16 @@ std::string ShortParseMessage(const std::string& message) {
 }
 
 }  // namespace
+
+std::string ReadInputFile(const std::filesystem::path& path, const std::string& where) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where + " cannot be read");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(where + " cannot be read");
+  return text;
+}
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
   if (NestedTooDeep(text)) {

@@ -2,10 +2,15 @@
 
 // Internal to the io layer: reading a JSON document that a user gave, safely.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 namespace nsprc {
+
+// The whole of a file the user named (`where` names it in messages); throws InputError if it is a
+// folder or cannot be read.
+std::string ReadInputFile(const std::filesystem::path& path, const std::string& where);
 
 // Parses `text` from the file `where` names; throws InputError naming it if the text is not JSON
 // or is nested deeper than any nsprc file needs (which would exhaust the stack of whatever walks
