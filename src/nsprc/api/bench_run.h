@@ -12,7 +12,7 @@ struct BenchRunOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "Phases of both iPRCs (fewer: a quicker run)", PhaseCount()}, self.phases);
+    visit({"phases", "Phases of both iPRCs, 1 to 100000 (fewer: a quicker run)", PhaseCount()}, self.phases);
   }
 };
 

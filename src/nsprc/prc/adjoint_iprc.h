@@ -14,7 +14,7 @@ struct IprcOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "Equally spaced output phases (plus both sides of every event)", PhaseCount()},
+    visit({"phases", "Equally spaced output phases, 1 to 100000 (plus both sides of every event)", PhaseCount()},
           self.phases);
   }
 

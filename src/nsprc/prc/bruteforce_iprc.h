@@ -21,7 +21,7 @@ struct BruteForceOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "Equally spaced phases over one period", PhaseCount()}, self.phases);
+    visit({"phases", "Equally spaced phases over one period, 1 to 100000", PhaseCount()}, self.phases);
     // Above 0.5 a perturbation is no longer small; below 1e-12 (and below 1000 rtol, checked in
     // Validate) the phase shift it causes drowns in the integration error.
     visit({"eps",

@@ -13,7 +13,7 @@ struct SensitivityOptions {
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"phases", "iSRC output phases (plus both sides of every event)", PhaseCount()},
+    visit({"phases", "iSRC output phases, 1 to 100000 (plus both sides of every event)", PhaseCount()},
           self.phases);
   }
   void Validate() const;  // throws InputError naming the bad option
