@@ -41,9 +41,8 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
                   const RunContext& context) {
   const Stopwatch clock;
   ValidateFields(options);
-  auto run = StartRecord<BenchRun>("bench", model);
+  auto run = StartRecord<BenchRun>("bench", model, options);
   StagedOutput stage(context);
-  run.options = options;
   BenchReport& report = run.bench;
   report.hardware_threads = static_cast<int>(std::thread::hardware_concurrency());
   report.runs = kRuns;
@@ -102,7 +101,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   return run;
 }
 
-std::string BenchRun::Report(const ReportParts& parts) const {
+std::string BenchRun::ResultsReport() const {
   std::ostringstream out;
   const BenchReport& r = bench;
   if (cycle.ok() && r.period > 0) {
@@ -127,9 +126,11 @@ std::string BenchRun::Report(const ReportParts& parts) const {
       out << "  brute force / analytical: " << Significant(r.ratio, 3) << "x\n";
     }
   }
-  if (parts.files && output.written()) out << "  output: " << output.files.front().string() << "\n";
-  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
   return out.str();
+}
+
+std::string BenchRun::FilesText() const {
+  return output.written() ? "  output: " + output.files.front().string() + "\n" : "";
 }
 
 std::string BenchRun::BriefReport() const {

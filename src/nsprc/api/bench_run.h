@@ -21,8 +21,11 @@ struct BenchRun : RunRecord {
   LimitCycle cycle;
   BenchReport bench;
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  std::string ResultsReport() const override;
+  std::string FilesText() const override;
 };
 
 // Writes bench.json. The brute force uses Fitzpatrick et al.'s one-sided settings.

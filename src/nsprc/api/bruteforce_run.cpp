@@ -36,9 +36,8 @@ BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions
   const Stopwatch clock;
   const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
   const BruteForceOptions bruteforce_options = options.ToBruteForceOptions();
-  auto run = StartRecord<BruteForceRun>("bruteforce", model);
+  auto run = StartRecord<BruteForceRun>("bruteforce", model, options);
   StagedOutput stage(context);
-  run.options = options;
   if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.bruteforce =
         ComputeBruteForceIprc(model, run.cycle, bruteforce_options, context.progress);
@@ -68,13 +67,8 @@ std::string BruteForceReport(const HybridModel& model, const BruteForceOptions& 
   return out.str();
 }
 
-std::string BruteForceRun::Report(const ReportParts& parts) const {
-  std::string text;
-  if (parts.cycle && cycle.ok()) text += CycleReport(*model, cycle);
-  if (cycle.ok()) text += BruteForceReport(*model, options.bruteforce, bruteforce);
-  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
-  if (parts.files) text += FilesReport(output);
-  return text;
+std::string BruteForceRun::ResultsReport() const {
+  return cycle.ok() ? BruteForceReport(*model, options.bruteforce, bruteforce) : "";
 }
 
 std::string BruteForceRun::BriefReport() const {

@@ -23,8 +23,11 @@ struct BruteForceRun : RunRecord {
   LimitCycle cycle;
   BruteForceIprc bruteforce;  // empty unless the cycle is ok
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  const LimitCycle* StartingCycle() const override { return &cycle; }
+  std::string ResultsReport() const override;
 };
 
 // Writes bruteforce.csv, summary.json and the plot (summary.json only without a cycle). The

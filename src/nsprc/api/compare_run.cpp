@@ -69,9 +69,8 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   iprc_options.accuracy = options.accuracy;
   iprc_options.Validate();
 
-  auto run = StartRecord<CompareRun>("compare", model);
+  auto run = StartRecord<CompareRun>("compare", model, options);
   StagedOutput stage(context);
-  run.options = options;
   if (!FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.seconds = clock.Seconds();
     return run;
@@ -96,9 +95,8 @@ CompareRun RunCompare(const HybridModel& model, const CompareRunOptions& options
   return run;
 }
 
-std::string CompareRun::Report(const ReportParts& parts) const {
+std::string CompareRun::ResultsReport() const {
   std::ostringstream out;
-  if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
   if (cycle.ok() && adjoint.ok()) {
     out << model->name() << ": adjoint iPRC at " << options.bruteforce.phases << " phases in "
         << SecondsText(adjoint.seconds) << " (max |z . F - 1| "
@@ -107,8 +105,6 @@ std::string CompareRun::Report(const ReportParts& parts) const {
     out << AgreementReport(model->spec(), agreement);
     out << TimesReport(times);
   }
-  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
-  if (parts.files) out << FilesReport(output);
   return out.str();
 }
 

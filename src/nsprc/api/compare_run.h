@@ -34,8 +34,11 @@ struct CompareRun : RunRecord {
   IprcAgreement agreement;
   MethodTimes times;
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  const LimitCycle* StartingCycle() const override { return &cycle; }
+  std::string ResultsReport() const override;
 };
 
 // Writes iprc.csv, bruteforce.csv, compare.csv, summary.json and the plot (Fitzpatrick et al.'s

@@ -18,9 +18,8 @@ CycleRun RunCycle(const HybridModel& model, const CycleRunOptions& options,
                   const RunContext& context) {
   const Stopwatch clock;
   const CycleOptions cycle_options = options.ToCycleOptions();
-  auto run = StartRecord<CycleRun>("cycle", model);
+  auto run = StartRecord<CycleRun>("cycle", model, options);
   StagedOutput stage(context);
-  run.options = options;
   run.cycle = FindCycleFor(model, cycle_options, context);
   if (!run.cycle.ok()) run.status = CycleFailureStatus(run.cycle);
   if (stage.active()) {
@@ -31,13 +30,7 @@ CycleRun RunCycle(const HybridModel& model, const CycleRunOptions& options,
   return run;
 }
 
-std::string CycleRun::Report(const ReportParts& parts) const {
-  std::string text;
-  if (parts.cycle && cycle.ok()) text += CycleReport(*model, cycle);
-  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
-  if (parts.files) text += FilesReport(output);
-  return text;
-}
+std::string CycleRun::ResultsReport() const { return ""; }  // the cycle is all
 
 std::string CycleRun::BriefReport() const {
   if (!ok()) return model->name() + ": cycle: " + StatusLine(*this);

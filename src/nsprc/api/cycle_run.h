@@ -20,8 +20,11 @@ struct CycleRun : RunRecord {
   CycleRunOptions options;
   LimitCycle cycle;
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  const LimitCycle* StartingCycle() const override { return &cycle; }
+  std::string ResultsReport() const override;
 };
 
 // Writes cycle.csv, events.csv, summary.json and the plot (summary.json only if the search

@@ -17,9 +17,8 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
   IprcOptions iprc_options = options.iprc;
   iprc_options.accuracy = options.accuracy;
   iprc_options.Validate();
-  auto run = StartRecord<IprcRun>("iprc", model);
+  auto run = StartRecord<IprcRun>("iprc", model, options);
   StagedOutput stage(context);
-  run.options = options;
   if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
     run.iprc = ComputeIprc(model, run.cycle, iprc_options);
     if (!run.iprc.ok()) run.status = AdjointFailureStatus(run.iprc);  // its samples so far stay
@@ -33,9 +32,8 @@ IprcRun RunIprc(const HybridModel& model, const IprcRunOptions& options,
   return run;
 }
 
-std::string IprcRun::Report(const ReportParts& parts) const {
+std::string IprcRun::ResultsReport() const {
   std::ostringstream out;
-  if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
   if (cycle.ok()) {
     out << model->name() << ": iPRC at " << options.iprc.phases << " phases ("
         << iprc.samples.size() << " samples with both sides of each event) in "
@@ -44,8 +42,6 @@ std::string IprcRun::Report(const ReportParts& parts) const {
     out << "  diagnostics: max |z . F - 1| " << Significant(iprc.max_normalization_error, 2)
         << ", periodicity error " << Significant(iprc.periodicity_error, 2) << "\n";
   }
-  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
-  if (parts.files) out << FilesReport(output);
   return out.str();
 }
 

@@ -22,8 +22,11 @@ struct IprcRun : RunRecord {
   LimitCycle cycle;
   Iprc iprc;  // empty unless the cycle is ok
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  const LimitCycle* StartingCycle() const override { return &cycle; }
+  std::string ResultsReport() const override;
 };
 
 // Writes iprc.csv, summary.json and the plot (summary.json only without a cycle).

@@ -66,6 +66,18 @@ std::string FilesReport(const WrittenFiles& output, const std::string& skip_fold
   return text + "  output: " + output.dir.string() + "/ (" + names + ")\n";
 }
 
+std::string RunRecord::Report(const ReportParts& parts) const {
+  std::string text;
+  const LimitCycle* cycle = StartingCycle();
+  if (parts.cycle && cycle != nullptr && cycle->ok()) text += CycleReport(*model, *cycle);
+  text += ResultsReport();
+  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
+  if (parts.files) text += FilesText();
+  return text;
+}
+
+std::string RunRecord::FilesText() const { return FilesReport(output); }
+
 std::string StatusLine(const RunRecord& run) {
   if (run.ok()) return "";
   return run.status.message.empty() ? run.status.code : run.status.message;

@@ -75,10 +75,19 @@ struct RunRecord {
   double seconds = 0.0;  // wall-clock, the whole run
 
   bool ok() const { return status.ok(); }
-  // The text the CLI prints (and Python's report()): every line of the run's results.
-  virtual std::string Report(const ReportParts& parts = {}) const = 0;
+  // The text the CLI prints (and Python's report()): the cycle the run started from, the run's
+  // results, the status when it is not ok, and the files written.
+  std::string Report(const ReportParts& parts = {}) const;
   // One line: the analysis, the status and the headline numbers.
   virtual std::string BriefReport() const = 0;
+
+ protected:
+  // The cycle reported first when it is ok (nullptr: the run does not start from one).
+  virtual const LimitCycle* StartingCycle() const { return nullptr; }
+  // The lines of the run's own results.
+  virtual std::string ResultsReport() const = 0;
+  // "  output: DIR/ (files)", empty if nothing was written.
+  virtual std::string FilesText() const;
 };
 
 // "nsprc: CODE: message" style text of a failed run, for stderr; empty when ok.

@@ -172,8 +172,7 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   const Stopwatch clock;
   ValidateFields(options);
   const CycleOptions cycle_options = CycleRunOptions{options.accuracy}.ToCycleOptions();
-  auto run = StartRecord<SensitivityRun>("sensitivity", model);
-  run.options = options;
+  auto run = StartRecord<SensitivityRun>("sensitivity", model, options);
   run.request = MakeRequest(options, model, cycle_options);
   StagedOutput stage(context);
   if (FindCycleOrStop(run, stage, cycle_options, options, context)) {
@@ -190,16 +189,13 @@ SensitivityRun RunSensitivity(const HybridModel& model, const SensitivityRunOpti
   return run;
 }
 
-std::string SensitivityRun::Report(const ReportParts& parts) const {
+std::string SensitivityRun::ResultsReport() const {
   std::ostringstream out;
-  if (parts.cycle && cycle.ok()) out << CycleReport(*model, cycle);
   if (cycle.ok()) {
     WorkReport(out, *model, request, analysis);
     if (analysis.periods_step.ok()) TableReport(out, *model, analysis);
     ShapesReport(out, *model, analysis);
   }
-  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
-  if (parts.files) out << FilesReport(output);
   return out.str();
 }
 

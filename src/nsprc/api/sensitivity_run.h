@@ -40,8 +40,11 @@ struct SensitivityRun : RunRecord {
   LimitCycle cycle;
   SensitivityAnalysis analysis;  // empty unless the cycle is ok
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  const LimitCycle* StartingCycle() const override { return &cycle; }
+  std::string ResultsReport() const override;
 };
 
 // Everything is checked before any computation (unknown or choice names, nothing asked for), so

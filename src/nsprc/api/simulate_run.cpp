@@ -32,9 +32,8 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
                      "'s run time (" + FormatNumber(longest) + " " + model.spec().time_unit +
                      "): simulate in pieces, from the state where the last piece ended");
   }
-  auto run = StartRecord<SimulateRun>("simulate", model);
+  auto run = StartRecord<SimulateRun>("simulate", model, options);
   StagedOutput stage(context);
-  run.options = options;
   run.result = Simulate(model, model.InitialState(), 0.0, t_end, simulation);
   run.rhythm = SummarizeRhythm(model.spec(), run.result.trajectory);
   if (!run.result.ok()) {
@@ -52,7 +51,7 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
   return run;
 }
 
-std::string SimulateRun::Report(const ReportParts& parts) const {
+std::string SimulateRun::ResultsReport() const {
   std::ostringstream out;
   const std::string& unit = model->spec().time_unit;
   out << model->name() << ": simulated 0 to " << result.t_end << " " << unit << " in "
@@ -63,8 +62,6 @@ std::string SimulateRun::Report(const ReportParts& parts) const {
     out << "  period between the last two phase-reference events: " << rhythm.last_period << " "
         << unit << "\n";
   }
-  if (parts.status && !ok()) out << StatusLine(*this) << "\n";
-  if (parts.files) out << FilesReport(output);
   return out.str();
 }
 

@@ -30,8 +30,10 @@ struct SimulateRun : RunRecord {
   SimulationResult result;
   RhythmSummary rhythm;
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  std::string ResultsReport() const override;
 };
 
 // Writes trajectory.csv, events.csv, summary.json and the plot, also when the run stopped early.

@@ -114,9 +114,8 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                   const RunContext& context) {
   const Stopwatch clock;
   const SweepOptions sweep_options = options.ToSweepOptions(model);
-  auto run = StartRecord<SweepRun>("sweep", model);
+  auto run = StartRecord<SweepRun>("sweep", model, options);
   StagedOutput stage(context);
-  run.options = options;
   std::optional<SweepWriter> writer;
   if (stage.active()) {
     writer.emplace(stage.dir(), model, sweep_options,
@@ -139,20 +138,17 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
   return run;
 }
 
-std::string SweepRun::Report(const ReportParts& parts) const {
-  std::string text = SweepReport(*model, sweep);
-  if (parts.status && !ok()) text += StatusLine(*this) + "\n";
-  if (parts.files && output.written()) {
-    std::string files = FilesReport(output, "iprc");
-    const int iprcs = sweep.Count(SweepStatus::kOk);
-    if (iprcs > 0 && files.size() > 2) {
-      // "... summary.json)" -> "... summary.json, 3 iPRCs in iprc/)"
-      files.insert(files.size() - 2,
-                   ", " + std::to_string(iprcs) + (iprcs == 1 ? " iPRC" : " iPRCs") + " in iprc/");
-    }
-    text += files;
+std::string SweepRun::ResultsReport() const { return SweepReport(*model, sweep); }
+
+std::string SweepRun::FilesText() const {
+  std::string files = FilesReport(output, "iprc");
+  const int iprcs = sweep.Count(SweepStatus::kOk);
+  if (iprcs > 0 && files.size() > 2) {
+    // "... summary.json)" -> "... summary.json, 3 iPRCs in iprc/)"
+    files.insert(files.size() - 2,
+                 ", " + std::to_string(iprcs) + (iprcs == 1 ? " iPRC" : " iPRCs") + " in iprc/");
   }
-  return text;
+  return files;
 }
 
 std::string SweepRun::BriefReport() const {

@@ -36,8 +36,11 @@ struct SweepRun : RunRecord {
   SweepRunOptions options;
   ParameterSweep sweep;
 
-  std::string Report(const ReportParts& parts = {}) const override;
   std::string BriefReport() const override;
+
+ protected:
+  std::string ResultsReport() const override;
+  std::string FilesText() const override;
 };
 
 // Points without a stable cycle are results of the sweep, not its failure: the run is ok unless

@@ -73,32 +73,39 @@ std::vector<double> Scales(const ModelSpec& spec, const Accuracy& accuracy) {
   return s;
 }
 
-}  // namespace
-
-std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
-                                          int columns) {
+// A column-major rows x columns matrix of tolerances: entry(atol, s, i, j) in the rows of the
+// states, atol in any extra rows.
+template <class Entry>
+std::vector<double> EntryTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                    int columns, Entry entry) {
   const std::vector<double> s = Scales(spec, accuracy);
   const int n = static_cast<int>(s.size());
   std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol);
   for (int j = 0; j < columns; ++j) {
     for (int i = 0; i < std::min(rows, n); ++i) {
-      atol[static_cast<size_t>(j) * rows + i] = accuracy.atol * s[i] / (j < n ? s[j] : 1.0);
+      atol[static_cast<size_t>(j) * rows + i] = entry(accuracy.atol, s, i, j);
     }
   }
   return atol;
 }
 
+}  // namespace
+
+std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
+                                          int columns) {
+  const int n = static_cast<int>(spec.states.size());
+  return EntryTolerances(spec, accuracy, rows, columns,
+                         [n](double atol, const std::vector<double>& s, int i, int j) {
+                           return atol * s[i] / (j < n ? s[j] : 1.0);
+                         });
+}
+
 std::vector<double> AdjointTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
                                       int columns) {
-  const std::vector<double> s = Scales(spec, accuracy);
-  const int n = static_cast<int>(s.size());
-  std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol);
-  for (int j = 0; j < columns; ++j) {
-    for (int i = 0; i < std::min(rows, n); ++i) {
-      atol[static_cast<size_t>(j) * rows + i] = accuracy.atol / s[i];
-    }
-  }
-  return atol;
+  return EntryTolerances(spec, accuracy, rows, columns,
+                         [](double atol, const std::vector<double>& s, int i, int) {
+                           return atol / s[i];
+                         });
 }
 
 LinearFlow::~LinearFlow() = default;

@@ -12,13 +12,14 @@
 
 namespace nsprc {
 
-// Starts a record: the analysis' name and the model as configured, copied so that the record
-// outlives the caller's instance.
-template <class Record>
-Record StartRecord(const std::string& analysis, const HybridModel& model) {
+// Starts a record: the analysis' name, the model as configured (copied, so that the record
+// outlives the caller's instance) and the options as given.
+template <class Record, class Options>
+Record StartRecord(const std::string& analysis, const HybridModel& model, const Options& options) {
   Record record;
   record.command = analysis;
   record.model = model.Clone();
+  record.options = options;
   return record;
 }
 
