@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
       "interrupted (Ctrl-C or SIGTERM: what was done is written, with status interrupted).");
   app.set_version_flag("--version", std::string("nsprc ") + kVersion);
   app.require_subcommand(1);
+  // Flag errors start as every other bad input does.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "nsprc: error: " + std::string(e.what()) + "\nRun with --help for more information.\n";
+  });
   std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app)};
   for (auto& command : cli::AddAnalysisCommands(app)) commands.push_back(std::move(command));
   commands.push_back(cli::AddRerunCommand(app));

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/model/option_fields.h"
 
@@ -30,7 +31,24 @@ class OptionBinder {
                       ->default_str(FormatNumber(value)));
   }
   void operator()(const Field& field, std::vector<std::string>& value) {
-    Finish(field, command_.add_option(CommandLineFlag(field), value, std::string(field.doc)));
+    Finish(field, Repeatable(command_.add_option(CommandLineFlag(field), value,
+                                                 std::string(field.doc))));
+  }
+  // One flag, repeatable: --atol 1e-12 --atol Ca=1e-16.
+  void operator()(const Field& field, NumberByName& value) {
+    Finish(field, command_
+                      .add_option_function<std::vector<std::string>>(
+                          CommandLineFlag(field),
+                          [field, &value](const std::vector<std::string>& texts) {
+                            try {
+                              ReadNumberByName(field, texts, value);
+                            } catch (const InputError& e) {
+                              throw CLI::ValidationError(e.what());
+                            }
+                          },
+                          std::string(field.doc))
+                      ->default_str(FormatNumber(value.all)));
+    Repeatable(command_.get_option(CommandLineFlag(field)));  // after Finish: keeps its type
   }
   template <class T>  // int, long, std::string
   void operator()(const Field& field, T& value) {
@@ -39,6 +57,12 @@ class OptionBinder {
   }
 
  private:
+  // One value per flag, the flag repeated for more (--param a --param b), so that a list never
+  // swallows the model name after it.
+  static CLI::Option* Repeatable(CLI::Option* option) {
+    return option->expected(1)->allow_extra_args(false)->multi_option_policy(
+        CLI::MultiOptionPolicy::TakeAll);
+  }
   void Finish(const Field& field, CLI::Option* option) {
     if (!field.type_name.empty()) option->type_name(std::string(field.type_name));
     if (field.required) option->required();

@@ -134,11 +134,30 @@ TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
   EXPECT_THAT(run.output, HasSubstr("--out needs a folder name"));
 }
 
+// rtol below 1e-14 asks for steps set by rounding noise; --atol takes a number, or STATE=VALUE
+// for a state of the model.
 TEST_F(CliTest, BadTolerance) {
-  ExpectBadInput("simulate square-walls --rtol 0", "rtol must be a finite number in (0, 1)");
-  ExpectBadInput("simulate square-walls --rtol -1", "rtol must be a finite number in (0, 1)");
-  ExpectBadInput("simulate square-walls --rtol 2", "rtol must be a finite number in (0, 1)");
-  ExpectBadInput("simulate square-walls --atol nan", "atol must be a finite number in (0, 1)");
+  const std::string rtol_range = "--rtol must be a finite number in [1e-14, 1)";
+  ExpectBadInput("simulate square-walls --rtol 0", rtol_range + ", got 0");
+  ExpectBadInput("simulate square-walls --rtol -1", rtol_range);
+  ExpectBadInput("simulate square-walls --rtol 2", rtol_range);
+  ExpectBadInput("simulate square-walls --rtol 1e-20", rtol_range + ", got 1e-20");
+  ExpectBadInput("simulate square-walls --atol nan", "--atol must be a finite number in (0, 1)");
+  ExpectBadInput("simulate square-walls --atol x=0", "--atol 'x' must be a finite number in (0, 1)");
+  ExpectBadInput("simulate square-walls --atol x=abc",
+                 "--atol expects VALUE|STATE=VALUE, got 'x=abc'");
+  ExpectBadInput("simulate square-walls --atol =1e-3", "--atol expects VALUE|STATE=VALUE");
+  ExpectBadInput("simulate square-walls --atol Ca=1e-12",
+                 "--atol: model 'square-walls' has no state 'Ca' (states: x, y)");
+}
+
+// Per-state tolerances reach the run and its summary, and a list option takes one value per flag,
+// so the model after it stays the model.
+TEST_F(CliTest, AtolPerStateIsRecorded) {
+  const CliRun run = RunCli("cycle --atol 1e-11 --atol y=1e-12 square-walls --out " + Quoted("atol"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = ReadFile(dir_ / "atol" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"atol\": [\n      \"1e-11\",\n      \"y=1e-12\"\n    ]"));
 }
 
 // A negative or NaN --t-end is an error, not "use the default".

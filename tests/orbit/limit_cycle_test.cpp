@@ -208,19 +208,20 @@ TEST(LimitCycle, TransientGrowthBeyondDoubleRangeIsALinearFlowFailure) {
   EXPECT_NE(overflowed.message.find("not finite"), std::string::npos) << overflowed.message;
 }
 
-// CVODES refuses a tolerance below what double precision resolves (CV_TOO_MUCH_ACC): the
-// linear-flow monodromy reports it on its first segment instead of throwing.
-TEST(LimitCycle, MonodromyByLinearFlowReportsASolverFailure) {
-  auto model = MakeBuiltinModel("stuart-landau");
+// A model whose derivatives are not finite on the cycle: the linear-flow monodromy reports it
+// on its first segment instead of throwing.
+TEST(LimitCycle, MonodromyByLinearFlowReportsANonFiniteJacobian) {
+  auto model = testing::Make<testing::NonFiniteJacobian>();
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_TRUE(cycle.ok()) << cycle.message;
-  const MonodromyResult m = MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{1e-20, 1e-20});
-  EXPECT_EQ(m.status, LinearFlowStatus::kSolverFailure);
-  EXPECT_STREQ(ToString(m.status), "solver_failure");
+  model->SetParameter("nan", 1.0);
+  const MonodromyResult m = MonodromyByLinearFlow(*model, cycle.trajectory, Accuracy{});
+  EXPECT_EQ(m.status, LinearFlowStatus::kNonFinite);
+  EXPECT_STREQ(ToString(m.status), "non_finite");
   EXPECT_NE(m.message.find("monodromy (linear-flow sweep) stopped in segment 1 of"),
             std::string::npos)
       << m.message;
-  EXPECT_NE(m.message.find("CV_TOO_MUCH_ACC"), std::string::npos) << m.message;
+  EXPECT_NE(m.message.find("not finite"), std::string::npos) << m.message;
 }
 
 }  // namespace

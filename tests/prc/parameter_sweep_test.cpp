@@ -209,17 +209,18 @@ TEST(ParameterSweep, PointWhoseMonodromyOverflowsIsALinearFlowFailure) {
   EXPECT_EQ(sweep.Count(SweepStatus::kLinearFlowFailed), 1);
 }
 
-// Every cycle is found, but an adjoint tolerance finer than double precision resolves stops each
-// iPRC (CV_TOO_MUCH_ACC): the points keep their cycle's numbers and say which step failed.
-TEST(ParameterSweep, PointWhoseAdjointStopsIsAnAdjointFailure) {
+// Every cycle is found, but the iPRC is asked for at an accuracy too coarse for its own
+// invariant (z . F = 1 to sqrt(rtol)): the points keep their cycle's numbers and say which step
+// failed.
+TEST(ParameterSweep, PointWhoseIprcFailsIsAnAdjointFailure) {
   const auto model = MakeBuiltinModel("stuart-landau");
-  SweepOptions options = Sweep({"w=2:3:2"});
-  options.iprc.accuracy = Accuracy{1e-20, 1e-20};
+  SweepOptions options = Sweep({"w=2.5:3:2"});
+  options.iprc.accuracy = Accuracy{1e-2, 1e-2};  // z . F off by 0.13 and 0.15
   const ParameterSweep sweep = RunParameterSweep(*model, options);
   EXPECT_EQ(sweep.Count(SweepStatus::kAdjointFailed), 2);
   for (const SweepPoint& p : sweep.points) {
     EXPECT_STREQ(ToString(p.status), "adjoint_failed");
-    EXPECT_EQ(p.message.rfind("iPRC: adjoint sweep stopped in segment", 0), 0u) << p.message;
+    EXPECT_EQ(p.message.rfind("iPRC: max |z . F - 1| = ", 0), 0u) << p.message;
     const double period = 2 * kPi / (p.values[0] - 1.0);
     EXPECT_NEAR(p.period, period, 1e-8 * period);  // the cycle is still reported
     EXPECT_FALSE(p.iprc.has_value());

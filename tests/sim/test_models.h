@@ -192,6 +192,41 @@ struct BuggyAtOne {
   }
 };
 
+// The Stuart-Landau cycle of BuggyAtOne, whose derivatives are not finite (the derivative of a
+// square root at zero, as a model's sqrt(x - x0) at x = x0 gives) when the parameter `nan` is not
+// 0; the field's values stay finite. A cycle found at nan = 0 is the cycle at any nan, so the
+// sweeps along it see the non-finite Jacobian while the cycle itself was computed cleanly.
+struct NonFiniteJacobian {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumParameters = 1;
+  static constexpr int kNumSurfaces = 1;
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "non-finite-jacobian";
+    s.title = "unit circle whose Jacobian is NaN for nan != 0";
+    s.time_unit = "1";
+    s.states = {{"x", "1", ""}, {"y", "1", ""}};
+    s.parameters = {{"nan", 0.0, "1", "non-finite derivatives when not 0"}};
+    s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
+    s.phase_reference = {0, +1};
+    s.initial_state = {0.5, 0.0};
+    s.default_t_end = 50.0;
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
+    using std::sqrt;
+    const T r2 = x[0] * x[0] + x[1] * x[1];
+    f[0] = x[0] - x[1] - r2 * x[0];
+    f[1] = x[0] + x[1] - r2 * x[1];
+    if (p[0] != 0.0) f[0] += sqrt(x[0] - x[0]);  // value 0, derivative 0 / 0
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T*) const {
+    return x[1];
+  }
+};
+
 template <class Equations>
 std::unique_ptr<HybridModel> Make() {
   return std::make_unique<AutoDiffModel<Equations>>();

@@ -109,7 +109,7 @@ std::string BenchRun::ResultsReport() const {
     const BruteForceOptions& bf = r.bruteforce_options;
     out << "nsprc bench " << model->name() << ": " << r.hardware_threads
         << " hardware threads, rtol " << FormatNumber(accuracy.rtol) << ", atol "
-        << FormatNumber(accuracy.atol) << "\n";
+        << FormatNumber(accuracy.atol.all) << "\n";
     out << "  one period of " << WithUnit(Significant(cycle.period, 6), model->spec().time_unit)
         << " (" << r.one_period_counters.steps << " steps, " << r.one_period_counters.events
         << " events), median of " << r.runs << ": events only "

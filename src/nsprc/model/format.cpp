@@ -13,6 +13,18 @@ std::string FormatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
+ReadNumberResult ReadNumber(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  ReadNumberResult result;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), result.value);
+  if (ec == std::errc::result_out_of_range) {
+    result.outcome = ReadNumberResult::kOutOfRange;
+  } else if (!text.empty() && ec == std::errc() && end == text.data() + text.size()) {
+    result.outcome = ReadNumberResult::kOk;
+  }
+  return result;
+}
+
 std::string PerUnit(const std::string& numerator, const std::string& denominator) {
   if (denominator == "1") return numerator;
   const auto compound = [](const std::string& u) {

@@ -10,6 +10,14 @@ namespace nsprc {
 // as 0.000000).
 std::string FormatNumber(double value);
 
+// A number as a user types it (std::from_chars syntax, a leading '+' allowed, "inf" and "nan"
+// read as such so that a finiteness check can name them): the whole text must be the number.
+struct ReadNumberResult {
+  enum Outcome { kOk, kNotANumber, kOutOfRange } outcome = kNotANumber;
+  double value = 0.0;
+};
+ReadNumberResult ReadNumber(std::string_view text);
+
 // Text a user gave, quoted for an error message: 'text', cut to its first 60 characters and
 // "..." when longer, so that a message never echoes a whole input.
 std::string QuoteInput(std::string_view text);

@@ -1,6 +1,5 @@
 #include "nsprc/model/hybrid_model.h"
 
-#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -87,20 +86,16 @@ void HybridModel::SetFromText(std::string_view name, std::string_view text) {
     throw InputError("unknown parameter " + Quote(name) + " of model " + Quote(spec_.name) +
                      " (known: " + KnownNames(spec_) + ")");
   }
-  // std::from_chars rejects leading '+', so allow it explicitly; also accept inf/nan text
-  // so that the finiteness check below can name the problem.
-  std::string_view digits = text;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (ec == std::errc::result_out_of_range) {
+  // inf and nan read as numbers, so that SetParameter's finiteness check names the problem.
+  const ReadNumberResult number = ReadNumber(text);
+  if (number.outcome == ReadNumberResult::kOutOfRange) {
     throw InputError("parameter " + Quote(name) + ": " + Quote(text) +
                      " is out of the range of a double");
   }
-  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
+  if (number.outcome != ReadNumberResult::kOk) {
     throw InputError("parameter " + Quote(name) + ": " + Quote(text) + " is not a number");
   }
-  SetParameter(name, value);
+  SetParameter(name, number.value);
 }
 
 Vector HybridModel::InitialState() const {

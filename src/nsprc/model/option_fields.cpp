@@ -68,6 +68,39 @@ const char* TypeName(const OptionValue& value) {
 
 }  // namespace
 
+const double* NumberByName::Find(std::string_view name) const {
+  for (auto it = by_name.rbegin(); it != by_name.rend(); ++it) {
+    if (it->first == name) return &it->second;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> NumberByName::Texts() const {
+  std::vector<std::string> texts{FormatNumber(all)};
+  for (const auto& [name, value] : by_name) texts.push_back(name + "=" + FormatNumber(value));
+  return texts;
+}
+
+void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
+                      NumberByName& value) {
+  value.by_name.clear();
+  for (const std::string& text : texts) {
+    const size_t eq = text.find('=');
+    const std::string_view entry = text;
+    const ReadNumberResult read =
+        ReadNumber(eq == std::string::npos ? entry : entry.substr(eq + 1));
+    if (eq == 0 || read.outcome != ReadNumberResult::kOk) {
+      throw InputError(OptionName(field) + " expects " + std::string(field.type_name) + ", got " +
+                       QuoteInput(text));
+    }
+    if (eq == std::string::npos) {
+      value.all = read.value;
+    } else {
+      value.by_name.emplace_back(text.substr(0, eq), read.value);
+    }
+  }
+}
+
 void SetOptionNaming(OptionNaming value) { naming = value; }
 
 std::string CommandLineFlag(const Field& field) {
@@ -100,6 +133,16 @@ void FieldValidator::operator()(const Field& field, const std::optional<double>&
 
 void FieldValidator::operator()(const Field& field, const std::vector<std::string>& value) const {
   if (field.required && value.empty()) throw InputError(OptionName(field) + " is required");
+}
+
+void FieldValidator::operator()(const Field& field, const NumberByName& value) const {
+  (*this)(field, value.all);
+  for (const auto& [name, number] : value.by_name) {
+    if (name.empty()) throw InputError(OptionName(field) + ": an override without a name");
+    if (InBounds(field.bounds, number)) continue;
+    throw InputError(OptionName(field) + " " + QuoteInput(name) + " must be " +
+                     RangeText(field.bounds, field.noun) + ", got " + FormatNumber(number));
+  }
 }
 
 OptionApplier::OptionApplier(const OptionList& list, std::string source)
@@ -195,6 +238,17 @@ void OptionApplier::operator()(const Field& field, std::optional<double>& value)
   double x = 0.0;
   (*this)(field, x);
   value = x;
+}
+
+void OptionApplier::operator()(const Field& field, NumberByName& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const auto* texts = std::get_if<std::vector<std::string>>(v)) {
+    ReadNumberByName(field, *texts, value);
+    return;
+  }
+  value.by_name.clear();
+  (*this)(field, value.all);
 }
 
 void OptionApplier::CheckAllUsed() const {

@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -38,6 +39,20 @@ inline Bounds OpenInterval(double min, double max) {
 // Output phases: at least 1, at most 100000 (beyond, the tables run to hundreds of MB while the
 // curve is already resolved, and both sides of every event are sampled anyway).
 inline Bounds PhaseCount() { return Between(1, 1e5); }
+
+// A number for every item of a list (every state of a model, say) with overrides of single
+// items by name. As text, one entry per value: "1e-10" sets `all`, "NAME=VALUE" one item, as
+// in `--atol 1e-10 --atol Ca=1e-16`.
+struct NumberByName {
+  NumberByName(double all = 0.0) : all(all) {}  // NOLINT: a plain number means all items
+  double all;
+  std::vector<std::pair<std::string, double>> by_name;  // later entries win
+
+  // The override for `name`, or nullptr.
+  const double* Find(std::string_view name) const;
+  // The entries as text, `all` first: {"1e-10", "Ca=1e-16"}.
+  std::vector<std::string> Texts() const;
+};
 
 // One entry of a field list.
 struct Field {
@@ -70,7 +85,14 @@ class FieldValidator {
   void operator()(const Field&, bool) const {}
   void operator()(const Field&, const std::string&) const {}
   void operator()(const Field& field, const std::vector<std::string>& value) const;
+  void operator()(const Field& field, const NumberByName& value) const;
 };
+
+// Sets `value` from text entries (NumberByName::Texts(), or flags as typed): a plain number sets
+// `all` (which otherwise keeps its value), the NAME=VALUE entries replace the overrides. Throws
+// InputError naming the option and the entry.
+void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
+                      NumberByName& value);
 
 template <class Options>
 void ValidateFields(const Options& options) {
@@ -100,6 +122,10 @@ class OptionCollector {
   void operator()(const Field& field, const std::optional<double>& value) {
     if (value) Add(field, *value); else Add(field, std::monostate{});
   }
+  // A plain number when nothing is overridden, else the texts.
+  void operator()(const Field& field, const NumberByName& value) {
+    if (value.by_name.empty()) Add(field, value.all); else Add(field, value.Texts());
+  }
   OptionList list;
 
  private:
@@ -127,6 +153,7 @@ class OptionApplier {
   void operator()(const Field& field, std::string& value);
   void operator()(const Field& field, std::vector<std::string>& value);
   void operator()(const Field& field, std::optional<double>& value);
+  void operator()(const Field& field, NumberByName& value);  // a number or texts
   // Throws InputError if an entry of the list named no field.
   void CheckAllUsed() const;
 

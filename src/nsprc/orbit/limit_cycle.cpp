@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 Vector StateWeights(const HybridModel& model, const Accuracy& accuracy) {
   const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
   Vector w(model.num_states());
-  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.atol / atol[i];
+  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.atol.all / atol[i];
   return w;
 }
 

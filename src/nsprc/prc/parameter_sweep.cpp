@@ -32,11 +32,9 @@ std::string Quote(std::string_view s) { return QuoteInput(s); }
 
 // A finite number as typed ('+' allowed), or InputError naming `what` and the sweep's text.
 double ParseNumber(std::string_view text, const char* what, std::string_view axis) {
-  std::string_view digits = text;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
+  const ReadNumberResult number = ReadNumber(text);
+  const double value = number.value;
+  if (number.outcome != ReadNumberResult::kOk) {
     throw InputError("sweep " + Quote(axis) + ": " + what + " " + Quote(text) + " is not a number");
   }
   if (!std::isfinite(value)) {

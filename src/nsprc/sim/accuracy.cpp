@@ -15,12 +15,18 @@ double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 // from a tangency that turns back.
 double Accuracy::LandingMargin() const { return 10.0; }
 
-Accuracy Accuracy::Coarse() const { return {std::max(rtol, 1e-5), std::max(atol, 1e-5)}; }
+Accuracy Accuracy::Coarse() const {
+  Accuracy coarse = *this;
+  coarse.rtol = std::max(rtol, 1e-5);
+  coarse.atol.all = std::max(atol.all, 1e-5);
+  for (auto& entry : coarse.atol.by_name) entry.second = std::max(entry.second, 1e-5);
+  return coarse;
+}
 
 double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }
 
 // CVODE places a root within a few ulps of t, so c at a located landing is of order atol.
-double Accuracy::WallContactTolerance() const { return 10 * atol; }
+double Accuracy::WallContactTolerance() const { return 10 * atol.all; }
 
 // One period integrated at rtol per step carries an error of some rtol: 100 rtol leaves room for
 // its growth over the period without accepting a return that is really different.
@@ -36,9 +42,20 @@ double Accuracy::StallTolerance() const { return std::sqrt(rtol); }
 double Accuracy::InvariantTolerance() const { return std::sqrt(rtol); }
 
 std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy) {
-  std::vector<double> atol(spec.states.size(), accuracy.atol);
+  for (const auto& [name, value] : accuracy.atol.by_name) {
+    if (spec.StateIndex(name) >= 0) continue;
+    std::string known;
+    for (const StateInfo& s : spec.states) known += (known.empty() ? "" : ", ") + s.name;
+    throw InputError(OptionName("atol") + ": model " + QuoteInput(spec.name) + " has no state " +
+                     QuoteInput(name) + " (states: " + known + ")");
+  }
+  std::vector<double> atol(spec.states.size(), accuracy.atol.all);
   for (size_t i = 0; i < atol.size(); ++i) {
-    if (spec.states[i].atol > 0) atol[i] = spec.states[i].atol;
+    if (const double* own = accuracy.atol.Find(spec.states[i].name)) {
+      atol[i] = *own;
+    } else if (spec.states[i].atol > 0) {
+      atol[i] = spec.states[i].atol;
+    }
   }
   return atol;
 }

@@ -11,15 +11,27 @@ namespace nsprc {
 // sizes) is computed from it here, so there is no tolerance soup elsewhere.
 struct Accuracy {
   double rtol = 1e-10;  // CVODE relative tolerance (Fitzpatrick et al.'s)
-  double atol = 1e-10;  // CVODE absolute tolerance, for every state
+  // CVODE absolute tolerance: `all` for every state that neither the model (StateInfo::atol) nor
+  // an override by state name gives its own.
+  NumberByName atol = 1e-10;
+
+  // At rtol >= 1e-14 (some 50 rounding units) CVODE can always meet the tolerance; below it the
+  // step control, event location and the grazing tests would act on rounding noise.
+  static constexpr double kSmallestRtol = 1e-14;
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
-    visit({"rtol", "Relative tolerance of the integrator", OpenInterval(0, 1)}, self.rtol);
-    visit({"atol", "Absolute tolerance of the integrator, for every state", OpenInterval(0, 1)},
+    visit({"rtol", "Relative tolerance of the integrator",
+           {.min = kSmallestRtol, .max = 1, .max_exclusive = true}},
+          self.rtol);
+    visit({"atol",
+           "Absolute tolerance of the integrator: a number for every state, STATE=VALUE for one "
+           "(repeatable; a state's own tolerance in the model applies where none is given)",
+           OpenInterval(0, 1), {}, "VALUE|STATE=VALUE"},
           self.atol);
   }
-  // Throws InputError naming the bad field: both must be finite, positive and below 1.
+  // Throws InputError naming the bad field: rtol in [1e-14, 1), each atol finite, positive and
+  // below 1. State names are checked against a model by StateAbsoluteTolerances.
   void Validate() const { ValidateFields(*this); }
 
   // For work that only has to approach an answer (a transient): at most 1e-5.
@@ -51,8 +63,9 @@ struct Accuracy {
   double InvariantTolerance() const;
 };
 
-// The absolute tolerance of each state: the state's own (StateInfo::atol) where the model gives
-// one, else accuracy.atol.
+// The absolute tolerance of each state: an override by its name in accuracy.atol, else the
+// state's own (StateInfo::atol) where the model gives one, else accuracy.atol.all. Throws
+// InputError naming the option when an override names no state of the model.
 std::vector<double> StateAbsoluteTolerances(const ModelSpec& spec, const Accuracy& accuracy);
 
 }  // namespace nsprc

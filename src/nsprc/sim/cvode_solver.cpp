@@ -120,9 +120,9 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSyst
   Check(CVodeInit(s.memory, &Impl::Rhs, 0.0, s.y), "CVodeInit");
   Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
   bool uniform = true;
-  for (double a : atol) uniform &= a == accuracy.atol;
+  for (double a : atol) uniform &= a == accuracy.atol.all;
   if (uniform) {
-    Check(CVodeSStolerances(s.memory, accuracy.rtol, accuracy.atol), "CVodeSStolerances");
+    Check(CVodeSStolerances(s.memory, accuracy.rtol, accuracy.atol.all), "CVodeSStolerances");
   } else {
     if (static_cast<int>(atol.size()) != n) throw std::logic_error("CvodeSolver: atol size");
     N_Vector v = N_VClone(s.y);

@@ -69,7 +69,7 @@ namespace {
 // s_i = atol_i / atol for the model's states.
 std::vector<double> Scales(const ModelSpec& spec, const Accuracy& accuracy) {
   std::vector<double> s = StateAbsoluteTolerances(spec, accuracy);
-  for (double& v : s) v /= accuracy.atol;
+  for (double& v : s) v /= accuracy.atol.all;
   return s;
 }
 
@@ -80,10 +80,10 @@ std::vector<double> EntryTolerances(const ModelSpec& spec, const Accuracy& accur
                                     int columns, Entry entry) {
   const std::vector<double> s = Scales(spec, accuracy);
   const int n = static_cast<int>(s.size());
-  std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol);
+  std::vector<double> atol(static_cast<size_t>(rows) * columns, accuracy.atol.all);
   for (int j = 0; j < columns; ++j) {
     for (int i = 0; i < std::min(rows, n); ++i) {
-      atol[static_cast<size_t>(j) * rows + i] = entry(accuracy.atol, s, i, j);
+      atol[static_cast<size_t>(j) * rows + i] = entry(accuracy.atol.all, s, i, j);
     }
   }
   return atol;
@@ -137,10 +137,15 @@ LinearFlowStatus LinearFlow::Integrate(const Trajectory& trajectory, int segment
   while (direction * (t_to - t) > 0) {
     const auto step = solver_->Step(t_to);
     if (step.outcome == CvodeSolver::Outcome::kFailure) {
-      message_ = "at t = " + FormatNumber(step.t) + ": " + solver_->Describe(step.flag);
+      message_ = "at t = " + FormatNumber(step.t) + ": ";
       // The callbacks fail only where A or Y is not finite.
-      return CvodeSolver::IsCallbackFailure(step.flag) ? LinearFlowStatus::kNonFinite
-                                                       : LinearFlowStatus::kSolverFailure;
+      if (CvodeSolver::IsCallbackFailure(step.flag)) {
+        message_ += "the linearisation or its solution is not finite (" +
+                    solver_->Describe(step.flag) + ")";
+        return LinearFlowStatus::kNonFinite;
+      }
+      message_ += solver_->Describe(step.flag);
+      return LinearFlowStatus::kSolverFailure;
     }
     t = step.t;
     while (next_output < output_times.size() && direction * (t - output_times[next_output]) >= 0) {

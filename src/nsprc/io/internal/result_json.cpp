@@ -10,7 +10,9 @@ namespace nsprc {
 using Json = nlohmann::ordered_json;
 
 Json AccuracyJson(const Accuracy& accuracy) {
-  return {{"rtol", accuracy.rtol}, {"atol", accuracy.atol}};
+  const NumberByName& atol = accuracy.atol;
+  return {{"rtol", accuracy.rtol},
+          {"atol", atol.by_name.empty() ? Json(atol.all) : Json(atol.Texts())}};
 }
 
 Json CountsJson(const SimulationCounters& c) {
