@@ -116,5 +116,49 @@ TEST_F(OptionFieldsTest, AnUnknownNameOrAWrongTypeIsNamed) {
   EXPECT_EQ(o.eps, 2.0);
 }
 
+struct ToleranceOptions {
+  NumberByName atol = 1e-10;
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"atol", "tolerance", OpenInterval(0, 1), {}, "VALUE|STATE=VALUE"}, self.atol);
+  }
+};
+
+// A number for all items is written as a number; with overrides, as the texts a user types, and
+// read back either way. The last override of a name wins.
+TEST_F(OptionFieldsTest, NumberByNameRoundTripsAsANumberOrTexts) {
+  ToleranceOptions given;
+  EXPECT_TRUE(std::holds_alternative<double>(CollectOptions(given)[0].value));
+  given.atol.all = 1e-12;
+  given.atol.by_name = {{"Ca", 1e-16}, {"Ca", 1e-17}};
+  const OptionList list = CollectOptions(given);
+  EXPECT_EQ(std::get<std::vector<std::string>>(list[0].value),
+            (std::vector<std::string>{"1e-12", "Ca=1e-16", "Ca=1e-17"}));
+  ToleranceOptions read;
+  ApplyOptions(list, "test", read);
+  EXPECT_EQ(read.atol.all, 1e-12);
+  ASSERT_NE(read.atol.Find("Ca"), nullptr);
+  EXPECT_EQ(*read.atol.Find("Ca"), 1e-17);
+  EXPECT_EQ(read.atol.Find("h"), nullptr);
+  // Overrides alone keep the number for all items.
+  ToleranceOptions only;
+  ReadNumberByName({"atol", "", {}, {}, "VALUE|STATE=VALUE"}, {"h=1e-3"}, only.atol);
+  EXPECT_EQ(only.atol.all, 1e-10);
+  EXPECT_EQ(*only.atol.Find("h"), 1e-3);
+}
+
+TEST_F(OptionFieldsTest, NumberByNameEntriesAreChecked) {
+  const Field field{"atol", "", OpenInterval(0, 1), {}, "VALUE|STATE=VALUE"};
+  NumberByName value;
+  EXPECT_EQ(InputErrorMessage([&] { ReadNumberByName(field, {"h=x"}, value); }),
+            "atol expects VALUE|STATE=VALUE, got 'h=x'");
+  EXPECT_EQ(InputErrorMessage([&] { ReadNumberByName(field, {"=1"}, value); }),
+            "atol expects VALUE|STATE=VALUE, got '=1'");
+  ToleranceOptions o;
+  o.atol.by_name = {{"h", 2.0}};
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "atol 'h' must be a finite number in (0, 1), got 2");
+}
+
 }  // namespace
 }  // namespace nsprc
