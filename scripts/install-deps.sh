@@ -9,7 +9,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake
-  libsundials-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
+  libsundials-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
