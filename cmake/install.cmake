@@ -7,7 +7,7 @@ include(CMakePackageConfigHelpers)
 # without setting CMAKE_CXX_STANDARD itself (GCC 12 and Clang 15 still default to C++17).
 target_compile_features(nsprc_model PUBLIC cxx_std_20)
 
-install(TARGETS nsprc_model nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_models nsprc_api
+install(TARGETS nsprc_model nsprc_model_file nsprc_sim nsprc_orbit nsprc_prc nsprc_io nsprc_models nsprc_api
         EXPORT nsprcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -13,6 +13,18 @@ target_include_directories(nsprc_model PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(nsprc_model PUBLIC Eigen3::Eigen)
 
+find_package(tomlplusplus REQUIRED)
+add_library(nsprc_model_file
+  model_file/equation_parser.cpp
+  model_file/expression_graph.cpp
+  model_file/file_model.cpp
+  model_file/graph_text.cpp
+  model_file/model_builder.cpp
+  model_file/model_file_reader.cpp
+  model_file/source_text.cpp
+  model_file/tape.cpp)
+target_link_libraries(nsprc_model_file PUBLIC nsprc_model PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(nsprc_sim
   sim/accuracy.cpp
   sim/cvode_solver.cpp
@@ -88,6 +100,6 @@ add_library(nsprc_api
   api/sensitivity_run.cpp
   api/simulate_run.cpp
   api/sweep_run.cpp)
-target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models)
+target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models nsprc_model_file)
 set_target_properties(nsprc_api PROPERTIES EXPORT_NAME api)
 add_library(nsprc::api ALIAS nsprc_api)

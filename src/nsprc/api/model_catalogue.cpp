@@ -1,9 +1,12 @@
 #include "nsprc/api/model_catalogue.h"
 
+#include <filesystem>
+
 #include "models/registry.h"
 #include "nsprc/io/parameter_file.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model_file/file_model.h"
 
 namespace nsprc {
 
@@ -14,7 +17,17 @@ std::vector<CatalogueEntry> CatalogueModels() {
 }
 
 std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
-  return MakeBuiltinModel(name_or_path);
+  const std::string name(name_or_path);
+  if (IsModelFilePath(name)) return LoadModelFile(name);
+  try {
+    return MakeBuiltinModel(name);
+  } catch (const InputError& e) {
+    std::error_code error;
+    if (!std::filesystem::exists(name, error)) throw;
+    // A file named like a model: say how to read it.
+    throw InputError(std::string(e.what()) + "; to read the file " + QuoteInput(name) +
+                     ", write ./" + name);
+  }
 }
 
 std::unique_ptr<HybridModel> LoadModel(const ModelRequest& request) {

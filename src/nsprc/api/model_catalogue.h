@@ -21,9 +21,10 @@ struct CatalogueEntry {
 // The built-in models, in the order `nsprc models` lists them.
 std::vector<CatalogueEntry> CatalogueModels();
 
-// A built-in model by name (or, later, a model file by path). Throws InputError naming the
-// unknown model and listing the known ones.
-std::unique_ptr<HybridModel> MakeBuiltinModel(std::string_view name_or_path);
+// A built-in model by name, or a model file by path (docs/model-files.md: a path ends in .toml or
+// contains a '/'). Throws InputError naming the unknown model (listing the known ones) or the
+// file's problem at file:line:column.
+std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path);
 
 // A model and what to set on it, applied in order: a JSON parameter file, then NAME=VALUE
 // settings (a parameter's number or a choice's value), as --params and --set give them.

@@ -39,6 +39,21 @@ class AutoDiffModel final : public HybridModel {
       : HybridModel(Equations::Spec()), equations_(std::move(equations)) {
     CheckCounts();
   }
+  // Equations whose spec is known only at run time (a model file's).
+  AutoDiffModel(ModelSpec spec, Equations equations)
+      : HybridModel(std::move(spec)), equations_(std::move(equations)) {}
+
+  // Equations may compute the initial state from the parameters:
+  //   void InitialState(const double* p, double* x0) const;
+  Vector InitialState() const override {
+    if constexpr (requires(Vector& x) { equations_.InitialState(parameters().data(), x.data()); }) {
+      Vector x(num_states());
+      equations_.InitialState(parameters().data(), x.data());
+      return x;
+    } else {
+      return HybridModel::InitialState();
+    }
+  }
 
   void FreeField(const DiscreteState& d, const double* x, double* f) const override {
     equations_.Field(d, x, parameters().data(), f);

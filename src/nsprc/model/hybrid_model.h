@@ -43,7 +43,8 @@ class HybridModel {
   // `name=value` text as given on a command line: a choice value or a number.
   void SetFromText(std::string_view name, std::string_view value);
 
-  Vector InitialState() const;
+  // The model's default initial state (a model may compute it from the parameters).
+  virtual Vector InitialState() const;
   // Discrete state for a point x: sides from the signs of g (g = 0 counts as +1), no sliding.
   DiscreteState DiscreteAt(const Vector& x) const;
 

@@ -1,0 +1,167 @@
+#include "nsprc/model_file/file_model.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "nsprc/model/autodiff_model.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
+#include "nsprc/model_file/model_file_reader.h"
+#include "nsprc/model_file/tape.h"
+
+namespace nsprc {
+namespace {
+
+// A model file's largest accepted size: far above any real model, small enough to parse at once.
+constexpr std::uintmax_t kLargestFile = 4 << 20;
+
+// The equations of a compiled model file, for AutoDiffModel.
+struct FileEquations {
+  std::shared_ptr<const model_file::CompiledModel> model;
+
+  template <class T>
+  void Field(const DiscreteState& d, const T* x, const T* p, T* f) const {
+    model->field.Run(d, x, p, f);
+  }
+  template <class T>
+  T Surface(int k, const DiscreteState& d, const T* x, const T* p) const {
+    T g;
+    model->surfaces[k].Run(d, x, p, &g);
+    return g;
+  }
+  template <class T>
+  T Wall(int j, const DiscreteState& d, const T* x, const T* p) const {
+    T c;
+    model->walls[j].Run(d, x, p, &c);
+    return c;
+  }
+  void InitialState(const double* p, double* x0) const {
+    DiscreteState none;
+    model->init.Run<double>(none, nullptr, p, x0);
+  }
+};
+
+std::string ReadModelFile(const std::string& path) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) {
+    throw InputError("model file " + QuoteInput(path) + " does not exist");
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw InputError("model file " + QuoteInput(path) + " is a folder, not a file");
+  }
+  if (std::filesystem::file_size(path, error) > kLargestFile) {
+    throw InputError("model file " + QuoteInput(path) + " is larger than 4 MB");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError("model file " + QuoteInput(path) + " cannot be read");
+  return text.str();
+}
+
+const char* KindName(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::kJump: return "jump";
+    case SurfaceKind::kKink: return "kink";
+    case SurfaceKind::kMarker: return "marker";
+  }
+  return "?";
+}
+
+}  // namespace
+
+bool IsModelFilePath(std::string_view name) {
+  return name.ends_with(".toml") || name.find('/') != std::string_view::npos;
+}
+
+model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file) {
+  model_file::CompiledModel compiled = model_file::BuildModel(model_file::ReadModelParts(text, file));
+  // The spec's initial state at the default parameters (the model recomputes it when they change).
+  Vector p(compiled.spec.parameters.size());
+  for (size_t i = 0; i < compiled.spec.parameters.size(); ++i) p[i] = compiled.spec.parameters[i].value;
+  compiled.spec.initial_state.assign(compiled.spec.states.size(), 0.0);
+  DiscreteState none;
+  compiled.init.Run<double>(none, nullptr, p.data(), compiled.spec.initial_state.data());
+  for (size_t i = 0; i < compiled.spec.states.size(); ++i) {
+    if (!std::isfinite(compiled.spec.initial_state[i])) {
+      throw InputError(file + ": the initial value of " + QuoteInput(compiled.spec.states[i].name) +
+                       " is not finite at the default parameters");
+    }
+  }
+  return compiled;
+}
+
+std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled) {
+  ModelSpec spec = compiled.spec;
+  auto shared = std::make_shared<const model_file::CompiledModel>(std::move(compiled));
+  return std::make_unique<AutoDiffModel<FileEquations>>(std::move(spec), FileEquations{shared});
+}
+
+std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::string& file) {
+  return ModelFromCompiled(CompileModelText(text, file));
+}
+
+model_file::CompiledModel CompileModelFile(const std::string& path) {
+  return CompileModelText(ReadModelFile(path), path);
+}
+
+std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
+  return ModelFromCompiled(CompileModelFile(path));
+}
+
+std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
+  const ModelSpec& s = model.spec;
+  std::ostringstream out;
+  out << s.name << ": " << s.title << " (time in " << s.time_unit << ", default run "
+      << FormatNumber(s.default_t_end) << ")\n";
+  out << "states (" << s.states.size() << "):\n";
+  for (size_t i = 0; i < s.states.size(); ++i) {
+    const StateInfo& x = s.states[i];
+    out << "  " << x.name << " [" << x.unit << "] = " << FormatNumber(s.initial_state[i]);
+    if (x.atol > 0) out << ", atol " << FormatNumber(x.atol);
+    if (!x.description.empty()) out << "  " << x.description;
+    out << "\n";
+  }
+  out << "parameters (" << s.parameters.size() << "):\n";
+  for (const ParameterInfo& p : s.parameters) {
+    out << "  " << p.name << " = " << FormatNumber(p.value) << " [" << p.unit << "]";
+    if (!p.description.empty()) out << "  " << p.description;
+    out << "\n";
+  }
+  if (!s.choices.empty()) {
+    out << "choices (" << s.choices.size() << "):\n";
+    for (const ChoiceInfo& c : s.choices) {
+      out << "  " << c.name << " = " << c.values[c.value] << " (of";
+      for (const std::string& v : c.values) out << " " << v;
+      out << ")\n";
+    }
+  }
+  out << "surfaces (" << s.surfaces.size() << "):\n";
+  for (size_t k = 0; k < s.surfaces.size(); ++k) {
+    const SurfaceInfo& g = s.surfaces[k];
+    out << "  " << k + 1 << ". " << g.name << "  [" << KindName(g.kind) << "] g = "
+        << model.surface_functions[k] << "  (" << model.surface_origins[k] << ")";
+    if (!g.description.empty()) out << "  " << g.description;
+    out << "\n";
+  }
+  out << "walls (" << s.walls.size() << "):\n";
+  for (const WallInfo& w : s.walls) {
+    out << "  " << w.name;
+    if (!w.description.empty()) out << "  " << w.description;
+    out << "\n";
+  }
+  const PhaseReference& phase = s.phase_reference;
+  out << "phase zero: ";
+  if (phase.liftoff_wall >= 0) {
+    out << "liftoff from wall '" << s.walls[phase.liftoff_wall].name << "'\n";
+  } else {
+    out << "surface " << phase.surface + 1 << " ('" << s.surfaces[phase.surface].name << "') crossed "
+        << (phase.direction > 0 ? "rising" : "falling") << "\n";
+  }
+  for (const std::string& note : model.notes) out << "note: " << note << "\n";
+  return out.str();
+}
+
+}  // namespace nsprc

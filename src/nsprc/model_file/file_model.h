@@ -1,0 +1,32 @@
+#pragma once
+
+// Models read from model files (docs/model-files.md) behind the same HybridModel interface as the
+// compiled ones, with exact derivatives: the tapes are evaluated on AutoDiff scalars.
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "nsprc/model/hybrid_model.h"
+#include "nsprc/model_file/model_builder.h"
+
+namespace nsprc {
+
+// Whether a model argument names a file rather than a built-in model: it ends in ".toml" or
+// contains a '/'.
+bool IsModelFilePath(std::string_view name_or_path);
+
+// The model in `text`, read from `file` (the name used in messages). Throws InputError
+// "file:line:column: message".
+model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file);
+std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::string& file);
+// The same from a file on disk; a missing or unreadable file is an InputError naming it.
+model_file::CompiledModel CompileModelFile(const std::string& path);
+std::unique_ptr<HybridModel> LoadModelFile(const std::string& path);
+std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled);
+
+// What the loader understood, as `nsprc check` prints it: states, parameters, choices, each
+// surface with its kind, function and origin, walls, the phase reference.
+std::string DescribeCompiledModel(const model_file::CompiledModel& model);
+
+}  // namespace nsprc

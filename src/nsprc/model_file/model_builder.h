@@ -1,0 +1,47 @@
+#pragma once
+
+// Turns a model file's parts (read from TOML by model_file_reader) into a model: resolves names,
+// inlines definitions and functions, finds the switching surfaces in the expressions, checks the
+// walls, and compiles the field, surfaces, walls and initial state into tapes.
+
+#include <string>
+#include <vector>
+
+#include "nsprc/model/model_spec.h"
+#include "nsprc/model_file/expression_graph.h"
+#include "nsprc/model_file/source_text.h"
+#include "nsprc/model_file/tape.h"
+
+namespace nsprc::model_file {
+
+// What the TOML gives, before the equations are understood.
+struct ModelParts {
+  ModelSpec spec;                  // states, parameters, choices, walls' names; no surfaces yet
+  std::vector<SourceText> init;    // per state: an expression of parameters (empty: 0)
+  SourceText equations;
+  std::vector<std::vector<SourceText>> choice_equations;  // [choice][value]: definitions
+  std::vector<SourceText> wall_c;                         // per wall
+  std::vector<std::pair<std::string, std::string>> surface_docs;  // definition name, doc
+  std::vector<SourceText> surface_doc_places;                     // where each was given
+  SourceText phase_surface;  // empty if the phase is a liftoff
+  int phase_direction = +1;
+  std::string phase_liftoff;
+  SourceText phase_place;  // the [phase] table, for errors
+};
+
+// A model as the loader understood it: its spec (surfaces included) and its programs.
+struct CompiledModel {
+  ModelSpec spec;
+  std::vector<std::string> surface_origins;  // per surface: "file:line:column" of its first use
+  std::vector<std::string> surface_functions;  // per surface: g as text
+  std::vector<std::string> notes;              // for `nsprc check`: unused definitions, ...
+  Tape field;
+  std::vector<Tape> surfaces;
+  std::vector<Tape> walls;
+  Tape init;  // parameters -> initial state
+};
+
+// Throws InputError "file:line:column: message" for anything wrong in the parts.
+CompiledModel BuildModel(ModelParts parts);
+
+}  // namespace nsprc::model_file
