@@ -4,6 +4,7 @@ add_executable(nsprc
   progress_bar.cpp
   run_printer.cpp
   commands/analysis_commands.cpp
+  commands/check_command.cpp
   commands/models_command.cpp
   commands/params_command.cpp
   commands/rerun_command.cpp)

@@ -17,6 +17,7 @@ struct Command {
 
 Command AddModelsCommand(CLI::App& app);
 Command AddParamsCommand(CLI::App& app);
+Command AddCheckCommand(CLI::App& app);
 Command AddRerunCommand(CLI::App& app);
 // One subcommand per analysis of the api's list.
 std::vector<Command> AddAnalysisCommands(CLI::App& app);

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return "nsprc: error: " + std::string(e.what()) + "\nRun with --help for more information.\n";
   });
-  std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app)};
+  std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app),
+                                        cli::AddCheckCommand(app)};
   for (auto& command : cli::AddAnalysisCommands(app)) commands.push_back(std::move(command));
   commands.push_back(cli::AddRerunCommand(app));
   try {

@@ -328,9 +328,9 @@ class Builder {
     // A comparison: true (1) on one side of the surface a - b = 0.
     const int g = graph_.Binary(Op::kSub, a, b);
     const bool greater = op == ">" || op == ">=";
-    const Origin origin{hint.empty() ? TextOf(source, s.args[0]) + " = " + TextOf(source, s.args[1])
-                                     : hint,
-                        source.Where(s.begin)};
+    const Origin origin = OriginOf(source, s.begin, hint,
+                                   TextOf(source, s.args[0]) + " = " + TextOf(source, s.args[1]),
+                                   a, b);
     return Branch(g, SurfaceKind::kJump, graph_.Const(greater ? 1 : 0),
                   graph_.Const(greater ? 0 : 1), smooth, origin, source, s.begin);
   }
@@ -429,7 +429,9 @@ class Builder {
       Scope inner{&f.parameters, {}};
       for (const Syntax& arg : s.args) inner.nodes.push_back(Resolve(arg, source, scope, smooth, ""));
       calling_.push_back(s.name);
+      call_sites_.push_back(source.Where(s.begin));
       const int node = Resolve(f.body, parts_.equations, &inner, smooth, hint);
+      call_sites_.pop_back();
       calling_.pop_back();
       return node;
     }
@@ -450,8 +452,8 @@ class Builder {
     std::vector<int> a;
     for (const Syntax& arg : s.args) a.push_back(Resolve(arg, source, scope, inner_smooth, ""));
     auto text = [&](int i) { return TextOf(source, s.args[i]); };
-    auto origin = [&](std::string name) {
-      return Origin{hint.empty() ? std::move(name) : hint, source.Where(s.begin)};
+    auto origin = [&](std::string name, int left = -1, int right = -1) {
+      return OriginOf(source, s.begin, hint, std::move(name), left < 0 ? a[0] : left, right);
     };
     const auto kink = SurfaceKind::kKink;
     const auto jump = SurfaceKind::kJump;
@@ -462,19 +464,19 @@ class Builder {
       case Builtin::kSmooth: return a[0];
       case Builtin::kMin:
         return Branch(graph_.Binary(Op::kSub, a[0], a[1]), kink, a[1], a[0], smooth,
-                      origin(text(0) + " = " + text(1)), source, s.begin);
+                      origin(text(0) + " = " + text(1), a[0], a[1]), source, s.begin);
       case Builtin::kMax:
         return Branch(graph_.Binary(Op::kSub, a[0], a[1]), kink, a[0], a[1], smooth,
-                      origin(text(0) + " = " + text(1)), source, s.begin);
+                      origin(text(0) + " = " + text(1), a[0], a[1]), source, s.begin);
       case Builtin::kAbs:
         if (smooth) return graph_.Unary(Op::kAbsValue, a[0]);
         return Branch(a[0], kink, a[0], graph_.Negate(a[0]), smooth, origin(text(0) + " = 0"),
                       source, s.begin);
       case Builtin::kClip: {
         const int top = Branch(graph_.Binary(Op::kSub, a[0], a[2]), kink, a[2], a[0], smooth,
-                               origin(text(0) + " = " + text(2)), source, s.begin);
+                               origin(text(0) + " = " + text(2), a[0], a[2]), source, s.begin);
         return Branch(graph_.Binary(Op::kSub, a[0], a[1]), kink, top, a[1], smooth,
-                      origin(text(0) + " = " + text(1)), source, s.begin);
+                      origin(text(0) + " = " + text(1), a[0], a[1]), source, s.begin);
       }
       case Builtin::kHeav:
         return Branch(a[0], jump, graph_.Const(1), graph_.Const(0), smooth,
@@ -484,6 +486,21 @@ class Builder {
                       origin(text(0) + " = 0"), source, s.begin);
     }
     return a[0];
+  }
+
+  // A surface's name and place. Inside a function the body's text names the arguments, not what
+  // they are at this call, so the surface is named by its function and placed at the outermost
+  // call.
+  Origin OriginOf(const SourceText& source, size_t at, const std::string& hint,
+                  std::string text_name, int left, int right) const {
+    Origin origin{hint.empty() ? std::move(text_name) : hint, source.Where(at)};
+    if (call_sites_.empty()) return origin;
+    origin.where = call_sites_.front();
+    if (hint.empty()) {
+      origin.name = GraphText(graph_, left, parts_.spec) + " = " +
+                    (right < 0 ? std::string(1, '0') : GraphText(graph_, right, parts_.spec));
+    }
+    return origin;
   }
 
   // `above` where g >= 0, else `below`. On the state, by a switching surface g = 0 and the
@@ -655,6 +672,7 @@ class Builder {
   std::map<std::string, Definition> definitions_;
   std::vector<std::string> resolving_;
   std::vector<std::string> calling_;
+  std::vector<std::string> call_sites_;  // "file:line:column" of each function call being inlined
   std::vector<int> surfaces_;
   std::vector<std::string> origins_;
   int depth_ = 0;
