@@ -144,8 +144,7 @@ class Builder {
       if (s.kind == Statement::Kind::kEquation) {
         const int i = parts_.spec.StateIndex(s.name);
         if (i < 0) {
-          fail(QuoteInput(s.name) + " is not a state" + Suggest(s.name, StateNames()) +
-               " (states are declared in the state list)");
+          fail(QuoteInput(s.name) + " is not a state" + Suggest(s.name, StateNames()));
         }
         if (!equation_of_.emplace(s.name, &s).second) {
           fail("state " + QuoteInput(s.name) + " has a second equation");

@@ -1,0 +1,207 @@
+// The model-file loader: the surfaces it infers from the equations (kinks, jumps, nested and
+// merged ones, none for parameters or smooth(...)), its exact derivatives against finite
+// differences, and its errors, each at file:line:column.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "nsprc/model_file/file_model.h"
+#include "test_util.h"
+
+namespace nsprc {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::InputErrorMessage;
+
+// A model file around an equation block (and extra TOML after it): states x and y, parameters a
+// and b, phase zero where x rises through 0.
+std::string File(const std::string& equations, const std::string& extra = "") {
+  return "format = \"nsprc-model 1\"\n"
+         "name = \"m\"\n"
+         "state = [{ name = \"x\", init = 1 }, { name = \"y\" }]\n"
+         "[parameters]\n"
+         "a = 0.5\n"
+         "b = { value = 2, domain = \"positive\" }\n"
+         "[dynamics]\n"
+         "equations = \"\"\"\n" +
+         equations + "\n\"\"\"\n" + extra + "[phase]\nsurface = \"x\"\n";
+}
+
+model_file::CompiledModel Compile(const std::string& text) { return CompileModelText(text, "m.toml"); }
+
+std::string ErrorOf(const std::string& text) {
+  return InputErrorMessage([&] { Compile(text); });
+}
+
+std::vector<std::string> SurfaceNames(const model_file::CompiledModel& m) {
+  std::vector<std::string> names;
+  for (const auto& s : m.spec.surfaces) names.push_back(s.name + ":" + ToString(s.kind));
+  return names;
+}
+
+TEST(ModelFileSurfaces, KinksAndJumpsAreFoundAndMerged) {
+  const auto m = Compile(File("x' = y + min(x, a) + heav(y - 1)\n"
+                              "y' = -x + max(x, a) + (a > x)"));
+  // min and max of the same pair are one kink; a > x is the same surface as x - a, now a jump.
+  EXPECT_THAT(SurfaceNames(m), ::testing::ElementsAre("x = a:jump", "y - 1 = 0:jump", "x = 0:marker"));
+}
+
+TEST(ModelFileSurfaces, ClipHasTwoKinksAndAbsOne) {
+  const auto m = Compile(File("x' = y\ny' = -clip(x, -1, 1) - abs(y)"));
+  EXPECT_THAT(SurfaceNames(m),
+              ::testing::ElementsAre("x = 1:kink", "x = -1:kink", "y = 0:kink", "x = 0:marker"));
+}
+
+// heav(if x > 0 then y - 1 else y + 1): the inner surface y - 1 (or y + 1) depends on the side of
+// x = 0, so it is split into one smooth surface per branch.
+TEST(ModelFileSurfaces, NestedConditionsAreSplitPerBranch) {
+  const auto m = Compile(File("x' = y\ny' = -x + heav(if x > 0 then y - 1 else y + 1)"));
+  ASSERT_EQ(m.spec.surfaces.size(), 3u);
+  EXPECT_EQ(m.surface_functions[0], "x");
+  EXPECT_EQ(m.surface_functions[1], "y - 1");
+  EXPECT_EQ(m.surface_functions[2], "y + 1");
+  const auto model = ModelFromCompiled(m);
+  // Above x = 0 the field reads y - 1's side, below it y + 1's.
+  DiscreteState d = model->DiscreteAt(Vector::Zero(2));
+  const double x[2] = {0.5, 0.0};
+  double f[2];
+  d.side = {+1, -1, +1, +1};
+  model->FreeField(d, x, f);
+  EXPECT_EQ(f[1], -0.5 + 0.0);
+  d.side = {-1, -1, +1, +1};
+  model->FreeField(d, x, f);
+  EXPECT_EQ(f[1], -0.5 + 1.0);
+}
+
+TEST(ModelFileSurfaces, ConditionsOnParametersAndSmoothAreNotSurfaces) {
+  const auto m = Compile(File("x' = y + (if a > 0 then 1 else 0)\ny' = -x + smooth(max(x, 0))"));
+  EXPECT_THAT(SurfaceNames(m), ::testing::ElementsAre("x = 0:marker"));
+}
+
+TEST(ModelFileSurfaces, ANamedDefinitionNamesItsSurface) {
+  const auto m = Compile(File("on = y >= a\nx' = y\ny' = -x + if on then 1 else 0",
+                              "[surfaces]\non = \"the switch\"\n"));
+  EXPECT_EQ(m.spec.surfaces[0].name, "on");
+  EXPECT_EQ(m.spec.surfaces[0].description, "the switch");
+  EXPECT_EQ(m.surface_origins[0], "m.toml:9:6");
+}
+
+// The phase surface of a file that is already a switching surface is that surface.
+TEST(ModelFileSurfaces, APhaseSurfaceTheFieldSwitchesOnIsThatSurface) {
+  const auto m = Compile(File("x' = y - sign(x)\ny' = -x"));
+  ASSERT_EQ(m.spec.surfaces.size(), 1u);
+  EXPECT_EQ(m.spec.surfaces[0].kind, SurfaceKind::kJump);
+  EXPECT_EQ(m.spec.phase_reference.surface, 0);
+  EXPECT_EQ(m.spec.phase_reference.direction, +1);
+}
+
+// Surfaces found only in definitions that nothing uses are dropped, with a note.
+TEST(ModelFileSurfaces, UnusedDefinitionsAddNoSurface) {
+  const auto m = Compile(File("unused = max(y, 3)\nx' = y\ny' = -x"));
+  EXPECT_THAT(SurfaceNames(m), ::testing::ElementsAre("x = 0:marker"));
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_THAT(m.notes[0], HasSubstr("'unused' is defined but not used"));
+}
+
+// Every function's derivative (state and parameter Jacobians) against central differences.
+TEST(ModelFileDerivatives, AgreeWithFiniteDifferences) {
+  const auto model = ModelFromText(
+      File("f(u, v) = u*v^2 + atan2(u, v)\n"
+           "x' = exp(-x^2) + log(2 + y) + sqrt(3 + x) + sin(x)*cos(y) + tan(0.3*x) + f(x, b)\n"
+           "y' = atan(x) + sinh(0.2*y) + cosh(0.1*x) + tanh(y) + asin(0.1*x) + acos(0.1*y) + "
+           "b^x + log10(5 + a*x) + x^a + pow(2 + y, 1.5)"),
+      "m.toml");
+  const double x[2] = {0.7, -0.4};
+  const DiscreteState d = model->DiscreteAt(Vector::Map(x, 2));
+  Matrix j(2, 2), jp(2, 2);
+  model->FreeJacobian(d, x, j.data());
+  model->FreeParameterJacobian(d, x, jp.data());
+  for (int k = 0; k < 2; ++k) {
+    double xp[2] = {x[0], x[1]}, xm[2] = {x[0], x[1]};
+    const double h = testing::CentralStep(x[k]);
+    xp[k] += h;
+    xm[k] -= h;
+    double fp[2], fm[2];
+    model->FreeField(d, xp, fp);
+    model->FreeField(d, xm, fm);
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(j(i, k), (fp[i] - fm[i]) / (2 * h), 1e-8) << i << k;
+  }
+  auto copy = model->Clone();
+  for (int k = 0; k < 2; ++k) {
+    const std::string name = model->spec().parameters[k].name;
+    const double p = model->parameter(name);
+    const double h = testing::CentralStep(p);
+    double fp[2], fm[2];
+    copy->SetParameter(name, p + h);
+    copy->FreeField(d, x, fp);
+    copy->SetParameter(name, p - h);
+    copy->FreeField(d, x, fm);
+    copy->SetParameter(name, p);
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(jp(i, k), (fp[i] - fm[i]) / (2 * h), 1e-8) << i << k;
+  }
+}
+
+// Initial values may be expressions of parameters, and follow them.
+TEST(ModelFileStates, InitialValuesFollowTheParameters) {
+  auto model = ModelFromText(
+      "format = \"nsprc-model 1\"\nname = \"m\"\n"
+      "state = [{ name = \"x\", init = \"2*a\" }]\n[parameters]\na = 1\n"
+      "[dynamics]\nequations = \"x' = -x\"\n[phase]\nsurface = \"x - 1\"\n",
+      "m.toml");
+  EXPECT_EQ(model->InitialState()[0], 2.0);
+  model->SetParameter("a", 3.0);
+  EXPECT_EQ(model->InitialState()[0], 6.0);
+}
+
+TEST(ModelFileErrors, NameTheirPlace) {
+  EXPECT_EQ(ErrorOf(File("x' = y)\ny' = -x")), "m.toml:9:7: expected the end of the statement, found ')'");
+  EXPECT_EQ(ErrorOf(File("x' = yy\ny' = -x")),
+            "m.toml:9:6: unknown name 'yy' (did you mean 'y'?)");
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x + mx(x, 1)")),
+            "m.toml:10:11: unknown function 'mx' (did you mean 'max' or 'x'?)");
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x + max(x)")), "m.toml:10:11: 'max' takes 2 arguments, got 1");
+  EXPECT_EQ(ErrorOf(File("p = q\nq = p + x\nx' = p\ny' = -x")),
+            "m.toml:10:5: definitions refer to each other in a cycle: p -> q -> p");
+  EXPECT_EQ(ErrorOf(File("x' = y")), "m.toml:10:1: state 'y' has no equation (write y' = ...)");
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x\nz' = 1")),
+            "m.toml:11:1: 'z' is not a state (did you mean 'x' or 'y'?)");
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x\nx' = 1")), "m.toml:11:1: state 'x' has a second equation");
+  EXPECT_THAT(ErrorOf(File("x' = y\ny' = -x + t")),
+              HasSubstr("m.toml:10:11: time 't' cannot appear in a model: models are autonomous"));
+  EXPECT_THAT(ErrorOf(File("x' = y\ny' = -x + (x == 1)")), HasSubstr("m.toml:10:14: '==' and '!='"));
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x + if x then 1 else 0")),
+            "m.toml:10:14: the condition of 'if' must be a comparison (such as x > 0) or combine "
+            "comparisons with and, or, not");
+  EXPECT_EQ(ErrorOf(File("f(u) = f(u)\nx' = f(y)\ny' = -x")), "m.toml:9:8: function 'f' calls itself");
+  EXPECT_EQ(ErrorOf(File("a = 1\nx' = y\ny' = -x")),
+            "m.toml:9:1: 'a' is already defined (a state, parameter, definition or function)");
+}
+
+TEST(ModelFileErrors, TomlAndMetadata) {
+  EXPECT_THAT(ErrorOf("format = \"nsprc-model 1\"\nname = \n"), HasSubstr("m.toml:2:"));
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x", "colour = 1\n")),
+            "m.toml:12:1: unknown key 'colour' (known here: equations)");
+  EXPECT_EQ(ErrorOf("format = \"nsprc-model 2\"\n"),
+            "m.toml:1:10: format must be \"nsprc-model 1\", got 'nsprc-model 2'");
+  const std::string wall_file =
+      File("x' = y\ny' = -x", "[[walls]]\nname = \"w\"\nc = \"1 - x*y\"\n");
+  EXPECT_EQ(ErrorOf(wall_file), "m.toml:14:6: wall 'w': c is not affine in the states: 'x*y'");
+  EXPECT_THAT(ErrorOf(File("x' = y\ny' = -x", "[phase2]\n")),
+              HasSubstr("m.toml:12:2: unknown key 'phase2' (known here: format, name,"));
+}
+
+TEST(ModelFileErrors, PhaseAndFiles) {
+  const std::string no_state = "format = \"nsprc-model 1\"\nname = \"m\"\n"
+                               "state = [{ name = \"x\" }]\n[parameters]\na = 1\n"
+                               "[dynamics]\nequations = \"x' = -x\"\n[phase]\nsurface = \"a\"\n";
+  EXPECT_EQ(ErrorOf(no_state), "m.toml:9:12: the phase surface does not depend on the state");
+  EXPECT_EQ(InputErrorMessage([] { LoadModelFile("no/such/model.toml"); }),
+            "model file 'no/such/model.toml' does not exist");
+}
+
+}  // namespace
+}  // namespace nsprc
