@@ -48,30 +48,6 @@ void BM_SnsHipOnePeriod(benchmark::State& state) {
 }
 BENCHMARK(BM_SnsHipOnePeriod)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
-void BM_SnsHipJacobian(benchmark::State& state) {
-  const auto model = MakeBuiltinModel("sns-hip");
-  const Vector x = SnsHipOnCycle(*model).x0;
-  const DiscreteState d = model->DiscreteAt(x);
-  Matrix jac(model->num_states(), model->num_states());
-  for (auto _ : state) {
-    model->FreeJacobian(d, x.data(), jac.data());
-    benchmark::DoNotOptimize(jac.data());
-  }
-}
-BENCHMARK(BM_SnsHipJacobian);
-
-void BM_SnsHipField(benchmark::State& state) {
-  const auto model = MakeBuiltinModel("sns-hip");
-  const Vector x = SnsHipOnCycle(*model).x0;
-  const DiscreteState d = model->DiscreteAt(x);
-  Vector f(model->num_states());
-  for (auto _ : state) {
-    model->FreeField(d, x.data(), f.data());
-    benchmark::DoNotOptimize(f.data());
-  }
-}
-BENCHMARK(BM_SnsHipField);
-
 }  // namespace
 }  // namespace nsprc
 

@@ -6,7 +6,9 @@
 #include <thread>
 #include <vector>
 
+#include "nsprc/api/model_catalogue.h"
 #include "nsprc/api/report_text.h"
+#include "nsprc/model/errors.h"
 #include "nsprc/api/internal/run_steps.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/adjoint_iprc.h"
@@ -75,11 +77,27 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     run.seconds = clock.Seconds();
     return run;
   }
-  report.adjoint_seconds = MedianSeconds([&] {
-    // The cycle found above, found again: the same deterministic work each time.
-    const LimitCycle found = FindLimitCycle(model, model.InitialState());
-    ComputeIprc(model, found, iprc_options);
-  });
+  const auto end_to_end = [&](const HybridModel& m) {
+    return MedianSeconds([&] {
+      // The cycle found above, found again: the same deterministic work each time.
+      const LimitCycle found = FindLimitCycle(m, m.InitialState());
+      ComputeIprc(m, found, iprc_options);
+    });
+  };
+  report.adjoint_seconds = end_to_end(model);
+  if (!options.file.empty()) {
+    const auto file = MakeModel(options.file);
+    if (file->num_states() != model.num_states() || file->num_parameters() != model.num_parameters()) {
+      throw InputError(OptionName("file") + ": " + QuoteInput(options.file) +
+                       " is not the same model as " + QuoteInput(model.name()));
+    }
+    const LimitCycle cycle = FindLimitCycle(*file, file->InitialState());
+    if (!cycle.ok()) throw InputError(OptionName("file") + ": no usable cycle: " + cycle.message);
+    report.file = options.file;
+    report.file_one_period_events_seconds =
+        MedianSeconds([&] { OnePeriod(*file, cycle, Recording::kEvents); });
+    report.file_adjoint_seconds = end_to_end(*file);
+  }
 
   const BruteForceIprc bruteforce =
       ComputeBruteForceIprc(model, run.cycle, report.bruteforce_options, context.progress);
@@ -124,6 +142,13 @@ std::string BenchRun::ResultsReport() const {
           << ", settle " << bf.settle_periods << ", " << r.bruteforce_threads
           << " threads): " << SecondsText(r.bruteforce_seconds) << "\n";
       out << "  brute force / analytical: " << Significant(r.ratio, 3) << "x\n";
+    }
+    if (!r.file.empty()) {
+      out << "  from the model file " << r.file << ": one period "
+          << Milliseconds(r.file_one_period_events_seconds) << " ("
+          << Significant(r.file_one_period_events_seconds / r.one_period_events_seconds, 3)
+          << "x the model's), iPRC end to end " << Milliseconds(r.file_adjoint_seconds) << " ("
+          << Significant(r.file_adjoint_seconds / r.adjoint_seconds, 3) << "x)\n";
     }
   }
   return out.str();

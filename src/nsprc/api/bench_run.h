@@ -9,10 +9,16 @@ namespace nsprc {
 // machine's load: one period, the analytical iPRC end to end, the brute force.
 struct BenchRunOptions {
   int phases = 250;  // of both iPRCs
+  std::string file;  // the same model as a model file, timed side by side (empty: none)
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
     visit({"phases", "Phases of both iPRCs, 1 to 100000 (fewer: a quicker run)", PhaseCount()}, self.phases);
+    visit({.name = "file",
+           .doc = "The same model as a model file: one period and the iPRC end to end are timed "
+                  "for it too, side by side, with their ratios to the model's",
+           .type_name = "FILE"},
+          self.file);
   }
 };
 

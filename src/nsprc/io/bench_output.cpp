@@ -24,6 +24,14 @@ std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const Hyb
                          {"simulations", report.bruteforce_simulations},
                          {"seconds", report.bruteforce_seconds}};
   bench["ratio"] = report.ratio;
+  if (!report.file.empty()) {
+    bench["model_file"] = {
+        {"file", report.file},
+        {"one_period_events_only_seconds", report.file_one_period_events_seconds},
+        {"adjoint_seconds", report.file_adjoint_seconds},
+        {"one_period_ratio", report.file_one_period_events_seconds / report.one_period_events_seconds},
+        {"adjoint_ratio", report.file_adjoint_seconds / report.adjoint_seconds}};
+  }
   OutputFolder folder(dir);
   folder.Write("bench.json", bench.dump(2) + "\n");
   return folder.files().back();

@@ -24,6 +24,10 @@ struct BenchReport {
   int bruteforce_threads = 0;
   int bruteforce_simulations = 0;
   double ratio = 0.0;  // brute force / adjoint
+  // The same model from a model file, timed the same way in the same run (empty: not asked).
+  std::string file;
+  double file_one_period_events_seconds = 0.0;
+  double file_adjoint_seconds = 0.0;
 };
 
 // Writes DIR/bench.json (provenance, model, accuracy, the timings) and returns its path.
