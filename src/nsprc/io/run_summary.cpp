@@ -54,6 +54,10 @@ RunInputs RunInputsFromText(const std::string& text, const std::string& where) {
   CheckNameLength(inputs.result, where);
   inputs.model = field("model", &Json::is_string, "the model").get<std::string>();
   CheckNameLength(inputs.model, where);
+  if (document.contains("model_file")) {  // a model read from a file is read again from it
+    inputs.model = field("model_file", &Json::is_string, "the model file").get<std::string>();
+    if (inputs.model.size() > 4096) throw InputError(where + ": the model file's path is too long");
+  }
   for (const auto& [name, entry] :
        field("parameters", &Json::is_object, "the parameter values").items()) {
     CheckNameLength(name, where);

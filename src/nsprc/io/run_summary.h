@@ -12,7 +12,7 @@ namespace nsprc {
 // What a summary.json says a run was given: enough to repeat it (nsprc rerun).
 struct RunInputs {
   std::string result;  // the analysis: "iprc", "compare", ...
-  std::string model;
+  std::string model;  // a built-in model's name, or the path of the model file
   std::vector<std::pair<std::string, double>> parameters;   // every parameter's value
   std::vector<std::pair<std::string, std::string>> choices;  // every choice's value
   OptionList options;

@@ -70,6 +70,7 @@ struct PhaseReference {
 
 struct ModelSpec {
   std::string name;
+  std::string source_file;  // the model file it was read from, as an absolute path (or empty)
   std::string title;
   std::string time_unit;
   std::vector<StateInfo> states;

@@ -108,7 +108,11 @@ model_file::CompiledModel CompileModelFile(const std::string& path) {
 }
 
 std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
-  return ModelFromCompiled(CompileModelFile(path));
+  model_file::CompiledModel compiled = CompileModelFile(path);
+  std::error_code error;
+  const auto absolute = std::filesystem::absolute(path, error);
+  compiled.spec.source_file = error ? path : absolute.lexically_normal().string();
+  return ModelFromCompiled(std::move(compiled));
 }
 
 std::string DescribeCompiledModel(const model_file::CompiledModel& model) {

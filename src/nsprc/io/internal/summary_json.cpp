@@ -15,6 +15,7 @@ nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance&
                        {"created_utc", provenance.created_utc}};
   out["result"] = command;
   out["model"] = spec.name;
+  if (!spec.source_file.empty()) out["model_file"] = spec.source_file;
   out["title"] = spec.title;
   out["time_unit"] = spec.time_unit;
   nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
