@@ -91,3 +91,10 @@ add_library(nsprc_api
 target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models)
 set_target_properties(nsprc_api PROPERTIES EXPORT_NAME api)
 add_library(nsprc::api ALIAS nsprc_api)
+
+# The XPPAUT importer: .ode text to model file text (nsprc import-ode).
+add_library(nsprc_ode_import STATIC
+  model_file/ode_import.cpp
+  model_file/internal/ode_expression.cpp
+  model_file/internal/ode_lexer.cpp)
+target_link_libraries(nsprc_ode_import PUBLIC nsprc_model)

@@ -1,0 +1,843 @@
+#include "nsprc/model_file/ode_import.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <system_error>
+#include <tuple>
+#include <utility>
+
+#include "nsprc/model/errors.h"
+#include "nsprc/model_file/internal/ode_expression.h"
+#include "nsprc/model_file/internal/ode_lexer.h"
+
+namespace nsprc {
+namespace {
+
+using ode::Describe;
+using ode::Expression;
+using ode::Lexer;
+using ode::LogicalLine;
+using ode::Pos;
+using ode::Quote;
+using ode::Reference;
+using ode::Symbol;
+using ode::SymbolKind;
+using ode::Token;
+using ode::TokenKind;
+using ode::ToLower;
+
+constexpr double kXppTotal = 20;  // XPPAUT's default integration length
+constexpr size_t kMaxCycleNames = 8;
+
+// Where a right-hand side starts: a logical line and an offset in its text.
+struct Source {
+  size_t line = 0;
+  size_t offset = 0;
+};
+
+enum class DefinitionKind { kFixed, kAux, kNumber, kDerived, kFunction };
+
+struct Definition {
+  DefinitionKind kind = DefinitionKind::kFixed;
+  std::string name;
+  Pos pos;
+  std::vector<std::string> arguments;  // a function's
+  Source source;                       // the right-hand side (none for a number)
+  std::string text;                    // the right-hand side in nsprc (a number's value)
+  std::vector<Reference> references;
+};
+
+struct Equation {
+  std::string name;
+  Pos pos;
+  Source source;
+  std::string text;
+};
+
+struct Parameter {
+  std::string name;
+  double value = 0;
+};
+
+struct InitialValue {
+  std::string name;  // as written
+  Pos pos;
+  std::string text;  // a number, or the translated expression
+  double value = 0;  // of a number
+  bool expression = false;
+  bool primary = true;
+  Source source;  // of an expression
+};
+
+enum class Command { kParameters, kNumber, kInit, kAux, kDone, kIgnored, kRefused };
+
+struct CommandWord {
+  std::string_view word;  // any non-empty prefix of it is the command (XPPAUT abbreviates)
+  Command command;
+  std::string_view problem = {};  // why it is refused or ignored
+};
+
+constexpr std::string_view kNoBoundary = "boundary conditions ('bdry') are not supported";
+constexpr std::array kCommands = {
+    CommandWord{"parameters", Command::kParameters},
+    CommandWord{"params", Command::kParameters},
+    CommandWord{"number", Command::kNumber},
+    CommandWord{"numbers", Command::kNumber},
+    CommandWord{"initial", Command::kInit},
+    CommandWord{"auxiliary", Command::kAux},
+    CommandWord{"done", Command::kDone},
+    CommandWord{"markov", Command::kRefused, "Markov variables ('markov') are not supported"},
+    CommandWord{"wiener", Command::kRefused,
+                "noise ('wiener') is not supported: nsprc models are deterministic"},
+    CommandWord{"table", Command::kRefused, "tables ('table') are not supported"},
+    CommandWord{"bndry", Command::kRefused, kNoBoundary},
+    CommandWord{"bdry", Command::kRefused, kNoBoundary},
+    CommandWord{"boundary", Command::kRefused, kNoBoundary},
+    CommandWord{"global", Command::kRefused,
+                "global flags ('global': resets of the state at events) are not supported"},
+    CommandWord{"volterra", Command::kRefused, "Volterra equations ('volt') are not supported"},
+    CommandWord{"special", Command::kRefused,
+                "'special' (network and convolution functions) is not supported"},
+    CommandWord{"set", Command::kRefused, "named sets of values ('set') are not supported"},
+    CommandWord{"export", Command::kRefused, "exported C functions ('export') are not supported"},
+    CommandWord{"options", Command::kIgnored, "an options file of XPPAUT's numerics and plots"},
+    CommandWord{"only", Command::kIgnored, "the outputs of XPPAUT's silent mode"},
+};
+
+const CommandWord* FindCommand(const std::string& lower) {
+  for (const auto& c : kCommands) {
+    if (lower.size() <= c.word.size() && c.word.substr(0, lower.size()) == lower) return &c;
+  }
+  return nullptr;
+}
+
+const char* KindName(SymbolKind kind) {
+  switch (kind) {
+    case SymbolKind::kState:
+      return "a state";
+    case SymbolKind::kParameter:
+      return "a parameter";
+    case SymbolKind::kDefinition:
+      return "a definition";
+    case SymbolKind::kFunction:
+      return "a function";
+  }
+  return "";
+}
+
+bool IsValidModelName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(),
+                                      [](char c) { return ode::IsNameChar(c) || c == '-'; });
+}
+
+// A number written in full, or nothing (a sign may lead; no blanks).
+bool ParseNumber(std::string_view text, double* value) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+  return ec == std::errc() && ptr == end && std::isfinite(*value);
+}
+
+std::string Line(Pos pos) { return "line " + std::to_string(pos.line); }
+
+// ---- TOML text ----
+
+// Length of the valid UTF-8 sequence at s[i], or 0 (TOML text must be UTF-8).
+size_t Utf8Length(std::string_view s, size_t i) {
+  const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = byte(i);
+  if (lead < 0x80) return 1;
+  size_t length = 0;
+  unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    length = 2;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    length = 3;
+    if (lead == 0xE0) low = 0xA0;
+    if (lead == 0xED) high = 0x9F;  // no surrogates
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    length = 4;
+    if (lead == 0xF0) low = 0x90;
+    if (lead == 0xF4) high = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + length > s.size()) return 0;
+  if (byte(i + 1) < low || byte(i + 1) > high) return 0;
+  for (size_t k = 2; k < length; ++k) {
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  }
+  return length;
+}
+
+// `text` with each byte that is not valid UTF-8 replaced by '?'.
+std::string ValidUtf8(std::string_view text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const size_t n = Utf8Length(text, i);
+    if (n == 0) {
+      out += '?';
+      ++i;
+    } else {
+      out += text.substr(i, n);
+      i += n;
+    }
+  }
+  return out;
+}
+
+bool IsControl(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }
+
+std::string TomlString(std::string_view text) {
+  std::string out = "\"";
+  for (char c : ValidUtf8(text)) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (IsControl(c)) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04X", static_cast<unsigned>(c));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+  return out;
+}
+
+// A comment line (TOML comments take no control characters but tab).
+std::string TomlComment(std::string_view text) {
+  std::string out = "# ";
+  for (char c : ValidUtf8(text)) out += IsControl(c) && c != '\t' ? '?' : c;
+  out += '\n';
+  return out;
+}
+
+// Shortest round-trip form; long integers in exponent form, as TOML integers stop at 2^63.
+std::string TomlNumber(double value) {
+  char buffer[64];
+  auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  std::string text(buffer, end);
+  if (text.find_first_of(".e") == std::string::npos && text.size() > 15) {
+    end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::scientific).ptr;
+    text.assign(buffer, end);
+  }
+  return text;
+}
+
+// Equations are made of names, numbers and operators: nothing to escape, but escape anyway.
+std::string TomlMultilineBody(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+class Importer {
+ public:
+  Importer(std::string_view text, const std::string& file_name, const std::string& model_name)
+      : reporter_(file_name),
+        file_name_(file_name),
+        model_name_(model_name),
+        lines_(ode::SplitLogicalLines(text)) {}
+
+  OdeImport Run() {
+    if (!IsValidModelName(model_name_)) {
+      throw InputError("invalid model name " + Quote(model_name_) +
+                       ": use letters, digits, '-' and '_'");
+    }
+    ReadStatements();
+    if (equations_.empty()) Fail({1, 1}, "no differential equations (x'=... or dx/dt=...)");
+    CheckInitialValues();
+    TranslateExpressions();
+    CheckCycles();
+    AddClosingNotes();
+    return {Toml(), notes_};
+  }
+
+ private:
+  [[noreturn]] void Fail(Pos pos, const std::string& problem) const {
+    reporter_.Fail(pos, problem);
+  }
+  void Note(Pos pos, const std::string& text) {
+    notes_.push_back(reporter_.Where(pos) + ": " + text);
+  }
+
+  // ---- statements (first pass: what is declared where) ----
+
+  void ReadStatements() {
+    for (size_t i = 0; i < lines_.size(); ++i) {
+      if (!ReadLine(i)) return;  // done
+    }
+  }
+
+  // Returns false at "done".
+  bool ReadLine(size_t index) {
+    const LogicalLine& line = lines_[index];
+    size_t i = 0;
+    while (i < line.text.size() && ode::IsBlank(line.text[i])) ++i;
+    if (i == line.text.size()) return true;
+    const char c = line.text[i];
+    if (c == '#') {
+      if (ToLower(std::string_view(line.text).substr(i + 1, 7)) == "include") {
+        Fail(line.pos[i], "include files ('#include') are not supported: paste the file in place");
+      }
+      return true;
+    }
+    if (c == '"') return true;  // a comment XPPAUT shows in a window
+    if (c == '@') {
+      ReadOptions(line, i + 1);
+      return true;
+    }
+    if (c == '%') Fail(line.pos[i], "array blocks ('%[1..n]') are not supported");
+    Lexer lexer(line, reporter_, i);
+    if (c == '!') {
+      lexer.Next();
+      ReadNamedExpression(lexer, index, DefinitionKind::kDerived, "'!'");
+      return true;
+    }
+    const Token first = lexer.Next();
+    if (first.kind == TokenKind::kNumber && first.text == "0" && lexer.Peek().Is("=")) {
+      Fail(first.pos, "algebraic equations ('0=...') are not supported");
+    }
+    if (first.kind != TokenKind::kName)
+      Fail(first.pos, "expected a statement, found " + Describe(first));
+    const char next = lexer.NextChar();
+    if (next == '=' || next == '\'' || next == '(' || next == '[' || next == '/') {
+      ReadEquation(lexer, first, index);
+      return true;
+    }
+    return ReadCommand(lexer, first, index);
+  }
+
+  // x'=..., dx/dt=..., x(0)=..., f(a,b)=..., name=...
+  void ReadEquation(Lexer& lexer, const Token& name, size_t index) {
+    const Token& next = lexer.Peek();
+    if (next.Is("'")) {
+      lexer.Next();
+      ExpectEquals(lexer, Quote(name.text + "'"));
+      AddEquation(name, {index, lexer.offset()});
+    } else if (next.Is("/")) {
+      ReadDerivative(lexer, name, index);
+    } else if (next.Is("(")) {
+      ReadParenthesized(lexer, name, index);
+    } else {
+      ExpectEquals(lexer, Quote(name.text));
+      Declare(name, SymbolKind::kDefinition);
+      definitions_.push_back(
+          {DefinitionKind::kFixed, name.text, name.pos, {}, {index, lexer.offset()}});
+    }
+  }
+
+  void ReadDerivative(Lexer& lexer, const Token& name, size_t index) {
+    lexer.Next();  // '/'
+    const Token dt = lexer.Next();
+    if (name.text.size() < 2 || ToLower(name.text.substr(0, 1)) != "d" || !dt.IsName("dt")) {
+      Fail(name.pos, "expected dX/dt=... or a definition NAME=...");
+    }
+    ExpectEquals(lexer, Quote(name.text + "/" + dt.text));
+    Token state = name;
+    state.text = name.text.substr(1);
+    state.pos = lexer.PosAt(name.offset + 1);
+    AddEquation(state, {index, lexer.offset()});
+  }
+
+  // x(0)=... (an initial value) or f(a,b)=... (a function); x(t)=... and x(t+1)=... are refused.
+  void ReadParenthesized(Lexer& lexer, const Token& name, size_t index) {
+    lexer.Next();  // '('
+    const Token& inside = lexer.Peek();
+    if (inside.kind == TokenKind::kNumber && inside.text == "0") {
+      lexer.Next();
+      lexer.Expect(")", "expected ')' after " + Quote(name.text + "(0"));
+      ExpectEquals(lexer, Quote(name.text + "(0)"));
+      InitialValue init{name.text, name.pos};
+      if (!ReadsOnlyNumber(lexer, &init)) {
+        init.expression = true;
+        init.source = {index, lexer.offset()};
+      }
+      inits_.push_back(std::move(init));
+      return;
+    }
+    if (inside.IsName("t")) {
+      const Token t = lexer.Next();
+      if (lexer.Peek().Is("+"))
+        Fail(t.pos, "difference equations ('x(t+1)=...') are not supported");
+      Fail(t.pos,
+           "'x(t)=...' (a Volterra equation or a function of time) is not supported: nsprc "
+           "models are autonomous");
+    }
+    std::vector<std::string> arguments = ReadArguments(lexer, name);
+    ExpectEquals(lexer, Quote(name.text + "(...)"));
+    Declare(name, SymbolKind::kFunction, static_cast<int>(arguments.size()));
+    definitions_.push_back({DefinitionKind::kFunction,
+                            name.text,
+                            name.pos,
+                            std::move(arguments),
+                            {index, lexer.offset()}});
+  }
+
+  std::vector<std::string> ReadArguments(Lexer& lexer, const Token& function) {
+    std::vector<std::string> arguments;
+    for (;;) {
+      const Token argument = lexer.Next();
+      if (argument.kind != TokenKind::kName) {
+        Fail(argument.pos, "expected the name of an argument, found " + Describe(argument));
+      }
+      CheckName(argument);
+      for (const auto& other : arguments) {
+        if (ToLower(other) == ToLower(argument.text)) {
+          Fail(argument.pos, "argument " + Quote(argument.text) + " appears twice");
+        }
+      }
+      arguments.push_back(argument.text);
+      const Token separator = lexer.Next();
+      if (separator.Is(")")) return arguments;
+      if (!separator.Is(",")) {
+        Fail(separator.pos, "expected ',' or ')' in the arguments of " + Quote(function.text) +
+                                ", found " + Describe(separator));
+      }
+    }
+  }
+
+  bool ReadCommand(Lexer& lexer, const Token& word, size_t index) {
+    const CommandWord* command = FindCommand(ToLower(word.text));
+    if (command == nullptr) Fail(word.pos, "unknown statement " + Quote(word.text));
+    switch (command->command) {
+      case Command::kParameters:
+      case Command::kNumber:
+      case Command::kInit:
+        ReadList(lexer, command->command, word);
+        return true;
+      case Command::kAux:
+        ReadNamedExpression(lexer, index, DefinitionKind::kAux, Quote(word.text));
+        return true;
+      case Command::kDone:
+        return false;
+      case Command::kIgnored:
+        Note(word.pos, Quote(word.text) + " ignored (" + std::string(command->problem) + ")");
+        return true;
+      case Command::kRefused:
+        break;
+    }
+    Fail(word.pos, std::string(command->problem));
+  }
+
+  // par a=1, b=2 / number c=3 / init x=1 y=2: commas or blanks between items.
+  void ReadList(Lexer& lexer, Command command, const Token& word) {
+    for (;;) {
+      while (lexer.Peek().Is(",")) lexer.Next();
+      if (lexer.Peek().kind == TokenKind::kEnd) return;
+      const Token name = lexer.Next();
+      if (name.kind != TokenKind::kName) {
+        Fail(name.pos,
+             "expected a name in the " + Quote(word.text) + " list, found " + Describe(name));
+      }
+      double value = 0;
+      std::string text = "0";
+      if (lexer.Peek().Is("=")) {
+        lexer.Next();
+        text = ReadValue(lexer, &value);
+      } else if (command == Command::kParameters) {
+        Note(name.pos, "parameter " + Quote(name.text) + " has no value: 0 (XPPAUT's default)");
+      } else {
+        Fail(lexer.Peek().pos, "expected '=' and a value after " + Quote(name.text) + ", found " +
+                                   Describe(lexer.Peek()));
+      }
+      AddListItem(command, name, text, value);
+    }
+  }
+
+  void AddListItem(Command command, const Token& name, const std::string& text, double value) {
+    if (command == Command::kParameters) {
+      Declare(name, SymbolKind::kParameter);
+      parameters_.push_back({name.text, value});
+    } else if (command == Command::kNumber) {
+      Declare(name, SymbolKind::kDefinition);
+      definitions_.push_back({DefinitionKind::kNumber, name.text, name.pos, {}, {}, text});
+    } else {
+      inits_.push_back({name.text, name.pos, text, value});
+    }
+  }
+
+  // Reads a number, perhaps signed: its text as nsprc writes it and its value. False if there is
+  // none or it is out of range; `number` is then the token found instead.
+  static bool ReadSignedNumber(Lexer& lexer, std::string* text, double* value, Token* number) {
+    std::string sign;
+    if (lexer.Peek().Is("-") || lexer.Peek().Is("+")) sign = lexer.Next().text == "-" ? "-" : "";
+    *number = lexer.Next();
+    if (number->kind != TokenKind::kNumber || !ParseNumber(number->text, value)) return false;
+    if (sign == "-") *value = -*value;
+    *text = sign + ode::NormalizeNumber(number->text);
+    return true;
+  }
+
+  // A list's value: XPPAUT's lists take numbers only.
+  std::string ReadValue(Lexer& lexer, double* value) const {
+    std::string text;
+    Token number;
+    if (!ReadSignedNumber(lexer, &text, value, &number)) {
+      if (number.kind != TokenKind::kNumber)
+        Fail(number.pos, "expected a number, found " + Describe(number));
+      Fail(number.pos, "number " + Quote(number.text) + " is out of range");
+    }
+    return text;
+  }
+
+  // Whether the rest of the line is a number, perhaps signed, which `init` then holds.
+  static bool ReadsOnlyNumber(const Lexer& lexer, InitialValue* init) {
+    Lexer probe = lexer;
+    Token number;
+    return ReadSignedNumber(probe, &init->text, &init->value, &number) &&
+           probe.Peek().kind == TokenKind::kEnd;
+  }
+
+  // aux name=... and !name=...
+  void ReadNamedExpression(Lexer& lexer, size_t index, DefinitionKind kind,
+                           const std::string& after) {
+    const Token name = lexer.Next();
+    if (name.kind != TokenKind::kName)
+      Fail(name.pos, "expected a name after " + after + ", found " + Describe(name));
+    ExpectEquals(lexer, Quote(name.text));
+    Declare(name, SymbolKind::kDefinition);
+    definitions_.push_back({kind, name.text, name.pos, {}, {index, lexer.offset()}});
+  }
+
+  // @ total=500, dt=.1: total is t_end, the other options are XPPAUT's numerics and plots.
+  void ReadOptions(const LogicalLine& line, size_t i) {
+    const std::string& s = line.text;
+    for (;;) {
+      while (i < s.size() && (ode::IsBlank(s[i]) || s[i] == ',')) ++i;
+      if (i >= s.size() || s[i] == '#') return;
+      const size_t name_start = i;
+      while (i < s.size() && ode::IsNameChar(s[i])) ++i;
+      if (i == name_start) Fail(line.pos[i], "expected an option NAME=VALUE after '@'");
+      const std::string name = s.substr(name_start, i - name_start);
+      while (i < s.size() && ode::IsBlank(s[i])) ++i;
+      if (i >= s.size() || s[i] != '=')
+        Fail(line.pos[i], "expected '=' after option " + Quote(name));
+      ++i;
+      while (i < s.size() && ode::IsBlank(s[i])) ++i;
+      const size_t value_start = i;
+      while (i < s.size() && !ode::IsBlank(s[i]) && s[i] != ',') ++i;
+      if (i == value_start) Fail(line.pos[i], "missing value of option " + Quote(name));
+      const std::string value = s.substr(value_start, i - value_start);
+      if (ToLower(name) == "total") {
+        SetTotal(value, line.pos[value_start]);
+      } else {
+        std::string option = name;
+        option += '=';
+        option += value;
+        ignored_options_.push_back(std::move(option));
+      }
+    }
+  }
+
+  void SetTotal(const std::string& value, Pos pos) {
+    double total = 0;
+    if (!ParseNumber(value, &total) || total <= 0) {
+      Fail(pos, "total must be a positive number, found " + Quote(value));
+    }
+    t_end_ = total;
+    has_total_ = true;
+  }
+
+  void ExpectEquals(Lexer& lexer, const std::string& after) {
+    if (!lexer.Peek().Is("=")) {
+      Fail(lexer.Peek().pos, "expected '=' after " + after + ", found " + Describe(lexer.Peek()));
+    }
+    lexer.Next();
+  }
+
+  void AddEquation(const Token& state, Source source) {
+    Declare(state, SymbolKind::kState);
+    equations_.push_back({state.text, state.pos, source});
+  }
+
+  // A name must suit nsprc and mean nothing else in either language.
+  void CheckName(const Token& name) const {
+    if (ToLower(name.text) == "t") {
+      Fail(name.pos, "'t' is time in XPPAUT and cannot be declared: nsprc models are autonomous");
+    }
+    if (name.text.front() == '_') {
+      Fail(name.pos, Quote(name.text) + " is not a valid name: names start with a letter");
+    }
+    if (ode::IsReservedName(name.text)) {
+      Fail(name.pos, Quote(name.text) + " is reserved (a function or keyword of XPPAUT or nsprc)");
+    }
+  }
+
+  void Declare(const Token& name, SymbolKind kind, int arity = 0) {
+    CheckName(name);
+    const Symbol* existing = symbols_.Add({name.text, kind, arity, name.pos});
+    if (existing == nullptr) return;
+    if (existing->name != name.text) {
+      Fail(name.pos, Quote(name.text) + " and " + Quote(existing->name) + " (" +
+                         Line(existing->pos) +
+                         ") differ only in case: XPPAUT reads them as one name");
+    }
+    if (kind == SymbolKind::kState && existing->kind == SymbolKind::kState) {
+      Fail(name.pos, "second equation for " + Quote(name.text) + " (the first is at " +
+                         Line(existing->pos) + ")");
+    }
+    Fail(name.pos, Quote(name.text) + " is already declared at " + Line(existing->pos) + " (as " +
+                       KindName(existing->kind) + ")");
+  }
+
+  // ---- checks and expressions (second pass) ----
+
+  void CheckInitialValues() {
+    std::map<std::string, size_t> last;
+    for (size_t i = 0; i < inits_.size(); ++i) {
+      const InitialValue& init = inits_[i];
+      const Symbol* symbol = symbols_.Find(init.name);
+      if (symbol == nullptr) {
+        Fail(init.pos, "initial value for " + Quote(init.name) + ", which has no equation (write " +
+                           init.name + "'=...)");
+      }
+      if (symbol->kind != SymbolKind::kState) {
+        Fail(init.pos, "initial value for " + Quote(init.name) + ", which is " +
+                           KindName(symbol->kind) + ", not a state");
+      }
+      const auto [it, first] = last.emplace(ToLower(init.name), i);
+      if (!first) {
+        Note(init.pos, "second initial value for " + Quote(init.name) + " (the first is at " +
+                           Line(inits_[it->second].pos) + "): this one is used");
+        it->second = i;
+      }
+    }
+    init_of_ = std::move(last);
+  }
+
+  // One right-hand side to translate.
+  struct Job {
+    Source source;
+    ode::Scope scope;
+    std::string* text;
+    bool* primary;
+    std::vector<Reference>* references;
+  };
+
+  // In the order of the file, so that the first problem in it is the one reported.
+  void TranslateExpressions() {
+    std::vector<Job> jobs;
+    bool unused = false;
+    for (auto& d : definitions_) {
+      if (d.kind == DefinitionKind::kNumber) continue;
+      const auto* arguments = d.kind == DefinitionKind::kFunction ? &d.arguments : nullptr;
+      jobs.push_back({d.source, {&symbols_, arguments, {}}, &d.text, &unused, &d.references});
+    }
+    for (auto& e : equations_)
+      jobs.push_back({e.source, {&symbols_, nullptr, {}}, &e.text, &unused, nullptr});
+    for (auto& init : inits_) {
+      if (!init.expression) continue;
+      const std::string what = "the initial value of " + Quote(init.name);
+      jobs.push_back({init.source, {&symbols_, nullptr, what}, &init.text, &init.primary, nullptr});
+    }
+    std::sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
+      return std::tie(a.source.line, a.source.offset) < std::tie(b.source.line, b.source.offset);
+    });
+    for (const Job& job : jobs) Translate(job);
+  }
+
+  void Translate(const Job& job) {
+    Lexer lexer(lines_[job.source.line], reporter_, job.source.offset);
+    Expression expression = ode::TranslateExpression(lexer, job.scope, reporter_);
+    *job.text = std::move(expression.text);
+    *job.primary = expression.primary;
+    if (job.references != nullptr) *job.references = std::move(expression.references);
+    for (auto& note : expression.notes) notes_.push_back(std::move(note));
+  }
+
+  // Definitions and functions in nsprc may come in any order but not in a cycle.
+  void CheckCycles() const {
+    std::map<std::string, size_t> index;
+    for (size_t i = 0; i < definitions_.size(); ++i) index[ToLower(definitions_[i].name)] = i;
+    std::vector<int> colour(definitions_.size(), 0);  // 0 new, 1 on the path, 2 done
+    std::vector<std::pair<size_t, size_t>> path;      // definition, next reference to follow
+    for (size_t start = 0; start < definitions_.size(); ++start) {
+      if (colour[start] != 0) continue;
+      colour[start] = 1;
+      path.push_back({start, 0});
+      while (!path.empty()) {
+        const size_t node = path.back().first;
+        const auto& references = definitions_[node].references;
+        if (path.back().second == references.size()) {
+          colour[node] = 2;
+          path.pop_back();
+          continue;
+        }
+        const Reference& reference = references[path.back().second++];
+        const auto it = index.find(ToLower(reference.name));
+        if (it == index.end()) continue;
+        if (colour[it->second] == 1) FailCycle(path, it->second, reference);
+        if (colour[it->second] == 0) {
+          colour[it->second] = 1;
+          path.push_back({it->second, 0});
+        }
+      }
+    }
+  }
+
+  [[noreturn]] void FailCycle(const std::vector<std::pair<size_t, size_t>>& path, size_t target,
+                              const Reference& reference) const {
+    size_t first = 0;
+    while (path[first].first != target) ++first;
+    std::string cycle;
+    for (size_t k = first, shown = 0; k < path.size(); ++k, ++shown) {
+      if (shown == kMaxCycleNames) {
+        cycle += "... -> ";
+        break;
+      }
+      cycle += Quote(definitions_[path[k].first].name);
+      cycle += " -> ";
+    }
+    cycle += Quote(definitions_[target].name);
+    Fail(reference.pos, "definitions form a cycle: " + cycle);
+  }
+
+  void AddClosingNotes() {
+    for (const auto& e : equations_) {
+      if (init_of_.count(ToLower(e.name)) == 0) {
+        Note(e.pos, "state " + Quote(e.name) + " has no initial value: 0 (XPPAUT's default)");
+      }
+    }
+    for (const auto& d : definitions_) {
+      if (d.kind == DefinitionKind::kAux) {
+        Note(d.pos, "aux " + Quote(d.name) +
+                        " is written as a definition: nsprc does not write aux outputs");
+      }
+    }
+    if (!has_total_)
+      notes_.push_back("no '@ total': t_end = " + TomlNumber(kXppTotal) + " (XPPAUT's default)");
+    if (!ignored_options_.empty()) {
+      std::string list;
+      for (const auto& option : ignored_options_) {
+        if (!list.empty()) list += ", ";
+        list += option;
+      }
+      notes_.push_back("XPPAUT options ignored (nsprc sets its own numerics and plots): " + list);
+    }
+    notes_.push_back("[phase] chosen by the importer (XPPAUT files have none): surface " +
+                     Quote(PhaseSurface()) +
+                     ", direction rising; check that the cycle crosses it "
+                     "that way");
+  }
+
+  // ---- the model file ----
+
+  const InitialValue* InitOf(const std::string& state) const {
+    const auto it = init_of_.find(ToLower(state));
+    return it == init_of_.end() ? nullptr : &inits_[it->second];
+  }
+
+  // The first state minus its initial value: zero where the orbit starts.
+  std::string PhaseSurface() const {
+    const std::string& state = equations_.front().name;
+    const InitialValue* init = InitOf(state);
+    if (init == nullptr || (!init->expression && init->value == 0)) return state;
+    if (init->expression)
+      return state + " - " + (init->primary ? init->text : "(" + init->text + ")");
+    if (init->text.front() == '-') return state + " + " + init->text.substr(1);
+    return state + " - " + init->text;
+  }
+
+  std::string BaseName() const { return std::filesystem::path(file_name_).filename().string(); }
+  std::string Title() const { return BaseName() + " (imported from XPPAUT)"; }
+
+  std::string Toml() const {
+    std::string out =
+        TomlComment("Imported from the XPPAUT file " + BaseName() + " by nsprc import-ode.");
+    for (const auto& note : notes_) out += TomlComment("note: " + note);
+    out += "\nformat = \"nsprc-model 1\"\n";
+    out += "name = " + TomlString(model_name_) + "\n";
+    out += "title = " + TomlString(Title()) + "\n";
+    out += "time_unit = \"1\"\n";
+    out += "t_end = " + TomlNumber(t_end_) + "\n";
+    AppendStates(out);
+    AppendParameters(out);
+    AppendDynamics(out);
+    AppendPhase(out);
+    return out;
+  }
+
+  void AppendStates(std::string& out) const {
+    out += "\nstate = [\n";
+    for (const auto& e : equations_) {
+      const InitialValue* init = InitOf(e.name);
+      out += "  { name = " + TomlString(e.name) +
+             ", init = " + TomlString(init ? init->text : "0") + " },\n";
+    }
+    out += "]\n";
+  }
+
+  void AppendParameters(std::string& out) const {
+    if (parameters_.empty()) return;
+    out += "\n[parameters]\n";
+    for (const auto& p : parameters_)
+      out += p.name + " = { value = " + TomlNumber(p.value) + " }\n";
+  }
+
+  void AppendDynamics(std::string& out) const {
+    std::string block;
+    for (const auto& d : definitions_) block += DefinitionLine(d);
+    for (const auto& e : equations_) block += e.name + "' = " + e.text + "\n";
+    out += "\n[dynamics]\nequations = \"\"\"\n" + TomlMultilineBody(block) + "\"\"\"\n";
+  }
+
+  static std::string DefinitionLine(const Definition& d) {
+    std::string head = d.name;
+    if (d.kind == DefinitionKind::kFunction) {
+      head += '(';
+      for (size_t i = 0; i < d.arguments.size(); ++i) {
+        if (i > 0) head += ", ";
+        head += d.arguments[i];
+      }
+      head += ')';
+    }
+    std::string line = head + " = " + d.text;
+    if (d.kind == DefinitionKind::kAux) line += "  # aux in XPPAUT: not written by nsprc";
+    return line + "\n";
+  }
+
+  void AppendPhase(std::string& out) const {
+    out += "\n";
+    out += TomlComment("Chosen by the importer (XPPAUT files have no phase reference): check it.");
+    out += "[phase]\nsurface = " + TomlString(PhaseSurface()) + "\ndirection = \"rising\"\n";
+  }
+
+  ode::Reporter reporter_;
+  std::string file_name_;
+  std::string model_name_;
+  std::vector<LogicalLine> lines_;
+  ode::SymbolTable symbols_;
+  std::vector<Definition> definitions_;
+  std::vector<Equation> equations_;
+  std::vector<Parameter> parameters_;
+  std::vector<InitialValue> inits_;
+  std::map<std::string, size_t> init_of_;  // state (lower case) -> the initial value used
+  std::vector<std::string> ignored_options_;
+  std::vector<std::string> notes_;
+  double t_end_ = kXppTotal;
+  bool has_total_ = false;
+};
+
+}  // namespace
+
+OdeImport ImportOde(std::string_view text, const std::string& file_name,
+                    const std::string& model_name) {
+  return Importer(text, file_name, model_name).Run();
+}
+
+}  // namespace nsprc

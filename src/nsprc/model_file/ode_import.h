@@ -1,0 +1,24 @@
+#pragma once
+
+// XPPAUT .ode files converted to nsprc model files: text in, text out (docs/model-files.md,
+// "XPPAUT subset", lists what is converted and what is refused).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nsprc {
+
+struct OdeImport {
+  std::string toml;  // the model file
+  std::vector<std::string>
+      notes;  // what the conversion chose, defaulted or left out, one line each
+};
+
+// Converts the text of an .ode file. `file_name` names it in messages and in the model's title;
+// `model_name` (letters, digits, '-' and '_') is the model's name. Throws InputError
+// "FILE:LINE:COLUMN: problem" for anything outside the supported subset.
+OdeImport ImportOde(std::string_view text, const std::string& file_name,
+                    const std::string& model_name);
+
+}  // namespace nsprc
