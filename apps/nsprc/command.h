@@ -18,6 +18,7 @@ struct Command {
 Command AddModelsCommand(CLI::App& app);
 Command AddParamsCommand(CLI::App& app);
 Command AddRerunCommand(CLI::App& app);
+Command AddImportOdeCommand(CLI::App& app);  // XPPAUT .ode -> model file
 // One subcommand per analysis of the api's list.
 std::vector<Command> AddAnalysisCommands(CLI::App& app);
 
