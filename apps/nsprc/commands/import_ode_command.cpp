@@ -71,9 +71,11 @@ Command AddImportOdeCommand(CLI::App& app) {
           ->add_option("-o,--output", args->output,
                        "Write the model file here (whole or not at all) instead of printing it")
           ->type_name("FILE.toml");
-  command->add_option("--name", args->name,
-                      "The model's name: letters, digits, - and _ (default: the file's name "
-                      "without .ode)");
+  command
+      ->add_option("--name", args->name,
+                   "The model's name: letters, digits, - and _ (default: the file's name "
+                   "without .ode)")
+      ->type_name("NAME");
   command->footer(
       "Converts parameters, numbers, initial values, differential equations, fixed quantities, "
       "functions, aux quantities (as definitions) and '@ total' (as t_end); other '@' options are "

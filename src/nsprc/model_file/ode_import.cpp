@@ -372,11 +372,13 @@ class Importer {
     }
     if (inside.IsName("t")) {
       const Token t = lexer.Next();
-      if (lexer.Peek().Is("+"))
-        Fail(t.pos, "difference equations ('x(t+1)=...') are not supported");
-      Fail(t.pos,
-           "'x(t)=...' (a Volterra equation or a function of time) is not supported: nsprc "
-           "models are autonomous");
+      if (lexer.Peek().Is("+")) {
+        Fail(t.pos,
+             "difference equations (" + Quote(name.text + "(t+1)=...") + ") are not supported");
+      }
+      Fail(t.pos, Quote(name.text + "(t)=...") +
+                      " (a Volterra equation or a function of time) is not supported: nsprc "
+                      "models are autonomous");
     }
     std::vector<std::string> arguments = ReadArguments(lexer, name);
     ExpectEquals(lexer, Quote(name.text + "(...)"));

@@ -374,7 +374,9 @@ class Parser {
     return Add({NodeKind::kNumber, NormalizeNumber(token.text), {}, token.pos});
   }
 
+  // A name that is not a function.
   int AddName(const Token& token, const std::string& name) {
+    if (lexer_.Peek().Is("(")) Fail(token.pos, Quote(token.text) + " is not a function");
     return Add({NodeKind::kName, name, {}, token.pos});
   }
 
@@ -406,7 +408,9 @@ class Parser {
 
   int Add(Node node) {
     for (int child : node.children) node.depth = std::max(node.depth, nodes_[child].depth + 1);
-    if (node.depth > kMaxTreeDepth) Fail(node.pos, "expression too deeply nested");
+    if (node.depth > kMaxTreeDepth)
+      Fail(node.pos, "expression too long: more than " + std::to_string(kMaxTreeDepth) +
+                         " operations nested");
     nodes_.push_back(std::move(node));
     return static_cast<int>(nodes_.size()) - 1;
   }

@@ -1,0 +1,83 @@
+// nsprc import-ode, run as a user would: the model file on stdout or written with -o, and bad
+// input exiting with status 2 and the file, line and column.
+
+#include <string>
+
+#include "cli/cli_runner.h"
+
+namespace nsprc {
+namespace {
+
+using cli_test::CliRun;
+using cli_test::CliTest;
+using cli_test::kExitBadInput;
+using cli_test::ReadFile;
+using cli_test::RunCli;
+using cli_test::ShellQuote;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+std::string Fixture(const std::string& name) {
+  return ShellQuote(std::string(NSPRC_ODE_DIR) + "/" + name);
+}
+
+TEST_F(CliTest, ImportOdePrintsTheModelFile) {
+  const CliRun run = RunCli("import-ode " + Fixture("fhn.ode"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  // Only the model file: its notes are comments in it.
+  EXPECT_THAT(run.output, StartsWith("# Imported from the XPPAUT file fhn.ode"));
+  EXPECT_THAT(run.output,
+              AllOf(HasSubstr("\nformat = \"nsprc-model 1\"\n"), HasSubstr("\nname = \"fhn\"\n"),
+                    HasSubstr("\nt_end = 500\n"), HasSubstr("v' = v - v^3/3 - w + i0\n"),
+                    HasSubstr("\nsurface = \"v + 1\"\ndirection = \"rising\"\n")));
+  EXPECT_THAT(run.output, Not(HasSubstr("wrote")));
+}
+
+TEST_F(CliTest, ImportOdeWritesTheFileWithO) {
+  const std::string printed = RunCli("import-ode " + Fixture("morris_lecar.ode")).output;
+  const CliRun run =
+      RunCli("import-ode " + Fixture("morris_lecar.ode") + " -o " + Quoted("sub/ml.toml"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, StartsWith("wrote " + (dir_ / "sub/ml.toml").string() + "\n"));
+  EXPECT_THAT(run.output, HasSubstr("\nnote: "));
+  EXPECT_THAT(run.output, HasSubstr("aux 'ica' is written as a definition"));
+  EXPECT_EQ(ReadFile(dir_ / "sub/ml.toml"), printed);
+}
+
+TEST_F(CliTest, ImportOdeName) {
+  CliRun run = RunCli("import-ode " + Fixture("relay.ode") + " --name relay-2");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("\nname = \"relay-2\"\n"));
+  // The default comes from the file's name, made of the characters a name may have.
+  std::ofstream(dir_ / "my model.v2.ode") << "x'=-x\n";
+  run = RunCli("import-ode " + Quoted("my model.v2.ode"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("\nname = \"my_model_v2\"\n"));
+  ExpectBadInput("import-ode " + Fixture("relay.ode") + " --name 'a b'", "invalid model name");
+}
+
+TEST_F(CliTest, ImportOdeBadInputExitsWith2) {
+  const std::string path = std::string(NSPRC_ODE_DIR) + "/bad_time.ode";
+  const CliRun run = RunCli("import-ode " + ShellQuote(path) + " -o " + Quoted("out.toml"));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
+  EXPECT_EQ(run.output, "nsprc: error: " + path +
+                            ":3:21: time 't' is not supported: nsprc models are autonomous\n");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out.toml"));
+  ExpectBadInput("import-ode " + Quoted("missing.ode"), "missing.ode cannot be read");
+  ExpectBadInput("import-ode " + Quoted(""), "is a folder, not a file");
+  ExpectBadInput("import-ode " + Fixture("fhn.ode") + " -o ''", "-o needs a file name");
+  ExpectBadInput("import-ode", "file");
+}
+
+TEST_F(CliTest, ImportOdeHelp) {
+  const CliRun run = RunCli("import-ode --help");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, AllOf(HasSubstr("XPPAUT"), HasSubstr("FILE.ode"), HasSubstr("-o"),
+                                HasSubstr("--name"), HasSubstr("XPPAUT subset")));
+  EXPECT_THAT(RunCli("--help").output, HasSubstr("import-ode"));
+}
+
+}  // namespace
+}  // namespace nsprc
