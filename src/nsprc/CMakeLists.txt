@@ -96,5 +96,6 @@ add_library(nsprc::api ALIAS nsprc_api)
 add_library(nsprc_ode_import STATIC
   model_file/ode_import.cpp
   model_file/internal/ode_expression.cpp
-  model_file/internal/ode_lexer.cpp)
+  model_file/internal/ode_lexer.cpp
+  model_file/internal/toml_text.cpp)
 target_link_libraries(nsprc_ode_import PUBLIC nsprc_model)

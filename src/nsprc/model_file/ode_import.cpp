@@ -4,7 +4,6 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <system_error>
@@ -14,6 +13,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model_file/internal/ode_expression.h"
 #include "nsprc/model_file/internal/ode_lexer.h"
+#include "nsprc/model_file/internal/toml_text.h"
 
 namespace nsprc {
 namespace {
@@ -145,106 +145,6 @@ bool ParseNumber(std::string_view text, double* value) {
 
 std::string Line(Pos pos) { return "line " + std::to_string(pos.line); }
 
-// ---- TOML text ----
-
-// Length of the valid UTF-8 sequence at s[i], or 0 (TOML text must be UTF-8).
-size_t Utf8Length(std::string_view s, size_t i) {
-  const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
-  const unsigned char lead = byte(i);
-  if (lead < 0x80) return 1;
-  size_t length = 0;
-  unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
-  if (lead >= 0xC2 && lead <= 0xDF) {
-    length = 2;
-  } else if (lead >= 0xE0 && lead <= 0xEF) {
-    length = 3;
-    if (lead == 0xE0) low = 0xA0;
-    if (lead == 0xED) high = 0x9F;  // no surrogates
-  } else if (lead >= 0xF0 && lead <= 0xF4) {
-    length = 4;
-    if (lead == 0xF0) low = 0x90;
-    if (lead == 0xF4) high = 0x8F;
-  } else {
-    return 0;
-  }
-  if (i + length > s.size()) return 0;
-  if (byte(i + 1) < low || byte(i + 1) > high) return 0;
-  for (size_t k = 2; k < length; ++k) {
-    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
-  }
-  return length;
-}
-
-// `text` with each byte that is not valid UTF-8 replaced by '?'.
-std::string ValidUtf8(std::string_view text) {
-  std::string out;
-  for (size_t i = 0; i < text.size();) {
-    const size_t n = Utf8Length(text, i);
-    if (n == 0) {
-      out += '?';
-      ++i;
-    } else {
-      out += text.substr(i, n);
-      i += n;
-    }
-  }
-  return out;
-}
-
-bool IsControl(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }
-
-std::string TomlString(std::string_view text) {
-  std::string out = "\"";
-  for (char c : ValidUtf8(text)) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (IsControl(c)) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04X", static_cast<unsigned>(c));
-      out += escape;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-  return out;
-}
-
-// A comment line (TOML comments take no control characters but tab).
-std::string TomlComment(std::string_view text) {
-  std::string out = "# ";
-  for (char c : ValidUtf8(text)) out += IsControl(c) && c != '\t' ? '?' : c;
-  out += '\n';
-  return out;
-}
-
-// Shortest round-trip form; long integers in exponent form, as TOML integers stop at 2^63.
-std::string TomlNumber(double value) {
-  char buffer[64];
-  auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  std::string text(buffer, end);
-  if (text.find_first_of(".e") == std::string::npos && text.size() > 15) {
-    end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::scientific).ptr;
-    text.assign(buffer, end);
-  }
-  return text;
-}
-
-// Equations are made of names, numbers and operators: nothing to escape, but escape anyway.
-std::string TomlMultilineBody(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
 class Importer {
  public:
   Importer(std::string_view text, const std::string& file_name, const std::string& model_name)
@@ -289,21 +189,29 @@ class Importer {
     size_t i = 0;
     while (i < line.text.size() && ode::IsBlank(line.text[i])) ++i;
     if (i == line.text.size()) return true;
-    const char c = line.text[i];
-    if (c == '#') {
-      if (ToLower(std::string_view(line.text).substr(i + 1, 7)) == "include") {
-        Fail(line.pos[i], "include files ('#include') are not supported: paste the file in place");
-      }
-      return true;
+    switch (line.text[i]) {
+      case '#':
+        if (ToLower(std::string_view(line.text).substr(i + 1, 7)) == "include") {
+          Fail(line.pos[i],
+               "include files ('#include') are not supported: paste the file in place");
+        }
+        return true;
+      case '"':  // a comment XPPAUT shows in a window
+        return true;
+      case '@':
+        ReadOptions(line, i + 1);
+        return true;
+      case '%':
+        Fail(line.pos[i], "array blocks ('%[1..n]') are not supported");
+      default:
+        return ReadStatement(index, i);
     }
-    if (c == '"') return true;  // a comment XPPAUT shows in a window
-    if (c == '@') {
-      ReadOptions(line, i + 1);
-      return true;
-    }
-    if (c == '%') Fail(line.pos[i], "array blocks ('%[1..n]') are not supported");
-    Lexer lexer(line, reporter_, i);
-    if (c == '!') {
+  }
+
+  // A statement made of tokens, from line[index] at `offset`; false at "done".
+  bool ReadStatement(size_t index, size_t offset) {
+    Lexer lexer(lines_[index], reporter_, offset);
+    if (lexer.Peek().Is("!")) {
       lexer.Next();
       ReadNamedExpression(lexer, index, DefinitionKind::kDerived, "'!'");
       return true;
@@ -312,8 +220,10 @@ class Importer {
     if (first.kind == TokenKind::kNumber && first.text == "0" && lexer.Peek().Is("=")) {
       Fail(first.pos, "algebraic equations ('0=...') are not supported");
     }
-    if (first.kind != TokenKind::kName)
+    if (first.kind != TokenKind::kName) {
       Fail(first.pos, "expected a statement, found " + Describe(first));
+    }
+    // As in XPPAUT, a first word followed by something other than = ' ( / is a keyword.
     const char next = lexer.NextChar();
     if (next == '=' || next == '\'' || next == '(' || next == '[' || next == '/') {
       ReadEquation(lexer, first, index);
@@ -627,21 +537,20 @@ class Importer {
     Source source;
     ode::Scope scope;
     std::string* text;
-    bool* primary;
-    std::vector<Reference>* references;
+    bool* primary;                       // or null
+    std::vector<Reference>* references;  // or null
   };
 
   // In the order of the file, so that the first problem in it is the one reported.
   void TranslateExpressions() {
     std::vector<Job> jobs;
-    bool unused = false;
     for (auto& d : definitions_) {
       if (d.kind == DefinitionKind::kNumber) continue;
       const auto* arguments = d.kind == DefinitionKind::kFunction ? &d.arguments : nullptr;
-      jobs.push_back({d.source, {&symbols_, arguments, {}}, &d.text, &unused, &d.references});
+      jobs.push_back({d.source, {&symbols_, arguments, {}}, &d.text, nullptr, &d.references});
     }
     for (auto& e : equations_)
-      jobs.push_back({e.source, {&symbols_, nullptr, {}}, &e.text, &unused, nullptr});
+      jobs.push_back({e.source, {&symbols_, nullptr, {}}, &e.text, nullptr, nullptr});
     for (auto& init : inits_) {
       if (!init.expression) continue;
       const std::string what = "the initial value of " + Quote(init.name);
@@ -657,7 +566,7 @@ class Importer {
     Lexer lexer(lines_[job.source.line], reporter_, job.source.offset);
     Expression expression = ode::TranslateExpression(lexer, job.scope, reporter_);
     *job.text = std::move(expression.text);
-    *job.primary = expression.primary;
+    if (job.primary != nullptr) *job.primary = expression.primary;
     if (job.references != nullptr) *job.references = std::move(expression.references);
     for (auto& note : expression.notes) notes_.push_back(std::move(note));
   }
@@ -722,7 +631,8 @@ class Importer {
       }
     }
     if (!has_total_)
-      notes_.push_back("no '@ total': t_end = " + TomlNumber(kXppTotal) + " (XPPAUT's default)");
+      notes_.push_back("no '@ total': t_end = " + toml_text::Number(kXppTotal) +
+                       " (XPPAUT's default)");
     if (!ignored_options_.empty()) {
       std::string list;
       for (const auto& option : ignored_options_) {
@@ -760,13 +670,13 @@ class Importer {
 
   std::string Toml() const {
     std::string out =
-        TomlComment("Imported from the XPPAUT file " + BaseName() + " by nsprc import-ode.");
-    for (const auto& note : notes_) out += TomlComment("note: " + note);
+        toml_text::Comment("Imported from the XPPAUT file " + BaseName() + " by nsprc import-ode.");
+    for (const auto& note : notes_) out += toml_text::Comment("note: " + note);
     out += "\nformat = \"nsprc-model 1\"\n";
-    out += "name = " + TomlString(model_name_) + "\n";
-    out += "title = " + TomlString(Title()) + "\n";
+    out += "name = " + toml_text::String(model_name_) + "\n";
+    out += "title = " + toml_text::String(Title()) + "\n";
     out += "time_unit = \"1\"\n";
-    out += "t_end = " + TomlNumber(t_end_) + "\n";
+    out += "t_end = " + toml_text::Number(t_end_) + "\n";
     AppendStates(out);
     AppendParameters(out);
     AppendDynamics(out);
@@ -778,8 +688,8 @@ class Importer {
     out += "\nstate = [\n";
     for (const auto& e : equations_) {
       const InitialValue* init = InitOf(e.name);
-      out += "  { name = " + TomlString(e.name) +
-             ", init = " + TomlString(init ? init->text : "0") + " },\n";
+      out += "  { name = " + toml_text::String(e.name) +
+             ", init = " + toml_text::String(init ? init->text : "0") + " },\n";
     }
     out += "]\n";
   }
@@ -788,14 +698,14 @@ class Importer {
     if (parameters_.empty()) return;
     out += "\n[parameters]\n";
     for (const auto& p : parameters_)
-      out += p.name + " = { value = " + TomlNumber(p.value) + " }\n";
+      out += p.name + " = { value = " + toml_text::Number(p.value) + " }\n";
   }
 
   void AppendDynamics(std::string& out) const {
     std::string block;
     for (const auto& d : definitions_) block += DefinitionLine(d);
     for (const auto& e : equations_) block += e.name + "' = " + e.text + "\n";
-    out += "\n[dynamics]\nequations = \"\"\"\n" + TomlMultilineBody(block) + "\"\"\"\n";
+    out += "\n[dynamics]\nequations = \"\"\"\n" + toml_text::MultilineBody(block) + "\"\"\"\n";
   }
 
   static std::string DefinitionLine(const Definition& d) {
@@ -815,8 +725,9 @@ class Importer {
 
   void AppendPhase(std::string& out) const {
     out += "\n";
-    out += TomlComment("Chosen by the importer (XPPAUT files have no phase reference): check it.");
-    out += "[phase]\nsurface = " + TomlString(PhaseSurface()) + "\ndirection = \"rising\"\n";
+    out += toml_text::Comment(
+        "Chosen by the importer (XPPAUT files have no phase reference): check it.");
+    out += "[phase]\nsurface = " + toml_text::String(PhaseSurface()) + "\ndirection = \"rising\"\n";
   }
 
   ode::Reporter reporter_;
