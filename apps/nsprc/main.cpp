@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
                                         cli::AddCheckCommand(app)};
   for (auto& command : cli::AddAnalysisCommands(app)) commands.push_back(std::move(command));
   commands.push_back(cli::AddRerunCommand(app));
+  commands.push_back(cli::AddImportOdeCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
