@@ -9,3 +9,8 @@ nsprc_add_test(ode_import_cli_test model_file/ode_import_cli_test.cpp LIBS GTest
 target_compile_definitions(ode_import_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>"
                            NSPRC_ODE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/model_file/ode")
 add_dependencies(ode_import_cli_test nsprc)
+# The converted fixtures read by the model-file loader, and their cycles found.
+nsprc_add_test(ode_import_loads_test model_file/ode_import_loads_test.cpp
+               LIBS nsprc_ode_import nsprc_model_file nsprc_orbit)
+target_compile_definitions(ode_import_loads_test PRIVATE
+                           NSPRC_ODE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/model_file/ode")
