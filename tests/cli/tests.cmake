@@ -12,3 +12,8 @@ nsprc_add_test(interrupt_cli_test cli/interrupt_cli_test.cpp LABEL validation
                LIBS nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(interrupt_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
 add_dependencies(interrupt_cli_test nsprc)
+# Model files on the command line: every command reads them, check, errors, rerun.
+nsprc_add_test(model_file_cli_test cli/model_file_cli_test.cpp LABEL unit LIBS GTest::gmock)
+target_compile_definitions(model_file_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>"
+                           NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(model_file_cli_test nsprc)

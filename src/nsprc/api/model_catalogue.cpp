@@ -1,5 +1,6 @@
 #include "nsprc/api/model_catalogue.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "models/registry.h"
@@ -18,7 +19,20 @@ std::vector<CatalogueEntry> CatalogueModels() {
 
 std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
   const std::string name(name_or_path);
-  if (IsModelFilePath(name)) return LoadModelFile(name);
+  if (IsModelFilePath(name)) {
+    try {
+      return LoadModelFile(name);
+    } catch (const InputError& e) {
+      // A missing file whose name is a built-in model's: say so.
+      const std::string stem = std::filesystem::path(name).stem().string();
+      std::error_code error;
+      const bool builtin = std::any_of(BuiltinModels().begin(), BuiltinModels().end(),
+                                       [&](const BuiltinModel& m) { return m.name == stem; });
+      if (std::filesystem::exists(name, error) || !builtin) throw;
+      throw InputError(std::string(e.what()) + " (" + QuoteInput(stem) +
+                       " is a built-in model: write it without a path)");
+    }
+  }
   try {
     return MakeBuiltinModel(name);
   } catch (const InputError& e) {

@@ -1,0 +1,74 @@
+// Model files on the command line: every analysis reads a file where it reads a model name, with
+// --set and --params; `nsprc check` prints what the loader understood and exits 2 on an error at
+// file:line:column; a name given for a file (and the reverse) is told apart; rerun reads the file
+// again.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "cli/cli_runner.h"
+
+namespace nsprc {
+namespace {
+
+using namespace cli_test;
+using ::testing::HasSubstr;
+
+std::string SourceFile(const std::string& relative) {
+  return ShellQuote(std::string(NSPRC_SOURCE_DIR) + "/" + relative);
+}
+
+const std::string kRelay = "examples/relay_oscillator/relay_oscillator.toml";
+
+TEST_F(CliTest, AnalysesReadAModelFileWithSettings) {
+  std::ofstream(dir_ / "p.json") << R"({"zeta": 0.3})";
+  const CliRun run = RunCli("iprc " + SourceFile(kRelay) + " --params " + Quoted("p.json") +
+                            " --set omega=2 --phases 20 --out " + Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The closed form 2 pi / (omega sqrt(1 - zeta^2)) at zeta = 0.3, omega = 2.
+  EXPECT_THAT(run.output, HasSubstr("period: 3.29328"));
+  const std::string summary = ReadFile(dir_ / "out" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"model_file\": "));
+  EXPECT_THAT(summary, HasSubstr("relay_oscillator.toml"));
+  const CliRun again = RunCli("rerun " + Quoted("out/summary.json") + " --out " + Quoted("again"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(dir_ / "again" / "iprc.csv"), ReadFile(dir_ / "out" / "iprc.csv"));
+}
+
+TEST_F(CliTest, CheckPrintsTheSurfacesAndTheirOrigins) {
+  const CliRun run = RunCli("check " + SourceFile("models/sns_hip/sns_hip.toml"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("surfaces (8):"));
+  EXPECT_THAT(run.output, HasSubstr("flexing  [jump] g = theta - theta_flx*"));
+  EXPECT_THAT(run.output, HasSubstr("U1 = R  [kink] g = U1 - R"));
+  EXPECT_THAT(run.output, HasSubstr("friction_sign  [jump] g = (friction: theta -> theta; omega -> omega)"));
+  EXPECT_THAT(run.output, HasSubstr("phase zero: surface 8"));
+  EXPECT_THAT(run.output, HasSubstr("is a valid model file"));
+}
+
+TEST_F(CliTest, CheckNamesTheErrorsPlace) {
+  std::ofstream(dir_ / "bad.toml") << "format = \"nsprc-model 1\"\nname = \"bad\"\n"
+                                      "state = [{ name = \"x\" }]\n[dynamics]\n"
+                                      "equations = \"x' = -x + omgea\"\n[phase]\nsurface = \"x\"\n";
+  const std::string file = (dir_ / "bad.toml").string();
+  const CliRun run = RunCli("check " + ShellQuote(file));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("nsprc: error: " + file + ":5:24: unknown name 'omgea'"));
+  ExpectBadInput("cycle " + ShellQuote(file), file + ":5:24: unknown name 'omgea'");
+}
+
+TEST_F(CliTest, NamesAndFilesAreToldApart) {
+  ExpectBadInput("check sns-hip", "check reads a model file (a path ending in .toml), got 'sns-hip'");
+  ExpectBadInput("cycle sns-hip.toml",
+                 "model file 'sns-hip.toml' does not exist ('sns-hip' is a built-in model: write "
+                 "it without a path)");
+  ExpectBadInput("cycle " + Quoted("nothing.toml"), "does not exist");
+  std::filesystem::create_directories(dir_ / "folder.toml");
+  ExpectBadInput("cycle " + Quoted("folder.toml"), "is a folder, not a file");
+}
+
+}  // namespace
+}  // namespace nsprc
