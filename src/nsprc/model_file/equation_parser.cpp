@@ -332,6 +332,10 @@ class Parser {
       ++at_;
       Syntax inner = Expression();
       if (!IsSymbol(")")) Fail(Peek(), "expected ')'");
+      // The text of a parenthesised operand keeps its parentheses: surfaces are named by their
+      // text, and "(1 + a)/2" cut to "1 + a)/2" would be a wrong name.
+      inner.begin = t.begin;
+      inner.end = Peek().end;
       ++at_;
       return inner;
     }
