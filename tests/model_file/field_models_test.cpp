@@ -15,6 +15,7 @@
 #include "nsprc/prc/adjoint_iprc.h"
 #include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
+#include "nsprc/prc/period_sensitivity.h"
 
 namespace nsprc {
 namespace {
@@ -164,6 +165,32 @@ TEST_F(McKeanFhn, AdjointIprcMatchesTheClosedForm) {
   for (size_t i = 0; i + 1 < samples.size(); ++i) {
     if (samples[i].event < 0 || samples[i + 1].event != samples[i].event) continue;
     EXPECT_LT(RelativeJump(samples[i], samples[i + 1]), 1e-6) << "t = " << samples[i].t;
+  }
+}
+
+// dT/dp by the adjoint against central differences of the closed-form period. The threshold a
+// moves both corners and the phase surface: its dT/da is mostly the surfaces' event terms.
+TEST_F(McKeanFhn, PeriodSensitivitiesMatchTheClosedForm) {
+  ASSERT_TRUE(c_->cycle.ok()) << c_->cycle.message;
+  ASSERT_TRUE(c_->iprc.ok()) << c_->iprc.message;
+  const testing::McKeanCycle cf = ClosedForm();
+  const std::vector<std::string> names = {"a", "I", "eps", "gamma"};
+  std::vector<int> indices;
+  for (const std::string& name : names) indices.push_back(ParameterIndexOrThrow(*c_->model, name));
+  const PeriodSensitivities dT = ComputePeriodSensitivities(*c_->model, c_->cycle, c_->iprc, indices);
+  ASSERT_TRUE(dT.ok()) << dT.message;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto period_at = [&](double delta) {
+      testing::McKeanParameters p = cf.p;
+      double* value = i == 0 ? &p.a : i == 1 ? &p.I : i == 2 ? &p.eps : &p.gamma;
+      *value += delta;
+      const testing::McKeanCycle moved = testing::SolveMcKeanCycle(p, cf.w0, cf.durations);
+      EXPECT_LT(moved.residual, 1e-13);
+      return moved.Period();
+    };
+    const double h = 1e-5;
+    const double exact = (period_at(h) - period_at(-h)) / (2 * h);
+    EXPECT_NEAR(dT.entries[i].dT_dp, exact, 1e-5 * std::abs(exact)) << names[i];
   }
 }
 
