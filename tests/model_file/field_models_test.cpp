@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "model_file/mckean_closed_form.h"
 #include "nsprc/model_file/file_model.h"
@@ -64,8 +67,8 @@ FileCycle ComputeFileCycle(const std::string& folder, int phases) {
 
 // The brute force at few phases (central differences, eps = 1e-3), compared with the adjoint at
 // the same phases away from events (0.1% of the period, the compare command's default window).
-IprcAgreement AgreementWithBruteForce(const HybridModel& model, const LimitCycle& cycle,
-                                      int phases, BruteForceIprc* bruteforce) {
+IprcAgreement AgreementWithBruteForce(const HybridModel& model, const LimitCycle& cycle, int phases,
+                                      BruteForceIprc* bruteforce) {
   IprcOptions iprc_options;
   iprc_options.phases = phases;
   const Iprc adjoint = ComputeIprc(model, cycle, iprc_options);
@@ -138,8 +141,7 @@ TEST_F(McKeanFhn, CycleSolvesTheMatchingConditions) {
   // Each piece stays in its band: the solution is the first return, not a later crossing.
   for (int k = 0; k < 4; ++k) {
     const int band = testing::McKeanCycle::kBands[k];
-    const double lo = band == testing::kRight ? (1 + cf.p.a) / 2 : band == testing::kMiddle ? cf.p.a / 2 : -1e9;
-    const double hi = band == testing::kLeft ? cf.p.a / 2 : band == testing::kMiddle ? (1 + cf.p.a) / 2 : 1e9;
+    const auto [lo, hi] = testing::McKeanBandLimits(cf.p, band);
     for (int j = 1; j < 50; ++j) {
       const double v = testing::McKeanFlow(cf.p, band, cf.durations[k] * j / 50, cf.starts[k])[0];
       EXPECT_GT(v, lo) << "piece " << k;
@@ -177,7 +179,8 @@ TEST_F(McKeanFhn, PeriodSensitivitiesMatchTheClosedForm) {
   const std::vector<std::string> names = {"a", "I", "eps", "gamma"};
   std::vector<int> indices;
   for (const std::string& name : names) indices.push_back(ParameterIndexOrThrow(*c_->model, name));
-  const PeriodSensitivities dT = ComputePeriodSensitivities(*c_->model, c_->cycle, c_->iprc, indices);
+  const PeriodSensitivities dT =
+      ComputePeriodSensitivities(*c_->model, c_->cycle, c_->iprc, indices);
   ASSERT_TRUE(dT.ok()) << dT.message;
   for (size_t i = 0; i < names.size(); ++i) {
     const auto period_at = [&](double delta) {
@@ -220,12 +223,17 @@ TEST_F(SnsTriphasic, SurfacesAreTheSynapseClampsTheFeedbackAndThePhaseMarker) {
   const model_file::CompiledModel compiled = CompileModelFile(ModelPath("sns_triphasic"));
   const auto kink = SurfaceKind::kKink;
   const std::map<std::string, SurfaceKind> expected = {
-      {"U1 = 0", kink}, {"U1 = R", kink}, {"U2 = 0", kink},
-      {"U2 = R", kink}, {"U3 = 0", kink}, {"U3 = R", kink},
-      {"feedback", SurfaceKind::kJump}, {"U1 - R/2 = 0", SurfaceKind::kMarker},
+      {"U1 = 0", kink},
+      {"U1 = R", kink},
+      {"U2 = 0", kink},
+      {"U2 = R", kink},
+      {"U3 = 0", kink},
+      {"U3 = R", kink},
+      {"feedback", SurfaceKind::kJump},
+      {"U1 - R/2 = 0", SurfaceKind::kMarker},
   };
   EXPECT_EQ(SurfaceKinds(compiled.spec), expected);
-  EXPECT_EQ(compiled.spec.surfaces.size(), expected.size());  // no duplicates merged by name
+  EXPECT_EQ(compiled.spec.surfaces.size(), expected.size());  // no two with the same name
   EXPECT_EQ(compiled.spec.phase_reference.surface, SurfaceIndex(compiled.spec, "U1 - R/2 = 0"));
 }
 

@@ -10,9 +10,10 @@
 //   f(v) = -v (v < a/2),  v - a (a/2 <= v <= (1+a)/2),  1 - v (v > (1+a)/2).
 
 #include <Eigen/Dense>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace nsprc::testing {
 
@@ -27,10 +28,20 @@ inline Eigen::Matrix3d McKeanGenerator(const McKeanParameters& p, int band) {
   const double slope = band == kMiddle ? 1.0 : -1.0;
   const double offset = band == kLeft ? 0.0 : band == kMiddle ? -p.a : 1.0;
   Eigen::Matrix3d g;
-  g << slope, -1.0, offset + p.I,
-      p.eps, -p.eps * p.gamma, 0.0,
-      0.0, 0.0, 0.0;
+  // clang-format off
+  g << slope, -1.0,              offset + p.I,
+       p.eps, -p.eps * p.gamma,  0.0,
+       0.0,   0.0,               0.0;
+  // clang-format on
   return g;
+}
+
+// The band's limits in v (infinite outside the middle one).
+inline std::array<double, 2> McKeanBandLimits(const McKeanParameters& p, int band) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (band == kLeft) return {-inf, p.a / 2};
+  if (band == kMiddle) return {p.a / 2, (1 + p.a) / 2};
+  return {(1 + p.a) / 2, inf};
 }
 
 inline Eigen::Vector2d McKeanField(const McKeanParameters& p, int band, const Eigen::Vector2d& x) {
@@ -48,11 +59,11 @@ inline Eigen::Vector2d McKeanFlow(const McKeanParameters& p, int band, double t,
 struct McKeanCycle {
   McKeanParameters p;
   static constexpr std::array<int, 4> kBands = {kMiddle, kRight, kMiddle, kLeft};
-  double w0 = 0.0;                  // phase zero at (a/2, w0)
+  double w0 = 0.0;                    // phase zero at (a/2, w0)
   std::array<double, 4> durations{};  // time in each piece
   std::array<Eigen::Vector2d, 4> starts;
-  Eigen::Vector2d z0;               // iPRC at phase zero
-  double residual = 0.0;            // of the matching conditions
+  Eigen::Vector2d z0;     // iPRC at phase zero
+  double residual = 0.0;  // of the matching conditions
 
   double Period() const { return durations[0] + durations[1] + durations[2] + durations[3]; }
   double Threshold(int piece) const { return piece < 2 ? (1 + p.a) / 2 : p.a / 2; }
