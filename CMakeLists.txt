@@ -10,6 +10,7 @@ endif()
 
 option(NSPRC_BUILD_TESTS "Build the test suite" ON)
 option(NSPRC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(NSPRC_BUILD_PYTHON "Build the Python module (when pybind11 and Python 3 are found)" ON)
 # libFuzzer targets (clang only): instruments everything built with it, so give it its own build
 # folder (scripts/run-fuzzers.sh does) and build only the fuzz targets there.
 option(NSPRC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
@@ -21,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
+# The libraries also go into the Python extension, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 if(NSPRC_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -35,6 +38,14 @@ endif()
 add_subdirectory(src/nsprc)
 add_subdirectory(models)
 add_subdirectory(apps/nsprc)
+if(NSPRC_BUILD_PYTHON AND NOT NSPRC_BUILD_FUZZERS)
+  # Debian's interpreter, the one python3-numpy and python3-pytest are installed for, unless
+  # another is named.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  add_subdirectory(python)
+endif()
 
 if(NSPRC_BUILD_TESTS)
   enable_testing()

@@ -31,3 +31,11 @@ include(prc/sweep_tests.cmake)
 include(examples/tests.cmake)
 include(model_file/ode_tests.cmake)
 include(model_file/field_models_tests.cmake)
+
+# The Python module, with pytest, when it is built.
+if(TARGET _nsprc)
+  add_test(NAME python_tests
+           COMMAND ${NSPRC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES LABELS unit
+                       ENVIRONMENT "PYTHONPATH=${NSPRC_PYTHON_DIR};NSPRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -43,7 +43,8 @@ struct Iprc {
   // max |z . F - 1| must not exceed this (Accuracy::InvariantTolerance of the options' accuracy):
   // z . F is conserved exactly by the adjoint and across every jump, so a larger error means the
   // cycle or its monodromy is not what it claims to be.
-  double normalization_tolerance = 0.0;  SimulationCounters counters;           // the backward sweep's integration work
+  double normalization_tolerance = 0.0;
+  SimulationCounters counters;  // the backward sweep's integration work
   double seconds = 0.0;
 
   bool normalization_ok() const { return max_normalization_error <= normalization_tolerance; }

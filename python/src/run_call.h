@@ -1,0 +1,76 @@
+#pragma once
+
+// Runs an analysis from Python: the interpreter lock released while it computes, Ctrl-C polled
+// on the calling thread and turned into a cancel the workers see at their next item, and an
+// optional progress callable called with (done, total).
+
+#include <pybind11/pybind11.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "nsprc/api/run_record.h"
+#include "nsprc/prc/parallel_for.h"
+
+namespace nsprc::python {
+
+namespace py = pybind11;
+
+template <class Run, class Options>
+Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext&),
+                 const HybridModel& model, const Options& options, py::object progress) {
+  std::atomic<bool> cancel{false};
+  RunContext context;
+  context.cycle_found = [&](const HybridModel&, const LimitCycle&) {
+    if (cancel) throw Interrupted();
+  };
+  context.progress = [&](int done, int total) {
+    if (cancel) throw Interrupted();
+    if (progress.is_none()) return;
+    py::gil_scoped_acquire gil;
+    progress(done, total);
+  };
+  std::optional<Run> result;
+  std::exception_ptr failure;
+  bool signalled = false;
+  {
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false;
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        result.emplace(run(model, options, context));
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      if (signalled) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        // Runs Python's signal handlers: Ctrl-C sets KeyboardInterrupt, kept until we return.
+        signalled = PyErr_CheckSignals() != 0;
+      }
+      if (signalled) cancel = true;
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (signalled) throw py::error_already_set();
+  if (failure) std::rethrow_exception(failure);
+  return std::move(*result);
+}
+
+}  // namespace nsprc::python

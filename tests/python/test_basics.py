@@ -1,0 +1,75 @@
+"""The Python module over the api layer: models, records, errors, closed forms."""
+
+import math
+
+import numpy as np
+import pytest
+
+import nsprc
+
+
+def test_models_and_load():
+    assert nsprc.models() == ["sns-hip", "stuart-landau", "square-walls"]
+    m = nsprc.load("sns-hip", gfb=0.2, friction="omega")
+    assert m.name == "sns-hip"
+    assert m["gfb"] == 0.2
+    assert m["friction"] == "omega"
+    assert [s["name"] for s in m.states] == ["I", "theta", "omega", "U1", "U2", "h1", "h2"]
+    assert m.parameters[0] == {"name": "Kv", "value": 5.7886, "default": 5.7886,
+                               "unit": "V/(rad/s)", "doc": "motor speed constant",
+                               "domain": "positive"}
+    copy = m.copy()
+    copy["gfb"] = 0.3
+    assert m["gfb"] == 0.2 and copy["gfb"] == 0.3
+
+
+def test_stuart_landau_closed_form():
+    w, b = 2.5, 1.0
+    r = nsprc.iprc(nsprc.load("stuart-landau", w=w, b=b), phases=40)
+    assert r.ok and r.status == "ok" and r.message == ""
+    period = 2 * math.pi / (w - b)
+    assert r.period == pytest.approx(period, rel=1e-8)
+    # On r = 1 at the angle theta = (w - b) t from the positive x axis (docs/method.md):
+    # z = (-sin theta - b cos theta, cos theta - b sin theta) / (w - b).
+    theta = 2 * math.pi * r.phase
+    expected = np.stack([-np.sin(theta) - b * np.cos(theta), np.cos(theta) - b * np.sin(theta)],
+                        axis=1) / (w - b)
+    assert np.max(np.abs(r.z - expected)) < 1e-7
+    assert r(r.t[5]) == pytest.approx(r.z[5], abs=1e-12)
+
+
+def test_square_walls_period():
+    c = nsprc.cycle("square-walls")
+    assert c.ok
+    assert c.period == pytest.approx(6.76618295818624, rel=1e-8)
+    assert abs(c.multipliers[0] - 1) < 1e-6
+    assert c.x.shape == (len(c.t), 2)
+    assert [e["kind"] for e in c.events].count("landing") == 4
+
+
+def test_errors():
+    with pytest.raises(nsprc.InputError, match="phases must be at least 1"):
+        nsprc.iprc("stuart-landau", phases=0)
+    with pytest.raises(ValueError, match="unknown option 'phasez'"):
+        nsprc.iprc("stuart-landau", phasez=3)
+    with pytest.raises(nsprc.InputError, match="unknown model"):
+        nsprc.load("no-such-model")
+    with pytest.raises(nsprc.InputError, match="phases must be an integer"):
+        nsprc.iprc("stuart-landau", phases=2.5)
+
+
+def test_numerical_failure_is_a_record():
+    # At rtol 0.3 no multiplier is near 1: the cycle is not ok, and says why.
+    r = nsprc.cycle("stuart-landau", rtol=0.3, atol=0.3)
+    assert not r.ok
+    assert r.status != "ok" and r.message
+    assert "no usable limit cycle" in r.report() or r.status in r.report()
+
+
+def test_report_is_the_cli_text():
+    r = nsprc.iprc("stuart-landau", phases=10)
+    text = r.report()
+    assert "stuart-landau: limit cycle found" in text
+    assert "iPRC at 10 phases" in text
+    d = r.to_dict()
+    assert d["ok"] and d["status"] == "ok" and d["z"].shape == (len(d["t"]), 2)
