@@ -159,6 +159,30 @@ struct TransientGrowth {
   }
 };
 
+// The unit circle (Stuart-Landau with w = 1, b = 0) in the plane, for models built on it.
+template <class T>
+void UnitCircleField(const T* x, T* f) {
+  const T r2 = x[0] * x[0] + x[1] * x[1];
+  f[0] = x[0] - x[1] - r2 * x[0];
+  f[1] = x[0] + x[1] - r2 * x[1];
+}
+
+// Its spec: states x and y, phase zero on the positive x axis (a marker), one parameter `flag`
+// that the model uses to break something.
+inline ModelSpec UnitCircleSpec(const char* name, const char* title, ParameterInfo flag) {
+  ModelSpec s;
+  s.name = name;
+  s.title = title;
+  s.time_unit = "1";
+  s.states = {{"x", "1", ""}, {"y", "1", ""}};
+  s.parameters = {std::move(flag)};
+  s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
+  s.phase_reference = {0, +1};
+  s.initial_state = {0.5, 0.0};
+  s.default_t_end = 50.0;
+  return s;
+}
+
 // The Stuart-Landau cycle of TransientGrowth without z, whose surface throws std::logic_error
 // (standing for a bug in a model) when the parameter `bug` is not 0. The first evaluation, from
 // C++ at the start of an integration, throws, so no exception crosses CVODES.
@@ -167,23 +191,12 @@ struct BuggyAtOne {
   static constexpr int kNumParameters = 1;
   static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
-    ModelSpec s;
-    s.name = "buggy";
-    s.title = "unit circle whose surface throws for bug != 0";
-    s.time_unit = "1";
-    s.states = {{"x", "1", ""}, {"y", "1", ""}};
-    s.parameters = {{"bug", 0.0, "1", "throw when not 0"}};
-    s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
-    s.phase_reference = {0, +1};
-    s.initial_state = {0.5, 0.0};
-    s.default_t_end = 50.0;
-    return s;
+    return UnitCircleSpec("buggy", "unit circle whose surface throws for bug != 0",
+                          {"bug", 0.0, "1", "throw when not 0"});
   }
   template <class T>
   void Field(const DiscreteState&, const T* x, const T*, T* f) const {
-    const T r2 = x[0] * x[0] + x[1] * x[1];
-    f[0] = x[0] - x[1] - r2 * x[0];
-    f[1] = x[0] + x[1] - r2 * x[1];
+    UnitCircleField(x, f);
   }
   template <class T>
   T Surface(int, const DiscreteState&, const T* x, const T* p) const {
@@ -201,24 +214,13 @@ struct NonFiniteJacobian {
   static constexpr int kNumParameters = 1;
   static constexpr int kNumSurfaces = 1;
   static ModelSpec Spec() {
-    ModelSpec s;
-    s.name = "non-finite-jacobian";
-    s.title = "unit circle whose Jacobian is NaN for nan != 0";
-    s.time_unit = "1";
-    s.states = {{"x", "1", ""}, {"y", "1", ""}};
-    s.parameters = {{"nan", 0.0, "1", "non-finite derivatives when not 0"}};
-    s.surfaces = {{"y = 0", SurfaceKind::kMarker, "phase reference"}};
-    s.phase_reference = {0, +1};
-    s.initial_state = {0.5, 0.0};
-    s.default_t_end = 50.0;
-    return s;
+    return UnitCircleSpec("non-finite-jacobian", "unit circle whose Jacobian is NaN for nan != 0",
+                          {"nan", 0.0, "1", "non-finite derivatives when not 0"});
   }
   template <class T>
   void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
     using std::sqrt;
-    const T r2 = x[0] * x[0] + x[1] * x[1];
-    f[0] = x[0] - x[1] - r2 * x[0];
-    f[1] = x[0] + x[1] - r2 * x[1];
+    UnitCircleField(x, f);
     if (p[0] != 0.0) f[0] += sqrt(x[0] - x[0]);  // value 0, derivative 0 / 0
   }
   template <class T>
