@@ -112,7 +112,9 @@ class Reader {
   }
 
   void CheckKeys(const toml::table& table, std::initializer_list<const char*> known) const {
-    for (auto&& [key, value] : table) {
+    for (auto&& entry : table) {
+      // A reference, not a structured binding: clang 14 cannot capture bindings in a lambda.
+      const toml::key& key = entry.first;
       const bool ok = std::any_of(known.begin(), known.end(),
                                   [&](const char* k) { return key.str() == k; });
       if (ok) continue;
