@@ -10,12 +10,29 @@ add_library(nsprc_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/src/nsprc/io/run_summary.cpp)
 target_link_libraries(nsprc_fuzz_readers PUBLIC nsprc_model PRIVATE nlohmann_json::nlohmann_json)
 
+# The model-file loader, the same way (it needs only the model layer and toml++).
+find_package(tomlplusplus REQUIRED)
+set(nsprc_model_file_dir ${PROJECT_SOURCE_DIR}/src/nsprc/model_file)
+add_library(nsprc_fuzz_model_file STATIC
+  ${nsprc_model_file_dir}/equation_parser.cpp
+  ${nsprc_model_file_dir}/expression_graph.cpp
+  ${nsprc_model_file_dir}/file_model.cpp
+  ${nsprc_model_file_dir}/graph_text.cpp
+  ${nsprc_model_file_dir}/model_builder.cpp
+  ${nsprc_model_file_dir}/model_file_reader.cpp
+  ${nsprc_model_file_dir}/source_text.cpp
+  ${nsprc_model_file_dir}/tape.cpp)
+target_link_libraries(nsprc_fuzz_model_file PUBLIC nsprc_model PRIVATE tomlplusplus::tomlplusplus)
+
+# nsprc_add_fuzzer(NAME [LIBS ...]): NAME.cpp against the readers, the built-in models and LIBS.
 function(nsprc_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp fuzz_checks.h)
-  target_link_libraries(${name} PRIVATE nsprc_fuzz_readers nsprc_models)
+  target_link_libraries(${name} PRIVATE nsprc_fuzz_readers nsprc_models ${ARG_LIBS})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
 nsprc_add_fuzzer(parameter_file_fuzzer)
 nsprc_add_fuzzer(run_summary_fuzzer)
+nsprc_add_fuzzer(model_file_fuzzer LIBS nsprc_fuzz_model_file)

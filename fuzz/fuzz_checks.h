@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <string_view>
 
 #include "nsprc/model/errors.h"
 
@@ -23,17 +24,23 @@ constexpr size_t kMaxMessageLength = 600;
   std::abort();
 }
 
-// Runs `read`; returns true if it succeeded, false on an acceptable InputError.
+// Runs `read`; returns true if it succeeded, false on an acceptable InputError: one of at most
+// `max_length` characters that, if `origin` is given, starts with it (the input's name).
 template <class Read>
-bool ReadsOrRefuses(const char* reader, Read&& read) {
+bool ReadsOrRefuses(const char* reader, Read&& read, size_t max_length = kMaxMessageLength,
+                    std::string_view origin = {}) {
   try {
     read();
     return true;
   } catch (const InputError& e) {
     const std::string message = e.what();
-    if (message.size() > kMaxMessageLength) {
+    if (message.size() > max_length) {
       Finding(std::string(reader) + ": InputError message of " + std::to_string(message.size()) +
               " characters: " + message.substr(0, 300) + "...");
+    }
+    if (!message.starts_with(origin)) {
+      Finding(std::string(reader) + ": InputError message does not start with the input's name: " +
+              message);
     }
     return false;
   } catch (const std::exception& e) {

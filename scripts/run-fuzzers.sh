@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 jobs="${2:-$(nproc)}"
-targets=(parameter_file_fuzzer run_summary_fuzzer)
+targets=(parameter_file_fuzzer run_summary_fuzzer model_file_fuzzer)
 scripts/install-deps.sh fuzzers
 
 start=$(date +%s)

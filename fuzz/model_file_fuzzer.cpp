@@ -1,0 +1,58 @@
+// Fuzzes the model-file loader (nsprc iprc FILE.toml): the input is the file's text. A refused
+// file must say where: its message starts with the file's name. An accepted file is built into a
+// model whose every function is evaluated at the initial state, as the first step of any run does;
+// the values may be anything (NaN included), but nothing may crash or throw.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fuzz_checks.h"
+#include "nsprc/model_file/file_model.h"
+
+namespace nsprc::fuzz {
+namespace {
+
+// Model-file messages are "file:line:column: message" with short excerpts of the input.
+constexpr size_t kMaxModelMessageLength = 400;
+
+// Every function of the model, at its initial state and the discrete state there.
+void EvaluateAtInitialState(const HybridModel& model) {
+  const int n = model.num_states();
+  const Vector x0 = model.InitialState();
+  const DiscreteState d = model.DiscreteAt(x0);
+  std::vector<double> f(n), jacobian(static_cast<size_t>(n) * n), gradient(n);
+  model.FreeField(d, x0.data(), f.data());
+  model.FreeJacobian(d, x0.data(), jacobian.data());
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    model.Surface(k, d, x0.data());
+    model.SurfaceGradient(k, d, x0.data(), gradient.data());
+  }
+  for (int j = 0; j < model.num_walls(); ++j) {
+    model.Wall(j, d, x0.data());
+    model.WallGradient(j, d, x0.data(), gradient.data());
+  }
+}
+
+}  // namespace
+}  // namespace nsprc::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace nsprc;
+  using namespace nsprc::fuzz;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::optional<model_file::CompiledModel> compiled;
+  const bool read = ReadsOrRefuses(
+      "CompileModelText", [&] { compiled = CompileModelText(text, kWhere); },
+      kMaxModelMessageLength, kWhere);
+  if (!read) return 0;
+  ReadsOrRefuses("DescribeCompiledModel", [&] { DescribeCompiledModel(*compiled); });
+  std::unique_ptr<HybridModel> model;
+  const bool built =
+      ReadsOrRefuses("ModelFromCompiled", [&] { model = ModelFromCompiled(std::move(*compiled)); });
+  if (!built) return 0;
+  ReadsOrRefuses("evaluation at the initial state", [&] { EvaluateAtInitialState(*model); });
+  return 0;
+}
