@@ -16,6 +16,7 @@ endfunction()
 
 include(sim/tests.cmake)
 include(model/tests.cmake)
+include(model_file/robustness_tests.cmake)
 include(io/tests.cmake)
 include(api/tests.cmake)
 include(io/sweep_tests.cmake)

@@ -82,6 +82,29 @@ std::string TextOf(const SourceText& source, const Syntax& s) {
   return out;
 }
 
+// The cycle that `name` closes among the definitions being resolved (outermost first), as
+// "a -> b -> a": only the definitions on the cycle, long names cut and the middle of a long cycle
+// left out, so that the message stays short however the file is written.
+std::string CycleText(const std::vector<std::string>& resolving, const std::string& name) {
+  std::vector<std::string> cycle(std::find(resolving.begin(), resolving.end(), name),
+                                 resolving.end());
+  cycle.push_back(name);
+  constexpr size_t kEnds = 4;  // names shown at each end of a long cycle
+  constexpr size_t kLongestName = 30;
+  std::string text;
+  for (size_t i = 0; i < cycle.size(); ++i) {
+    if (i > 0) text += " -> ";
+    if (cycle.size() > 2 * kEnds + 1 && i == kEnds) {
+      text += "(" + std::to_string(cycle.size() - 2 * kEnds) + " more)";
+      i = cycle.size() - kEnds - 1;
+      continue;
+    }
+    const std::string& n = cycle[i];
+    text += n.size() > kLongestName ? n.substr(0, kLongestName - 3) + "..." : n;
+  }
+  return text;
+}
+
 // Where a surface comes from: its name (given or from the text) and its place.
 struct Origin {
   std::string name;
@@ -361,9 +384,8 @@ class Builder {
                      size_t at) {
     if (d.node >= 0) return d.node;
     if (d.resolving) {
-      std::string cycle;
-      for (const std::string& n : resolving_) cycle += n + " -> ";
-      FailAt(source, at, "definitions refer to each other in a cycle: " + cycle + name);
+      FailAt(source, at,
+             "definitions refer to each other in a cycle: " + CycleText(resolving_, name));
     }
     d.resolving = true;
     resolving_.push_back(name);
