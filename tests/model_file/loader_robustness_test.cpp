@@ -2,10 +2,13 @@
 // must end in a model or an InputError naming the file, quickly (a few milliseconds each).
 
 #include <gtest/gtest.h>
+#include <pthread.h>
 
+#include <functional>
 #include <string>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model_file/equation_parser.h"
 #include "nsprc/model_file/file_model.h"
 
 namespace nsprc {
@@ -25,6 +28,39 @@ std::string ModelText(const std::string& equations, const std::string& before = 
   return text;
 }
 
+// `first + op + first + op + ...`, `count` operands.
+std::string Repeated(const std::string& operand, const std::string& op, int count) {
+  std::string text = operand;
+  for (int i = 1; i < count; ++i) {
+    text += op;
+    text += operand;
+  }
+  return text;
+}
+
+// Runs `work` on a thread with a small stack, so that a recursion as deep as the input is long
+// overflows it even for inputs small enough to keep the test fast.
+void OnSmallStack(std::function<void()> work) {
+  pthread_attr_t attributes;
+  pthread_attr_init(&attributes);
+  pthread_attr_setstacksize(&attributes, 512 << 10);
+  pthread_t thread;
+  auto run = [](void* arg) -> void* {
+    (*static_cast<std::function<void()>*>(arg))();
+    return nullptr;
+  };
+  ASSERT_EQ(pthread_create(&thread, &attributes, run, &work), 0);
+  pthread_join(thread, nullptr);
+  pthread_attr_destroy(&attributes);
+}
+
+model_file::Syntax ParsedExpression(const std::string& text) {
+  model_file::SourceText source;
+  source.text = text;
+  source.file = kFile;
+  return model_file::ParseExpression(source);
+}
+
 // The InputError message of loading `text` ("" if it loads).
 std::string RefusalOf(const std::string& text) {
   try {
@@ -41,6 +77,8 @@ void ExpectRefused(const std::string& text, const std::string& part) {
   EXPECT_NE(message.find(part), std::string::npos) << message;
   EXPECT_LT(message.size(), 400u) << message;
 }
+
+void ExpectLoads(const std::string& text) { EXPECT_EQ(RefusalOf(text), ""); }
 
 }  // namespace
 
@@ -61,6 +99,12 @@ TEST(ModelFileRobustness, LongCycleMessageIsShort) {
 TEST(ModelFileRobustness, CycleNamesOnlyItsDefinitions) {
   ExpectRefused(ModelText("x' = y\ny' = -p\np = q + 1\nq = r*2\nr = q - x"),
                 "cycle: q -> r -> q");
+}
+
+// Parsing once copied a sum's left operand into every new node: quadratic in the terms.
+TEST(ModelFileRobustness, LongSumParsesInLinearTime) {
+  const model_file::Syntax sum = ParsedExpression(Repeated("x", " + ", 50000));
+  EXPECT_EQ(sum.name, "+");
 }
 
 }  // namespace nsprc

@@ -208,6 +208,16 @@ class Parser {
     Parser& parser;
   };
 
+  // The arguments of a node, moved in: a braced list would copy them, and a long sum's left
+  // operand is the whole sum so far (copying it made parsing quadratic in the number of terms).
+  template <class... Operands>
+  static std::vector<Syntax> Args(Operands&&... operands) {
+    std::vector<Syntax> args;
+    args.reserve(sizeof...(operands));
+    (args.push_back(std::move(operands)), ...);
+    return args;
+  }
+
   Syntax Node(Syntax::Kind kind, std::string name, std::vector<Syntax> args, size_t begin,
               size_t end) {
     Syntax s;
@@ -233,7 +243,7 @@ class Parser {
       Syntax otherwise = Expression();
       const size_t end = otherwise.end;
       return Node(Syntax::Kind::kIf, "if",
-                  {std::move(condition), std::move(then), std::move(otherwise)}, begin, end);
+                  Args(std::move(condition), std::move(then), std::move(otherwise)), begin, end);
     }
     return Or();
   }
@@ -252,7 +262,7 @@ class Parser {
       Syntax right = (this->*next)();
       const size_t begin = left.begin;
       const size_t end = right.end;
-      left = Node(Syntax::Kind::kBinary, name, {std::move(left), std::move(right)}, begin, end);
+      left = Node(Syntax::Kind::kBinary, name, Args(std::move(left), std::move(right)), begin, end);
     }
   }
 
@@ -266,7 +276,7 @@ class Parser {
       Depth depth(*this, Peek());
       Syntax operand = Not();
       const size_t end = operand.end;
-      return Node(Syntax::Kind::kUnary, "not", {std::move(operand)}, begin, end);
+      return Node(Syntax::Kind::kUnary, "not", Args(std::move(operand)), begin, end);
     }
     return Comparison();
   }
@@ -286,7 +296,7 @@ class Parser {
       }
       const size_t begin = left.begin;
       const size_t end = right.end;
-      return Node(Syntax::Kind::kBinary, op, {std::move(left), std::move(right)}, begin, end);
+      return Node(Syntax::Kind::kBinary, op, Args(std::move(left), std::move(right)), begin, end);
     }
     return left;
   }
@@ -303,7 +313,7 @@ class Parser {
       Syntax operand = Unary();
       if (!negate) return operand;
       const size_t end = operand.end;
-      return Node(Syntax::Kind::kUnary, "-", {std::move(operand)}, begin, end);
+      return Node(Syntax::Kind::kUnary, "-", Args(std::move(operand)), begin, end);
     }
     return Power();
   }
@@ -317,7 +327,7 @@ class Parser {
     Syntax exponent = Unary();
     const size_t begin = base.begin;
     const size_t end = exponent.end;
-    return Node(Syntax::Kind::kBinary, "^", {std::move(base), std::move(exponent)}, begin, end);
+    return Node(Syntax::Kind::kBinary, "^", Args(std::move(base), std::move(exponent)), begin, end);
   }
 
   Syntax Primary() {
