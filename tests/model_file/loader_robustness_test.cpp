@@ -107,4 +107,9 @@ TEST(ModelFileRobustness, LongSumParsesInLinearTime) {
   EXPECT_EQ(sum.name, "+");
 }
 
+// A long sum is a tree as deep as it is long: releasing it recursively overflowed the stack.
+TEST(ModelFileRobustness, LongSumIsReleasedWithoutRecursion) {
+  OnSmallStack([] { EXPECT_EQ(ParsedExpression(Repeated("x", "+", 60000)).name, "+"); });
+}
+
 }  // namespace nsprc

@@ -373,6 +373,16 @@ class Parser {
 
 }  // namespace
 
+Syntax::~Syntax() {
+  std::vector<Syntax> pending = std::move(args);
+  while (!pending.empty()) {
+    Syntax last = std::move(pending.back());
+    pending.pop_back();
+    for (Syntax& arg : last.args) pending.push_back(std::move(arg));
+    last.args.clear();  // its arguments are moved out: releasing it recurses no further
+  }
+}
+
 std::vector<Statement> ParseEquations(const SourceText& source) {
   return Parser(source).Statements();
 }

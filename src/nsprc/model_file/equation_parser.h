@@ -30,6 +30,14 @@ struct Syntax {
   std::vector<Syntax> args;
   size_t begin = 0;  // offsets of its text in the source
   size_t end = 0;
+
+  Syntax() = default;
+  Syntax(const Syntax&) = default;
+  Syntax(Syntax&&) noexcept = default;
+  Syntax& operator=(const Syntax&) = default;
+  Syntax& operator=(Syntax&&) noexcept = default;
+  // Releases the tree without recursion: a sum of many terms is a tree as deep as it is long.
+  ~Syntax();
 };
 
 struct Statement {
