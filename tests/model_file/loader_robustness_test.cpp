@@ -112,4 +112,10 @@ TEST(ModelFileRobustness, LongSumIsReleasedWithoutRecursion) {
   OnSmallStack([] { EXPECT_EQ(ParsedExpression(Repeated("x", "+", 60000)).name, "+"); });
 }
 
+// Resolving a sum recursed once per term, so a sum of 2000 terms was "nested too deeply".
+TEST(ModelFileRobustness, LongSumLoads) {
+  ExpectLoads(ModelText("x' = " + Repeated("y", " + ", 20000) + "\ny' = -x"));
+  ExpectLoads(ModelText("x' = y\ny' = -x" + Repeated(" - (x > 1)*x", "", 3000)));
+}
+
 }  // namespace nsprc

@@ -336,8 +336,29 @@ class Builder {
       }
       case Syntax::Kind::kBinary: break;
     }
-    const int a = Resolve(s.args[0], source, scope, smooth, "");
-    const int b = Resolve(s.args[1], source, scope, smooth, "");
+    return ResolveBinary(s, source, scope, smooth, hint);
+  }
+
+  // A chain of binary operators, resolved along its left spine in a loop: a long sum is a
+  // left-deep tree, and recursing into it would go as deep as it has terms.
+  int ResolveBinary(const Syntax& s, const SourceText& source, const Scope* scope, bool smooth,
+                    const std::string& hint) {
+    std::vector<const Syntax*> spine{&s};
+    while (spine.back()->args[0].kind == Syntax::Kind::kBinary) {
+      spine.push_back(&spine.back()->args[0]);
+    }
+    int value = Resolve(spine.back()->args[0], source, scope, smooth, "");
+    const std::string none;
+    for (size_t i = spine.size(); i-- > 0;) {
+      const int b = Resolve(spine[i]->args[1], source, scope, smooth, "");
+      value = Combine(*spine[i], value, b, source, smooth, i == 0 ? hint : none);
+    }
+    return value;
+  }
+
+  // `a op b` for the binary node `s`; `hint` names the surface a comparison creates.
+  int Combine(const Syntax& s, int a, int b, const SourceText& source, bool smooth,
+              const std::string& hint) {
     const std::string& op = s.name;
     if (op == "+") return graph_.Binary(Op::kAdd, a, b);
     if (op == "-") return graph_.Binary(Op::kSub, a, b);
