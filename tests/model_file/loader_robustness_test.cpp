@@ -85,15 +85,15 @@ void ExpectLoads(const std::string& text) { EXPECT_EQ(RefusalOf(text), ""); }
 // A long cycle among definitions names only the definitions on it, and not all of them.
 TEST(ModelFileRobustness, LongCycleMessageIsShort) {
   std::string equations = "x' = y\ny' = -d0 + e0\ne0 = 1\n";
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < 150; ++i) {
     equations += 'd';  // appended: GCC 12 warns falsely on "d" + text
     equations += std::to_string(i);
     equations += " = d";
-    equations += std::to_string((i + 1) % 300);
+    equations += std::to_string((i + 1) % 150);
     equations += " + 1\n";
   }
-  ExpectRefused(ModelText(equations), "cycle: d0 -> d1 -> d2 -> d3 -> (293 more) -> d297 -> d298 -> "
-                                       "d299 -> d0");
+  ExpectRefused(ModelText(equations),
+                "cycle: d0 -> d1 -> d2 -> d3 -> (143 more) -> d147 -> d148 -> d149 -> d0");
 }
 
 TEST(ModelFileRobustness, CycleNamesOnlyItsDefinitions) {
@@ -116,6 +116,33 @@ TEST(ModelFileRobustness, LongSumIsReleasedWithoutRecursion) {
 TEST(ModelFileRobustness, LongSumLoads) {
   ExpectLoads(ModelText("x' = " + Repeated("y", " + ", 20000) + "\ny' = -x"));
   ExpectLoads(ModelText("x' = y\ny' = -x" + Repeated(" - (x > 1)*x", "", 3000)));
+}
+
+// Functions calling functions 2000 deep overflowed the stack (under AddressSanitizer) before
+// the nesting limit refused them.
+TEST(ModelFileRobustness, DeepFunctionChainIsRefused) {
+  std::string equations = "x' = y\ny' = -f1999(x)\nf0(u) = sin(u)\n";
+  for (int i = 1; i < 2000; ++i) {
+    equations += 'f';
+    equations += std::to_string(i);
+    equations += "(u) = sin(f";
+    equations += std::to_string(i - 1);
+    equations += "(u))\n";
+  }
+  ExpectRefused(ModelText(equations), "nest too deeply");
+}
+
+// A chain of definitions as deep as the nesting limit allows loads.
+TEST(ModelFileRobustness, DefinitionChainLoads) {
+  std::string equations = "x' = y\ny' = -d200\nd0 = x\n";
+  for (int i = 1; i <= 200; ++i) {
+    equations += 'd';
+    equations += std::to_string(i);
+    equations += " = d";
+    equations += std::to_string(i - 1);
+    equations += " + 1\n";
+  }
+  ExpectLoads(ModelText(equations));
 }
 
 }  // namespace nsprc

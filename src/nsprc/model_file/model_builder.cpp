@@ -15,8 +15,10 @@
 namespace nsprc::model_file {
 namespace {
 
-// Definitions referring to definitions (and functions to functions) nest at most this deep.
-constexpr int kMaxResolveDepth = 2000;
+// Definitions referring to definitions (and functions to functions), with the expressions they
+// are written in, nest at most this deep: a level of it takes up to 7 KB of stack under
+// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8.
+constexpr int kMaxResolveDepth = 500;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
 
