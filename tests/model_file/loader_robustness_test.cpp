@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <pthread.h>
 
+#include <algorithm>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model_file/equation_parser.h"
@@ -143,6 +145,24 @@ TEST(ModelFileRobustness, DefinitionChainLoads) {
     equations += " + 1\n";
   }
   ExpectLoads(ModelText(equations));
+}
+
+// Every unused definition gets a note naming its place, each found by scanning the text from
+// its start: quadratic in the length of the file.
+TEST(ModelFileRobustness, ManyPlacesAreFoundQuickly) {
+  std::string equations = "x' = y\ny' = -x\n";
+  for (int i = 0; i < 20000; ++i) {
+    equations += "  d";
+    equations += std::to_string(i);
+    equations += " = x\n";
+  }
+  const model_file::CompiledModel model = CompileModelText(ModelText(equations), kFile);
+  ASSERT_EQ(model.notes.size(), 20000u);
+  // The equations start on line 10: d0 is on line 12, d19999 on line 20011, both in column 3.
+  std::vector<std::string> places;
+  for (const std::string& note : model.notes) places.push_back(note.substr(0, note.find(": ")));
+  EXPECT_NE(std::find(places.begin(), places.end(), "m.toml:12:3"), places.end());
+  EXPECT_NE(std::find(places.begin(), places.end(), "m.toml:20011:3"), places.end());
 }
 
 }  // namespace nsprc

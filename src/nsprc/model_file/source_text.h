@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace nsprc::model_file {
 
@@ -15,8 +16,12 @@ struct SourceText {
   int first_line = 1;    // of text[0] in the file
   int first_column = 1;  // of text[0] in its line
 
-  // "file:line:column" of text[offset].
+  // "file:line:column" of text[offset]. The text must not change after the first call.
   std::string Where(size_t offset) const;
+
+  // Where each line of text starts, found by the first Where: a model names as many places as
+  // it has surfaces, and scanning the text from its start for each was quadratic.
+  mutable std::vector<size_t> line_starts;
 };
 
 // InputError "file:line:column: message" at text[offset].
