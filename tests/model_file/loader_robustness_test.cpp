@@ -12,6 +12,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model_file/equation_parser.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/model_file/tape.h"
 
 namespace nsprc {
 namespace {
@@ -163,6 +164,25 @@ TEST(ModelFileRobustness, ManyPlacesAreFoundQuickly) {
   for (const std::string& note : model.notes) places.push_back(note.substr(0, note.find(": ")));
   EXPECT_NE(std::find(places.begin(), places.end(), "m.toml:12:3"), places.end());
   EXPECT_NE(std::find(places.begin(), places.end(), "m.toml:20011:3"), places.end());
+}
+
+// A tape visits only the nodes its outputs reach: a pass over the whole graph per surface was
+// quadratic in the number of surfaces.
+TEST(ModelFileRobustness, TapeOfASmallOutputInALargeGraphIsQuick) {
+  model_file::Graph graph;
+  const int x = graph.State(0);
+  int sum = x;
+  for (int i = 0; i < 200000; ++i) sum = graph.Binary(model_file::Op::kAdd, sum, x);
+  const double state = 2.0;
+  for (int k = 0; k < 5000; ++k) {
+    const int g = graph.Binary(model_file::Op::kSub, x, graph.Const(k + 1.0));
+    const model_file::Tape tape = model_file::Tape::Of(graph, {g, x});
+    ASSERT_EQ(tape.code.size(), 3u);  // x, the constant, their difference
+    double value[2];
+    tape.Run<double>(DiscreteState{}, &state, nullptr, value);
+    ASSERT_EQ(value[0], 2.0 - (k + 1));
+    ASSERT_EQ(value[1], 2.0);
+  }
 }
 
 }  // namespace nsprc

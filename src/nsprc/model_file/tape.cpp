@@ -6,27 +6,29 @@
 namespace nsprc::model_file {
 
 Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
-  // The nodes the outputs reach, found without recursion (graphs can be deep).
-  std::vector<bool> needed(graph.size(), false);
-  std::vector<int> stack(outputs.begin(), outputs.end());
-  for (int id : outputs) needed[id] = true;
+  // The nodes the outputs reach, found without recursion (graphs can be deep) and without a pass
+  // over the whole graph: a model has a tape per surface, and such passes were quadratic in the
+  // number of surfaces. Ascending ids are an evaluation order.
+  std::unordered_map<int, int> register_of;  // of each reached node, once placed
+  std::vector<int> reached;
+  std::vector<int> stack;
+  auto visit = [&](int id) {
+    if (id < 0 || !register_of.emplace(id, -1).second) return;
+    reached.push_back(id);
+    stack.push_back(id);
+  };
+  for (int id : outputs) visit(id);
   while (!stack.empty()) {
     const Node& n = graph[stack.back()];
     stack.pop_back();
-    auto visit = [&](int child) {
-      if (child < 0 || needed[child]) return;
-      needed[child] = true;
-      stack.push_back(child);
-    };
     visit(n.a);
     visit(n.b);
     visit(n.c);
     for (int v : n.choices) visit(v);
   }
+  std::sort(reached.begin(), reached.end());
   Tape tape;
-  std::unordered_map<int, int> register_of;
-  for (int id = 0; id < graph.size(); ++id) {
-    if (!needed[id]) continue;
+  for (int id : reached) {
     const Node& n = graph[id];
     auto reg = [&](int node) { return node < 0 ? -1 : register_of.at(node); };
     Instruction in{n.op, reg(n.a), reg(n.b), reg(n.c), n.index, n.value, 0};
