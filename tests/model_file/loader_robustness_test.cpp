@@ -185,4 +185,16 @@ TEST(ModelFileRobustness, TapeOfASmallOutputInALargeGraphIsQuick) {
   }
 }
 
+// Each new surface is compared with every one before it: the number of surfaces is bounded so
+// that no file takes minutes.
+TEST(ModelFileRobustness, TooManySurfacesAreRefused) {
+  std::string equations = "x' = y\ny' = -x";
+  for (int k = 0; k < 10001; ++k) {
+    equations += " + (x > ";
+    equations += std::to_string(k);
+    equations += ')';
+  }
+  ExpectRefused(ModelText(equations), "more than 10000 switching surfaces");
+}
+
 }  // namespace nsprc

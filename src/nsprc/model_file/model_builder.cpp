@@ -21,6 +21,9 @@ namespace {
 constexpr int kMaxResolveDepth = 500;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
+// Far more switching surfaces than a model has; finding and naming each new one compares it with
+// all before it, so that the count bounds the time a file can take.
+constexpr size_t kMaxSurfaces = 10000;
 
 enum class Builtin { kSmooth, kValueless, kMin, kMax, kAbs, kClip, kHeav, kSign, kAtan2, kPow };
 
@@ -568,6 +571,10 @@ class Builder {
       if (kind == SurfaceKind::kJump) info.kind = kind;
       if (kind == SurfaceKind::kKink && info.kind == SurfaceKind::kMarker) info.kind = kind;
       return {static_cast<int>(k), surfaces_[k] == g ? +1 : -1};
+    }
+    if (surfaces_.size() >= kMaxSurfaces) {
+      throw InputError(origin.where + ": more than " + std::to_string(kMaxSurfaces) +
+                       " switching surfaces");
     }
     std::string name = origin.name;
     for (int copy = 2; HasSurfaceNamed(name); ++copy) name = origin.name + " #" + std::to_string(copy);
