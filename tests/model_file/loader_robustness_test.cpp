@@ -197,4 +197,42 @@ TEST(ModelFileRobustness, TooManySurfacesAreRefused) {
   ExpectRefused(ModelText(equations), "more than 10000 switching surfaces");
 }
 
+// Choices of choices: e{i}_{u} is, by the value of choice ch{i}, one of the six e{i-1}_*, so the
+// surface e8_0 = 1 is a graph of 55 nodes but a tree of 6^9 leaves. Printing its function
+// (`nsprc check`) took time exponential in the depth.
+TEST(ModelFileRobustness, SharedNodesPrintQuickly) {
+  constexpr int kLevels = 9;
+  constexpr int kValues = 6;
+  std::string choices;
+  for (int i = 0; i < kLevels; ++i) {
+    const std::string level = std::to_string(i);
+    choices += "[choices.ch" + level + "]\nvalues = [\"v0\", \"v1\", \"v2\", \"v3\", \"v4\", \"v5\"]\n";
+    for (int v = 0; v < kValues; ++v) {
+      choices += "equations.v" + std::to_string(v) + " = \"";
+      for (int u = 0; u < kValues; ++u) {
+        // e{i}_{u} = e{i-1}_{(u+v)%6}, or x*{(u+v)%6 + 2} at the bottom (appended: GCC 12 warns
+        // falsely on "e" + text)
+        const int from = (u + v) % kValues;
+        choices += 'e';
+        choices += level;
+        choices += '_';
+        choices += std::to_string(u);
+        choices += i == 0 ? " = x*" : " = e";
+        choices += std::to_string(i == 0 ? from + 2 : i - 1);
+        if (i > 0) choices += '_';
+        if (i > 0) choices += std::to_string(from);
+        choices += "\\n";
+      }
+      choices += "\"\n";
+    }
+  }
+  const model_file::CompiledModel model = CompileModelText(
+      ModelText("x' = y\ny' = -x + heav(e" + std::to_string(kLevels - 1) + "_0 - 1)", choices),
+      kFile);
+  ASSERT_EQ(model.surface_functions.size(), 2u);  // heav's and the phase's
+  EXPECT_LE(model.surface_functions[0].size(), 160u);
+  EXPECT_EQ(model.surface_functions[0].rfind("(ch8: v0 -> (ch7: v0 -> ", 0), 0u)
+      << model.surface_functions[0];
+}
+
 }  // namespace nsprc

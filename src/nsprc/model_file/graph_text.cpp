@@ -43,8 +43,12 @@ class Printer {
  public:
   Printer(const Graph& g, const ModelSpec& spec) : g_(g), spec_(spec) {}
 
+  // The text of node `id` at `depth`. Below kDeepest, and once what has been printed is longer
+  // than the whole may be (it is cut to kLongest), nodes print as "...": a node may be shared by
+  // many others, and printing it in full for each took time exponential in the depth. The parts
+  // of a node are printed left to right, so that the text before the cut is the full text's.
   std::string Text(int id, int depth) {
-    if (depth > kDeepest) return "...";
+    if (depth > kDeepest || printed_ > kLongest) return Counted("...");
     const Node& n = g_[id];
     auto child = [&](int c, int need) {
       std::string t = Text(c, depth + 1);
@@ -54,35 +58,73 @@ class Printer {
       wrapped += ')';
       return wrapped;
     };
+    auto two = [&](std::string a, const char* between, std::string b) {
+      a += between;
+      a += b;
+      return a;
+    };
     switch (n.op) {
-      case Op::kConst: return FormatNumber(n.value);
-      case Op::kState: return spec_.states[n.index].name;
-      case Op::kParam: return spec_.parameters[n.index].name;
-      case Op::kAdd: return child(n.a, 1) + " + " + child(n.b, 1);
-      case Op::kSub: return child(n.a, 1) + " - " + child(n.b, 2);
-      case Op::kMul: return child(n.a, 2) + "*" + child(n.b, 2);
-      case Op::kDiv: return child(n.a, 2) + "/" + child(n.b, 3);
+      case Op::kConst: return Counted(FormatNumber(n.value));
+      case Op::kState: return Counted(spec_.states[n.index].name);
+      case Op::kParam: return Counted(spec_.parameters[n.index].name);
+      case Op::kAdd: {
+        std::string a = child(n.a, 1);
+        return two(std::move(a), " + ", child(n.b, 1));
+      }
+      case Op::kSub: {
+        std::string a = child(n.a, 1);
+        return two(std::move(a), " - ", child(n.b, 2));
+      }
+      case Op::kMul: {
+        std::string a = child(n.a, 2);
+        return two(std::move(a), "*", child(n.b, 2));
+      }
+      case Op::kDiv: {
+        std::string a = child(n.a, 2);
+        return two(std::move(a), "/", child(n.b, 3));
+      }
       case Op::kNeg: {
         std::string t(1, '-');  // appended: GCC 12 warns falsely on "-" + text
         t += child(n.a, 3);
         return t;
       }
-      case Op::kPowConst: return child(n.a, 4) + "^" + FormatNumber(n.value);
-      case Op::kPow: return child(n.a, 4) + "^" + child(n.b, 4);
-      case Op::kAtan2: return "atan2(" + Text(n.a, depth + 1) + ", " + Text(n.b, depth + 1) + ")";
-      case Op::kSide: {
-        const std::string side = n.value > 0 ? "above" : "below";
-        return "(if " + spec_.surfaces[n.index].name + " is " + side + " then " +
-               Text(n.a, depth + 1) + " else " + Text(n.b, depth + 1) + ")";
+      case Op::kPowConst: return two(child(n.a, 4), "^", FormatNumber(n.value));
+      case Op::kPow: {
+        std::string a = child(n.a, 4);
+        return two(std::move(a), "^", child(n.b, 4));
       }
-      case Op::kIfValue:
-        return "(if " + Text(n.a, depth + 1) + " >= 0 then " + Text(n.b, depth + 1) + " else " +
-               Text(n.c, depth + 1) + ")";
+      case Op::kAtan2: {
+        std::string t = "atan2(" + Text(n.a, depth + 1);
+        t += ", ";
+        t += Text(n.b, depth + 1);
+        return t + ")";
+      }
+      case Op::kSide: {
+        std::string t = "(if " + Counted(spec_.surfaces[n.index].name);
+        t += n.value > 0 ? " is above then " : " is below then ";
+        t += Text(n.a, depth + 1);
+        t += " else ";
+        t += Text(n.b, depth + 1);
+        return t + ")";
+      }
+      case Op::kIfValue: {
+        std::string t = "(if " + Text(n.a, depth + 1);
+        t += " >= 0 then ";
+        t += Text(n.b, depth + 1);
+        t += " else ";
+        t += Text(n.c, depth + 1);
+        return t + ")";
+      }
       case Op::kChoice: {
         const ChoiceInfo& c = spec_.choices[n.index];
-        std::string t = "(" + c.name + ": ";
+        std::string t(1, '(');  // appended: GCC 12 warns falsely on "(" + text
+        t += Counted(c.name);
+        t += ": ";
         for (size_t v = 0; v < n.choices.size(); ++v) {
-          t += (v ? "; " : "") + c.values[v] + " -> " + Text(n.choices[v], depth + 1);
+          if (v > 0) t += "; ";
+          t += Counted(c.values[v]);
+          t += " -> ";
+          t += Text(n.choices[v], depth + 1);
         }
         return t + ")";
       }
@@ -91,8 +133,15 @@ class Printer {
   }
 
  private:
+  // `text`, counted as printed.
+  std::string Counted(std::string text) {
+    printed_ += text.size();
+    return text;
+  }
+
   const Graph& g_;
   const ModelSpec& spec_;
+  size_t printed_ = 0;
 };
 
 }  // namespace
