@@ -235,4 +235,16 @@ TEST(ModelFileRobustness, SharedNodesPrintQuickly) {
       << model.surface_functions[0];
 }
 
+// Suggestions for an unknown name compared it with every known name by edit distance, whose
+// cost is the product of the lengths: names of thousands of characters took seconds.
+TEST(ModelFileRobustness, LongUnknownNamesAreRefusedQuickly) {
+  const std::string name(20000, 'q');
+  std::string equations = "x' = y + " + name + "1 + " + name + "2\ny' = -" + name + "3\n";
+  equations += name + "1 = x\n";
+  equations += name + "2 = x\n";
+  ExpectRefused(ModelText(equations), "unknown name 'qqqq");
+  // Short names still get suggestions.
+  ExpectRefused(ModelText("x' = y\ny' = -x + aa*2"), "unknown name 'aa' (did you mean 'a'?)");
+}
+
 }  // namespace nsprc

@@ -280,9 +280,14 @@ class Builder {
   }
 
   static std::string Suggest(const std::string& name, const std::vector<std::string>& known) {
+    // An edit distance costs the product of the lengths: a long name gets no suggestion, and a
+    // known name whose length alone puts it too far is skipped.
+    constexpr size_t kLongestMisspelt = 64;
+    if (name.size() > kLongestMisspelt) return "";
     std::vector<std::pair<int, std::string>> close;
     const int limit = std::max(1, static_cast<int>(name.size()) / 3);
     for (const std::string& k : known) {
+      if (k.size() > name.size() + limit || name.size() > k.size() + limit) continue;
       const int d = EditDistance(name, k);
       if (d <= limit) close.emplace_back(d, k);
     }
