@@ -19,12 +19,13 @@ namespace {
 
 const std::string kFile = "m.toml";
 
-// A model file with states x and y, parameter a, the given equations and extra TOML before them.
-std::string ModelText(const std::string& equations, const std::string& before = "") {
+// A model file with states x and y, parameter a, the given equations, the phase x = 0 rising
+// and `more` TOML (keys, then tables) before the parameters.
+std::string ModelText(const std::string& equations, const std::string& more = "") {
   std::string text = "format = \"nsprc-model 1\"\nname = \"m\"\n";
-  text += "state = [{ name = \"x\", init = 1 }, { name = \"y\", init = 0 }]\n\n";
-  text += "[parameters]\na = 0.5\n\n";
-  text += before;
+  text += "state = [{ name = \"x\", init = 1 }, { name = \"y\", init = 0 }]\n";
+  text += more;
+  text += "\n[parameters]\na = 0.5\n\n";
   text += "[dynamics]\nequations = \"\"\"\n";
   text += equations;
   text += "\n\"\"\"\n\n[phase]\nsurface = \"x\"\n";
@@ -206,7 +207,8 @@ TEST(ModelFileRobustness, SharedNodesPrintQuickly) {
   std::string choices;
   for (int i = 0; i < kLevels; ++i) {
     const std::string level = std::to_string(i);
-    choices += "[choices.ch" + level + "]\nvalues = [\"v0\", \"v1\", \"v2\", \"v3\", \"v4\", \"v5\"]\n";
+    choices += "[choices.ch" + level + "]\n";
+    choices += "values = [\"v0\", \"v1\", \"v2\", \"v3\", \"v4\", \"v5\"]\n";
     for (int v = 0; v < kValues; ++v) {
       choices += "equations.v" + std::to_string(v) + " = \"";
       for (int u = 0; u < kValues; ++u) {
@@ -245,6 +247,15 @@ TEST(ModelFileRobustness, LongUnknownNamesAreRefusedQuickly) {
   ExpectRefused(ModelText(equations), "unknown name 'qqqq");
   // Short names still get suggestions.
   ExpectRefused(ModelText("x' = y\ny' = -x + aa*2"), "unknown name 'aa' (did you mean 'a'?)");
+}
+
+// Names from TOML keys and strings may be any UTF-8; comparing them for suggestions passed
+// negative chars to std::tolower, which is undefined.
+TEST(ModelFileRobustness, NonAsciiNamesAreComparedSafely) {
+  std::string text =
+      ModelText("x' = y\ny' = -x", "walls = [{ name = \"\u00e9t\u00e9\", c = \"1 - x\" }]\n");
+  text.replace(text.find("surface = \"x\""), 13, "liftoff = \"\u00e9t\u00e0\"");
+  ExpectRefused(text, "is not a wall (did you mean '\u00e9t\u00e9'?)");
 }
 
 }  // namespace nsprc

@@ -64,7 +64,9 @@ int EditDistance(const std::string& a, const std::string& b) {
     row[0] = static_cast<int>(i);
     for (size_t j = 1; j <= b.size(); ++j) {
       const int up = row[j];
-      const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+      // std::tolower takes an unsigned char's value: the bytes of UTF-8 text are negative chars.
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
       diagonal = up;
     }
