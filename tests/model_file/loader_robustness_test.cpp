@@ -5,6 +5,7 @@
 #include <pthread.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -256,6 +257,22 @@ TEST(ModelFileRobustness, NonAsciiNamesAreComparedSafely) {
       ModelText("x' = y\ny' = -x", "walls = [{ name = \"\u00e9t\u00e9\", c = \"1 - x\" }]\n");
   text.replace(text.find("surface = \"x\""), 13, "liftoff = \"\u00e9t\u00e0\"");
   ExpectRefused(text, "is not a wall (did you mean '\u00e9t\u00e9'?)");
+}
+
+// a^b with a constant base: the derivative of log a (empty, a constant's) was added to that of
+// b (one per state) unevaluated, which Eigen does not resize: an assertion, or a read out of
+// bounds without assertions.
+TEST(ModelFileRobustness, PowerOfAConstantHasItsDerivative) {
+  const auto model = ModelFromText(ModelText("x' = 2^x + x^y\ny' = y^2^x"), kFile);
+  const double x[2] = {1.5, 0.5};
+  const DiscreteState d = model->DiscreteAt(Eigen::Map<const Vector>(x, 2));
+  double jacobian[4];
+  model->FreeJacobian(d, x, jacobian);  // column-major
+  EXPECT_NEAR(jacobian[0], std::log(2.0) * std::pow(2.0, 1.5) + 0.5 * std::pow(1.5, -0.5), 1e-12);
+  EXPECT_NEAR(jacobian[2], std::log(1.5) * std::pow(1.5, 0.5), 1e-12);
+  const double e = std::pow(2.0, 1.5);  // y^(2^x) = exp(2^x log y)
+  EXPECT_NEAR(jacobian[1], std::pow(0.5, e) * std::log(0.5) * std::log(2.0) * e, 1e-12);
+  EXPECT_NEAR(jacobian[3], e * std::pow(0.5, e - 1), 1e-12);
 }
 
 }  // namespace nsprc

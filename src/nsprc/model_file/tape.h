@@ -70,7 +70,13 @@ void Tape::Run(const DiscreteState& d, const T* x, const T* p, T* out) const {
       case Op::kPowConst:
         r[i] = in.value == 2.0 ? T(r[in.a] * r[in.a]) : T(pow(r[in.a], in.value));
         break;
-      case Op::kPow: r[i] = exp(r[in.b] * log(r[in.a])); break;
+      case Op::kPow: {
+        // log a held in a T: Eigen's AutoDiff sizes a constant's empty derivatives to the other
+        // operand's only when both are plain vectors, not unevaluated expressions (2^x).
+        const T log_a = log(r[in.a]);
+        r[i] = exp(r[in.b] * log_a);
+        break;
+      }
       case Op::kExp: r[i] = exp(r[in.a]); break;
       case Op::kLog: r[i] = log(r[in.a]); break;
       case Op::kLog10: r[i] = log(r[in.a]) / std::log(10.0); break;
