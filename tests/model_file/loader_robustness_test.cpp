@@ -275,4 +275,16 @@ TEST(ModelFileRobustness, PowerOfAConstantHasItsDerivative) {
   EXPECT_NEAR(jacobian[3], e * std::pow(0.5, e - 1), 1e-12);
 }
 
+// A choice named as a state or parameter passed the reader and failed the model's own
+// consistency check with a std::logic_error.
+TEST(ModelFileRobustness, ChoiceNamedAsAParameterIsRefused) {
+  const std::string choice =
+      "[choices.NAME]\nvalues = [\"p\", \"q\"]\nequations.p = \"z = 1\"\nequations.q = \"z = 2\"\n";
+  for (const char* name : {"a", "x"}) {
+    std::string more = choice;
+    more.replace(more.find("NAME"), 4, name);
+    ExpectRefused(ModelText("x' = y + z\ny' = -x", more), "has the name of a state or parameter");
+  }
+}
+
 }  // namespace nsprc

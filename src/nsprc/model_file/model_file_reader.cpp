@@ -258,6 +258,10 @@ class Reader {
       ChoiceInfo c;
       c.name = std::string(key->str());
       CheckName(*value, c.name, false);
+      // A model's states, parameters and choices share one namespace (--set NAME=VALUE).
+      if (parts_.spec.StateIndex(c.name) >= 0 || parts_.spec.ParameterIndex(c.name) >= 0) {
+        FailAtKey(*key, "choice " + QuoteInput(c.name) + " has the name of a state or parameter");
+      }
       const toml::node& values = RequiredNode(*t, "values", *value);
       const toml::array* list = values.as_array();
       if (list == nullptr || list->size() < 2) Fail(values, "'values' must list at least two names");
