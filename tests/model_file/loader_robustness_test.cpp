@@ -287,4 +287,11 @@ TEST(ModelFileRobustness, ChoiceNamedAsAParameterIsRefused) {
   }
 }
 
+// A value listed twice in a choice made --set NAME=VALUE ambiguous.
+TEST(ModelFileRobustness, ChoiceValueListedTwiceIsRefused) {
+  ExpectRefused(ModelText("x' = y + z\ny' = -x",
+                          "[choices.k]\nvalues = [\"p\", \"p\"]\nequations.p = \"z = 1\"\n"),
+                "value 'p' is listed twice");
+}
+
 }  // namespace nsprc

@@ -267,8 +267,13 @@ class Reader {
       if (list == nullptr || list->size() < 2) Fail(values, "'values' must list at least two names");
       for (const toml::node& v : *list) {
         if (!v.is_string()) Fail(v, "a choice's values are strings");
-        c.values.push_back(v.as_string()->get());
-        CheckName(v, c.values.back(), true);
+        const std::string name = v.as_string()->get();
+        CheckName(v, name, true);
+        // --set NAME=VALUE picks a value by its name.
+        if (std::find(c.values.begin(), c.values.end(), name) != c.values.end()) {
+          Fail(v, "value " + QuoteInput(name) + " is listed twice");
+        }
+        c.values.push_back(name);
       }
       const std::string chosen = OptionalString(*t, "default", c.values[0]);
       const auto it = std::find(c.values.begin(), c.values.end(), chosen);
