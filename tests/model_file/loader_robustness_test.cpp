@@ -294,4 +294,21 @@ TEST(ModelFileRobustness, ChoiceValueListedTwiceIsRefused) {
                 "value 'p' is listed twice");
 }
 
+// More than 64 walls passed the reader and then failed the model's consistency check with a
+// std::logic_error (a sliding set is a 64-bit mask).
+TEST(ModelFileRobustness, MoreThan64WallsAreRefused) {
+  std::string walls = "walls = [";
+  for (int j = 0; j < 65; ++j) {
+    walls += j == 0 ? "{ name = \"w" : ", { name = \"w";
+    walls += std::to_string(j);
+    walls += "\", c = \"";
+    walls += std::to_string(j + 2);
+    walls += " - x\" }";
+  }
+  walls += "]\n";
+  ExpectRefused(ModelText("x' = y\ny' = -x", walls), "at most 64 walls");
+  walls.erase(walls.rfind(", {"), walls.rfind('}') - walls.rfind(", {") + 1);  // 64 walls
+  ExpectLoads(ModelText("x' = y\ny' = -x", walls));
+}
+
 }  // namespace nsprc

@@ -11,6 +11,8 @@
 namespace nsprc::model_file {
 namespace {
 
+constexpr size_t kMaxWalls = 64;
+
 class Reader {
  public:
   Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
@@ -318,6 +320,8 @@ class Reader {
     const toml::array* walls = node->as_array();
     if (walls == nullptr) Fail(*node, "'walls' must be an array: [{ name = ..., c = ... }]");
     for (const toml::node& entry : *walls) {
+      // A state slides on a set of walls kept as the bits of a 64-bit mask.
+      if (parts_.spec.walls.size() == kMaxWalls) Fail(entry, "a model has at most 64 walls");
       const toml::table* t = entry.as_table();
       if (t == nullptr) Fail(entry, "each wall is a table { name = \"I <= I_max\", c = \"I_max - I\" }");
       CheckKeys(*t, {"name", "c", "doc"});
