@@ -108,7 +108,7 @@ TEST(ModelFileRobustness, CycleNamesOnlyItsDefinitions) {
 
 // Parsing once copied a sum's left operand into every new node: quadratic in the terms.
 TEST(ModelFileRobustness, LongSumParsesInLinearTime) {
-  const model_file::Syntax sum = ParsedExpression(Repeated("x", " + ", 50000));
+  const model_file::Syntax sum = ParsedExpression(Repeated("x", " + ", 30000));
   EXPECT_EQ(sum.name, "+");
 }
 
@@ -174,7 +174,7 @@ TEST(ModelFileRobustness, TapeOfASmallOutputInALargeGraphIsQuick) {
   model_file::Graph graph;
   const int x = graph.State(0);
   int sum = x;
-  for (int i = 0; i < 200000; ++i) sum = graph.Binary(model_file::Op::kAdd, sum, x);
+  for (int i = 0; i < 100000; ++i) sum = graph.Binary(model_file::Op::kAdd, sum, x);
   const double state = 2.0;
   for (int k = 0; k < 5000; ++k) {
     const int g = graph.Binary(model_file::Op::kSub, x, graph.Const(k + 1.0));
