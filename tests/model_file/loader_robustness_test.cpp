@@ -311,4 +311,13 @@ TEST(ModelFileRobustness, MoreThan64WallsAreRefused) {
   ExpectLoads(ModelText("x' = y\ny' = -x", walls));
 }
 
+// An unexpected character beyond ASCII was quoted by its first byte alone, which is not text.
+TEST(ModelFileRobustness, UnexpectedCharactersAreQuotedWhole) {
+  ExpectRefused(ModelText("x' = y + \u00e9\ny' = -x"), "unexpected character '\u00e9'");
+  ExpectRefused(ModelText("x' = y + \u20ac\ny' = -x"), "unexpected character '\u20ac'");
+  std::string text = ModelText("x' = y\ny' = -x");
+  text.replace(text.find("surface = \"x\""), 13, "surface = \"x\\u0001\"");
+  ExpectRefused(text, "unexpected character U+0001");
+}
+
 }  // namespace nsprc

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "nsprc/model/format.h"
 
@@ -66,7 +67,7 @@ class Lexer {
         if (text_.compare(i, 2, two) == 0) symbol = two;
       }
       if (symbol.size() == 1 && std::string_view("+-*/^(),<>='&|!").find(c) == std::string::npos) {
-        FailAt(source_, i, "unexpected character " + QuoteInput(symbol));
+        FailAt(source_, i, "unexpected character " + CharacterAt(i));
       }
       if (symbol == "(") ++depth;
       if (symbol == ")" && depth > 0) --depth;
@@ -82,6 +83,22 @@ class Lexer {
     if (t.kind == Token::Kind::kNewline) return true;  // blank lines
     if (t.kind == Token::Kind::kName) return t.text == "and" || t.text == "or" || t.text == "not";
     return t.kind == Token::Kind::kSymbol && t.text != ")" && t.text != "'";
+  }
+
+  // The character at text_[i] for a message: quoted whole if it is UTF-8 beyond ASCII (its first
+  // byte alone is not text), as U+XXXX if it is a control character (escapes can put those in).
+  std::string CharacterAt(size_t i) const {
+    const auto byte = static_cast<unsigned char>(text_[i]);
+    if (byte < 0x20 || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X", byte);
+      return code;
+    }
+    size_t j = i + 1;
+    if (byte >= 0xc0) {
+      while (j < text_.size() && (static_cast<unsigned char>(text_[j]) & 0xc0) == 0x80) ++j;
+    }
+    return QuoteInput(text_.substr(i, j - i));
   }
 
   Token Number(size_t i) const {
