@@ -320,4 +320,23 @@ TEST(ModelFileRobustness, UnexpectedCharactersAreQuotedWhole) {
   ExpectRefused(text, "unexpected character U+0001");
 }
 
+// A surface split by outer ones is named after them; names that contained their outer ones in
+// full grew with every level, to 5 KB each on this chain of ten, and comparing them to keep
+// names unique took seconds for a few thousand surfaces.
+TEST(ModelFileRobustness, NamesOfSplitSurfacesStayShort) {
+  std::string equations = "x' = y\ny' = -s9\ns0 = x\n";
+  for (int i = 1; i < 10; ++i) {
+    equations += 's';
+    equations += std::to_string(i);
+    equations += " = abs(s";
+    equations += std::to_string(i - 1);
+    equations += " - ";
+    equations += std::to_string(i);
+    equations += ")\n";
+  }
+  const model_file::CompiledModel model = CompileModelText(ModelText(equations), kFile);
+  ASSERT_GE(model.spec.surfaces.size(), 500u);
+  for (const SurfaceInfo& surface : model.spec.surfaces) EXPECT_LT(surface.name.size(), 600u);
+}
+
 }  // namespace nsprc

@@ -21,6 +21,9 @@ namespace {
 constexpr int kMaxResolveDepth = 500;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
+// A copy of a surface split by an outer one is named "NAME (where OUTER is above)", OUTER cut to
+// this length.
+constexpr size_t kLongestOuterName = 40;
 // Far more switching surfaces than a model has; finding and naming each new one compares it with
 // all before it, so that the count bounds the time a file can take.
 constexpr size_t kMaxSurfaces = 10000;
@@ -557,7 +560,10 @@ class Builder {
                              std::to_string(kMaxNestedConditions) + " others");
     }
     const int k = sides[0];
-    const std::string& outer = parts_.spec.surfaces[k].name;
+    // The outer surface's name, cut: it may itself be a split one's, and names that each
+    // contained their outer ones in full grew with every level (to megabytes of names).
+    std::string outer = parts_.spec.surfaces[k].name;
+    if (outer.size() > kLongestOuterName) outer = outer.substr(0, kLongestOuterName - 3) + "...";
     Origin plus = origin, minus = origin;
     plus.name += " (where " + outer + " is above)";
     minus.name += " (where " + outer + " is below)";
