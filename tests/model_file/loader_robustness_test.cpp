@@ -339,4 +339,26 @@ TEST(ModelFileRobustness, NamesOfSplitSurfacesStayShort) {
   for (const SurfaceInfo& surface : model.spec.surfaces) EXPECT_LT(surface.name.size(), 600u);
 }
 
+// A choice's values creating one surface each are merged into one surface; when a value's
+// surface came from a definition it used (z = w), that definition still read the dropped
+// surface: out of bounds, or another surface's side.
+TEST(ModelFileRobustness, DefinitionsUsedByAChoiceKeepTheirSurfaces) {
+  std::string text = ModelText("w = sign(y)\nx' = y + z\ny' = -x + w",
+                               "walls = [{ name = \"wall\", c = \"1 - x\" }]\n"
+                               "[choices.k]\nvalues = [\"p\", \"q\"]\n"
+                               "equations.p = \"z = sign(x)\"\nequations.q = \"z = w\"\n");
+  text.replace(text.find("surface = \"x\""), 13, "liftoff = \"wall\"");
+  auto model = ModelFromText(text, kFile);
+  ASSERT_EQ(model->num_surfaces(), 2);
+  const double x[2] = {1.0, -0.5};
+  for (const char* value : {"p", "q"}) {
+    model->SetChoice("k", value);
+    const DiscreteState d = model->DiscreteAt(Eigen::Map<const Vector>(x, 2));
+    double f[2];
+    model->FreeField(d, x, f);
+    EXPECT_EQ(f[0], value[0] == 'p' ? -0.5 + 1 : -0.5 - 1) << value;
+    EXPECT_EQ(f[1], -1.0 - 1) << value;
+  }
+}
+
 }  // namespace nsprc

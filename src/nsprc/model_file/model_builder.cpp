@@ -430,6 +430,7 @@ class Builder {
     } else {
       d.node = ChoiceNode(name, d);
     }
+    resolved_.push_back(&d);
     resolving_.pop_back();
     d.resolving = false;
     return d.node;
@@ -441,6 +442,7 @@ class Builder {
   int ChoiceNode(const std::string& name, const Definition& d) {
     std::vector<int> values;
     std::vector<size_t> first_new;
+    const size_t resolved_before = resolved_.size();
     for (size_t v = 0; v < d.alternatives.size(); ++v) {
       first_new.push_back(surfaces_.size());
       values.push_back(Resolve(d.alternatives[v]->body, *d.sources[v], nullptr, false, name));
@@ -448,6 +450,12 @@ class Builder {
     first_new.push_back(surfaces_.size());
     const size_t count = first_new[1] - first_new[0];
     bool same = count > 0;
+    // A definition a value uses (z = w), resolved there for the first time, keeps reading the
+    // surfaces it created: those must stay as they are, neither dropped nor merged.
+    for (size_t r = resolved_before; same && r < resolved_.size(); ++r) {
+      const std::vector<int> read = graph_.SidesRead(resolved_[r]->node);
+      same = read.empty() || read.back() < static_cast<int>(first_new[0]);
+    }
     for (size_t v = 1; same && v < values.size(); ++v) {
       same = first_new[v + 1] - first_new[v] == count;
       for (size_t i = 0; same && i < count; ++i) {
@@ -719,6 +727,7 @@ class Builder {
   std::map<std::string, const Statement*> functions_;
   std::map<std::string, Definition> definitions_;
   std::vector<std::string> resolving_;
+  std::vector<const Definition*> resolved_;  // in the order their nodes were found
   std::vector<std::string> calling_;
   std::vector<int> surfaces_;
   std::vector<std::string> origins_;
