@@ -361,4 +361,14 @@ TEST(ModelFileRobustness, DefinitionsUsedByAChoiceKeepTheirSurfaces) {
   }
 }
 
+// The initial state is computed from the parameters without the choices: an initial value
+// that depended on a choice read the choice of an empty discrete state, out of bounds.
+TEST(ModelFileRobustness, InitialValueDependingOnAChoiceIsRefused) {
+  std::string text = ModelText("x' = y\ny' = -x",
+                               "[choices.k]\nvalues = [\"p\", \"q\"]\n"
+                               "equations.p = \"z = a\"\nequations.q = \"z = 2*a\"\n");
+  text.replace(text.find("init = 1"), 8, "init = \"z + 1\"");
+  ExpectRefused(text, "the initial value of 'x' depends on a choice");
+}
+
 }  // namespace nsprc

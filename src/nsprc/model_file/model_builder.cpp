@@ -642,6 +642,11 @@ class Builder {
                             " depends on the state: give a number or an expression of "
                             "parameters");
     }
+    // The initial state is computed from the parameters alone, without the choices.
+    if (!Tape::Of(graph_, {node}).choice_registers.empty()) {
+      FailAt(source, 0, "the initial value of " + QuoteInput(parts_.spec.states[i].name) +
+                            " depends on a choice: give a number or an expression of parameters");
+    }
     return node;
   }
 
