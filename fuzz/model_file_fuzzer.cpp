@@ -1,7 +1,8 @@
 // Fuzzes the model-file loader (nsprc iprc FILE.toml): the input is the file's text. A refused
 // file must say where: its message starts with the file's name. An accepted file is built into a
-// model whose every function is evaluated at the initial state, as the first step of any run does;
-// the values may be anything (NaN included), but nothing may crash or throw.
+// model whose every function is evaluated at the initial state, as the first step of any run does,
+// under each value of each choice; the values may be anything (NaN included), but nothing may
+// crash or throw.
 
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +37,19 @@ void EvaluateAtInitialState(const HybridModel& model) {
   }
 }
 
+// The same under each value of each choice in turn (surfaces may depend on the choice).
+void EvaluateUnderEachChoice(HybridModel& model) {
+  EvaluateAtInitialState(model);
+  for (const ChoiceInfo& choice : model.spec().choices) {
+    const std::string chosen = model.choice(choice.name);
+    for (const std::string& value : choice.values) {
+      model.SetChoice(choice.name, value);
+      EvaluateAtInitialState(model);
+    }
+    model.SetChoice(choice.name, chosen);
+  }
+}
+
 }  // namespace
 }  // namespace nsprc::fuzz
 
@@ -53,6 +67,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool built =
       ReadsOrRefuses("ModelFromCompiled", [&] { model = ModelFromCompiled(std::move(*compiled)); });
   if (!built) return 0;
-  ReadsOrRefuses("evaluation at the initial state", [&] { EvaluateAtInitialState(*model); });
+  ReadsOrRefuses("evaluation at the initial state", [&] { EvaluateUnderEachChoice(*model); });
   return 0;
 }
