@@ -83,6 +83,24 @@ void ExpectRefused(const std::string& text, const std::string& part) {
   EXPECT_LT(message.size(), 400u) << message;
 }
 
+// Whether `text` is well-formed UTF-8 (as far as the lengths of its sequences go).
+bool IsUtf8(const std::string& text) {
+  for (size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const size_t length = lead < 0x80   ? 1
+                          : lead >= 0xf0 ? 4
+                          : lead >= 0xe0 ? 3
+                          : lead >= 0xc0 ? 2
+                                         : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    for (size_t j = i + 1; j < i + length; ++j) {
+      if ((static_cast<unsigned char>(text[j]) & 0xc0) != 0x80) return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
 void ExpectLoads(const std::string& text) { EXPECT_EQ(RefusalOf(text), ""); }
 
 }  // namespace
@@ -369,6 +387,18 @@ TEST(ModelFileRobustness, InitialValueDependingOnAChoiceIsRefused) {
                                "equations.p = \"z = a\"\nequations.q = \"z = 2*a\"\n");
   text.replace(text.find("init = 1"), 8, "init = \"z + 1\"");
   ExpectRefused(text, "the initial value of 'x' depends on a choice");
+}
+
+// toml++ quotes a redefined key in its message, which then was as long as the key.
+TEST(ModelFileRobustness, TomlErrorsAreShort) {
+  std::string key = "\"kkk";  // quoted, then characters beyond ASCII where the message is cut
+  for (int i = 0; i < 500; ++i) key += "\u00e9";
+  key += '"';
+  const std::string message = RefusalOf("[" + key + "]\na = 1\n[" + key + "]\nb = 2\n");
+  EXPECT_EQ(message.rfind(kFile + ":3:1: ", 0), 0u) << message;
+  EXPECT_NE(message.find("kkk\u00e9\u00e9"), std::string::npos) << message;
+  EXPECT_TRUE(IsUtf8(message)) << message;  // not cut inside a character
+  EXPECT_LT(message.size(), 400u) << message;
 }
 
 }  // namespace nsprc

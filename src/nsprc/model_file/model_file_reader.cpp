@@ -13,6 +13,18 @@ namespace {
 
 constexpr size_t kMaxWalls = 64;
 
+// toml++'s description of a parse error, cut: it quotes keys, which can be as long as the file.
+std::string ShortDescription(std::string_view description) {
+  constexpr size_t kLongest = 200;
+  if (description.size() <= kLongest) return std::string(description);
+  size_t cut = kLongest - 3;
+  // Not inside a character: UTF-8 continuation bytes are 10xxxxxx.
+  while (cut > 0 && (static_cast<unsigned char>(description[cut]) & 0xc0) == 0x80) --cut;
+  std::string text(description.substr(0, cut));
+  text += "...";
+  return text;
+}
+
 class Reader {
  public:
   Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
@@ -22,7 +34,7 @@ class Reader {
     try {
       root = toml::parse(text_, file_);
     } catch (const toml::parse_error& e) {
-      throw InputError(Where(e.source().begin) + ": " + std::string(e.description()));
+      throw InputError(Where(e.source().begin) + ": " + ShortDescription(e.description()));
     }
     CheckKeys(root, {"format", "name", "title", "time_unit", "t_end", "state", "parameters",
                      "choices", "dynamics", "surfaces", "walls", "phase", "plot"});
