@@ -401,4 +401,19 @@ TEST(ModelFileRobustness, TomlErrorsAreShort) {
   EXPECT_LT(message.size(), 400u) << message;
 }
 
+// Three suggestions of long names, quoted in a message that has much to say already, made it
+// longer than 400 characters.
+TEST(ModelFileRobustness, SuggestionsOfLongNamesAreShort) {
+  const std::string name(80, 'q');
+  std::string equations = "x' = y + " + name + "1 + " + name + "2 + " + name + "3\ny' = -x\n";
+  for (const char* i : {"1", "2", "3"}) equations += name + i + " = x > " + i + "\n";
+  const std::string doc = "[surfaces]\n" + std::string(64, 'q') + " = \"doc\"\n";
+  ExpectRefused(ModelText(equations, doc), "is not a surface's name");
+  // 300 leaves room for a file name longer than this one's.
+  EXPECT_LT(RefusalOf(ModelText(equations, doc)).size(), 300u);
+  // Names of a usual length still get suggestions.
+  ExpectRefused(ModelText("up = x > 1\nx' = y + up\ny' = -x", "[surfaces]\nupp = \"doc\"\n"),
+                "'upp' is not a surface's name (did you mean 'up'?)");
+}
+
 }  // namespace nsprc

@@ -286,8 +286,9 @@ class Builder {
 
   static std::string Suggest(const std::string& name, const std::vector<std::string>& known) {
     // An edit distance costs the product of the lengths: a long name gets no suggestion, and a
-    // known name whose length alone puts it too far is skipped.
-    constexpr size_t kLongestMisspelt = 64;
+    // known name whose length alone puts it too far is skipped. (Three suggestions of names that
+    // long keep a message under 400 characters.)
+    constexpr size_t kLongestMisspelt = 40;
     if (name.size() > kLongestMisspelt) return "";
     std::vector<std::pair<int, std::string>> close;
     const int limit = std::max(1, static_cast<int>(name.size()) / 3);
