@@ -124,6 +124,18 @@ TEST(ModelFileRobustness, CycleNamesOnlyItsDefinitions) {
                 "cycle: q -> r -> q");
 }
 
+// A long cycle of long names: nine names shown, each cut.
+TEST(ModelFileRobustness, CycleOfLongNamesIsShort) {
+  const std::string name(100, 'n');
+  std::string equations = "x' = y\ny' = -" + name + "0\n";
+  for (int i = 0; i < 20; ++i) {
+    equations += name + std::to_string(i) + " = " + name + std::to_string((i + 1) % 20) + "\n";
+  }
+  const std::string message = RefusalOf(ModelText(equations));
+  EXPECT_NE(message.find("cycle: nnnnn"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 300u) << message;  // room for a file name longer than this one's
+}
+
 // Parsing once copied a sum's left operand into every new node: quadratic in the terms.
 TEST(ModelFileRobustness, LongSumParsesInLinearTime) {
   const model_file::Syntax sum = ParsedExpression(Repeated("x", " + ", 30000));

@@ -100,7 +100,7 @@ std::string CycleText(const std::vector<std::string>& resolving, const std::stri
                                  resolving.end());
   cycle.push_back(name);
   constexpr size_t kEnds = 4;  // names shown at each end of a long cycle
-  constexpr size_t kLongestName = 30;
+  constexpr size_t kLongestName = 20;
   std::string text;
   for (size_t i = 0; i < cycle.size(); ++i) {
     if (i > 0) text += " -> ";
