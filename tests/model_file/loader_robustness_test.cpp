@@ -428,4 +428,12 @@ TEST(ModelFileRobustness, SuggestionsOfLongNamesAreShort) {
                 "'upp' is not a surface's name (did you mean 'up'?)");
 }
 
+// An empty liftoff read as no liftoff, and the phase as an empty surface expression, whose
+// error named no file.
+TEST(ModelFileRobustness, EmptyLiftoffIsRefused) {
+  std::string text = ModelText("x' = y\ny' = -x", "walls = [{ name = \"\", c = \"1 - x\" }]\n");
+  text.replace(text.find("surface = \"x\""), 13, "liftoff = \"\"");
+  ExpectRefused(text, "liftoff must name a wall");
+}
+
 }  // namespace nsprc

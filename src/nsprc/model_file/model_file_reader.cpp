@@ -362,6 +362,8 @@ class Reader {
     if (liftoff != nullptr) {
       if (phase.get("direction") != nullptr) Fail(*phase.get("direction"), "a liftoff has no direction");
       parts_.phase_liftoff = RequiredString(phase, "liftoff", phase);
+      // Empty, it would read as no liftoff, and the phase as a surface never given.
+      if (parts_.phase_liftoff.empty()) Fail(*liftoff, "liftoff must name a wall");
       return;
     }
     parts_.phase_surface = Source(*surface);
