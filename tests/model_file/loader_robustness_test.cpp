@@ -12,6 +12,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model_file/equation_parser.h"
+#include "nsprc/model_file/expression_graph.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/model_file/tape.h"
 
@@ -434,6 +435,20 @@ TEST(ModelFileRobustness, EmptyLiftoffIsRefused) {
   std::string text = ModelText("x' = y\ny' = -x", "walls = [{ name = \"\", c = \"1 - x\" }]\n");
   text.replace(text.find("surface = \"x\""), 13, "liftoff = \"\"");
   ExpectRefused(text, "liftoff must name a wall");
+}
+
+// Renaming surface 9 in a node after renaming surface 1 in it: the memo tags of the two renames
+// were the same (a shift overflowed), so the second returned the first's result.
+TEST(ModelFileRobustness, RenamesOfDifferentSurfacesAreNotConfused) {
+  using model_file::Op;
+  model_file::Graph graph;
+  const int x = graph.State(0);
+  const int y = graph.State(1);
+  const int both = graph.Binary(Op::kAdd, graph.Side(1, +1, x, y), graph.Side(9, +1, x, y));
+  const int expected1 = graph.Binary(Op::kAdd, graph.Side(0, +1, x, y), graph.Side(9, +1, x, y));
+  const int expected9 = graph.Binary(Op::kAdd, graph.Side(1, +1, x, y), graph.Side(0, +1, x, y));
+  EXPECT_EQ(graph.RenameSurface(both, 1, 0), expected1);
+  EXPECT_EQ(graph.RenameSurface(both, 9, 0), expected9);
 }
 
 }  // namespace nsprc

@@ -229,8 +229,11 @@ int Graph::Specialize(int root, int surface, int side) {
 }
 
 int Graph::RenameSurface(int root, int from, int to) {
-  // Tags of renames are odd multiples of 2^40, apart from the specialisations' (below 2^33).
-  const uint64_t tag = ((uint64_t(uint32_t(from)) << 20 | uint64_t(uint32_t(to))) << 1 | 1) << 40;
+  // Tags of renames have the top bit set, apart from the specialisations' (below 2^33), and
+  // `from` and `to` in 31 and 32 bits of their own (shifted further, `from` lost its high bits
+  // and renames of different surfaces shared their memo).
+  const uint64_t tag =
+      uint64_t{1} << 63 | uint64_t(uint32_t(from)) << 32 | uint64_t(uint32_t(to));
   return Rewrite(root, tag, [&](const Node& n, int above, int below) {
     return Side(n.index == from ? to : n.index, static_cast<int>(n.value), above, below);
   });
