@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "nsprc/model/format.h"
 
@@ -66,7 +67,7 @@ class Lexer {
         if (text_.compare(i, 2, two) == 0) symbol = two;
       }
       if (symbol.size() == 1 && std::string_view("+-*/^(),<>='&|!").find(c) == std::string::npos) {
-        FailAt(source_, i, "unexpected character " + QuoteInput(symbol));
+        FailAt(source_, i, "unexpected character " + CharacterAt(i));
       }
       if (symbol == "(") ++depth;
       if (symbol == ")" && depth > 0) --depth;
@@ -82,6 +83,22 @@ class Lexer {
     if (t.kind == Token::Kind::kNewline) return true;  // blank lines
     if (t.kind == Token::Kind::kName) return t.text == "and" || t.text == "or" || t.text == "not";
     return t.kind == Token::Kind::kSymbol && t.text != ")" && t.text != "'";
+  }
+
+  // The character at text_[i] for a message: quoted whole if it is UTF-8 beyond ASCII (its first
+  // byte alone is not text), as U+XXXX if it is a control character (escapes can put those in).
+  std::string CharacterAt(size_t i) const {
+    const auto byte = static_cast<unsigned char>(text_[i]);
+    if (byte < 0x20 || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X", byte);
+      return code;
+    }
+    size_t j = i + 1;
+    if (byte >= 0xc0) {
+      while (j < text_.size() && (static_cast<unsigned char>(text_[j]) & 0xc0) == 0x80) ++j;
+    }
+    return QuoteInput(text_.substr(i, j - i));
   }
 
   Token Number(size_t i) const {
@@ -208,6 +225,16 @@ class Parser {
     Parser& parser;
   };
 
+  // The arguments of a node, moved in: a braced list would copy them, and a long sum's left
+  // operand is the whole sum so far (copying it made parsing quadratic in the number of terms).
+  template <class... Operands>
+  static std::vector<Syntax> Args(Operands&&... operands) {
+    std::vector<Syntax> args;
+    args.reserve(sizeof...(operands));
+    (args.push_back(std::move(operands)), ...);
+    return args;
+  }
+
   Syntax Node(Syntax::Kind kind, std::string name, std::vector<Syntax> args, size_t begin,
               size_t end) {
     Syntax s;
@@ -233,7 +260,7 @@ class Parser {
       Syntax otherwise = Expression();
       const size_t end = otherwise.end;
       return Node(Syntax::Kind::kIf, "if",
-                  {std::move(condition), std::move(then), std::move(otherwise)}, begin, end);
+                  Args(std::move(condition), std::move(then), std::move(otherwise)), begin, end);
     }
     return Or();
   }
@@ -252,7 +279,7 @@ class Parser {
       Syntax right = (this->*next)();
       const size_t begin = left.begin;
       const size_t end = right.end;
-      left = Node(Syntax::Kind::kBinary, name, {std::move(left), std::move(right)}, begin, end);
+      left = Node(Syntax::Kind::kBinary, name, Args(std::move(left), std::move(right)), begin, end);
     }
   }
 
@@ -266,7 +293,7 @@ class Parser {
       Depth depth(*this, Peek());
       Syntax operand = Not();
       const size_t end = operand.end;
-      return Node(Syntax::Kind::kUnary, "not", {std::move(operand)}, begin, end);
+      return Node(Syntax::Kind::kUnary, "not", Args(std::move(operand)), begin, end);
     }
     return Comparison();
   }
@@ -286,7 +313,7 @@ class Parser {
       }
       const size_t begin = left.begin;
       const size_t end = right.end;
-      return Node(Syntax::Kind::kBinary, op, {std::move(left), std::move(right)}, begin, end);
+      return Node(Syntax::Kind::kBinary, op, Args(std::move(left), std::move(right)), begin, end);
     }
     return left;
   }
@@ -303,7 +330,7 @@ class Parser {
       Syntax operand = Unary();
       if (!negate) return operand;
       const size_t end = operand.end;
-      return Node(Syntax::Kind::kUnary, "-", {std::move(operand)}, begin, end);
+      return Node(Syntax::Kind::kUnary, "-", Args(std::move(operand)), begin, end);
     }
     return Power();
   }
@@ -317,7 +344,7 @@ class Parser {
     Syntax exponent = Unary();
     const size_t begin = base.begin;
     const size_t end = exponent.end;
-    return Node(Syntax::Kind::kBinary, "^", {std::move(base), std::move(exponent)}, begin, end);
+    return Node(Syntax::Kind::kBinary, "^", Args(std::move(base), std::move(exponent)), begin, end);
   }
 
   Syntax Primary() {
@@ -366,6 +393,16 @@ class Parser {
 };
 
 }  // namespace
+
+Syntax::~Syntax() {
+  std::vector<Syntax> pending = std::move(args);
+  while (!pending.empty()) {
+    Syntax last = std::move(pending.back());
+    pending.pop_back();
+    for (Syntax& arg : last.args) pending.push_back(std::move(arg));
+    last.args.clear();  // its arguments are moved out: releasing it recurses no further
+  }
+}
 
 std::vector<Statement> ParseEquations(const SourceText& source) {
   return Parser(source).Statements();

@@ -15,10 +15,18 @@
 namespace nsprc::model_file {
 namespace {
 
-// Definitions referring to definitions (and functions to functions) nest at most this deep.
-constexpr int kMaxResolveDepth = 2000;
+// Definitions referring to definitions (and functions to functions), with the expressions they
+// are written in, nest at most this deep: a level of it takes up to 7 KB of stack under
+// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8.
+constexpr int kMaxResolveDepth = 500;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
+// A copy of a surface split by an outer one is named "NAME (where OUTER is above)", OUTER cut to
+// this length.
+constexpr size_t kLongestOuterName = 40;
+// Far more switching surfaces than a model has; finding and naming each new one compares it with
+// all before it, so that the count bounds the time a file can take.
+constexpr size_t kMaxSurfaces = 10000;
 
 enum class Builtin { kSmooth, kValueless, kMin, kMax, kAbs, kClip, kHeav, kSign, kAtan2, kPow };
 
@@ -59,7 +67,9 @@ int EditDistance(const std::string& a, const std::string& b) {
     row[0] = static_cast<int>(i);
     for (size_t j = 1; j <= b.size(); ++j) {
       const int up = row[j];
-      const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+      // std::tolower takes an unsigned char's value: the bytes of UTF-8 text are negative chars.
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
       diagonal = up;
     }
@@ -80,6 +90,29 @@ std::string TextOf(const SourceText& source, const Syntax& s) {
   }
   if (out.size() > 60) out = out.substr(0, 57) + "...";
   return out;
+}
+
+// The cycle that `name` closes among the definitions being resolved (outermost first), as
+// "a -> b -> a": only the definitions on the cycle, long names cut and the middle of a long cycle
+// left out, so that the message stays short however the file is written.
+std::string CycleText(const std::vector<std::string>& resolving, const std::string& name) {
+  std::vector<std::string> cycle(std::find(resolving.begin(), resolving.end(), name),
+                                 resolving.end());
+  cycle.push_back(name);
+  constexpr size_t kEnds = 4;  // names shown at each end of a long cycle
+  constexpr size_t kLongestName = 20;
+  std::string text;
+  for (size_t i = 0; i < cycle.size(); ++i) {
+    if (i > 0) text += " -> ";
+    if (cycle.size() > 2 * kEnds + 1 && i == kEnds) {
+      text += "(" + std::to_string(cycle.size() - 2 * kEnds) + " more)";
+      i = cycle.size() - kEnds - 1;
+      continue;
+    }
+    const std::string& n = cycle[i];
+    text += n.size() > kLongestName ? n.substr(0, kLongestName - 3) + "..." : n;
+  }
+  return text;
 }
 
 // Where a surface comes from: its name (given or from the text) and its place.
@@ -251,9 +284,15 @@ class Builder {
   }
 
   static std::string Suggest(const std::string& name, const std::vector<std::string>& known) {
+    // An edit distance costs the product of the lengths: a long name gets no suggestion, and a
+    // known name whose length alone puts it too far is skipped. (Three suggestions of names that
+    // long keep a message under 400 characters.)
+    constexpr size_t kLongestMisspelt = 40;
+    if (name.size() > kLongestMisspelt) return "";
     std::vector<std::pair<int, std::string>> close;
     const int limit = std::max(1, static_cast<int>(name.size()) / 3);
     for (const std::string& k : known) {
+      if (k.size() > name.size() + limit || name.size() > k.size() + limit) continue;
       const int d = EditDistance(name, k);
       if (d <= limit) close.emplace_back(d, k);
     }
@@ -312,8 +351,29 @@ class Builder {
       }
       case Syntax::Kind::kBinary: break;
     }
-    const int a = Resolve(s.args[0], source, scope, smooth, "");
-    const int b = Resolve(s.args[1], source, scope, smooth, "");
+    return ResolveBinary(s, source, scope, smooth, hint);
+  }
+
+  // A chain of binary operators, resolved along its left spine in a loop: a long sum is a
+  // left-deep tree, and recursing into it would go as deep as it has terms.
+  int ResolveBinary(const Syntax& s, const SourceText& source, const Scope* scope, bool smooth,
+                    const std::string& hint) {
+    std::vector<const Syntax*> spine{&s};
+    while (spine.back()->args[0].kind == Syntax::Kind::kBinary) {
+      spine.push_back(&spine.back()->args[0]);
+    }
+    int value = Resolve(spine.back()->args[0], source, scope, smooth, "");
+    const std::string none;
+    for (size_t i = spine.size(); i-- > 0;) {
+      const int b = Resolve(spine[i]->args[1], source, scope, smooth, "");
+      value = Combine(*spine[i], value, b, source, smooth, i == 0 ? hint : none);
+    }
+    return value;
+  }
+
+  // `a op b` for the binary node `s`; `hint` names the surface a comparison creates.
+  int Combine(const Syntax& s, int a, int b, const SourceText& source, bool smooth,
+              const std::string& hint) {
     const std::string& op = s.name;
     if (op == "+") return graph_.Binary(Op::kAdd, a, b);
     if (op == "-") return graph_.Binary(Op::kSub, a, b);
@@ -360,9 +420,8 @@ class Builder {
                      size_t at) {
     if (d.node >= 0) return d.node;
     if (d.resolving) {
-      std::string cycle;
-      for (const std::string& n : resolving_) cycle += n + " -> ";
-      FailAt(source, at, "definitions refer to each other in a cycle: " + cycle + name);
+      FailAt(source, at,
+             "definitions refer to each other in a cycle: " + CycleText(resolving_, name));
     }
     d.resolving = true;
     resolving_.push_back(name);
@@ -371,6 +430,7 @@ class Builder {
     } else {
       d.node = ChoiceNode(name, d);
     }
+    resolved_.push_back(&d);
     resolving_.pop_back();
     d.resolving = false;
     return d.node;
@@ -382,6 +442,7 @@ class Builder {
   int ChoiceNode(const std::string& name, const Definition& d) {
     std::vector<int> values;
     std::vector<size_t> first_new;
+    const size_t resolved_before = resolved_.size();
     for (size_t v = 0; v < d.alternatives.size(); ++v) {
       first_new.push_back(surfaces_.size());
       values.push_back(Resolve(d.alternatives[v]->body, *d.sources[v], nullptr, false, name));
@@ -389,6 +450,12 @@ class Builder {
     first_new.push_back(surfaces_.size());
     const size_t count = first_new[1] - first_new[0];
     bool same = count > 0;
+    // A definition a value uses (z = w), resolved there for the first time, keeps reading the
+    // surfaces it created: those must stay as they are, neither dropped nor merged.
+    for (size_t r = resolved_before; same && r < resolved_.size(); ++r) {
+      const std::vector<int> read = graph_.SidesRead(resolved_[r]->node);
+      same = read.empty() || read.back() < static_cast<int>(first_new[0]);
+    }
     for (size_t v = 1; same && v < values.size(); ++v) {
       same = first_new[v + 1] - first_new[v] == count;
       for (size_t i = 0; same && i < count; ++i) {
@@ -518,7 +585,10 @@ class Builder {
                              std::to_string(kMaxNestedConditions) + " others");
     }
     const int k = sides[0];
-    const std::string& outer = parts_.spec.surfaces[k].name;
+    // The outer surface's name, cut: it may itself be a split one's, and names that each
+    // contained their outer ones in full grew with every level (to megabytes of names).
+    std::string outer = parts_.spec.surfaces[k].name;
+    if (outer.size() > kLongestOuterName) outer = outer.substr(0, kLongestOuterName - 3) + "...";
     Origin plus = origin, minus = origin;
     plus.name += " (where " + outer + " is above)";
     minus.name += " (where " + outer + " is below)";
@@ -539,6 +609,10 @@ class Builder {
       if (kind == SurfaceKind::kJump) info.kind = kind;
       if (kind == SurfaceKind::kKink && info.kind == SurfaceKind::kMarker) info.kind = kind;
       return {static_cast<int>(k), surfaces_[k] == g ? +1 : -1};
+    }
+    if (surfaces_.size() >= kMaxSurfaces) {
+      throw InputError(origin.where + ": more than " + std::to_string(kMaxSurfaces) +
+                       " switching surfaces");
     }
     std::string name = origin.name;
     for (int copy = 2; HasSurfaceNamed(name); ++copy) name = origin.name + " #" + std::to_string(copy);
@@ -584,6 +658,11 @@ class Builder {
       FailAt(source, 0, "the initial value of " + QuoteInput(parts_.spec.states[i].name) +
                             " depends on the state: give a number or an expression of "
                             "parameters");
+    }
+    // The initial state is computed from the parameters alone, without the choices.
+    if (!Tape::Of(graph_, {node}).choice_registers.empty()) {
+      FailAt(source, 0, "the initial value of " + QuoteInput(parts_.spec.states[i].name) +
+                            " depends on a choice: give a number or an expression of parameters");
     }
     return node;
   }
@@ -670,6 +749,7 @@ class Builder {
   std::map<std::string, const Statement*> functions_;
   std::map<std::string, Definition> definitions_;
   std::vector<std::string> resolving_;
+  std::vector<const Definition*> resolved_;  // in the order their nodes were found
   std::vector<std::string> calling_;
   std::vector<std::string> call_sites_;  // "file:line:column" of each function call being inlined
   std::vector<int> surfaces_;

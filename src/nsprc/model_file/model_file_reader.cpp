@@ -11,6 +11,20 @@
 namespace nsprc::model_file {
 namespace {
 
+constexpr size_t kMaxWalls = 64;
+
+// toml++'s description of a parse error, cut: it quotes keys, which can be as long as the file.
+std::string ShortDescription(std::string_view description) {
+  constexpr size_t kLongest = 200;
+  if (description.size() <= kLongest) return std::string(description);
+  size_t cut = kLongest - 3;
+  // Not inside a character: UTF-8 continuation bytes are 10xxxxxx.
+  while (cut > 0 && (static_cast<unsigned char>(description[cut]) & 0xc0) == 0x80) --cut;
+  std::string text(description.substr(0, cut));
+  text += "...";
+  return text;
+}
+
 class Reader {
  public:
   Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
@@ -20,7 +34,7 @@ class Reader {
     try {
       root = toml::parse(text_, file_);
     } catch (const toml::parse_error& e) {
-      throw InputError(Where(e.source().begin) + ": " + std::string(e.description()));
+      throw InputError(Where(e.source().begin) + ": " + ShortDescription(e.description()));
     }
     CheckKeys(root, {"format", "name", "title", "time_unit", "t_end", "state", "parameters",
                      "choices", "dynamics", "surfaces", "walls", "phase", "plot"});
@@ -112,7 +126,9 @@ class Reader {
   }
 
   void CheckKeys(const toml::table& table, std::initializer_list<const char*> known) const {
-    for (auto&& [key, value] : table) {
+    for (auto&& entry : table) {
+      // A reference, not a structured binding: clang 14 cannot capture bindings in a lambda.
+      const toml::key& key = entry.first;
       const bool ok = std::any_of(known.begin(), known.end(),
                                   [&](const char* k) { return key.str() == k; });
       if (ok) continue;
@@ -256,13 +272,22 @@ class Reader {
       ChoiceInfo c;
       c.name = std::string(key->str());
       CheckName(*value, c.name, false);
+      // A model's states, parameters and choices share one namespace (--set NAME=VALUE).
+      if (parts_.spec.StateIndex(c.name) >= 0 || parts_.spec.ParameterIndex(c.name) >= 0) {
+        FailAtKey(*key, "choice " + QuoteInput(c.name) + " has the name of a state or parameter");
+      }
       const toml::node& values = RequiredNode(*t, "values", *value);
       const toml::array* list = values.as_array();
       if (list == nullptr || list->size() < 2) Fail(values, "'values' must list at least two names");
       for (const toml::node& v : *list) {
         if (!v.is_string()) Fail(v, "a choice's values are strings");
-        c.values.push_back(v.as_string()->get());
-        CheckName(v, c.values.back(), true);
+        const std::string name = v.as_string()->get();
+        CheckName(v, name, true);
+        // --set NAME=VALUE picks a value by its name.
+        if (std::find(c.values.begin(), c.values.end(), name) != c.values.end()) {
+          Fail(v, "value " + QuoteInput(name) + " is listed twice");
+        }
+        c.values.push_back(name);
       }
       const std::string chosen = OptionalString(*t, "default", c.values[0]);
       const auto it = std::find(c.values.begin(), c.values.end(), chosen);
@@ -307,6 +332,8 @@ class Reader {
     const toml::array* walls = node->as_array();
     if (walls == nullptr) Fail(*node, "'walls' must be an array: [{ name = ..., c = ... }]");
     for (const toml::node& entry : *walls) {
+      // A state slides on a set of walls kept as the bits of a 64-bit mask.
+      if (parts_.spec.walls.size() == kMaxWalls) Fail(entry, "a model has at most 64 walls");
       const toml::table* t = entry.as_table();
       if (t == nullptr) Fail(entry, "each wall is a table { name = \"I <= I_max\", c = \"I_max - I\" }");
       CheckKeys(*t, {"name", "c", "doc"});
@@ -335,6 +362,8 @@ class Reader {
     if (liftoff != nullptr) {
       if (phase.get("direction") != nullptr) Fail(*phase.get("direction"), "a liftoff has no direction");
       parts_.phase_liftoff = RequiredString(phase, "liftoff", phase);
+      // Empty, it would read as no liftoff, and the phase as a surface never given.
+      if (parts_.phase_liftoff.empty()) Fail(*liftoff, "liftoff must name a wall");
       return;
     }
     parts_.phase_surface = Source(*surface);
