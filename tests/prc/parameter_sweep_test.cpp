@@ -46,6 +46,41 @@ TEST(ParameterSweep, AxisValuesAreEquallySpacedAndRounded) {
   EXPECT_EQ(ParseSweepAxis("w=2:2:1").Values(), std::vector<double>{2});
 }
 
+// Listed values: as given (any spacing, any order), their text exact, the text read back as the
+// same axis.
+TEST(ParameterSweep, ListedAxisValuesAreTheValuesGiven) {
+  const std::vector<double> values = {0.3, 0.1 + 0.2, 0.02, 1.0 / 3};
+  const SweepAxis axis = SweepAxis::Listed("gfb", values);
+  EXPECT_EQ(axis.Values(), values);
+  EXPECT_EQ(axis.count, 4);
+  EXPECT_EQ(axis.start, 0.3);
+  EXPECT_EQ(axis.stop, 1.0 / 3);
+  EXPECT_EQ(axis.Text(), "gfb=0.3,0.30000000000000004,0.02,0.3333333333333333");
+  const SweepAxis read = ParseSweepAxis(axis.Text());
+  EXPECT_EQ(read.name, "gfb");
+  EXPECT_EQ(read.Values(), values);
+  EXPECT_EQ(read.Text(), axis.Text());
+  EXPECT_EQ(ParseSweepAxis("w=+2").Values(), std::vector<double>{2});  // one value
+  EXPECT_EQ(ParseSweepAxis("w=0.5:1:2").Text(), "w=0.5:1:2");          // a range stays one
+}
+
+// A listed axis sweeps its values in the order given: the periods are the closed form's at each.
+TEST(ParameterSweep, ListedAxisIsSweptInItsOrder) {
+  const auto model = MakeBuiltinModel("stuart-landau");  // b = 1
+  SweepOptions options = Sweep({});
+  options.axes = {SweepAxis::Listed("w", {3.0, 1.5, 2.25})};
+  const ParameterSweep sweep = RunParameterSweep(*model, options);
+  ASSERT_EQ(sweep.points.size(), 3u);
+  const double expected[] = {3.0, 1.5, 2.25};
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE("point " + std::to_string(j));
+    ASSERT_TRUE(sweep.points[j].ok()) << sweep.points[j].message;
+    EXPECT_EQ(sweep.points[j].values, std::vector<double>{expected[j]});
+    const double period = 2 * kPi / (expected[j] - 1);
+    EXPECT_NEAR(sweep.points[j].period, period, 1e-8 * period);
+  }
+}
+
 // Stuart-Landau: T = 2 pi / (w - b) and z in closed form at every point of a 4 x 3 grid, whose
 // last axis varies fastest.
 TEST(ParameterSweep, StuartLandauPeriodAndIprcAtEveryPoint) {
@@ -281,6 +316,16 @@ TEST(ParameterSweep, BadRangesAreRejectedNamingTheProblem) {
   expect_parse_error("gfb=nan:0.3:4", "START must be finite");
   expect_parse_error("gfb=0.1:0.3:2.5", "COUNT '2.5' is not a whole number");
   expect_parse_error("gfb=0.1:0.3:0", "COUNT must be from 1");
+  expect_parse_error("gfb=0.1,x", "value 'x' is not a number");
+  expect_parse_error("gfb=", "value '' is not a number");
+  expect_parse_error("gfb=0.1,,0.2", "value '' is not a number");
+  expect_parse_error("gfb=0.1,inf", "value must be finite");
+  try {
+    SweepAxis::Listed("gfb", {});
+    ADD_FAILURE() << "no error for an empty list";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'gfb': no values"), std::string::npos) << e.what();
+  }
 
   const auto hip = MakeBuiltinModel("sns-hip");
   ExpectInputError(*hip, {}, "at least one parameter");
@@ -291,6 +336,11 @@ TEST(ParameterSweep, BadRangesAreRejectedNamingTheProblem) {
   ExpectInputError(*hip, Sweep({"gfb=0.1:0.2:1"}), "STOP must equal START");
   ExpectInputError(*hip, Sweep({"gfb=0.1:0.1:3"}), "COUNT must be 1");
   ExpectInputError(*hip, Sweep({"gfb=0:1:1000", "dEfb=0:1:1001"}), "more than 1000000 points");
+  SweepOptions listed = Sweep({});
+  listed.axes = {SweepAxis::Listed("gfb", {0.1, -0.2})};
+  ExpectInputError(*hip, listed, "'gfb' must be non-negative, got -0.2");
+  listed.axes = {SweepAxis::Listed("gfb", {0.1, NAN})};
+  ExpectInputError(*hip, listed, "every value must be finite");
   SweepOptions bad_threads = Sweep({"gfb=0:1:2"});
   bad_threads.threads = -1;
   ExpectInputError(*hip, bad_threads, "threads");

@@ -11,7 +11,8 @@ namespace nsprc {
 // nsprc sweep: period, Floquet multipliers, rhythm and adjoint iPRC at every point of a grid.
 struct SweepRunOptions {
   Accuracy accuracy;
-  std::vector<std::string> params;  // NAME=START:STOP:COUNT each; the grid is their product
+  // NAME=START:STOP:COUNT or NAME=V1,V2,... each; the grid is their product
+  std::vector<std::string> params;
   IprcOptions iprc;                 // its accuracy is set from `accuracy`
   SweepOptions sweep;               // only its own fields (threads) are read from here
 
@@ -19,10 +20,11 @@ struct SweepRunOptions {
   static void Fields(Self& self, Visitor& visit) {
     Accuracy::Fields(self.accuracy, visit);
     visit({.name = "params",
-           .doc = "A swept parameter: COUNT equally spaced values from START to STOP inclusive "
-                  "(repeatable: the grid is the product, the last varying fastest)",
+           .doc = "A swept parameter: COUNT equally spaced values from START to STOP inclusive, "
+                  "or the values listed (repeatable: the grid is the product, the last varying "
+                  "fastest)",
            .flag = "--param",
-           .type_name = "NAME=START:STOP:COUNT",
+           .type_name = "NAME=START:STOP:COUNT|NAME=V1,V2,...",
            .required = true},
           self.params);
     IprcOptions::Fields(self.iprc, visit);

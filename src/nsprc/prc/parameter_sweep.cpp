@@ -10,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
@@ -162,7 +163,20 @@ RhythmMatch Match(const SweepPoint& point, const std::string& reference) {
 
 }  // namespace
 
+SweepAxis SweepAxis::Listed(std::string name, std::vector<double> values) {
+  if (values.empty()) throw InputError("sweep of " + Quote(name) + ": no values");
+  SweepAxis axis;
+  axis.name = std::move(name);
+  axis.start = values.front();
+  axis.stop = values.back();
+  // Beyond the grid's limit the count is capped, and Validate names the excess.
+  axis.count = static_cast<int>(std::min<size_t>(values.size(), kMaxPoints + 1));
+  axis.listed = std::move(values);
+  return axis;
+}
+
 std::vector<double> SweepAxis::Values() const {
+  if (!listed.empty()) return listed;
   if (count <= 1) return {start};
   std::vector<double> values(count);
   for (int i = 0; i < count; ++i) {
@@ -174,24 +188,61 @@ std::vector<double> SweepAxis::Values() const {
 }
 
 std::string SweepAxis::Text() const {
-  return name + "=" + FormatNumber(start) + ":" + FormatNumber(stop) + ":" + std::to_string(count);
+  std::string text = name;
+  text += '=';
+  if (listed.empty()) {
+    text += FormatNumber(start);
+    text += ':';
+    text += FormatNumber(stop);
+    text += ':';
+    text += std::to_string(count);
+    return text;
+  }
+  for (size_t i = 0; i < listed.size(); ++i) {
+    if (i > 0) text += ',';
+    text += FormatNumber(listed[i]);
+  }
+  return text;
 }
+
+namespace {
+
+constexpr const char* kAxisForms = "expected NAME=START:STOP:COUNT or NAME=V1,V2,..., e.g. "
+                                   "gfb=0.02:0.4:20 or gfb=0.1,0.2,0.25";
+
+// NAME=V1,V2,...: each value a finite number.
+SweepAxis ParseListedAxis(std::string_view text, size_t eq) {
+  std::vector<double> values;
+  std::string_view list = text.substr(eq + 1);
+  for (;;) {
+    const size_t comma = list.find(',');
+    values.push_back(ParseNumber(list.substr(0, comma), "value", text));
+    if (comma == std::string_view::npos) break;
+    list.remove_prefix(comma + 1);
+    if (values.size() > static_cast<size_t>(kMaxPoints)) {
+      throw InputError("sweep " + Quote(text) + ": more than " + std::to_string(kMaxPoints) +
+                       " values");
+    }
+  }
+  return SweepAxis::Listed(std::string(text.substr(0, eq)), std::move(values));
+}
+
+}  // namespace
 
 SweepAxis ParseSweepAxis(std::string_view text) {
   const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw InputError("sweep " + Quote(text) + ": " + kAxisForms);
+  }
+  if (text.find(':', eq) == std::string_view::npos) return ParseListedAxis(text, eq);
   std::vector<std::string_view> fields;
-  if (eq != std::string_view::npos) {
-    std::string_view range = text.substr(eq + 1);
-    for (size_t colon; (colon = range.find(':')) != std::string_view::npos;) {
-      fields.push_back(range.substr(0, colon));
-      range.remove_prefix(colon + 1);
-    }
-    fields.push_back(range);
+  std::string_view range = text.substr(eq + 1);
+  for (size_t colon; (colon = range.find(':')) != std::string_view::npos;) {
+    fields.push_back(range.substr(0, colon));
+    range.remove_prefix(colon + 1);
   }
-  if (eq == std::string_view::npos || eq == 0 || fields.size() != 3) {
-    throw InputError("sweep " + Quote(text) +
-                     ": expected NAME=START:STOP:COUNT, e.g. gfb=0.02:0.4:20");
-  }
+  fields.push_back(range);
+  if (fields.size() != 3) throw InputError("sweep " + Quote(text) + ": " + kAxisForms);
   SweepAxis axis;
   axis.name = std::string(text.substr(0, eq));
   axis.start = ParseNumber(fields[0], "START", text);
@@ -213,7 +264,7 @@ SweepAxis ParseSweepAxis(std::string_view text) {
 void SweepOptions::Validate(const HybridModel& model) const {
   const ModelSpec& spec = model.spec();
   if (axes.empty()) {
-    throw InputError("a sweep needs at least one parameter range NAME=START:STOP:COUNT");
+    throw InputError("a sweep needs at least one parameter: NAME=START:STOP:COUNT or NAME=V1,V2,...");
   }
   std::set<std::string> seen;
   long points = 1;
@@ -231,19 +282,34 @@ void SweepOptions::Validate(const HybridModel& model) const {
     if (!seen.insert(axis.name).second) {
       throw InputError("sweep " + text + ": parameter " + Quote(axis.name) + " is swept twice");
     }
-    if (!std::isfinite(axis.start) || !std::isfinite(axis.stop)) {
+    if (!axis.listed.empty()) {
+      if (axis.listed.size() > static_cast<size_t>(kMaxPoints)) {
+        throw InputError("sweep of " + Quote(axis.name) + ": more than " +
+                         std::to_string(kMaxPoints) + " values");
+      }
+      for (const double value : axis.listed) {
+        if (!std::isfinite(value)) {
+          throw InputError("sweep " + text + ": every value must be finite, got " +
+                           FormatNumber(value));
+        }
+      }
+      if (axis.count != static_cast<int>(axis.listed.size()) || axis.start != axis.listed.front() ||
+          axis.stop != axis.listed.back()) {
+        throw std::logic_error("SweepAxis: start, stop and count do not follow the listed values");
+      }
+    } else if (!std::isfinite(axis.start) || !std::isfinite(axis.stop)) {
       throw InputError("sweep " + text + ": START and STOP must be finite");
     }
     if (axis.count < 1) {
       throw InputError("sweep " + text + ": COUNT must be at least 1, got " +
                        std::to_string(axis.count));
     }
-    if (axis.count == 1 && axis.stop != axis.start) {
+    if (axis.listed.empty() && axis.count == 1 && axis.stop != axis.start) {
       throw InputError("sweep " + text +
                        ": with COUNT = 1 the only value is START, so STOP must "
                        "equal START");
     }
-    if (axis.count > 1 && axis.stop == axis.start) {
+    if (axis.listed.empty() && axis.count > 1 && axis.stop == axis.start) {
       throw InputError("sweep " + text + ": START equals STOP, so COUNT must be 1");
     }
     points *= axis.count;

@@ -12,21 +12,30 @@
 
 namespace nsprc {
 
-// One swept parameter: `count` equally spaced values from `start` to `stop` inclusive.
+// One swept parameter: `count` equally spaced values from `start` to `stop` inclusive, or the
+// values listed (any spacing and order, as numpy.linspace or a hand-picked set gives them).
 struct SweepAxis {
   std::string name;
   double start = 0.0;
   double stop = 0.0;
   int count = 1;
+  // The explicit values in the order given; empty: the range. Start, stop and count then follow
+  // them (first, last, how many), so that what reads a range reads a list alike.
+  std::vector<double> listed;
 
-  // The values, the end points exactly as given and the interior ones rounded to 15 significant
-  // digits, so that 0.02:0.4:20 gives 0.04 rather than 0.039999999999999994.
+  static SweepAxis Listed(std::string name, std::vector<double> values);
+  // The values: the listed ones as given; of a range the end points exactly as given and the
+  // interior ones rounded to 15 significant digits, so that 0.02:0.4:20 gives 0.04 rather than
+  // 0.039999999999999994.
   std::vector<double> Values() const;
-  std::string Text() const;  // NAME=START:STOP:COUNT
+  // NAME=START:STOP:COUNT, or NAME=V1,V2,... with each value's shortest exact text, so that the
+  // text reads back as the same axis (summary.json keeps the axes as text).
+  std::string Text() const;
 };
 
-// Parses NAME=START:STOP:COUNT. COUNT = 1 means START alone, and then STOP must equal START;
-// COUNT > 1 needs STOP != START (either may be the larger). Throws InputError naming the text.
+// Parses NAME=START:STOP:COUNT or NAME=V1,V2,... (one value or more). COUNT = 1 means START
+// alone, and then STOP must equal START; COUNT > 1 needs STOP != START (either may be the
+// larger). Throws InputError naming the text.
 SweepAxis ParseSweepAxis(std::string_view text);
 
 struct SweepOptions {
