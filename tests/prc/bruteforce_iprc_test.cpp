@@ -80,6 +80,25 @@ TEST(BruteForceIprc, WallForbidsTheOutwardPerturbationWhileSliding) {
   EXPECT_GT(one_sided, 5);  // about half the cycle slides along a wall
 }
 
+// With one return to the section allowed, no shift can be seen to settle: every sample says so,
+// and is still reported.
+TEST(BruteForceIprc, EachSampleTellsItsStatus) {
+  const OnCycle s = CycleOf("stuart-landau");
+  ASSERT_TRUE(s.cycle.ok());
+  BruteForceOptions options = Central(4, 1e-3);
+  const BruteForceIprc settled = ComputeBruteForceIprc(*s.model, s.cycle, options);
+  options.settle_periods = 1;
+  const BruteForceIprc unsettled = ComputeBruteForceIprc(*s.model, s.cycle, options);
+  EXPECT_EQ(unsettled.unsettled, 4 * 2);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(settled.samples[j].StatusCode(), std::string("ok")) << j;
+    EXPECT_EQ(unsettled.samples[j].StatusCode(), std::string("unsettled")) << j;
+    EXPECT_TRUE(unsettled.samples[j].done);
+    EXPECT_EQ(unsettled.samples[j].failed, 0);
+    EXPECT_TRUE(unsettled.samples[j].z.allFinite());
+  }
+}
+
 TEST(BruteForceIprc, IdenticalWithOneAndTwoThreads) {
   const OnCycle s = CycleOf("square-walls");
   ASSERT_TRUE(s.cycle.ok());

@@ -31,6 +31,8 @@ TEST(Interruption, TheBruteForceKeepsThePhasesDone) {
   ASSERT_EQ(part.samples.size(), 12u);
   for (int j = 0; j < 12; ++j) {
     EXPECT_EQ(part.samples[j].t, whole.samples[j].t);
+    EXPECT_EQ(whole.samples[j].StatusCode(), std::string("ok")) << j;
+    EXPECT_EQ(part.samples[j].StatusCode(), std::string(j < 5 ? "ok" : "not_computed")) << j;
     if (j < 5) {
       EXPECT_EQ(part.samples[j].z, whole.samples[j].z) << j;  // the same numbers, bit for bit
     } else {

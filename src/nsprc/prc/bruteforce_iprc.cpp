@@ -194,6 +194,8 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       const double width = side == 0 ? 2 * result.eps[i] : result.eps[i];
       sample.z[i] = (side >= 0 ? a.value - b.value : b.value - a.value) / width;
     }
+    sample.failed = failures[j];
+    sample.done = true;
     done[j] = 1;
   };
   result.threads = threads;

@@ -50,6 +50,19 @@ struct BruteForceSample {
   // the shift settled within settle_periods.
   std::vector<int> side;
   std::vector<bool> settled;
+  bool done = false;  // computed (not: the run was interrupted before this phase)
+  int failed = 0;     // perturbed runs (or the unperturbed one) that stopped: z is NaN there
+
+  // "ok"; "unsettled" (some shift had not settled, reported as it was); "failed" (some run
+  // stopped); "not_computed" (interrupted before this phase).
+  const char* StatusCode() const {
+    if (!done) return "not_computed";
+    if (failed > 0) return "failed";
+    for (const bool s : settled) {
+      if (!s) return "unsettled";
+    }
+    return "ok";
+  }
 };
 
 struct BruteForceIprc {
