@@ -17,6 +17,10 @@ struct Provenance {
   OptionList options;
 };
 
+// The command line as typed, words with spaces or quotes quoted.
 Provenance MakeProvenance(int argc, const char* const* argv);
+// For a front end without a command line: `command` is recorded as given, e.g.
+// "python: nsprc.iprc('sns-hip', phases=100)".
+Provenance MakeProvenance(std::string command);
 
 }  // namespace nsprc
