@@ -1,30 +1,109 @@
-"""Conveniences on the records: phases, interpolation, to_dict and to_pandas."""
+"""Conveniences on the records: shortcuts to their results, phases, interpolation, to_dict and
+to_pandas. The results themselves come from the library (the C++ record classes); this adds
+names and plain-data views only."""
 
 import numpy as np
 
 from . import _nsprc
 
 
+def _state_names(record):
+    return [s["name"] for s in record.model.states]
+
+
+def _cycle_dict(cycle):
+    return {"ok": cycle.ok, "status": cycle.status, "message": cycle.message,
+            "period": cycle.period, "x0": cycle.x0, "multipliers": cycle.multipliers,
+            "t": cycle.t, "x": cycle.x, "trivial_multiplier_error": cycle.trivial_multiplier_error,
+            "closure_residual": cycle.closure_residual}
+
+
+def _iprc_dict(iprc):
+    return {"ok": iprc.ok, "status": iprc.status, "message": iprc.message, "t": iprc.t,
+            "z": iprc.z, "event": iprc.event, "z0": iprc.z0,
+            "max_normalization_error": iprc.max_normalization_error}
+
+
+def _bruteforce_dict(bf):
+    return {"status": bf.status, "t": bf.t, "z": bf.z, "sample_status": bf.sample_status,
+            "side": bf.side, "settled": bf.settled, "eps": bf.eps, "simulations": bf.simulations,
+            "threads": bf.threads, "interrupted": bf.interrupted, "phases_done": bf.phases_done,
+            "unsettled": bf.unsettled, "failed": bf.failed, "first_failure": bf.first_failure,
+            "seconds": bf.seconds}
+
+
+def _to_plain(value):
+    """Nested library objects as dicts; everything else as it is."""
+    if isinstance(value, _nsprc.Cycle):
+        return _cycle_dict(value)
+    if isinstance(value, _nsprc.Iprc):
+        return _iprc_dict(value)
+    if isinstance(value, _nsprc.BruteForceIprc):
+        return _bruteforce_dict(value)
+    return value
+
+
 def _run_to_dict(self):
-    """The record as plain Python data: status, message, and its results' arrays."""
+    """The record as plain Python data: status, options, files, and its results (numpy arrays
+    for the curves and tables, dicts and lists for the rest)."""
     out = {"command": self.command, "ok": self.ok, "status": self.status,
-           "message": self.message, "seconds": self.seconds, "model": self.model.name}
+           "message": self.message, "seconds": self.seconds, "model": self.model.name,
+           "parameters": {p["name"]: p["value"] for p in self.model.parameters},
+           "choices": {c["name"]: c["value"] for c in self.model.choices},
+           "options": self.options, "files": self.files}
     for name in getattr(type(self), "_fields", ()):
-        out[name] = getattr(self, name)
+        out[name] = _to_plain(getattr(self, name))
     return out
 
 
-def _to_pandas(self):
-    """The iPRC as a pandas DataFrame: t, phase and one column per state (needs pandas)."""
-    import pandas as pd
-    names = [s["name"] for s in self.model.states]
-    frame = pd.DataFrame(self.iprc.z, columns=names)
-    frame.insert(0, "phase", self.iprc.t / self.cycle.period)
-    frame.insert(0, "t", self.iprc.t)
-    return frame
+def _pandas():
+    try:
+        import pandas
+    except ImportError as e:  # optional: everything else works without it
+        raise ImportError("to_pandas() needs pandas (pip install pandas, or apt install "
+                          "python3-pandas)") from e
+    return pandas
 
 
-def install():
+def _frame(columns, states, values):
+    """A DataFrame of the named columns, then one column per state from `values` (rows x
+    states)."""
+    pd = _pandas()
+    data = dict(columns)
+    values = np.asarray(values)
+    for k, name in enumerate(states):
+        data[name] = values[:, k]
+    return pd.DataFrame(data)
+
+
+def _iprc_call(self, t):
+    """z at times t since phase zero (scalar or array), linear between samples, periodic."""
+    period = self.cycle.period
+    ts = np.mod(np.asarray(t, dtype=float), period)
+    t_samples, z = self.iprc.t, self.iprc.z
+    return np.stack([np.interp(ts, t_samples, z[:, i]) for i in range(z.shape[1])], axis=-1)
+
+
+def _install_trajectories():
+    run = _nsprc.SimulateRun
+    run._fields = ("t", "x", "events", "t_end", "final_state", "phase_times", "last_period",
+                   "counters")
+    run.to_pandas = lambda self: _frame({"t": self.t}, _state_names(self), self.x)
+    run.to_pandas.__doc__ = "The trajectory as a DataFrame: t and one column per state."
+
+    run = _nsprc.CycleRun
+    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.multipliers = property(lambda self: self.cycle.multipliers,
+                               doc="Floquet multipliers by decreasing modulus")
+    run.x0 = property(lambda self: self.cycle.x0, doc="The state at phase zero")
+    run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero")
+    run.x = property(lambda self: self.cycle.x, doc="States at those times (N x n)")
+    run._fields = ("cycle", "period", "multipliers", "x0", "t", "x", "events")
+    run.to_pandas = lambda self: _frame({"t": self.t}, _state_names(self), self.x)
+    run.to_pandas.__doc__ = "One period as a DataFrame: t and one column per state."
+
+
+def _install_iprc():
     run = _nsprc.IprcRun
     run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample")
     run.z = property(lambda self: self.iprc.z, doc="z at each sample (rows), per state (columns)")
@@ -33,21 +112,89 @@ def install():
     run.event = property(lambda self: self.iprc.event,
                          doc="The event index of the two samples at each event, else -1")
     run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
-    run.__call__ = lambda self, t: _iprc_call_run(self, t)
-    run._fields = ("t", "phase", "z", "event", "period")
-    run.to_pandas = _to_pandas
-    _nsprc.CycleRun.period = property(lambda self: self.cycle.period)
-    _nsprc.CycleRun.multipliers = property(lambda self: self.cycle.multipliers)
-    _nsprc.CycleRun.x0 = property(lambda self: self.cycle.x0)
-    _nsprc.CycleRun.t = property(lambda self: self.cycle.t)
-    _nsprc.CycleRun.x = property(lambda self: self.cycle.x)
-    _nsprc.CycleRun._fields = ("period", "multipliers", "x0", "t", "x", "events")
+    run.__call__ = _iprc_call
+    run._fields = ("cycle", "t", "phase", "z", "event", "period")
+    run.to_pandas = lambda self: _frame({"t": self.t, "phase": self.phase, "event": self.event},
+                                        _state_names(self), self.z)
+    run.to_pandas.__doc__ = "The iPRC as a DataFrame: t, phase, event and one column per state."
+
+
+def _install_bruteforce():
+    run = _nsprc.BruteForceRun
+    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.t = property(lambda self: self.bruteforce.t, doc="Time since phase zero of each phase")
+    run.phase = property(lambda self: self.bruteforce.t / self.cycle.period,
+                         doc="Phase of each sample, t / period, in [0, 1)")
+    run.z = property(lambda self: self.bruteforce.z, doc="The direct iPRC (phases x states)")
+    run.sample_status = property(lambda self: self.bruteforce.sample_status,
+                                 doc="Per phase: 'ok', 'unsettled', 'failed', 'not_computed'")
+    run.simulations = property(lambda self: self.bruteforce.simulations,
+                               doc="Perturbed and reference runs")
+    run.threads = property(lambda self: self.bruteforce.threads, doc="Worker threads used")
+    run.interrupted = property(lambda self: self.bruteforce.interrupted,
+                               doc="Stopped early: the phases not done are NaN")
+    run._fields = ("cycle", "period", "t", "phase", "z", "bruteforce")
+    run.to_pandas = lambda self: _frame(
+        {"t": self.t, "phase": self.phase, "status": self.sample_status}, _state_names(self),
+        self.z)
+    run.to_pandas.__doc__ = ("The direct iPRC as a DataFrame: t, phase, status and one column "
+                             "per state.")
+
+    run = _nsprc.CompareRun
+    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run._fields = ("cycle", "period", "adjoint", "bruteforce", "adjoint_at_phases", "agreement",
+                   "worst", "event_window", "phases_compared", "phases_near_events", "times")
+    run.to_pandas = _compare_frame
+
+
+def _compare_frame(self):
+    """Both iPRCs at the brute force's phases, as compare.csv: t, then per state NAME_adjoint
+    and NAME_bruteforce."""
+    pd = _pandas()
+    columns = {"t": self.bruteforce.t}
+    adjoint, direct = self.adjoint_at_phases, self.bruteforce.z
+    for k, name in enumerate(_state_names(self)):
+        columns[name + "_adjoint"] = adjoint[:, k]
+        columns[name + "_bruteforce"] = direct[:, k]
+    return pd.DataFrame(columns)
+
+
+def _install_sensitivity():
+    run = _nsprc.SensitivityRun
+    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run._fields = ("cycle", "period", "table", "dT_dp", "isrc")
+    run.to_pandas = lambda self: _pandas().DataFrame(self.table)
+    run.to_pandas.__doc__ = "The dT/dp table as a DataFrame, one row per parameter."
+
+
+def _install_sweep():
+    run = _nsprc.SweepRun
+    run._fields = ("parameters", "axes", "values", "point_status", "point_message", "period",
+                   "multipliers", "max_multiplier", "trivial_multiplier_error",
+                   "max_normalization_error", "rhythm", "rhythm_events", "rhythm_period",
+                   "observed", "same_rhythm", "reference", "threads", "interrupted")
+    run.__len__ = lambda self: len(self.point_status)
+    run.to_pandas = _sweep_frame
+
+
+def _sweep_frame(self):
+    """One row per point: its parameter values, status, message, period, max multiplier,
+    max |z . F - 1|, rhythm, rhythm period, same rhythm and observed."""
+    pd = _pandas()
+    columns = {name: self.values[:, a] for a, name in enumerate(self.parameters)}
+    columns.update({"status": self.point_status, "message": self.point_message,
+                    "period": self.period, "max_multiplier": self.max_multiplier,
+                    "max_normalization_error": self.max_normalization_error,
+                    "rhythm": self.rhythm, "rhythm_period": self.rhythm_period,
+                    "same_rhythm": self.same_rhythm, "observed": self.observed})
+    return pd.DataFrame(columns)
+
+
+def install():
     _nsprc.RunRecord.to_dict = _run_to_dict
-
-
-def _iprc_call_run(self, t):
-    """z at times t since phase zero (scalar or array), linear between samples, periodic."""
-    period = self.cycle.period
-    ts = np.mod(np.asarray(t, dtype=float), period)
-    t_samples, z = self.iprc.t, self.iprc.z
-    return np.stack([np.interp(ts, t_samples, z[:, i]) for i in range(z.shape[1])], axis=-1)
+    _install_trajectories()
+    _install_iprc()
+    _install_bruteforce()
+    _install_sensitivity()
+    _install_sweep()
+    _nsprc.BenchRun._fields = ("cycle", "timings")

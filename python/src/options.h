@@ -5,13 +5,20 @@
 
 #include <pybind11/pybind11.h>
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "nsprc/model/option_fields.h"
 
 namespace nsprc::python {
 
 namespace py = pybind11;
+
+// A real number or an integer, numpy's scalars included, and not a bool (True is no number of
+// phases).
+bool IsReal(py::handle value);
+bool IsInteger(py::handle value);
 
 // Sets the fields named in `kwargs` (the others keep their defaults). Throws InputError for an
 // unknown keyword (listing the known ones) or a value of the wrong type.
@@ -43,33 +50,34 @@ Options OptionsFromKwargs(const py::dict& kwargs) {
   return options;
 }
 
-// "name: doc (default: value)" lines, for a docstring.
-class DocWriter {
+// What Python shows of each field: one dict per field, in list order, with its name, its Python
+// type ("int", "float", "bool", "str", "list[str]", "float | None", "float | dict[str, float]"),
+// its default as a Python value, its bounds as text ("1 <= phases <= 100000", or ""), the unit
+// when the field is a time, whether a list is required, the form of its text ("NAME" or ""), and
+// its doc. Signatures, docstrings and the type stubs are made from
+// these, so that they say what the field lists say.
+class FieldLister {
  public:
-  template <class T>
-  void operator()(const Field& field, const T& value) {
-    Line(field, Default(value));
-  }
-  std::string text;
+  void operator()(const Field& field, int value) { Add(field, "int", py::int_(value)); }
+  void operator()(const Field& field, long value) { Add(field, "int", py::int_(value)); }
+  void operator()(const Field& field, double value) { Add(field, "float", py::float_(value)); }
+  void operator()(const Field& field, bool value) { Add(field, "bool", py::bool_(value)); }
+  void operator()(const Field& field, const std::string& value) { Add(field, "str", py::str(value)); }
+  void operator()(const Field& field, const std::vector<std::string>& value);
+  void operator()(const Field& field, const std::optional<double>& value);
+  void operator()(const Field& field, const NumberByName& value);
+  py::list fields;
 
  private:
-  void Line(const Field& field, const std::string& default_text);
-  static std::string Default(int v) { return std::to_string(v); }
-  static std::string Default(long v) { return std::to_string(v); }
-  static std::string Default(double v);
-  static std::string Default(bool v) { return v ? "True" : "False"; }
-  static std::string Default(const std::string& v) { return v.empty() ? "''" : "'" + v + "'"; }
-  static std::string Default(const std::vector<std::string>&) { return "[]"; }
-  static std::string Default(const std::optional<double>& v);
-  static std::string Default(const NumberByName& v);
+  void Add(const Field& field, const char* type, py::object default_value);
 };
 
 template <class Options>
-std::string OptionsDoc() {
+py::list OptionFields() {
   const Options options;
-  DocWriter writer;
-  Options::Fields(options, writer);
-  return writer.text;
+  FieldLister lister;
+  Options::Fields(options, lister);
+  return lister.fields;
 }
 
 }  // namespace nsprc::python

@@ -1,5 +1,7 @@
 #include "records.h"
 
+#include <variant>
+
 #include "nsprc/sim/trajectory.h"
 
 namespace nsprc::python {
@@ -13,6 +15,14 @@ py::array_t<double> ToArray(const Matrix& m) {
   return out;
 }
 
+py::array_t<double> ToArray(const std::vector<double>& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+py::array_t<std::complex<double>> ToArray(const std::vector<std::complex<double>>& v) {
+  return py::array_t<std::complex<double>>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
 py::array_t<double> Rows(const std::vector<Vector>& rows, int columns) {
   py::array_t<double> out({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(columns)});
   auto view = out.mutable_unchecked<2>();
@@ -22,9 +32,6 @@ py::array_t<double> Rows(const std::vector<Vector>& rows, int columns) {
   return out;
 }
 
-namespace {
-
-// The events of a trajectory: time, kind, what was crossed, landed on or left, direction.
 py::list Events(const HybridModel& model, const Trajectory& trajectory) {
   py::list out;
   const ModelSpec& spec = model.spec();
@@ -40,24 +47,51 @@ py::list Events(const HybridModel& model, const Trajectory& trajectory) {
   return out;
 }
 
-py::array_t<std::complex<double>> Multipliers(const LimitCycle& c) {
-  return py::array_t<std::complex<double>>(c.multipliers.size(), c.multipliers.data());
+py::dict Counters(const SimulationCounters& c) {
+  py::dict d;
+  d["steps"] = c.steps;
+  d["rhs_evaluations"] = c.rhs_evaluations;
+  d["jacobian_evaluations"] = c.jacobian_evaluations;
+  d["root_evaluations"] = c.root_evaluations;
+  d["restarts"] = c.restarts;
+  d["events"] = c.events;
+  return d;
 }
 
-}  // namespace
+py::dict OptionsDict(const OptionList& options) {
+  py::dict d;
+  for (const OptionEntry& entry : options) {
+    d[py::str(entry.name)] = std::visit(
+        [](const auto& value) -> py::object {
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, std::monostate>) {
+            return py::none();
+          } else {
+            return py::cast(value);
+          }
+        },
+        entry.value);
+  }
+  return d;
+}
 
-void BindRecords(py::module_& m) {
-  py::class_<RunRecord>(m, "RunRecord", "What every analysis returns: status, report, files")
+namespace {
+
+void BindRunRecord(py::module_& m) {
+  py::class_<RunRecord>(m, "RunRecord",
+                        "What every analysis returns: its status, report, options and files.\n\n"
+                        "ok is False for an expected numerical failure (status names it, message "
+                        "says what stopped and where); what was computed before it is kept.")
       .def_readonly("command", &RunRecord::command, "The analysis: 'iprc', 'compare', ...")
       .def_property_readonly("ok", &RunRecord::ok,
                              "Whether the results are right to the requested accuracy")
       .def_property_readonly("status", [](const RunRecord& r) { return r.status.code; },
                              "'ok', or the failure's code (docs/architecture.md lists them)")
       .def_property_readonly("message", [](const RunRecord& r) { return r.status.message; },
-                             "What stopped and where, when not ok")
+                             "What stopped and where, when not ok ('' when ok)")
       .def_property_readonly("model", [](const RunRecord& r) { return r.model; },
-                             "The model as configured for the run")
-      .def_readonly("seconds", &RunRecord::seconds, "Wall-clock time of the whole run")
+                             "The model as configured for the run (a copy)")
+      .def_readonly("seconds", &RunRecord::seconds, "Wall-clock time of the whole run, seconds")
       .def_property_readonly(
           "files",
           [](const RunRecord& r) {
@@ -65,48 +99,72 @@ void BindRecords(py::module_& m) {
             for (const auto& f : r.output.files) files.push_back(f.string());
             return files;
           },
-          "The files written (none unless an output folder was given)")
+          "The files written (none unless out= was given)")
+      .def_property_readonly(
+          "out",
+          [](const RunRecord& r) -> py::object {
+            if (!r.output.written()) return py::none();
+            return py::str(r.output.dir.string());
+          },
+          "The folder written, or None")
       .def(
           "report", [](const RunRecord& r) { return r.Report(); },
-          "The text the command line prints for this run")
+          "The text the command line prints for this run: the cycle it started from, the\n"
+          "results, the status when not ok, the files written")
       .def("brief", &RunRecord::BriefReport, "One line: the status and the headline numbers")
       .def("__repr__", [](const RunRecord& r) { return "<nsprc " + r.BriefReport() + ">"; });
+}
 
-  py::class_<LimitCycle>(m, "Cycle", "A limit cycle: period, Floquet multipliers, one period")
-      .def_property_readonly("ok", &LimitCycle::ok)
-      .def_property_readonly("status", [](const LimitCycle& c) { return std::string(ToString(c.status)); })
-      .def_readonly("message", &LimitCycle::message)
-      .def_readonly("period", &LimitCycle::period)
+void BindCycle(py::module_& m) {
+  py::class_<LimitCycle>(m, "Cycle",
+                         "A limit cycle: its status, period, Floquet multipliers and one period's "
+                         "trajectory from phase zero")
+      .def_property_readonly("ok", &LimitCycle::ok, "A stable cycle, closed to the tolerance")
+      .def_property_readonly("status", [](const LimitCycle& c) { return std::string(ToString(c.status)); },
+                             "'ok' or why not: 'no_oscillation', 'unstable', ...")
+      .def_readonly("message", &LimitCycle::message, "Why not ok ('' when ok)")
+      .def_readonly("period", &LimitCycle::period, "The period, in the model's time unit")
       .def_property_readonly("x0", [](const LimitCycle& c) { return ToArray(c.x0); },
                              "The state at phase zero")
-      .def_property_readonly("multipliers", &Multipliers,
+      .def_property_readonly("multipliers", [](const LimitCycle& c) { return ToArray(c.multipliers); },
                              "Floquet multipliers by decreasing modulus (complex)")
-      .def_property_readonly("monodromy", [](const LimitCycle& c) { return ToArray(c.monodromy); })
-      .def_property_readonly(
-          "t", [](const LimitCycle& c) { return py::array_t<double>(c.trajectory.times.size(), c.trajectory.times.data()); },
-          "Times of the recorded period, from 0 to the period")
+      .def_property_readonly("monodromy", [](const LimitCycle& c) { return ToArray(c.monodromy); },
+                             "The monodromy matrix (n x n), saltation matrices included")
+      .def_property_readonly("t", [](const LimitCycle& c) { return ToArray(c.trajectory.times); },
+                             "Times of the recorded period, from 0 to the period")
       .def_property_readonly(
           "x",
           [](const LimitCycle& c) {
             return Rows(c.trajectory.states, static_cast<int>(c.x0.size()));
           },
-          "States of the recorded period, one row per time")
-      .def_readonly("trivial_multiplier_error", &LimitCycle::trivial_multiplier_error)
-      .def_readonly("closure_residual", &LimitCycle::closure_residual)
-      .def_readonly("newton_iterations", &LimitCycle::newton_iterations)
-      .def_readonly("transient_periods", &LimitCycle::transient_periods);
+          "States of the recorded period, one row per time (N x n)")
+      .def_readonly("trivial_multiplier_error", &LimitCycle::trivial_multiplier_error,
+                    "|trivial multiplier - 1|")
+      .def_readonly("closure_residual", &LimitCycle::closure_residual,
+                    "|x(T) - x(0)|, relative, after Newton shooting")
+      .def_readonly("newton_iterations", &LimitCycle::newton_iterations,
+                    "Newton shooting steps after the transient")
+      .def_readonly("transient_periods", &LimitCycle::transient_periods,
+                    "Periods integrated before Newton shooting")
+      .def_property_readonly("counters", [](const LimitCycle& c) { return Counters(c.counters); },
+                             "Integration work, transient included")
+      .def_readonly("seconds", &LimitCycle::seconds, "Wall-clock time of the search, seconds")
+      .def("__repr__", [](const LimitCycle& c) {
+        return "<nsprc.Cycle " + std::string(ToString(c.status)) + ", period " +
+               std::to_string(c.period) + ">";
+      });
+}
 
-  py::class_<Iprc>(m, "Iprc", "An infinitesimal phase response curve z(t) along a cycle")
-      .def_property_readonly("ok", &Iprc::ok)
-      .def_property_readonly("status", [](const Iprc& z) { return std::string(z.code()); })
-      .def_readonly("message", &Iprc::message)
+void BindIprc(py::module_& m) {
+  py::class_<Iprc>(m, "Iprc",
+                   "An infinitesimal phase response curve z(t) along a cycle, by the adjoint "
+                   "method: time advance per unit perturbation of each state")
+      .def_property_readonly("ok", &Iprc::ok, "The sweep completed and z . F = 1 held")
+      .def_property_readonly("status", [](const Iprc& z) { return std::string(z.code()); },
+                             "'ok', the sweep's failure code or 'normalization_failed'")
+      .def_readonly("message", &Iprc::message, "Why not ok ('' when ok)")
       .def_property_readonly(
-          "t",
-          [](const Iprc& z) {
-            py::array_t<double> t(z.samples.size());
-            for (size_t i = 0; i < z.samples.size(); ++i) t.mutable_at(i) = z.samples[i].t;
-            return t;
-          },
+          "t", [](const Iprc& z) { return Column(z.samples, [](const IprcSample& s) { return s.t; }); },
           "Time since phase zero of each sample (an event's time twice: both sides)")
       .def_property_readonly(
           "z",
@@ -115,36 +173,98 @@ void BindRecords(py::module_& m) {
             for (const auto& s : z.samples) rows.push_back(s.z);
             return Rows(rows, static_cast<int>(z.z0.size()));
           },
-          "z at each sample, one row per sample, one column per state (per unit of the state)")
+          "z at each sample, one row per sample, one column per state (time unit per unit of "
+          "the state)")
       .def_property_readonly(
           "event",
           [](const Iprc& z) {
-            py::array_t<int> e(z.samples.size());
-            for (size_t i = 0; i < z.samples.size(); ++i) e.mutable_at(i) = z.samples[i].event;
-            return e;
+            return Column(z.samples, [](const IprcSample& s) { return s.event; });
           },
           "For the two samples at each event, its index in the cycle's events; else -1")
-      .def_property_readonly("z0", [](const Iprc& z) { return ToArray(z.z0); })
-      .def_readonly("max_normalization_error", &Iprc::max_normalization_error)
-      .def_readonly("periodicity_error", &Iprc::periodicity_error)
-      .def_readonly("seconds", &Iprc::seconds);
+      .def_property_readonly("z0", [](const Iprc& z) { return ToArray(z.z0); }, "z at phase zero")
+      .def_readonly("max_normalization_error", &Iprc::max_normalization_error,
+                    "max |z . F - 1| over the samples")
+      .def_readonly("periodicity_error", &Iprc::periodicity_error,
+                    "|z(0) after one backward sweep - z0| / |z0|")
+      .def_readonly("seconds", &Iprc::seconds, "Wall-clock time of the adjoint sweep, seconds");
 }
 
-void BindCycleRun(py::module_& m) {
-  py::class_<CycleRun, RunRecord>(m, "CycleRun", "The result of nsprc.cycle")
-      .def_readonly("cycle", &CycleRun::cycle)
-      .def_property_readonly("events", [](const CycleRun& r) {
-        return Events(*r.model, r.cycle.trajectory);
-      }, "The cycle's events: t, kind, name, direction, x");
+void BindBruteForceIprc(py::module_& m) {
+  py::class_<BruteForceIprc>(m, "BruteForceIprc",
+                             "The direct iPRC: at each phase, each state perturbed by eps, the "
+                             "settled phase shift divided by eps")
+      .def_property_readonly("status", [](const BruteForceIprc& b) { return std::string(b.StatusCode()); },
+                             "'ok', 'perturbed_runs_failed' or 'interrupted'")
+      .def_property_readonly(
+          "t",
+          [](const BruteForceIprc& b) {
+            return Column(b.samples, [](const BruteForceSample& s) { return s.t; });
+          },
+          "Time since phase zero of each phase, j T / N")
+      .def_property_readonly(
+          "z",
+          [](const BruteForceIprc& b) {
+            std::vector<Vector> rows;
+            for (const auto& s : b.samples) rows.push_back(s.z);
+            return Rows(rows, static_cast<int>(b.eps.size()));
+          },
+          "The direct iPRC, one row per phase, one column per state (NaN where a run stopped or "
+          "the phase was not computed)")
+      .def_property_readonly(
+          "sample_status",
+          [](const BruteForceIprc& b) {
+            return Strings(b.samples, [](const BruteForceSample& s) { return s.StatusCode(); });
+          },
+          "Per phase: 'ok', 'unsettled', 'failed' or 'not_computed'")
+      .def_property_readonly(
+          "side",
+          [](const BruteForceIprc& b) {
+            const auto n = static_cast<py::ssize_t>(b.eps.size());
+            py::array_t<int> out({static_cast<py::ssize_t>(b.samples.size()), n});
+            auto view = out.mutable_unchecked<2>();
+            for (size_t j = 0; j < b.samples.size(); ++j) {
+              for (py::ssize_t i = 0; i < n; ++i) view(j, i) = b.samples[j].side[i];
+            }
+            return out;
+          },
+          "Per phase and state: +1 forward, -1 backward (a wall forbids the other side), 0 "
+          "central")
+      .def_property_readonly(
+          "settled",
+          [](const BruteForceIprc& b) {
+            const auto n = static_cast<py::ssize_t>(b.eps.size());
+            py::array_t<bool> out({static_cast<py::ssize_t>(b.samples.size()), n});
+            auto view = out.mutable_unchecked<2>();
+            for (size_t j = 0; j < b.samples.size(); ++j) {
+              for (py::ssize_t i = 0; i < n; ++i) view(j, i) = b.samples[j].settled[i];
+            }
+            return out;
+          },
+          "Per phase and state: whether the phase shift settled within the settle periods")
+      .def_property_readonly("eps", [](const BruteForceIprc& b) { return ToArray(b.eps); },
+                             "The perturbation of each state")
+      .def_readonly("simulations", &BruteForceIprc::simulations, "Perturbed and reference runs")
+      .def_readonly("threads", &BruteForceIprc::threads, "Worker threads used")
+      .def_readonly("interrupted", &BruteForceIprc::interrupted,
+                    "Stopped early: the phases not done are NaN")
+      .def_readonly("phases_done", &BruteForceIprc::phases_done, "Phases computed")
+      .def_readonly("unsettled", &BruteForceIprc::unsettled,
+                    "Samples (phase x state) whose shift had not settled (still reported)")
+      .def_readonly("failed", &BruteForceIprc::failed, "Perturbed runs that stopped")
+      .def_readonly("first_failure", &BruteForceIprc::first_failure,
+                    "What stopped the first failed run, by phase ('' if none)")
+      .def_property_readonly("counters", [](const BruteForceIprc& b) { return Counters(b.counters); },
+                             "Integration work of every run")
+      .def_readonly("seconds", &BruteForceIprc::seconds, "Wall-clock time, seconds");
 }
 
-void BindIprcRun(py::module_& m) {
-  py::class_<IprcRun, RunRecord>(m, "IprcRun", "The result of nsprc.iprc")
-      .def_readonly("cycle", &IprcRun::cycle)
-      .def_readonly("iprc", &IprcRun::iprc)
-      .def_property_readonly("events", [](const IprcRun& r) {
-        return Events(*r.model, r.cycle.trajectory);
-      }, "The cycle's events: t, kind, name, direction, x");
+}  // namespace
+
+void BindRecords(py::module_& m) {
+  BindRunRecord(m);
+  BindCycle(m);
+  BindIprc(m);
+  BindBruteForceIprc(m);
 }
 
 }  // namespace nsprc::python

@@ -1,8 +1,8 @@
 #pragma once
 
 // Runs an analysis from Python: the interpreter lock released while it computes, Ctrl-C polled
-// on the calling thread and turned into a cancel the workers see at their next item, and an
-// optional progress callable called with (done, total).
+// on the calling thread and turned into a cancel the workers see at their next item, an optional
+// progress callable called with (done, total), and the folder to write, if any.
 
 #include <pybind11/pybind11.h>
 
@@ -21,11 +21,28 @@ namespace nsprc::python {
 
 namespace py = pybind11;
 
+// The pending Python exception (KeyboardInterrupt, or what a signal handler raised) with the
+// interrupted run's record attached as its `record` attribute, so that what was done is not lost.
+template <class Run>
+[[noreturn]] void RaiseWithRecord(std::optional<Run>& record) {
+  PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;
+  PyErr_Fetch(&type, &value, &traceback);
+  PyErr_NormalizeException(&type, &value, &traceback);
+  if (record && value != nullptr) {
+    py::object attached = py::cast(std::move(*record));
+    PyObject_SetAttrString(value, "record", attached.ptr());
+  }
+  PyErr_Restore(type, value, traceback);
+  throw py::error_already_set();
+}
+
 template <class Run, class Options>
 Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext&),
-                 const HybridModel& model, const Options& options, py::object progress) {
+                 const HybridModel& model, const Options& options, py::object progress,
+                 std::optional<OutputTarget> output) {
   std::atomic<bool> cancel{false};
   RunContext context;
+  context.output = std::move(output);
   context.cycle_found = [&](const HybridModel&, const LimitCycle&) {
     if (cancel) throw Interrupted();
   };
@@ -43,6 +60,8 @@ Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext
     std::condition_variable finished;
     bool done = false;
     py::gil_scoped_release release;
+    // The run on its own thread, so that this one can poll for signals, which Python handles
+    // on the main thread only.
     std::thread worker([&] {
       try {
         result.emplace(run(model, options, context));
@@ -68,7 +87,7 @@ Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext
     lock.unlock();
     worker.join();
   }
-  if (signalled) throw py::error_already_set();
+  if (signalled) RaiseWithRecord(result);
   if (failure) std::rethrow_exception(failure);
   return std::move(*result);
 }

@@ -1,0 +1,176 @@
+// The model class of `import nsprc`, and nsprc.load.
+
+#include "model.h"
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "nsprc/api/model_catalogue.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
+#include "options.h"
+#include "records.h"
+
+namespace nsprc::python {
+namespace {
+
+std::string SettingText(const std::string& name, py::handle value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (IsReal(value)) return FormatNumber(value.cast<double>());
+  throw InputError("parameter " + QuoteInput(name) + " must be a number (or a choice's value)");
+}
+
+}  // namespace
+
+std::shared_ptr<HybridModel> Load(const std::string& model, py::object parameter_file,
+                                  const py::kwargs& settings) {
+  ModelRequest request;
+  request.model = model;
+  if (!parameter_file.is_none()) request.parameter_file = py::str(parameter_file).cast<std::string>();
+  for (auto [key, value] : settings) {
+    const std::string name = py::str(key).cast<std::string>();
+    request.settings.emplace_back(name, SettingText(name, value));
+  }
+  return std::shared_ptr<HybridModel>(LoadModel(request));
+}
+
+namespace {
+
+py::list StateList(const HybridModel& m) {
+  py::list states;
+  const Vector x0 = m.InitialState();
+  for (int i = 0; i < m.num_states(); ++i) {
+    const StateInfo& s = m.spec().states[i];
+    py::dict d;
+    d["name"] = s.name;
+    d["unit"] = s.unit;
+    d["doc"] = s.description;
+    d["initial"] = x0[i];
+    // Plots show value * display_scale in display_unit (theta in degrees, say).
+    d["display_unit"] = s.display_unit.empty() ? s.unit : s.display_unit;
+    d["display_scale"] = s.display_scale;
+    states.append(d);
+  }
+  return states;
+}
+
+py::list ParameterList(const HybridModel& m) {
+  py::list parameters;
+  for (int i = 0; i < m.num_parameters(); ++i) {
+    const ParameterInfo& p = m.spec().parameters[i];
+    py::dict d;
+    d["name"] = p.name;
+    d["value"] = m.parameters()[i];
+    d["default"] = p.value;
+    d["unit"] = p.unit;
+    d["doc"] = p.description;
+    d["domain"] = p.domain == ParameterDomain::kPositive      ? "positive"
+                  : p.domain == ParameterDomain::kNonNegative ? "nonnegative"
+                                                              : "any";
+    parameters.append(d);
+  }
+  return parameters;
+}
+
+py::list ChoiceList(const HybridModel& m) {
+  py::list choices;
+  for (const ChoiceInfo& c : m.spec().choices) {
+    py::dict d;
+    d["name"] = c.name;
+    d["value"] = m.choice(c.name);
+    d["values"] = c.values;
+    d["doc"] = c.description;
+    choices.append(d);
+  }
+  return choices;
+}
+
+}  // namespace
+
+void BindModel(py::module_& m) {
+  py::class_<HybridModel, std::shared_ptr<HybridModel>>(
+      m, "Model", "A hybrid model instance: its states, parameters and choices (see nsprc.load)")
+      .def_property_readonly("name", &HybridModel::name, "As nsprc.models() lists it, or the file's")
+      .def_property_readonly("title", [](const HybridModel& h) { return h.spec().title; },
+                             "What the model is, in a line")
+      .def_property_readonly("time_unit", [](const HybridModel& h) { return h.spec().time_unit; },
+                             "The unit of t and of periods ('ms', or '1' if dimensionless)")
+      .def_property_readonly("file", [](const HybridModel& h) { return h.spec().source_file; },
+                             "The model file it was read from ('' for a built-in model)")
+      .def_property_readonly("states", &StateList, "States: name, unit, doc, initial value")
+      .def_property_readonly("parameters", &ParameterList,
+                             "Parameters: name, value, default, unit, doc, domain")
+      .def_property_readonly("choices", &ChoiceList, "Choices: name, value, values, doc")
+      .def_property_readonly(
+          "surfaces",
+          [](const HybridModel& h) {
+            py::list out;
+            for (const SurfaceInfo& s : h.spec().surfaces) {
+              py::dict d;
+              d["name"] = s.name;
+              d["kind"] = ToString(s.kind);
+              d["doc"] = s.description;
+              out.append(d);
+            }
+            return out;
+          },
+          "Switching surfaces: name, kind (jump, kink or marker), doc")
+      .def_property_readonly(
+          "walls",
+          [](const HybridModel& h) {
+            py::list out;
+            for (const WallInfo& w : h.spec().walls) out.append(w.name);
+            return out;
+          },
+          "Hard walls, by name")
+      .def_property_readonly(
+          "plot_panels",
+          [](const HybridModel& h) {
+            std::vector<std::vector<std::string>> panels = h.spec().plot_panels;
+            if (panels.empty()) {  // as the command line's plots: one panel per state
+              for (const StateInfo& s : h.spec().states) panels.push_back({s.name});
+            }
+            return panels;
+          },
+          "The states drawn together, panel by panel, as in the command line's plots")
+      .def_property_readonly(
+          "initial_state", [](const HybridModel& h) { return ToArray(h.InitialState()); },
+          "Where simulations and the cycle search start")
+      .def(
+          "__getitem__",
+          [](const HybridModel& h, const std::string& name) -> py::object {
+            if (h.spec().ChoiceIndex(name) >= 0) return py::str(h.choice(name));
+            return py::float_(h.parameter(name));
+          },
+          "A parameter's value or a choice's value, by name")
+      .def(
+          "__setitem__",
+          [](HybridModel& h, const std::string& name, py::handle value) {
+            h.SetFromText(name, SettingText(name, value));
+          },
+          "Sets a parameter (a number) or a choice (one of its values)")
+      .def(
+          "copy", [](const HybridModel& h) { return std::shared_ptr<HybridModel>(h.Clone()); },
+          "An independent copy with the same parameter values and choices")
+      .def(
+          "field",
+          [](const HybridModel& h, const Vector& x) {
+            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+            Vector f(h.num_states());
+            h.FreeField(h.DiscreteAt(x), x.data(), f.data());
+            return ToArray(f);
+          },
+          py::arg("x"), "The vector field at x (each surface's side from the sign of g at x)")
+      .def(
+          "jacobian",
+          [](const HybridModel& h, const Vector& x) {
+            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+            Matrix j(h.num_states(), h.num_states());
+            h.FreeJacobian(h.DiscreteAt(x), x.data(), j.data());
+            return ToArray(j);
+          },
+          py::arg("x"), "The exact Jacobian of the field at x")
+      .def("__repr__", [](const HybridModel& h) { return "<nsprc.Model '" + h.name() + "'>"; });
+}
+
+}  // namespace nsprc::python
