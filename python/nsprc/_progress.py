@@ -5,9 +5,10 @@ import time
 
 
 class _Bar:
-    def __init__(self, stream=sys.stderr):
-        self.stream = stream
+    def __init__(self, stream=None):
+        self.stream = stream if stream is not None else sys.stderr
         self.last = 0.0
+        self.open = False
 
     def __call__(self, done, total):
         now = time.monotonic()
@@ -17,9 +18,17 @@ class _Bar:
         width = 30
         filled = width * done // max(total, 1)
         self.stream.write("\r[%s%s] %d/%d" % ("#" * filled, " " * (width - filled), done, total))
-        if done >= total:
+        self.open = done < total
+        if not self.open:
             self.stream.write("\n")
         self.stream.flush()
+
+    def close(self):
+        """Ends the bar's line if the run stopped before it was full (an interrupt, an error)."""
+        if self.open:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.open = False
 
 
 def progress_callback(progress):

@@ -1,0 +1,138 @@
+"""The Python function of each analysis, made from the library's description of it: its
+options' names, types, defaults, bounds and docs come from the options' field lists, so the
+signature, help() and the command line's --help say the same."""
+
+import inspect
+import re
+import textwrap
+
+from . import _nsprc
+from ._progress import progress_callback
+
+_MODEL_DOC = "an nsprc.Model, or a built-in model's name (nsprc.models()) or a model file's path"
+_PROGRESS_DOC = ("True for a progress bar on stderr, or a callable receiving (done, total) as "
+                 "the {unit} complete")
+_OUT_DOC = ("a folder to write the command line's files to (all or nothing: a run that fails "
+            "or is interrupted leaves the folder whole), e.g. \"nsprc-out/sns-hip\"")
+
+
+def _field_line(field):
+    """    phases (int, default 250; 1 <= phases <= 100000): Equally spaced ..."""
+    kind = field["type"]
+    if kind == "list[str]" and field["form"]:
+        kind += " of " + field["form"]
+    facts = [kind, "required" if field["required"] else "default %r" % (field["default"],)]
+    extra = [text for text in (field["bounds"], field["unit"] and "in " + field["unit"]) if text]
+    head = "%s (%s%s)" % (field["name"], ", ".join(facts), "; " + ", ".join(extra) if extra else "")
+    return "    " + head + "\n" + textwrap.fill(field["doc"], 88, initial_indent=" " * 8,
+                                             subsequent_indent=" " * 8)
+
+
+def _fill(text, hanging=""):
+    return textwrap.fill(text, 88, subsequent_indent=hanging)
+
+
+def _python_names(text, fields):
+    """The descriptions name options as the command line does (--param): here, as keywords."""
+    for f in fields:
+        text = re.sub(r"(?<![\w-])%s(?![\w-])" % re.escape(f["flag"]), f["name"], text)
+    return text
+
+
+def _docstring(spec, record):
+    unit = spec["progress_unit"] or "work items"
+    model = "model: " + _MODEL_DOC
+    if spec["default_model"]:
+        model += " (default %r)" % spec["default_model"]
+    lines = [_fill(_python_names(spec["description"], spec["fields"]) + "."), "", _fill(model, "    "), "",
+             "Options, as the command line's flags (from the library's field lists):"]
+    lines += [_python_names(_field_line(f), spec["fields"]) for f in spec["fields"]]
+    if spec["name"] == "sweep":
+        lines += ["", _fill("params may also be a dict {parameter: values}, e.g. "
+                            "{\"gfb\": numpy.linspace(0.02, 0.4, 20)}: each parameter is swept "
+                            "over exactly those values, in their order.")]
+    progress = "progress: " + _PROGRESS_DOC.format(unit=unit)
+    if not spec["progress_unit"]:
+        progress += " (this analysis reports none)"
+    lines += ["", _fill(progress, "    "), _fill("out: " + _OUT_DOC, "    "), "",
+              _fill("Returns an nsprc.%s (help(nsprc.%s) lists its results). Raises InputError "
+                    "for bad options or models; a numerical failure is a record whose ok is "
+                    "False; Ctrl-C raises KeyboardInterrupt, whose .record holds what was done."
+                    % (record, record))]
+    return "\n".join(lines)
+
+
+def _signature(spec, positional):
+    model_default = spec["default_model"] or inspect.Parameter.empty
+    params = [inspect.Parameter("model", inspect.Parameter.POSITIONAL_OR_KEYWORD,
+                                default=model_default)]
+    fields = {f["name"]: f for f in spec["fields"]}
+    for name in positional:
+        params.append(inspect.Parameter(name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
+                                        default=None, annotation=fields[name]["type"]))
+    params.append(inspect.Parameter("progress", inspect.Parameter.KEYWORD_ONLY, default=None))
+    params.append(inspect.Parameter("out", inspect.Parameter.KEYWORD_ONLY, default=None))
+    for f in spec["fields"]:
+        if f["name"] in positional:
+            continue
+        params.append(inspect.Parameter(f["name"], inspect.Parameter.KEYWORD_ONLY,
+                                        default=f["default"], annotation=f["type"]))
+    return inspect.Signature(params)
+
+
+def _sweep_params(params):
+    """A dict {name: values} as the library's explicit axes; text and lists pass as they are."""
+    if isinstance(params, dict):
+        return [_nsprc.sweep_axis(str(name), [float(v) for v in values])
+                for name, values in params.items()]
+    return params
+
+
+def _command(name, model, options):
+    """What summary.json records as the command: nsprc.iprc('sns-hip', phases=100)."""
+    shown = model.file or model.name if isinstance(model, _nsprc.Model) else str(model)
+    words = [repr(shown)] + ["%s=%r" % (k, v) for k, v in options.items()]
+    return "python: nsprc.%s(%s)" % (name, ", ".join(words))
+
+
+def make_analysis(spec, load):
+    """The function nsprc.NAME for the analysis `spec` (an entry of _nsprc.analyses)."""
+    name = spec["name"]
+    native = getattr(_nsprc, name)
+    record = {"simulate": "SimulateRun", "cycle": "CycleRun", "iprc": "IprcRun",
+              "bruteforce": "BruteForceRun", "compare": "CompareRun",
+              "sensitivity": "SensitivityRun", "sweep": "SweepRun", "bench": "BenchRun"}.get(
+                  name, "RunRecord")
+    fields = {f["name"] for f in spec["fields"]}
+    # The list a command line repeats a flag for may come second, as in sweep(m, {"gfb": ...}).
+    positional = ("params",) if "params" in fields else ()
+    default_model = spec["default_model"]
+
+    def run(model=default_model, *args, progress=None, out=None, **options):
+        if model is None:
+            raise TypeError("%s() missing the model" % name)
+        if len(args) > len(positional):
+            raise TypeError("%s() takes %d positional arguments" % (name, 1 + len(positional)))
+        for key, value in zip(positional, args):
+            if key in options:
+                raise TypeError("%s() got multiple values for %r" % (name, key))
+            options[key] = value
+        if name == "sweep" and "params" in options:
+            options["params"] = _sweep_params(options["params"])
+        if options.get("params", 0) is None:
+            del options["params"]
+        instance = model if isinstance(model, _nsprc.Model) else load(model)
+        callback = progress_callback(progress)
+        command = _command(name, model, options) if out is not None else ""
+        try:
+            return native(instance, callback, None if out is None else str(out), command,
+                          **options)
+        finally:
+            if progress is True:  # our bar: end its line if the run stopped before the end
+                callback.close()
+
+    run.__name__ = run.__qualname__ = name
+    run.__module__ = "nsprc"
+    run.__doc__ = _docstring(spec, record)
+    run.__signature__ = _signature(spec, positional)
+    return run
