@@ -36,6 +36,9 @@ include(model_file/field_models_tests.cmake)
 if(TARGET _nsprc)
   add_test(NAME python_tests
            COMMAND ${NSPRC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  # The command line too: the tests compare the module's results and files with its own.
   set_tests_properties(python_tests PROPERTIES LABELS unit
-                       ENVIRONMENT "PYTHONPATH=${NSPRC_PYTHON_DIR};NSPRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       ENVIRONMENT "PYTHONPATH=${NSPRC_PYTHON_DIR};NSPRC_SOURCE_DIR=${PROJECT_SOURCE_DIR};NSPRC_CLI=$<TARGET_FILE:nsprc>")
+  # A test has no target of its own to depend on: building the module builds the command line.
+  add_dependencies(_nsprc nsprc)
 endif()

@@ -38,6 +38,40 @@ def test_stuart_landau_closed_form():
     assert r(r.t[5]) == pytest.approx(r.z[5], abs=1e-12)
 
 
+def _square_walls_iprc(t):
+    """The closed form of docs/method.md (Wang et al.'s square with hard walls, a = 0.2,
+    w = 1): the first quarter, rotated by +90 degrees per quarter."""
+    a, w = 0.2, 1.0
+    landing, landing_x, period = 0.79373167047037, 0.65469560881530, 6.76618295818624
+    quarter = math.floor(t / (period / 4))
+    s = t - quarter * period / 4
+
+    def rotate(v, q):
+        return np.array([math.cos(q) * v[0] - math.sin(q) * v[1],
+                         math.sin(q) * v[0] + math.cos(q) * v[1]])
+
+    if s < landing:
+        z = math.exp(-a * (s - landing)) * rotate([1 / (a * landing_x - w), 0.0], w * (s - landing))
+    else:
+        x_s = w / a + (landing_x - w / a) * math.exp(a * (s - landing))
+        z = np.array([1 / (a * x_s - w), 0.0])
+    return rotate(z, quarter * math.pi / 2)
+
+
+def test_square_walls_closed_form():
+    # 41 phases: none falls on a quarter's end, the liftoff where z jumps.
+    r = nsprc.iprc("square-walls", phases=41)
+    assert r.ok
+    compared = 0
+    for t, z, event in zip(r.t, r.z, r.event):
+        if event >= 0 or abs(t - r.period) < 1e-9:  # an event's two sides: the jump itself
+            continue
+        exact = _square_walls_iprc(t)
+        assert np.linalg.norm(z - exact) < 1e-6 * np.linalg.norm(exact), t
+        compared += 1
+    assert compared >= 39
+
+
 def test_square_walls_period():
     c = nsprc.cycle("square-walls")
     assert c.ok

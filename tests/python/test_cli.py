@@ -1,0 +1,64 @@
+"""The module against the command line: the same numbers, and with out= the same files."""
+
+import json
+import os
+
+import numpy as np
+
+import nsprc
+
+
+def _csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+def _without_run_facts(summary):
+    """summary.json less what differs from run to run: provenance and wall-clock times."""
+    summary = dict(summary)
+    summary.pop("provenance")
+    summary.pop("timing", None)
+    return summary
+
+
+def test_sns_hip_iprc_equals_the_command_lines(cli, tmp_path):
+    cli("iprc", "sns-hip", "--out", tmp_path / "cli")
+    header, table = _csv(tmp_path / "cli" / "iprc.csv")
+    r = nsprc.iprc("sns-hip")
+    assert r.ok
+    assert header == ["t"] + [s["name"] for s in r.model.states]
+    assert np.array_equal(table[:, 0], r.t)  # the csv's numbers read back exactly
+    assert np.array_equal(table[:, 1:], r.z)
+
+
+def test_out_writes_the_command_lines_files(cli, tmp_path):
+    cli("iprc", "stuart-landau", "--phases", "20", "--out", tmp_path / "cli")
+    r = nsprc.iprc("stuart-landau", phases=20, out=tmp_path / "py")
+    assert r.out == str(tmp_path / "py")
+    assert sorted(os.listdir(tmp_path / "cli")) == sorted(os.listdir(tmp_path / "py"))
+    assert sorted(os.path.basename(f) for f in r.files) == sorted(os.listdir(tmp_path / "py"))
+    for name in ("iprc.csv", "iprc.gp"):
+        with open(tmp_path / "cli" / name) as a, open(tmp_path / "py" / name) as b:
+            assert a.read() == b.read(), name
+    with open(tmp_path / "cli" / "summary.json") as a, open(tmp_path / "py" / "summary.json") as b:
+        from_cli, from_python = json.load(a), json.load(b)
+    assert from_python["provenance"]["command"] == "python: nsprc.iprc('stuart-landau', phases=20)"
+    assert _without_run_facts(from_cli).keys() == _without_run_facts(from_python).keys()
+    assert from_cli["options"] == from_python["options"]
+
+
+def test_a_sweep_of_listed_values_writes_what_the_command_line_writes(cli, tmp_path):
+    cli("sweep", "stuart-landau", "--param", "w=3,1.5,2", "--phases", "5", "--threads", "1",
+        "--out", tmp_path / "cli")
+    nsprc.sweep("stuart-landau", {"w": [3, 1.5, 2]}, phases=5, threads=1, out=tmp_path / "py")
+    for name in ("sweep.csv", "iprc/point_0000.csv", "iprc/point_0002.csv"):
+        with open(tmp_path / "cli" / name) as a, open(tmp_path / "py" / name) as b:
+            assert a.read() == b.read(), name
+
+
+def test_the_command_line_reruns_a_python_folder(cli, tmp_path):
+    nsprc.iprc(nsprc.load("stuart-landau", w=2.5), phases=12, out=tmp_path / "py")
+    cli("rerun", tmp_path / "py" / "summary.json", "--out", tmp_path / "again")
+    with open(tmp_path / "py" / "iprc.csv") as a, open(tmp_path / "again" / "iprc.csv") as b:
+        assert a.read() == b.read()

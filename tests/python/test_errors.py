@@ -1,0 +1,92 @@
+"""Each kind of error as the architecture has it: bad input raises InputError (a ValueError)
+before anything is computed or written; a numerical failure is a record whose ok is False; an
+exception from the caller's own code comes through as it was raised."""
+
+import json
+import os
+
+import pytest
+
+import nsprc
+
+
+@pytest.mark.parametrize("call, problem", [
+    (lambda: nsprc.iprc("stuart-landau", phases=0), "phases must be at least 1"),
+    (lambda: nsprc.iprc("stuart-landau", phases=True), "phases must be an integer"),
+    (lambda: nsprc.iprc("stuart-landau", rtol="1e-8"), "rtol must be a number"),
+    (lambda: nsprc.iprc("stuart-landau", phasez=3), "unknown option 'phasez'"),
+    (lambda: nsprc.iprc("stuart-landau", atol={"q": 1e-3}), "no state 'q'"),
+    (lambda: nsprc.bruteforce("stuart-landau", eps=1e-9), "eps = 1e-09 is below 1000 x rtol"),
+    (lambda: nsprc.simulate("stuart-landau", t_end=-1), "t_end"),
+    (lambda: nsprc.sensitivity("stuart-landau"), "give the parameters"),
+    (lambda: nsprc.sensitivity("sns-hip", ["friction"]), "'friction' is a choice"),
+    (lambda: nsprc.sweep("stuart-landau"), "params is required"),
+    (lambda: nsprc.sweep("stuart-landau", {"w": []}), "'w': no values"),
+    (lambda: nsprc.sweep("stuart-landau", {"q": [1, 2]}), "unknown parameter 'q'"),
+    (lambda: nsprc.sweep("square-walls", {"a": [0.1, -1]}), "'a' must be positive, got -1"),
+    (lambda: nsprc.sweep("stuart-landau", ["w=1:2"]), "expected NAME=START:STOP:COUNT"),
+])
+def test_bad_options_raise_input_error(call, problem):
+    with pytest.raises(nsprc.InputError, match=problem.replace("(", r"\(").replace("+", r"\+")):
+        call()
+
+
+def test_bad_models_and_files_raise_input_error(tmp_path):
+    with pytest.raises(nsprc.InputError, match="unknown model 'no-such-model'"):
+        nsprc.load("no-such-model")
+    with pytest.raises(nsprc.InputError, match="unknown model"):
+        nsprc.iprc("no-such-model")
+    with pytest.raises(nsprc.InputError, match="'gfb' must be non-negative"):
+        nsprc.load("sns-hip", gfb=-1)
+    with pytest.raises(nsprc.InputError, match="must be a number"):
+        nsprc.load("sns-hip", gfb=[0.1])
+    with pytest.raises(nsprc.InputError, match="does not exist"):
+        nsprc.load(tmp_path / "missing.toml")
+    with pytest.raises(nsprc.InputError, match="cannot be read"):
+        nsprc.load("stuart-landau", params=tmp_path / "missing.json")
+    bad = tmp_path / "bad.toml"
+    bad.write_text('format = "nsprc-model 1"\nname = "bad"\nstate = [\n')
+    with pytest.raises(nsprc.InputError, match=r"bad\.toml:\d+:\d+"):
+        nsprc.load(bad)
+    params = tmp_path / "params.json"
+    params.write_text("{ not json")
+    with pytest.raises(nsprc.InputError):
+        nsprc.load("stuart-landau", params=params)
+    assert issubclass(nsprc.InputError, ValueError)
+
+
+def test_bad_input_writes_nothing(tmp_path):
+    with pytest.raises(nsprc.InputError):
+        nsprc.iprc("stuart-landau", phases=0, out=tmp_path / "out")
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_numerical_failure_is_a_record(tmp_path):
+    # At rtol 0.3 no multiplier is near 1: there is no usable cycle, and the record says why.
+    r = nsprc.iprc("stuart-landau", rtol=0.3, atol=0.3, out=tmp_path / "out")
+    assert not r.ok and r.status != "ok" and r.message
+    assert r.status in r.report() or "no usable limit cycle" in r.report()
+    assert not r.cycle.ok and r.iprc.t.shape == (0,)
+    # Its folder holds the summary alone, with the status, as the command line's.
+    assert os.listdir(tmp_path / "out") == ["summary.json"]
+    with open(tmp_path / "out" / "summary.json") as f:
+        assert json.load(f)["status"] == r.cycle.status
+
+
+def test_an_exception_from_the_progress_callable_comes_through_and_writes_nothing(tmp_path):
+    class Stop(Exception):
+        pass
+
+    def progress(done, total):
+        if done == 2:
+            raise Stop("enough")
+
+    with pytest.raises(Stop, match="enough"):
+        nsprc.bruteforce("stuart-landau", phases=8, threads=1, progress=progress,
+                         out=tmp_path / "out")
+    assert [name for name in os.listdir(tmp_path) if not name.startswith(".")] == []
+
+
+def test_an_internal_error_is_a_runtime_error():
+    pytest.skip("no input reaches a broken invariant of the library: bad input is InputError, "
+                "the rest are statuses")

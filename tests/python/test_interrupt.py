@@ -1,0 +1,74 @@
+"""Ctrl-C in a long call: KeyboardInterrupt promptly, the process ends cleanly, and an output
+folder is whole (the interrupted run's, as the command line leaves it) with nothing staged left
+beside it."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+from conftest import python_env
+
+# Runs one long analysis; says "ready" just before the call.
+CHILD = textwrap.dedent("""
+    import sys
+    import nsprc
+    kind, out, catch = sys.argv[1], sys.argv[2] or None, sys.argv[3] == "catch"
+    long_call = {
+        "bruteforce": lambda: nsprc.bruteforce("stuart-landau", phases=20000, out=out),
+        "sweep": lambda: nsprc.sweep("stuart-landau", ["w=1.5:3:5000"], phases=10, out=out),
+    }[kind]
+    print("ready", flush=True)
+    if not catch:
+        long_call()
+    try:
+        long_call()
+        print("finished", flush=True)
+    except KeyboardInterrupt as e:
+        print("interrupted", e.record.status, e.record.ok, flush=True)
+""")
+
+PROMPT = 3.0  # seconds from the signal to the end of the process, at most
+
+
+def _interrupt(kind, out, catch):
+    child = subprocess.Popen([sys.executable, "-c", CHILD, kind, str(out or ""),
+                              "catch" if catch else "raise"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=python_env())
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(0.5)  # into the long part: the cycle takes milliseconds
+    child.send_signal(signal.SIGINT)
+    start = time.monotonic()
+    stdout, stderr = child.communicate(timeout=60)
+    return child.returncode, stdout, stderr, time.monotonic() - start
+
+
+def test_an_interrupted_bruteforce_raises_keyboard_interrupt_with_its_record(tmp_path):
+    out = tmp_path / "out"
+    code, stdout, stderr, seconds = _interrupt("bruteforce", out, catch=True)
+    assert code == 0, stderr
+    assert stdout.strip() == "interrupted interrupted False", stdout + stderr
+    assert seconds < PROMPT
+    # The folder is the interrupted run's, whole: every phase a row, those not done nan.
+    with open(out / "summary.json") as f:
+        summary = json.load(f)
+    assert summary["status"] == "interrupted"
+    with open(out / "bruteforce.csv") as f:
+        rows = f.read().splitlines()[1:]
+    assert len(rows) == 20000
+    done = sum("nan" not in row for row in rows)
+    assert 0 < done < 20000 and done == summary["bruteforce"]["phases_done"]
+    assert [n for n in os.listdir(tmp_path) if not n.startswith(".")] == ["out"]
+
+
+def test_an_uncaught_interrupt_ends_a_sweep_as_python_does(tmp_path):
+    code, stdout, stderr, seconds = _interrupt("sweep", tmp_path / "out", catch=False)
+    assert code in (-signal.SIGINT, 128 + signal.SIGINT, 1), (code, stderr)
+    assert "KeyboardInterrupt" in stderr
+    assert seconds < PROMPT
+    with open(tmp_path / "out" / "summary.json") as f:
+        assert json.load(f)["status"] == "interrupted"
+    assert [n for n in os.listdir(tmp_path) if not n.startswith(".")] == ["out"]

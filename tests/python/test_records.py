@@ -1,0 +1,157 @@
+"""Every analysis's record: its results as arrays of the right shapes, to_dict as plain data,
+report() as the command line's text, and to_pandas when pandas is there."""
+
+import importlib.util
+import math
+
+import numpy as np
+import pytest
+
+import nsprc
+
+HAVE_PANDAS = importlib.util.find_spec("pandas") is not None
+
+
+def _plain(value):
+    """Only data: numbers, strings, None, lists, dicts and numpy arrays."""
+    if isinstance(value, dict):
+        return all(isinstance(k, str) and _plain(v) for k, v in value.items())
+    if isinstance(value, (list, tuple)):
+        return all(_plain(v) for v in value)
+    return value is None or isinstance(value, (bool, int, float, complex, str, np.ndarray,
+                                               np.generic))
+
+
+def _common(record, command):
+    assert record.command == command
+    assert record.ok and record.status == "ok" and record.message == ""
+    assert record.report().startswith(record.model.name)
+    d = record.to_dict()
+    assert _plain(d), d
+    assert d["command"] == command and d["ok"] and d["options"] == record.options
+    assert record.files == [] and record.out is None
+    return d
+
+
+def test_simulate():
+    r = nsprc.simulate("stuart-landau", t_end=20)
+    d = _common(r, "simulate")
+    n = len(r.t)
+    assert r.x.shape == (n, 2) and r.t[0] == 0 and r.t_end == 20
+    assert r.last_period == pytest.approx(2 * math.pi, rel=1e-6)
+    assert [e["kind"] for e in r.events] == ["crossing"] * len(r.events)
+    assert np.array_equal(d["x"], r.x) and d["counters"]["steps"] > 0
+    assert r.options == {"rtol": 1e-10, "atol": 1e-10, "t_end": 20.0}
+
+
+def test_bruteforce():
+    r = nsprc.bruteforce("stuart-landau", phases=6, central=True, eps=1e-3)
+    d = _common(r, "bruteforce")
+    assert r.z.shape == (6, 2) and np.all(np.isfinite(r.z))
+    assert list(r.t) == pytest.approx([r.period * j / 6 for j in range(6)])
+    assert r.sample_status == ["ok"] * 6
+    assert r.bruteforce.side.shape == (6, 2) and np.all(r.bruteforce.side == 0)
+    assert r.bruteforce.settled.all() and not r.interrupted
+    assert r.simulations == 6 * (1 + 2 * 2)
+    assert d["bruteforce"]["sample_status"] == ["ok"] * 6
+    # Against the closed form (w = 2, b = 1): central differences of eps 1e-3.
+    theta = 2 * math.pi * r.phase
+    exact = np.stack([-np.sin(theta) - np.cos(theta), np.cos(theta) - np.sin(theta)], axis=1)
+    assert np.max(np.abs(r.z - exact)) < 1e-4
+
+
+def test_unsettled_samples_say_so():
+    r = nsprc.bruteforce("stuart-landau", phases=3, settle=1)
+    assert r.sample_status == ["unsettled"] * 3
+    assert r.bruteforce.unsettled == 6 and not r.bruteforce.settled.any()
+
+
+def test_compare():
+    r = nsprc.compare("square-walls", phases=8, central=True, eps=1e-5)
+    d = _common(r, "compare")
+    assert [row["state"] for row in r.agreement] == ["x", "y"]
+    assert r.worst == max(row["max_difference"] for row in r.agreement) and r.worst < 1e-4
+    assert r.phases_compared + r.phases_near_events == 8
+    assert r.adjoint_at_phases.shape == r.bruteforce.z.shape == (8, 2)
+    assert np.max(np.abs(r.adjoint_at_phases - r.bruteforce.z)) < 1e-3
+    assert r.times["speedup"] > 0
+    # The report's table says the same numbers (to its 4 and 2 digits; differences in percent).
+    cells = {line.split()[0]: line.split() for line in r.report().splitlines()
+             if line.startswith("    ") and line.split()[0] in ("x", "y")}
+    for row in r.agreement:
+        state, max_z, max_diff, _, rms_diff, _, all_diff, _ = cells[row["state"]]
+        assert float(max_z) == pytest.approx(row["max_abs_z"], rel=1e-3)
+        assert float(max_diff) == pytest.approx(100 * row["max_difference"], rel=0.05)
+        assert float(rms_diff) == pytest.approx(100 * row["rms_difference"], rel=0.05)
+        assert float(all_diff) == pytest.approx(100 * row["max_difference_all"], rel=0.05)
+    assert d["agreement"] == r.agreement
+
+
+def test_sensitivity():
+    r = nsprc.sensitivity("stuart-landau", ["w", "b"], check=True, phases=20)
+    d = _common(r, "sensitivity")
+    # T = 2 pi / (w - b): dT/dw = -2 pi / (w - b)^2 = -2 pi, dT/db = +2 pi (w = 2, b = 1).
+    assert r.dT_dp["w"] == pytest.approx(-2 * math.pi, rel=1e-7)
+    assert r.dT_dp["b"] == pytest.approx(2 * math.pi, rel=1e-7)
+    rows = {row["parameter"]: row for row in r.table}
+    assert rows["w"]["relative_effect"] == pytest.approx(-2, rel=1e-7)
+    assert rows["w"]["fd_relative_difference"] < 1e-6 and rows["w"]["check_status"] == "ok"
+    isrc = r.isrc["w"]
+    assert isrc["status"] == "ok" and isrc["gamma1"].shape == (len(isrc["t"]), 2)
+    assert isrc["check"]["samples_compared"] > 0
+    assert set(d["isrc"]) == {"w", "b"}
+
+
+def test_sensitivity_table_of_every_parameter():
+    r = nsprc.sensitivity("square-walls", all=True, phases=10)
+    assert r.ok and {row["parameter"] for row in r.table} == {p["name"] for p in r.model.parameters}
+    effects = [abs(row["relative_effect"]) for row in r.table]
+    assert effects == sorted(effects, reverse=True)  # by relative effect, as the report
+    assert all(math.isnan(row["fd_dT_dp"]) for row in r.table)  # no check asked for
+    assert r.isrc == {}
+
+
+def test_sweep_of_explicit_values():
+    values = np.linspace(1.5, 3.0, 4)
+    r = nsprc.sweep("stuart-landau", {"w": values}, phases=10)
+    d = _common(r, "sweep")
+    assert r.parameters == ["w"] and np.array_equal(r.axes["w"], values)
+    assert np.array_equal(r.values[:, 0], values) and len(r) == 4
+    assert r.point_status == ["ok"] * 4 and r.point_message == [""] * 4
+    assert np.allclose(r.period, 2 * np.pi / (values - 1), rtol=1e-8)
+    assert r.multipliers.shape == (4, 2) and np.all(r.max_multiplier < 1)
+    assert r.same_rhythm == ["same"] * 4 and r.rhythm == [r.reference["rhythm"]] * 4
+    assert r.iprc(0).z.shape[1] == 2 and r.iprc(-1).ok
+    assert r.options["params"] == ["w=1.5,2,2.5,3"]  # the library's explicit axis, as text
+    assert d["point_status"] == r.point_status
+
+
+def test_sweep_of_values_in_any_order_and_two_axes():
+    r = nsprc.sweep("stuart-landau", {"w": [3.0, 2.0], "b": np.array([0.5, 0.0, 0.25])},
+                    phases=5)
+    assert r.values.tolist() == [[3, 0.5], [3, 0], [3, 0.25], [2, 0.5], [2, 0], [2, 0.25]]
+    w, b = r.values[:, 0], r.values[:, 1]
+    assert np.allclose(r.period, 2 * np.pi / (w - b), rtol=1e-8)
+
+
+def test_sweep_point_without_a_cycle_is_a_result():
+    r = nsprc.sweep("stuart-landau", ["w=0.5:2:4"], phases=5)  # w = b = 1: no oscillation
+    assert r.ok
+    assert r.point_status[1] == "no_oscillation" and r.point_message[1]
+    assert math.isnan(r.period[1]) and r.iprc(1) is None
+    with pytest.raises(IndexError):
+        r.iprc(4)
+
+
+@pytest.mark.skipif(not HAVE_PANDAS, reason="pandas is not installed")
+def test_to_pandas():
+    assert list(nsprc.iprc("stuart-landau", phases=5).to_pandas().columns) == [
+        "t", "phase", "event", "x", "y"]
+    assert len(nsprc.sweep("stuart-landau", {"w": [2, 3]}, phases=5).to_pandas()) == 2
+    assert "x_bruteforce" in nsprc.compare("stuart-landau", phases=4).to_pandas().columns
+
+
+@pytest.mark.skipif(HAVE_PANDAS, reason="pandas is installed")
+def test_to_pandas_without_pandas_says_what_is_missing():
+    with pytest.raises(ImportError, match="needs pandas"):
+        nsprc.cycle("stuart-landau").to_pandas()
