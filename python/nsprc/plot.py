@@ -55,10 +55,12 @@ def trajectory(result):
     return fig
 
 
-def compare(result):
+def compare(result, lines=None):
     """The adjoint iPRC (lines: both sides of each jump) and the brute force (black dots) per
     state, in the model's plot layout: Fitzpatrick et al.'s Fig. 2 for sns-hip. `result`: a
-    record of nsprc.compare."""
+    record of nsprc.compare. `lines`: the record of nsprc.iprc of the same model at more
+    phases, for smoother lines than the brute force's phases give (the compare's own adjoint
+    if None)."""
     if not isinstance(result, _nsprc.CompareRun):
         raise TypeError("plot.compare needs the record of nsprc.compare, got %s"
                         % type(result).__name__)
@@ -68,7 +70,8 @@ def compare(result):
     fig, axes = _figure(panels, "%s\niPRC: adjoint (lines), brute force at %d phases (dots)"
                         % (model.title, len(result.bruteforce.t)),
                         "t since phase zero" + ("" if unit == "1" else " [%s]" % unit))
-    adjoint, direct = result.adjoint, result.bruteforce
+    adjoint = result.adjoint if lines is None else lines.iprc
+    direct = result.bruteforce
     for ax, panel in zip(axes, panels):
         for k, name, state in panel:
             # z is time per unit of the state: per display unit, divide by the display scale.

@@ -36,6 +36,8 @@ def test_compare_draws_lines_and_dots(tmp_path):
     assert len(lines[0].get_xdata()) == len(r.adjoint.t)
     assert lines[1].get_linestyle() == "None" and len(lines[1].get_xdata()) == 10
     fig.savefig(tmp_path / "fig2.png")
+    finer = nsprc.plot.compare(r, lines=nsprc.iprc("square-walls", phases=50))
+    assert len(finer.axes[0].lines[0].get_xdata()) > len(r.adjoint.t)
 
 
 def test_compare_needs_a_compare_record():
