@@ -30,6 +30,20 @@ endforeach()
 set(NSPRC_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
 set(NSPRC_PYTHON ${Python3_EXECUTABLE} PARENT_SCOPE)
 
-# cmake --install: the package into the interpreter's site-packages (or Python3_SITEARCH).
-install(TARGETS _nsprc LIBRARY DESTINATION ${Python3_SITEARCH}/nsprc)
-install(FILES ${package_files} DESTINATION ${Python3_SITEARCH}/nsprc)
+# cmake --install: the package under the install prefix, where the interpreter keeps its own
+# packages relative to its prefix (lib/python3/dist-packages for Debian's, lib/python3.X/
+# site-packages in a virtual environment). So --prefix /usr installs for Debian's interpreter,
+# the prefix of a virtual environment into it, and any other prefix P into P/that path, for
+# PYTHONPATH; DESTDIR stages any of them. An absolute NSPRC_PYTHON_INSTALL_DIR is used as given.
+# --component python installs the package alone.
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+          "import os, sys; print(os.path.relpath(sys.argv[1], sys.prefix))" ${Python3_SITEARCH}
+  OUTPUT_VARIABLE site_relative OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE failed)
+if(failed OR site_relative MATCHES "^\\.\\.")  # not under its prefix: the usual layout
+  set(site_relative lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+endif()
+set(NSPRC_PYTHON_INSTALL_DIR ${site_relative} CACHE PATH
+    "Where cmake --install puts the nsprc package (relative: under the install prefix)")
+install(TARGETS _nsprc LIBRARY DESTINATION ${NSPRC_PYTHON_INSTALL_DIR}/nsprc COMPONENT python)
+install(FILES ${package_files} DESTINATION ${NSPRC_PYTHON_INSTALL_DIR}/nsprc COMPONENT python)
