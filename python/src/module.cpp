@@ -40,7 +40,10 @@ struct AnalysisBinder {
           if (!out.is_none()) {
             output = OutputTarget{py::str(out).cast<std::string>(), MakeProvenance(command)};
           }
-          return CallAnalysis(run, *model, options, std::move(progress), std::move(output));
+          // On a copy: the run goes on without the interpreter lock, while Python code may
+          // change the model it was given.
+          const std::unique_ptr<HybridModel> own = model->Clone();
+          return CallAnalysis(run, *own, options, std::move(progress), std::move(output));
         },
         py::arg("model"), py::arg("progress"), py::arg("out"), py::arg("command"),
         analysis.description);

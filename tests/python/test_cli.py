@@ -4,6 +4,7 @@ import json
 import os
 
 import numpy as np
+import pytest
 
 import nsprc
 
@@ -62,3 +63,35 @@ def test_the_command_line_reruns_a_python_folder(cli, tmp_path):
     cli("rerun", tmp_path / "py" / "summary.json", "--out", tmp_path / "again")
     with open(tmp_path / "py" / "iprc.csv") as a, open(tmp_path / "again" / "iprc.csv") as b:
         assert a.read() == b.read()
+
+
+# Each analysis, small: its command line and its Python call.
+ANALYSES = [
+    (["simulate", "stuart-landau", "--t-end", "10"], lambda out: nsprc.simulate(
+        "stuart-landau", t_end=10, out=out)),
+    (["cycle", "square-walls"], lambda out: nsprc.cycle("square-walls", out=out)),
+    (["bruteforce", "stuart-landau", "--phases", "3"], lambda out: nsprc.bruteforce(
+        "stuart-landau", phases=3, out=out)),
+    (["compare", "stuart-landau", "--phases", "3"], lambda out: nsprc.compare(
+        "stuart-landau", phases=3, out=out)),
+    (["sensitivity", "stuart-landau", "--param", "w", "--phases", "5"],
+     lambda out: nsprc.sensitivity("stuart-landau", ["w"], phases=5, out=out)),
+    (["sweep", "stuart-landau", "--param", "w=2:3:2", "--phases", "5"],
+     lambda out: nsprc.sweep("stuart-landau", ["w=2:3:2"], phases=5, out=out)),
+    (["bench", "stuart-landau", "--phases", "2"], lambda out: nsprc.bench(
+        "stuart-landau", phases=2, out=out)),
+]
+
+
+@pytest.mark.parametrize("arguments, call", ANALYSES, ids=[a[0] for a, _ in ANALYSES])
+def test_every_analysis_writes_the_command_lines_files(cli, tmp_path, arguments, call):
+    cli(*arguments, "--out", tmp_path / "cli")
+    record = call(tmp_path / "py")
+    assert record.ok, record.message
+    walk = lambda top: sorted(os.path.relpath(os.path.join(d, f), top)
+                              for d, _, files in os.walk(top) for f in files)
+    assert walk(tmp_path / "cli") == walk(tmp_path / "py")
+    name = "bench.json" if arguments[0] == "bench" else "summary.json"
+    with open(tmp_path / "py" / name) as f:
+        assert json.load(f)["provenance"]["command"].startswith(
+            "python: nsprc.%s('" % arguments[0])

@@ -25,7 +25,7 @@ def _plain(value):
 def _common(record, command):
     assert record.command == command
     assert record.ok and record.status == "ok" and record.message == ""
-    assert record.report().startswith(record.model.name)
+    assert record.model.name + ":" in record.report().splitlines()[0]
     d = record.to_dict()
     assert _plain(d), d
     assert d["command"] == command and d["ok"] and d["options"] == record.options
@@ -141,6 +141,24 @@ def test_sweep_point_without_a_cycle_is_a_result():
     assert math.isnan(r.period[1]) and r.iprc(1) is None
     with pytest.raises(IndexError):
         r.iprc(4)
+
+
+def test_bench():
+    r = nsprc.bench("stuart-landau", phases=2)
+    d = _common(r, "bench")
+    timings = r.timings
+    assert timings["period"] == pytest.approx(2 * math.pi, rel=1e-8)
+    assert 0 < timings["adjoint_seconds"] and timings["runs"] == 5
+    assert timings["ratio"] == pytest.approx(timings["bruteforce_seconds"]
+                                             / timings["adjoint_seconds"])
+    assert d["timings"] == timings
+
+
+def test_a_run_is_on_a_copy_of_the_model():
+    m = nsprc.load("stuart-landau", w=3)
+    r = nsprc.cycle(m)
+    m["w"] = 4
+    assert r.model["w"] == 3 and r.period == pytest.approx(math.pi, rel=1e-8)
 
 
 @pytest.mark.skipif(not HAVE_PANDAS, reason="pandas is not installed")
