@@ -7,8 +7,8 @@
 //   }
 //
 // (Self is the struct, const or not). Visitors walk that list to validate the fields (here), to
-// write and read them as JSON (io), to bind command-line flags (the CLI) and, later, Python
-// attributes; so a field's name, doc, default (the struct's initialiser) and bounds are written
+// write and read them as JSON (io), to bind command-line flags (the CLI) and Python keywords
+// (python/); so a field's name, doc, default (the struct's initialiser) and bounds are written
 // in one place only.
 
 #include <limits>
