@@ -124,6 +124,23 @@ TEST_F(SweepCliTest, StuartLandauTableFilesAndPlot) {
                     HasSubstr("title \"no cycle\""), HasSubstr("pt 2")));
 }
 
+// Listed values are swept in their order, recorded as given, and rerun reads them back.
+TEST_F(SweepCliTest, ListedValuesAreSweptInTheirOrder) {
+  ASSERT_EQ(RunInto("sweep stuart-landau --param w=3,1.5,2.25 --phases 5", "listed").exit_code, 0);
+  const std::vector<Row> rows = ReadTable(Out("sweep.csv", "listed"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("w"), "3");
+  EXPECT_EQ(rows[1].at("w"), "1.5");
+  EXPECT_EQ(rows[2].at("w"), "2.25");
+  EXPECT_NEAR(std::stod(rows[1].at("period")), 4 * std::numbers::pi, 1e-7);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(Out("summary.json", "listed")));
+  EXPECT_EQ(summary.at("grid").at(0).at("values"), (std::vector<double>{3, 1.5, 2.25}));
+  EXPECT_EQ(summary.at("options").at("params"), (std::vector<std::string>{"w=3,1.5,2.25"}));
+  ASSERT_EQ(RunCli("rerun " + Quoted("listed/summary.json") + " --out " + Quoted("again")).exit_code,
+            0);
+  EXPECT_EQ(ReadFile(Out("sweep.csv", "again")), ReadFile(Out("sweep.csv", "listed")));
+}
+
 TEST_F(SweepCliTest, ResultIsTheSameOnOneOrTwoThreads) {
   const std::string sweep = "sweep stuart-landau --param w=0.5:2.5:5 --param b=1:1.5:2 --phases 8";
   ASSERT_EQ(RunInto(sweep + " --threads 1", "one").exit_code, 0);
@@ -146,6 +163,7 @@ TEST_F(SweepCliTest, BadSweepsAreNamed) {
   ExpectBadInput("sweep sns-hip --param friction=0:1:2" + out, "'friction' is a choice");
   ExpectBadInput("sweep stuart-landau --param w=1:2" + out, "expected NAME=START:STOP:COUNT");
   ExpectBadInput("sweep stuart-landau --param w=1:x:3" + out, "STOP 'x' is not a number");
+  ExpectBadInput("sweep stuart-landau --param w=1,x" + out, "value 'x' is not a number");
   ExpectBadInput("sweep stuart-landau --param w=1:2:0" + out, "COUNT must be from 1");
   ExpectBadInput("sweep stuart-landau --param w=1:2:1" + out, "STOP must equal START");
   ExpectBadInput("sweep stuart-landau --param w=1:2:3 --param w=3:4:2" + out, "swept twice");
