@@ -6,6 +6,8 @@ import inspect
 import re
 import textwrap
 
+import numpy as np
+
 from . import _nsprc
 from ._progress import progress_callback
 
@@ -80,17 +82,29 @@ def _signature(spec, positional):
     return inspect.Signature(params)
 
 
+def _axis_values(name, values):
+    """A number or a 1-D sequence of numbers as a list of floats, or InputError."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.ndim > 1:
+        raise _nsprc.InputError("sweep of '%s': the values must be a number or a sequence of "
+                                "numbers" % name)
+    return np.atleast_1d(array).tolist()
+
+
 def _sweep_params(params):
     """A dict {name: values} as the library's explicit axes; text and lists pass as they are."""
     if isinstance(params, dict):
-        return [_nsprc.sweep_axis(str(name), [float(v) for v in values])
+        return [_nsprc.sweep_axis(str(name), _axis_values(name, values))
                 for name, values in params.items()]
     return params
 
 
 def _command(name, model, options):
     """What summary.json records as the command: nsprc.iprc('sns-hip', phases=100)."""
-    shown = model.file or model.name if isinstance(model, _nsprc.Model) else str(model)
+    shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else str(model)
     words = [repr(shown)] + ["%s=%r" % (k, v) for k, v in options.items()]
     return "python: nsprc.%s(%s)" % (name, ", ".join(words))
 
@@ -99,10 +113,7 @@ def make_analysis(spec, load):
     """The function nsprc.NAME for the analysis `spec` (an entry of _nsprc.analyses)."""
     name = spec["name"]
     native = getattr(_nsprc, name)
-    record = {"simulate": "SimulateRun", "cycle": "CycleRun", "iprc": "IprcRun",
-              "bruteforce": "BruteForceRun", "compare": "CompareRun",
-              "sensitivity": "SensitivityRun", "sweep": "SweepRun", "bench": "BenchRun"}.get(
-                  name, "RunRecord")
+    record = spec["record"]
     fields = {f["name"] for f in spec["fields"]}
     # The list a command line repeats a flag for may come second, as in sweep(m, {"gfb": ...}).
     positional = ("params",) if "params" in fields else ()

@@ -21,7 +21,8 @@ namespace nsprc::python {
 namespace {
 
 // One function per analysis of the api's list, f(model, progress, out, command, **options), and
-// its description in analyses(): name, description, progress unit, default model, fields.
+// its description in `analyses`: name, description, progress unit, default model, its record's
+// class name, fields.
 struct AnalysisBinder {
   py::module_& m;
   py::list& analyses;
@@ -29,7 +30,7 @@ struct AnalysisBinder {
   void operator()(const A& analysis) {
     using Options = typename A::OptionsType;
     using Run = typename A::RunType;
-    BindRecord<Run>(m);
+    const py::class_<Run, RunRecord> record = BindRecord<Run>(m);
     const auto run = analysis.run;
     m.def(
         analysis.name,
@@ -54,6 +55,7 @@ struct AnalysisBinder {
                                                 : py::object(py::none());
     d["default_model"] = analysis.default_model ? py::object(py::str(analysis.default_model))
                                                 : py::object(py::none());
+    d["record"] = record.attr("__name__");
     d["fields"] = OptionFields<Options>();
     analyses.append(d);
   }

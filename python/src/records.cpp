@@ -186,7 +186,13 @@ void BindIprc(py::module_& m) {
                     "max |z . F - 1| over the samples")
       .def_readonly("periodicity_error", &Iprc::periodicity_error,
                     "|z(0) after one backward sweep - z0| / |z0|")
-      .def_readonly("seconds", &Iprc::seconds, "Wall-clock time of the adjoint sweep, seconds");
+      .def_readonly("seconds", &Iprc::seconds, "Wall-clock time of the adjoint sweep, seconds")
+      .def("__repr__", [](const Iprc& z) {
+        std::string text = "<nsprc.Iprc ";
+        text += z.code();
+        text += ", " + std::to_string(z.samples.size()) + " samples>";
+        return text;
+      });
 }
 
 void BindBruteForceIprc(py::module_& m) {
@@ -255,7 +261,13 @@ void BindBruteForceIprc(py::module_& m) {
                     "What stopped the first failed run, by phase ('' if none)")
       .def_property_readonly("counters", [](const BruteForceIprc& b) { return Counters(b.counters); },
                              "Integration work of every run")
-      .def_readonly("seconds", &BruteForceIprc::seconds, "Wall-clock time, seconds");
+      .def_readonly("seconds", &BruteForceIprc::seconds, "Wall-clock time, seconds")
+      .def("__repr__", [](const BruteForceIprc& b) {
+        std::string text = "<nsprc.BruteForceIprc ";
+        text += b.StatusCode();
+        text += ", " + std::to_string(b.samples.size()) + " phases>";
+        return text;
+      });
 }
 
 }  // namespace

@@ -22,6 +22,8 @@ import nsprc
     (lambda: nsprc.sensitivity("sns-hip", ["friction"]), "'friction' is a choice"),
     (lambda: nsprc.sweep("stuart-landau"), "params is required"),
     (lambda: nsprc.sweep("stuart-landau", {"w": []}), "'w': no values"),
+    (lambda: nsprc.sweep("stuart-landau", {"w": ["a"]}), "must be a number or a sequence"),
+    (lambda: nsprc.sweep("stuart-landau", {"w": [[1, 2]]}), "must be a number or a sequence"),
     (lambda: nsprc.sweep("stuart-landau", {"q": [1, 2]}), "unknown parameter 'q'"),
     (lambda: nsprc.sweep("square-walls", {"a": [0.1, -1]}), "'a' must be positive, got -1"),
     (lambda: nsprc.sweep("stuart-landau", ["w=1:2"]), "expected NAME=START:STOP:COUNT"),

@@ -134,6 +134,11 @@ def test_sweep_of_values_in_any_order_and_two_axes():
     assert np.allclose(r.period, 2 * np.pi / (w - b), rtol=1e-8)
 
 
+def test_sweep_of_one_value():
+    r = nsprc.sweep("stuart-landau", {"w": 3}, phases=5)
+    assert r.values.tolist() == [[3.0]] and r.ok
+
+
 def test_sweep_point_without_a_cycle_is_a_result():
     r = nsprc.sweep("stuart-landau", ["w=0.5:2:4"], phases=5)  # w = b = 1: no oscillation
     assert r.ok
