@@ -12,16 +12,22 @@ import time
 
 from conftest import python_env
 
-# Runs one long analysis; says "ready" just before the call.
+# Runs one long analysis; says "running" once the first item is done.
 CHILD = textwrap.dedent("""
     import sys
     import nsprc
     kind, out, catch = sys.argv[1], sys.argv[2] or None, sys.argv[3] == "catch"
+
+    def progress(done, total):
+        if done == 1:
+            print("running", flush=True)
+
     long_call = {
-        "bruteforce": lambda: nsprc.bruteforce("stuart-landau", phases=20000, out=out),
-        "sweep": lambda: nsprc.sweep("stuart-landau", ["w=1.5:3:5000"], phases=10, out=out),
+        "bruteforce": lambda: nsprc.bruteforce("stuart-landau", phases=20000, out=out,
+                                               progress=progress),
+        "sweep": lambda: nsprc.sweep("stuart-landau", ["w=1.5:3:5000"], phases=10, out=out,
+                                     progress=progress),
     }[kind]
-    print("ready", flush=True)
     if not catch:
         long_call()
     try:
@@ -38,8 +44,8 @@ def _interrupt(kind, out, catch):
     child = subprocess.Popen([sys.executable, "-c", CHILD, kind, str(out or ""),
                               "catch" if catch else "raise"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=python_env())
-    assert child.stdout.readline().strip() == "ready"
-    time.sleep(0.5)  # into the long part: the cycle takes milliseconds
+    assert child.stdout.readline().strip() == "running"
+    time.sleep(0.3)  # well into the long part
     child.send_signal(signal.SIGINT)
     start = time.monotonic()
     stdout, stderr = child.communicate(timeout=60)
