@@ -16,8 +16,10 @@
 namespace nsprc::fuzz {
 namespace {
 
-// Model-file messages are "file:line:column: message" with short excerpts of the input.
+// Model-file messages are "file:line:column: message" (or "file: message") with short excerpts
+// of the input.
 constexpr size_t kMaxModelMessageLength = 400;
+const std::string kMessageStart = kWhere + ":";
 
 // Every function of the model, at its initial state and the discrete state there.
 void EvaluateAtInitialState(const HybridModel& model) {
@@ -60,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::optional<model_file::CompiledModel> compiled;
   const bool read = ReadsOrRefuses(
       "CompileModelText", [&] { compiled = CompileModelText(text, kWhere); },
-      kMaxModelMessageLength, kWhere);
+      kMaxModelMessageLength, kMessageStart);
   if (!read) return 0;
   ReadsOrRefuses("DescribeCompiledModel", [&] { DescribeCompiledModel(*compiled); });
   std::unique_ptr<HybridModel> model;
