@@ -1,5 +1,5 @@
 // Inputs that once crashed, hung or misled the model-file loader, and others of their kind: each
-// must end in a model or an InputError naming the file, quickly (a few milliseconds each).
+// must end in a model or an InputError naming the file, quickly (well under a second each).
 
 #include <gtest/gtest.h>
 #include <pthread.h>
