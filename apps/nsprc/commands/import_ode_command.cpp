@@ -1,7 +1,4 @@
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 
 #include "command.h"
@@ -19,34 +16,11 @@ struct ImportOdeArguments {
   CLI::Option* output_option = nullptr;
 };
 
-std::string ReadOdeFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + " is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + " cannot be read");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + " cannot be read");
-  return text;
-}
-
-// The file's name without .ode, with '_' for each character a model name cannot have.
-std::string DefaultModelName(const std::string& path) {
-  std::string name = std::filesystem::path(path).stem().string();
-  for (char& c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
-    if (!ok) c = '_';
-  }
-  return name.empty() ? "model" : name;
-}
-
 int RunImportOde(const ImportOdeArguments& args) {
   if (args.output_option->count() > 0 && args.output.empty()) {
     throw InputError("-o needs a file name, got ''");
   }
-  const std::string text = ReadOdeFile(args.input);
-  const OdeImport result = nsprc::ImportOde(
-      text, args.input, args.name.empty() ? DefaultModelName(args.input) : args.name);
+  const OdeImport result = ImportOdeFile(args.input, args.name);
   if (args.output.empty()) {
     std::cout << result.toml;  // the notes are in it, as comments
     return kExitOk;

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <system_error>
 #include <tuple>
@@ -751,6 +753,34 @@ class Importer {
 OdeImport ImportOde(std::string_view text, const std::string& file_name,
                     const std::string& model_name) {
   return Importer(text, file_name, model_name).Run();
+}
+
+namespace {
+
+std::string ReadOdeFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + " is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + " cannot be read");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + " cannot be read");
+  return text;
+}
+
+std::string DefaultModelName(const std::string& path) {
+  std::string name = std::filesystem::path(path).stem().string();
+  for (char& c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) c = '_';
+  }
+  return name.empty() ? "model" : name;
+}
+
+}  // namespace
+
+OdeImport ImportOdeFile(const std::string& path, const std::string& model_name) {
+  return ImportOde(ReadOdeFile(path), path, model_name.empty() ? DefaultModelName(path) : model_name);
 }
 
 }  // namespace nsprc

@@ -21,4 +21,8 @@ struct OdeImport {
 OdeImport ImportOde(std::string_view text, const std::string& file_name,
                     const std::string& model_name);
 
+// The same for a file on disk, named `model_name` (empty: the file's name without .ode, with '_'
+// for each character a model name cannot have). A missing or unreadable file is an InputError.
+OdeImport ImportOdeFile(const std::string& path, const std::string& model_name = "");
+
 }  // namespace nsprc
