@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <unordered_set>
 
 namespace nsprc::model_file {
 namespace {
@@ -40,33 +41,32 @@ double Apply(Op op, double a, double b) {
   }
 }
 
-// The nodes `root` reaches (itself included), ascending: an evaluation order.
-std::vector<int> Reached(const Graph& g, int root, bool side_dependent_only) {
+}  // namespace
+
+std::vector<int> Graph::Reached(const std::vector<int>& roots, bool side_dependent_only) const {
+  // Without recursion (graphs can be deep) and without a pass over the whole graph (a model has
+  // a tape per surface, and rewrites run per surface too: such passes were quadratic).
   std::vector<int> order;
-  std::vector<int> stack{root};
-  std::vector<bool> seen(g.size(), false);
-  seen[root] = true;
-  while (!stack.empty()) {
-    const int id = stack.back();
-    stack.pop_back();
+  std::unordered_set<int> seen;
+  std::vector<int> stack;
+  auto visit = [&](int id, bool is_root) {
+    if (id < 0 || (!is_root && side_dependent_only && !nodes_[id].side_dependent)) return;
+    if (!seen.insert(id).second) return;
     order.push_back(id);
-    const Node& n = g[id];
-    auto visit = [&](int child) {
-      if (child < 0 || seen[child]) return;
-      if (side_dependent_only && !g[child].side_dependent) return;
-      seen[child] = true;
-      stack.push_back(child);
-    };
-    visit(n.a);
-    visit(n.b);
-    visit(n.c);
-    for (int v : n.choices) visit(v);
+    stack.push_back(id);
+  };
+  for (int id : roots) visit(id, true);
+  while (!stack.empty()) {
+    const Node& n = nodes_[stack.back()];
+    stack.pop_back();
+    visit(n.a, false);
+    visit(n.b, false);
+    visit(n.c, false);
+    for (int v : n.choices) visit(v, false);
   }
   std::sort(order.begin(), order.end());
   return order;
 }
-
-}  // namespace
 
 size_t Graph::KeyHash::operator()(const Key& k) const {
   size_t h = static_cast<size_t>(k.op);
@@ -249,7 +249,7 @@ int Graph::Rewrite(int root, uint64_t tag,
     return it == renamed.end() ? id : it->second;
   };
   auto& memo = rewritten_[tag];
-  for (int id : Reached(*this, root, /*side_dependent_only=*/true)) {
+  for (int id : Reached({root}, /*side_dependent_only=*/true)) {
     if (auto it = memo.find(id); it != memo.end()) {
       renamed[id] = it->second;
       continue;
@@ -279,7 +279,7 @@ int Graph::Rewrite(int root, uint64_t tag,
 std::vector<int> Graph::SidesRead(int root) const {
   std::vector<int> surfaces;
   if (!nodes_[root].side_dependent) return surfaces;
-  for (int id : Reached(*this, root, /*side_dependent_only=*/true)) {
+  for (int id : Reached({root}, /*side_dependent_only=*/true)) {
     if (nodes_[id].op == Op::kSide) surfaces.push_back(nodes_[id].index);
   }
   std::sort(surfaces.begin(), surfaces.end());
@@ -289,7 +289,7 @@ std::vector<int> Graph::SidesRead(int root) const {
 
 bool Graph::IsAffine(int root, int* bad) const {
   std::unordered_map<int, bool> affine;
-  for (int id : Reached(*this, root, /*side_dependent_only=*/false)) {
+  for (int id : Reached({root}, /*side_dependent_only=*/false)) {
     const Node& n = nodes_[id];
     bool ok = true;
     auto free = [&](int i) { return !nodes_[i].state_dependent; };

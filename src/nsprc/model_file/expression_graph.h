@@ -52,6 +52,9 @@ class Graph {
   int Specialize(int node, int surface, int side);
   // `node` with every kSide node of surface `from` reading surface `to` instead.
   int RenameSurface(int node, int from, int to);
+  // The nodes the roots reach (themselves included), ascending ids: an evaluation order. With
+  // `side_dependent_only`, only through nodes that read a surface's side.
+  std::vector<int> Reached(const std::vector<int>& roots, bool side_dependent_only) const;
   // The surfaces whose side `node` reads, ascending.
   std::vector<int> SidesRead(int node) const;
   // Whether `node` is affine in the states (exactly, by its structure); if not, `bad` is the

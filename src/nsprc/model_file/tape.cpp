@@ -1,32 +1,12 @@
 #include "nsprc/model_file/tape.h"
 
-#include <algorithm>
 #include <unordered_map>
 
 namespace nsprc::model_file {
 
 Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
-  // The nodes the outputs reach, found without recursion (graphs can be deep) and without a pass
-  // over the whole graph: a model has a tape per surface, and such passes were quadratic in the
-  // number of surfaces. Ascending ids are an evaluation order.
-  std::unordered_map<int, int> register_of;  // of each reached node, once placed
-  std::vector<int> reached;
-  std::vector<int> stack;
-  auto visit = [&](int id) {
-    if (id < 0 || !register_of.emplace(id, -1).second) return;
-    reached.push_back(id);
-    stack.push_back(id);
-  };
-  for (int id : outputs) visit(id);
-  while (!stack.empty()) {
-    const Node& n = graph[stack.back()];
-    stack.pop_back();
-    visit(n.a);
-    visit(n.b);
-    visit(n.c);
-    for (int v : n.choices) visit(v);
-  }
-  std::sort(reached.begin(), reached.end());
+  std::unordered_map<int, int> register_of;  // node -> register: its place in evaluation order
+  const std::vector<int> reached = graph.Reached(outputs, /*side_dependent_only=*/false);
   Tape tape;
   for (int id : reached) {
     const Node& n = graph[id];
