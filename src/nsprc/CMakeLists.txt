@@ -21,6 +21,7 @@ add_library(nsprc_model_file
   model_file/graph_text.cpp
   model_file/model_builder.cpp
   model_file/model_file_reader.cpp
+  model_file/internal/toml_reader.cpp
   model_file/source_text.cpp
   model_file/tape.cpp)
 target_link_libraries(nsprc_model_file PUBLIC nsprc_model PRIVATE tomlplusplus::tomlplusplus)

@@ -19,7 +19,8 @@ struct Token {
 };
 
 bool IsNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+// A dot inside a name reads an instance of a network: hip.theta.
+bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; }
 
 // Splits the text into tokens. A line break ends a statement only outside parentheses and not
 // after an operator, so that long expressions can continue on the next line.

@@ -77,6 +77,29 @@ int EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+std::string Suggest(const std::string& name, const std::vector<std::string>& known) {
+  // An edit distance costs the product of the lengths: a long name gets no suggestion, and a
+  // known name whose length alone puts it too far is skipped. (Three suggestions of names that
+  // long keep a message under 400 characters.)
+  constexpr size_t kLongestMisspelt = 40;
+  if (name.size() > kLongestMisspelt) return "";
+  std::vector<std::pair<int, std::string>> close;
+  const int limit = std::max(1, static_cast<int>(name.size()) / 3);
+  for (const std::string& k : known) {
+    if (k.size() > name.size() + limit || name.size() > k.size() + limit) continue;
+    const int d = EditDistance(name, k);
+    if (d <= limit) close.emplace_back(d, k);
+  }
+  if (close.empty()) return "";
+  std::sort(close.begin(), close.end());
+  std::string out = " (did you mean ";
+  for (size_t i = 0; i < close.size() && i < 3; ++i) {
+    if (i > 0) out += i + 1 == std::min<size_t>(close.size(), 3) ? " or " : ", ";
+    out += QuoteInput(close[i].second);
+  }
+  return out + "?)";
+}
+
 // The source text of a syntax node, on one line, cut for a name or a message.
 std::string TextOf(const SourceText& source, const Syntax& s) {
   std::string out;
@@ -121,100 +144,197 @@ struct Origin {
   std::string where;
 };
 
+struct Unit;
+
 struct Definition {
   const Statement* statement = nullptr;  // not a choice's
   const SourceText* source = nullptr;
-  int choice = -1;
+  int choice = -1;  // the unit's own index
   std::vector<const Statement*> alternatives;  // per value of the choice
   std::vector<const SourceText*> sources;
   int node = -1;
   bool resolving = false;
 };
 
+// One model's equations inside the model being built, read in its own scope: a model file is
+// one unit; a network has one per instance (prefix "hip.") and its own (prefix "", where
+// "hip.theta" reads the instance's names).
+struct Unit {
+  ModelParts* parts = nullptr;
+  std::string prefix;
+  int first_state = 0, first_parameter = 0, first_choice = 0, first_wall = 0;
+  std::vector<Statement> statements;
+  std::vector<std::vector<std::vector<Statement>>> choice_statements;
+  std::map<std::string, const Statement*> equation_of;
+  std::map<std::string, const Statement*> functions;
+  std::map<std::string, Definition> definitions;
+  std::map<std::string, Unit*> instances;  // the network's own unit: by instance name
+  PhaseReference phase;                    // resolved, in the composite's surfaces and walls
+
+  const ModelSpec& spec() const { return parts->spec; }
+};
+
 class Builder {
  public:
-  explicit Builder(ModelParts& parts) : parts_(parts) {}
-
-  CompiledModel Build() {
-    Collect();
-    CompiledModel out;
-    std::vector<int> field(parts_.spec.states.size(), -1);
-    for (const Statement& s : statements_) {
-      if (s.kind != Statement::Kind::kEquation) continue;
-      const int i = parts_.spec.StateIndex(s.name);
-      field[i] = Resolve(s.body, parts_.equations, nullptr, false, "");
+  // One unit per entry; `units` must outlive the builder and not move.
+  explicit Builder(std::vector<Unit>& units) : units_(units) {
+    for (Unit& u : units_) {
+      u.first_state = static_cast<int>(spec_.states.size());
+      u.first_parameter = static_cast<int>(spec_.parameters.size());
+      u.first_choice = static_cast<int>(spec_.choices.size());
+      u.first_wall = static_cast<int>(spec_.walls.size());
+      for (StateInfo s : u.spec().states) {
+        s.name = u.prefix + s.name;
+        spec_.states.push_back(std::move(s));
+      }
+      for (ParameterInfo p : u.spec().parameters) {
+        p.name = u.prefix + p.name;
+        spec_.parameters.push_back(std::move(p));
+      }
+      for (ChoiceInfo c : u.spec().choices) {
+        c.name = u.prefix + c.name;
+        spec_.choices.push_back(std::move(c));
+      }
+      for (WallInfo w : u.spec().walls) {
+        w.name = u.prefix + w.name;
+        spec_.walls.push_back(std::move(w));
+      }
     }
-    std::vector<int> walls;
-    for (size_t j = 0; j < parts_.wall_c.size(); ++j) walls.push_back(WallNode(j));
-    std::vector<int> init;
-    for (size_t i = 0; i < parts_.init.size(); ++i) init.push_back(InitNode(i));
-    ResolvePhase();
-    CheckUnusedDefinitions(out.notes);
-    ApplySurfaceDocs();
+  }
 
+  // A model file: one unit, whose spec the model's is.
+  CompiledModel BuildOne() {
+    Unit& u = units_[0];
+    spec_.name = u.spec().name;
+    spec_.title = u.spec().title;
+    spec_.time_unit = u.spec().time_unit;
+    spec_.default_t_end = u.spec().default_t_end;
+    spec_.plot_panels = u.spec().plot_panels;
+    std::vector<int> field = CollectAndResolve();
+    spec_.phase_reference = u.phase;
+    return Finish(field);
+  }
+
+  // The units' equations: the field of every state, each unit's walls, initial state and phase.
+  std::vector<int> CollectAndResolve() {
+    for (Unit& u : units_) Collect(u);
+    std::vector<int> field(spec_.states.size(), -1);
+    for (Unit& u : units_) {
+      UnitGuard in(*this, u);
+      for (const Statement& s : u.statements) {
+        if (s.kind != Statement::Kind::kEquation) continue;
+        const int i = u.spec().StateIndex(s.name);
+        field[u.first_state + i] = Resolve(s.body, u.parts->equations, nullptr, false, "");
+      }
+      for (size_t j = 0; j < u.parts->wall_c.size(); ++j) walls_.push_back(WallNode(j));
+      for (size_t i = 0; i < u.parts->init.size(); ++i) init_.push_back(InitNode(i));
+      if (u.parts->phase_place.file.empty() && u.parts->phase_surface.text.empty() &&
+          u.parts->phase_liftoff.empty()) {
+        continue;  // no phase reference: the network's own unit
+      }
+      u.phase = ResolvePhase();
+    }
+    return field;
+  }
+
+  // A term of the network's own unit (or of any unit), as a node.
+  int ResolveTerm(Unit& u, const SourceText& source) {
+    UnitGuard in(*this, u);
+    const Syntax syntax = ParseExpression(source);
+    return Resolve(syntax, source, nullptr, false, "");
+  }
+
+  // The compiled model of `field`, after the unused definitions are checked and the surfaces'
+  // docs applied.
+  CompiledModel Finish(const std::vector<int>& field) {
+    CompiledModel out;
+    CheckUnusedDefinitions(out.notes);
+    for (Unit& u : units_) {
+      UnitGuard in(*this, u);
+      ApplySurfaceDocs();
+    }
     out.field = Tape::Of(graph_, field);
     for (int g : surfaces_) out.surfaces.push_back(Tape::Of(graph_, {g}));
-    for (int c : walls) out.walls.push_back(Tape::Of(graph_, {c}));
-    out.init = Tape::Of(graph_, init);
-    for (int g : surfaces_) out.surface_functions.push_back(GraphText(graph_, g, parts_.spec));
+    for (int c : walls_) out.walls.push_back(Tape::Of(graph_, {c}));
+    out.init = Tape::Of(graph_, init_);
+    for (int g : surfaces_) out.surface_functions.push_back(GraphText(graph_, g, spec_));
     out.surface_origins = origins_;
-    out.spec = std::move(parts_.spec);
+    out.spec = spec_;
     return out;
   }
 
+  Graph& graph() { return graph_; }
+  ModelSpec& spec() { return spec_; }
+
  private:
+  // Names are read in one unit at a time.
+  struct UnitGuard {
+    UnitGuard(Builder& b, Unit& u) : builder(b), outer(b.unit_) { builder.unit_ = &u; }
+    ~UnitGuard() { builder.unit_ = outer; }
+    Builder& builder;
+    Unit* outer;
+  };
+  Unit& unit() { return *unit_; }
+  const Unit& unit() const { return *unit_; }
+
   // --- the statements and the names they define ---
 
-  void Collect() {
-    statements_ = ParseEquations(parts_.equations);
+  void Collect(Unit& u) {
+    u.statements = ParseEquations(u.parts->equations);
     std::set<std::string> reserved;
-    for (const auto& s : parts_.spec.states) reserved.insert(s.name);
-    for (const auto& p : parts_.spec.parameters) reserved.insert(p.name);
-    for (const Statement& s : statements_) {
+    for (const auto& s : u.spec().states) reserved.insert(s.name);
+    for (const auto& p : u.spec().parameters) reserved.insert(p.name);
+    for (const auto& [name, instance] : u.instances) reserved.insert(name);
+    for (const Statement& s : u.statements) {
       const auto fail = [&](const std::string& message) {
-        FailAt(parts_.equations, s.begin, message);
+        FailAt(u.parts->equations, s.begin, message);
       };
       if (s.kind == Statement::Kind::kEquation) {
-        const int i = parts_.spec.StateIndex(s.name);
+        const int i = u.spec().StateIndex(s.name);
         if (i < 0) {
-          fail(QuoteInput(s.name) + " is not a state" + Suggest(s.name, StateNames()));
+          if (!u.instances.empty()) {
+            fail("a network's definitions cannot have equations: a coupling term adds to an "
+                 "instance's equation ([[coupling]] target = \"INSTANCE.STATE\")");
+          }
+          fail(QuoteInput(s.name) + " is not a state" + Suggest(s.name, StateNames(u)));
         }
-        if (!equation_of_.emplace(s.name, &s).second) {
+        if (!u.equation_of.emplace(s.name, &s).second) {
           fail("state " + QuoteInput(s.name) + " has a second equation");
         }
         continue;
       }
-      CheckNewName(s.name, reserved, parts_.equations, s.begin);
+      CheckNewName(s.name, reserved, u.parts->equations, s.begin);
       reserved.insert(s.name);
       if (s.kind == Statement::Kind::kFunction) {
-        functions_.emplace(s.name, &s);
+        u.functions.emplace(s.name, &s);
       } else {
-        definitions_.emplace(s.name, Definition{&s, &parts_.equations});
+        u.definitions.emplace(s.name, Definition{&s, &u.parts->equations});
       }
     }
-    for (const auto& state : parts_.spec.states) {
-      if (equation_of_.count(state.name) == 0) {
-        FailAt(parts_.equations, parts_.equations.text.size(),
+    for (const auto& state : u.spec().states) {
+      if (u.equation_of.count(state.name) == 0) {
+        FailAt(u.parts->equations, u.parts->equations.text.size(),
                "state " + QuoteInput(state.name) + " has no equation (write " + state.name +
                    "' = ...)");
       }
     }
-    CollectChoices(reserved);
+    CollectChoices(u, reserved);
   }
 
   // Each value of a choice defines the same names; a name then stands for the choice between
   // them.
-  void CollectChoices(std::set<std::string>& reserved) {
-    choice_statements_.resize(parts_.choice_equations.size());
-    for (size_t c = 0; c < parts_.choice_equations.size(); ++c) {
-      const ChoiceInfo& choice = parts_.spec.choices[c];
+  void CollectChoices(Unit& u, std::set<std::string>& reserved) {
+    ModelParts& parts = *u.parts;
+    u.choice_statements.resize(parts.choice_equations.size());
+    for (size_t c = 0; c < parts.choice_equations.size(); ++c) {
+      const ChoiceInfo& choice = parts.spec.choices[c];
       std::vector<std::string> first_names;
-      choice_statements_[c].reserve(parts_.choice_equations[c].size());  // pointers stay valid
-      for (size_t v = 0; v < parts_.choice_equations[c].size(); ++v) {
-        const SourceText& source = parts_.choice_equations[c][v];
-        choice_statements_[c].push_back(ParseEquations(source));
+      u.choice_statements[c].reserve(parts.choice_equations[c].size());  // pointers stay valid
+      for (size_t v = 0; v < parts.choice_equations[c].size(); ++v) {
+        const SourceText& source = parts.choice_equations[c][v];
+        u.choice_statements[c].push_back(ParseEquations(source));
         std::vector<std::string> names;
-        for (const Statement& s : choice_statements_[c][v]) {
+        for (const Statement& s : u.choice_statements[c][v]) {
           if (s.kind != Statement::Kind::kDefinition) {
             FailAt(source, s.begin, "a choice's equations are definitions (NAME = ...) only");
           }
@@ -226,10 +346,10 @@ class Builder {
             d.choice = static_cast<int>(c);
             d.alternatives.resize(choice.values.size());
             d.sources.resize(choice.values.size());
-            definitions_.emplace(s.name, d);
+            u.definitions.emplace(s.name, d);
           }
-          auto it = definitions_.find(s.name);
-          if (it == definitions_.end() || it->second.choice != static_cast<int>(c)) {
+          auto it = u.definitions.find(s.name);
+          if (it == u.definitions.end() || it->second.choice != static_cast<int>(c)) {
             FailAt(source, s.begin,
                    QuoteInput(s.name) + " is not defined by the choice's first value " +
                        QuoteInput(choice.values[0]));
@@ -261,49 +381,38 @@ class Builder {
         name == "else" || name == "and" || name == "or" || name == "not") {
       FailAt(source, at, QuoteInput(name) + " is a built-in name");
     }
+    if (name.find('.') != std::string::npos) {
+      FailAt(source, at, QuoteInput(name) + ": a name with a dot reads an instance of a network "
+                                            "(INSTANCE.NAME) and cannot be defined");
+    }
     if (reserved.count(name) != 0) {
       FailAt(source, at, QuoteInput(name) + " is already defined (a state, parameter, "
                                             "definition or function)");
     }
   }
 
-  std::vector<std::string> StateNames() const {
+  static std::vector<std::string> StateNames(const Unit& u) {
     std::vector<std::string> names;
-    for (const auto& s : parts_.spec.states) names.push_back(s.name);
+    for (const auto& s : u.spec().states) names.push_back(s.name);
     return names;
   }
 
-  std::vector<std::string> KnownNames() const {
-    std::vector<std::string> names = StateNames();
-    for (const auto& p : parts_.spec.parameters) names.push_back(p.name);
-    for (const auto& [name, d] : definitions_) names.push_back(name);
-    for (const auto& [name, f] : functions_) names.push_back(name);
-    for (const auto& b : kBuiltins) names.push_back(b.name);
-    names.push_back("pi");
+  // The names `u` knows, each with `prefix` (the instance's, when read from the network).
+  static std::vector<std::string> KnownNames(const Unit& u, const std::string& prefix = "") {
+    std::vector<std::string> names = StateNames(u);
+    for (const auto& p : u.spec().parameters) names.push_back(p.name);
+    for (const auto& [name, d] : u.definitions) names.push_back(name);
+    for (const auto& [name, f] : u.functions) names.push_back(name);
+    for (std::string& name : names) name = prefix + name;
+    if (prefix.empty()) {
+      for (const auto& [name, instance] : u.instances) {
+        for (const auto& s : instance->spec().states) names.push_back(name + "." + s.name);
+        for (const auto& p : instance->spec().parameters) names.push_back(name + "." + p.name);
+      }
+      for (const auto& b : kBuiltins) names.push_back(b.name);
+      names.push_back("pi");
+    }
     return names;
-  }
-
-  static std::string Suggest(const std::string& name, const std::vector<std::string>& known) {
-    // An edit distance costs the product of the lengths: a long name gets no suggestion, and a
-    // known name whose length alone puts it too far is skipped. (Three suggestions of names that
-    // long keep a message under 400 characters.)
-    constexpr size_t kLongestMisspelt = 40;
-    if (name.size() > kLongestMisspelt) return "";
-    std::vector<std::pair<int, std::string>> close;
-    const int limit = std::max(1, static_cast<int>(name.size()) / 3);
-    for (const std::string& k : known) {
-      if (k.size() > name.size() + limit || name.size() > k.size() + limit) continue;
-      const int d = EditDistance(name, k);
-      if (d <= limit) close.emplace_back(d, k);
-    }
-    if (close.empty()) return "";
-    std::sort(close.begin(), close.end());
-    std::string out = " (did you mean ";
-    for (size_t i = 0; i < close.size() && i < 3; ++i) {
-      if (i > 0) out += i + 1 == std::min<size_t>(close.size(), 3) ? " or " : ", ";
-      out += QuoteInput(close[i].second);
-    }
-    return out + "?)";
   }
 
   // --- expressions ---
@@ -400,20 +509,57 @@ class Builder {
         if ((*scope->names)[i] == s.name) return scope->nodes[i];
       }
     }
-    if (const int i = parts_.spec.StateIndex(s.name); i >= 0) return graph_.State(i);
-    if (const int i = parts_.spec.ParameterIndex(s.name); i >= 0) return graph_.Param(i);
+    if (Unit* instance = InstanceOf(s, source, /*function=*/false)) {
+      Syntax local = s;
+      local.name = s.name.substr(s.name.find('.') + 1);
+      UnitGuard in(*this, *instance);
+      return ResolveName(local, source, nullptr);
+    }
+    const ModelSpec& spec = unit().spec();
+    if (const int i = spec.StateIndex(s.name); i >= 0) return graph_.State(unit().first_state + i);
+    if (const int i = spec.ParameterIndex(s.name); i >= 0) {
+      return graph_.Param(unit().first_parameter + i);
+    }
     if (s.name == "pi") return graph_.Const(std::numbers::pi);
     if (s.name == "t") {
       FailAt(source, s.begin, "time 't' cannot appear in a model: models are autonomous (make "
                               "time a state with t' = 1 if you need it)");
     }
-    if (auto it = definitions_.find(s.name); it != definitions_.end()) {
+    if (auto it = unit().definitions.find(s.name); it != unit().definitions.end()) {
       return DefinitionNode(s.name, it->second, source, s.begin);
     }
-    if (functions_.count(s.name) != 0 || FindBuiltin(s.name) != nullptr) {
+    if (unit().functions.count(s.name) != 0 || FindBuiltin(s.name) != nullptr) {
       FailAt(source, s.begin, QuoteInput(s.name) + " is a function: call it with arguments");
     }
-    FailAt(source, s.begin, "unknown name " + QuoteInput(s.name) + Suggest(s.name, KnownNames()));
+    FailAt(source, s.begin,
+           "unknown name " + QuoteInput(s.name) + Suggest(s.name, KnownNames(unit())));
+  }
+
+  // For "hip.theta" read in a network's own unit, the instance "hip", once it is known to have
+  // "theta" (a state, parameter or definition; with `function`, a function); else nullptr.
+  Unit* InstanceOf(const Syntax& s, const SourceText& source, bool function) {
+    const size_t dot = s.name.find('.');
+    if (dot == std::string::npos || unit().instances.empty()) return nullptr;
+    const std::string instance = s.name.substr(0, dot);
+    const std::string name = s.name.substr(dot + 1);
+    const auto it = unit().instances.find(instance);
+    if (it == unit().instances.end()) {
+      std::vector<std::string> names;
+      for (const auto& [known, u] : unit().instances) names.push_back(known);
+      FailAt(source, s.begin, "unknown instance " + QuoteInput(instance) + " in " +
+                                  QuoteInput(s.name) + Suggest(instance, names));
+    }
+    const Unit& u = *it->second;
+    const bool known = function ? u.functions.count(name) != 0
+                                : u.spec().StateIndex(name) >= 0 ||
+                                      u.spec().ParameterIndex(name) >= 0 ||
+                                      u.definitions.count(name) != 0;
+    if (!known) {
+      FailAt(source, s.begin, std::string(function ? "unknown function " : "unknown name ") +
+                                  QuoteInput(s.name) +
+                                  Suggest(s.name, KnownNames(u, instance + ".")));
+    }
+    return it->second;
   }
 
   int DefinitionNode(const std::string& name, Definition& d, const SourceText& source,
@@ -459,10 +605,11 @@ class Builder {
     for (size_t v = 1; same && v < values.size(); ++v) {
       same = first_new[v + 1] - first_new[v] == count;
       for (size_t i = 0; same && i < count; ++i) {
-        same = parts_.spec.surfaces[first_new[v] + i].kind == parts_.spec.surfaces[first_new[0] + i].kind;
+        same = spec_.surfaces[first_new[v] + i].kind == spec_.surfaces[first_new[0] + i].kind;
       }
     }
-    if (!same) return graph_.Choice(d.choice, std::move(values));
+    const int choice = unit().first_choice + d.choice;
+    if (!same) return graph_.Choice(choice, std::move(values));
     for (size_t i = 0; i < count; ++i) {
       const int merged = static_cast<int>(first_new[0] + i);
       std::vector<int> functions{surfaces_[merged]};
@@ -471,43 +618,37 @@ class Builder {
         functions.push_back(surfaces_[other]);
         values[v] = graph_.RenameSurface(values[v], other, merged);
       }
-      surfaces_[merged] = graph_.Choice(d.choice, std::move(functions));
+      surfaces_[merged] = graph_.Choice(choice, std::move(functions));
     }
     surfaces_.resize(first_new[1]);
     origins_.resize(first_new[1]);
-    parts_.spec.surfaces.resize(first_new[1]);
-    return graph_.Choice(d.choice, std::move(values));
+    spec_.surfaces.resize(first_new[1]);
+    return graph_.Choice(choice, std::move(values));
   }
 
   int ResolveCall(const Syntax& s, const SourceText& source, const Scope* scope, bool smooth,
                   const std::string& hint) {
     const int given = static_cast<int>(s.args.size());
-    if (auto it = functions_.find(s.name); it != functions_.end()) {
-      const Statement& f = *it->second;
-      if (given != static_cast<int>(f.parameters.size())) {
-        FailAt(source, s.begin, "function " + QuoteInput(s.name) + " takes " +
-                                    std::to_string(f.parameters.size()) + " arguments, got " +
-                                    std::to_string(given));
-      }
-      if (std::find(calling_.begin(), calling_.end(), s.name) != calling_.end()) {
-        FailAt(source, s.begin, "function " + QuoteInput(s.name) + " calls itself");
-      }
-      Scope inner{&f.parameters, {}};
-      for (const Syntax& arg : s.args) inner.nodes.push_back(Resolve(arg, source, scope, smooth, ""));
-      calling_.push_back(s.name);
-      call_sites_.push_back(source.Where(s.begin));
-      const int node = Resolve(f.body, parts_.equations, &inner, smooth, hint);
-      call_sites_.pop_back();
-      calling_.pop_back();
-      return node;
+    if (Unit* instance = InstanceOf(s, source, /*function=*/true)) {
+      std::vector<int> args;
+      for (const Syntax& arg : s.args) args.push_back(Resolve(arg, source, scope, smooth, ""));
+      UnitGuard in(*this, *instance);
+      const std::string name = s.name.substr(s.name.find('.') + 1);
+      return Inline(*unit().functions.at(name), s, std::move(args), source, smooth, hint);
+    }
+    if (auto it = unit().functions.find(s.name); it != unit().functions.end()) {
+      std::vector<int> args;
+      for (const Syntax& arg : s.args) args.push_back(Resolve(arg, source, scope, smooth, ""));
+      return Inline(*it->second, s, std::move(args), source, smooth, hint);
     }
     const BuiltinFunction* b = FindBuiltin(s.name);
     if (b == nullptr) {
-      if (parts_.spec.StateIndex(s.name) >= 0 || parts_.spec.ParameterIndex(s.name) >= 0 ||
-          definitions_.count(s.name) != 0) {
+      if (unit().spec().StateIndex(s.name) >= 0 || unit().spec().ParameterIndex(s.name) >= 0 ||
+          unit().definitions.count(s.name) != 0) {
         FailAt(source, s.begin, QuoteInput(s.name) + " is not a function (write * to multiply)");
       }
-      FailAt(source, s.begin, "unknown function " + QuoteInput(s.name) + Suggest(s.name, KnownNames()));
+      FailAt(source, s.begin,
+             "unknown function " + QuoteInput(s.name) + Suggest(s.name, KnownNames(unit())));
     }
     if (given != b->arity) {
       FailAt(source, s.begin, QuoteInput(s.name) + " takes " + std::to_string(b->arity) +
@@ -554,17 +695,38 @@ class Builder {
     return a[0];
   }
 
+  // The body of function `f` (of the current unit) called at `s` with `args`.
+  int Inline(const Statement& f, const Syntax& s, std::vector<int> args, const SourceText& source,
+             bool smooth, const std::string& hint) {
+    if (args.size() != f.parameters.size()) {
+      FailAt(source, s.begin, "function " + QuoteInput(s.name) + " takes " +
+                                  std::to_string(f.parameters.size()) + " arguments, got " +
+                                  std::to_string(args.size()));
+    }
+    const std::string key = unit().prefix + f.name;
+    if (std::find(calling_.begin(), calling_.end(), key) != calling_.end()) {
+      FailAt(source, s.begin, "function " + QuoteInput(s.name) + " calls itself");
+    }
+    Scope inner{&f.parameters, std::move(args)};
+    calling_.push_back(key);
+    call_sites_.push_back(source.Where(s.begin));
+    const int node = Resolve(f.body, unit().parts->equations, &inner, smooth, hint);
+    call_sites_.pop_back();
+    calling_.pop_back();
+    return node;
+  }
+
   // A surface's name and place. Inside a function the body's text names the arguments, not what
   // they are at this call, so the surface is named by its function and placed at the outermost
   // call.
   Origin OriginOf(const SourceText& source, size_t at, const std::string& hint,
                   std::string text_name, int left, int right) const {
-    Origin origin{hint.empty() ? std::move(text_name) : hint, source.Where(at)};
+    Origin origin{unit().prefix + (hint.empty() ? std::move(text_name) : hint), source.Where(at)};
     if (call_sites_.empty()) return origin;
     origin.where = call_sites_.front();
-    if (hint.empty()) {
-      origin.name = GraphText(graph_, left, parts_.spec) + " = " +
-                    (right < 0 ? std::string(1, '0') : GraphText(graph_, right, parts_.spec));
+    if (hint.empty()) {  // the composite's names: prefixed already
+      origin.name = GraphText(graph_, left, spec_) + " = " +
+                    (right < 0 ? std::string(1, '0') : GraphText(graph_, right, spec_));
     }
     return origin;
   }
@@ -587,7 +749,7 @@ class Builder {
     const int k = sides[0];
     // The outer surface's name, cut: it may itself be a split one's, and names that each
     // contained their outer ones in full grew with every level (to megabytes of names).
-    std::string outer = parts_.spec.surfaces[k].name;
+    std::string outer = spec_.surfaces[k].name;
     if (outer.size() > kLongestOuterName) outer = outer.substr(0, kLongestOuterName - 3) + "...";
     Origin plus = origin, minus = origin;
     plus.name += " (where " + outer + " is above)";
@@ -605,7 +767,7 @@ class Builder {
     const int negated = graph_.Negate(g);
     for (size_t k = 0; k < surfaces_.size(); ++k) {
       if (surfaces_[k] != g && surfaces_[k] != negated) continue;
-      SurfaceInfo& info = parts_.spec.surfaces[k];
+      SurfaceInfo& info = spec_.surfaces[k];
       if (kind == SurfaceKind::kJump) info.kind = kind;
       if (kind == SurfaceKind::kKink && info.kind == SurfaceKind::kMarker) info.kind = kind;
       return {static_cast<int>(k), surfaces_[k] == g ? +1 : -1};
@@ -616,14 +778,14 @@ class Builder {
     }
     std::string name = origin.name;
     for (int copy = 2; HasSurfaceNamed(name); ++copy) name = origin.name + " #" + std::to_string(copy);
-    parts_.spec.surfaces.push_back({name, kind, ""});
+    spec_.surfaces.push_back({name, kind, ""});
     surfaces_.push_back(g);
     origins_.push_back(origin.where);
     return {static_cast<int>(surfaces_.size()) - 1, +1};
   }
 
   bool HasSurfaceNamed(const std::string& name) const {
-    for (const auto& s : parts_.spec.surfaces) {
+    for (const auto& s : spec_.surfaces) {
       if (s.name == name) return true;
     }
     return false;
@@ -632,10 +794,10 @@ class Builder {
   // --- walls, initial state, phase ---
 
   int WallNode(size_t j) {
-    const SourceText& source = parts_.wall_c[j];
+    const SourceText& source = unit().parts->wall_c[j];
     const Syntax syntax = ParseExpression(source);
     const int c = Resolve(syntax, source, nullptr, false, "");
-    const std::string wall = "wall " + QuoteInput(parts_.spec.walls[j].name);
+    const std::string wall = "wall " + QuoteInput(unit().spec().walls[j].name);
     if (!graph_[c].state_dependent) FailAt(source, 0, wall + ": c does not depend on the state");
     if (graph_[c].side_dependent) {
       FailAt(source, 0, wall + ": c must be affine in the states, without min, max, abs, if or "
@@ -644,44 +806,48 @@ class Builder {
     int bad = -1;
     if (!graph_.IsAffine(c, &bad)) {
       FailAt(source, 0, wall + ": c is not affine in the states: " +
-                            QuoteInput(GraphText(graph_, bad, parts_.spec)));
+                            QuoteInput(GraphText(graph_, bad, spec_)));
     }
     return c;
   }
 
   int InitNode(size_t i) {
-    const SourceText& source = parts_.init[i];
+    const SourceText& source = unit().parts->init[i];
     if (source.text.empty()) return graph_.Const(0.0);
     const Syntax syntax = ParseExpression(source);
     const int node = Resolve(syntax, source, nullptr, false, "");
     if (graph_[node].state_dependent || graph_[node].side_dependent) {
-      FailAt(source, 0, "the initial value of " + QuoteInput(parts_.spec.states[i].name) +
+      FailAt(source, 0, "the initial value of " + QuoteInput(unit().spec().states[i].name) +
                             " depends on the state: give a number or an expression of "
                             "parameters");
     }
     // The initial state is computed from the parameters alone, without the choices.
     if (!Tape::Of(graph_, {node}).choice_registers.empty()) {
-      FailAt(source, 0, "the initial value of " + QuoteInput(parts_.spec.states[i].name) +
+      FailAt(source, 0, "the initial value of " + QuoteInput(unit().spec().states[i].name) +
                             " depends on a choice: give a number or an expression of parameters");
     }
     return node;
   }
 
-  void ResolvePhase() {
-    PhaseReference& phase = parts_.spec.phase_reference;
-    if (!parts_.phase_liftoff.empty()) {
-      for (size_t j = 0; j < parts_.spec.walls.size(); ++j) {
-        if (parts_.spec.walls[j].name == parts_.phase_liftoff) phase.liftoff_wall = static_cast<int>(j);
+  // The current unit's phase reference, in the composite's surfaces and walls.
+  PhaseReference ResolvePhase() {
+    const ModelParts& parts = *unit().parts;
+    PhaseReference phase;
+    if (!parts.phase_liftoff.empty()) {
+      for (size_t j = 0; j < parts.spec.walls.size(); ++j) {
+        if (parts.spec.walls[j].name == parts.phase_liftoff) {
+          phase.liftoff_wall = unit().first_wall + static_cast<int>(j);
+        }
       }
       if (phase.liftoff_wall < 0) {
         std::vector<std::string> names;
-        for (const auto& w : parts_.spec.walls) names.push_back(w.name);
-        FailAt(parts_.phase_place, 0, "phase liftoff " + QuoteInput(parts_.phase_liftoff) +
-                                          " is not a wall" + Suggest(parts_.phase_liftoff, names));
+        for (const auto& w : parts.spec.walls) names.push_back(w.name);
+        FailAt(parts.phase_place, 0, "phase liftoff " + QuoteInput(parts.phase_liftoff) +
+                                         " is not a wall" + Suggest(parts.phase_liftoff, names));
       }
-      return;
+      return phase;
     }
-    const SourceText& source = parts_.phase_surface;
+    const SourceText& source = parts.phase_surface;
     const Syntax syntax = ParseExpression(source);
     const int g = Resolve(syntax, source, nullptr, false, "");
     const Node& n = graph_[g];
@@ -689,51 +855,57 @@ class Builder {
     if (n.op == Op::kSide && graph_.IsConst(n.a) && graph_.IsConst(n.b)) {
       const double toward = graph_.ConstValue(n.a) > graph_.ConstValue(n.b) ? 1.0 : -1.0;
       phase.surface = n.index;
-      phase.direction = static_cast<int>(n.value * toward) * parts_.phase_direction;
-      return;
+      phase.direction = static_cast<int>(n.value * toward) * parts.phase_direction;
+      return phase;
     }
     if (!n.state_dependent) FailAt(source, 0, "the phase surface does not depend on the state");
     if (n.side_dependent) {
       FailAt(source, 0, "the phase surface must be a smooth function of the state (no min, max, "
                         "abs, if or comparisons inside)");
     }
-    const auto [k, sense] =
-        SurfaceFor(g, SurfaceKind::kMarker, {TextOf(source, syntax) + " = 0", source.Where(0)});
+    const auto [k, sense] = SurfaceFor(
+        g, SurfaceKind::kMarker, {unit().prefix + TextOf(source, syntax) + " = 0", source.Where(0)});
     phase.surface = k;
-    phase.direction = sense * parts_.phase_direction;
+    phase.direction = sense * parts.phase_direction;
+    return phase;
   }
 
   // Definitions no output uses are still checked (names, cycles); surfaces found only in them
   // are dropped.
   void CheckUnusedDefinitions(std::vector<std::string>& notes) {
     const size_t surfaces = surfaces_.size();
-    for (auto& [name, d] : definitions_) {
-      if (d.node >= 0) continue;
-      const SourceText& source = d.choice < 0 ? *d.source : *d.sources[0];
-      const size_t at = d.choice < 0 ? d.statement->begin : d.alternatives[0]->begin;
-      DefinitionNode(name, d, source, at);
-      notes.push_back(source.Where(at) + ": " + QuoteInput(name) + " is defined but not used");
+    for (Unit& u : units_) {
+      UnitGuard in(*this, u);
+      for (auto& [name, d] : u.definitions) {
+        if (d.node >= 0) continue;
+        const SourceText& source = d.choice < 0 ? *d.source : *d.sources[0];
+        const size_t at = d.choice < 0 ? d.statement->begin : d.alternatives[0]->begin;
+        DefinitionNode(name, d, source, at);
+        notes.push_back(source.Where(at) + ": " + QuoteInput(u.prefix + name) +
+                        " is defined but not used");
+      }
     }
     surfaces_.resize(surfaces);
     origins_.resize(surfaces);
-    parts_.spec.surfaces.resize(surfaces);
+    spec_.surfaces.resize(surfaces);
   }
 
   // [surfaces] NAME = "doc": NAME is a definition that is a surface.
   void ApplySurfaceDocs() {
-    for (size_t i = 0; i < parts_.surface_docs.size(); ++i) {
-      const auto& [name, doc] = parts_.surface_docs[i];
+    const ModelParts& parts = *unit().parts;
+    for (size_t i = 0; i < parts.surface_docs.size(); ++i) {
+      const std::string name = unit().prefix + parts.surface_docs[i].first;
       bool found = false;
-      for (auto& s : parts_.spec.surfaces) {
+      for (auto& s : spec_.surfaces) {
         if (s.name == name) {
-          s.description = doc;
+          s.description = parts.surface_docs[i].second;
           found = true;
         }
       }
       if (!found) {
         std::vector<std::string> names;
-        for (const auto& s : parts_.spec.surfaces) names.push_back(s.name);
-        FailAt(parts_.surface_doc_places[i], 0,
+        for (const auto& s : spec_.surfaces) names.push_back(s.name);
+        FailAt(parts.surface_doc_places[i], 0,
                QuoteInput(name) + " is not a surface's name" + Suggest(name, names) +
                    " (a surface takes the name of the definition it is, as in flexing = theta > "
                    "a)");
@@ -741,13 +913,12 @@ class Builder {
     }
   }
 
-  ModelParts& parts_;
+  std::vector<Unit>& units_;
+  Unit* unit_ = nullptr;
+  ModelSpec spec_;
+  std::vector<int> walls_;
+  std::vector<int> init_;
   Graph graph_;
-  std::vector<Statement> statements_;
-  std::vector<std::vector<std::vector<Statement>>> choice_statements_;
-  std::map<std::string, const Statement*> equation_of_;
-  std::map<std::string, const Statement*> functions_;
-  std::map<std::string, Definition> definitions_;
   std::vector<std::string> resolving_;
   std::vector<const Definition*> resolved_;  // in the order their nodes were found
   std::vector<std::string> calling_;
@@ -759,6 +930,141 @@ class Builder {
 
 }  // namespace
 
-CompiledModel BuildModel(ModelParts parts) { return Builder(parts).Build(); }
+CompiledModel BuildModel(ModelParts parts) {
+  std::vector<Unit> units(1);
+  units[0].parts = &parts;
+  return Builder(units).BuildOne();
+}
+
+namespace {
+
+// "knee.U1" as (instance, state), or an InputError at the target's place.
+std::pair<int, int> FindTarget(const NetworkParts& parts, const CouplingParts& c) {
+  const size_t dot = c.target.find('.');
+  std::vector<std::string> names;
+  for (const InstanceParts& instance : parts.instances) {
+    for (const StateInfo& s : instance.parts.spec.states) names.push_back(instance.name + "." + s.name);
+  }
+  for (size_t i = 0; dot != std::string::npos && i < parts.instances.size(); ++i) {
+    if (parts.instances[i].name != c.target.substr(0, dot)) continue;
+    const int state = parts.instances[i].parts.spec.StateIndex(c.target.substr(dot + 1));
+    if (state >= 0) return {static_cast<int>(i), state};
+  }
+  FailAt(c.target_place, 0, "coupling " + QuoteInput(c.name) + ": target " + QuoteInput(c.target) +
+                                " is not an instance's state (INSTANCE.STATE)" +
+                                Suggest(c.target, names));
+}
+
+}  // namespace
+
+CompiledNetwork BuildNetwork(NetworkParts parts) {
+  CompiledNetwork out;
+  // Each instance on its own first: its errors then name its own file's names.
+  for (const InstanceParts& instance : parts.instances) out.alone.push_back(BuildModel(instance.parts));
+  const std::string& time_unit = parts.instances[0].parts.spec.time_unit;
+  for (const InstanceParts& instance : parts.instances) {
+    if (instance.parts.spec.time_unit != time_unit) {
+      throw InputError(parts.definitions.file + ": instances " + QuoteInput(parts.instances[0].name) +
+                       " and " + QuoteInput(instance.name) + " measure time in different units (" +
+                       QuoteInput(time_unit) + ", " + QuoteInput(instance.parts.spec.time_unit) + ")");
+    }
+  }
+
+  ModelParts own;
+  own.spec.parameters = parts.spec.parameters;
+  own.spec.parameters.push_back({kCouplingScale, 1.0, "1",
+                                 "multiplies every coupling term (the weak coupling theory is "
+                                 "its first order)",
+                                 ParameterDomain::kNonNegative});
+  own.equations = parts.definitions;
+  std::vector<Unit> units(parts.instances.size() + 1);
+  Unit& network = units.back();
+  network.parts = &own;
+  for (size_t i = 0; i < parts.instances.size(); ++i) {
+    units[i].parts = &parts.instances[i].parts;
+    units[i].prefix = parts.instances[i].name + ".";
+    network.instances[parts.instances[i].name] = &units[i];
+  }
+
+  Builder builder(units);
+  std::vector<int> field = builder.CollectAndResolve();
+  Graph& graph = builder.graph();
+  const int scale = graph.Param(network.first_parameter + static_cast<int>(own.spec.parameters.size()) - 1);
+  for (const CouplingParts& c : parts.couplings) {
+    const auto [driven, state] = FindTarget(parts, c);
+    const int term = graph.Binary(Op::kMul, scale, builder.ResolveTerm(network, c.term));
+    std::set<int> others;
+    for (int id : graph.Reached({term}, false)) {
+      if (graph[id].op != Op::kState) continue;
+      for (size_t i = 0; i < units.size() - 1; ++i) {
+        const Unit& u = units[i];
+        const int local = graph[id].index - u.first_state;
+        if (static_cast<int>(i) != driven && local >= 0 &&
+            local < static_cast<int>(u.spec().states.size())) {
+          others.insert(static_cast<int>(i));
+        }
+      }
+    }
+    const std::string coupling = "coupling " + QuoteInput(c.name);
+    if (others.empty()) {
+      FailAt(c.term, 0, coupling + " reads no state of an instance other than " +
+                            QuoteInput(parts.instances[driven].name) + ", its target's");
+    }
+    if (others.size() > 1) {
+      FailAt(c.term, 0, coupling + " reads the states of more than one other instance: a "
+                                   "coupling term couples two (write one term per pathway)");
+    }
+    const int target = units[driven].first_state + state;
+    field[target] = graph.Binary(Op::kAdd, field[target], term);
+    CouplingLayout layout;
+    layout.name = c.name;
+    layout.doc = c.doc;
+    layout.where = c.term.Where(0);
+    layout.target_state = target;
+    layout.driven = driven;
+    layout.driver = *others.begin();
+    layout.term = Tape::Of(graph, {term});
+    layout.surfaces = graph.SidesRead(term);
+    out.couplings.push_back(std::move(layout));
+  }
+
+  ModelSpec& spec = builder.spec();
+  spec.name = parts.spec.name;
+  spec.title = parts.spec.title;
+  spec.time_unit = time_unit;
+  spec.default_t_end = parts.spec.default_t_end;
+  spec.plot_panels = parts.spec.plot_panels;
+  spec.phase_reference = units[parts.phase_instance].phase;
+  // By default each instance's own panels (one per state if it has none), one after another.
+  for (size_t i = 0; parts.spec.plot_panels.empty() && i < parts.instances.size(); ++i) {
+    const ModelSpec& own_spec = parts.instances[i].parts.spec;
+    std::vector<std::vector<std::string>> panels = own_spec.plot_panels;
+    if (panels.empty()) {
+      for (const StateInfo& s : own_spec.states) panels.push_back({s.name});
+    }
+    for (const auto& panel : panels) {
+      std::vector<std::string> names;
+      for (const std::string& s : panel) names.push_back(units[i].prefix + s);
+      spec.plot_panels.push_back(std::move(names));
+    }
+  }
+  out.composite = builder.Finish(field);
+
+  for (size_t i = 0; i < parts.instances.size(); ++i) {
+    const Unit& u = units[i];
+    InstanceLayout layout;
+    layout.name = parts.instances[i].name;
+    layout.model = parts.instances[i].model;
+    layout.first_state = u.first_state;
+    layout.num_states = static_cast<int>(u.spec().states.size());
+    layout.first_parameter = u.first_parameter;
+    layout.num_parameters = static_cast<int>(u.spec().parameters.size());
+    layout.first_choice = u.first_choice;
+    layout.num_choices = static_cast<int>(u.spec().choices.size());
+    layout.phase = u.phase;
+    out.instances.push_back(std::move(layout));
+  }
+  return out;
+}
 
 }  // namespace nsprc::model_file

@@ -44,4 +44,70 @@ struct CompiledModel {
 // Throws InputError "file:line:column: message" for anything wrong in the parts.
 CompiledModel BuildModel(ModelParts parts);
 
+// --- networks (docs/networks.md) ---
+
+// A model inside a network: its parts, read from its own file with the network's settings
+// applied, under a name that prefixes its states, parameters, choices, surfaces and walls
+// ("hip" makes "hip.U1").
+struct InstanceParts {
+  std::string name;
+  std::string model;  // the model's own name
+  ModelParts parts;
+};
+
+// A coupling term, added to the equation of one instance's state.
+struct CouplingParts {
+  std::string name;
+  std::string doc;
+  std::string target;       // "knee.U1"
+  SourceText target_place;  // where target is given
+  SourceText term;          // an expression reading the states of two instances
+};
+
+struct NetworkParts {
+  ModelSpec spec;  // name, title, time unit, t_end, plot panels, the network's own parameters
+  std::vector<InstanceParts> instances;
+  SourceText definitions;  // the network's own definitions and functions (may be empty)
+  std::vector<CouplingParts> couplings;
+  int phase_instance = 0;  // whose phase reference is the network's
+};
+
+// Where an instance sits in the network's composite model.
+struct InstanceLayout {
+  std::string name;
+  std::string model;
+  int first_state = 0, num_states = 0;
+  int first_parameter = 0, num_parameters = 0;
+  int first_choice = 0, num_choices = 0;
+  // Its own phase reference, in the composite's surfaces and walls.
+  PhaseReference phase;
+};
+
+// A coupling term G as a program of the composite's state and parameters: its value is added to
+// the derivative of `target_state`. It reads the states of `driven` (target_state's instance)
+// and of one other instance, `driver`.
+struct CouplingLayout {
+  std::string name;
+  std::string doc;
+  std::string where;  // "file:line:column" of the term
+  int target_state = -1;
+  int driven = -1, driver = -1;
+  Tape term;                  // one output: G, multiplied by the network's coupling_scale
+  std::vector<int> surfaces;  // the composite's surfaces whose sides G reads
+};
+
+struct CompiledNetwork {
+  CompiledModel composite;
+  std::vector<InstanceLayout> instances;
+  std::vector<CouplingLayout> couplings;
+  std::vector<CompiledModel> alone;  // each instance as a model of its own
+};
+
+// The network parameter every coupling term is multiplied by (default 1): the strength the weak
+// coupling theory expands in.
+inline constexpr const char* kCouplingScale = "coupling_scale";
+
+// Throws InputError "file:line:column: message" for anything wrong in the parts.
+CompiledNetwork BuildNetwork(NetworkParts parts);
+
 }  // namespace nsprc::model_file
