@@ -14,13 +14,32 @@ target_include_directories(nsprc_model PUBLIC
 target_link_libraries(nsprc_model PUBLIC Eigen3::Eigen)
 
 find_package(tomlplusplus REQUIRED)
+# The built-in models' files, compiled in (model_file/builtin_model_files.h): NAME=PATH each.
+set(NSPRC_BUILTIN_MODEL_FILES
+  sns-hip=models/sns_hip/sns_hip.toml
+  stuart-landau=models/stuart_landau/stuart_landau.toml
+  square-walls=models/square_walls/square_walls.toml)
+set(NSPRC_BUILTIN_MODEL_ENTRIES "")
+foreach(entry IN LISTS NSPRC_BUILTIN_MODEL_FILES)
+  string(REPLACE "=" ";" pair "${entry}")
+  list(GET pair 0 name)
+  list(GET pair 1 path)
+  file(READ ${PROJECT_SOURCE_DIR}/${path} text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${path})
+  string(APPEND NSPRC_BUILTIN_MODEL_ENTRIES
+         "      {\"${name}\", \"${path}\", R\"nsprc_model_file(${text})nsprc_model_file\"},\n")
+endforeach()
+configure_file(model_file/builtin_model_files.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model_files.cpp @ONLY)
 add_library(nsprc_model_file
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model_files.cpp
   model_file/equation_parser.cpp
   model_file/expression_graph.cpp
   model_file/file_model.cpp
   model_file/graph_text.cpp
   model_file/model_builder.cpp
   model_file/model_file_reader.cpp
+  model_file/network_file_reader.cpp
   model_file/internal/toml_reader.cpp
   model_file/source_text.cpp
   model_file/tape.cpp)

@@ -7,7 +7,9 @@
 #include "nsprc/model/autodiff_model.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model_file/builtin_model_files.h"
 #include "nsprc/model_file/model_file_reader.h"
+#include "nsprc/model_file/network_file_reader.h"
 #include "nsprc/model_file/tape.h"
 
 namespace nsprc {
@@ -42,7 +44,9 @@ struct FileEquations {
   }
 };
 
-std::string ReadModelFile(const std::string& path) {
+}  // namespace
+
+std::string ReadModelFileText(const std::string& path) {
   std::error_code error;
   const auto status = std::filesystem::status(path, error);
   if (error || !std::filesystem::exists(status)) {
@@ -61,6 +65,8 @@ std::string ReadModelFile(const std::string& path) {
   return text.str();
 }
 
+namespace {
+
 const char* KindName(SurfaceKind kind) {
   switch (kind) {
     case SurfaceKind::kJump: return "jump";
@@ -76,9 +82,10 @@ bool IsModelFilePath(std::string_view name) {
   return name.ends_with(".toml") || name.find('/') != std::string_view::npos;
 }
 
-model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file) {
-  model_file::CompiledModel compiled = model_file::BuildModel(model_file::ReadModelParts(text, file));
-  // The spec's initial state at the default parameters (the model recomputes it when they change).
+namespace {
+
+// The spec's initial state at the default parameters (the model recomputes it when they change).
+void SetInitialState(model_file::CompiledModel& compiled, const std::string& file) {
   Vector p(compiled.spec.parameters.size());
   for (size_t i = 0; i < compiled.spec.parameters.size(); ++i) p[i] = compiled.spec.parameters[i].value;
   compiled.spec.initial_state.assign(compiled.spec.states.size(), 0.0);
@@ -90,7 +97,54 @@ model_file::CompiledModel CompileModelText(std::string_view text, const std::str
                        " is not finite at the default parameters");
     }
   }
+}
+
+// An instance's model: a built-in one's file, or a model file relative to the network's folder.
+model_file::ModelParts InstanceModelParts(const std::string& model, const std::string& network_file) {
+  std::string text, file;
+  if (IsModelFilePath(model)) {
+    file = (std::filesystem::path(network_file).parent_path() / model).lexically_normal().string();
+    text = ReadModelFileText(file);
+  } else if (const auto* builtin = model_file::FindBuiltinModelFile(model)) {
+    file = builtin->path;
+    text = builtin->text;
+  } else {
+    std::string known;
+    for (const auto& f : model_file::BuiltinModelFiles()) known += (known.empty() ? "" : ", ") + std::string(f.name);
+    throw InputError("unknown model " + QuoteInput(model) + " (a model file, or one of " + known + ")");
+  }
+  if (model_file::FileFormat(text, file) == model_file::kNetworkFormatVersion) {
+    throw InputError(file + " is a network: an instance is a model");
+  }
+  return model_file::ReadModelParts(text, file);
+}
+
+}  // namespace
+
+model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file) {
+  model_file::CompiledModel compiled = model_file::BuildModel(model_file::ReadModelParts(text, file));
+  SetInitialState(compiled, file);
   return compiled;
+}
+
+model_file::CompiledNetwork CompileNetworkText(std::string_view text, const std::string& file) {
+  model_file::CompiledNetwork network = model_file::BuildNetwork(
+      model_file::ReadNetworkParts(text, file, &InstanceModelParts));
+  SetInitialState(network.composite, file);
+  for (model_file::CompiledModel& alone : network.alone) SetInitialState(alone, file);
+  return network;
+}
+
+model_file::CompiledNetwork CompileNetworkFile(const std::string& path) {
+  return CompileNetworkText(ReadModelFileText(path), path);
+}
+
+bool IsNetworkFile(const std::string& path) {
+  try {
+    return model_file::FileFormat(ReadModelFileText(path), path) == model_file::kNetworkFormatVersion;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled) {
@@ -104,7 +158,11 @@ std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::str
 }
 
 model_file::CompiledModel CompileModelFile(const std::string& path) {
-  return CompileModelText(ReadModelFile(path), path);
+  const std::string text = ReadModelFileText(path);
+  if (model_file::FileFormat(text, path) == model_file::kNetworkFormatVersion) {
+    return CompileNetworkText(text, path).composite;
+  }
+  return CompileModelText(text, path);
 }
 
 std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
@@ -165,6 +223,25 @@ std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
         << (phase.direction > 0 ? "rising" : "falling") << "\n";
   }
   for (const std::string& note : model.notes) out << "note: " << note << "\n";
+  return out.str();
+}
+
+std::string DescribeCompiledNetwork(const model_file::CompiledNetwork& network) {
+  const ModelSpec& s = network.composite.spec;
+  std::ostringstream out;
+  out << DescribeCompiledModel(network.composite);
+  out << "instances (" << network.instances.size() << "):\n";
+  for (const model_file::InstanceLayout& i : network.instances) {
+    out << "  " << i.name << ": " << i.model << ", states " << i.first_state + 1 << " to "
+        << i.first_state + i.num_states << "\n";
+  }
+  out << "coupling terms (" << network.couplings.size() << "):\n";
+  for (const model_file::CouplingLayout& c : network.couplings) {
+    out << "  " << c.name << ": " << network.instances[c.driver].name << " -> "
+        << s.states[c.target_state].name << "  (" << c.where << ")";
+    if (!c.doc.empty()) out << "  " << c.doc;
+    out << "\n";
+  }
   return out.str();
 }
 

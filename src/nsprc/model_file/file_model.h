@@ -20,13 +20,28 @@ bool IsModelFilePath(std::string_view name_or_path);
 // "file:line:column: message".
 model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file);
 std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::string& file);
-// The same from a file on disk; a missing or unreadable file is an InputError naming it.
+// The same from a file on disk; a missing or unreadable file is an InputError naming it. A
+// network file gives its composite model.
 model_file::CompiledModel CompileModelFile(const std::string& path);
 std::unique_ptr<HybridModel> LoadModelFile(const std::string& path);
 std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled);
 
+// A network file (docs/networks.md): instances of models and the coupling terms between them,
+// as one composite model (states "hip.U1", ...) with each instance's place in it. Instance
+// models are built-in names or model files relative to the network file's folder.
+model_file::CompiledNetwork CompileNetworkText(std::string_view text, const std::string& file);
+model_file::CompiledNetwork CompileNetworkFile(const std::string& path);
+// Whether the file at `path` is a network file (its format key says so); false if unreadable.
+bool IsNetworkFile(const std::string& path);
+
+// A model file's or network file's text; a missing, unreadable or oversized file is an
+// InputError naming it.
+std::string ReadModelFileText(const std::string& path);
+
 // What the loader understood, as `nsprc check` prints it: states, parameters, choices, each
 // surface with its kind, function and origin, walls, the phase reference.
 std::string DescribeCompiledModel(const model_file::CompiledModel& model);
+// The same for a network: its composite model, then its instances and coupling terms.
+std::string DescribeCompiledNetwork(const model_file::CompiledNetwork& network);
 
 }  // namespace nsprc

@@ -936,6 +936,10 @@ CompiledModel BuildModel(ModelParts parts) {
   return Builder(units).BuildOne();
 }
 
+std::string DidYouMean(const std::string& name, const std::vector<std::string>& known) {
+  return Suggest(name, known);
+}
+
 namespace {
 
 // "knee.U1" as (instance, state), or an InputError at the target's place.

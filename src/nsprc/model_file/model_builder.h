@@ -44,6 +44,9 @@ struct CompiledModel {
 // Throws InputError "file:line:column: message" for anything wrong in the parts.
 CompiledModel BuildModel(ModelParts parts);
 
+// " (did you mean 'x' or 'y'?)" for a misspelt name, or "".
+std::string DidYouMean(const std::string& name, const std::vector<std::string>& known);
+
 // --- networks (docs/networks.md) ---
 
 // A model inside a network: its parts, read from its own file with the network's settings
