@@ -3,7 +3,8 @@ add_library(nsprc_models
   registry.cpp
   sns_hip/sns_hip.cpp
   stuart_landau/stuart_landau.cpp
-  square_walls/square_walls.cpp)
+  square_walls/square_walls.cpp
+  sns_chain/sns_chain.cpp)
 target_include_directories(nsprc_models PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/nsprc>)

@@ -32,6 +32,7 @@ include(prc/sweep_tests.cmake)
 include(examples/tests.cmake)
 include(model_file/ode_tests.cmake)
 include(model_file/field_models_tests.cmake)
+include(network/tests.cmake)
 
 # The Python module, with pytest, when it is built.
 if(TARGET _nsprc)

@@ -7,7 +7,8 @@ namespace nsprc::cli {
 void ModelArguments::AddTo(CLI::App& command, const char* default_model) {
   std::string names;
   for (const auto& m : CatalogueModels()) names += (names.empty() ? "" : ", ") + m.name;
-  auto* option = command.add_option("model", model, "Model name (" + names + ")");
+  auto* option = command.add_option("model", model,
+                                    "Model name (" + names + "), or a model or network file (.toml)");
   if (default_model != nullptr) {
     model = default_model;
     option->capture_default_str();

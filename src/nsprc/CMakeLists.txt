@@ -54,7 +54,8 @@ add_library(nsprc_sim
   sim/rhythm.cpp
   sim/saltation.cpp
   sim/sundials_kernels.cpp
-  sim/simulate.cpp)
+  sim/simulate.cpp
+  sim/trajectory.cpp)
 target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shared)
 
 add_library(nsprc_orbit
@@ -68,10 +69,13 @@ add_library(nsprc_prc
   prc/event_jumps.cpp
   prc/finite_difference_sensitivity.cpp
   prc/iprc_agreement.cpp
+  prc/interaction_function.cpp
+  prc/network_coupling.cpp
   prc/parallel_for.cpp
   prc/parameter_forcing.cpp
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
+  prc/phase_locking.cpp
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp
   prc/shape_agreement.cpp
@@ -83,6 +87,7 @@ add_library(nsprc_io
   io/bench_output.cpp
   io/bruteforce_output.cpp
   io/compare_output.cpp
+  io/coupling_output.cpp
   io/csv.cpp
   io/cycle_output.cpp
   io/gnuplot.cpp
@@ -111,6 +116,7 @@ add_library(nsprc_api
   api/bench_run.cpp
   api/bruteforce_run.cpp
   api/compare_run.cpp
+  api/coupling_run.cpp
   api/cycle_run.cpp
   api/iprc_run.cpp
   api/model_catalogue.cpp

@@ -7,6 +7,7 @@
 #include "nsprc/api/bench_run.h"
 #include "nsprc/api/bruteforce_run.h"
 #include "nsprc/api/compare_run.h"
+#include "nsprc/api/coupling_run.h"
 #include "nsprc/api/cycle_run.h"
 #include "nsprc/api/iprc_run.h"
 #include "nsprc/api/sensitivity_run.h"
@@ -65,6 +66,13 @@ void VisitAnalyses(Visitor&& visit) {
       "parallel; points without a stable cycle are recorded with their status; writes "
       "sweep.csv, one iPRC per point and a plot of the period against the parameter",
       &RunSweep, "points"});
+  visit(Analysis<CouplingRunOptions, CouplingRun>{
+      "coupling",
+      "Phase interaction functions H(psi) of a network's coupling terms from each driven "
+      "instance's iPRC and its driver's cycle, the drift of each pair's relative phase and "
+      "the locked lags it predicts for weak coupling; --check measures them on the network; "
+      "writes coupling.csv, locks.csv and a plot (the model must be a network file)",
+      &RunCoupling, "terms"});
   visit(Analysis<BenchRunOptions, BenchRun>{
       "bench",
       "Time, on this machine: one period, the analytical iPRC end to end and the brute-force "

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "models/registry.h"
+#include "models/sns_chain/sns_chain.h"
 #include "nsprc/io/parameter_file.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
@@ -14,6 +15,8 @@ namespace nsprc {
 std::vector<CatalogueEntry> CatalogueModels() {
   std::vector<CatalogueEntry> entries;
   for (const BuiltinModel& m : BuiltinModels()) entries.push_back({m.name, m.title});
+  entries.push_back({"sns-chain-N", "N sns-hip joints in a chain of angle-gated pathways (N = 1 to " +
+                                        std::to_string(kLargestSnsChain) + "), for scaling"});
   return entries;
 }
 
@@ -32,6 +35,9 @@ std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
       throw InputError(std::string(e.what()) + " (" + QuoteInput(stem) +
                        " is a built-in model: write it without a path)");
     }
+  }
+  if (const std::optional<int> joints = SnsChainJoints(name)) {
+    return ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(*joints), name));
   }
   try {
     return MakeBuiltinModel(name);

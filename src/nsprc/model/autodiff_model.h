@@ -55,6 +55,15 @@ class AutoDiffModel final : public HybridModel {
     }
   }
 
+  // Equations of a network may show it: const NetworkView* Network() const;
+  const NetworkView* network() const override {
+    if constexpr (requires { equations_.Network(); }) {
+      return equations_.Network();
+    } else {
+      return nullptr;
+    }
+  }
+
   void FreeField(const DiscreteState& d, const double* x, double* f) const override {
     equations_.Field(d, x, parameters().data(), f);
   }

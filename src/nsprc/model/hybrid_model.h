@@ -12,6 +12,8 @@
 
 namespace nsprc {
 
+class NetworkView;
+
 using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 
@@ -63,6 +65,10 @@ class HybridModel {
   virtual void WallParameterGradient(int j, const DiscreteState& d, const double* x,
                                      double* grad) const = 0;
   virtual std::unique_ptr<HybridModel> Clone() const = 0;
+
+  // A network's composite model shows its instances and coupling terms (model/network.h);
+  // other models have none.
+  virtual const NetworkView* network() const { return nullptr; }
 
  private:
   ModelSpec spec_;

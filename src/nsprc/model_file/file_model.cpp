@@ -7,6 +7,7 @@
 #include "nsprc/model/autodiff_model.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model/network.h"
 #include "nsprc/model_file/builtin_model_files.h"
 #include "nsprc/model_file/model_file_reader.h"
 #include "nsprc/model_file/network_file_reader.h"
@@ -42,6 +43,49 @@ struct FileEquations {
     DiscreteState none;
     model->init.Run<double>(none, nullptr, p, x0);
   }
+};
+
+
+// A network's composite model shows the network through this.
+class FileNetworkView final : public NetworkView {
+ public:
+  explicit FileNetworkView(std::shared_ptr<const model_file::CompiledNetwork> network)
+      : network_(std::move(network)) {
+    for (const auto& c : network_->couplings) couplings_.push_back(c.info);
+  }
+  const std::vector<NetworkInstance>& instances() const override { return network_->instances; }
+  const std::vector<CouplingTermInfo>& couplings() const override { return couplings_; }
+
+  std::unique_ptr<HybridModel> Alone(int i, const HybridModel& composite) const override {
+    const NetworkInstance& instance = network_->instances[i];
+    auto model = ModelFromCompiled(network_->alone[i]);
+    const ModelSpec& spec = model->spec();
+    for (int j = 0; j < instance.num_parameters; ++j) {
+      model->SetParameter(spec.parameters[j].name,
+                          composite.parameters()[instance.first_parameter + j]);
+    }
+    for (int c = 0; c < instance.num_choices; ++c) {
+      const ChoiceInfo& choice = composite.spec().choices[instance.first_choice + c];
+      model->SetChoice(spec.choices[c].name,
+                       choice.values[composite.choices()[instance.first_choice + c]]);
+    }
+    return model;
+  }
+
+  double Coupling(int k, const DiscreteState& d, const double* x, const double* p) const override {
+    double g = 0.0;
+    network_->couplings[k].term.Run(d, x, p, &g);
+    return g;
+  }
+
+ private:
+  std::shared_ptr<const model_file::CompiledNetwork> network_;
+  std::vector<CouplingTermInfo> couplings_;
+};
+
+struct NetworkEquations : FileEquations {
+  std::shared_ptr<const FileNetworkView> view;
+  const NetworkView* Network() const { return view.get(); }
 };
 
 }  // namespace
@@ -153,6 +197,15 @@ std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compile
   return std::make_unique<AutoDiffModel<FileEquations>>(std::move(spec), FileEquations{shared});
 }
 
+std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork network) {
+  ModelSpec spec = network.composite.spec;
+  auto shared = std::make_shared<const model_file::CompiledNetwork>(std::move(network));
+  NetworkEquations equations;
+  equations.model = std::shared_ptr<const model_file::CompiledModel>(shared, &shared->composite);
+  equations.view = std::make_shared<const FileNetworkView>(shared);
+  return std::make_unique<AutoDiffModel<NetworkEquations>>(std::move(spec), std::move(equations));
+}
+
 std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::string& file) {
   return ModelFromCompiled(CompileModelText(text, file));
 }
@@ -166,10 +219,17 @@ model_file::CompiledModel CompileModelFile(const std::string& path) {
 }
 
 std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
-  model_file::CompiledModel compiled = CompileModelFile(path);
+  const std::string text = ReadModelFileText(path);
   std::error_code error;
   const auto absolute = std::filesystem::absolute(path, error);
-  compiled.spec.source_file = error ? path : absolute.lexically_normal().string();
+  const std::string source_file = error ? path : absolute.lexically_normal().string();
+  if (model_file::FileFormat(text, path) == model_file::kNetworkFormatVersion) {
+    model_file::CompiledNetwork network = CompileNetworkText(text, path);
+    network.composite.spec.source_file = source_file;
+    return ModelFromNetwork(std::move(network));
+  }
+  model_file::CompiledModel compiled = CompileModelText(text, path);
+  compiled.spec.source_file = source_file;
   return ModelFromCompiled(std::move(compiled));
 }
 
@@ -231,12 +291,13 @@ std::string DescribeCompiledNetwork(const model_file::CompiledNetwork& network) 
   std::ostringstream out;
   out << DescribeCompiledModel(network.composite);
   out << "instances (" << network.instances.size() << "):\n";
-  for (const model_file::InstanceLayout& i : network.instances) {
+  for (const NetworkInstance& i : network.instances) {
     out << "  " << i.name << ": " << i.model << ", states " << i.first_state + 1 << " to "
         << i.first_state + i.num_states << "\n";
   }
   out << "coupling terms (" << network.couplings.size() << "):\n";
-  for (const model_file::CouplingLayout& c : network.couplings) {
+  for (const model_file::CouplingLayout& layout : network.couplings) {
+    const CouplingTermInfo& c = layout.info;
     out << "  " << c.name << ": " << network.instances[c.driver].name << " -> "
         << s.states[c.target_state].name << "  (" << c.where << ")";
     if (!c.doc.empty()) out << "  " << c.doc;

@@ -31,6 +31,8 @@ std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compile
 // models are built-in names or model files relative to the network file's folder.
 model_file::CompiledNetwork CompileNetworkText(std::string_view text, const std::string& file);
 model_file::CompiledNetwork CompileNetworkFile(const std::string& path);
+// The composite model, which shows the network (HybridModel::network()).
+std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork network);
 // Whether the file at `path` is a network file (its format key says so); false if unreadable.
 bool IsNetworkFile(const std::string& path);
 

@@ -264,6 +264,8 @@ class Builder {
   }
 
   Graph& graph() { return graph_; }
+  // The function g of surface k.
+  int SurfaceNode(int k) const { return surfaces_[k]; }
   ModelSpec& spec() { return spec_; }
 
  private:
@@ -997,8 +999,11 @@ CompiledNetwork BuildNetwork(NetworkParts parts) {
   for (const CouplingParts& c : parts.couplings) {
     const auto [driven, state] = FindTarget(parts, c);
     const int term = graph.Binary(Op::kMul, scale, builder.ResolveTerm(network, c.term));
+    // The states it reads, directly or through the surfaces whose sides it reads.
+    std::vector<int> roots{term};
+    for (int k : graph.SidesRead(term)) roots.push_back(builder.SurfaceNode(k));
     std::set<int> others;
-    for (int id : graph.Reached({term}, false)) {
+    for (int id : graph.Reached(roots, false)) {
       if (graph[id].op != Op::kState) continue;
       for (size_t i = 0; i < units.size() - 1; ++i) {
         const Unit& u = units[i];
@@ -1021,14 +1026,14 @@ CompiledNetwork BuildNetwork(NetworkParts parts) {
     const int target = units[driven].first_state + state;
     field[target] = graph.Binary(Op::kAdd, field[target], term);
     CouplingLayout layout;
-    layout.name = c.name;
-    layout.doc = c.doc;
-    layout.where = c.term.Where(0);
-    layout.target_state = target;
-    layout.driven = driven;
-    layout.driver = *others.begin();
+    layout.info.name = c.name;
+    layout.info.doc = c.doc;
+    layout.info.where = c.term.Where(0);
+    layout.info.target_state = target;
+    layout.info.driven = driven;
+    layout.info.driver = *others.begin();
+    layout.info.surfaces = graph.SidesRead(term);
     layout.term = Tape::Of(graph, {term});
-    layout.surfaces = graph.SidesRead(term);
     out.couplings.push_back(std::move(layout));
   }
 
@@ -1056,7 +1061,7 @@ CompiledNetwork BuildNetwork(NetworkParts parts) {
 
   for (size_t i = 0; i < parts.instances.size(); ++i) {
     const Unit& u = units[i];
-    InstanceLayout layout;
+    NetworkInstance layout;
     layout.name = parts.instances[i].name;
     layout.model = parts.instances[i].model;
     layout.first_state = u.first_state;

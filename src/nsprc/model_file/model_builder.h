@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "nsprc/model/model_spec.h"
+#include "nsprc/model/network.h"
 #include "nsprc/model_file/expression_graph.h"
 #include "nsprc/model_file/source_text.h"
 #include "nsprc/model_file/tape.h"
@@ -75,40 +76,19 @@ struct NetworkParts {
   int phase_instance = 0;  // whose phase reference is the network's
 };
 
-// Where an instance sits in the network's composite model.
-struct InstanceLayout {
-  std::string name;
-  std::string model;
-  int first_state = 0, num_states = 0;
-  int first_parameter = 0, num_parameters = 0;
-  int first_choice = 0, num_choices = 0;
-  // Its own phase reference, in the composite's surfaces and walls.
-  PhaseReference phase;
-};
-
-// A coupling term G as a program of the composite's state and parameters: its value is added to
-// the derivative of `target_state`. It reads the states of `driven` (target_state's instance)
-// and of one other instance, `driver`.
+// A coupling term as a program of the composite's state and parameters: G, multiplied by the
+// network's coupling_scale.
 struct CouplingLayout {
-  std::string name;
-  std::string doc;
-  std::string where;  // "file:line:column" of the term
-  int target_state = -1;
-  int driven = -1, driver = -1;
-  Tape term;                  // one output: G, multiplied by the network's coupling_scale
-  std::vector<int> surfaces;  // the composite's surfaces whose sides G reads
+  CouplingTermInfo info;
+  Tape term;
 };
 
 struct CompiledNetwork {
   CompiledModel composite;
-  std::vector<InstanceLayout> instances;
+  std::vector<NetworkInstance> instances;
   std::vector<CouplingLayout> couplings;
   std::vector<CompiledModel> alone;  // each instance as a model of its own
 };
-
-// The network parameter every coupling term is multiplied by (default 1): the strength the weak
-// coupling theory expands in.
-inline constexpr const char* kCouplingScale = "coupling_scale";
 
 // Throws InputError "file:line:column: message" for anything wrong in the parts.
 CompiledNetwork BuildNetwork(NetworkParts parts);

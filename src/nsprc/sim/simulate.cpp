@@ -74,7 +74,10 @@ SimulationResult Simulate(const HybridModel& model, const Vector& x0, double t0,
 namespace nsprc {
 
 bool IsPhaseReference(const ModelSpec& spec, const Event& event) {
-  const PhaseReference& ref = spec.phase_reference;
+  return IsPhaseReference(spec.phase_reference, event);
+}
+
+bool IsPhaseReference(const PhaseReference& ref, const Event& event) {
   if (ref.liftoff_wall >= 0) {
     return event.kind == EventKind::kLiftoff && event.index == ref.liftoff_wall;
   }

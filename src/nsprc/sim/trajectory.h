@@ -50,6 +50,11 @@ struct Trajectory {
   std::vector<Segment> segments;
   DenseOutput dense;
 
+  // The segment containing t (the later one where two meet; the first or last outside them).
+  int SegmentAt(double t) const;
+  // The state at t on segment s: its interpolant, extended past the segment's ends if need be.
+  void StateAt(int segment, double t, double* x) const;
+
   // [first, end) indices into `events` of the events that end segment s.
   std::pair<size_t, size_t> EventsEnding(size_t s) const {
     const size_t end = s + 1 < segments.size() ? segments[s + 1].first_event : events.size();
@@ -63,5 +68,7 @@ namespace nsprc {
 
 // True if the event is the model's phase-reference event (phase zero).
 bool IsPhaseReference(const ModelSpec& spec, const Event& event);
+// True if the event is `reference`'s (a network instance's own phase zero, say).
+bool IsPhaseReference(const PhaseReference& reference, const Event& event);
 
 }  // namespace nsprc

@@ -1,0 +1,116 @@
+#include "nsprc/api/coupling_run.h"
+
+#include <sstream>
+#include <tuple>
+
+#include "nsprc/api/cycle_run.h"
+#include "nsprc/api/internal/run_steps.h"
+#include "nsprc/api/report_text.h"
+#include "nsprc/io/coupling_output.h"
+#include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
+#include "nsprc/model/network.h"
+
+namespace nsprc {
+
+CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& options,
+                        const RunContext& context) {
+  const Stopwatch clock;
+  const NetworkView* view = model.network();
+  if (view == nullptr) {
+    throw InputError("coupling reads a network (a network file of instances and coupling terms, "
+                     "docs/networks.md); " + QuoteInput(model.name()) + " is a single model");
+  }
+  if (view->couplings().empty()) {
+    throw InputError("network " + QuoteInput(model.name()) + " has no coupling terms");
+  }
+  ValidateFields(options);
+  NetworkCouplingOptions analysis;
+  analysis.cycle = CycleRunOptions{options.accuracy}.ToCycleOptions();
+  analysis.iprc.accuracy = options.accuracy;
+  analysis.lags = options.lags;
+  analysis.check = options.check;
+  analysis.threads = options.threads;
+  auto run = StartRecord<CouplingRun>("coupling", model, options);
+  StagedOutput stage(context);
+  run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
+  if (!run.coupling.failed_instance.empty()) {
+    const InstanceCycle& failed = run.coupling.instances.back();
+    run.status = failed.cycle.ok() ? AdjointFailureStatus(failed.iprc) : CycleFailureStatus(failed.cycle);
+    run.status.message = "instance " + QuoteInput(failed.name) + " alone: " + run.status.message;
+  }
+  if (stage.active()) {
+    run.output = stage.Commit(WriteCouplingOutput(
+        stage.dir(), *run.model, run.coupling,
+        {options.accuracy, run.status.code, run.status.message},
+        ProvenanceOf(*context.output, options)));
+  }
+  run.seconds = clock.Seconds();
+  return run;
+}
+
+std::string CouplingRun::ResultsReport() const {
+  const auto& [lags, instances, terms, pairs, checks] =
+      std::tie(coupling.lags, coupling.instances, coupling.terms, coupling.pairs, coupling.checks);
+  const bool pairs_are_network = coupling.pairs_are_network;
+  std::ostringstream out;
+  const ModelSpec& spec = model->spec();
+  for (const InstanceCycle& i : instances) {
+    if (!i.cycle.ok()) continue;
+    out << model->name() << ": instance " << i.name << " alone: period "
+        << WithUnit(Significant(i.cycle.period, 9, true), spec.time_unit)
+        << (i.driven ? ", iPRC max |z . F - 1| " + Significant(i.iprc.max_normalization_error, 2) : "")
+        << "\n";
+  }
+  for (const CouplingTermResult& t : terms) {
+    double lo = t.h.empty() ? 0.0 : t.h[0], hi = lo;
+    for (double v : t.h) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    out << "  coupling " << t.name << " (" << instances[t.driver].name << " -> "
+        << instances[t.driven].name << "): H from " << Significant(lo, 4) << " to "
+        << Significant(hi, 4) << " over " << lags.size() << " lags\n";
+  }
+  for (const PairLocking& p : pairs) {
+    out << "  " << instances[p.second].name << " relative to " << instances[p.first].name << ": ";
+    if (p.locks.empty()) {
+      out << "no locked lag (the drift never changes sign: the detuning exceeds the coupling)\n";
+      continue;
+    }
+    out << p.locks.size() << (p.locks.size() == 1 ? " locked lag:" : " locked lags:");
+    for (const LockedLag& l : p.locks) {
+      out << " " << Significant(l.lag, 6) << " (" << (l.stable() ? "stable" : "unstable")
+          << ", slope " << Significant(l.slope, 3) << ")";
+    }
+    out << "\n";
+  }
+  if (!pairs_are_network) {
+    out << "  note: an instance is driven by two others: each pair's lags leave the third out\n";
+  }
+  for (const LockCheck& c : checks) {
+    out << "  check: coupling_scale " << Significant(c.coupling_scale, 4) << ": network cycle "
+        << c.status;
+    if (c.status == "ok") {
+      out << ", lags";
+      for (double m : c.measured) out << " " << Significant(m, 6);
+      out << ", largest error " << Significant(c.error, 3) << " cycles";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string CouplingRun::BriefReport() const {
+  if (!ok()) return model->name() + ": coupling: " + StatusLine(*this);
+  const auto& terms = coupling.terms;
+  const auto& pairs = coupling.pairs;
+  int stable = 0;
+  for (const PairLocking& p : pairs) {
+    for (const LockedLag& l : p.locks) stable += l.stable() ? 1 : 0;
+  }
+  return model->name() + ": coupling ok, " + std::to_string(terms.size()) + " terms, " +
+         std::to_string(pairs.size()) + " pairs, " + std::to_string(stable) + " stable lags";
+}
+
+}  // namespace nsprc

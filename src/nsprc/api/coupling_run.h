@@ -1,0 +1,52 @@
+#pragma once
+
+// nsprc coupling: phase interaction functions of a network's coupling terms, the relative
+// phases they predict for weak coupling, and (with check) the same measured on the network.
+
+#include <string>
+#include <vector>
+
+#include "nsprc/api/run_record.h"
+#include "nsprc/prc/network_coupling.h"
+
+namespace nsprc {
+
+struct CouplingRunOptions {
+  Accuracy accuracy;  // of every cycle and iPRC
+  int lags = 100;     // H and the drift at psi = i / lags
+  bool check = false;
+  int threads = 0;
+
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    Accuracy::Fields(self.accuracy, visit);
+    visit({"lags", "Lags psi = i / LAGS (in cycles) at which H and the drift are tabulated, 8 to "
+                   "100000 (the locked lags are then refined to 1e-11)",
+           {.min = 8, .max = 100000}},
+          self.lags);
+    visit({"check",
+           "Also find the network's own locked cycle, started at each predicted stable lag, at "
+           "coupling_scale times 1, 1/2 and 1/4, and compare its lags with the prediction (the "
+           "error shrinks in proportion to the strength where the weak coupling theory holds)"},
+          self.check);
+    visit({"threads", "Worker threads (0: every hardware thread)", NonNegative()}, self.threads);
+  }
+};
+
+struct CouplingRun : RunRecord {
+  CouplingRunOptions options;
+  NetworkCoupling coupling;
+
+  std::string BriefReport() const override;
+
+ protected:
+  std::string ResultsReport() const override;
+};
+
+// The model must be a network's composite model (a network file, docs/networks.md): anything
+// else, or a network without coupling terms, is an InputError. Writes coupling.csv (psi, H per
+// term, drift per pair), locks.csv, checks.csv with check, summary.json and the plot.
+CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& options = {},
+                        const RunContext& context = {});
+
+}  // namespace nsprc

@@ -1,0 +1,180 @@
+#include "nsprc/io/coupling_output.h"
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "nsprc/io/csv.h"
+#include "nsprc/io/internal/output_folder.h"
+#include "nsprc/io/internal/result_json.h"
+#include "nsprc/io/internal/summary_json.h"
+
+namespace nsprc {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Numbers that may be NaN (a lag not measured) as JSON null.
+Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+std::string PairName(const NetworkCoupling& c, const PairLocking& p) {
+  return c.instances[p.second].name + "-" + c.instances[p.first].name;
+}
+
+std::string CouplingCsv(const NetworkCoupling& c) {
+  std::vector<std::string> header = {"psi"};
+  for (const CouplingTermResult& t : c.terms) header.push_back("H_" + t.name);
+  for (const PairLocking& p : c.pairs) header.push_back("drift_" + PairName(c, p));
+  CsvTable table(header);
+  for (size_t i = 0; i < c.lags.size(); ++i) {
+    std::vector<double> row = {c.lags[i]};
+    for (const CouplingTermResult& t : c.terms) row.push_back(t.h[i]);
+    for (const PairLocking& p : c.pairs) row.push_back(p.drift[i]);
+    table.AddRow(row);
+  }
+  return table.text();
+}
+
+// One row per locked lag; `zero` (0) is the drift there, for the plot.
+std::string LocksCsv(const NetworkCoupling& c) {
+  CsvTable table({"pair", "lag", "slope", "stable", "zero"});
+  for (const PairLocking& p : c.pairs) {
+    for (const LockedLag& l : p.locks) {
+      table.AddRow(std::vector<std::string>{PairName(c, p), FormatNumber(l.lag), FormatNumber(l.slope),
+                                            l.stable() ? "1" : "0", "0"});
+    }
+  }
+  return table.text();
+}
+
+std::string ChecksCsv(const NetworkCoupling& c) {
+  CsvTable table({"configuration", "coupling_scale", "pair", "predicted", "measured", "error",
+                  "status", "zero"});
+  for (const LockCheck& k : c.checks) {
+    for (size_t p = 0; p < c.pairs.size(); ++p) {
+      table.AddRow(std::vector<std::string>{
+          std::to_string(k.configuration + 1), FormatNumber(k.coupling_scale), PairName(c, c.pairs[p]),
+          FormatNumber(k.predicted[p]), FormatNumber(k.measured[p]), FormatNumber(k.error), k.status,
+          "0"});
+    }
+  }
+  return table.text();
+}
+
+PlotSpec CouplingPlot(const ModelSpec& spec, const NetworkCoupling& c) {
+  PlotSpec plot;
+  plot.title = spec.title + ": phase interaction functions and the drift of the relative phases";
+  plot.x_label = "lag psi [cycles]";
+  PlotPanel h{"H [1]", {}};
+  for (size_t k = 0; k < c.terms.size(); ++k) {
+    h.series.push_back({.file = "coupling.csv", .x_column = 1, .y_column = static_cast<int>(k) + 2,
+                        .title = EnhancedTextLiteral(c.terms[k].name)});
+  }
+  PlotPanel drift{"drift [cycles/cycle]", {}};
+  const int first_drift = static_cast<int>(c.terms.size()) + 2;
+  for (size_t p = 0; p < c.pairs.size(); ++p) {
+    drift.series.push_back({.file = "coupling.csv", .x_column = 1,
+                            .y_column = first_drift + static_cast<int>(p),
+                            .title = EnhancedTextLiteral(PairName(c, c.pairs[p]))});
+  }
+  drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5, .title = "stable lag",
+                          .points = true, .line_type = -1, .point_type = 7, .point_size = 1.2,
+                          .y_expression = "($4 == 1 ? $5 : NaN)"});
+  drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5, .title = "unstable lag",
+                          .points = true, .line_type = -1, .point_type = 6, .point_size = 1.2,
+                          .y_expression = "($4 == 0 ? $5 : NaN)"});
+  if (!c.checks.empty()) {
+    drift.series.push_back({.file = "checks.csv", .x_column = 5, .y_column = 8,
+                            .title = "measured on the network", .points = true, .line_type = 3,
+                            .point_type = 2, .point_size = 1.5});
+  }
+  plot.panels = {h, drift};
+  return plot;
+}
+
+Json InstancesJson(const NetworkCoupling& c) {
+  Json out = Json::array();
+  for (const InstanceCycle& i : c.instances) {
+    Json j = {{"name", i.name}, {"driven", i.driven}, {"cycle_status", ToString(i.cycle.status)}};
+    if (i.cycle.period > 0) {
+      j["period"] = i.cycle.period;
+      j["multipliers"] = ComplexListJson(i.cycle.multipliers);
+      j["cycle_diagnostics"] = CycleDiagnosticsJson(i.cycle);
+    }
+    if (i.driven && !i.iprc.samples.empty()) j["iprc_diagnostics"] = IprcDiagnosticsJson(i.iprc);
+    out.push_back(j);
+  }
+  return out;
+}
+
+Json PairsJson(const NetworkCoupling& c) {
+  Json out = Json::array();
+  for (const PairLocking& p : c.pairs) {
+    Json locks = Json::array();
+    for (const LockedLag& l : p.locks) {
+      locks.push_back({{"lag", l.lag}, {"slope", l.slope}, {"stable", l.stable()}});
+    }
+    out.push_back({{"first", c.instances[p.first].name},
+                   {"second", c.instances[p.second].name},
+                   {"lag_is", "phase of second minus phase of first, in cycles"},
+                   {"locks", locks}});
+  }
+  return out;
+}
+
+Json ChecksJson(const NetworkCoupling& c) {
+  Json out = Json::array();
+  for (const LockCheck& k : c.checks) {
+    Json predicted = Json::array(), measured = Json::array();
+    for (double v : k.predicted) predicted.push_back(NumberOrNull(v));
+    for (double v : k.measured) measured.push_back(NumberOrNull(v));
+    out.push_back({{"configuration", k.configuration + 1},
+                   {"coupling_scale", k.coupling_scale},
+                   {"status", k.status},
+                   {"period", k.period},
+                   {"predicted", predicted},
+                   {"measured", measured},
+                   {"error", NumberOrNull(k.error)}});
+  }
+  return out;
+}
+
+}  // namespace
+
+CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridModel& network,
+                                const NetworkCoupling& coupling, const CouplingSummary& status,
+                                const Provenance& provenance) {
+  OutputFolder folder(dir);
+  const bool computed = !coupling.terms.empty();
+  if (computed) {
+    folder.Write("coupling.csv", CouplingCsv(coupling));
+    folder.Write("locks.csv", LocksCsv(coupling));
+    if (!coupling.checks.empty()) folder.Write("checks.csv", ChecksCsv(coupling));
+  }
+  Json summary = SummaryHeader(network, provenance, "coupling");
+  summary["accuracy"] = AccuracyJson(status.accuracy);
+  summary["status"] = status.status;
+  if (!status.message.empty()) summary["message"] = status.message;
+  summary["instances"] = InstancesJson(coupling);
+  Json terms = Json::array();
+  for (const CouplingTermResult& t : coupling.terms) {
+    terms.push_back({{"name", t.name},
+                     {"driven", coupling.instances[t.driven].name},
+                     {"driver", coupling.instances[t.driver].name}});
+  }
+  summary["terms"] = terms;
+  summary["lags"] = coupling.lags.size();
+  summary["pairs"] = PairsJson(coupling);
+  summary["pairs_are_network"] = coupling.pairs_are_network;
+  if (!coupling.checks.empty()) summary["checks"] = ChecksJson(coupling);
+  CycleOutput out;
+  if (computed) {
+    out.plot = folder.Plot(CouplingPlot(network.spec(), coupling), "coupling");
+    summary["plot"] = PlotJson(out.plot, "coupling");
+  }
+  folder.Write("summary.json", summary.dump(2) + "\n");
+  out.files = folder.files();
+  return out;
+}
+
+}  // namespace nsprc

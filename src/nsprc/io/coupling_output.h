@@ -1,0 +1,27 @@
+#pragma once
+
+#include <filesystem>
+
+#include "nsprc/io/cycle_output.h"
+#include "nsprc/io/provenance.h"
+#include "nsprc/prc/network_coupling.h"
+
+namespace nsprc {
+
+// What the coupling analysis ran with and ended as, for summary.json.
+struct CouplingSummary {
+  Accuracy accuracy;
+  std::string status;
+  std::string message;
+};
+
+// Writes a network's coupling analysis to `dir`: coupling.csv (psi, H_TERM per coupling term,
+// drift_SECOND-FIRST per pair), locks.csv (the locked lags), checks.csv (with the check),
+// summary.json (status, each instance's own cycle, every term, pair and check) and the plot
+// (coupling.gp, coupling.png: H above, the drifts below with the locked lags marked, filled if
+// stable, and the lags measured on the network).
+CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridModel& network,
+                                const NetworkCoupling& coupling, const CouplingSummary& summary,
+                                const Provenance& provenance);
+
+}  // namespace nsprc

@@ -1,0 +1,86 @@
+#pragma once
+
+// The coupling analysis of a network (docs/method.md, "Coupling"): each instance's own cycle
+// and iPRC, the phase interaction function H of every coupling term, the drift of each coupled
+// pair's relative phase and its zeros, the locked lags; and, to check them, the network's own
+// cycle started at the prediction at several coupling strengths.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/phase_locking.h"
+
+namespace nsprc {
+
+// An instance's own cycle, and its iPRC if a coupling term drives it.
+struct InstanceCycle {
+  std::string name;
+  std::shared_ptr<const HybridModel> model;  // the instance alone, as configured in the network
+  LimitCycle cycle;
+  bool driven = false;
+  Iprc iprc;  // empty unless driven and the cycle is ok
+};
+
+// H of one coupling term on the lags: the driven instance's phase advance per unit time when
+// the driver is ahead by psi.
+struct CouplingTermResult {
+  std::string name;
+  int driven = -1, driver = -1;  // instances
+  std::vector<double> h;
+};
+
+// Two coupled instances: psi is the phase of `second` minus that of `first`, in cycles, and its
+// drift d psi / dt times the period of `first` (cycles per cycle), from every term between them.
+struct PairLocking {
+  int first = -1, second = -1;
+  std::vector<double> drift;
+  std::vector<LockedLag> locks;
+};
+
+// The network's own cycle, started at a predicted configuration at one coupling strength.
+struct LockCheck {
+  int configuration = 0;  // which predicted configuration (a stable lag of the first pair ...)
+  double coupling_scale = 1.0;
+  std::string status;  // the cycle's: "ok" or why not
+  double period = 0.0;
+  std::vector<double> predicted;  // per pair (nan: the pair has no stable lag)
+  std::vector<double> measured;   // per pair (nan if the cycle was not found)
+  double error = 0.0;             // largest |measured - predicted| over the pairs, in cycles
+};
+
+struct NetworkCoupling {
+  std::vector<double> lags;  // psi = i / n
+  std::vector<InstanceCycle> instances;
+  std::vector<CouplingTermResult> terms;
+  std::vector<PairLocking> pairs;
+  std::vector<LockCheck> checks;
+  // Whether the pairs' lags are the network's locked state: true when every instance is driven
+  // by at most one other (chains, trees, an isolated two-way pair).
+  bool pairs_are_network = true;
+  // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
+  // `instances`, whose cycle and iPRC say why; nothing after it is computed).
+  std::string failed_instance;
+};
+
+struct NetworkCouplingOptions {
+  CycleOptions cycle;
+  IprcOptions iprc;  // record_dense is set by the analysis
+  int lags = 100;
+  bool check = false;
+  int threads = 0;
+};
+
+// `composite` must show a network (HybridModel::network()) with at least one coupling term
+// (std::logic_error otherwise: the api checks it as input). `progress(done, total)` counts the
+// terms, then the check.
+NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
+                                       const NetworkCouplingOptions& options,
+                                       const std::function<void(int, int)>& progress = {});
+
+// The coupling strengths the check runs the network at, as multiples of its coupling_scale.
+inline constexpr double kCheckStrengths[] = {1.0, 0.5, 0.25};
+
+}  // namespace nsprc

@@ -1,0 +1,27 @@
+#pragma once
+
+// Where the relative phase of two weakly coupled oscillators settles: the zeros of its drift
+// (docs/method.md, "Coupling"), a periodic function of the lag psi (period 1, in cycles).
+
+#include <functional>
+#include <vector>
+
+namespace nsprc {
+
+struct LockedLag {
+  double lag = 0.0;    // in [0, 1)
+  double slope = 0.0;  // d drift / d psi there
+  bool stable() const { return slope < 0.0; }
+};
+
+// The zeros of drift, found as sign changes of its values on the grid psi_i = i / n (n =
+// drift_on_grid.size(), wrapping around) and refined with `drift_at` to `tolerance` in psi,
+// ascending in lag. The slope is a central difference of drift_at over `slope_step`.
+std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift_on_grid,
+                                      const std::function<double(double)>& drift_at,
+                                      double tolerance = 1e-11, double slope_step = 1e-6);
+
+// |a - b| on the circle of circumference 1.
+double LagDistance(double a, double b);
+
+}  // namespace nsprc

@@ -1,0 +1,19 @@
+#include "nsprc/sim/trajectory.h"
+
+#include <algorithm>
+
+namespace nsprc {
+
+int Trajectory::SegmentAt(double t) const {
+  const auto it = std::upper_bound(segments.begin(), segments.end(), t,
+                                   [](double value, const Segment& s) { return value < s.t_end; });
+  if (it == segments.end()) return static_cast<int>(segments.size()) - 1;
+  return static_cast<int>(it - segments.begin());
+}
+
+void Trajectory::StateAt(int segment, double t, double* x) const {
+  const Segment& s = segments[segment];
+  dense.Evaluate(dense.FindPiece(t, s.first_piece, s.end_piece), t, x);
+}
+
+}  // namespace nsprc

@@ -1,0 +1,98 @@
+// The coupling analysis against closed forms: two Stuart-Landau oscillators (w = 2, b = 1, so
+// Omega = w - b = 1 and T = 2 pi) on the unit circle, where z_x(theta) = (-sin theta - cos theta)
+// / Omega. For a term G = k x_driver - c k x_driven added to x' of the driven, with the driver
+// ahead by phi = 2 pi psi,
+//   H(psi) = (k / 2) (sin phi - cos phi + c).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "nsprc/model/network.h"
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/network_coupling.h"
+
+namespace nsprc {
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+std::unique_ptr<HybridModel> Pair(const std::string& couplings) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"pair\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[parameters]\nk = 0.05\n" + couplings;
+  return ModelFromNetwork(CompileNetworkText(text, "pair.toml"));
+}
+
+double ClosedFormH(double k, double c, double psi) {
+  const double phi = kTwoPi * psi;
+  return 0.5 * k * (std::sin(phi) - std::cos(phi) + c);
+}
+
+TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {
+  const auto m = Pair(
+      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
+      "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.x\"\nterm = \"k*(b.x - a.x)\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 40;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  ASSERT_EQ(c.terms.size(), 2u);
+  for (const CouplingTermResult& term : c.terms) {
+    for (size_t i = 0; i < c.lags.size(); ++i) {
+      // The cycles and z to rtol 1e-10, H an average of their product.
+      EXPECT_NEAR(term.h[i], ClosedFormH(0.05, 1.0, c.lags[i]), 1e-8) << term.name << " at " << c.lags[i];
+    }
+  }
+  // drift = H(-psi) - H(psi) = -k sin(2 pi psi): in phase stable, antiphase unstable.
+  ASSERT_EQ(c.pairs.size(), 1u);
+  const PairLocking& p = c.pairs[0];
+  for (size_t i = 0; i < c.lags.size(); ++i) {
+    EXPECT_NEAR(p.drift[i], -0.05 * std::sin(kTwoPi * c.lags[i]), 2e-8);
+  }
+  ASSERT_EQ(p.locks.size(), 2u);
+  EXPECT_NEAR(p.locks[0].lag, 0.0, 1e-8);
+  EXPECT_NEAR(p.locks[0].slope, -kTwoPi * 0.05, 1e-6);
+  EXPECT_TRUE(p.locks[0].stable());
+  EXPECT_NEAR(p.locks[1].lag, 0.5, 1e-8);
+  EXPECT_FALSE(p.locks[1].stable());
+  EXPECT_TRUE(c.pairs_are_network);
+}
+
+// One-way drive G = k x_a: drift = H(-psi) = (k/2)(-sin phi - cos phi), locked at psi = 7/8
+// (stable) and 3/8. On the network the lag differs by O(k): the check's error shrinks with it.
+TEST(NetworkCoupling, OneWayDriveLocksWhereThePredictionSaysToFirstOrder) {
+  const auto m = Pair("[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  options.check = true;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  for (size_t i = 0; i < c.lags.size(); ++i) {
+    EXPECT_NEAR(c.terms[0].h[i], ClosedFormH(0.05, 0.0, c.lags[i]), 1e-8);
+  }
+  const PairLocking& p = c.pairs[0];
+  ASSERT_EQ(p.locks.size(), 2u);
+  EXPECT_NEAR(p.locks[0].lag, 3.0 / 8, 1e-8);
+  EXPECT_FALSE(p.locks[0].stable());
+  EXPECT_NEAR(p.locks[1].lag, 7.0 / 8, 1e-8);
+  EXPECT_TRUE(p.locks[1].stable());
+  ASSERT_EQ(c.checks.size(), 3u);
+  for (const LockCheck& check : c.checks) {
+    ASSERT_EQ(check.status, "ok") << check.coupling_scale;
+    EXPECT_NEAR(check.predicted[0], 7.0 / 8, 1e-8);
+  }
+  // First order: the error roughly halves with the strength (ratio 2, here within 1.6 to 2.5).
+  const double e1 = c.checks[0].error, e2 = c.checks[1].error, e4 = c.checks[2].error;
+  EXPECT_LT(e1, 0.05);
+  EXPECT_GT(e1 / e2, 1.6);
+  EXPECT_LT(e1 / e2, 2.5);
+  EXPECT_GT(e2 / e4, 1.6);
+  EXPECT_LT(e2 / e4, 2.5);
+}
+
+}  // namespace
+}  // namespace nsprc
