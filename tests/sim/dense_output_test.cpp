@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "models/registry.h"
 #include "nsprc/sim/simulate.h"
@@ -57,6 +58,32 @@ TEST(DenseOutput, SegmentsTileTheRunAndSplitAtEvents) {
     EXPECT_EQ(segments[i].end_piece, segments[i + 1].first_piece);
     EXPECT_LT(segments[i].first_piece, segments[i].end_piece);
   }
+}
+
+TEST(DenseOutput, ReverseKeepsEachPieceAndOrdersThemAscending) {
+  // Three pieces of different orders, appended in decreasing t as a backward sweep does.
+  DenseOutput dense(2);
+  const double late[] = {1.0, 2.0};                       // order 0 on [2, 3]
+  const double middle[] = {3.0, 4.0, 0.5, -0.5};          // order 1 on [1, 2]
+  const double early[] = {5.0, 6.0, 1.0, 1.0, 2.0, 3.0};  // order 2 on [0, 1]
+  dense.Append(2.0, 3.0, 0, late);
+  dense.Append(1.0, 2.0, 1, middle);
+  dense.Append(0.0, 1.0, 2, early);
+  Vector before(2), after(2);
+  std::vector<Vector> values;
+  for (int piece = 0; piece < 3; ++piece) {
+    dense.Evaluate(piece, dense.t_begin(piece) + 0.25, before.data());
+    values.push_back(before);
+  }
+  dense.Reverse();
+  ASSERT_EQ(dense.num_pieces(), 3);
+  for (int piece = 0; piece < 3; ++piece) {
+    EXPECT_EQ(dense.t_begin(piece), piece);
+    EXPECT_EQ(dense.t_end(piece), piece + 1.0);
+    dense.Evaluate(piece, piece + 0.25, after.data());
+    EXPECT_EQ(after, values[2 - piece]) << "piece " << piece;
+  }
+  EXPECT_EQ(dense.FindPiece(1.5), 1);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "nsprc/sim/dense_output.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace nsprc {
 
@@ -10,6 +11,23 @@ void DenseOutput::Append(double t_begin, double t_end, int order, const double* 
   order_.push_back(order);
   offset_.push_back(coefficients_.size());
   coefficients_.insert(coefficients_.end(), coefficients, coefficients + (order + 1) * n_);
+}
+
+void DenseOutput::Reverse() {
+  std::vector<double> coefficients;
+  coefficients.reserve(coefficients_.size());
+  std::vector<std::size_t> offset;
+  offset.reserve(offset_.size());
+  for (int piece = num_pieces(); piece-- > 0;) {
+    const auto begin = coefficients_.begin() + static_cast<std::ptrdiff_t>(offset_[piece]);
+    offset.push_back(coefficients.size());
+    coefficients.insert(coefficients.end(), begin, begin + (order_[piece] + 1) * n_);
+  }
+  coefficients_ = std::move(coefficients);
+  offset_ = std::move(offset);
+  std::reverse(t_begin_.begin(), t_begin_.end());
+  std::reverse(t_end_.begin(), t_end_.end());
+  std::reverse(order_.begin(), order_.end());
 }
 
 int DenseOutput::FindPiece(double t, int first, int last) const {

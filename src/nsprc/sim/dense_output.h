@@ -22,6 +22,9 @@ class DenseOutput {
   // Appends the piece [t_begin, t_end] with coefficients c_k (k = 0..order, each of length n),
   // x(t) = sum_k c_k (t - t_end)^k.
   void Append(double t_begin, double t_end, int order, const double* coefficients);
+  // Reverses the order of the pieces, each keeping its interval and coefficients: a record
+  // appended by a backward integration, in decreasing t, becomes ascending as FindPiece needs.
+  void Reverse();
 
   // Index of the piece within [first, last) that contains t (clamped to that range).
   int FindPiece(double t, int first, int last) const;
