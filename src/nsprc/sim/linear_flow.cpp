@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "nsprc/model/format.h"
 #include "nsprc/sim/internal/cvode_solver.h"
@@ -125,8 +126,11 @@ const char* ToString(LinearFlowStatus status) {
 LinearFlowStatus LinearFlow::Integrate(const Trajectory& trajectory, int segment, double t_from,
                                        double t_to, Matrix& y,
                                        const std::vector<double>& output_times,
-                                       const Observer& observer) {
+                                       const Observer& observer, DenseOutput* record) {
   message_.clear();
+  if (record && record->dimension() != y.size()) {
+    throw std::invalid_argument("LinearFlow::Integrate: the record's dimension is not Y's size");
+  }
   if (t_from == t_to) return LinearFlowStatus::kOk;
   system_->Bind(trajectory, segment);
   solver_->Restart(t_from, y.data());
@@ -147,6 +151,7 @@ LinearFlowStatus LinearFlow::Integrate(const Trajectory& trajectory, int segment
       message_ += solver_->Describe(step.flag);
       return LinearFlowStatus::kSolverFailure;
     }
+    if (record) RecordStep(t, step.t, *record);
     t = step.t;
     while (next_output < output_times.size() && direction * (t - output_times[next_output]) >= 0) {
       solver_->Derivative(output_times[next_output], 0, interpolated.data());
@@ -156,6 +161,23 @@ LinearFlowStatus LinearFlow::Integrate(const Trajectory& trajectory, int segment
   }
   y = Eigen::Map<const Matrix>(solver_->state(), y.rows(), y.cols());
   return LinearFlowStatus::kOk;
+}
+
+void LinearFlow::RecordStep(double t_previous, double t, DenseOutput& record) {
+  // Taylor coefficients about the piece's upper end, as DenseOutput stores them: for a backward
+  // step that is where the step began, still within the interpolating polynomial's interval.
+  const double upper = std::max(t_previous, t);
+  const int size = record.dimension();
+  const int q = solver_->LastOrder();
+  taylor_.resize(static_cast<size_t>(q + 1) * size);
+  double factorial = 1.0;
+  for (int k = 0; k <= q; ++k) {
+    if (k > 0) factorial *= k;
+    double* c = taylor_.data() + static_cast<size_t>(k) * size;
+    solver_->Derivative(upper, k, c);
+    for (int i = 0; i < size; ++i) c[i] /= factorial;
+  }
+  record.Append(std::min(t_previous, t), upper, q, taylor_.data());
 }
 
 SimulationCounters LinearFlow::counters() const { return solver_->counters(); }

@@ -34,18 +34,25 @@ class LinearFlow {
   // Integrates y (n x k) from t_from to t_to (either direction) along `segment` of `trajectory`.
   // `output_times` (strictly between, ordered in the direction of integration) are reported to
   // `observer` with interpolated values. Returns kOk, or why CVODES stopped (see message()).
+  // `record`, if given (dimension n k, Y column-major), gets one piece per internal step: the
+  // step's interpolating polynomial, as accurate as the output values. Pieces are appended in the
+  // order of integration, so a backward record is descending in t until DenseOutput::Reverse().
   LinearFlowStatus Integrate(const Trajectory& trajectory, int segment, double t_from, double t_to,
                              Matrix& y, const std::vector<double>& output_times = {},
-                             const Observer& observer = {});
+                             const Observer& observer = {}, DenseOutput* record = nullptr);
 
   const std::string& message() const { return message_; }
   SimulationCounters counters() const;
 
  private:
   class System;
+  // Appends the step just taken, between t_previous and t, to `record`.
+  void RecordStep(double t_previous, double t, DenseOutput& record);
+
   std::unique_ptr<System> system_;
   std::unique_ptr<CvodeSolver> solver_;
   std::string message_;
+  std::vector<double> taylor_;  // RecordStep's coefficients
 };
 
 // Absolute tolerances for a linear flow along a cycle of `spec`, from each state's own
