@@ -1,4 +1,5 @@
 nsprc_add_test(prc_closed_form_iprc_test prc/closed_form_iprc_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_dense_iprc_test prc/dense_iprc_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sns_hip_iprc_test prc/sns_hip_iprc_test.cpp LIBS nsprc_prc LABEL validation)
 nsprc_add_test(prc_bruteforce_iprc_test prc/bruteforce_iprc_test.cpp LIBS nsprc_prc LABEL validation)
 nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS nsprc_prc)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <string>
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
@@ -29,11 +30,39 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
   return z / z.dot(f);
 }
 
+// Puts the pieces of the backward sweep in ascending order and returns Iprc::segment_pieces;
+// recorded[s]: how many pieces had been recorded once segment s was swept.
+std::vector<int> AscendingSegmentPieces(DenseOutput& dense, const std::vector<int>& recorded) {
+  dense.Reverse();
+  const int total = dense.num_pieces();
+  std::vector<int> pieces(recorded.size() + 1, total);
+  for (size_t s = 0; s < recorded.size(); ++s) pieces[s] = total - recorded[s];
+  return pieces;
+}
+
 }  // namespace
 
 const char* Iprc::code() const {
   if (status != LinearFlowStatus::kOk) return ToString(status);
   return normalization_ok() ? "ok" : "normalization_failed";
+}
+
+void Iprc::Evaluate(double t, int segment, double* z) const {
+  if (!has_dense()) {
+    throw std::logic_error("Iprc::Evaluate needs IprcOptions::record_dense and a complete sweep");
+  }
+  if (segment < 0 || segment + 1 >= static_cast<int>(segment_pieces.size())) {
+    throw std::out_of_range("Iprc::Evaluate: no segment " + std::to_string(segment));
+  }
+  const int first = segment_pieces[segment], end = segment_pieces[segment + 1];
+  t = std::clamp(t, dense.t_begin(first), dense.t_end(end - 1));
+  dense.Evaluate(dense.FindPiece(t, first, end), t, z);
+}
+
+Vector Iprc::Evaluate(double t, int segment) const {
+  Vector z(dense.dimension());
+  Evaluate(t, segment, z.data());
+  return z;
 }
 
 void IprcOptions::Validate() const {
@@ -73,6 +102,11 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
         std::max(result.max_normalization_error, std::abs(z.dot(f) - 1.0));
   };
 
+  // The dense z is recorded in the sweep's order, descending in t, and reversed at the end.
+  DenseOutput* record = options.record_dense ? &result.dense : nullptr;
+  if (record) result.dense = DenseOutput(n);
+  std::vector<int> recorded(record ? tr.segments.size() : 0, 0);
+
   Vector z = result.z0;  // z(T+) = z(0+) by periodicity
   for (size_t s = tr.segments.size(); s-- > 0;) {
     const Segment& seg = tr.segments[s];
@@ -98,13 +132,20 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                                      tr.dense.Evaluate(piece, t, x.data());
                                      active.Field(seg.discrete, x.data(), field.data());
                                      add(t, value.col(0), -1, field);
-                                   });
+                                   },
+                                   record);
     if (result.status != LinearFlowStatus::kOk) {
       result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
                        " " + flow.message();
       break;
     }
     z = zm.col(0);
+    if (record) {
+      // A segment of zero length (the restart after the event at t = period) has no steps:
+      // one constant piece, so that every segment can be evaluated.
+      if (seg.t_begin == seg.t_end) record->Append(seg.t_begin, seg.t_end, 0, z.data());
+      recorded[s] = record->num_pieces();
+    }
   }
   if (result.status == LinearFlowStatus::kOk) {
     // z(0+) after one full backward sweep: must reproduce z0.
@@ -117,6 +158,9 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                        ": the iPRC is not normalised along the cycle (z . F is conserved, so the "
                        "cycle or its monodromy is not accurate)";
     }
+    if (record) result.segment_pieces = AscendingSegmentPieces(result.dense, recorded);
+  } else {
+    result.dense = DenseOutput();  // a partial z(t) is not kept
   }
 
   result.samples.assign(backward.rbegin(), backward.rend());

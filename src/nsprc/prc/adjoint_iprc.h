@@ -11,6 +11,7 @@ namespace nsprc {
 struct IprcOptions {
   int phases = 250;  // equally spaced output phases (plus both sides of every event)
   Accuracy accuracy;  // of the backward adjoint integration
+  bool record_dense = false;  // also keep z(t) between the samples (Iprc::Evaluate): not in Fields
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
@@ -47,11 +48,28 @@ struct Iprc {
   SimulationCounters counters;  // the backward sweep's integration work
   double seconds = 0.0;
 
+  // z as a continuous function of t at the sweep's accuracy, kept when IprcOptions::record_dense
+  // and the sweep reached phase zero: the sweep's interpolating polynomials, ascending in t.
+  // Segment s of the cycle's trajectory has the pieces [segment_pieces[s], segment_pieces[s + 1]);
+  // a segment of zero length (at t = period after the phase-reference event) one constant piece.
+  DenseOutput dense;
+  std::vector<int> segment_pieces;  // one more than the trajectory's segments, or empty
+
   bool normalization_ok() const { return max_normalization_error <= normalization_tolerance; }
   // Right to the requested accuracy: the sweep completed and z . F = 1 held.
   bool ok() const { return status == LinearFlowStatus::kOk && normalization_ok(); }
   // "ok", the sweep's LinearFlowStatus code, or "normalization_failed".
   const char* code() const;
+
+  bool has_dense() const { return !segment_pieces.empty(); }
+  // z(t) on segment `segment` of the cycle's trajectory (n values), t clamped to the segment's
+  // [t_begin, t_end]. z jumps at events, so the segment picks the side: at its t_end z just before
+  // the events that end it, at its t_begin just after those that begin it (the event-side samples;
+  // between events at one instant only the samples have z). On a sliding segment z is the sliding
+  // adjoint's, as the samples. Throws std::logic_error without has_dense(), std::out_of_range for
+  // a segment that does not exist.
+  void Evaluate(double t, int segment, double* z) const;
+  Vector Evaluate(double t, int segment) const;
 };
 
 // The infinitesimal phase response curve of a stable limit cycle, by the adjoint method:
