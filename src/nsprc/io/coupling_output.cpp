@@ -131,6 +131,7 @@ Json ChecksJson(const NetworkCoupling& c) {
     out.push_back({{"configuration", k.configuration + 1},
                    {"coupling_scale", k.coupling_scale},
                    {"status", k.status},
+                   {"message", k.message},
                    {"period", k.period},
                    {"predicted", predicted},
                    {"measured", measured},

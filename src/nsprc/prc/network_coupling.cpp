@@ -14,6 +14,7 @@ namespace nsprc {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kNewtonRestarts = 3;
 
 // Coupling term k of the network as the quadrature sees it: the composite state is assembled
 // from the two instances' states (no other instance's is read), the sides of the term's own
@@ -89,15 +90,45 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
 // d psi / dt times T_first for the pair's terms at lag psi, from H at the lag each term sees.
 double Drift(const NetworkCoupling& run, const PairLocking& pair,
              const std::function<double(int term, double lag)>& h, double psi) {
-  const double t_first = run.instances[pair.first].cycle.period;
-  const double t_second = run.instances[pair.second].cycle.period;
-  double first = 1.0, second = 1.0;  // 1 + the H each instance receives
+  double first = 1.0, second = 1.0;  // 1 + the H each instance receives from the other
+  bool first_driven = false, second_driven = false;
   for (size_t k = 0; k < run.terms.size(); ++k) {
     const CouplingTermResult& term = run.terms[k];
-    if (term.driven == pair.first && term.driver == pair.second) first += h(static_cast<int>(k), psi);
-    if (term.driven == pair.second && term.driver == pair.first) second += h(static_cast<int>(k), -psi);
+    if (term.driven == pair.first && term.driver == pair.second) {
+      first += h(static_cast<int>(k), psi);
+      first_driven = true;
+    }
+    if (term.driven == pair.second && term.driver == pair.first) {
+      second += h(static_cast<int>(k), -psi);
+      second_driven = true;
+    }
   }
-  return t_first * (second / t_second - first / t_first);
+  // An instance that only drives the other runs at the rate its own drivers set.
+  const InstanceCycle& a = run.instances[pair.first];
+  const InstanceCycle& b = run.instances[pair.second];
+  const double rate_first = first_driven ? first / a.cycle.period : 1.0 / a.network_period;
+  const double rate_second = second_driven ? second / b.cycle.period : 1.0 / b.network_period;
+  return a.cycle.period * (rate_second - rate_first);
+}
+
+// Each instance's period in the locked network as far as a chain of single drivers decides it:
+// the period of the undriven instance at the chain's root. An instance with two drivers, or on a
+// loop of them, keeps its own, and the pairs' lags are then not the network's.
+void SetNetworkPeriods(NetworkCoupling& run) {
+  std::vector<std::set<int>> drivers(run.instances.size());
+  for (const CouplingTermResult& term : run.terms) drivers[term.driven].insert(term.driver);
+  for (size_t i = 0; i < run.instances.size(); ++i) {
+    InstanceCycle& instance = run.instances[i];
+    instance.network_period = instance.cycle.period;
+    if (drivers[i].size() > 1) run.pairs_are_network = false;
+    std::set<int> visited{static_cast<int>(i)};
+    int j = static_cast<int>(i);
+    while (drivers[j].size() == 1) {
+      j = *drivers[j].begin();
+      if (!visited.insert(j).second) break;  // a loop: no root
+    }
+    if (drivers[j].empty()) instance.network_period = run.instances[j].cycle.period;
+  }
 }
 
 void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
@@ -121,45 +152,49 @@ void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
                                 [&](double psi) { return Drift(run, pair, exact, psi); });
     run.pairs.push_back(std::move(pair));
   }
-  std::map<int, std::set<int>> drivers;
-  for (const CouplingTermResult& term : run.terms) drivers[term.driven].insert(term.driver);
-  for (const auto& [driven, of] : drivers) run.pairs_are_network = run.pairs_are_network && of.size() <= 1;
 }
 
-// The predicted configurations: instance phases from the first instance along the pairs, one
-// configuration per stable lag of a single pair, or the first stable lag of each pair.
-std::vector<std::vector<double>> Configurations(const NetworkCoupling& run) {
-  const size_t n = run.instances.size();
-  std::vector<std::vector<double>> out;
-  if (run.pairs.size() == 1) {
-    for (const LockedLag& lock : run.pairs[0].locks) {
-      if (!lock.stable()) continue;
-      std::vector<double> phases(n, 0.0);
-      phases[run.pairs[0].second] = lock.lag;
-      out.push_back(phases);
-    }
-    return out;
-  }
-  std::vector<double> phases(n, kNaN);
+// Instance phases from the lags of the pairs (nan: that pair is left out), spreading from the
+// first pair's first instance; an instance no lag reaches starts at phase 0.
+std::vector<double> PhasesFromLags(const NetworkCoupling& run, const std::vector<double>& lags) {
+  std::vector<double> phases(run.instances.size(), kNaN);
   phases[run.pairs.empty() ? 0 : run.pairs[0].first] = 0.0;
   for (bool grew = true; grew;) {
     grew = false;
-    for (const PairLocking& pair : run.pairs) {
-      const LockedLag* stable = nullptr;
-      for (const LockedLag& lock : pair.locks) {
-        if (lock.stable() && stable == nullptr) stable = &lock;
-      }
-      if (stable == nullptr) continue;
+    for (size_t p = 0; p < run.pairs.size(); ++p) {
+      const PairLocking& pair = run.pairs[p];
+      if (std::isnan(lags[p])) continue;
       const bool a = !std::isnan(phases[pair.first]), b = !std::isnan(phases[pair.second]);
-      if (a && !b) phases[pair.second] = phases[pair.first] + stable->lag;
-      if (b && !a) phases[pair.first] = phases[pair.second] - stable->lag;
+      if (a && !b) phases[pair.second] = phases[pair.first] + lags[p];
+      if (b && !a) phases[pair.first] = phases[pair.second] - lags[p];
       grew = grew || a != b;
     }
   }
-  for (double& p : phases) {
-    if (std::isnan(p)) p = 0.0;
+  for (double& phase : phases) {
+    if (std::isnan(phase)) phase = 0.0;
   }
-  out.push_back(phases);
+  return phases;
+}
+
+// The predicted configurations, as a lag per pair: each stable lag of a single pair, or the
+// first stable lag of each pair.
+std::vector<std::vector<double>> Configurations(const NetworkCoupling& run) {
+  std::vector<std::vector<double>> out;
+  if (run.pairs.size() == 1) {
+    for (const LockedLag& lock : run.pairs[0].locks) {
+      if (lock.stable()) out.push_back({lock.lag});
+    }
+    return out;
+  }
+  std::vector<double> lags;
+  for (const PairLocking& pair : run.pairs) {
+    double first_stable = kNaN;
+    for (const LockedLag& lock : pair.locks) {
+      if (lock.stable() && std::isnan(first_stable)) first_stable = lock.lag;
+    }
+    lags.push_back(first_stable);
+  }
+  out.push_back(lags);
   return out;
 }
 
@@ -171,41 +206,77 @@ double PhaseEventTime(const LimitCycle& cycle, const NetworkInstance& instance) 
   return kNaN;
 }
 
-void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles) {
+// The stable zero of the pair's drift with every H times `strength` nearest `near` (nan if none).
+double PredictedLag(const NetworkCoupling& run, const PairLocking& pair,
+                    const std::vector<CoupledPair>& coupled,
+                    const std::vector<CouplingFunction>& functions, double strength, double near) {
+  const int n = static_cast<int>(run.lags.size());
+  auto tabulated = [&](int k, double lag) {
+    const int i = static_cast<int>(std::lround(lag * n)) % n;
+    return strength * run.terms[k].h[(i + n) % n];
+  };
+  auto exact = [&](int k, double lag) { return strength * InteractionAt(coupled[k], functions[k], lag); };
+  std::vector<double> drift;
+  for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
+  double best = kNaN;
+  for (const LockedLag& lock :
+       FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); })) {
+    if (lock.stable() && (std::isnan(best) || LagDistance(lock.lag, near) < LagDistance(best, near))) {
+      best = lock.lag;
+    }
+  }
+  return best;
+}
+
+void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles,
+                const std::vector<CoupledPair>& coupled,
+                const std::vector<CouplingFunction>& functions) {
   const NetworkView& network = *model.network();
   const std::vector<std::vector<double>> configurations = Configurations(run);
   const double base = model.parameter(kCouplingScale);
   for (size_t c = 0; c < configurations.size(); ++c) {
-    Vector x0(model.num_states());
-    for (size_t i = 0; i < run.instances.size(); ++i) {
-      const NetworkInstance& instance = network.instances()[i];
-      const InstanceCycle& own = run.instances[i];
-      Vector xi = own.model->InitialState();
-      if (own.cycle.ok()) {
-        double phase = configurations[c][i] - std::floor(configurations[c][i]);
-        const double t = phase * own.cycle.period;
-        own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
-      }
-      x0.segment(instance.first_state, instance.num_states) = xi;
-    }
     for (double strength : kCheckStrengths) {
-      auto composite = model.Clone();
-      composite->SetParameter(kCouplingScale, base * strength);
-      const LimitCycle cycle = FindLimitCycle(*composite, x0, cycles);
       LockCheck check;
       check.configuration = static_cast<int>(c);
       check.coupling_scale = base * strength;
-      check.status = cycle.ok() ? "ok" : ToString(cycle.status);
-      check.period = cycle.period;
-      for (const PairLocking& pair : run.pairs) {
-        double predicted = kNaN;
-        for (const LockedLag& lock : pair.locks) {
-          if (!lock.stable()) continue;
-          const double configured = configurations[c][pair.second] - configurations[c][pair.first];
-          if (std::isnan(predicted) || LagDistance(lock.lag, configured) < LagDistance(predicted, configured)) {
-            predicted = lock.lag;
-          }
+      // The prediction at this strength (H scales with it, a detuning does not), started from.
+      std::vector<double> start = configurations[c];
+      for (size_t p = 0; p < run.pairs.size(); ++p) {
+        const double predicted =
+            std::isnan(start[p])
+                ? kNaN
+                : PredictedLag(run, run.pairs[p], coupled, functions, strength, start[p]);
+        check.predicted.push_back(predicted);
+        if (!std::isnan(predicted)) start[p] = predicted;
+      }
+      const std::vector<double> phases = PhasesFromLags(run, start);
+      Vector x0(model.num_states());
+      for (size_t i = 0; i < run.instances.size(); ++i) {
+        const NetworkInstance& instance = network.instances()[i];
+        const InstanceCycle& own = run.instances[i];
+        Vector xi = own.model->InitialState();
+        if (own.cycle.ok()) {
+          const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
+          own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
         }
+        x0.segment(instance.first_state, instance.num_states) = xi;
+      }
+      auto composite = model.Clone();
+      composite->SetParameter(kCouplingScale, base * strength);
+      LimitCycle cycle = FindLimitCycle(*composite, x0, cycles);
+      // Weak coupling makes the lag's multiplier close to 1 and Newton's first steps from the
+      // prediction short of quadratic: go on from where it stopped.
+      for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
+                          cycle.x0.size() == x0.size();
+           ++retry) {
+        cycle = FindLimitCycle(*composite, cycle.x0, cycles);
+      }
+      check.status = cycle.ok() ? "ok" : ToString(cycle.status);
+      check.message = cycle.message;
+      check.period = cycle.period;
+      for (size_t p = 0; p < run.pairs.size(); ++p) {
+        const PairLocking& pair = run.pairs[p];
+        const double predicted = check.predicted[p];
         double measured = kNaN;
         if (cycle.ok()) {
           const double t1 = PhaseEventTime(cycle, network.instances()[pair.first]);
@@ -213,13 +284,15 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
           measured = (t1 - t2) / cycle.period;
           measured -= std::floor(measured);
         }
-        check.predicted.push_back(predicted);
-        check.measured.push_back(measured);
+        // Beside the prediction on the circle: 0.9999999 read as -1e-7 next to a lag of 0.
         if (!std::isnan(predicted) && !std::isnan(measured)) {
+          const double d = measured - predicted + 0.5;
+          measured = predicted + (d - std::floor(d)) - 0.5;
           check.error = std::max(check.error, LagDistance(predicted, measured));
         } else if (!std::isnan(predicted)) {
           check.error = kNaN;
         }
+        check.measured.push_back(measured);
       }
       run.checks.push_back(std::move(check));
     }
@@ -258,9 +331,10 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                          InteractionFunction(coupled[k], functions[k], out.lags, options.threads)});
     if (progress) progress(k + 1, total);
   }
+  SetNetworkPeriods(out);
   FindPairs(out, coupled, functions);
   if (options.check) {
-    CheckLocks(out, composite, options.cycle);
+    CheckLocks(out, composite, options.cycle, coupled, functions);
     if (progress) progress(total, total);
   }
   return out;

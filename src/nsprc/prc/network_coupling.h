@@ -21,7 +21,11 @@ struct InstanceCycle {
   std::shared_ptr<const HybridModel> model;  // the instance alone, as configured in the network
   LimitCycle cycle;
   bool driven = false;
-  Iprc iprc;  // empty unless driven and the cycle is ok
+  Iprc iprc;
+  // Its period in the locked network as far as single drivers decide it: the period of the
+  // undriven instance at the root of its chain of drivers (its own if it has none, several, or a
+  // loop of them).
+  double network_period = 0.0;  // empty unless driven and the cycle is ok
 };
 
 // H of one coupling term on the lags: the driven instance's phase advance per unit time when
@@ -33,7 +37,8 @@ struct CouplingTermResult {
 };
 
 // Two coupled instances: psi is the phase of `second` minus that of `first`, in cycles, and its
-// drift d psi / dt times the period of `first` (cycles per cycle), from every term between them.
+// drift d psi / dt times the period of `first` (cycles per cycle), from every term between them;
+// an instance that only drives the other runs at its network period.
 struct PairLocking {
   int first = -1, second = -1;
   std::vector<double> drift;
@@ -44,7 +49,8 @@ struct PairLocking {
 struct LockCheck {
   int configuration = 0;  // which predicted configuration (a stable lag of the first pair ...)
   double coupling_scale = 1.0;
-  std::string status;  // the cycle's: "ok" or why not
+  std::string status;   // the cycle's: "ok" or why not
+  std::string message;  // the cycle's message when not ok
   double period = 0.0;
   std::vector<double> predicted;  // per pair (nan: the pair has no stable lag)
   std::vector<double> measured;   // per pair (nan if the cycle was not found)
