@@ -15,9 +15,10 @@ namespace nsprc::python {
 namespace {
 
 std::string SettingText(const std::string& name, py::handle value) {
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (IsReal(value)) return FormatNumber(value.cast<double>());
-  throw InputError("parameter " + QuoteInput(name) + " must be a number (or a choice's value)");
+  const std::string what = "parameter " + QuoteInput(name);
+  if (py::isinstance<py::str>(value)) return TextValue(what, value);
+  if (IsReal(value)) return FormatNumber(RealValue(what, value));
+  throw InputError(what + " must be a number (or a choice's value)");
 }
 
 }  // namespace
@@ -25,10 +26,12 @@ std::string SettingText(const std::string& name, py::handle value) {
 std::shared_ptr<HybridModel> Load(const std::string& model, py::object parameter_file,
                                   const py::kwargs& settings) {
   ModelRequest request;
-  request.model = model;
-  if (!parameter_file.is_none()) request.parameter_file = py::str(parameter_file).cast<std::string>();
+  request.model = TextValue("model", model);
+  if (!parameter_file.is_none()) {
+    request.parameter_file = TextValue("params", py::str(parameter_file));
+  }
   for (auto [key, value] : settings) {
-    const std::string name = py::str(key).cast<std::string>();
+    const std::string name = TextValue("a parameter's name", py::str(key));
     request.settings.emplace_back(name, SettingText(name, value));
   }
   return std::shared_ptr<HybridModel>(LoadModel(request));
@@ -138,17 +141,20 @@ void BindModel(py::module_& m) {
           "Where simulations and the cycle search start")
       .def(
           "__getitem__",
-          [](const HybridModel& h, const std::string& name) -> py::object {
+          [](const HybridModel& h, const std::string& text) -> py::object {
+            const std::string name = TextValue("a parameter's name", text);
             if (h.spec().ChoiceIndex(name) >= 0) return py::str(h.choice(name));
             return py::float_(h.parameter(name));
           },
-          "A parameter's value or a choice's value, by name")
+          py::arg("name"), "A parameter's value (a number) or a choice's value (a string), by name")
       .def(
           "__setitem__",
-          [](HybridModel& h, const std::string& name, py::handle value) {
+          [](HybridModel& h, const std::string& text, py::object value) {
+            const std::string name = TextValue("a parameter's name", text);
             h.SetFromText(name, SettingText(name, value));
           },
-          "Sets a parameter (a number) or a choice (one of its values)")
+          py::arg("name"), py::arg("value"),
+          "Sets a parameter (a number) or a choice (one of its values, a string), by name")
       .def(
           "copy", [](const HybridModel& h) { return std::shared_ptr<HybridModel>(h.Clone()); },
           "An independent copy with the same parameter values and choices")

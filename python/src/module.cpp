@@ -39,7 +39,7 @@ struct AnalysisBinder {
           const Options options = OptionsFromKwargs<Options>(kwargs);
           std::optional<OutputTarget> output;
           if (!out.is_none()) {
-            output = OutputTarget{py::str(out).cast<std::string>(), MakeProvenance(command)};
+            output = OutputTarget{TextValue("out", py::str(out)), MakeProvenance(command)};
           }
           // On a copy: the run goes on without the interpreter lock, while Python code may
           // change the model it was given.

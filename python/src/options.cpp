@@ -10,18 +10,46 @@
 namespace nsprc::python {
 namespace {
 
+std::string TypeName(py::handle value) {
+  return py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+}
+
 [[noreturn]] void WrongType(const Field& field, const char* expected, py::handle value) {
   throw InputError(std::string(field.name) + " must be " + expected + ", got " +
-                   QuoteInput(py::str(py::type::of(value).attr("__name__")).cast<std::string>()));
+                   QuoteInput(TypeName(value)));
+}
+
+// ", got 1000...": the value as Python writes it, if it can (an int of more than 4300 digits
+// cannot be written by default).
+std::string GotText(py::handle value) {
+  PyObject* text = PyObject_Str(value.ptr());
+  if (text == nullptr) {
+    PyErr_Clear();
+    return "";
+  }
+  const std::string got = py::reinterpret_steal<py::str>(text).cast<std::string>();
+  return ", got " + QuoteInput(got);
+}
+
+[[noreturn]] void OutOfRange(const std::string& name, py::handle value) {
+  throw InputError(name + " is out of range" + GotText(value));
 }
 
 bool IsBool(py::handle v) {
-  return py::isinstance<py::bool_>(v) ||
-         py::str(py::type::of(v).attr("__name__")).cast<std::string>() == "bool_";  // numpy's
+  return py::isinstance<py::bool_>(v) || TypeName(v) == "bool_";  // numpy's
 }
 
 // The numbers module's abstract classes, which numpy registers its scalar types with.
 py::object NumbersClass(const char* name) { return py::module_::import("numbers").attr(name); }
+
+// An integer's value (IsInteger), by its own __index__; InputError beyond a long.
+long IntegerValue(const std::string& name, py::handle v) {
+  int overflow = 0;
+  const long value = PyLong_AsLongAndOverflow(v.ptr(), &overflow);
+  if (overflow != 0) OutOfRange(name, v);
+  if (value == -1 && PyErr_Occurred()) throw py::error_already_set();
+  return value;
+}
 
 }  // namespace
 
@@ -32,6 +60,29 @@ bool IsReal(py::handle v) {
 
 bool IsInteger(py::handle v) {
   return !IsBool(v) && (py::isinstance<py::int_>(v) || py::isinstance(v, NumbersClass("Integral")));
+}
+
+double RealValue(const std::string& name, py::handle v) {
+  const double value = PyFloat_AsDouble(v.ptr());
+  if (value == -1.0 && PyErr_Occurred()) {
+    if (PyErr_ExceptionMatches(PyExc_OverflowError)) {  // an int beyond 1.8e308
+      PyErr_Clear();
+      OutOfRange(name, v);
+    }
+    throw py::error_already_set();
+  }
+  return value;
+}
+
+std::string TextValue(const std::string& name, py::handle v) {
+  return TextValue(name, v.cast<std::string>());
+}
+
+std::string TextValue(const std::string& name, std::string text) {
+  if (text.find('\0') != std::string::npos) {
+    throw InputError(name + " must not contain a NUL character");
+  }
+  return text;
 }
 
 KwargsApplier::KwargsApplier(const py::dict& kwargs) : kwargs_(kwargs) {}
@@ -48,14 +99,16 @@ void KwargsApplier::operator()(const Field& field, long& value) {
   const py::handle v = Take(field);
   if (!v) return;
   if (!IsInteger(v)) WrongType(field, "an integer", v);
-  value = py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>();
+  value = IntegerValue(std::string(field.name), v);
 }
 
 void KwargsApplier::operator()(const Field& field, int& value) {
-  long wide = value;
-  (*this)(field, wide);
+  const py::handle v = Take(field);
+  if (!v) return;
+  if (!IsInteger(v)) WrongType(field, "an integer", v);
+  const long wide = IntegerValue(std::string(field.name), v);
   if (wide < std::numeric_limits<int>::min() || wide > std::numeric_limits<int>::max()) {
-    throw InputError(std::string(field.name) + " is out of range");
+    OutOfRange(std::string(field.name), v);
   }
   value = static_cast<int>(wide);
 }
@@ -64,7 +117,7 @@ void KwargsApplier::operator()(const Field& field, double& value) {
   const py::handle v = Take(field);
   if (!v) return;
   if (!IsReal(v)) WrongType(field, "a number", v);
-  value = v.cast<double>();
+  value = RealValue(std::string(field.name), v);
 }
 
 void KwargsApplier::operator()(const Field& field, bool& value) {
@@ -78,21 +131,22 @@ void KwargsApplier::operator()(const Field& field, std::string& value) {
   const py::handle v = Take(field);
   if (!v) return;
   if (!py::isinstance<py::str>(v)) WrongType(field, "a string", v);
-  value = v.cast<std::string>();
+  value = TextValue(std::string(field.name), v);
 }
 
 void KwargsApplier::operator()(const Field& field, std::vector<std::string>& value) {
   const py::handle v = Take(field);
   if (!v) return;
+  const std::string name(field.name);
   if (py::isinstance<py::str>(v)) {  // one name for a list of one
-    value = {v.cast<std::string>()};
+    value = {TextValue(name, v)};
     return;
   }
   if (!py::isinstance<py::sequence>(v)) WrongType(field, "a list of strings", v);
   value.clear();
   for (py::handle item : v) {
     if (!py::isinstance<py::str>(item)) WrongType(field, "a list of strings", item);
-    value.push_back(item.cast<std::string>());
+    value.push_back(TextValue(name, item));
   }
 }
 
@@ -104,33 +158,41 @@ void KwargsApplier::operator()(const Field& field, std::optional<double>& value)
     return;
   }
   if (!IsReal(v)) WrongType(field, "a number or None", v);
-  value = v.cast<double>();
+  value = RealValue(std::string(field.name), v);
 }
 
 void KwargsApplier::operator()(const Field& field, NumberByName& value) {
   const py::handle v = Take(field);
   if (!v) return;
+  const std::string name(field.name);
   if (IsReal(v)) {
-    value.all = v.cast<double>();
+    value.all = RealValue(name, v);
     value.by_name.clear();
     return;
   }
   if (!py::isinstance<py::dict>(v)) WrongType(field, "a number or a dict {state: number}", v);
   value.by_name.clear();
   for (auto [key, number] : v.cast<py::dict>()) {
-    if (!py::isinstance<py::str>(key) || !IsReal(number)) {
-      WrongType(field, "a number or a dict {state: number}", number);
+    if (!py::isinstance<py::str>(key)) {
+      throw InputError(name + ": the dict's keys must be names (strings), got " +
+                       QuoteInput(TypeName(key)));
     }
-    value.by_name.emplace_back(key.cast<std::string>(), number.cast<double>());
+    const std::string item = TextValue(name, key);
+    if (!IsReal(number)) {
+      throw InputError(name + " " + QuoteInput(item) + " must be a number, got " +
+                       QuoteInput(TypeName(number)));
+    }
+    value.by_name.emplace_back(item, RealValue(name + " " + QuoteInput(item), number));
   }
 }
 
 void KwargsApplier::CheckAllUsed() const {
   for (auto [key, value] : kwargs_) {
-    const std::string name = py::str(key).cast<std::string>();
+    std::string name = py::str(key).cast<std::string>();
     if (std::find(used_.begin(), used_.end(), name) != used_.end()) continue;
     std::string known;
     for (const std::string& k : known_) known += (known.empty() ? "" : ", ") + k;
+    std::replace(name.begin(), name.end(), '\0', '?');  // a NUL would end the message there
     throw InputError("unknown option " + QuoteInput(name) + " (known: " + known + ")");
   }
 }

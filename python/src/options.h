@@ -20,6 +20,15 @@ namespace py = pybind11;
 bool IsReal(py::handle value);
 bool IsInteger(py::handle value);
 
+// A real number's value (IsReal). An integer too large for a double is InputError naming `name`;
+// an exception of the value's own conversion (a user class's __float__) comes through.
+double RealValue(const std::string& name, py::handle value);
+
+// Text for the library: InputError naming `name` if it holds a NUL character, which would cut
+// it short in every path and message below.
+std::string TextValue(const std::string& name, py::handle value);
+std::string TextValue(const std::string& name, std::string text);
+
 // Sets the fields named in `kwargs` (the others keep their defaults). Throws InputError for an
 // unknown keyword (listing the known ones) or a value of the wrong type.
 class KwargsApplier {

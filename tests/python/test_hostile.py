@@ -1,0 +1,130 @@
+"""Wrong input of every kind raises InputError naming what is wrong, in a short message without
+the C++ or pybind11 types underneath; each case here was once a RuntimeError, a message cut
+short, a misleading message or a file written where none was meant."""
+
+import numbers
+import os
+
+import numpy as np
+import pytest
+
+import nsprc
+
+# What a message must never show: the binding's or the standard library's own words.
+LEAKS = ("Unable to cast", "pybind11", "std::", "filesystem error", "PYBIND11")
+
+
+def _input_error(call, problem):
+    with pytest.raises(nsprc.InputError) as raised:
+        call()
+    message = str(raised.value)
+    assert problem in message, message
+    assert not any(leak in message for leak in LEAKS), message
+    assert len(message) < 300, message
+    return message
+
+
+@pytest.mark.parametrize("call, problem", [
+    # Integers beyond a C long, and beyond any double: were pybind11's "Unable to cast".
+    (lambda: nsprc.iprc("stuart-landau", phases=10**30), "phases is out of range, got '1000"),
+    (lambda: nsprc.iprc("stuart-landau", phases=-10**30), "phases is out of range"),
+    (lambda: nsprc.bruteforce("stuart-landau", threads=2**31), "threads is out of range"),
+    (lambda: nsprc.iprc("stuart-landau", phases=10**5000), "phases is out of range"),
+    (lambda: nsprc.iprc("stuart-landau", rtol=10**400), "rtol is out of range"),
+    (lambda: nsprc.compare("stuart-landau", event_window=10**400), "event_window is out of range"),
+    (lambda: nsprc.iprc("stuart-landau", atol=10**400), "atol is out of range"),
+    (lambda: nsprc.iprc("stuart-landau", atol={"x": 10**400}), "atol 'x' is out of range"),
+    (lambda: nsprc.load("stuart-landau", w=10**400), "parameter 'w' is out of range"),
+])
+def test_numbers_beyond_range_name_the_option(call, problem):
+    _input_error(call, problem)
+
+
+def test_setting_a_parameter_beyond_range_names_it():
+    m = nsprc.load("stuart-landau")
+    _input_error(lambda: m.__setitem__("w", 10**400), "parameter 'w' is out of range")
+    assert m["w"] == 2
+
+
+class _Unconvertible(numbers.Real):
+    """A number by its class whose conversion fails: the caller's own error, raised as is."""
+
+    def __float__(self):
+        raise ArithmeticError("no float for you")
+
+    # The abstract methods, none of which the module calls.
+    __abs__ = __add__ = __ceil__ = __eq__ = __floor__ = __floordiv__ = __le__ = __lt__ = \
+        __mod__ = __mul__ = __neg__ = __pos__ = __pow__ = __radd__ = __rfloordiv__ = \
+        __rmod__ = __rmul__ = __round__ = __rpow__ = __rtruediv__ = __truediv__ = \
+        __trunc__ = lambda *args: 0
+
+
+@pytest.mark.parametrize("call", [
+    lambda: nsprc.iprc("stuart-landau", rtol=_Unconvertible()),
+    lambda: nsprc.iprc("stuart-landau", atol={"x": _Unconvertible()}),
+    lambda: nsprc.load("stuart-landau", w=_Unconvertible()),
+])
+def test_a_numbers_own_failing_conversion_comes_through(call):
+    with pytest.raises(ArithmeticError, match="no float for you"):  # was RuntimeError
+        call()
+
+
+def test_tolerance_dicts_name_the_key_or_the_value():
+    # A key that is no name was reported as a value of the wrong type.
+    _input_error(lambda: nsprc.iprc("stuart-landau", atol={1: 1e-3}),
+                 "atol: the dict's keys must be names (strings), got 'int'")
+    _input_error(lambda: nsprc.iprc("stuart-landau", atol={"x": "1e-3"}),
+                 "atol 'x' must be a number, got 'str'")
+
+
+# A NUL ended every message (and path) there: "model file 'relay" for "relay\0.toml", and an
+# output folder named "a" for "a\0b".
+@pytest.mark.parametrize("call, problem", [
+    (lambda: nsprc.load("stuart-landau\0x"), "model must not contain a NUL character"),
+    (lambda: nsprc.iprc("stuart-landau\0x"), "model must not contain a NUL character"),
+    (lambda: nsprc.load("stuart-landau", params="p\0.json"), "params must not contain a NUL"),
+    (lambda: nsprc.load("stuart-landau", **{"w\0": 1}), "a parameter's name must not contain"),
+    (lambda: nsprc.load("sns-hip", friction="omega\0"), "parameter 'friction' must not contain"),
+    (lambda: nsprc.load("stuart-landau")["w\0"], "a parameter's name must not contain"),
+    (lambda: nsprc.sensitivity("stuart-landau", ["w\0"]), "params must not contain a NUL"),
+    (lambda: nsprc.sweep("stuart-landau", ["w=1:2:2\0"]), "params must not contain a NUL"),
+    (lambda: nsprc.iprc("stuart-landau", atol={"x\0": 1e-3}), "atol must not contain a NUL"),
+    (lambda: nsprc.bench("stuart-landau", file="m\0.toml"), "file must not contain a NUL"),
+    (lambda: nsprc.iprc("stuart-landau", **{"pha\0ses": 3}), "unknown option 'pha?ses'"),
+])
+def test_nul_characters_are_refused(call, problem):
+    _input_error(call, problem)
+
+
+def test_an_output_path_with_a_nul_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _input_error(lambda: nsprc.iprc("stuart-landau", phases=3, out="a\0b"),
+                 "out must not contain a NUL character")
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("call, problem", [
+    (lambda: nsprc.iprc("stuart-landau", phases="10"), "phases must be an integer, got 'str'"),
+    (lambda: nsprc.iprc("stuart-landau", phases=float("nan")), "phases must be an integer"),
+    (lambda: nsprc.iprc("stuart-landau", phases=-5), "phases must be at least 1"),
+    (lambda: nsprc.iprc("stuart-landau", rtol=float("nan")), "rtol must be a finite number"),
+    (lambda: nsprc.iprc("stuart-landau", rtol=None), "rtol must be a number, got 'NoneType'"),
+    (lambda: nsprc.iprc("stuart-landau", rtol=np.array([1e-8])), "rtol must be a number"),
+    (lambda: nsprc.simulate("stuart-landau", t_end=float("inf")), "t_end must be a positive"),
+    (lambda: nsprc.simulate("stuart-landau", t_end=1e300), "t_end = 1e+300 is beyond"),
+    (lambda: nsprc.bruteforce("stuart-landau", central="yes"), "central must be True or False"),
+    (lambda: nsprc.bruteforce("stuart-landau", threads=-1), "threads must be at least 0"),
+    (lambda: nsprc.compare("stuart-landau", event_window=-1), "event_window must be a finite"),
+    (lambda: nsprc.sensitivity("stuart-landau", 5), "params must be a list of strings"),
+    (lambda: nsprc.sensitivity("stuart-landau", ["zz"]), "has no parameter 'zz'"),
+    (lambda: nsprc.sweep("stuart-landau", ["w=1:2:1000000000000"]), "COUNT must be from 1"),
+    (lambda: nsprc.sweep("stuart-landau", {"w": np.linspace(1.5, 3, 2000),
+                                           "b": np.linspace(0, 1, 2000)}), "more than 1000000"),
+    (lambda: nsprc.load("stuart-landau", zz=1), "unknown parameter 'zz'"),
+    (lambda: nsprc.load("stuart-landau", w=float("nan")), "parameter 'w' must be finite"),
+    (lambda: nsprc.load("stuart-landau", w="abc"), "parameter 'w': 'abc' is not a number"),
+    (lambda: nsprc.load("sns-hip", friction="zzz"), "choice 'friction' cannot be 'zzz'"),
+    (lambda: nsprc.load("stuart-landau", w=None), "parameter 'w' must be a number"),
+])
+def test_wrong_values_of_every_kind(call, problem):
+    _input_error(call, problem)
