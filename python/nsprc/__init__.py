@@ -16,12 +16,15 @@ computed or written; a bug raises RuntimeError. Long calls release the interpret
 cleanly on Ctrl-C: KeyboardInterrupt, whose .record holds what was done.
 """
 
+import os as _os
+import stat as _stat
+
 from ._nsprc import (InputError, OutputError, Model, RunRecord, Cycle, Iprc, BruteForceIprc,
                      SimulateRun, CycleRun, IprcRun, BruteForceRun, CompareRun, SensitivityRun,
                      SweepRun, BenchRun, models, __version__)
 from . import _nsprc
 from . import plot
-from ._analysis import make_analysis as _make_analysis
+from ._analysis import make_analysis as _make_analysis, path_text as _path_text
 from ._records import install as _install_records
 
 __all__ = ["InputError", "OutputError", "Model", "RunRecord", "Cycle", "Iprc", "BruteForceIprc",
@@ -30,14 +33,31 @@ __all__ = ["InputError", "OutputError", "Model", "RunRecord", "Cycle", "Iprc", "
            "compare", "sensitivity", "sweep", "bench", "plot", "__version__"]
 
 
+def _regular_file(what, path):
+    """InputError for a pipe or a device: the library would read it without end (a FIFO
+    without a writer blocks, beyond the reach of Ctrl-C; /dev/zero fills the memory)."""
+    try:
+        mode = _os.stat(path).st_mode
+    except OSError:
+        return  # missing or unreadable: the library says which
+    if not (_stat.S_ISREG(mode) or _stat.S_ISDIR(mode)):
+        shown = path if len(path) <= 60 else path[:60] + "..."
+        raise InputError("%s '%s' is not a regular file" % (what, shown))
+
+
 def load(model, params=None, **settings):
     """A model by built-in name (nsprc.models()) or model-file path (docs/model-files.md).
 
-    params: a JSON parameter file applied first; settings: parameter values (numbers) and choice
+    model and params: str or os.PathLike. params: a JSON parameter file applied first;
+    settings: parameter values (numbers, in the parameter's unit, Model.parameters) and choice
     values (strings) by name, e.g. load("sns-hip", gfb=0.2, friction="omega"). Raises
     InputError naming an unknown model, parameter or choice, or a bad value or file.
     """
-    return _nsprc.load(str(model), None if params is None else str(params), **settings)
+    model = _path_text("model", model, "a model's name or a model file's path")
+    if params is not None:
+        params = _path_text("params", params)
+        _regular_file("parameter file", params)
+    return _nsprc.load(model, params, **settings)
 
 
 _analyses = {spec["name"]: _make_analysis(spec, load) for spec in _nsprc.analyses}

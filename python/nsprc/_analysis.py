@@ -3,6 +3,7 @@ options' names, types, defaults, bounds and docs come from the options' field li
 signature, help() and the command line's --help say the same."""
 
 import inspect
+import os
 import re
 import textwrap
 
@@ -82,6 +83,28 @@ def _signature(spec, positional):
     return inspect.Signature(params)
 
 
+def path_text(name, value, what="a path"):
+    """A path argument (str, bytes or os.PathLike) as the library's text, or InputError naming
+    the argument."""
+    try:
+        text = os.fsdecode(value)  # str(b"out") would be "b'out'", str(5) a folder named 5
+    except TypeError:
+        raise _nsprc.InputError("%s must be %s (str or os.PathLike), got '%s'"
+                                % (name, what, type(value).__name__)) from None
+    if not text:
+        raise _nsprc.InputError("%s needs %s, got ''" % (name, what))
+    if "\0" in text:  # the system would read the path only up to it
+        raise _nsprc.InputError("%s must not contain a NUL character" % name)
+    return text
+
+
+def model_instance(model, load):
+    """An nsprc.Model as it is; a name or a path loaded."""
+    if isinstance(model, _nsprc.Model):
+        return model
+    return load(path_text("model", model, "an nsprc.Model, a model's name or a model file's path"))
+
+
 def _axis_values(name, values):
     """A number or a 1-D sequence of numbers as a list of floats, or InputError."""
     try:
@@ -104,7 +127,7 @@ def _sweep_params(params):
 
 def _command(name, model, options):
     """What summary.json records as the command: nsprc.iprc('sns-hip', phases=100)."""
-    shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else str(model)
+    shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else os.fsdecode(model)
     words = [repr(shown)] + ["%s=%r" % (k, v) for k, v in options.items()]
     return "python: nsprc.%s(%s)" % (name, ", ".join(words))
 
@@ -118,6 +141,7 @@ def make_analysis(spec, load):
     # The list a command line repeats a flag for may come second, as in sweep(m, {"gfb": ...}).
     positional = ("params",) if "params" in fields else ()
     default_model = spec["default_model"]
+    paths = [f["name"] for f in spec["fields"] if f["form"] == "FILE" and f["type"] == "str"]
 
     def run(model=default_model, *args, progress=None, out=None, **options):
         if model is None:
@@ -132,12 +156,15 @@ def make_analysis(spec, load):
             options["params"] = _sweep_params(options["params"])
         if options.get("params", 0) is None:
             del options["params"]
-        instance = model if isinstance(model, _nsprc.Model) else load(model)
+        for key in paths:  # a file's path may be a pathlib.Path, as a model's may
+            if key in options and not isinstance(options[key], str):
+                options[key] = path_text(key, options[key])
+        instance = model_instance(model, load)
+        out = None if out is None else path_text("out", out, "a folder's path")
         callback = progress_callback(progress)
         command = _command(name, model, options) if out is not None else ""
         try:
-            return native(instance, callback, None if out is None else str(out), command,
-                          **options)
+            return native(instance, callback, out, command, **options)
         finally:
             if progress is True:  # our bar: end its line if the run stopped before the end
                 callback.close()

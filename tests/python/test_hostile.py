@@ -4,6 +4,7 @@ short, a misleading message or a file written where none was meant."""
 
 import numbers
 import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -103,6 +104,52 @@ def test_an_output_path_with_a_nul_writes_nothing(tmp_path, monkeypatch):
     assert os.listdir(tmp_path) == []
 
 
+def test_out_must_be_a_folders_path(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    # '' was a std::filesystem error (RuntimeError); 5 and b"x" wrote folders named "5" and
+    # "b'x'".
+    _input_error(lambda: nsprc.iprc("stuart-landau", phases=3, out=""),
+                 "out needs a folder's path, got ''")
+    _input_error(lambda: nsprc.iprc("stuart-landau", phases=3, out=5),
+                 "out must be a folder's path (str or os.PathLike), got 'int'")
+    assert os.listdir(tmp_path) == []
+    r = nsprc.iprc("stuart-landau", phases=3, out=b"bytes")
+    assert r.out == "bytes" and os.path.isfile(tmp_path / "bytes" / "iprc.csv")
+
+
+@pytest.mark.parametrize("call, problem", [
+    # Were "unknown model '5'", "unknown model \"b'stuart-landau'\"" and "parameter file '5'
+    # cannot be read".
+    (lambda: nsprc.iprc(5), "model must be an nsprc.Model, a model's name or a model file's "
+                            "path (str or os.PathLike), got 'int'"),
+    (lambda: nsprc.iprc(["stuart-landau"]), "got 'list'"),
+    (lambda: nsprc.load(None), "model must be a model's name or a model file's path"),
+    (lambda: nsprc.load(""), "model needs a model's name or a model file's path, got ''"),
+    (lambda: nsprc.load(nsprc.load("stuart-landau")), "got 'Model'"),
+    (lambda: nsprc.load("stuart-landau", params=5), "params must be a path"),
+    (lambda: nsprc.bench("stuart-landau", phases=2, file=5), "file must be a path"),
+])
+def test_paths_of_the_wrong_type(call, problem):
+    _input_error(call, problem)
+
+
+def test_paths_may_be_bytes_or_path_like(tmp_path, monkeypatch):
+    assert nsprc.load(b"stuart-landau").name == "stuart-landau"
+    params = tmp_path / "params.json"
+    params.write_text('{"w": 3}')
+    assert nsprc.load("stuart-landau", params=params)["w"] == 3
+    # bench's file= too, as a model's path: a pathlib.Path reaches the library as its text.
+    monkeypatch.chdir(tmp_path)
+    _input_error(lambda: nsprc.bench("stuart-landau", phases=2, file=pathlib.Path("none.toml")),
+                 "model file 'none.toml' does not exist")
+
+
+def test_a_folder_or_a_missing_file_as_a_model(tmp_path):
+    _input_error(lambda: nsprc.load(tmp_path), "is a folder, not a file")
+    _input_error(lambda: nsprc.iprc(tmp_path / "none.toml"), "does not exist")
+    _input_error(lambda: nsprc.load("stuart-landau", params=tmp_path), "is a folder, not a file")
+
+
 @pytest.mark.parametrize("call, problem", [
     (lambda: nsprc.iprc("stuart-landau", phases="10"), "phases must be an integer, got 'str'"),
     (lambda: nsprc.iprc("stuart-landau", phases=float("nan")), "phases must be an integer"),
@@ -128,3 +175,43 @@ def test_an_output_path_with_a_nul_writes_nothing(tmp_path, monkeypatch):
 ])
 def test_wrong_values_of_every_kind(call, problem):
     _input_error(call, problem)
+
+
+MODEL = """format = "nsprc-model 1"
+name = "bad"
+state = [{ name = "x", init = 1 }, { name = "y", init = 0 }]
+[dynamics]
+equations = \"""
+x' = y
+y' = -(x
+\"""
+[phase]
+surface = "x"
+direction = "rising"
+"""
+
+
+def test_a_model_file_with_a_syntax_error_names_the_place(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with open("bad.toml", "w") as f:
+        f.write(MODEL)
+    assert _input_error(lambda: nsprc.iprc("bad.toml"), "bad.toml:").count("expected ')'") == 1
+    with open("good.toml", "w") as f:
+        f.write(MODEL.replace("-(x", "-x"))
+    assert nsprc.load("good.toml").name == "bad"  # the same file less the error loads
+    binary = tmp_path / "binary.toml"  # not even text
+    binary.write_bytes(b"\x00\xff\xfe" * 10)
+    _input_error(lambda: nsprc.load(binary), "binary.toml")
+
+
+@pytest.mark.parametrize("special", ["fifo", "/dev/zero"])
+def test_a_parameter_file_that_never_ends_is_refused(tmp_path, special):
+    # A FIFO without a writer blocked load() beyond Ctrl-C; /dev/zero was read until the memory
+    # ran out.
+    if special == "fifo":
+        special = str(tmp_path / "fifo")
+        os.mkfifo(special)
+    elif not os.path.exists(special):
+        pytest.skip("no " + special)
+    _input_error(lambda: nsprc.load("stuart-landau", params=special), "is not a regular file")
+    _input_error(lambda: nsprc.iprc(nsprc.load("stuart-landau", params=special)), "parameter file")
