@@ -108,20 +108,26 @@ def model_instance(model, load):
 def _axis_values(name, values):
     """A number or a 1-D sequence of numbers as a list of floats, or InputError."""
     try:
-        array = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
+        array = np.asarray(values)
+    except (TypeError, ValueError):  # ragged lists
         array = None
-    if array is None or array.ndim > 1:
+    # Integers and floats only: not True, None, strings or complex numbers.
+    if array is None or array.ndim > 1 or array.dtype.kind not in "iuf":
         raise _nsprc.InputError("sweep of '%s': the values must be a number or a sequence of "
                                 "numbers" % name)
-    return np.atleast_1d(array).tolist()
+    return np.atleast_1d(array).astype(float).tolist()
 
 
 def _sweep_params(params):
     """A dict {name: values} as the library's explicit axes; text and lists pass as they are."""
     if isinstance(params, dict):
-        return [_nsprc.sweep_axis(str(name), _axis_values(name, values))
-                for name, values in params.items()]
+        axes = []
+        for name, values in params.items():
+            if not isinstance(name, str):
+                raise _nsprc.InputError("sweep: the dict's keys must be parameter names, got '%s'"
+                                        % type(name).__name__)
+            axes.append(_nsprc.sweep_axis(name, _axis_values(name, values)))
+        return axes
     return params
 
 

@@ -150,6 +150,20 @@ def test_a_folder_or_a_missing_file_as_a_model(tmp_path):
     _input_error(lambda: nsprc.load("stuart-landau", params=tmp_path), "is a folder, not a file")
 
 
+@pytest.mark.parametrize("values", [None, [True, False], ["1"], [1j], [[1, 2]], object()])
+def test_sweep_values_are_numbers(values):
+    # None was swept as 'w=nan' (a message about a value never given) and True as 1.
+    _input_error(lambda: nsprc.sweep("stuart-landau", {"w": values}),
+                 "sweep of 'w': the values must be a number or a sequence of numbers")
+
+
+def test_sweep_keys_are_names():
+    _input_error(lambda: nsprc.sweep("stuart-landau", {1: [1, 2]}),
+                 "sweep: the dict's keys must be parameter names, got 'int'")
+    r = nsprc.sweep("stuart-landau", {"w": np.array([2, 3])}, phases=3)  # integers are numbers
+    assert r.values.tolist() == [[2.0], [3.0]]
+
+
 @pytest.mark.parametrize("call, problem", [
     (lambda: nsprc.iprc("stuart-landau", phases="10"), "phases must be an integer, got 'str'"),
     (lambda: nsprc.iprc("stuart-landau", phases=float("nan")), "phases must be an integer"),
