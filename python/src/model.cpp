@@ -3,6 +3,7 @@
 #include "model.h"
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "nsprc/api/model_catalogue.h"
@@ -19,6 +20,27 @@ std::string SettingText(const std::string& name, py::handle value) {
   if (py::isinstance<py::str>(value)) return TextValue(what, value);
   if (IsReal(value)) return FormatNumber(RealValue(what, value));
   throw InputError(what + " must be a number (or a choice's value)");
+}
+
+// x as one number per state: a list, a tuple or a 1-D array of reals (not complex numbers, whose
+// imaginary part numpy would drop, nor strings).
+Vector StateVector(const HybridModel& h, const py::object& x) {
+  const int n = h.num_states();
+  const std::string expected = "x must be " + std::to_string(n) + " numbers, one per state";
+  py::array array;
+  try {
+    array = py::module_::import("numpy").attr("asarray")(x);
+  } catch (const py::error_already_set&) {  // a ragged list, say
+    throw InputError(expected);
+  }
+  const char kind = array.dtype().kind();
+  if (array.ndim() != 1 || array.size() != n || (kind != 'f' && kind != 'i' && kind != 'u')) {
+    throw InputError(expected);
+  }
+  const auto values = py::array_t<double, py::array::forcecast>::ensure(array);
+  Vector v(n);
+  for (int i = 0; i < n; ++i) v[i] = values.at(i);
+  return v;
 }
 
 }  // namespace
@@ -160,8 +182,8 @@ void BindModel(py::module_& m) {
           "An independent copy with the same parameter values and choices")
       .def(
           "field",
-          [](const HybridModel& h, const Vector& x) {
-            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+          [](const HybridModel& h, const py::object& state) {
+            const Vector x = StateVector(h, state);
             Vector f(h.num_states());
             h.FreeField(h.DiscreteAt(x), x.data(), f.data());
             return ToArray(f);
@@ -169,8 +191,8 @@ void BindModel(py::module_& m) {
           py::arg("x"), "The vector field at x (each surface's side from the sign of g at x)")
       .def(
           "jacobian",
-          [](const HybridModel& h, const Vector& x) {
-            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+          [](const HybridModel& h, const py::object& state) {
+            const Vector x = StateVector(h, state);
             Matrix j(h.num_states(), h.num_states());
             h.FreeJacobian(h.DiscreteAt(x), x.data(), j.data());
             return ToArray(j);

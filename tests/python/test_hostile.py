@@ -218,6 +218,22 @@ def test_a_model_file_with_a_syntax_error_names_the_place(tmp_path, monkeypatch)
     _input_error(lambda: nsprc.load(binary), "binary.toml")
 
 
+@pytest.mark.parametrize("x", [[1, 2, 3], "ab", None, [[1, 0]], [1j, 0], ["1", "0"], [[1], [2, 3]]])
+def test_a_state_is_one_number_per_state(x):
+    # Strings, None and nested lists were pybind11's TypeError listing C++ types; complex numbers
+    # lost their imaginary part.
+    m = nsprc.load("stuart-landau")
+    _input_error(lambda: m.field(x), "x must be 2 numbers, one per state")
+    _input_error(lambda: m.jacobian(x), "x must be 2 numbers, one per state")
+
+
+def test_a_state_may_be_any_real_sequence():
+    m = nsprc.load("stuart-landau")
+    assert m.field((1, 0)).tolist() == m.field(np.array([1.0, 0.0])).tolist() == \
+        m.field(np.array([1, 0], dtype=np.int32)).tolist()
+    assert m.jacobian([1, 0]).shape == (2, 2)
+
+
 @pytest.mark.parametrize("special", ["fifo", "/dev/zero"])
 def test_a_parameter_file_that_never_ends_is_refused(tmp_path, special):
     # A FIFO without a writer blocked load() beyond Ctrl-C; /dev/zero was read until the memory
