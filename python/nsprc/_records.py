@@ -11,6 +11,15 @@ def _state_names(record):
     return [s["name"] for s in record.model.states]
 
 
+def _rows(values, record):
+    """A table of one column per state, (0, n) when there is none: a failed cycle's arrays are
+    empty, and their shape should not depend on the failure."""
+    values = np.asarray(values)
+    if values.size == 0:
+        return np.empty((0, len(record.model.states)), dtype=values.dtype)
+    return values
+
+
 def _cycle_dict(cycle):
     return {"ok": cycle.ok, "status": cycle.status, "message": cycle.message,
             "period": cycle.period, "x0": cycle.x0, "multipliers": cycle.multipliers,
@@ -78,6 +87,9 @@ def _frame(columns, states, values):
 
 def _iprc_call(self, t):
     """z at times t since phase zero (scalar or array), linear between samples, periodic."""
+    if len(self.iprc.t) == 0:
+        raise ValueError("no iPRC to interpolate: the run's status is '%s' (%s)"
+                         % (self.status, self.message))
     period = self.cycle.period
     ts = np.mod(np.asarray(t, dtype=float), period)
     t_samples, z = self.iprc.t, self.iprc.z
@@ -97,7 +109,7 @@ def _install_trajectories():
                                doc="Floquet multipliers by decreasing modulus")
     run.x0 = property(lambda self: self.cycle.x0, doc="The state at phase zero")
     run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero")
-    run.x = property(lambda self: self.cycle.x, doc="States at those times (N x n)")
+    run.x = property(lambda self: _rows(self.cycle.x, self), doc="States at those times (N x n)")
     run._fields = ("cycle", "period", "multipliers", "x0", "t", "x", "events")
     run.to_pandas = lambda self: _frame({"t": self.t}, _state_names(self), self.x)
     run.to_pandas.__doc__ = "One period as a DataFrame: t and one column per state."
@@ -106,7 +118,9 @@ def _install_trajectories():
 def _install_iprc():
     run = _nsprc.IprcRun
     run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample")
-    run.z = property(lambda self: self.iprc.z, doc="z at each sample (rows), per state (columns)")
+    run.z = property(lambda self: _rows(self.iprc.z, self),
+                     doc="z at each sample (rows), per state (columns), in the model's time unit "
+                         "per unit of the state")
     run.phase = property(lambda self: self.iprc.t / self.cycle.period,
                          doc="Phase of each sample, t / period, in [0, 1]")
     run.event = property(lambda self: self.iprc.event,
@@ -125,7 +139,9 @@ def _install_bruteforce():
     run.t = property(lambda self: self.bruteforce.t, doc="Time since phase zero of each phase")
     run.phase = property(lambda self: self.bruteforce.t / self.cycle.period,
                          doc="Phase of each sample, t / period, in [0, 1)")
-    run.z = property(lambda self: self.bruteforce.z, doc="The direct iPRC (phases x states)")
+    run.z = property(lambda self: _rows(self.bruteforce.z, self),
+                     doc="The direct iPRC (phases x states), in the model's time unit per unit "
+                         "of the state")
     run.sample_status = property(lambda self: self.bruteforce.sample_status,
                                  doc="Per phase: 'ok', 'unsettled', 'failed', 'not_computed'")
     run.simulations = property(lambda self: self.bruteforce.simulations,
@@ -152,7 +168,7 @@ def _compare_frame(self):
     and NAME_bruteforce."""
     pd = _pandas()
     columns = {"t": self.bruteforce.t}
-    adjoint, direct = self.adjoint_at_phases, self.bruteforce.z
+    adjoint, direct = _rows(self.adjoint_at_phases, self), _rows(self.bruteforce.z, self)
     for k, name in enumerate(_state_names(self)):
         columns[name + "_adjoint"] = adjoint[:, k]
         columns[name + "_bruteforce"] = direct[:, k]

@@ -40,6 +40,9 @@ def trajectory(result):
     """The states against time, one panel per group of the model's plot layout: Fitzpatrick et
     al.'s Fig. 1 for sns-hip. `result`: a record of nsprc.simulate or nsprc.cycle (anything
     with t, x and model)."""
+    if not all(hasattr(result, name) for name in ("t", "x", "model")):
+        raise TypeError("plot.trajectory needs the record of nsprc.simulate or nsprc.cycle, got %s"
+                        % type(result).__name__)
     model = result.model
     t, x = result.t, result.x
     unit = model.time_unit

@@ -43,3 +43,18 @@ def test_compare_draws_lines_and_dots(tmp_path):
 def test_compare_needs_a_compare_record():
     with pytest.raises(TypeError, match="nsprc.compare"):
         nsprc.plot.compare(nsprc.iprc("stuart-landau", phases=5))
+
+
+def test_trajectory_needs_a_trajectory():
+    # Was AttributeError: 'int' object has no attribute 'model'.
+    with pytest.raises(TypeError, match="nsprc.simulate or nsprc.cycle, got IprcRun"):
+        nsprc.plot.trajectory(nsprc.iprc("stuart-landau", phases=5))
+    with pytest.raises(TypeError, match="got int"):
+        nsprc.plot.trajectory(5)
+
+
+def test_a_failed_cycle_draws_empty_panels():
+    r = nsprc.cycle(nsprc.load("stuart-landau", w=1))  # w = b: no oscillation
+    assert not r.ok
+    fig = nsprc.plot.trajectory(r)  # was an IndexError: the failed cycle's x had no columns
+    assert _panel_labels(fig) == ["x", "y"] and len(fig.axes[0].lines[0].get_xdata()) == 0

@@ -178,3 +178,24 @@ def test_to_pandas():
 def test_to_pandas_without_pandas_says_what_is_missing():
     with pytest.raises(ImportError, match="needs pandas"):
         nsprc.cycle("stuart-landau").to_pandas()
+
+
+@pytest.mark.parametrize("kind", ["cycle", "iprc", "bruteforce", "compare"])
+def test_to_pandas_of_a_failed_run_has_its_columns_and_no_rows(kind):
+    pytest.importorskip("pandas")
+    m = nsprc.load("stuart-landau", w=1)  # w = b: no oscillation
+    r = nsprc.cycle(m) if kind == "cycle" else getattr(nsprc, kind)(m, phases=4)
+    assert not r.ok
+    frame = r.to_pandas()  # was an IndexError: the failed run's arrays had no columns
+    assert len(frame) == 0 and {"x", "y"} <= {c.split("_")[0] for c in frame.columns}
+
+
+def test_a_failed_runs_arrays_have_a_column_per_state():
+    m = nsprc.load("stuart-landau", w=1)
+    assert nsprc.cycle(m).x.shape == (0, 2)
+    r = nsprc.iprc(m, phases=4)
+    assert r.z.shape == (0, 2) and r.t.shape == (0,)
+    with pytest.raises(ValueError, match="no iPRC to interpolate: the run's status is "
+                                         "'no_oscillation'"):
+        r(0.5)  # was numpy's "need at least one array to stack"
+    assert nsprc.bruteforce(m, phases=4).z.shape == (0, 2)
