@@ -1,15 +1,13 @@
 """Every analysis's record: its results as arrays of the right shapes, to_dict as plain data,
 report() as the command line's text, and to_pandas when pandas is there."""
 
-import importlib.util
 import math
+import sys
 
 import numpy as np
 import pytest
 
 import nsprc
-
-HAVE_PANDAS = importlib.util.find_spec("pandas") is not None
 
 
 def _plain(value):
@@ -166,18 +164,92 @@ def test_a_run_is_on_a_copy_of_the_model():
     assert r.model["w"] == 3 and r.period == pytest.approx(math.pi, rel=1e-8)
 
 
-@pytest.mark.skipif(not HAVE_PANDAS, reason="pandas is not installed")
-def test_to_pandas():
-    assert list(nsprc.iprc("stuart-landau", phases=5).to_pandas().columns) == [
-        "t", "phase", "event", "x", "y"]
-    assert len(nsprc.sweep("stuart-landau", {"w": [2, 3]}, phases=5).to_pandas()) == 2
-    assert "x_bruteforce" in nsprc.compare("stuart-landau", phases=4).to_pandas().columns
+# One small run of each analysis with a table, shared by the to_pandas tests.
+RECORDS = {
+    "simulate": lambda: nsprc.simulate("stuart-landau", t_end=5),
+    "cycle": lambda: nsprc.cycle("square-walls"),
+    "iprc": lambda: nsprc.iprc("square-walls", phases=6),
+    "bruteforce": lambda: nsprc.bruteforce("stuart-landau", phases=4, settle=1),
+    "compare": lambda: nsprc.compare("stuart-landau", phases=4),
+    "sensitivity": lambda: nsprc.sensitivity("stuart-landau", ["w", "b"], phases=5),
+    "sweep": lambda: nsprc.sweep("stuart-landau", {"w": [1, 2, 3]}, phases=5),  # w = b: none
+}
 
 
-@pytest.mark.skipif(HAVE_PANDAS, reason="pandas is installed")
-def test_to_pandas_without_pandas_says_what_is_missing():
-    with pytest.raises(ImportError, match="needs pandas"):
-        nsprc.cycle("stuart-landau").to_pandas()
+def _column(frame, name):
+    return frame[name].to_numpy()
+
+
+def _states_match(frame, record, table):
+    for k, name in enumerate(_state_names(record)):
+        assert np.array_equal(_column(frame, name), table[:, k], equal_nan=True), name
+
+
+def _state_names(record):
+    return [s["name"] for s in record.model.states]
+
+
+def test_to_pandas_of_each_record_is_its_arrays():
+    pytest.importorskip("pandas")
+    r = RECORDS["simulate"]()
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["t", "x", "y"] and len(frame) == len(r.t)
+    assert np.array_equal(_column(frame, "t"), r.t)
+    _states_match(frame, r, r.x)
+
+    r = RECORDS["cycle"]()
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["t", "x", "y"]
+    assert np.array_equal(_column(frame, "t"), r.t)
+    _states_match(frame, r, r.x)
+
+    r = RECORDS["iprc"]()
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["t", "phase", "event", "x", "y"] and len(frame) == len(r.t)
+    for name in ("t", "phase", "event"):
+        assert np.array_equal(_column(frame, name), getattr(r, name)), name
+    assert (r.event >= 0).any()  # the event rows are there too
+    _states_match(frame, r, r.z)
+
+    r = RECORDS["bruteforce"]()
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["t", "phase", "status", "x", "y"] and len(frame) == 4
+    assert np.array_equal(_column(frame, "t"), r.t)
+    assert np.array_equal(_column(frame, "phase"), r.phase)
+    assert list(frame["status"]) == r.sample_status == ["unsettled"] * 4
+    _states_match(frame, r, r.z)
+
+    r = RECORDS["compare"]()
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["t", "x_adjoint", "x_bruteforce", "y_adjoint", "y_bruteforce"]
+    assert np.array_equal(_column(frame, "t"), r.bruteforce.t)
+    for k, name in enumerate(_state_names(r)):
+        assert np.array_equal(_column(frame, name + "_adjoint"), r.adjoint_at_phases[:, k])
+        assert np.array_equal(_column(frame, name + "_bruteforce"), r.bruteforce.z[:, k])
+
+
+def test_to_pandas_of_the_tables():
+    pytest.importorskip("pandas")
+    r = RECORDS["sensitivity"]()
+    frame = r.to_pandas()
+    assert list(frame["parameter"]) == [row["parameter"] for row in r.table] == ["w", "b"]
+    assert list(frame.columns) == list(r.table[0])
+    for column in ("dT_dp", "relative_effect", "fd_dT_dp"):
+        assert np.array_equal(_column(frame, column),
+                              np.array([row[column] for row in r.table]), equal_nan=True)
+    assert list(frame["dT_dp"]) == [r.dT_dp["w"], r.dT_dp["b"]]
+
+    r = RECORDS["sweep"]()
+    frame = r.to_pandas()
+    assert len(frame) == len(r) == 3
+    assert np.array_equal(_column(frame, "w"), r.values[:, 0])
+    assert list(frame["status"]) == r.point_status and r.point_status[0] == "no_oscillation"
+    assert list(frame["message"]) == r.point_message
+    for column in ("period", "max_multiplier", "max_normalization_error", "rhythm_period"):
+        assert np.array_equal(_column(frame, column), getattr(r, column), equal_nan=True), column
+    for column in ("rhythm", "same_rhythm"):
+        assert list(frame[column]) == getattr(r, column), column
+    assert np.array_equal(_column(frame, "observed"), r.observed)
 
 
 @pytest.mark.parametrize("kind", ["cycle", "iprc", "bruteforce", "compare"])
@@ -199,3 +271,12 @@ def test_a_failed_runs_arrays_have_a_column_per_state():
                                          "'no_oscillation'"):
         r(0.5)  # was numpy's "need at least one array to stack"
     assert nsprc.bruteforce(m, phases=4).z.shape == (0, 2)
+
+
+def test_to_pandas_without_pandas_says_what_is_missing(monkeypatch):
+    records = [make() for make in RECORDS.values()]
+    monkeypatch.setitem(sys.modules, "pandas", None)  # as if not installed: import fails
+    for record in records:
+        with pytest.raises(ImportError, match=r"to_pandas\(\) needs pandas \(pip install pandas"):
+            record.to_pandas()
+    assert not hasattr(nsprc.BenchRun, "to_pandas")  # timings, no table
