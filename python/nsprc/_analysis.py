@@ -4,7 +4,6 @@ signature, help() and the command line's --help say the same."""
 
 import inspect
 import os
-import re
 import textwrap
 
 import numpy as np
@@ -15,8 +14,10 @@ from ._progress import progress_callback
 _MODEL_DOC = "an nsprc.Model, or a built-in model's name (nsprc.models()) or a model file's path"
 _PROGRESS_DOC = ("True for a progress bar on stderr, or a callable receiving (done, total) as "
                  "the {unit} complete")
-_OUT_DOC = ("a folder to write the command line's files to (all or nothing: a run that fails "
-            "or is interrupted leaves the folder whole), e.g. \"nsprc-out/sns-hip\"")
+_OUT_DOC = ("a folder (str or os.PathLike) to write the command line's files to, e.g. "
+            "\"nsprc-out/sns-hip\". It holds one run, whole: this run's files replace whatever "
+            "it held, so give a folder of its own, not \".\" (a run that fails or is "
+            "interrupted writes its status and what it computed)")
 
 
 def _field_line(field):
@@ -28,18 +29,12 @@ def _field_line(field):
     extra = [text for text in (field["bounds"], field["unit"] and "in " + field["unit"]) if text]
     head = "%s (%s%s)" % (field["name"], ", ".join(facts), "; " + ", ".join(extra) if extra else "")
     return "    " + head + "\n" + textwrap.fill(field["doc"], 88, initial_indent=" " * 8,
-                                             subsequent_indent=" " * 8)
+                                             subsequent_indent=" " * 8, break_on_hyphens=False)
 
 
 def _fill(text, hanging=""):
-    return textwrap.fill(text, 88, subsequent_indent=hanging)
-
-
-def _python_names(text, fields):
-    """The descriptions name options as the command line does (--param): here, as keywords."""
-    for f in fields:
-        text = re.sub(r"(?<![\w-])%s(?![\w-])" % re.escape(f["flag"]), f["name"], text)
-    return text
+    # Not at hyphens: "nsprc-out/sns-hip" and "brute-force" stay whole.
+    return textwrap.fill(text, 88, subsequent_indent=hanging, break_on_hyphens=False)
 
 
 def _docstring(spec, record):
@@ -47,9 +42,9 @@ def _docstring(spec, record):
     model = "model: " + _MODEL_DOC
     if spec["default_model"]:
         model += " (default %r)" % spec["default_model"]
-    lines = [_fill(_python_names(spec["description"], spec["fields"]) + "."), "", _fill(model, "    "), "",
-             "Options, as the command line's flags (from the library's field lists):"]
-    lines += [_python_names(_field_line(f), spec["fields"]) for f in spec["fields"]]
+    lines = [_fill(spec["description"] + "."), "", _fill(model, "    "), "",
+             "Keyword options (the command line's flags, from the library's field lists):"]
+    lines += [_field_line(f) for f in spec["fields"]]
     if spec["name"] == "sweep":
         lines += ["", _fill("params may also be a dict {parameter: values}, e.g. "
                             "{\"gfb\": numpy.linspace(0.02, 0.4, 20)}: each parameter is swept "
@@ -59,9 +54,10 @@ def _docstring(spec, record):
         progress += " (this analysis reports none)"
     lines += ["", _fill(progress, "    "), _fill("out: " + _OUT_DOC, "    "), "",
               _fill("Returns an nsprc.%s (help(nsprc.%s) lists its results). Raises InputError "
-                    "for bad options or models; a numerical failure is a record whose ok is "
-                    "False; Ctrl-C raises KeyboardInterrupt, whose .record holds what was done."
-                    % (record, record))]
+                    "for bad options or models, before anything is computed or written; a "
+                    "numerical failure is a record whose ok is False; OutputError if the system "
+                    "refuses a write of out= (a full disk); Ctrl-C raises KeyboardInterrupt, "
+                    "whose .record holds what was done." % (record, record))]
     return "\n".join(lines)
 
 

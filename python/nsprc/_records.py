@@ -7,6 +7,13 @@ import numpy as np
 from . import _nsprc
 
 
+_TIME = "in the model's time unit"
+
+
+def _period_property():
+    return property(lambda self: self.cycle.period, doc="The cycle's period, " + _TIME)
+
+
 def _state_names(record):
     return [s["name"] for s in record.model.states]
 
@@ -104,11 +111,11 @@ def _install_trajectories():
     run.to_pandas.__doc__ = "The trajectory as a DataFrame: t and one column per state."
 
     run = _nsprc.CycleRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run.multipliers = property(lambda self: self.cycle.multipliers,
                                doc="Floquet multipliers by decreasing modulus")
     run.x0 = property(lambda self: self.cycle.x0, doc="The state at phase zero")
-    run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero")
+    run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero, " + _TIME)
     run.x = property(lambda self: _rows(self.cycle.x, self), doc="States at those times (N x n)")
     run._fields = ("cycle", "period", "multipliers", "x0", "t", "x", "events")
     run.to_pandas = lambda self: _frame({"t": self.t}, _state_names(self), self.x)
@@ -117,7 +124,7 @@ def _install_trajectories():
 
 def _install_iprc():
     run = _nsprc.IprcRun
-    run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample")
+    run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample, " + _TIME)
     run.z = property(lambda self: _rows(self.iprc.z, self),
                      doc="z at each sample (rows), per state (columns), in the model's time unit "
                          "per unit of the state")
@@ -125,7 +132,7 @@ def _install_iprc():
                          doc="Phase of each sample, t / period, in [0, 1]")
     run.event = property(lambda self: self.iprc.event,
                          doc="The event index of the two samples at each event, else -1")
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run.__call__ = _iprc_call
     run._fields = ("cycle", "t", "phase", "z", "event", "period")
     run.to_pandas = lambda self: _frame({"t": self.t, "phase": self.phase, "event": self.event},
@@ -135,8 +142,9 @@ def _install_iprc():
 
 def _install_bruteforce():
     run = _nsprc.BruteForceRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
-    run.t = property(lambda self: self.bruteforce.t, doc="Time since phase zero of each phase")
+    run.period = _period_property()
+    run.t = property(lambda self: self.bruteforce.t,
+                     doc="Time since phase zero of each phase, " + _TIME)
     run.phase = property(lambda self: self.bruteforce.t / self.cycle.period,
                          doc="Phase of each sample, t / period, in [0, 1)")
     run.z = property(lambda self: _rows(self.bruteforce.z, self),
@@ -157,7 +165,7 @@ def _install_bruteforce():
                              "per state.")
 
     run = _nsprc.CompareRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run._fields = ("cycle", "period", "adjoint", "bruteforce", "adjoint_at_phases", "agreement",
                    "worst", "event_window", "phases_compared", "phases_near_events", "times")
     run.to_pandas = _compare_frame
@@ -177,7 +185,7 @@ def _compare_frame(self):
 
 def _install_sensitivity():
     run = _nsprc.SensitivityRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run._fields = ("cycle", "period", "table", "dT_dp", "isrc")
     run.to_pandas = lambda self: _pandas().DataFrame(self.table)
     run.to_pandas.__doc__ = "The dT/dp table as a DataFrame, one row per parameter."

@@ -31,6 +31,8 @@ struct AnalysisBinder {
     using Options = typename A::OptionsType;
     using Run = typename A::RunType;
     const py::class_<Run, RunRecord> record = BindRecord<Run>(m);
+    const FieldLister fields = ListFields<Options>();
+    const std::string description = fields.PythonWords(analysis.description);
     const auto run = analysis.run;
     m.def(
         analysis.name,
@@ -47,16 +49,16 @@ struct AnalysisBinder {
           return CallAnalysis(run, *own, options, std::move(progress), std::move(output));
         },
         py::arg("model"), py::arg("progress"), py::arg("out"), py::arg("command"),
-        analysis.description);
+        description.c_str());
     py::dict d;
     d["name"] = analysis.name;
-    d["description"] = analysis.description;
+    d["description"] = description;
     d["progress_unit"] = analysis.progress_unit ? py::object(py::str(analysis.progress_unit))
                                                 : py::object(py::none());
     d["default_model"] = analysis.default_model ? py::object(py::str(analysis.default_model))
                                                 : py::object(py::none());
     d["record"] = record.attr("__name__");
-    d["fields"] = OptionFields<Options>();
+    d["fields"] = fields.Fields();
     analyses.append(d);
   }
 };

@@ -1,6 +1,7 @@
 #include "options.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -229,18 +230,19 @@ std::string BoundsText(const Field& field) {
 void FieldLister::operator()(const Field& field, const std::vector<std::string>& value) {
   py::list items;
   for (const std::string& v : value) items.append(v);
-  Add(field, "list[str]", items);
+  Add(field, Kind::kList, "list[str]", items);
 }
 
 void FieldLister::operator()(const Field& field, const std::optional<double>& value) {
-  Add(field, "float | None", value ? py::object(py::float_(*value)) : py::object(py::none()));
+  Add(field, Kind::kPlain, "float | None",
+      value ? py::object(py::float_(*value)) : py::object(py::none()));
 }
 
 void FieldLister::operator()(const Field& field, const NumberByName& value) {
-  Add(field, "float | dict[str, float]", py::float_(value.all));
+  Add(field, Kind::kByName, "float | dict[str, float]", py::float_(value.all));
 }
 
-void FieldLister::Add(const Field& field, const char* type, py::object default_value) {
+void FieldLister::Add(const Field& field, Kind kind, const char* type, py::object default_value) {
   py::dict d;
   d["name"] = std::string(field.name);
   d["type"] = type;
@@ -249,9 +251,74 @@ void FieldLister::Add(const Field& field, const char* type, py::object default_v
   d["unit"] = field.noun == "time" ? "the model's time unit" : "";
   d["required"] = field.required;
   d["form"] = std::string(field.type_name);  // the text a list's items take, if it says
-  d["flag"] = CommandLineFlag(field);          // how the descriptions name it: "--param"
-  d["doc"] = std::string(field.doc);
-  fields.append(d);
+  d["flag"] = CommandLineFlag(field);
+  fields_.push_back(d);
+  keywords_.push_back({std::string(field.name), CommandLineFlag(field),
+                       std::string(field.type_name), std::string(field.doc), kind});
+}
+
+py::list FieldLister::Fields() const {
+  py::list out;
+  for (size_t i = 0; i < fields_.size(); ++i) {
+    fields_[i]["doc"] = PythonWords(keywords_[i].doc);
+    out.append(fields_[i]);
+  }
+  return out;
+}
+
+namespace {
+
+bool InWord(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; }
+
+// Every `from` in `text` that is not part of a longer word or flag ("--param" but not
+// "--params"), as `to`.
+std::string ReplaceWord(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+    const size_t end = at + from.size();
+    if ((at > 0 && InWord(text[at - 1])) || (end < text.size() && InWord(text[end]))) {
+      at = end;
+      continue;
+    }
+    text.replace(at, from.size(), to);
+    at += to.size();
+  }
+  return text;
+}
+
+std::string ReplaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string FieldLister::PythonWords(std::string text) const {
+  for (const Keyword& k : keywords_) {
+    if (k.kind == Kind::kList) text = ReplaceWord(text, "each " + k.flag, "each of " + k.name);
+    text = ReplaceWord(text, k.flag, k.kind == Kind::kBool ? k.name + "=True" : k.name);
+    if (k.kind != Kind::kByName) continue;
+    // "VALUE|STATE=VALUE": the override is a dict's entry.
+    for (size_t start = 0; start <= k.form.size();) {
+      const size_t bar = std::min(k.form.find('|', start), k.form.size());
+      const std::string form = k.form.substr(start, bar - start);
+      const size_t eq = form.find('=');
+      if (eq != std::string::npos) {
+        text = ReplaceWord(text, form,
+                           "a dict {" + form.substr(0, eq) + ": " + form.substr(eq + 1) + "}");
+      }
+      start = bar + 1;
+    }
+  }
+  // A list is given whole, not by repeating a flag.
+  text = ReplaceAll(text, " (repeatable)", "");
+  text = ReplaceAll(text, "(repeatable; ", "(");
+  text = ReplaceAll(text, "(repeatable: ", "(");
+  // Files are written only into the folder out= names.
+  text = ReplaceAll(text, "; writes ", "; with out=, writes ");
+  text = ReplaceAll(text, "; write ", "; with out=, writes ");
+  return text;
 }
 
 }  // namespace nsprc::python

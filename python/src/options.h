@@ -62,31 +62,56 @@ Options OptionsFromKwargs(const py::dict& kwargs) {
 // What Python shows of each field: one dict per field, in list order, with its name, its Python
 // type ("int", "float", "bool", "str", "list[str]", "float | None", "float | dict[str, float]"),
 // its default as a Python value, its bounds as text ("1 <= phases <= 100000", or ""), the unit
-// when the field is a time, whether a list is required, the form of its text ("NAME" or ""), and
-// its doc. Signatures, docstrings and the type stubs are made from
-// these, so that they say what the field lists say.
+// when the field is a time, whether a list is required, the form of its text ("NAME" or ""), its
+// command-line flag, and its doc in Python's words (PythonWords). Signatures, docstrings and the
+// type stubs are made from these, so that they say what the field lists say.
 class FieldLister {
  public:
-  void operator()(const Field& field, int value) { Add(field, "int", py::int_(value)); }
-  void operator()(const Field& field, long value) { Add(field, "int", py::int_(value)); }
-  void operator()(const Field& field, double value) { Add(field, "float", py::float_(value)); }
-  void operator()(const Field& field, bool value) { Add(field, "bool", py::bool_(value)); }
-  void operator()(const Field& field, const std::string& value) { Add(field, "str", py::str(value)); }
+  void operator()(const Field& field, int value) {
+    Add(field, Kind::kPlain, "int", py::int_(value));
+  }
+  void operator()(const Field& field, long value) {
+    Add(field, Kind::kPlain, "int", py::int_(value));
+  }
+  void operator()(const Field& field, double value) {
+    Add(field, Kind::kPlain, "float", py::float_(value));
+  }
+  void operator()(const Field& field, bool value) {
+    Add(field, Kind::kBool, "bool", py::bool_(value));
+  }
+  void operator()(const Field& field, const std::string& value) {
+    Add(field, Kind::kPlain, "str", py::str(value));
+  }
   void operator()(const Field& field, const std::vector<std::string>& value);
   void operator()(const Field& field, const std::optional<double>& value);
   void operator()(const Field& field, const NumberByName& value);
-  py::list fields;
+
+  // The fields listed, their docs in Python's words.
+  py::list Fields() const;
+  // Text written for the command line's --help in the words of a Python call, for docstrings:
+  // a flag is its keyword ("--param" -> "params", a bool's "--all" -> "all=True"), a repeated
+  // flag is a list ("(repeatable)" goes), an override NAME=VALUE is a dict entry {NAME: VALUE},
+  // and files are written with out= only.
+  std::string PythonWords(std::string text) const;
 
  private:
-  void Add(const Field& field, const char* type, py::object default_value);
+  enum class Kind { kPlain, kBool, kList, kByName };
+  struct Keyword {
+    std::string name, flag, form, doc;
+    Kind kind;
+  };
+  void Add(const Field& field, Kind kind, const char* type, py::object default_value);
+  std::vector<Keyword> keywords_;
+  std::vector<py::dict> fields_;
 };
 
+// The field list of Options (Fields() for the dicts, PythonWords for text that names them).
 template <class Options>
-py::list OptionFields() {
+FieldLister ListFields() {
   const Options options;
   FieldLister lister;
   Options::Fields(options, lister);
-  return lister.fields;
+  return lister;
 }
 
 }  // namespace nsprc::python
