@@ -33,6 +33,22 @@ def test_bad_options_raise_input_error(call, problem):
         call()
 
 
+def test_messages_name_keywords_not_flags():
+    # The library's messages outside the command line: "set it with set friction=VALUE" and
+    # "params NAME (repeatable) ... or all" were the command line's words with the dashes gone.
+    with pytest.raises(nsprc.InputError) as raised:
+        nsprc.sensitivity("sns-hip", ["friction"])
+    message = str(raised.value)
+    assert "set it among the model's settings, friction=VALUE" in message
+    assert "--" not in message and "set friction" not in message
+    with pytest.raises(nsprc.InputError) as raised:
+        nsprc.sensitivity("stuart-landau")
+    message = str(raised.value)
+    assert "give the parameters: params=[NAME, ...] for dT/dp and the iSRC of each, or all=True " \
+           "for the table" in message
+    assert "repeatable" not in message
+
+
 def test_bad_models_and_files_raise_input_error(tmp_path):
     with pytest.raises(nsprc.InputError, match="unknown model 'no-such-model'"):
         nsprc.load("no-such-model")

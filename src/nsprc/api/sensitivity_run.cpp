@@ -20,14 +20,20 @@ std::string ParameterList(const ModelSpec& spec) {
   return names;
 }
 
+const Field kParamsField{.name = "params", .flag = "--param"};
+
+// Whether messages name options as the command line's flags: there a choice is set with
+// --set NAME=VALUE and a list by repeating a flag; elsewhere (Python) as a keyword and a list.
+bool CommandLineNaming() { return OptionName(kParamsField) == CommandLineFlag(kParamsField); }
+
 // The index of a named parameter; a choice is named as such, since it has no derivative.
 int ParameterIndex(const HybridModel& model, const std::string& name) {
   const ModelSpec& spec = model.spec();
   if (spec.ChoiceIndex(name) >= 0) {
     throw InputError("'" + name + "' is a choice of " + model.name() +
-                     ", not a parameter: a discrete option has no sensitivity (set it with " +
-                     OptionName("set") + " " + name + "=VALUE; parameters: " +
-                     ParameterList(spec) + ")");
+                     ", not a parameter: a discrete option has no sensitivity (set it " +
+                     (CommandLineNaming() ? "with --set " : "among the model's settings, ") +
+                     name + "=VALUE; parameters: " + ParameterList(spec) + ")");
   }
   return ParameterIndexOrThrow(model, name);
 }
@@ -35,10 +41,12 @@ int ParameterIndex(const HybridModel& model, const std::string& name) {
 SensitivityRequest MakeRequest(const SensitivityRunOptions& options, const HybridModel& model,
                                const CycleOptions& cycle_options) {
   if (options.params.empty() && !options.all) {
-    throw InputError("give the parameters: " + OptionName(Field{.name = "params", .flag = "--param"}) +
-                     " NAME (repeatable) for dT/dp and the iSRC of each, or " +
-                     OptionName("all") + " for the table of dT/dp over every parameter (" +
-                     model.name() + ": " + ParameterList(model.spec()) + ")");
+    const bool flags = CommandLineNaming();
+    throw InputError("give the parameters: " +
+                     std::string(flags ? "--param NAME (repeatable)" : "params=[NAME, ...]") +
+                     " for dT/dp and the iSRC of each, or " + (flags ? "--all" : "all=True") +
+                     " for the table of dT/dp over every parameter (" + model.name() + ": " +
+                     ParameterList(model.spec()) + ")");
   }
   SensitivityRequest request;
   for (const auto& name : options.params) {
