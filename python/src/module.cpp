@@ -6,6 +6,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <stdexcept>
+
 #include "model.h"
 #include "nsprc/api/analyses.h"
 #include "nsprc/api/model_catalogue.h"
@@ -63,6 +65,12 @@ struct AnalysisBinder {
   }
 };
 
+// A run that breaks an invariant, as a bug of the library would: what the tests of that path call
+// (_internal_error_for_tests), since no input reaches one.
+CycleRun BrokenInvariantRun(const HybridModel&, const CycleRunOptions&, const RunContext&) {
+  throw std::logic_error("a broken invariant, raised on purpose by _internal_error_for_tests");
+}
+
 }  // namespace
 }  // namespace nsprc::python
 
@@ -113,6 +121,15 @@ PYBIND11_MODULE(_nsprc, m) {
       "A swept parameter with explicit values, as the sweep's params text (NAME=V1,V2,...)");
   m.def("per_unit", &PerUnit, py::arg("numerator"), py::arg("denominator"),
         "A unit per another, as the plots label them: per_unit('ms', 'deg') == 'ms/deg'");
+  m.def(
+      "_internal_error_for_tests",
+      [](const std::shared_ptr<HybridModel>& model) {
+        return CallAnalysis(&BrokenInvariantRun, *model, CycleRunOptions{}, py::none(),
+                            std::nullopt);
+      },
+      py::arg("model"),
+      "Not part of the API: runs an analysis that throws std::logic_error on its worker thread, "
+      "so that the tests see what a bug of the library raises (RuntimeError)");
   py::list analyses;
   VisitAnalyses(AnalysisBinder{m, analyses});
   m.attr("analyses") = analyses;

@@ -106,5 +106,10 @@ def test_an_exception_from_the_progress_callable_comes_through_and_writes_nothin
 
 
 def test_an_internal_error_is_a_runtime_error():
-    pytest.skip("no input reaches a broken invariant of the library: bad input is InputError, "
-                "the rest are statuses")
+    # No input reaches a broken invariant (bad input is InputError, the rest are statuses), so
+    # the module has a run that breaks one: a std::logic_error on the worker thread.
+    m = nsprc.load("stuart-landau")
+    with pytest.raises(RuntimeError, match="a broken invariant") as raised:
+        nsprc._nsprc._internal_error_for_tests(m)
+    assert not isinstance(raised.value, (ValueError, OSError, nsprc.InputError))
+    assert nsprc.cycle(m).ok  # and the module goes on working
