@@ -4,10 +4,14 @@ exception from the caller's own code comes through as it was raised."""
 
 import json
 import os
+import subprocess
+import sys
+import textwrap
 
 import pytest
 
 import nsprc
+from conftest import python_env
 
 
 @pytest.mark.parametrize("call, problem", [
@@ -113,3 +117,49 @@ def test_an_internal_error_is_a_runtime_error():
         nsprc._nsprc._internal_error_for_tests(m)
     assert not isinstance(raised.value, (ValueError, OSError, nsprc.InputError))
     assert nsprc.cycle(m).ok  # and the module goes on working
+
+
+def test_an_unwritable_output_path_is_refused_before_the_run(tmp_path):
+    # A path under a file cannot be a folder: refused as input, before any work, with nothing
+    # written (OutputError is for a write the system refuses later).
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(nsprc.InputError, match="exists and is not a") as raised:
+        nsprc.iprc("stuart-landau", phases=5, out=tmp_path / "file" / "out")
+    assert str(tmp_path / "file") in str(raised.value)
+    with pytest.raises(nsprc.InputError, match="exists and is not a folder"):
+        nsprc.iprc("stuart-landau", phases=5, out=tmp_path / "file")
+    assert sorted(os.listdir(tmp_path)) == ["file"]
+    assert (tmp_path / "file").read_text() == "x"
+
+
+# A write the system refuses midway: files limited to 200 bytes (RLIMIT_FSIZE holds for root as
+# well, where a read-only folder would not), in a child so that the limit ends with it.
+FULL_DISK = textwrap.dedent("""
+    import os, resource, signal, sys
+    import nsprc
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # else the signal ends the process
+    resource.setrlimit(resource.RLIMIT_FSIZE, (200, resource.RLIM_INFINITY))
+    try:
+        nsprc.iprc("stuart-landau", phases=50, out=sys.argv[1])
+        print("written")
+    except nsprc.OutputError as e:
+        print("OutputError:", e)
+""")
+
+
+def test_a_refused_write_raises_output_error_and_leaves_the_folder_as_it_was(tmp_path):
+    out = tmp_path / "out"
+    before = nsprc.iprc("stuart-landau", phases=5, out=out)
+    with open(out / "iprc.csv") as f:
+        earlier = f.read()
+    done = subprocess.run([sys.executable, "-c", FULL_DISK, str(out)], capture_output=True,
+                          text=True, env=python_env(), timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("OutputError: "), done.stdout + done.stderr
+    assert "File too large" in done.stdout and ".csv" in done.stdout  # the file and the reason
+    assert issubclass(nsprc.OutputError, OSError)
+    # The earlier run's folder is whole, and nothing staged is left beside it.
+    assert sorted(os.listdir(out)) == sorted(os.path.basename(f) for f in before.files)
+    with open(out / "iprc.csv") as f:
+        assert f.read() == earlier
+    assert [n for n in os.listdir(tmp_path) if not n.startswith(".")] == ["out"]
