@@ -122,10 +122,15 @@ void BindModel(py::module_& m) {
                              "The unit of t and of periods ('ms', or '1' if dimensionless)")
       .def_property_readonly("file", [](const HybridModel& h) { return h.spec().source_file; },
                              "The model file it was read from ('' for a built-in model)")
-      .def_property_readonly("states", &StateList, "States: name, unit, doc, initial value")
+      .def_property_readonly("states", &StateList,
+                             "States, a dict each: name, unit, doc, initial (the initial value), "
+                             "and display_unit and display_scale (plots show value * "
+                             "display_scale in display_unit: theta in degrees, say)")
       .def_property_readonly("parameters", &ParameterList,
-                             "Parameters: name, value, default, unit, doc, domain")
-      .def_property_readonly("choices", &ChoiceList, "Choices: name, value, values, doc")
+                             "Parameters, a dict each: name, value and default (in unit), unit, "
+                             "doc, domain ('positive', 'nonnegative' or 'any')")
+      .def_property_readonly("choices", &ChoiceList,
+                             "Choices, a dict each: name, value, values (the allowed ones), doc")
       .def_property_readonly(
           "surfaces",
           [](const HybridModel& h) {
