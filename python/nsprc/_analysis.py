@@ -3,7 +3,7 @@ options' names, types, defaults, bounds and docs come from the options' field li
 signature, help() and the command line's --help say the same."""
 
 import inspect
-import re
+import os
 import textwrap
 
 import numpy as np
@@ -14,8 +14,10 @@ from ._progress import progress_callback
 _MODEL_DOC = "an nsprc.Model, or a built-in model's name (nsprc.models()) or a model file's path"
 _PROGRESS_DOC = ("True for a progress bar on stderr, or a callable receiving (done, total) as "
                  "the {unit} complete")
-_OUT_DOC = ("a folder to write the command line's files to (all or nothing: a run that fails "
-            "or is interrupted leaves the folder whole), e.g. \"nsprc-out/sns-hip\"")
+_OUT_DOC = ("a folder (str or os.PathLike) to write the command line's files to, e.g. "
+            "\"nsprc-out/sns-hip\". It holds one run, whole: this run's files replace whatever "
+            "it held, so give a folder of its own, not \".\" (a run that fails or is "
+            "interrupted writes its status and what it computed)")
 
 
 def _field_line(field):
@@ -27,18 +29,12 @@ def _field_line(field):
     extra = [text for text in (field["bounds"], field["unit"] and "in " + field["unit"]) if text]
     head = "%s (%s%s)" % (field["name"], ", ".join(facts), "; " + ", ".join(extra) if extra else "")
     return "    " + head + "\n" + textwrap.fill(field["doc"], 88, initial_indent=" " * 8,
-                                             subsequent_indent=" " * 8)
+                                             subsequent_indent=" " * 8, break_on_hyphens=False)
 
 
 def _fill(text, hanging=""):
-    return textwrap.fill(text, 88, subsequent_indent=hanging)
-
-
-def _python_names(text, fields):
-    """The descriptions name options as the command line does (--param): here, as keywords."""
-    for f in fields:
-        text = re.sub(r"(?<![\w-])%s(?![\w-])" % re.escape(f["flag"]), f["name"], text)
-    return text
+    # Not at hyphens: "nsprc-out/sns-hip" and "brute-force" stay whole.
+    return textwrap.fill(text, 88, subsequent_indent=hanging, break_on_hyphens=False)
 
 
 def _docstring(spec, record):
@@ -46,9 +42,9 @@ def _docstring(spec, record):
     model = "model: " + _MODEL_DOC
     if spec["default_model"]:
         model += " (default %r)" % spec["default_model"]
-    lines = [_fill(_python_names(spec["description"], spec["fields"]) + "."), "", _fill(model, "    "), "",
-             "Options, as the command line's flags (from the library's field lists):"]
-    lines += [_python_names(_field_line(f), spec["fields"]) for f in spec["fields"]]
+    lines = [_fill(spec["description"] + "."), "", _fill(model, "    "), "",
+             "Keyword options (the command line's flags, from the library's field lists):"]
+    lines += [_field_line(f) for f in spec["fields"]]
     if spec["name"] == "sweep":
         lines += ["", _fill("params may also be a dict {parameter: values}, e.g. "
                             "{\"gfb\": numpy.linspace(0.02, 0.4, 20)}: each parameter is swept "
@@ -58,9 +54,10 @@ def _docstring(spec, record):
         progress += " (this analysis reports none)"
     lines += ["", _fill(progress, "    "), _fill("out: " + _OUT_DOC, "    "), "",
               _fill("Returns an nsprc.%s (help(nsprc.%s) lists its results). Raises InputError "
-                    "for bad options or models; a numerical failure is a record whose ok is "
-                    "False; Ctrl-C raises KeyboardInterrupt, whose .record holds what was done."
-                    % (record, record))]
+                    "for bad options or models, before anything is computed or written; a "
+                    "numerical failure is a record whose ok is False; OutputError if the system "
+                    "refuses a write of out= (a full disk); Ctrl-C raises KeyboardInterrupt, "
+                    "whose .record holds what was done." % (record, record))]
     return "\n".join(lines)
 
 
@@ -82,29 +79,57 @@ def _signature(spec, positional):
     return inspect.Signature(params)
 
 
+def path_text(name, value, what="a path"):
+    """A path argument (str, bytes or os.PathLike) as the library's text, or InputError naming
+    the argument."""
+    try:
+        text = os.fsdecode(value)  # str(b"out") would be "b'out'", str(5) a folder named 5
+    except TypeError:
+        raise _nsprc.InputError("%s must be %s (str or os.PathLike), got '%s'"
+                                % (name, what, type(value).__name__)) from None
+    if not text:
+        raise _nsprc.InputError("%s needs %s, got ''" % (name, what))
+    if "\0" in text:  # the system would read the path only up to it
+        raise _nsprc.InputError("%s must not contain a NUL character" % name)
+    return text
+
+
+def model_instance(model, load):
+    """An nsprc.Model as it is; a name or a path loaded."""
+    if isinstance(model, _nsprc.Model):
+        return model
+    return load(path_text("model", model, "an nsprc.Model, a model's name or a model file's path"))
+
+
 def _axis_values(name, values):
     """A number or a 1-D sequence of numbers as a list of floats, or InputError."""
     try:
-        array = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
+        array = np.asarray(values)
+    except (TypeError, ValueError):  # ragged lists
         array = None
-    if array is None or array.ndim > 1:
+    # Integers and floats only: not True, None, strings or complex numbers.
+    if array is None or array.ndim > 1 or array.dtype.kind not in "iuf":
         raise _nsprc.InputError("sweep of '%s': the values must be a number or a sequence of "
                                 "numbers" % name)
-    return np.atleast_1d(array).tolist()
+    return np.atleast_1d(array).astype(float).tolist()
 
 
 def _sweep_params(params):
     """A dict {name: values} as the library's explicit axes; text and lists pass as they are."""
     if isinstance(params, dict):
-        return [_nsprc.sweep_axis(str(name), _axis_values(name, values))
-                for name, values in params.items()]
+        axes = []
+        for name, values in params.items():
+            if not isinstance(name, str):
+                raise _nsprc.InputError("sweep: the dict's keys must be parameter names, got '%s'"
+                                        % type(name).__name__)
+            axes.append(_nsprc.sweep_axis(name, _axis_values(name, values)))
+        return axes
     return params
 
 
 def _command(name, model, options):
     """What summary.json records as the command: nsprc.iprc('sns-hip', phases=100)."""
-    shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else str(model)
+    shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else os.fsdecode(model)
     words = [repr(shown)] + ["%s=%r" % (k, v) for k, v in options.items()]
     return "python: nsprc.%s(%s)" % (name, ", ".join(words))
 
@@ -118,6 +143,7 @@ def make_analysis(spec, load):
     # The list a command line repeats a flag for may come second, as in sweep(m, {"gfb": ...}).
     positional = ("params",) if "params" in fields else ()
     default_model = spec["default_model"]
+    paths = [f["name"] for f in spec["fields"] if f["form"] == "FILE" and f["type"] == "str"]
 
     def run(model=default_model, *args, progress=None, out=None, **options):
         if model is None:
@@ -132,12 +158,15 @@ def make_analysis(spec, load):
             options["params"] = _sweep_params(options["params"])
         if options.get("params", 0) is None:
             del options["params"]
-        instance = model if isinstance(model, _nsprc.Model) else load(model)
+        for key in paths:  # a file's path may be a pathlib.Path, as a model's may
+            if key in options and not isinstance(options[key], str):
+                options[key] = path_text(key, options[key])
+        instance = model_instance(model, load)
+        out = None if out is None else path_text("out", out, "a folder's path")
         callback = progress_callback(progress)
         command = _command(name, model, options) if out is not None else ""
         try:
-            return native(instance, callback, None if out is None else str(out), command,
-                          **options)
+            return native(instance, callback, out, command, **options)
         finally:
             if progress is True:  # our bar: end its line if the run stopped before the end
                 callback.close()

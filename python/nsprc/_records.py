@@ -7,8 +7,24 @@ import numpy as np
 from . import _nsprc
 
 
+_TIME = "in the model's time unit"
+
+
+def _period_property():
+    return property(lambda self: self.cycle.period, doc="The cycle's period, " + _TIME)
+
+
 def _state_names(record):
     return [s["name"] for s in record.model.states]
+
+
+def _rows(values, record):
+    """A table of one column per state, (0, n) when there is none: a failed cycle's arrays are
+    empty, and their shape should not depend on the failure."""
+    values = np.asarray(values)
+    if values.size == 0:
+        return np.empty((0, len(record.model.states)), dtype=values.dtype)
+    return values
 
 
 def _cycle_dict(cycle):
@@ -78,6 +94,9 @@ def _frame(columns, states, values):
 
 def _iprc_call(self, t):
     """z at times t since phase zero (scalar or array), linear between samples, periodic."""
+    if len(self.iprc.t) == 0:
+        raise ValueError("no iPRC to interpolate: the run's status is '%s' (%s)"
+                         % (self.status, self.message))
     period = self.cycle.period
     ts = np.mod(np.asarray(t, dtype=float), period)
     t_samples, z = self.iprc.t, self.iprc.z
@@ -92,12 +111,12 @@ def _install_trajectories():
     run.to_pandas.__doc__ = "The trajectory as a DataFrame: t and one column per state."
 
     run = _nsprc.CycleRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run.multipliers = property(lambda self: self.cycle.multipliers,
                                doc="Floquet multipliers by decreasing modulus")
     run.x0 = property(lambda self: self.cycle.x0, doc="The state at phase zero")
-    run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero")
-    run.x = property(lambda self: self.cycle.x, doc="States at those times (N x n)")
+    run.t = property(lambda self: self.cycle.t, doc="Times of one period from phase zero, " + _TIME)
+    run.x = property(lambda self: _rows(self.cycle.x, self), doc="States at those times (N x n)")
     run._fields = ("cycle", "period", "multipliers", "x0", "t", "x", "events")
     run.to_pandas = lambda self: _frame({"t": self.t}, _state_names(self), self.x)
     run.to_pandas.__doc__ = "One period as a DataFrame: t and one column per state."
@@ -105,13 +124,15 @@ def _install_trajectories():
 
 def _install_iprc():
     run = _nsprc.IprcRun
-    run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample")
-    run.z = property(lambda self: self.iprc.z, doc="z at each sample (rows), per state (columns)")
+    run.t = property(lambda self: self.iprc.t, doc="Time since phase zero of each sample, " + _TIME)
+    run.z = property(lambda self: _rows(self.iprc.z, self),
+                     doc="z at each sample (rows), per state (columns), in the model's time unit "
+                         "per unit of the state")
     run.phase = property(lambda self: self.iprc.t / self.cycle.period,
                          doc="Phase of each sample, t / period, in [0, 1]")
     run.event = property(lambda self: self.iprc.event,
                          doc="The event index of the two samples at each event, else -1")
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run.__call__ = _iprc_call
     run._fields = ("cycle", "t", "phase", "z", "event", "period")
     run.to_pandas = lambda self: _frame({"t": self.t, "phase": self.phase, "event": self.event},
@@ -121,11 +142,14 @@ def _install_iprc():
 
 def _install_bruteforce():
     run = _nsprc.BruteForceRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
-    run.t = property(lambda self: self.bruteforce.t, doc="Time since phase zero of each phase")
+    run.period = _period_property()
+    run.t = property(lambda self: self.bruteforce.t,
+                     doc="Time since phase zero of each phase, " + _TIME)
     run.phase = property(lambda self: self.bruteforce.t / self.cycle.period,
                          doc="Phase of each sample, t / period, in [0, 1)")
-    run.z = property(lambda self: self.bruteforce.z, doc="The direct iPRC (phases x states)")
+    run.z = property(lambda self: _rows(self.bruteforce.z, self),
+                     doc="The direct iPRC (phases x states), in the model's time unit per unit "
+                         "of the state")
     run.sample_status = property(lambda self: self.bruteforce.sample_status,
                                  doc="Per phase: 'ok', 'unsettled', 'failed', 'not_computed'")
     run.simulations = property(lambda self: self.bruteforce.simulations,
@@ -141,7 +165,7 @@ def _install_bruteforce():
                              "per state.")
 
     run = _nsprc.CompareRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run._fields = ("cycle", "period", "adjoint", "bruteforce", "adjoint_at_phases", "agreement",
                    "worst", "event_window", "phases_compared", "phases_near_events", "times")
     run.to_pandas = _compare_frame
@@ -152,7 +176,7 @@ def _compare_frame(self):
     and NAME_bruteforce."""
     pd = _pandas()
     columns = {"t": self.bruteforce.t}
-    adjoint, direct = self.adjoint_at_phases, self.bruteforce.z
+    adjoint, direct = _rows(self.adjoint_at_phases, self), _rows(self.bruteforce.z, self)
     for k, name in enumerate(_state_names(self)):
         columns[name + "_adjoint"] = adjoint[:, k]
         columns[name + "_bruteforce"] = direct[:, k]
@@ -161,7 +185,7 @@ def _compare_frame(self):
 
 def _install_sensitivity():
     run = _nsprc.SensitivityRun
-    run.period = property(lambda self: self.cycle.period, doc="The cycle's period")
+    run.period = _period_property()
     run._fields = ("cycle", "period", "table", "dT_dp", "isrc")
     run.to_pandas = lambda self: _pandas().DataFrame(self.table)
     run.to_pandas.__doc__ = "The dT/dp table as a DataFrame, one row per parameter."

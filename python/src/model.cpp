@@ -3,6 +3,7 @@
 #include "model.h"
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "nsprc/api/model_catalogue.h"
@@ -15,9 +16,31 @@ namespace nsprc::python {
 namespace {
 
 std::string SettingText(const std::string& name, py::handle value) {
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (IsReal(value)) return FormatNumber(value.cast<double>());
-  throw InputError("parameter " + QuoteInput(name) + " must be a number (or a choice's value)");
+  const std::string what = "parameter " + QuoteInput(name);
+  if (py::isinstance<py::str>(value)) return TextValue(what, value);
+  if (IsReal(value)) return FormatNumber(RealValue(what, value));
+  throw InputError(what + " must be a number (or a choice's value)");
+}
+
+// x as one number per state: a list, a tuple or a 1-D array of reals (not complex numbers, whose
+// imaginary part numpy would drop, nor strings).
+Vector StateVector(const HybridModel& h, const py::object& x) {
+  const int n = h.num_states();
+  const std::string expected = "x must be " + std::to_string(n) + " numbers, one per state";
+  py::array array;
+  try {
+    array = py::module_::import("numpy").attr("asarray")(x);
+  } catch (const py::error_already_set&) {  // a ragged list, say
+    throw InputError(expected);
+  }
+  const char kind = array.dtype().kind();
+  if (array.ndim() != 1 || array.size() != n || (kind != 'f' && kind != 'i' && kind != 'u')) {
+    throw InputError(expected);
+  }
+  const auto values = py::array_t<double, py::array::forcecast>::ensure(array);
+  Vector v(n);
+  for (int i = 0; i < n; ++i) v[i] = values.at(i);
+  return v;
 }
 
 }  // namespace
@@ -25,10 +48,12 @@ std::string SettingText(const std::string& name, py::handle value) {
 std::shared_ptr<HybridModel> Load(const std::string& model, py::object parameter_file,
                                   const py::kwargs& settings) {
   ModelRequest request;
-  request.model = model;
-  if (!parameter_file.is_none()) request.parameter_file = py::str(parameter_file).cast<std::string>();
+  request.model = TextValue("model", model);
+  if (!parameter_file.is_none()) {
+    request.parameter_file = TextValue("params", py::str(parameter_file));
+  }
   for (auto [key, value] : settings) {
-    const std::string name = py::str(key).cast<std::string>();
+    const std::string name = TextValue("a parameter's name", py::str(key));
     request.settings.emplace_back(name, SettingText(name, value));
   }
   return std::shared_ptr<HybridModel>(LoadModel(request));
@@ -97,10 +122,15 @@ void BindModel(py::module_& m) {
                              "The unit of t and of periods ('ms', or '1' if dimensionless)")
       .def_property_readonly("file", [](const HybridModel& h) { return h.spec().source_file; },
                              "The model file it was read from ('' for a built-in model)")
-      .def_property_readonly("states", &StateList, "States: name, unit, doc, initial value")
+      .def_property_readonly("states", &StateList,
+                             "States, a dict each: name, unit, doc, initial (the initial value), "
+                             "and display_unit and display_scale (plots show value * "
+                             "display_scale in display_unit: theta in degrees, say)")
       .def_property_readonly("parameters", &ParameterList,
-                             "Parameters: name, value, default, unit, doc, domain")
-      .def_property_readonly("choices", &ChoiceList, "Choices: name, value, values, doc")
+                             "Parameters, a dict each: name, value and default (in unit), unit, "
+                             "doc, domain ('positive', 'nonnegative' or 'any')")
+      .def_property_readonly("choices", &ChoiceList,
+                             "Choices, a dict each: name, value, values (the allowed ones), doc")
       .def_property_readonly(
           "surfaces",
           [](const HybridModel& h) {
@@ -138,24 +168,27 @@ void BindModel(py::module_& m) {
           "Where simulations and the cycle search start")
       .def(
           "__getitem__",
-          [](const HybridModel& h, const std::string& name) -> py::object {
+          [](const HybridModel& h, const std::string& text) -> py::object {
+            const std::string name = TextValue("a parameter's name", text);
             if (h.spec().ChoiceIndex(name) >= 0) return py::str(h.choice(name));
             return py::float_(h.parameter(name));
           },
-          "A parameter's value or a choice's value, by name")
+          py::arg("name"), "A parameter's value (a number) or a choice's value (a string), by name")
       .def(
           "__setitem__",
-          [](HybridModel& h, const std::string& name, py::handle value) {
+          [](HybridModel& h, const std::string& text, py::object value) {
+            const std::string name = TextValue("a parameter's name", text);
             h.SetFromText(name, SettingText(name, value));
           },
-          "Sets a parameter (a number) or a choice (one of its values)")
+          py::arg("name"), py::arg("value"),
+          "Sets a parameter (a number) or a choice (one of its values, a string), by name")
       .def(
           "copy", [](const HybridModel& h) { return std::shared_ptr<HybridModel>(h.Clone()); },
           "An independent copy with the same parameter values and choices")
       .def(
           "field",
-          [](const HybridModel& h, const Vector& x) {
-            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+          [](const HybridModel& h, const py::object& state) {
+            const Vector x = StateVector(h, state);
             Vector f(h.num_states());
             h.FreeField(h.DiscreteAt(x), x.data(), f.data());
             return ToArray(f);
@@ -163,8 +196,8 @@ void BindModel(py::module_& m) {
           py::arg("x"), "The vector field at x (each surface's side from the sign of g at x)")
       .def(
           "jacobian",
-          [](const HybridModel& h, const Vector& x) {
-            if (x.size() != h.num_states()) throw InputError("x must have one value per state");
+          [](const HybridModel& h, const py::object& state) {
+            const Vector x = StateVector(h, state);
             Matrix j(h.num_states(), h.num_states());
             h.FreeJacobian(h.DiscreteAt(x), x.data(), j.data());
             return ToArray(j);

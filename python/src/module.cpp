@@ -6,6 +6,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <stdexcept>
+
 #include "model.h"
 #include "nsprc/api/analyses.h"
 #include "nsprc/api/model_catalogue.h"
@@ -31,6 +33,8 @@ struct AnalysisBinder {
     using Options = typename A::OptionsType;
     using Run = typename A::RunType;
     const py::class_<Run, RunRecord> record = BindRecord<Run>(m);
+    const FieldLister fields = ListFields<Options>();
+    const std::string description = fields.PythonWords(analysis.description);
     const auto run = analysis.run;
     m.def(
         analysis.name,
@@ -39,7 +43,7 @@ struct AnalysisBinder {
           const Options options = OptionsFromKwargs<Options>(kwargs);
           std::optional<OutputTarget> output;
           if (!out.is_none()) {
-            output = OutputTarget{py::str(out).cast<std::string>(), MakeProvenance(command)};
+            output = OutputTarget{TextValue("out", py::str(out)), MakeProvenance(command)};
           }
           // On a copy: the run goes on without the interpreter lock, while Python code may
           // change the model it was given.
@@ -47,19 +51,25 @@ struct AnalysisBinder {
           return CallAnalysis(run, *own, options, std::move(progress), std::move(output));
         },
         py::arg("model"), py::arg("progress"), py::arg("out"), py::arg("command"),
-        analysis.description);
+        description.c_str());
     py::dict d;
     d["name"] = analysis.name;
-    d["description"] = analysis.description;
+    d["description"] = description;
     d["progress_unit"] = analysis.progress_unit ? py::object(py::str(analysis.progress_unit))
                                                 : py::object(py::none());
     d["default_model"] = analysis.default_model ? py::object(py::str(analysis.default_model))
                                                 : py::object(py::none());
     d["record"] = record.attr("__name__");
-    d["fields"] = OptionFields<Options>();
+    d["fields"] = fields.Fields();
     analyses.append(d);
   }
 };
+
+// A run that breaks an invariant, as a bug of the library would: what the tests of that path call
+// (_internal_error_for_tests), since no input reaches one.
+CycleRun BrokenInvariantRun(const HybridModel&, const CycleRunOptions&, const RunContext&) {
+  throw std::logic_error("a broken invariant, raised on purpose by _internal_error_for_tests");
+}
 
 }  // namespace
 }  // namespace nsprc::python
@@ -111,6 +121,15 @@ PYBIND11_MODULE(_nsprc, m) {
       "A swept parameter with explicit values, as the sweep's params text (NAME=V1,V2,...)");
   m.def("per_unit", &PerUnit, py::arg("numerator"), py::arg("denominator"),
         "A unit per another, as the plots label them: per_unit('ms', 'deg') == 'ms/deg'");
+  m.def(
+      "_internal_error_for_tests",
+      [](const std::shared_ptr<HybridModel>& model) {
+        return CallAnalysis(&BrokenInvariantRun, *model, CycleRunOptions{}, py::none(),
+                            std::nullopt);
+      },
+      py::arg("model"),
+      "Not part of the API: runs an analysis that throws std::logic_error on its worker thread, "
+      "so that the tests see what a bug of the library raises (RuntimeError)");
   py::list analyses;
   VisitAnalyses(AnalysisBinder{m, analyses});
   m.attr("analyses") = analyses;
