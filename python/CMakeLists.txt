@@ -17,7 +17,8 @@ pybind11_add_module(_nsprc NO_EXTRAS
   src/records_cycle.cpp
   src/records_sensitivity.cpp
   src/records_simulate.cpp
-  src/records_sweep.cpp)
+  src/records_sweep.cpp
+  src/records_coupling.cpp)
 target_link_libraries(_nsprc PRIVATE nsprc_api)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/nsprc)
 set_target_properties(_nsprc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})

@@ -6,7 +6,7 @@
     print(r.report())                         # the text the command line prints
 
 One function per analysis, as the command line's subcommands: simulate, cycle, iprc, bruteforce,
-compare, sensitivity, sweep, bench. Their keyword options are the command line's flags (help()
+compare, sensitivity, sweep, coupling (of a network file's instances), bench. Their keyword options are the command line's flags (help()
 on each lists them with defaults, bounds and units); out="DIR" writes the command line's files.
 
 Every analysis returns a record with .ok, .status, .message, .report(), .to_dict() and, where a
@@ -21,7 +21,7 @@ import stat as _stat
 
 from ._nsprc import (InputError, OutputError, Model, RunRecord, Cycle, Iprc, BruteForceIprc,
                      SimulateRun, CycleRun, IprcRun, BruteForceRun, CompareRun, SensitivityRun,
-                     SweepRun, BenchRun, models, __version__)
+                     SweepRun, CouplingRun, BenchRun, models, __version__)
 from . import _nsprc
 from . import plot
 from ._analysis import make_analysis as _make_analysis, path_text as _path_text
@@ -29,8 +29,9 @@ from ._records import install as _install_records
 
 __all__ = ["InputError", "OutputError", "Model", "RunRecord", "Cycle", "Iprc", "BruteForceIprc",
            "SimulateRun", "CycleRun", "IprcRun", "BruteForceRun", "CompareRun", "SensitivityRun",
-           "SweepRun", "BenchRun", "models", "load", "simulate", "cycle", "iprc", "bruteforce",
-           "compare", "sensitivity", "sweep", "bench", "plot", "__version__"]
+           "SweepRun", "CouplingRun", "BenchRun", "models", "load", "simulate", "cycle", "iprc",
+           "bruteforce", "compare", "sensitivity", "sweep", "coupling", "bench", "plot",
+           "__version__"]
 
 
 def _regular_file(what, path):
@@ -68,6 +69,7 @@ bruteforce = _analyses["bruteforce"]
 compare = _analyses["compare"]
 sensitivity = _analyses["sensitivity"]
 sweep = _analyses["sweep"]
+coupling = _analyses["coupling"]
 bench = _analyses["bench"]
 
 _install_records()

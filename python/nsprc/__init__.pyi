@@ -192,6 +192,15 @@ class SweepRun(RunRecord):
     def __len__(self) -> int: ...
     def to_pandas(self) -> Any: ...
 
+class CouplingRun(RunRecord):
+    lags: Array
+    instances: list[dict[str, Any]]
+    terms: dict[str, dict[str, Any]]
+    pairs: list[dict[str, Any]]
+    checks: list[dict[str, Any]]
+    pairs_are_network: bool
+    def to_pandas(self) -> Any: ...
+
 class BenchRun(RunRecord):
     cycle: Cycle
     timings: dict[str, Any]
@@ -222,5 +231,8 @@ def sweep(model: Model | Path,
           params: str | Sequence[str] | Mapping[str, npt.ArrayLike] | None = None, *,
           progress: Progress = None, out: Path | None = None, rtol: float = 1e-10,
           atol: Tolerance = 1e-10, phases: int = 250, threads: int = 0) -> SweepRun: ...
+def coupling(model: Model | Path, *, progress: Progress = None, out: Path | None = None,
+             rtol: float = 1e-10, atol: Tolerance = 1e-10, lags: int = 100, check: bool = False,
+             threads: int = 0) -> CouplingRun: ...
 def bench(model: Model | Path = "sns-hip", *, progress: Progress = None, out: Path | None = None,
           phases: int = 250, file: str = "") -> BenchRun: ...

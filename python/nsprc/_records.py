@@ -214,6 +214,23 @@ def _sweep_frame(self):
     return pd.DataFrame(columns)
 
 
+def _install_coupling():
+    run = _nsprc.CouplingRun
+    run._fields = ("lags", "instances", "terms", "pairs", "checks", "pairs_are_network")
+    run.to_pandas = _coupling_frame
+
+
+def _coupling_frame(self):
+    """One row per lag: psi, H_TERM per coupling term and drift_SECOND-FIRST per pair, as
+    coupling.csv."""
+    columns = {"psi": self.lags}
+    for name, term in self.terms.items():
+        columns["H_" + name] = term["h"]
+    for pair in self.pairs:
+        columns["drift_%s-%s" % (pair["second"], pair["first"])] = pair["drift"]
+    return _pandas().DataFrame(columns)
+
+
 def install():
     _nsprc.RunRecord.to_dict = _run_to_dict
     _install_trajectories()
@@ -221,4 +238,5 @@ def install():
     _install_bruteforce()
     _install_sensitivity()
     _install_sweep()
+    _install_coupling()
     _nsprc.BenchRun._fields = ("cycle", "timings")

@@ -9,7 +9,7 @@ import nsprc
 
 
 def test_models_and_load():
-    assert nsprc.models() == ["sns-hip", "stuart-landau", "square-walls"]
+    assert nsprc.models() == ["sns-hip", "stuart-landau", "square-walls", "sns-chain-N"]
     m = nsprc.load("sns-hip", gfb=0.2, friction="omega")
     assert m.name == "sns-hip"
     assert m["gfb"] == 0.2

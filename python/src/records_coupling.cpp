@@ -1,0 +1,117 @@
+// nsprc.coupling's record: each instance's own cycle, H of every coupling term on the lags, the
+// drift and locked lags of each coupled pair, and the check on the network.
+
+#include <cmath>
+
+#include "records.h"
+
+namespace nsprc::python {
+namespace {
+
+py::list Instances(const NetworkCoupling& c) {
+  py::list out;
+  for (const InstanceCycle& i : c.instances) {
+    py::dict d;
+    d["name"] = i.name;
+    d["driven"] = i.driven;
+    d["status"] = ToString(i.cycle.status);
+    d["period"] = i.cycle.period > 0 ? i.cycle.period : std::nan("");
+    d["network_period"] = i.network_period > 0 ? i.network_period : std::nan("");
+    d["cycle"] = py::cast(i.cycle);
+    d["iprc"] = i.driven && i.cycle.ok() ? py::cast(i.iprc) : py::object(py::none());
+    out.append(d);
+  }
+  return out;
+}
+
+py::dict Terms(const NetworkCoupling& c) {
+  py::dict out;
+  for (const CouplingTermResult& t : c.terms) {
+    py::dict d;
+    d["driven"] = c.instances[t.driven].name;
+    d["driver"] = c.instances[t.driver].name;
+    d["h"] = ToArray(t.h);
+    out[py::str(t.name)] = d;
+  }
+  return out;
+}
+
+py::list Locks(const std::vector<LockedLag>& locks) {
+  py::list out;
+  for (const LockedLag& l : locks) {
+    py::dict d;
+    d["lag"] = l.lag;
+    d["slope"] = l.slope;
+    d["stable"] = l.stable();
+    out.append(d);
+  }
+  return out;
+}
+
+py::list Pairs(const NetworkCoupling& c) {
+  py::list out;
+  for (const PairLocking& p : c.pairs) {
+    py::dict d;
+    d["first"] = c.instances[p.first].name;
+    d["second"] = c.instances[p.second].name;
+    d["drift"] = ToArray(p.drift);
+    d["locks"] = Locks(p.locks);
+    out.append(d);
+  }
+  return out;
+}
+
+py::list Checks(const NetworkCoupling& c) {
+  py::list out;
+  for (const LockCheck& k : c.checks) {
+    py::dict d;
+    d["configuration"] = k.configuration;
+    d["coupling_scale"] = k.coupling_scale;
+    d["status"] = k.status;
+    d["message"] = k.message;
+    d["period"] = k.period;
+    d["predicted"] = ToArray(k.predicted);
+    d["measured"] = ToArray(k.measured);
+    d["error"] = k.error;
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+template <>
+py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
+  return RecordClass<CouplingRun>(
+             m, "CouplingRun",
+             "The result of nsprc.coupling: the phase interaction function H of each coupling "
+             "term on the lags psi (in cycles: the driver ahead of the driven instance by psi), "
+             "the drift of each coupled pair's relative phase and its zeros (the locked lags)")
+      .def_property_readonly(
+          "lags", [](const CouplingRun& r) { return ToArray(r.coupling.lags); },
+          "psi = i / lags, in cycles")
+      .def_property_readonly(
+          "instances", [](const CouplingRun& r) { return Instances(r.coupling); },
+          "Each instance alone, one dict per instance: name, driven, status, period, "
+          "network_period (its period in the locked network as a chain of single drivers sets "
+          "it), cycle (nsprc.Cycle) and iprc (nsprc.Iprc, if driven)")
+      .def_property_readonly(
+          "terms", [](const CouplingRun& r) { return Terms(r.coupling); },
+          "{term: {driven, driver, h}}: h is H(psi) on the lags (dimensionless: the driven "
+          "instance's average phase advance per unit time)")
+      .def_property_readonly(
+          "pairs", [](const CouplingRun& r) { return Pairs(r.coupling); },
+          "One dict per coupled pair: first, second (psi is second's phase minus first's), "
+          "drift (d psi/dt times first's period, on the lags) and locks (lag, slope, stable)")
+      .def_property_readonly(
+          "checks", [](const CouplingRun& r) { return Checks(r.coupling); },
+          "With check=True, one dict per configuration and strength: configuration, "
+          "coupling_scale, status, message, period, predicted and measured (per pair, in "
+          "cycles) and error (the largest |measured - predicted|)")
+      .def_property_readonly(
+          "pairs_are_network", [](const CouplingRun& r) { return r.coupling.pairs_are_network; },
+          "Whether the pairs' lags are the network's locked state (every instance driven by at "
+          "most one other)");
+}
+
+}  // namespace nsprc::python

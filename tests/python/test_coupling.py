@@ -1,0 +1,72 @@
+"""nsprc.coupling on a network file: the same numbers as the library's closed-form test (two
+Stuart-Landau oscillators, diffusive both ways: H = (k/2)(sin 2 pi psi - cos 2 pi psi + 1)),
+the record's arrays, to_pandas, and the error for a single model."""
+
+import math
+
+import numpy as np
+import pytest
+
+import nsprc
+
+NETWORK = """format = "nsprc-network 1"
+name = "pair"
+[instances.a]
+model = "stuart-landau"
+[instances.b]
+model = "stuart-landau"
+init = { x = -0.5 }
+[parameters]
+k = 0.05
+[[coupling]]
+name = "a_to_b"
+target = "b.x"
+term = "k*(a.x - b.x)"
+[[coupling]]
+name = "b_to_a"
+target = "a.x"
+term = "k*(b.x - a.x)"
+"""
+
+
+@pytest.fixture
+def network(tmp_path):
+    path = tmp_path / "pair.toml"
+    path.write_text(NETWORK)
+    return path
+
+
+def test_h_and_locks_match_the_closed_form(network):
+    r = nsprc.coupling(network, lags=20)
+    assert r.ok, r.message
+    psi = r.lags
+    assert psi.shape == (20,)
+    exact = 0.025 * (np.sin(2 * math.pi * psi) - np.cos(2 * math.pi * psi) + 1)
+    for name in ("a_to_b", "b_to_a"):
+        # The library's own test holds this to 1e-8 (rtol 1e-10).
+        np.testing.assert_allclose(r.terms[name]["h"], exact, atol=1e-8)
+    (pair,) = r.pairs
+    assert (pair["first"], pair["second"]) == ("a", "b")
+    lags = [(round(lock["lag"], 6), lock["stable"]) for lock in pair["locks"]]
+    assert lags == [(0.0, True), (0.5, False)]
+    assert r.pairs_are_network
+    assert [i["name"] for i in r.instances] == ["a", "b"]
+    assert r.instances[0]["period"] == pytest.approx(2 * math.pi, rel=1e-8)
+
+
+def test_to_pandas_has_the_columns_of_coupling_csv(network):
+    pd = pytest.importorskip("pandas")
+    frame = nsprc.coupling(network, lags=10).to_pandas()
+    assert list(frame.columns) == ["psi", "H_a_to_b", "H_b_to_a", "drift_b-a"]
+    assert isinstance(frame, pd.DataFrame) and len(frame) == 10
+
+
+def test_a_single_model_is_refused():
+    with pytest.raises(nsprc.InputError, match="coupling reads a network"):
+        nsprc.coupling("stuart-landau")
+
+
+def test_network_parameters_are_settable_by_their_dotted_names(network):
+    m = nsprc.load(network, **{"b.w": 2.2, "k": 0.01})
+    assert m["b.w"] == 2.2 and m["a.w"] == 2.0
+    assert m["coupling_scale"] == 1.0
