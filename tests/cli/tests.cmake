@@ -17,3 +17,7 @@ nsprc_add_test(model_file_cli_test cli/model_file_cli_test.cpp LABEL unit LIBS G
 target_compile_definitions(model_file_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>"
                            NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(model_file_cli_test nsprc)
+# Network files on the command line: check, coupling, rerun; pipes and folders of other files.
+nsprc_add_test(network_cli_test cli/network_cli_test.cpp LABEL unit LIBS GTest::gmock)
+target_compile_definitions(network_cli_test PRIVATE NSPRC_CLI="$<TARGET_FILE:nsprc>")
+add_dependencies(network_cli_test nsprc)

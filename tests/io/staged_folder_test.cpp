@@ -20,6 +20,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// The head of a summary.json an earlier run wrote.
+constexpr const char* kOldSummary = "{\n  \"provenance\": {\n    \"tool\": \"nsprc\",\n";
+
 class StagedFolderTest : public ::testing::Test {
  protected:
   StagedFolderTest() {
@@ -65,7 +68,7 @@ TEST_F(StagedFolderTest, ACommitReplacesTheWholeOldRun) {
   std::filesystem::create_directories(target / "iprc");
   std::ofstream(target / "old.csv") << "old\n";
   std::ofstream(target / "iprc" / "point_0001.csv") << "old\n";
-  std::ofstream(target / "summary.json") << "old\n";
+  std::ofstream(target / "summary.json") << kOldSummary;
   {
     StagedFolder folder(target);
     WriteFileAtomically(folder.staging() / "summary.json", "new\n");
@@ -81,12 +84,12 @@ TEST_F(StagedFolderTest, ACommitReplacesTheWholeOldRun) {
 TEST_F(StagedFolderTest, WithoutACommitTheOldRunStays) {
   const auto target = dir_ / "out";
   std::filesystem::create_directories(target);
-  std::ofstream(target / "summary.json") << "old\n";
+  std::ofstream(target / "summary.json") << kOldSummary;
   {
     StagedFolder folder(target);
     WriteFileAtomically(folder.staging() / "summary.json", "half\n");
   }  // the run threw before it could commit
-  EXPECT_EQ(Read(target / "summary.json"), "old\n");
+  EXPECT_EQ(Read(target / "summary.json"), kOldSummary);
   EXPECT_EQ(Names(dir_), (std::set<std::string>{"out"}));
 }
 
@@ -109,6 +112,25 @@ TEST_F(StagedFolderTest, ATargetThatIsAFileIsBadInput) {
   std::ofstream(dir_ / "plain") << "x";
   EXPECT_THROW(StagedFolder folder(dir_ / "plain"), InputError);
   EXPECT_EQ(Read(dir_ / "plain"), "x");
+}
+
+// A run replaces its folder whole: a folder of the user's own files (no run's summary.json in it,
+// "--out ." in a project) is refused before anything is written, and left as it was.
+TEST_F(StagedFolderTest, AFolderOfOtherFilesIsBadInputAndKept) {
+  const auto target = dir_ / "project";
+  std::filesystem::create_directories(target);
+  std::ofstream(target / "notes.txt") << "mine\n";
+  std::ofstream(target / "summary.json") << "{\"not\": \"a run\"}\n";
+  try {
+    StagedFolder folder(target);
+    ADD_FAILURE() << "a folder of other files should be refused";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("holds files that are not an nsprc run's"));
+  }
+  EXPECT_EQ(Read(target / "notes.txt"), "mine\n");
+  EXPECT_EQ(Names(dir_), (std::set<std::string>{"project"}));
+  std::filesystem::create_directories(dir_ / "empty");
+  EXPECT_NO_THROW(StagedFolder empty(dir_ / "empty"));  // an empty folder is fine
 }
 
 }  // namespace

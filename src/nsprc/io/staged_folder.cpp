@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <system_error>
 
@@ -20,6 +21,18 @@ std::filesystem::path Sibling(const std::filesystem::path& target, const std::st
   return target.parent_path() / (target.filename().string() + suffix);
 }
 
+// Whether `dir` is empty or an earlier run's output: its summary.json says nsprc wrote it. The
+// target is replaced whole, so a folder of the user's own files must never be one.
+bool IsEmptyOrRunFolder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::is_empty(dir, ec) || ec) return true;
+  std::ifstream in(dir / "summary.json");
+  std::string head(400, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head.find("\"tool\": \"nsprc\"") != std::string::npos;
+}
+
 }  // namespace
 
 StagedFolder::StagedFolder(std::filesystem::path target) {
@@ -30,6 +43,11 @@ StagedFolder::StagedFolder(std::filesystem::path target) {
   if (target_.filename().empty()) target_ = target_.parent_path();
   if (std::filesystem::exists(target_, ec) && !std::filesystem::is_directory(target_, ec)) {
     throw InputError("output path '" + target.string() + "' exists and is not a folder");
+  }
+  if (std::filesystem::is_directory(target_, ec) && !IsEmptyOrRunFolder(target_)) {
+    throw InputError("output folder '" + target.string() +
+                     "' holds files that are not an nsprc run's (no summary.json of one): a run "
+                     "replaces its output folder whole, so choose a new or empty folder");
   }
   EnsureDirectory(target_.parent_path());
 

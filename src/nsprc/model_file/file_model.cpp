@@ -99,6 +99,9 @@ std::string ReadModelFileText(const std::string& path) {
   if (std::filesystem::is_directory(status)) {
     throw InputError("model file " + QuoteInput(path) + " is a folder, not a file");
   }
+  if (!std::filesystem::is_regular_file(status)) {  // a pipe would block, a device never end
+    throw InputError("model file " + QuoteInput(path) + " is not a regular file");
+  }
   if (std::filesystem::file_size(path, error) > kLargestFile) {
     throw InputError("model file " + QuoteInput(path) + " is larger than 4 MB");
   }

@@ -57,6 +57,8 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
     }
     LockedLag lock;
     lock.lag = Wrap(lag);
+    // Within the refinement's tolerance of the circle's origin: on it (not 3e-13 or 0.9999999).
+    if (lock.lag < tolerance || lock.lag > 1.0 - tolerance) lock.lag = 0.0;
     lock.slope = (drift_at(lag + slope_step) - drift_at(lag - slope_step)) / (2 * slope_step);
     locks.push_back(lock);
   }

@@ -53,6 +53,11 @@ std::string ShortParseMessage(const std::string& message) {
 std::string ReadInputFile(const std::filesystem::path& path, const std::string& where) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(where + " is a folder, not a file");
+  // A pipe without a writer would block the read for ever, a device such as /dev/zero fill the
+  // memory.
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(where + " is not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(where + " cannot be read");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -1,0 +1,89 @@
+// Networks on the command line: check prints the instances and terms, every analysis reads a
+// network file, coupling writes its files and refuses a single model, rerun reads the network
+// again. And inputs that must never hang or destroy anything: a pipe for a file, an output
+// folder of the user's own files.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <fstream>
+#include <string>
+
+#include "cli/cli_runner.h"
+
+namespace nsprc {
+namespace {
+
+using namespace cli_test;
+using ::testing::HasSubstr;
+
+const char* kPair =
+    "format = \"nsprc-network 1\"\nname = \"pair\"\n"
+    "[instances.a]\nmodel = \"stuart-landau\"\n"
+    "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+    "[parameters]\nk = 0.05\n"
+    "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
+    "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.x\"\nterm = \"k*(b.x - a.x)\"\n";
+
+class NetworkCliTest : public CliTest {
+ protected:
+  NetworkCliTest() { std::ofstream(dir_ / "pair.toml") << kPair; }
+};
+
+TEST_F(NetworkCliTest, CheckPrintsInstancesAndCouplingTerms) {
+  const CliRun run = RunCli("check " + Quoted("pair.toml"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("  b.x [1] = -0.5"));
+  EXPECT_THAT(run.output, HasSubstr("  coupling_scale = 1 [1]"));
+  EXPECT_THAT(run.output, HasSubstr("coupling terms (2):\n  a_to_b: a -> b.x"));
+  EXPECT_THAT(run.output, HasSubstr("is a valid network file"));
+}
+
+TEST_F(NetworkCliTest, CouplingWritesItsFilesAndRerunsTheSame) {
+  const CliRun run = RunCli("coupling " + Quoted("pair.toml") + " --lags 16 --set k=0.02 --out " +
+                            Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("b relative to a: 2 locked lags: 0 (stable"));
+  const std::string csv = ReadFile(dir_ / "out" / "coupling.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "psi,H_a_to_b,H_b_to_a,drift_b-a");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17);
+  EXPECT_THAT(ReadFile(dir_ / "out" / "locks.csv"), HasSubstr("b-a,0,"));
+  const std::string summary = ReadFile(dir_ / "out" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"result\": \"coupling\""));
+  EXPECT_THAT(summary, HasSubstr("\"k\": {\n      \"value\": 0.02"));
+  const CliRun again = RunCli("rerun " + Quoted("out/summary.json") + " --out " + Quoted("again"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(dir_ / "again" / "coupling.csv"), csv);
+}
+
+TEST_F(NetworkCliTest, AnalysesReadANetworkAndItsDottedNames) {
+  const CliRun run = RunCli("iprc " + Quoted("pair.toml") + " --set b.w=2.01 --phases 10 --out " +
+                            Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string csv = ReadFile(dir_ / "out" / "iprc.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,a.x,a.y,b.x,b.y");
+}
+
+TEST_F(NetworkCliTest, CouplingRefusesASingleModel) {
+  ExpectBadInput("coupling stuart-landau", "coupling reads a network");
+}
+
+TEST_F(NetworkCliTest, APipeForAFileIsRefusedNotReadForEver) {
+  ASSERT_EQ(mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  ExpectBadInput("cycle stuart-landau --params " + Quoted("pipe"), "is not a regular file");
+  ExpectBadInput("cycle " + Quoted("pipe"), "is not a regular file");
+}
+
+TEST_F(NetworkCliTest, AFolderOfTheUsersFilesIsNeverReplaced) {
+  std::filesystem::create_directories(dir_ / "project");
+  std::ofstream(dir_ / "project" / "notes.txt") << "mine\n";
+  const CliRun run = RunCli("cycle stuart-landau --out " + Quoted("project"));
+  EXPECT_EQ(run.exit_code, kExitBadInput);
+  EXPECT_THAT(run.output, HasSubstr("holds files that are not an nsprc run's"));
+  EXPECT_EQ(ReadFile(dir_ / "project" / "notes.txt"), "mine\n");
+}
+
+}  // namespace
+}  // namespace nsprc
