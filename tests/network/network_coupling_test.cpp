@@ -85,7 +85,7 @@ TEST(NetworkCoupling, OneWayDriveLocksWhereThePredictionSaysToFirstOrder) {
     ASSERT_EQ(check.status, "ok") << check.coupling_scale;
     EXPECT_NEAR(check.predicted[0], 7.0 / 8, 1e-8);
   }
-  // First order: the error roughly halves with the strength (ratio 2, here within 1.6 to 2.5).
+  // First order: the error halves with the strength (ratio 2, here within 1.6 to 2.5).
   const double e1 = c.checks[0].error, e2 = c.checks[1].error, e4 = c.checks[2].error;
   EXPECT_LT(e1, 0.05);
   EXPECT_GT(e1 / e2, 1.6);

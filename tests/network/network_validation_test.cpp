@@ -1,0 +1,108 @@
+// Networks against a second method and against the model they extend: the one-joint chain is
+// sns-hip exactly; a composite model's adjoint iPRC equals its brute force; for two sns-hip
+// joints coupled by a weak angle-gated pathway, the lag measured on the network differs from the
+// predicted one by O(strength).
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "models/registry.h"
+#include "models/sns_chain/sns_chain.h"
+#include "nsprc/model/network.h"
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/bruteforce_iprc.h"
+#include "nsprc/prc/iprc_agreement.h"
+#include "nsprc/prc/network_coupling.h"
+
+namespace nsprc {
+namespace {
+
+std::unique_ptr<HybridModel> Chain(int joints) {
+  return ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(joints), "sns-chain"));
+}
+
+// The same equations in a network of one: field and Jacobian as the compiled model's (the file
+// model's agreement, 1e-12, see model_file/equivalence_test.cpp), and the same iPRC.
+TEST(NetworkValidation, OneJointChainIsSnsHip) {
+  const auto chain = Chain(1);
+  const auto hip = MakeBuiltinModel("sns-hip");
+  ASSERT_EQ(chain->num_states(), hip->num_states());
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    Vector x = hip->InitialState();
+    for (int i = 0; i < x.size(); ++i) x[i] += 10 * u(random);
+    Vector f(7), g(7);
+    Matrix a(7, 7), b(7, 7);
+    chain->FreeField(chain->DiscreteAt(x), x.data(), f.data());
+    hip->FreeField(hip->DiscreteAt(x), x.data(), g.data());
+    chain->FreeJacobian(chain->DiscreteAt(x), x.data(), a.data());
+    hip->FreeJacobian(hip->DiscreteAt(x), x.data(), b.data());
+    EXPECT_LE((f - g).norm(), 1e-12 * (1 + g.norm()));
+    EXPECT_LE((a - b).norm(), 1e-12 * (1 + b.norm()));
+  }
+  const LimitCycle c1 = FindLimitCycle(*chain, chain->InitialState());
+  const LimitCycle c2 = FindLimitCycle(*hip, hip->InitialState());
+  ASSERT_TRUE(c1.ok() && c2.ok());
+  EXPECT_NEAR(c1.period, c2.period, 1e-7 * c2.period);  // both closed to rtol 1e-10
+  const Iprc z1 = ComputeIprc(*chain, c1), z2 = ComputeIprc(*hip, c2);
+  ASSERT_EQ(z1.samples.size(), z2.samples.size());
+  for (size_t j = 0; j < z1.samples.size(); ++j) {
+    EXPECT_LE((z1.samples[j].z - z2.samples[j].z).norm(), 1e-6 * (1 + z2.samples[j].z.norm()));
+  }
+}
+
+// Two Stuart-Landau oscillators coupled both ways (the network's phase-difference multiplier is
+// 0.73, so the brute force settles quickly): every state's iPRC within 1% of its largest value.
+TEST(NetworkValidation, CompositeIprcEqualsItsBruteForce) {
+  const auto m = ModelFromNetwork(CompileNetworkText(
+      "format = \"nsprc-network 1\"\nname = \"pair\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\nparameters = { w = 2.05 }\n"
+      "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"0.2*(a.x - b.x)\"\n"
+      "[[coupling]]\nname = \"ba\"\ntarget = \"a.y\"\nterm = \"0.2*(b.y - a.y)\"\n",
+      "pair.toml"));
+  const LimitCycle cycle = FindLimitCycle(*m, m->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  IprcOptions options;
+  options.phases = 24;
+  const Iprc adjoint = ComputeIprc(*m, cycle, options);
+  BruteForceOptions bf_options;
+  bf_options.phases = 24;
+  bf_options.central = true;
+  bf_options.eps_rel = 1e-3;
+  bf_options.settle_periods = 60;
+  const BruteForceIprc bf = ComputeBruteForceIprc(*m, cycle, bf_options);
+  ASSERT_EQ(bf.failed, 0) << bf.first_failure;
+  const IprcAgreement agreement = CompareIprcs(cycle, adjoint, bf, 0.0);
+  for (int i = 0; i < m->num_states(); ++i) {
+    EXPECT_LT(agreement.components[i].max_difference, 0.01) << m->spec().states[i].name;
+  }
+}
+
+// Two identical sns-hip joints, the first gating an excitatory synapse onto the second's
+// flexor: no detuning, so the predicted lag is the same at every strength, and the network's
+// own lag is within O(strength) of it.
+TEST(NetworkValidation, TwoSnsHipJointsLockWherePredictedToFirstOrder) {
+  const auto m = Chain(2);
+  NetworkCouplingOptions options;
+  options.lags = 50;
+  options.check = true;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  ASSERT_EQ(c.pairs.size(), 1u);
+  ASSERT_EQ(c.checks.size(), 3u);
+  for (const LockCheck& check : c.checks) {
+    ASSERT_EQ(check.status, "ok") << check.coupling_scale << ": " << check.message;
+    EXPECT_NEAR(check.predicted[0], c.checks[0].predicted[0], 1e-9);
+  }
+  // Measured: 4e-7 cycles at every strength: the first-order term of the error is below the
+  // measurement's floor (event times to about 1e-7 of a period), the joints' other multipliers
+  // being 0.003 per period. Within O(strength) then means: small, and not growing as it weakens.
+  for (const LockCheck& check : c.checks) EXPECT_LT(check.error, 1e-5) << check.coupling_scale;
+  EXPECT_LE(c.checks[2].error, c.checks[0].error + 1e-6);
+}
+
+}  // namespace
+}  // namespace nsprc
