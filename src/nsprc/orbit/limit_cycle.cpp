@@ -38,6 +38,30 @@ std::string PhaseReferenceName(const ModelSpec& spec) {
          (ref.direction > 0 ? "upward" : "downward");
 }
 
+// Puts a Newton iterate back on the walls its discrete state slides along (they are affine: one
+// step each): a start that was not quite on them (a coarse transient's) would otherwise step off,
+// possibly beyond the wall.
+void ProjectOntoSlidingWalls(const HybridModel& model, const DiscreteState& d, Vector& x) {
+  Vector grad(model.num_states());
+  for (int j = 0; j < model.num_walls(); ++j) {
+    const double c = model.Wall(j, d, x.data());
+    if (!d.Sliding(j) && c >= 0) continue;  // beyond a wall it does not slide on: back onto it
+    model.WallGradient(j, d, x.data(), grad.data());
+    const double norm2 = grad.squaredNorm();
+    if (norm2 > 0) x -= c / norm2 * grad;
+  }
+}
+
+// A Newton step may carry the iterate across a switching surface: its discrete state then takes
+// the side it is on (the phase section's own side stays as the projection left it).
+void MatchSides(const HybridModel& model, DiscreteState& d, const Vector& x) {
+  const int section = model.spec().phase_reference.surface;
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    if (k == section) continue;
+    d.side[k] = model.Surface(k, d, x.data()) >= 0 ? 1 : -1;
+  }
+}
+
 // Keeps a Newton iterate on the phase section, on the side the flow leaves it to, so that the
 // integration from it does not see the section again at once. For a liftoff reference the section
 // is where the wall's push h = n . F_free vanishes on the wall c = 0: both are imposed (minimum-
@@ -252,6 +276,99 @@ const Clearance* LimitCycle::NearGrazing() const {
   return worst;
 }
 
+namespace {
+
+// Newton shooting on the section from (x, d): what step 2 of FindLimitCycle computes.
+struct Shooting {
+  Vector x;
+  DiscreteState d;
+  SimulationResult one;
+  Matrix monodromy;
+  double residual = INFINITY;
+  int iterations = 0;
+  bool shrunk = false;
+  CycleStatus failure = CycleStatus::kOk;  // kSimulationFailed or kLinearFlowFailed
+  std::string message;
+};
+
+// Solves P(x) = x. The return map's derivative is DP = (I - F- n^T / n.F-) Phi- with Phi- the flow
+// up to the return and F- the field that carries the state onto the section. The monodromy
+// M = S Phi- includes the saltation matrix S of the return itself (the identity at a marker, kink
+// or liftoff, not at a jump surface); since n^T S = (n.F+ / n.F-) n^T,
+// (I - F- n^T / n.F-) = (I - F+ n^T / n.F+) S, so DP = (I - F+ n^T / n.F+) M: the section
+// projector pairs with the field after the return.
+Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double period_guess,
+               const CycleOptions& options, const Vector& weights, SimulationCounters& counters) {
+  const Accuracy& accuracy = options.simulation.accuracy;
+  Shooting out;
+  const int n = model.num_states();
+  ActiveField active(model);
+  double previous_residual = INFINITY;
+  // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
+  // cheaper than integrating the variational equation alongside.
+  SimulationOptions recorded = options.simulation;
+  recorded.recording = Recording::kFull;
+  recorded.variational = false;
+  Vector previous_x = x;
+  DiscreteState previous_d = d;
+  for (int iteration = 0;; ++iteration) {
+    if (iteration == 0) {
+      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
+    } else {
+      try {
+        out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
+      } catch (const InputError&) {
+        // The step left the model's domain (beyond a hard wall): Newton is not converging
+        // from here; the last iterate and its period stand.
+        x = previous_x;
+        d = previous_d;
+        break;
+      }
+    }
+    counters += out.one.counters;
+    if (!out.one.ok()) {
+      out.failure = CycleStatus::kSimulationFailed;
+      out.message = "one period: " + out.one.message;
+      break;
+    }
+    out.iterations = iteration;
+    // Returns that have shrunk to a point: nothing for Newton to close.
+    if (Extent(out.one.trajectory, x, weights) < accuracy.StallTolerance()) {
+      out.shrunk = true;
+      break;
+    }
+    MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
+    if (!monodromy.ok()) {
+      out.failure = CycleStatus::kLinearFlowFailed;
+      out.message = monodromy.message;
+      break;
+    }
+    out.monodromy = std::move(monodromy.matrix);
+    const Event& back = out.one.trajectory.events.back();
+    out.residual = RelativeDistance(back.x, x, weights);
+    // Newton converges quadratically: a residual that does not even halve has hit roundoff.
+    if (out.residual < accuracy.ReturnTolerance() || iteration >= options.max_newton_iterations ||
+        out.residual > 0.5 * previous_residual) {
+      break;
+    }
+    previous_residual = out.residual;
+    previous_x = x;
+    previous_d = d;
+    const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
+                                                        back.normal.dot(back.field_after);
+    const Matrix jacobian = section * out.monodromy - Matrix::Identity(n, n);
+    x -= jacobian.fullPivLu().solve(back.x - x);
+    ProjectOntoSlidingWalls(model, d, x);
+    ProjectOntoSection(model, active, d, x);
+    MatchSides(model, d, x);
+  }
+  out.x = std::move(x);
+  out.d = std::move(d);
+  return out;
+}
+
+}  // namespace
+
 void CycleOptions::Validate() const {
   simulation.Validate();
   if (!std::isfinite(transient_tolerance) || !(transient_tolerance > 0)) {
@@ -367,52 +484,20 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   cycle.transient_periods = static_cast<int>(returns.size()) - 1;
   const double period_guess = returns.back().t - returns[returns.size() - 2].t;
 
-  // 2. Newton shooting on the section: solve P(x) = x. The return map's derivative is
-  // DP = (I - F- n^T / n.F-) Phi- with Phi- the flow up to the return and F- the field that
-  // carries the state onto the section. The monodromy M = S Phi- includes the saltation matrix
-  // S of the return itself (the identity at a marker, kink or liftoff, not at a jump surface);
-  // since n^T S = (n.F+ / n.F-) n^T, (I - F- n^T / n.F-) = (I - F+ n^T / n.F+) S, so
-  // DP = (I - F+ n^T / n.F+) M: the section projector pairs with the field after the return.
-  Vector x = returns.back().x;
-  DiscreteState d = returns.back().discrete;
-  const int n = model.num_states();
-  ActiveField active(model);
-  double previous_residual = INFINITY;
-  double residual = INFINITY;
-  // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
-  // cheaper than integrating the variational equation alongside.
-  SimulationOptions recorded = options.simulation;
-  recorded.recording = Recording::kFull;
-  recorded.variational = false;
-  SimulationResult one;
-  bool shrunk = false;
-  for (int iteration = 0;; ++iteration) {
-    one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
-    cycle.counters += one.counters;
-    if (!one.ok()) return finish(CycleStatus::kSimulationFailed, "one period: " + one.message);
-    cycle.newton_iterations = iteration;
-    // Returns that have shrunk to a point: nothing for Newton to close.
-    if (Extent(one.trajectory, x, weights) < accuracy.StallTolerance()) {
-      shrunk = true;
-      break;
-    }
-    MonodromyResult monodromy = Monodromy(model, one.trajectory);
-    if (!monodromy.ok()) return finish(CycleStatus::kLinearFlowFailed, monodromy.message);
-    cycle.monodromy = std::move(monodromy.matrix);
-    const Event& back = one.trajectory.events.back();
-    residual = RelativeDistance(back.x, x, weights);
-    // Newton converges quadratically: a residual that does not even halve has hit roundoff.
-    if (residual < accuracy.ReturnTolerance() || iteration >= options.max_newton_iterations ||
-        residual > 0.5 * previous_residual) {
-      break;
-    }
-    previous_residual = residual;
-    const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
-                                                        back.normal.dot(back.field_after);
-    const Matrix jacobian = section * cycle.monodromy - Matrix::Identity(n, n);
-    x -= jacobian.fullPivLu().solve(back.x - x);
-    ProjectOntoSection(model, active, d, x);
+  // 2. Newton shooting on the section.
+  Shooting shot = Shoot(model, returns.back().x, returns.back().discrete, period_guess, options,
+                        weights, cycle.counters);
+  if (shot.failure != CycleStatus::kOk) {
+    cycle.newton_iterations = shot.iterations;
+    return finish(shot.failure, shot.message);
   }
+  Vector x = std::move(shot.x);
+  DiscreteState d = std::move(shot.d);
+  SimulationResult one = std::move(shot.one);
+  const bool shrunk = shot.shrunk;
+  const double residual = shot.residual;
+  cycle.newton_iterations = shot.iterations;
+  if (!shrunk) cycle.monodromy = std::move(shot.monodromy);
 
   // 3. What was computed, kept whatever the status.
   cycle.x0 = x;
@@ -433,7 +518,7 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
 
   // 4. The Floquet multipliers.
   Eigen::EigenSolver<Matrix> eigen(cycle.monodromy, /*computeEigenvectors=*/false);
-  for (int i = 0; i < n; ++i) cycle.multipliers.push_back(eigen.eigenvalues()[i]);
+  for (int i = 0; i < model.num_states(); ++i) cycle.multipliers.push_back(eigen.eigenvalues()[i]);
   std::sort(cycle.multipliers.begin(), cycle.multipliers.end(),
             [](auto a, auto b) { return std::abs(a) > std::abs(b); });
   const auto trivial =
