@@ -216,7 +216,8 @@ def _sweep_frame(self):
 
 def _install_coupling():
     run = _nsprc.CouplingRun
-    run._fields = ("lags", "instances", "terms", "pairs", "checks", "pairs_are_network")
+    run._fields = ("lags", "instances", "terms", "pairs", "checks", "lag_sensitivities",
+                   "pairs_are_network")
     run.to_pandas = _coupling_frame
 
 

@@ -78,6 +78,22 @@ py::list Checks(const NetworkCoupling& c) {
   return out;
 }
 
+py::list LagSensitivities(const HybridModel& model, const NetworkCoupling& c) {
+  py::list out;
+  for (const LagSensitivity& s : c.lag_sensitivities) {
+    py::dict d;
+    d["parameter"] = model.spec().parameters[s.parameter].name;
+    d["first"] = c.instances[c.pairs[s.pair].first].name;
+    d["second"] = c.instances[c.pairs[s.pair].second].name;
+    d["lag"] = s.lag;
+    d["dlag_dp"] = s.dlag_dp;
+    d["measured_dlag_dp"] = s.measured_dlag_dp;
+    d["status"] = s.status;
+    out.append(d);
+  }
+  return out;
+}
+
 }  // namespace
 
 template <>
@@ -108,6 +124,12 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "With check=True, one dict per configuration and strength: configuration, "
           "coupling_scale, status, message, period, predicted and measured (per pair, in "
           "cycles) and error (the largest |measured - predicted|)")
+      .def_property_readonly(
+          "lag_sensitivities",
+          [](const CouplingRun& r) { return LagSensitivities(*r.model, r.coupling); },
+          "With lag_params, one dict per parameter and stable lag: parameter, first, second, "
+          "lag, dlag_dp (cycles per unit of the parameter, from H), measured_dlag_dp (with "
+          "check=True, on the network at p +- 1%; else NaN) and status")
       .def_property_readonly(
           "pairs_are_network", [](const CouplingRun& r) { return r.coupling.pairs_are_network; },
           "Whether the pairs' lags are the network's locked state (every instance driven by at "

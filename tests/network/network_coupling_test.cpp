@@ -94,5 +94,23 @@ TEST(NetworkCoupling, OneWayDriveLocksWhereThePredictionSaysToFirstOrder) {
   EXPECT_LT(e2 / e4, 2.5);
 }
 
+// The same drive with b detuned: drift = Omega_b - 1 - (k/2)(sin phi + cos phi), locked where
+// sin phi + cos phi = 2 (Omega_b - 1) / k. At w_b = 2 (Omega_b = 1), the stable lock phi = 7 pi/4
+// moves with w_b at d psi*/d w_b = 1 / (sqrt(2) pi k), and not with k (H and the drift scale
+// together).
+TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
+  const auto m = Pair("[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  options.lag_parameters = {m->spec().ParameterIndex("b.w"), m->spec().ParameterIndex("k")};
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.lag_sensitivities.size(), 2u);
+  const LagSensitivity& w = c.lag_sensitivities[0];
+  EXPECT_NEAR(w.lag, 7.0 / 8, 1e-8);
+  // A central difference over 1e-4 relative: O(h^2) of a smooth drift, 1e-6 here.
+  EXPECT_NEAR(w.dlag_dp, 1 / (std::sqrt(2.0) * std::numbers::pi * 0.05), 1e-5);
+  EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace nsprc

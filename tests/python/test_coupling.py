@@ -70,3 +70,17 @@ def test_network_parameters_are_settable_by_their_dotted_names(network):
     m = nsprc.load(network, **{"b.w": 2.2, "k": 0.01})
     assert m["b.w"] == 2.2 and m["a.w"] == 2.0
     assert m["coupling_scale"] == 1.0
+
+
+def test_lag_sensitivity_of_a_detuned_drive(tmp_path):
+    # One-way drive k a.x onto b.x: d psi*/d w_b = 1 / (sqrt(2) pi k) at the lock psi = 7/8.
+    text = NETWORK.split("[[coupling]]")[0] + (
+        '[[coupling]]\nname = "drive"\ntarget = "b.x"\nterm = "k*a.x"\n')
+    path = tmp_path / "drive.toml"
+    path.write_text(text)
+    r = nsprc.coupling(path, lags=16, lag_params=["b.w"])
+    (s,) = r.lag_sensitivities
+    assert (s["parameter"], s["first"], s["second"]) == ("b.w", "a", "b")
+    assert s["lag"] == pytest.approx(7 / 8, abs=1e-8)
+    assert s["dlag_dp"] == pytest.approx(1 / (math.sqrt(2) * math.pi * 0.05), abs=1e-5)
+    assert math.isnan(s["measured_dlag_dp"])

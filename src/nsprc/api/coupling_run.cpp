@@ -1,5 +1,6 @@
 #include "nsprc/api/coupling_run.h"
 
+#include <cmath>
 #include <sstream>
 #include <tuple>
 
@@ -31,6 +32,14 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   analysis.lags = options.lags;
   analysis.check = options.check;
   analysis.threads = options.threads;
+  for (const std::string& name : options.lag_params) {
+    const int i = model.spec().ParameterIndex(name);
+    if (i < 0) {
+      throw InputError("--lag-param " + QuoteInput(name) + " is not a parameter of " +
+                       QuoteInput(model.name()) + " (nsprc params lists them)");
+    }
+    analysis.lag_parameters.push_back(i);
+  }
   auto run = StartRecord<CouplingRun>("coupling", model, options);
   StagedOutput stage(context);
   run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
@@ -87,6 +96,18 @@ std::string CouplingRun::ResultsReport() const {
   }
   if (!pairs_are_network) {
     out << "  note: an instance is driven by two others: each pair's lags leave the third out\n";
+  }
+  for (const LagSensitivity& s : coupling.lag_sensitivities) {
+    const PairLocking& p = pairs[s.pair];
+    const std::string& name = spec.parameters[s.parameter].name;
+    out << "  d lag / d " << name << " (" << instances[p.second].name << " relative to "
+        << instances[p.first].name << ", at " << Significant(s.lag, 6) << "): "
+        << Significant(s.dlag_dp, 4) << " cycles per " << spec.parameters[s.parameter].unit;
+    if (!std::isnan(s.measured_dlag_dp)) {
+      out << ", measured on the network " << Significant(s.measured_dlag_dp, 4);
+    }
+    if (s.status != "ok") out << " (" << s.status << ")";
+    out << "\n";
   }
   for (const LockCheck& c : checks) {
     out << "  check: coupling_scale " << Significant(c.coupling_scale, 4) << ": network cycle "

@@ -15,6 +15,7 @@ struct CouplingRunOptions {
   Accuracy accuracy;  // of every cycle and iPRC
   int lags = 100;     // H and the drift at psi = i / lags
   bool check = false;
+  std::vector<std::string> lag_params;
   int threads = 0;
 
   template <class Self, class Visitor>
@@ -29,6 +30,12 @@ struct CouplingRunOptions {
            "coupling_scale times 1, 1/2 and 1/4, and compare its lags with the prediction (the "
            "error shrinks in proportion to the strength where the weak coupling theory holds)"},
           self.check);
+    visit({.name = "lag_params",
+           .doc = "A parameter whose effect on each stable locked lag, d psi*/dp, to find from H "
+                  "(with check, also measured on the network at p +- 1%) (repeatable)",
+           .flag = "--lag-param",
+           .type_name = "NAME"},
+          self.lag_params);
     visit({"threads", "Worker threads (0: every hardware thread)", NonNegative()}, self.threads);
   }
 };

@@ -92,6 +92,17 @@ PlotSpec CouplingPlot(const ModelSpec& spec, const NetworkCoupling& c) {
   return plot;
 }
 
+std::string LagSensitivityCsv(const HybridModel& model, const NetworkCoupling& c) {
+  CsvTable table({"parameter", "pair", "lag", "dlag_dp", "measured_dlag_dp", "status"});
+  for (const LagSensitivity& s : c.lag_sensitivities) {
+    table.AddRow(std::vector<std::string>{model.spec().parameters[s.parameter].name,
+                                          PairName(c, c.pairs[s.pair]), FormatNumber(s.lag),
+                                          FormatNumber(s.dlag_dp), FormatNumber(s.measured_dlag_dp),
+                                          s.status});
+  }
+  return table.text();
+}
+
 Json InstancesJson(const NetworkCoupling& c) {
   Json out = Json::array();
   for (const InstanceCycle& i : c.instances) {
@@ -151,6 +162,9 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     folder.Write("coupling.csv", CouplingCsv(coupling));
     folder.Write("locks.csv", LocksCsv(coupling));
     if (!coupling.checks.empty()) folder.Write("checks.csv", ChecksCsv(coupling));
+    if (!coupling.lag_sensitivities.empty()) {
+      folder.Write("lag_sensitivity.csv", LagSensitivityCsv(network, coupling));
+    }
   }
   Json summary = SummaryHeader(network, provenance, "coupling");
   summary["accuracy"] = AccuracyJson(status.accuracy);
@@ -168,6 +182,18 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   summary["pairs"] = PairsJson(coupling);
   summary["pairs_are_network"] = coupling.pairs_are_network;
   if (!coupling.checks.empty()) summary["checks"] = ChecksJson(coupling);
+  if (!coupling.lag_sensitivities.empty()) {
+    Json sensitivities = Json::array();
+    for (const LagSensitivity& s : coupling.lag_sensitivities) {
+      sensitivities.push_back({{"parameter", network.spec().parameters[s.parameter].name},
+                               {"pair", PairName(coupling, coupling.pairs[s.pair])},
+                               {"lag", s.lag},
+                               {"dlag_dp", NumberOrNull(s.dlag_dp)},
+                               {"measured_dlag_dp", NumberOrNull(s.measured_dlag_dp)},
+                               {"status", s.status}});
+    }
+    summary["lag_sensitivities"] = sensitivities;
+  }
   CycleOutput out;
   if (computed) {
     out.plot = folder.Plot(CouplingPlot(network.spec(), coupling), "coupling");

@@ -17,6 +17,7 @@ struct CouplingSummary {
 
 // Writes a network's coupling analysis to `dir`: coupling.csv (psi, H_TERM per coupling term,
 // drift_SECOND-FIRST per pair), locks.csv (the locked lags), checks.csv (with the check),
+// lag_sensitivity.csv (d psi*/dp of each parameter asked for),
 // summary.json (status, each instance's own cycle, every term, pair and check) and the plot
 // (coupling.gp, coupling.png: H above, the drifts below with the locked lags marked, filled if
 // stable, and the lags measured on the network).

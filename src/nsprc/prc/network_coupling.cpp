@@ -228,10 +228,91 @@ double PredictedLag(const NetworkCoupling& run, const PairLocking& pair,
   return best;
 }
 
+// The cycles of a composite model's instances and what the quadrature of each term needs: the
+// analysis itself, and again at nearby parameter values. Not to be copied (it points into itself).
+struct Prepared {
+  Prepared() = default;
+  Prepared(const Prepared&) = delete;
+  NetworkCoupling coupling;  // instances and network periods; terms named, their H not tabulated
+  std::vector<CoupledPair> coupled;
+  std::vector<CouplingFunction> functions;
+};
+
+// False (with prepared.coupling.failed_instance set) if an instance's cycle or iPRC failed.
+bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options,
+             Prepared& prepared) {
+  const NetworkView& network = *composite.network();
+  IprcOptions iprc = options.iprc;
+  iprc.record_dense = true;
+  NetworkCoupling& c = prepared.coupling;
+  if (!FindInstanceCycles(c, composite, network, options.cycle, iprc)) return false;
+  for (int k = 0; k < static_cast<int>(network.couplings().size()); ++k) {
+    const CouplingTermInfo& info = network.couplings()[k];
+    prepared.coupled.push_back({&c.instances[info.driven].cycle, &c.instances[info.driven].iprc,
+                                &c.instances[info.driver].cycle});
+    prepared.functions.push_back(CouplingFunctionOf(composite, network, k));
+    c.terms.push_back({info.name, info.driven, info.driver, {}});
+  }
+  SetNetworkPeriods(c);
+  return true;
+}
+
+double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
+  return Drift(p.coupling, pair,
+               [&](int k, double lag) { return InteractionAt(p.coupled[k], p.functions[k], lag); },
+               psi);
+}
+
+// The network's cycle at `model`, started with the pairs at `lags`: the lags measured on it (nan
+// where not found), and its status.
+std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& model,
+                                 const CycleOptions& cycles, const std::vector<double>& lags,
+                                 std::string& status, double* period = nullptr) {
+  const NetworkView& network = *model.network();
+  const std::vector<double> phases = PhasesFromLags(run, lags);
+  Vector x0(model.num_states());
+  for (size_t i = 0; i < run.instances.size(); ++i) {
+    const NetworkInstance& instance = network.instances()[i];
+    const InstanceCycle& own = run.instances[i];
+    Vector xi = own.model->InitialState();
+    if (own.cycle.ok()) {
+      const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
+      own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
+    }
+    x0.segment(instance.first_state, instance.num_states) = xi;
+  }
+  LimitCycle cycle = FindLimitCycle(model, x0, cycles);
+  // Weak coupling makes the lag's multiplier close to 1 and Newton's first steps from the
+  // prediction short of quadratic: go on from where it stopped.
+  for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
+                      cycle.x0.size() == x0.size();
+       ++retry) {
+    cycle = FindLimitCycle(model, cycle.x0, cycles);
+  }
+  status = cycle.ok() ? "ok" : std::string(ToString(cycle.status)) + ": " + cycle.message;
+  if (period != nullptr) *period = cycle.period;
+  std::vector<double> measured;
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    double lag = kNaN;
+    if (cycle.ok()) {
+      const double t1 = PhaseEventTime(cycle, network.instances()[run.pairs[p].first]);
+      const double t2 = PhaseEventTime(cycle, network.instances()[run.pairs[p].second]);
+      lag = (t1 - t2) / cycle.period;
+      lag -= std::floor(lag);
+      // Beside the started lag on the circle: 0.9999999 read as -1e-7 next to a lag of 0.
+      if (!std::isnan(lags[p])) {
+        const double d = lag - lags[p] + 0.5;
+        lag = lags[p] + (d - std::floor(d)) - 0.5;
+      }
+    }
+    measured.push_back(lag);
+  }
+  return measured;
+}
+
 void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles,
                 const std::vector<CoupledPair>& coupled,
                 const std::vector<CouplingFunction>& functions) {
-  const NetworkView& network = *model.network();
   const std::vector<std::vector<double>> configurations = Configurations(run);
   const double base = model.parameter(kCouplingScale);
   for (size_t c = 0; c < configurations.size(); ++c) {
@@ -249,52 +330,93 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
         check.predicted.push_back(predicted);
         if (!std::isnan(predicted)) start[p] = predicted;
       }
-      const std::vector<double> phases = PhasesFromLags(run, start);
-      Vector x0(model.num_states());
-      for (size_t i = 0; i < run.instances.size(); ++i) {
-        const NetworkInstance& instance = network.instances()[i];
-        const InstanceCycle& own = run.instances[i];
-        Vector xi = own.model->InitialState();
-        if (own.cycle.ok()) {
-          const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
-          own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
-        }
-        x0.segment(instance.first_state, instance.num_states) = xi;
-      }
       auto composite = model.Clone();
       composite->SetParameter(kCouplingScale, base * strength);
-      LimitCycle cycle = FindLimitCycle(*composite, x0, cycles);
-      // Weak coupling makes the lag's multiplier close to 1 and Newton's first steps from the
-      // prediction short of quadratic: go on from where it stopped.
-      for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
-                          cycle.x0.size() == x0.size();
-           ++retry) {
-        cycle = FindLimitCycle(*composite, cycle.x0, cycles);
-      }
-      check.status = cycle.ok() ? "ok" : ToString(cycle.status);
-      check.message = cycle.message;
-      check.period = cycle.period;
+      std::string status;
+      check.measured = MeasuredLags(run, *composite, cycles, start, status, &check.period);
+      check.status = status.substr(0, status.find(':'));
+      check.message = status.find(": ") == std::string::npos ? "" : status.substr(status.find(": ") + 2);
       for (size_t p = 0; p < run.pairs.size(); ++p) {
-        const PairLocking& pair = run.pairs[p];
-        const double predicted = check.predicted[p];
-        double measured = kNaN;
-        if (cycle.ok()) {
-          const double t1 = PhaseEventTime(cycle, network.instances()[pair.first]);
-          const double t2 = PhaseEventTime(cycle, network.instances()[pair.second]);
-          measured = (t1 - t2) / cycle.period;
-          measured -= std::floor(measured);
-        }
-        // Beside the prediction on the circle: 0.9999999 read as -1e-7 next to a lag of 0.
+        const double predicted = check.predicted[p], measured = check.measured[p];
         if (!std::isnan(predicted) && !std::isnan(measured)) {
-          const double d = measured - predicted + 0.5;
-          measured = predicted + (d - std::floor(d)) - 0.5;
           check.error = std::max(check.error, LagDistance(predicted, measured));
         } else if (!std::isnan(predicted)) {
           check.error = kNaN;
         }
-        check.measured.push_back(measured);
       }
       run.checks.push_back(std::move(check));
+    }
+  }
+}
+
+// Relative steps of the parameter for d psi* / dp: the drift's central difference, and the
+// network's (whose lags are measured to about 1e-7 of a cycle, so the step must move them more).
+constexpr double kDriftStep = 1e-4;
+constexpr double kMeasuredStep = 1e-2;
+
+double StepFor(double value, double relative) { return relative * std::max(std::abs(value), 1e-3); }
+
+void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
+                          const NetworkCouplingOptions& options) {
+  for (int parameter : options.lag_parameters) {
+    const std::string& name = model.spec().parameters[parameter].name;
+    const double value = model.parameters()[parameter];
+    // The drift at p +- h, everything it depends on found again.
+    std::vector<std::unique_ptr<HybridModel>> shifted;
+    std::vector<std::unique_ptr<Prepared>> prepared;
+    bool ok = true;
+    for (double sign : {+1.0, -1.0}) {
+      shifted.push_back(model.Clone());
+      shifted.back()->SetParameter(name, value + sign * StepFor(value, kDriftStep));
+      prepared.push_back(std::make_unique<Prepared>());
+      ok = Prepare(*shifted.back(), options, *prepared.back()) && ok;
+    }
+    // With the check, the network's own lags at p +- 1%, started at the locks.
+    std::vector<std::vector<double>> measured;
+    std::string measured_status = "ok";
+    if (options.check && ok) {
+      std::vector<double> start;
+      for (const PairLocking& pair : run.pairs) {
+        double lag = kNaN;
+        for (const LockedLag& l : pair.locks) {
+          if (l.stable() && std::isnan(lag)) lag = l.lag;
+        }
+        start.push_back(lag);
+      }
+      for (double sign : {+1.0, -1.0}) {
+        auto m = model.Clone();
+        m->SetParameter(name, value + sign * StepFor(value, kMeasuredStep));
+        std::string status;
+        measured.push_back(MeasuredLags(run, *m, options.cycle, start, status));
+        if (status != "ok") measured_status = status;
+      }
+    }
+    for (size_t p = 0; p < run.pairs.size(); ++p) {
+      const PairLocking& pair = run.pairs[p];
+      bool first_stable = true;
+      for (const LockedLag& lock : pair.locks) {
+        if (!lock.stable()) continue;
+        LagSensitivity s;
+        s.parameter = parameter;
+        s.pair = static_cast<int>(p);
+        s.lag = lock.lag;
+        if (!ok) {
+          s.status = "instance_failed";
+          s.dlag_dp = kNaN;
+        } else {
+          const double h = StepFor(value, kDriftStep);
+          const double d_drift = (ExactDrift(*prepared[0], pair, lock.lag) -
+                                  ExactDrift(*prepared[1], pair, lock.lag)) / (2 * h);
+          s.dlag_dp = -d_drift / lock.slope;
+        }
+        // The network's lags were started at the first stable lag of each pair.
+        if (!measured.empty() && first_stable) {
+          s.measured_dlag_dp = (measured[0][p] - measured[1][p]) / (2 * StepFor(value, kMeasuredStep));
+          if (measured_status != "ok") s.status = measured_status;
+        }
+        first_stable = false;
+        run.lag_sensitivities.push_back(s);
+      }
     }
   }
 }
@@ -309,35 +431,23 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   if (view == nullptr || view->couplings().empty()) {
     throw std::logic_error("AnalyzeNetworkCoupling: the model shows no network with coupling terms");
   }
-  const NetworkView& network = *view;
-  IprcOptions iprc = options.iprc;
-  iprc.record_dense = true;
-  NetworkCoupling out;
+  Prepared prepared;
+  NetworkCoupling& out = prepared.coupling;
   for (int i = 0; i < options.lags; ++i) out.lags.push_back(static_cast<double>(i) / options.lags);
-  if (!FindInstanceCycles(out, composite, network, options.cycle, iprc)) return out;
-  std::vector<CoupledPair> coupled;
-  std::vector<CouplingFunction> functions;
-  const int count = static_cast<int>(network.couplings().size());
-  for (int k = 0; k < count; ++k) {
-    const CouplingTermInfo& info = network.couplings()[k];
-    coupled.push_back({&out.instances[info.driven].cycle, &out.instances[info.driven].iprc,
-                       &out.instances[info.driver].cycle});
-    functions.push_back(CouplingFunctionOf(composite, network, k));
-  }
+  if (!Prepare(composite, options, prepared)) return std::move(out);
+  const std::vector<CoupledPair>& coupled = prepared.coupled;
+  const std::vector<CouplingFunction>& functions = prepared.functions;
+  const int count = static_cast<int>(view->couplings().size());
   const int total = count + (options.check ? 1 : 0);
   for (int k = 0; k < count; ++k) {
-    const CouplingTermInfo& info = network.couplings()[k];
-    out.terms.push_back({info.name, info.driven, info.driver,
-                         InteractionFunction(coupled[k], functions[k], out.lags, options.threads)});
+    out.terms[k].h = InteractionFunction(coupled[k], functions[k], out.lags, options.threads);
     if (progress) progress(k + 1, total);
   }
-  SetNetworkPeriods(out);
   FindPairs(out, coupled, functions);
-  if (options.check) {
-    CheckLocks(out, composite, options.cycle, coupled, functions);
-    if (progress) progress(total, total);
-  }
-  return out;
+  if (options.check) CheckLocks(out, composite, options.cycle, coupled, functions);
+  FindLagSensitivities(out, composite, options);
+  if (progress && total > count) progress(total, total);
+  return std::move(out);
 }
 
 }  // namespace nsprc

@@ -6,6 +6,7 @@
 // cycle started at the prediction at several coupling strengths.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,12 +58,26 @@ struct LockCheck {
   double error = 0.0;             // largest |measured - predicted| over the pairs, in cycles
 };
 
+// How a parameter moves a stable locked lag: d psi* / dp = -(d drift / dp) / (d drift / d psi)
+// at the lock, the numerator a central difference of the drift (every cycle and iPRC it needs
+// found again at p +- a relative 1e-4). With the check, the same measured on the network: its
+// cycle's lags at p +- 1%, as a central difference.
+struct LagSensitivity {
+  int parameter = -1;  // the composite's
+  int pair = -1;       // into NetworkCoupling::pairs
+  double lag = 0.0;    // the stable lag, in cycles
+  double dlag_dp = 0.0;  // cycles per unit of the parameter (nan if the drift could not be had)
+  double measured_dlag_dp = std::numeric_limits<double>::quiet_NaN();
+  std::string status = "ok";  // why not, if a cycle it needed was not found
+};
+
 struct NetworkCoupling {
   std::vector<double> lags;  // psi = i / n
   std::vector<InstanceCycle> instances;
   std::vector<CouplingTermResult> terms;
   std::vector<PairLocking> pairs;
   std::vector<LockCheck> checks;
+  std::vector<LagSensitivity> lag_sensitivities;
   // Whether the pairs' lags are the network's locked state: true when every instance is driven
   // by at most one other (chains, trees, an isolated two-way pair).
   bool pairs_are_network = true;
@@ -77,6 +92,7 @@ struct NetworkCouplingOptions {
   int lags = 100;
   bool check = false;
   int threads = 0;
+  std::vector<int> lag_parameters;  // the composite's parameters whose d psi* / dp to find
 };
 
 // `composite` must show a network (HybridModel::network()) with at least one coupling term
