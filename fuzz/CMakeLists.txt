@@ -12,16 +12,7 @@ target_link_libraries(nsprc_fuzz_readers PUBLIC nsprc_model PRIVATE nlohmann_jso
 
 # The model-file loader, the same way (it needs only the model layer and toml++).
 find_package(tomlplusplus REQUIRED)
-set(nsprc_model_file_dir ${PROJECT_SOURCE_DIR}/src/nsprc/model_file)
-add_library(nsprc_fuzz_model_file STATIC
-  ${nsprc_model_file_dir}/equation_parser.cpp
-  ${nsprc_model_file_dir}/expression_graph.cpp
-  ${nsprc_model_file_dir}/file_model.cpp
-  ${nsprc_model_file_dir}/graph_text.cpp
-  ${nsprc_model_file_dir}/model_builder.cpp
-  ${nsprc_model_file_dir}/model_file_reader.cpp
-  ${nsprc_model_file_dir}/source_text.cpp
-  ${nsprc_model_file_dir}/tape.cpp)
+add_library(nsprc_fuzz_model_file STATIC ${NSPRC_MODEL_FILE_SOURCES})
 target_link_libraries(nsprc_fuzz_model_file PUBLIC nsprc_model PRIVATE tomlplusplus::tomlplusplus)
 
 # nsprc_add_fuzzer(NAME [LIBS ...]): NAME.cpp against the readers, the built-in models and LIBS.

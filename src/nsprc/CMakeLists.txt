@@ -31,18 +31,21 @@ foreach(entry IN LISTS NSPRC_BUILTIN_MODEL_FILES)
 endforeach()
 configure_file(model_file/builtin_model_files.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model_files.cpp @ONLY)
-add_library(nsprc_model_file
+# The loader's sources, listed once: the fuzz build compiles them too (fuzz/CMakeLists.txt).
+set(NSPRC_MODEL_FILE_SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model_files.cpp
-  model_file/equation_parser.cpp
-  model_file/expression_graph.cpp
-  model_file/file_model.cpp
-  model_file/graph_text.cpp
-  model_file/model_builder.cpp
-  model_file/model_file_reader.cpp
-  model_file/network_file_reader.cpp
-  model_file/internal/toml_reader.cpp
-  model_file/source_text.cpp
-  model_file/tape.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/equation_parser.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/expression_graph.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/file_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/graph_text.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/model_builder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/model_file_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/network_file_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/internal/toml_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/source_text.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/tape.cpp)
+set(NSPRC_MODEL_FILE_SOURCES ${NSPRC_MODEL_FILE_SOURCES} PARENT_SCOPE)
+add_library(nsprc_model_file ${NSPRC_MODEL_FILE_SOURCES})
 target_link_libraries(nsprc_model_file PUBLIC nsprc_model PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(nsprc_sim
