@@ -1,4 +1,5 @@
-// Fuzzes the model-file loader (nsprc iprc FILE.toml): the input is the file's text. A refused
+// Fuzzes the model-file loader (nsprc iprc FILE.toml): the input is the file's text, a model
+// file or a network file (its format says which: docs/networks.md). A refused
 // file must say where: its message starts with the file's name. An accepted file is built into a
 // model whose every function is evaluated at the initial state, as the first step of any run does,
 // under each value of each choice; the values may be anything (NaN included), but nothing may
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "fuzz_checks.h"
+#include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
 
 namespace nsprc::fuzz {
@@ -52,6 +54,33 @@ void EvaluateUnderEachChoice(HybridModel& model) {
   }
 }
 
+// A network file: the composite model as any model, and each coupling term and each instance
+// alone, as the coupling analysis uses them.
+void FuzzNetwork(const std::string& text) {
+  std::optional<model_file::CompiledNetwork> compiled;
+  const bool read = ReadsOrRefuses(
+      "CompileNetworkText", [&] { compiled = CompileNetworkText(text, kWhere); },
+      kMaxModelMessageLength, kMessageStart);
+  if (!read) return;
+  ReadsOrRefuses("DescribeCompiledNetwork", [&] { DescribeCompiledNetwork(*compiled); });
+  std::unique_ptr<HybridModel> model;
+  const bool built =
+      ReadsOrRefuses("ModelFromNetwork", [&] { model = ModelFromNetwork(std::move(*compiled)); });
+  if (!built) return;
+  ReadsOrRefuses("evaluation at the initial state", [&] {
+    EvaluateUnderEachChoice(*model);
+    const NetworkView& network = *model->network();
+    const Vector x0 = model->InitialState();
+    const DiscreteState d = model->DiscreteAt(x0);
+    for (size_t k = 0; k < network.couplings().size(); ++k) {
+      network.Coupling(static_cast<int>(k), d, x0.data(), model->parameters().data());
+    }
+    for (size_t i = 0; i < network.instances().size(); ++i) {
+      EvaluateAtInitialState(*network.Alone(static_cast<int>(i), *model));
+    }
+  });
+}
+
 }  // namespace
 }  // namespace nsprc::fuzz
 
@@ -59,6 +88,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace nsprc;
   using namespace nsprc::fuzz;
   const std::string text(reinterpret_cast<const char*>(data), size);
+  if (text.find("nsprc-network") != std::string::npos) {
+    FuzzNetwork(text);
+    return 0;
+  }
   std::optional<model_file::CompiledModel> compiled;
   const bool read = ReadsOrRefuses(
       "CompileModelText", [&] { compiled = CompileModelText(text, kWhere); },
