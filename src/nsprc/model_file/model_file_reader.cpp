@@ -19,12 +19,7 @@ class Reader : TomlReader {
 
   ModelParts Read() {
     const toml::table root = Parse();
-    // The format first: a network file's keys are not a model's.
-    const std::string format = RequiredString(root, "format", root);
-    if (format != kFormatVersion) {
-      Fail(*root.get("format"), "format must be \"" + std::string(kFormatVersion) + "\", got " +
-                                    QuoteInput(format));
-    }
+    CheckFormat(root, kFormatVersion);
     CheckKeys(root, {"format", "name", "title", "time_unit", "t_end", "state", "parameters",
                      "choices", "dynamics", "surfaces", "walls", "phase", "plot"});
     ModelSpec& spec = parts_.spec;

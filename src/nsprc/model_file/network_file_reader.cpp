@@ -21,13 +21,9 @@ class NetworkReader : TomlReader {
 
   NetworkParts Read() {
     const toml::table root = Parse();
+    CheckFormat(root, kNetworkFormatVersion);
     CheckKeys(root, {"format", "name", "title", "t_end", "definitions", "instances",
                      "parameters", "coupling", "phase", "plot"});
-    const std::string format = RequiredString(root, "format", root);
-    if (format != kNetworkFormatVersion) {
-      Fail(*root.get("format"), "format must be \"" + std::string(kNetworkFormatVersion) +
-                                    "\", got " + QuoteInput(format));
-    }
     ModelSpec& spec = parts_.spec;
     spec.name = RequiredString(root, "name", root);
     CheckName(*root.get("name"), spec.name, /*dashes=*/true);

@@ -30,14 +30,12 @@ Vector MeanAbsoluteState(const Trajectory& tr, double period) {
 
 // The state of the stored cycle at time t in [0, T).
 Vector CycleState(const Trajectory& tr, double t) {
-  for (const Segment& seg : tr.segments) {
-    if (t >= seg.t_begin && t < seg.t_end) {
-      Vector x(tr.dense.dimension());
-      tr.dense.Evaluate(tr.dense.FindPiece(t, seg.first_piece, seg.end_piece), t, x.data());
-      return x;
-    }
+  if (tr.segments.empty() || t < tr.segments.front().t_begin || !(t < tr.segments.back().t_end)) {
+    return tr.states.front();
   }
-  return tr.states.front();
+  Vector x(tr.dense.dimension());
+  tr.StateAt(tr.SegmentAt(t), t, x.data());
+  return x;
 }
 
 struct Shift {

@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "nsprc/model/network.h"
 #include "nsprc/prc/interaction_function.h"
@@ -131,6 +133,27 @@ void SetNetworkPeriods(NetworkCoupling& run) {
   }
 }
 
+// The pair's drift on the lag grid (H from the table) and its zeros refined with H at the exact
+// lag, every H times `strength`.
+std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
+    const NetworkCoupling& run, const PairLocking& pair, const std::vector<CoupledPair>& coupled,
+    const std::vector<CouplingFunction>& functions, double strength) {
+  const int n = static_cast<int>(run.lags.size());
+  // On the grid psi and -psi are both grid points.
+  auto tabulated = [&](int k, double lag) {
+    const int i = static_cast<int>(std::lround(lag * n)) % n;
+    return strength * run.terms[k].h[(i + n) % n];
+  };
+  auto exact = [&](int k, double lag) {
+    return strength * InteractionAt(coupled[k], functions[k], lag);
+  };
+  std::vector<double> drift;
+  for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
+  std::vector<LockedLag> locks =
+      FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); });
+  return {std::move(drift), std::move(locks)};
+}
+
 void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
                const std::vector<CouplingFunction>& functions) {
   std::set<std::pair<int, int>> seen;
@@ -140,16 +163,7 @@ void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
     PairLocking pair;
     pair.first = key.first;
     pair.second = key.second;
-    const int n = static_cast<int>(run.lags.size());
-    // On the grid, H from the table: psi and -psi are both grid points.
-    auto tabulated = [&](int k, double lag) {
-      const int i = static_cast<int>(std::lround(lag * n)) % n;
-      return run.terms[k].h[(i + n) % n];
-    };
-    for (double psi : run.lags) pair.drift.push_back(Drift(run, pair, tabulated, psi));
-    auto exact = [&](int k, double lag) { return InteractionAt(coupled[k], functions[k], lag); };
-    pair.locks = FindLockedLags(pair.drift,
-                                [&](double psi) { return Drift(run, pair, exact, psi); });
+    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, coupled, functions, 1.0);
     run.pairs.push_back(std::move(pair));
   }
 }
@@ -210,17 +224,8 @@ double PhaseEventTime(const LimitCycle& cycle, const NetworkInstance& instance) 
 double PredictedLag(const NetworkCoupling& run, const PairLocking& pair,
                     const std::vector<CoupledPair>& coupled,
                     const std::vector<CouplingFunction>& functions, double strength, double near) {
-  const int n = static_cast<int>(run.lags.size());
-  auto tabulated = [&](int k, double lag) {
-    const int i = static_cast<int>(std::lround(lag * n)) % n;
-    return strength * run.terms[k].h[(i + n) % n];
-  };
-  auto exact = [&](int k, double lag) { return strength * InteractionAt(coupled[k], functions[k], lag); };
-  std::vector<double> drift;
-  for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
   double best = kNaN;
-  for (const LockedLag& lock :
-       FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); })) {
+  for (const LockedLag& lock : DriftAndLocks(run, pair, coupled, functions, strength).second) {
     if (lock.stable() && (std::isnan(best) || LagDistance(lock.lag, near) < LagDistance(best, near))) {
       best = lock.lag;
     }

@@ -147,6 +147,14 @@ const toml::table* TomlReader::OptionalTable(const toml::table& t, const char* k
   return node->as_table();
 }
 
+void TomlReader::CheckFormat(const toml::table& root, const char* expected) const {
+  const std::string format = RequiredString(root, "format", root);
+  if (format != expected) {
+    Fail(*root.get("format"),
+         "format must be \"" + std::string(expected) + "\", got " + QuoteInput(format));
+  }
+}
+
 void TomlReader::CheckName(const toml::node& node, const std::string& name, bool dashes) const {
   bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
   for (char c : name) {

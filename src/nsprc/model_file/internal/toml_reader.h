@@ -42,6 +42,9 @@ class TomlReader {
   const toml::table& RequiredTable(const toml::table& t, const char* key, const toml::node& where) const;
   // `node` as a table, or nullptr if absent; any other type is an error saying what it must be.
   const toml::table* OptionalTable(const toml::table& t, const char* key, const char* what) const;
+  // The `format` key, which must be `expected` (checked before any other: a network file's keys
+  // are not a model's).
+  void CheckFormat(const toml::table& root, const char* expected) const;
   // Letters, digits and _ (and - with `dashes`), starting with a letter or _.
   void CheckName(const toml::node& node, const std::string& name, bool dashes) const;
 
