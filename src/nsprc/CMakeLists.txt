@@ -73,6 +73,7 @@ add_library(nsprc_prc
   prc/finite_difference_sensitivity.cpp
   prc/iprc_agreement.cpp
   prc/interaction_function.cpp
+  prc/model_cycle.cpp
   prc/network_coupling.cpp
   prc/parallel_for.cpp
   prc/parameter_forcing.cpp

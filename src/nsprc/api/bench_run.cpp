@@ -12,6 +12,7 @@
 #include "nsprc/api/internal/run_steps.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/model_cycle.h"
 
 namespace nsprc {
 namespace {
@@ -50,7 +51,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   report.runs = kRuns;
   report.bruteforce_options.phases = options.phases;  // the rest: the one-sided defaults
 
-  run.cycle = FindLimitCycle(model, model.InitialState());
+  run.cycle = FindModelCycle(model, {});
   if (!run.cycle.ok()) {
     run.status = CycleFailureStatus(run.cycle);
     run.seconds = clock.Seconds();
@@ -80,7 +81,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   const auto end_to_end = [&](const HybridModel& m) {
     return MedianSeconds([&] {
       // The cycle found above, found again: the same deterministic work each time.
-      const LimitCycle found = FindLimitCycle(m, m.InitialState());
+      const LimitCycle found = FindModelCycle(m, {});
       ComputeIprc(m, found, iprc_options);
     });
   };
@@ -91,7 +92,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
       throw InputError(OptionName("file") + ": " + QuoteInput(options.file) +
                        " is not the same model as " + QuoteInput(model.name()));
     }
-    const LimitCycle cycle = FindLimitCycle(*file, file->InitialState());
+    const LimitCycle cycle = FindModelCycle(*file, {});
     if (!cycle.ok()) throw InputError(OptionName("file") + ": no usable cycle: " + cycle.message);
     report.file = options.file;
     report.file_one_period_events_seconds =

@@ -29,6 +29,7 @@ std::string CycleReport(const HybridModel& model, const LimitCycle& cycle) {
   out << model.name() << ": limit cycle found in " << Significant(cycle.seconds * 1e3, 3)
       << " ms (transient of " << cycle.transient_periods << " periods, "
       << cycle.newton_iterations << " Newton iterations, " << cycle.counters.steps << " steps)\n";
+  if (!cycle.start.empty()) out << "  started from " << cycle.start << "\n";
   out << "  period: " << WithUnit(Significant(cycle.period, 9, true), unit) << "\n";
   out << "  Floquet multipliers |mu|:";
   for (size_t i = 0; i < cycle.multipliers.size(); ++i) {

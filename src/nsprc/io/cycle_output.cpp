@@ -30,6 +30,7 @@ Json CycleSummary(const HybridModel& model, const CycleOptions& options, const L
                             {"closure_residual", cycle.closure_residual},
                             {"newton_iterations", cycle.newton_iterations}};
   summary["transient"] = {{"time", cycle.transient_time}, {"periods", cycle.transient_periods}};
+  if (!cycle.start.empty()) summary["transient"]["start"] = cycle.start;
   summary["clearances"] = ClearancesJson(spec, cycle);
   summary["counts"] = CountsJson(cycle.counters);
   summary["counts"]["events_per_period_by_kind"] = EventsByKindJson(cycle.trajectory.events);

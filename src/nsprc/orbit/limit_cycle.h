@@ -84,6 +84,9 @@ struct LimitCycle {
   int transient_periods = 0;
   SimulationCounters counters;            // all integration work, transient included
   double seconds = 0.0;
+  // Where the search started, when it was not the model's initial state or that needs saying
+  // (set by the caller: FindModelCycle for networks).
+  std::string start;
 
   bool ok() const { return status == CycleStatus::kOk; }
   // The clearance that makes the cycle near grazing, the smallest relative to its threshold

@@ -16,7 +16,6 @@ namespace nsprc {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kNewtonRestarts = 3;
 
 // Coupling term k of the network as the quadrature sees it: the composite state is assembled
 // from the two instances' states (no other instance's is read), the sides of the term's own
@@ -268,32 +267,32 @@ double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
                psi);
 }
 
+// The composite state with each instance on its own cycle at `phases` (in cycles; an instance
+// without a cycle at its initial state).
+Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
+                     const std::vector<double>& phases) {
+  const NetworkView& network = *model.network();
+  Vector x0 = model.InitialState();
+  for (size_t i = 0; i < run.instances.size(); ++i) {
+    const NetworkInstance& instance = network.instances()[i];
+    const InstanceCycle& own = run.instances[i];
+    if (!own.cycle.ok()) continue;
+    Vector xi(instance.num_states);
+    const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
+    own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
+    x0.segment(instance.first_state, instance.num_states) = xi;
+  }
+  return x0;
+}
+
 // The network's cycle at `model`, started with the pairs at `lags`: the lags measured on it (nan
 // where not found), and its status.
 std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& model,
                                  const CycleOptions& cycles, const std::vector<double>& lags,
                                  std::string& status, double* period = nullptr) {
   const NetworkView& network = *model.network();
-  const std::vector<double> phases = PhasesFromLags(run, lags);
-  Vector x0(model.num_states());
-  for (size_t i = 0; i < run.instances.size(); ++i) {
-    const NetworkInstance& instance = network.instances()[i];
-    const InstanceCycle& own = run.instances[i];
-    Vector xi = own.model->InitialState();
-    if (own.cycle.ok()) {
-      const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
-      own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
-    }
-    x0.segment(instance.first_state, instance.num_states) = xi;
-  }
-  LimitCycle cycle = FindLimitCycle(model, x0, cycles);
-  // Weak coupling makes the lag's multiplier close to 1 and Newton's first steps from the
-  // prediction short of quadratic: go on from where it stopped.
-  for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
-                      cycle.x0.size() == x0.size();
-       ++retry) {
-    cycle = FindLimitCycle(model, cycle.x0, cycles);
-  }
+  const LimitCycle cycle =
+      FindNetworkCycleFrom(model, StateAtPhases(run, model, PhasesFromLags(run, lags)), cycles);
   status = cycle.ok() ? "ok" : std::string(ToString(cycle.status)) + ": " + cycle.message;
   if (period != nullptr) *period = cycle.period;
   std::vector<double> measured;
@@ -453,6 +452,54 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
   return std::move(out);
+}
+
+LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0,
+                                 const CycleOptions& options) {
+  // Weak coupling makes the lags' multipliers close to 1 and Newton's first steps from a
+  // prediction short of quadratic: go on from where it stopped.
+  constexpr int kNewtonRestarts = 3;
+  LimitCycle cycle = FindLimitCycle(model, x0, options);
+  for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
+                      cycle.x0.size() == x0.size();
+       ++retry) {
+    LimitCycle next = FindLimitCycle(model, cycle.x0, options);
+    // The work of every attempt counts.
+    next.transient_periods += cycle.transient_periods;
+    next.transient_time += cycle.transient_time;
+    next.newton_iterations += cycle.newton_iterations;
+    next.counters += cycle.counters;
+    next.seconds += cycle.seconds;
+    cycle = std::move(next);
+  }
+  return cycle;
+}
+
+PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options) {
+  PredictedStart out;
+  const NetworkView* view = composite.network();
+  if (view == nullptr || view->couplings().empty()) return out;
+  NetworkCouplingOptions coupling;
+  coupling.cycle = options;
+  coupling.lags = kStartLags;
+  const NetworkCoupling run = AnalyzeNetworkCoupling(composite, coupling);
+  if (!run.failed_instance.empty()) {
+    out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";
+    return out;
+  }
+  const std::vector<double> lags = Configurations(run).empty() ? std::vector<double>{}
+                                                                : Configurations(run).front();
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    const std::string pair = composite.network()->instances()[run.pairs[p].first].name + "-" +
+                             composite.network()->instances()[run.pairs[p].second].name;
+    if (lags.empty() || std::isnan(lags[p])) {
+      out.reason = "the pair " + pair + " has no stable locked lag";
+      return out;
+    }
+    out.lags.push_back({pair, lags[p]});
+  }
+  out.x0 = StateAtPhases(run, composite, PhasesFromLags(run, lags));
+  return out;
 }
 
 }  // namespace nsprc

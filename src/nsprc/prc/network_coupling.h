@@ -102,6 +102,28 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
                                        const std::function<void(int, int)>& progress = {});
 
+// The network's own cycle sought from x0 (FindLimitCycle), Newton restarted from where it
+// stopped while it has not converged: the lags relax slowly under weak coupling.
+LimitCycle FindNetworkCycleFrom(const HybridModel& composite, const Vector& x0,
+                                const CycleOptions& options);
+
+// Where to seek a network's cycle: every coupled instance on its own cycle, at the phases of the
+// first stable locked lag of each pair that the weak-coupling analysis predicts (on kStartLags
+// lags). From the model's initial state, where all instances start in phase, the lags would
+// relax at the coupling's slow rate, hundreds of periods for sns-chain-8.
+struct PredictedStart {
+  struct Lag {
+    std::string pair;  // "hip-knee": the second's phase minus the first's
+    double lag = 0.0;  // in cycles
+  };
+  Vector x0;               // empty if there is no prediction
+  std::vector<Lag> lags;   // per coupled pair
+  std::string reason;      // why there is none (empty for a model that is not a network)
+  bool ok() const { return x0.size() > 0; }
+};
+inline constexpr int kStartLags = 50;
+PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
+
 // The coupling strengths the check runs the network at, as multiples of its coupling_scale.
 inline constexpr double kCheckStrengths[] = {1.0, 0.5, 0.25};
 

@@ -14,6 +14,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/prc/model_cycle.h"
 #include "nsprc/prc/parallel_for.h"
 #include "nsprc/prc/rhythm_signature.h"
 
@@ -98,7 +99,7 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
   for (size_t a = 0; a < options.axes.size(); ++a) {
     local.SetParameter(options.axes[a].name, point.values[a]);
   }
-  const LimitCycle cycle = FindLimitCycle(local, local.InitialState(), options.cycle);
+  const LimitCycle cycle = FindModelCycle(local, options.cycle);
   point.status = FromCycleStatus(cycle.status);
   point.message = cycle.message;
   point.counters = cycle.counters;
@@ -144,7 +145,7 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
 SweepReference ComputeReference(const HybridModel& model, const SweepOptions& options) {
   const auto start = Clock::now();
   SweepReference reference;
-  const LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options.cycle);
+  const LimitCycle cycle = FindModelCycle(model, options.cycle);
   reference.status = cycle.status;
   reference.message = cycle.message;
   if (cycle.ok()) {

@@ -55,9 +55,10 @@ class HybridIntegrator::System final : public OdeSystem {
   int Roots(double, const double* x, double* g) override {
     const int ns = model_.num_surfaces();
     for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
+    // A sliding wall's root is its push, the others' their constraint.
+    active_.SlidingWallPushes(discrete_, x, g + ns);
     for (int j = 0; j < model_.num_walls(); ++j) {
-      g[ns + j] = discrete_.Sliding(j) ? active_.WallPush(j, discrete_, x)
-                                       : model_.Wall(j, discrete_, x);
+      if (!discrete_.Sliding(j)) g[ns + j] = model_.Wall(j, discrete_, x);
     }
     return 0;
   }

@@ -1,5 +1,7 @@
 #include "nsprc/api/internal/run_steps.h"
 
+#include "nsprc/prc/model_cycle.h"
+
 namespace nsprc {
 
 StagedOutput::StagedOutput(const RunContext& context) {
@@ -19,7 +21,7 @@ WrittenFiles StagedOutput::Commit(const CycleOutput& written) {
 
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,
                         const RunContext& context) {
-  LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options);
+  LimitCycle cycle = FindModelCycle(model, options);
   if (cycle.ok() && context.cycle_found) context.cycle_found(model, cycle);
   return cycle;
 }

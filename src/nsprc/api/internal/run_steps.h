@@ -57,7 +57,7 @@ void WriteStopped(StagedOutput& stage, const RunContext& context, RunRecord& run
                                             accuracy, cycle, ProvenanceOf(*context.output, options)));
 }
 
-// Finds the cycle from the model's initial state and tells the context as soon as it is found.
+// Finds the cycle (FindModelCycle) and tells the context as soon as it is found.
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,
                         const RunContext& context);
 
