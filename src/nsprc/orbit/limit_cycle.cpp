@@ -304,6 +304,9 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   const int n = model.num_states();
   ActiveField active(model);
   double previous_residual = INFINITY;
+  int stalls = 0;
+  Eigen::FullPivLU<Matrix> newton;  // of DP - I
+  bool monodromy_current = true;     // out.monodromy is that of out.one
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
   SimulationOptions recorded = options.simulation;
@@ -322,6 +325,10 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
         // from here; the last iterate and its period stand.
         x = previous_x;
         d = previous_d;
+        if (!monodromy_current) {  // the last iterate's, for what is kept
+          MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
+          if (monodromy.ok()) out.monodromy = std::move(monodromy.matrix);
+        }
         break;
       }
     }
@@ -337,27 +344,39 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
       out.shrunk = true;
       break;
     }
-    MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
-    if (!monodromy.ok()) {
-      out.failure = CycleStatus::kLinearFlowFailed;
-      out.message = monodromy.message;
-      break;
-    }
-    out.monodromy = std::move(monodromy.matrix);
     const Event& back = out.one.trajectory.events.back();
     out.residual = RelativeDistance(back.x, x, weights);
-    // Newton converges quadratically: a residual that does not even halve has hit roundoff.
-    if (out.residual < accuracy.ReturnTolerance() || iteration >= options.max_newton_iterations ||
-        out.residual > 0.5 * previous_residual) {
-      break;
+    // Newton converges quadratically: a residual that twice in a row does not even halve has hit
+    // roundoff. One such step is allowed: the first step from a transient can land off the
+    // cycle in directions that contract fast (seen on chains of weakly coupled joints), and the
+    // next step corrects it.
+    stalls = out.residual > 0.5 * previous_residual ? stalls + 1 : 0;
+    const bool stop = out.residual < accuracy.ReturnTolerance() ||
+                      iteration >= options.max_newton_iterations || stalls >= 2;
+    // The monodromy of the last iterate is the cycle's. Between, the last one's factorization
+    // serves (a chord step) while it shrinks the residual tenfold: for a large network the
+    // monodromy costs several periods.
+    const bool chord = !stop && iteration > 0 && out.residual < 0.1 * previous_residual;
+    monodromy_current = !chord;
+    if (!chord) {
+      MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
+      if (!monodromy.ok()) {
+        out.failure = CycleStatus::kLinearFlowFailed;
+        out.message = monodromy.message;
+        break;
+      }
+      out.monodromy = std::move(monodromy.matrix);
     }
+    if (stop) break;
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
-    const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
-                                                        back.normal.dot(back.field_after);
-    const Matrix jacobian = section * out.monodromy - Matrix::Identity(n, n);
-    x -= jacobian.fullPivLu().solve(back.x - x);
+    if (!chord) {
+      const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
+                                                          back.normal.dot(back.field_after);
+      newton.compute(section * out.monodromy - Matrix::Identity(n, n));
+    }
+    x -= newton.solve(back.x - x);
     ProjectOntoSlidingWalls(model, d, x);
     ProjectOntoSection(model, active, d, x);
     MatchSides(model, d, x);
@@ -402,8 +421,40 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
   return result;
 }
 
+namespace {
+
+// Newton shooting converges from this far (relative distance of successive returns) once only
+// slow modes are left.
+constexpr double kNewtonReach = 1e-2;
+
+// Whether the last returns contract slowly and steadily: the fast modes have died and what is
+// left is nearly linear, where Newton closes the cycle in a few steps and the returns would take
+// hundreds of periods (weakly coupled oscillators, whose relative phases relax slowly).
+bool SlowAndSteady(const std::vector<SectionReturn>& returns, size_t first, const Vector& weights) {
+  const size_t k = returns.size();
+  if (k < first + 4) return false;
+  double d[3];  // d[0]: the latest distance between successive returns
+  for (int i = 0; i < 3; ++i) {
+    d[i] = RelativeDistance(returns[k - 1 - i].x, returns[k - 2 - i].x, weights);
+  }
+  return d[0] < kNewtonReach && d[0] < d[1] && d[1] < d[2] && d[0] > 0.3 * d[1] &&
+         d[1] > 0.3 * d[2];
+}
+
+LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
+                              const CycleOptions& options, bool newton_early);
+
+}  // namespace
+
 LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const CycleOptions& options) {
   options.Validate();
+  return FindLimitCycleFrom(model, x0, options, /*newton_early=*/true);
+}
+
+namespace {
+
+LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
+                              const CycleOptions& options, bool newton_early) {
   const auto clock_start = Clock::now();
   const ModelSpec& spec = model.spec();
   LimitCycle cycle;
@@ -423,6 +474,7 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   const double quiet_limit = options.max_quiet_time_factor * time_scale;
   std::vector<SectionReturn> returns;
   bool coarse_failed = false;
+  bool handed_over_early = false;
   for (const bool coarse : {true, false}) {
     SimulationOptions transient_options = options.simulation;
     transient_options.recording = Recording::kEvents;
@@ -464,9 +516,12 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
         if (!IsPhaseReference(spec, events[i])) continue;
         returns.push_back({events[i].t, events[i].x, events[i].after});
         const size_t k = returns.size();
-        settled =
-            k - first_return >= needed &&
-            RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) < options.transient_tolerance;
+        const bool enough = k - first_return >= needed;
+        const bool close = enough && RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
+                                         options.transient_tolerance;
+        const bool slow = coarse && newton_early && SlowAndSteady(returns, first_return, weights);
+        settled = enough && (close || slow);
+        handed_over_early = slow && !close;
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
           return finish(CycleStatus::kNotConverged,
@@ -529,6 +584,17 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   cycle.clearances = FindClearances(model, accuracy, cycle.trajectory);
 
   // 5. The tests a cycle must pass, in the order of what they rule out.
+  if (!(residual < accuracy.ReturnTolerance()) && handed_over_early) {
+    // Newton did not close it from where the transient was handed over: the transient goes on
+    // from the last iterate, to the full tolerance. The work of both counts.
+    LimitCycle rest = FindLimitCycleFrom(model, cycle.x0, options, /*newton_early=*/false);
+    rest.transient_periods += cycle.transient_periods;
+    rest.transient_time += cycle.transient_time;
+    rest.newton_iterations += cycle.newton_iterations;
+    rest.counters += cycle.counters;
+    rest.seconds += std::chrono::duration<double>(Clock::now() - clock_start).count();
+    return rest;
+  }
   if (!(residual < accuracy.ReturnTolerance())) {
     std::ostringstream s;
     s << "Newton shooting stopped after " << cycle.newton_iterations
@@ -563,5 +629,7 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0, const Cycl
   }
   return finish(CycleStatus::kOk, "");
 }
+
+}  // namespace
 
 }  // namespace nsprc

@@ -33,6 +33,24 @@ void Multiply(const M& a, const M& b, M& out) {
 // however stiff A is.
 constexpr int kPiecesPerStep = 2;
 
+// Where the Magnus step that begins at `first` ends: kPiecesPerStep pieces, or more while they
+// span at most kPiecesPerStep times the longest of them. After each event the integrator
+// restarts with tiny steps that grow geometrically; those are merged into the step that follows
+// them, which resolves A(t) over their span as well (a network of N joints restarts at every
+// joint's events: most of its pieces are such).
+int MagnusStepEnd(const DenseOutput& dense, int first, int end) {
+  int last = std::min(first + kPiecesPerStep, end);
+  double longest = 0;
+  for (int p = first; p < last; ++p) longest = std::max(longest, dense.t_end(p) - dense.t_begin(p));
+  while (last < end) {
+    const double next = dense.t_end(last) - dense.t_begin(last);
+    if (dense.t_end(last) - dense.t_begin(first) > kPiecesPerStep * std::max(longest, next)) break;
+    longest = std::max(longest, next);
+    ++last;
+  }
+  return last;
+}
+
 template <class M>
 class MagnusFlow {
  public:
@@ -103,8 +121,10 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
   MonodromyResult result;
   for (size_t s = 0; s < trajectory.segments.size(); ++s) {
     const Segment& segment = trajectory.segments[s];
-    for (int piece = segment.first_piece; piece < segment.end_piece; piece += kPiecesPerStep) {
-      flow.Step(segment, piece, std::min(piece + kPiecesPerStep, segment.end_piece), u);
+    for (int piece = segment.first_piece; piece < segment.end_piece;) {
+      const int end = MagnusStepEnd(trajectory.dense, piece, segment.end_piece);
+      flow.Step(segment, piece, end, u);
+      piece = end;
     }
     const auto [first, end] = trajectory.EventsEnding(s);
     for (size_t e = first; e < end; ++e) {

@@ -121,7 +121,7 @@ struct PredictedStart {
   std::string reason;      // why there is none (empty for a model that is not a network)
   bool ok() const { return x0.size() > 0; }
 };
-inline constexpr int kStartLags = 50;
+inline constexpr int kStartLags = 24;
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
 
 // The coupling strengths the check runs the network at, as multiples of its coupling_scale.
