@@ -82,7 +82,8 @@ add_library(nsprc_prc
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp
   prc/shape_agreement.cpp
-  prc/shape_response.cpp)
+  prc/shape_response.cpp
+  prc/sweep_shard.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io

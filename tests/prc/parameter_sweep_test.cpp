@@ -192,6 +192,25 @@ TEST(ParameterSweep, WithoutAReferenceCycleTheFirstOkPointIsTheReference) {
   EXPECT_EQ(sweep.points[2].same_rhythm, RhythmMatch::kSame);
 }
 
+// The same point, bit for bit: NaN where there is no cycle, so the text of the numbers.
+void ExpectSamePoint(const SweepPoint& a, const SweepPoint& b) {
+  SCOPED_TRACE("point " + std::to_string(a.index));
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(FormatNumber(a.period), FormatNumber(b.period));
+  EXPECT_EQ(a.multipliers, b.multipliers);
+  EXPECT_EQ(a.rhythm, b.rhythm);
+  EXPECT_EQ(a.same_rhythm, b.same_rhythm);
+  ASSERT_EQ(a.iprc.has_value(), b.iprc.has_value());
+  if (!a.iprc) return;
+  ASSERT_EQ(a.iprc->samples.size(), b.iprc->samples.size());
+  for (size_t k = 0; k < a.iprc->samples.size(); ++k) {
+    EXPECT_EQ(a.iprc->samples[k].z, b.iprc->samples[k].z);
+  }
+}
+
 TEST(ParameterSweep, ResultsDoNotDependOnTheThreadCount) {
   const auto model = MakeBuiltinModel("stuart-landau");
   const ParameterSweep one = RunParameterSweep(*model, Sweep({"w=0.5:2.5:5", "b=1:1.5:2"}, 1));
@@ -199,25 +218,40 @@ TEST(ParameterSweep, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(one.threads, 1);
   EXPECT_EQ(two.threads, 2);
   ASSERT_EQ(one.points.size(), two.points.size());
-  for (size_t j = 0; j < one.points.size(); ++j) {
-    const SweepPoint &a = one.points[j], &b = two.points[j];
-    SCOPED_TRACE("point " + std::to_string(j));
-    EXPECT_EQ(a.status, b.status);
-    EXPECT_EQ(a.message, b.message);
-    EXPECT_EQ(a.values, b.values);
-    // Bit for bit: NaN where there is no cycle, so compare the text of the numbers.
-    EXPECT_EQ(FormatNumber(a.period), FormatNumber(b.period));
-    EXPECT_EQ(a.multipliers, b.multipliers);
-    EXPECT_EQ(a.rhythm, b.rhythm);
-    EXPECT_EQ(a.same_rhythm, b.same_rhythm);
-    ASSERT_EQ(a.iprc.has_value(), b.iprc.has_value());
-    if (!a.iprc) continue;
-    ASSERT_EQ(a.iprc->samples.size(), b.iprc->samples.size());
-    for (size_t k = 0; k < a.iprc->samples.size(); ++k) {
-      EXPECT_EQ(a.iprc->samples[k].z, b.iprc->samples[k].z);
-    }
-  }
+  for (size_t j = 0; j < one.points.size(); ++j) ExpectSamePoint(one.points[j], two.points[j]);
   EXPECT_EQ(one.Count(SweepStatus::kNoOscillation), 2);  // w = b = 1 and w = b = 1.5
+}
+
+// Shard 2 of 3 computes points 1, 4, 7, ... exactly as the whole sweep does; its rhythms are
+// compared with its own first ok point while the model's values have no cycle, and MatchRhythms
+// on the three shards' points together compares them as the whole sweep does.
+TEST(ParameterSweep, ShardsComputeTheirPointsAsTheWholeSweep) {
+  auto model = MakeBuiltinModel("stuart-landau");
+  model->SetParameter("w", 1.0);  // = b: no cycle at the model's own values
+  SweepOptions options = Sweep({"w=1:3:5", "b=1:1.5:2"}, 2);
+  const ParameterSweep whole = RunParameterSweep(*model, options);
+  ASSERT_EQ(whole.reference.point, 1);  // (w, b) = (1, 1.5): point 0, w = b, has none
+  ParameterSweep gathered;
+  gathered.grid_points = 10;
+  gathered.points.resize(10);
+  for (int k = 1; k <= 3; ++k) {
+    options.shard = SweepShard{k, 3};
+    const ParameterSweep shard = RunParameterSweep(*model, options);
+    EXPECT_EQ(shard.grid_points, 10);
+    ASSERT_EQ(shard.points.size(), k == 1 ? 4u : 3u);
+    for (size_t j = 0; j < shard.points.size(); ++j) {
+      EXPECT_EQ(shard.points[j].index, k - 1 + 3 * static_cast<int>(j));
+      SweepPoint same = whole.points[shard.points[j].index];
+      same.same_rhythm = shard.points[j].same_rhythm;  // against the shard's own reference
+      ExpectSamePoint(shard.points[j], same);
+      gathered.points[shard.points[j].index] = shard.points[j];
+    }
+    if (k == 1) gathered.reference = shard.reference;
+  }
+  EXPECT_EQ(gathered.reference.point, 6);  // shard 1's first ok point: (w, b) = (2.5, 1)
+  MatchRhythms(gathered);
+  EXPECT_EQ(gathered.reference.point, whole.reference.point);
+  for (int j = 0; j < 10; ++j) ExpectSamePoint(gathered.points[j], whole.points[j]);
 }
 
 TEST(ParameterSweep, ExceptionFromTheCallbackStopsTheSweep) {

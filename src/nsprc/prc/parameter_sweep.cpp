@@ -14,6 +14,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model/option_fields.h"
 #include "nsprc/prc/parallel_for.h"
 #include "nsprc/prc/rhythm_signature.h"
 
@@ -327,6 +328,11 @@ void SweepOptions::Validate(const HybridModel& model) const {
       }
     }
   }
+  if (shard && shard->count > points) {
+    throw InputError(OptionName("shard") + " " + Quote(shard->Text()) + ": the grid has " +
+                     std::to_string(points) + (points == 1 ? " point" : " points") +
+                     ", fewer than its " + std::to_string(shard->count) + " shards");
+  }
   ValidateFields(*this);
   cycle.Validate();
   iprc.Validate();
@@ -336,6 +342,11 @@ int SweepOptions::NumPoints() const {
   int points = 1;
   for (const SweepAxis& axis : axes) points *= axis.count;
   return points;
+}
+
+std::vector<int> SweepOptions::PointIndices() const {
+  const SweepShard whole;  // shard 1 of 1: every point
+  return shard.value_or(whole).Points(NumPoints());
 }
 
 const char* ToString(SweepStatus status) {
@@ -362,6 +373,13 @@ const char* ToString(SweepStatus status) {
       return "interrupted";
   }
   return "?";
+}
+
+std::optional<SweepStatus> SweepStatusFromString(std::string_view code) {
+  for (int s = 0; s < kNumSweepStatuses; ++s) {
+    if (code == ToString(static_cast<SweepStatus>(s))) return static_cast<SweepStatus>(s);
+  }
+  return std::nullopt;
 }
 
 SweepStatus FromCycleStatus(CycleStatus status) {
@@ -397,20 +415,43 @@ int ParameterSweep::CountDifferentRhythm() const {
   }));
 }
 
+void MatchRhythms(ParameterSweep& sweep) {
+  SweepReference& reference = sweep.reference;
+  if (reference.point >= 0) {  // compared with a point before: find the first ok point again
+    reference.point = -1;
+    reference.rhythm.clear();
+    reference.events.clear();
+  }
+  if (reference.rhythm.empty()) {
+    // No cycle at the model's own values: compare with the first ok point instead.
+    const auto first = std::find_if(sweep.points.begin(), sweep.points.end(),
+                                    [](const SweepPoint& p) { return p.ok(); });
+    if (first != sweep.points.end()) {
+      reference.point = first->index;
+      reference.rhythm = first->rhythm;
+      reference.events = first->events;
+    }
+  }
+  for (SweepPoint& p : sweep.points) p.same_rhythm = Match(p, reference.rhythm);
+}
+
 ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& options,
                                  const SweepCallback& callback) {
   options.Validate(model);
   const auto start = Clock::now();
-  const int total = options.NumPoints();
+  const std::vector<int> indices = options.PointIndices();
+  const int total = static_cast<int>(indices.size());
   std::vector<std::vector<double>> axis_values;
   for (const SweepAxis& axis : options.axes) axis_values.push_back(axis.Values());
 
   ParameterSweep sweep;
   sweep.axes = options.axes;
+  sweep.grid_points = options.NumPoints();
+  sweep.shard = options.shard;
   sweep.points.resize(total);
   for (int j = 0; j < total; ++j) {  // as a point not reached reads, if interrupted
-    sweep.points[j].index = j;
-    sweep.points[j].values = PointValues(axis_values, j);
+    sweep.points[j].index = indices[j];
+    sweep.points[j].values = PointValues(axis_values, indices[j]);
     sweep.points[j].status = SweepStatus::kInterrupted;
     sweep.points[j].message = "not computed: the sweep was interrupted";
   }
@@ -422,7 +463,8 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   int done = 0;
   auto compute = [&](int worker, int j) {
     if (!locals[worker]) locals[worker] = model.Clone();
-    SweepPoint point = ComputePoint(*locals[worker], options, j, PointValues(axis_values, j));
+    SweepPoint point = ComputePoint(*locals[worker], options, indices[j],
+                                    PointValues(axis_values, indices[j]));
     point.same_rhythm = Match(point, reference_rhythm);
     sweep.points[j] = std::move(point);
     if (!callback) return;
@@ -436,17 +478,7 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
     sweep.interrupted = true;
   }
 
-  if (reference_rhythm.empty()) {
-    // No cycle at the model's own values: compare with the first ok point instead.
-    const auto first = std::find_if(sweep.points.begin(), sweep.points.end(),
-                                    [](const SweepPoint& p) { return p.ok(); });
-    if (first != sweep.points.end()) {
-      sweep.reference.point = first->index;
-      sweep.reference.rhythm = first->rhythm;
-      sweep.reference.events = first->events;
-      for (SweepPoint& p : sweep.points) p.same_rhythm = Match(p, sweep.reference.rhythm);
-    }
-  }
+  MatchRhythms(sweep);
   for (const SweepPoint& p : sweep.points) sweep.counters += p.counters;
   sweep.seconds = Seconds(start);
   return sweep;

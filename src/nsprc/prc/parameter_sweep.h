@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/sweep_shard.h"
 
 namespace nsprc {
 
@@ -47,6 +48,8 @@ struct SweepOptions {
   // For a point whose cycle search finds no phase-reference event, simulate from the initial
   // state and name the rhythm it settles into, if any (see ObserveRhythm).
   bool observe_failed_rhythms = true;
+  // Only this shard's points (see SweepShard); none: the whole grid.
+  std::optional<SweepShard> shard;
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
@@ -55,9 +58,11 @@ struct SweepOptions {
 
   // Throws InputError naming the problem: no axes, a name that is not a parameter of `model` (or
   // is a choice), a name swept twice, a grid that is too large, a value outside the parameter's
-  // domain, or bad cycle / iPRC options.
+  // domain, more shards than points, or bad cycle / iPRC options.
   void Validate(const HybridModel& model) const;
-  int NumPoints() const;
+  int NumPoints() const;  // of the whole grid
+  // The grid points this sweep computes, in grid order: all of them, or the shard's.
+  std::vector<int> PointIndices() const;
 };
 
 enum class SweepStatus {
@@ -74,6 +79,8 @@ enum class SweepStatus {
 };
 // snake_case codes: those of CycleStatus, "adjoint_failed" and "interrupted".
 const char* ToString(SweepStatus status);
+// The status of a code ToString gives; nullopt for any other text.
+std::optional<SweepStatus> SweepStatusFromString(std::string_view code);
 SweepStatus FromCycleStatus(CycleStatus status);
 inline constexpr int kNumSweepStatuses = 10;
 
@@ -122,7 +129,9 @@ struct SweepReference {
 
 struct ParameterSweep {
   std::vector<SweepAxis> axes;
-  std::vector<SweepPoint> points;  // in grid order
+  std::vector<SweepPoint> points;  // in grid order: all of the grid's, or a shard's own
+  int grid_points = 0;             // of the whole grid
+  std::optional<SweepShard> shard;  // the shard computed, if not the whole grid
   SweepReference reference;
   int threads = 1;
   SimulationCounters counters;  // all points' work
@@ -133,13 +142,19 @@ struct ParameterSweep {
   int CountDifferentRhythm() const;  // ok points whose rhythm differs from the reference's
 };
 
+// Sets every point's same_rhythm against the reference's rhythm or, if the cycle at the model's
+// own values has none, against the first ok point's (which becomes the reference's point; of a
+// shard, the shard's first). Called again on points gathered from shards, it compares them as
+// the whole sweep does.
+void MatchRhythms(ParameterSweep& sweep);
+
 // Called from worker threads (serialised) as each point completes (it may throw Interrupted to
 // stop the sweep: the points not reached are then kInterrupted), with its final result except
 // `same_rhythm` when the reference is a point not known yet (then kUnknown until the end).
 using SweepCallback = std::function<void(const SweepPoint& point, int done, int total)>;
 
-// At each grid point: the model with the point's values, FindLimitCycle from its initial state,
-// and if ok, ComputeIprc. Points run in parallel, each on its own copy of the model; the results
+// At each grid point (of the shard, if one is given): the model with the point's values,
+// FindLimitCycle from its initial state, and if ok, ComputeIprc. Points run in parallel, each on its own copy of the model; the results
 // do not depend on the thread count. A point without a stable cycle or a complete iPRC is recorded
 // with its status and message. Bad options throw InputError before any computation; an exception
 // from a point's numerics (a bug) or from the callback stops the sweep and is rethrown once the
