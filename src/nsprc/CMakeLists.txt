@@ -107,7 +107,9 @@ add_library(nsprc_io
   io/simulation_output.cpp
   io/internal/state_tables.cpp
   io/internal/summary_json.cpp
-  io/sweep_output.cpp)
+  io/sweep_output.cpp
+  io/sweep_shard_folder.cpp
+  io/sweep_table.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 
 foreach(layer model sim orbit prc io)

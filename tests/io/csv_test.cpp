@@ -79,6 +79,31 @@ TEST(CsvTableTest, WrongRowWidthThrows) {
   EXPECT_EQ(table.text(), "t,x,y\n");
 }
 
+// What CsvTable writes, ParseCsv reads back cell for cell: commas, quotes and line breaks in
+// cells, empty cells, a last line without its line break.
+TEST(CsvTableTest, ParsedBackCellForCell) {
+  const std::vector<std::string> header = {"a", "b", "c"};
+  const std::vector<std::vector<std::string>> rows = {
+      {"x,y", "say \"hi\"", ""}, {"two\nlines", "", "\"\""}, {"", "", ""}};
+  CsvTable table(header);
+  for (const auto& row : rows) table.AddRow(row);
+  CsvRows expected = {header};
+  expected.insert(expected.end(), rows.begin(), rows.end());
+  EXPECT_EQ(ParseCsv(table.text(), "table"), expected);
+  EXPECT_EQ(ParseCsv("a,b\n1,2", "table"), (CsvRows{{"a", "b"}, {"1", "2"}}));
+  EXPECT_EQ(ParseCsv("", "table"), CsvRows{});
+}
+
+TEST(CsvTableTest, MalformedTextIsNamed) {
+  try {
+    ParseCsv("a,b\n1,2\n3\n", "'t.csv'");
+    ADD_FAILURE() << "a short row was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'t.csv', line 3: 1 cells where the header has 2"));
+  }
+  EXPECT_THROW(ParseCsv("a,b\n\"1,2\n", "t"), InputError);  // a quote never closed
+}
+
 class AtomicFileTest : public ::testing::Test {
  protected:
   AtomicFileTest() {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "nsprc/model/errors.h"
+
 namespace nsprc {
 namespace {
 
@@ -37,6 +39,47 @@ void CsvTable::AddRow(const std::vector<double>& values) {
     text_ += FormatNumber(values[i]);
   }
   text_ += '\n';
+}
+
+CsvRows ParseCsv(const std::string& text, const std::string& where) {
+  CsvRows rows;
+  std::vector<std::string> row(1);
+  bool quoted = false;
+  int line = 1;
+  auto end_row = [&] {
+    if (!rows.empty() && row.size() != rows.front().size()) {
+      throw InputError(where + ", line " + std::to_string(line) + ": " +
+                       std::to_string(row.size()) + " cells where the header has " +
+                       std::to_string(rows.front().size()));
+    }
+    rows.push_back(std::move(row));
+    row.assign(1, std::string());
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        row.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        row.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      row.emplace_back();
+    } else if (c == '\n') {
+      end_row();
+    } else {
+      row.back() += c;
+    }
+    if (c == '\n') ++line;
+  }
+  if (quoted) throw InputError(where + ": a quoted cell is not closed");
+  if (row.size() > 1 || !row.front().empty()) end_row();  // a last line without its line break
+  return rows;
 }
 
 }  // namespace nsprc

@@ -11,9 +11,11 @@
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/io/csv.h"
 #include "nsprc/io/iprc_output.h"
+#include "nsprc/io/internal/json_text.h"
 #include "nsprc/io/internal/output_folder.h"
 #include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/internal/summary_json.h"
+#include "nsprc/io/sweep_table.h"
 
 namespace nsprc {
 namespace {
@@ -24,34 +26,6 @@ using Json = nlohmann::ordered_json;
 // nothing next to the points themselves.
 constexpr std::chrono::seconds kTableInterval{2};
 
-const char* MatchText(RhythmMatch match) {
-  switch (match) {
-    case RhythmMatch::kSame:
-      return "yes";
-    case RhythmMatch::kDifferent:
-      return "no";
-    case RhythmMatch::kUnknown:
-      break;
-  }
-  return "";
-}
-
-// sweep.csv's columns after index and the swept parameters.
-const std::vector<std::string>& ResultColumns() {
-  static const std::vector<std::string> names = {"status",
-                                                 "message",
-                                                 "period",
-                                                 "max_nontrivial_multiplier",
-                                                 "trivial_multiplier_error",
-                                                 "max_normalization_error",
-                                                 "rhythm",
-                                                 "same_rhythm",
-                                                 "rhythm_period",
-                                                 "events",
-                                                 "iprc_file"};
-  return names;
-}
-
 // 1-based columns of sweep.csv, for the plot.
 struct Columns {
   explicit Columns(int axes)
@@ -61,7 +35,7 @@ struct Columns {
         same_rhythm(Find("same_rhythm", axes)),
         rhythm_period(Find("rhythm_period", axes)) {}
   static int Find(const std::string& name, int axes) {
-    const auto& names = ResultColumns();
+    const auto& names = SweepResultColumns();
     return 2 + axes + static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
   }
   int status, multiplier, period, same_rhythm, rhythm_period;
@@ -186,6 +160,13 @@ Json SweepSummary(const HybridModel& model, const SweepOptions& options,
   summary["grid"] = GridJson(model.spec(), options.axes);
   summary["points"] = options.NumPoints();
   summary["order"] = "grid order: the last swept parameter varies fastest";
+  if (options.shard) {
+    summary["shard"] = {{"index", options.shard->index},
+                        {"count", options.shard->count},
+                        {"points", options.PointIndices().size()},
+                        {"assignment", kSweepShardAssignment},
+                        {"details", "shard.csv"}};
+  }
   summary["phases"] = options.iprc.phases;
   return summary;
 }
@@ -276,39 +257,6 @@ void RemoveStalePointFiles(const std::filesystem::path& folder) {
 
 }  // namespace
 
-std::string SweepIprcFile(int index, int points) {
-  const int digits = std::max(4, static_cast<int>(std::to_string(std::max(points - 1, 0)).size()));
-  std::string number = std::to_string(index);
-  number.insert(0, std::max(0, digits - static_cast<int>(number.size())), '0');
-  return "iprc/point_" + number + ".csv";
-}
-
-std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepPoint>& points) {
-  std::vector<std::string> header = {"index"};
-  for (const SweepAxis& axis : axes) header.push_back(axis.name);
-  header.insert(header.end(), ResultColumns().begin(), ResultColumns().end());
-  CsvTable table(header);
-  int total = 1;
-  for (const SweepAxis& axis : axes) total *= axis.count;
-  for (const SweepPoint& p : points) {
-    std::vector<std::string> row = {std::to_string(p.index)};
-    for (double v : p.values) row.push_back(FormatNumber(v));
-    row.push_back(ToString(p.status));
-    row.push_back(p.message);
-    row.push_back(FormatNumber(p.period));
-    row.push_back(FormatNumber(p.max_multiplier));
-    row.push_back(FormatNumber(p.trivial_multiplier_error));
-    row.push_back(FormatNumber(p.max_normalization_error));
-    row.push_back(p.rhythm);
-    row.push_back(MatchText(p.same_rhythm));
-    row.push_back(FormatNumber(p.rhythm_period));
-    row.push_back(p.events);
-    row.push_back(p.ok() ? SweepIprcFile(p.index, total) : "");
-    table.AddRow(row);
-  }
-  return table.text();
-}
-
 SweepWriter::SweepWriter(std::filesystem::path dir, const HybridModel& model,
                          const SweepOptions& options, const Provenance& provenance)
     : dir_(std::move(dir)),
@@ -337,6 +285,14 @@ void SweepWriter::Add(const SweepPoint& point) {
   if (std::chrono::steady_clock::now() - last_table_ >= kTableInterval) WriteTable();
 }
 
+void SweepWriter::AddIprcFile(int index, const std::filesystem::path& source) {
+  const std::filesystem::path target = dir_ / SweepIprcFile(index, total_);
+  std::string where = "file ";
+  where += QuoteInput(source.string());
+  WriteFileAtomically(target, ReadInputFile(source, where));
+  files_.push_back(target);
+}
+
 void SweepWriter::WriteTable() {
   WriteFileAtomically(dir_ / "sweep.csv", SweepCsv(options_.axes, done_));
   last_table_ = std::chrono::steady_clock::now();
@@ -345,6 +301,9 @@ void SweepWriter::WriteTable() {
 SweepOutput SweepWriter::Finish(const ParameterSweep& sweep) {
   OutputFolder folder(dir_);
   folder.Write("sweep.csv", SweepCsv(sweep.axes, sweep.points));
+  if (options_.shard) {
+    folder.Write("shard.csv", SweepDetailsCsv(sweep.points, model_.num_states()));
+  }
 
   Json summary = SweepSummary(model_, options_, provenance_);
   summary["status"] = sweep.interrupted ? "interrupted" : "complete";
