@@ -8,6 +8,7 @@ add_executable(nsprc
   commands/models_command.cpp
   commands/params_command.cpp
   commands/rerun_command.cpp
+  commands/sweep_merge_command.cpp
   commands/import_ode_command.cpp)
 target_include_directories(nsprc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nsprc PRIVATE nsprc_api CLI11::CLI11)

@@ -19,6 +19,7 @@ Command AddModelsCommand(CLI::App& app);
 Command AddParamsCommand(CLI::App& app);
 Command AddCheckCommand(CLI::App& app);
 Command AddRerunCommand(CLI::App& app);
+Command AddSweepMergeCommand(CLI::App& app);  // a sweep's shards -> the sweep's folder
 Command AddImportOdeCommand(CLI::App& app);  // XPPAUT .ode -> model file
 // One subcommand per analysis of the api's list.
 std::vector<Command> AddAnalysisCommands(CLI::App& app);

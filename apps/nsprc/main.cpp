@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> commands = {cli::AddModelsCommand(app), cli::AddParamsCommand(app),
                                         cli::AddCheckCommand(app)};
   for (auto& command : cli::AddAnalysisCommands(app)) commands.push_back(std::move(command));
+  commands.push_back(cli::AddSweepMergeCommand(app));
   commands.push_back(cli::AddRerunCommand(app));
   commands.push_back(cli::AddImportOdeCommand(app));
   try {

@@ -128,9 +128,11 @@ add_library(nsprc_api
   api/model_catalogue.cpp
   api/report_text.cpp
   api/rerun.cpp
+  api/internal/recorded_model.cpp
   api/internal/run_steps.cpp
   api/sensitivity_run.cpp
   api/simulate_run.cpp
+  api/sweep_merge.cpp
   api/sweep_run.cpp)
 target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models nsprc_model_file)
 set_target_properties(nsprc_api PROPERTIES EXPORT_NAME api)

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
+#include "cli/same_files.h"
 
 namespace nsprc::cli_test {
 namespace {
@@ -10,61 +11,28 @@ namespace {
 using ::testing::HasSubstr;
 using Json = nlohmann::json;
 
-// The summary without what differs between two runs of the same inputs: where and when it ran
-// (provenance) and how long it took.
-Json Reproducible(const Json& value) {
-  if (value.is_object()) {
-    Json out = Json::object();
-    for (const auto& [key, item] : value.items()) {
-      if (key == "provenance" || key == "timing" || key.find("seconds") != std::string::npos) {
-        continue;
-      }
-      out[key] = Reproducible(item);
-    }
-    return out;
-  }
-  if (value.is_array()) {
-    Json out = Json::array();
-    for (const Json& item : value) out.push_back(Reproducible(item));
-    return out;
-  }
-  return value;
-}
-
 class RerunTest : public CliTest, public ::testing::WithParamInterface<const char*> {
  protected:
   // Runs `arguments` into first/, reruns its summary into second/, and compares every file.
-  void ExpectSameFiles(const std::string& arguments) {
+  void ExpectRerunWritesTheSame(const std::string& arguments) {
     const CliRun first = RunCli(arguments + " --out " + Quoted("first"));
     ASSERT_EQ(first.exit_code, 0) << first.output;
     const CliRun second =
         RunCli("rerun " + Quoted("first/summary.json") + " --out " + Quoted("second"));
     ASSERT_EQ(second.exit_code, 0) << second.output;
-    int compared = 0;
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir_ / "first")) {
-      if (!entry.is_regular_file()) continue;
-      const auto relative = std::filesystem::relative(entry.path(), dir_ / "first");
-      const auto twin = dir_ / "second" / relative;
-      ASSERT_TRUE(std::filesystem::exists(twin)) << relative;
-      if (relative.extension() == ".png") continue;  // gnuplot's own bytes
-      if (relative == "summary.json") {
-        EXPECT_EQ(Reproducible(Json::parse(ReadFile(entry.path()))),
-                  Reproducible(Json::parse(ReadFile(twin))));
-        // The second run says where it came from.
-        EXPECT_THAT(Json::parse(ReadFile(twin)).at("provenance").at("command").get<std::string>(),
-                    HasSubstr("rerun"));
-      } else {
-        EXPECT_EQ(ReadFile(entry.path()), ReadFile(twin)) << relative;
-      }
-      ++compared;
-    }
-    EXPECT_GE(compared, 2);  // at least summary.json and one result table
+    EXPECT_GE(ExpectSameFiles(dir_ / "first", dir_ / "second"), 2);  // summary.json, a table
+    // The second run says where it came from.
+    EXPECT_THAT(Json::parse(ReadFile(dir_ / "second" / "summary.json"))
+                    .at("provenance")
+                    .at("command")
+                    .get<std::string>(),
+                HasSubstr("rerun"));
   }
 };
 
 // Each command with options away from their defaults and a parameter set, so that a rerun that
 // dropped any of them would write different files.
-TEST_P(RerunTest, WritesTheSameFiles) { ExpectSameFiles(GetParam()); }
+TEST_P(RerunTest, WritesTheSameFiles) { ExpectRerunWritesTheSame(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryCommand, RerunTest,

@@ -1,10 +1,9 @@
 #include "nsprc/api/rerun.h"
 
 #include "nsprc/api/analyses.h"
-#include "nsprc/api/model_catalogue.h"
+#include "nsprc/api/internal/recorded_model.h"
 #include "nsprc/io/run_summary.h"
 #include "nsprc/model/errors.h"
-#include "nsprc/model/format.h"
 
 namespace nsprc {
 
@@ -14,18 +13,7 @@ std::unique_ptr<RunRecord> Rerun(const std::filesystem::path& summary, const Run
   std::string source = "'";
   source += summary.string();
   source += "'";
-  // Through the catalogue's one path, as --set would give them (FormatNumber reads back exactly).
-  ModelRequest request{inputs.model, "", {}};
-  for (const auto& [name, value] : inputs.parameters) {
-    request.settings.emplace_back(name, FormatNumber(value));
-  }
-  for (const auto& [name, value] : inputs.choices) request.settings.emplace_back(name, value);
-  std::unique_ptr<HybridModel> model;
-  try {
-    model = LoadModel(request);
-  } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
-  }
+  const std::unique_ptr<HybridModel> model = LoadRecordedModel(inputs, source);
   std::unique_ptr<RunRecord> record;
   std::string known;
   VisitAnalyses([&](const auto& analysis) {

@@ -48,7 +48,31 @@ std::string PointList(const ParameterSweep& sweep, Pick pick) {
   return out;
 }
 
-std::string SweepReport(const HybridModel& model, const ParameterSweep& sweep) {
+std::string PointCount(int points) {
+  return std::to_string(points) + (points == 1 ? " point" : " points");
+}
+
+// " in 12.1 s on 2 threads", with the part of the grid computed, or where it came from.
+std::string WorkText(const ParameterSweep& sweep, int merged_shards) {
+  const std::string threads =
+      std::to_string(sweep.threads) + (sweep.threads == 1 ? " thread" : " threads");
+  if (merged_shards > 0) {
+    return ", merged from " + std::to_string(merged_shards) + " shards (" +
+           SecondsText(sweep.seconds) + " of their runs, on up to " + threads + " each)";
+  }
+  const std::string time = " in " + SecondsText(sweep.seconds) + " on " + threads;
+  if (!sweep.shard) return time;
+  return ", shard " + sweep.shard->Text() + ": its " +
+         PointCount(static_cast<int>(sweep.points.size())) + time;
+}
+
+const SweepPoint& PointAt(const ParameterSweep& sweep, int index) {
+  return *std::find_if(sweep.points.begin(), sweep.points.end(),
+                       [&](const SweepPoint& p) { return p.index == index; });
+}
+
+std::string SweepReport(const HybridModel& model, const ParameterSweep& sweep,
+                        int merged_shards) {
   std::ostringstream out;
   const std::string& unit = model.spec().time_unit;
   std::string axes;
@@ -56,10 +80,8 @@ std::string SweepReport(const HybridModel& model, const ParameterSweep& sweep) {
     axes += (axes.empty() ? "" : " x ") + a.name + " from " + FormatNumber(a.start) + " to " +
             FormatNumber(a.stop);
   }
-  const int total = static_cast<int>(sweep.points.size());
-  out << model.name() << ": sweep of " << axes << " (" << total
-      << (total == 1 ? " point" : " points") << ") in " << SecondsText(sweep.seconds) << " on "
-      << sweep.threads << (sweep.threads == 1 ? " thread" : " threads") << "\n";
+  out << model.name() << ": sweep of " << axes << " (" << PointCount(sweep.grid_points) << ")"
+      << WorkText(sweep, merged_shards) << "\n";
 
   const SweepReference& ref = sweep.reference;
   if (ref.status == CycleStatus::kOk) {
@@ -68,7 +90,7 @@ std::string SweepReport(const HybridModel& model, const ParameterSweep& sweep) {
   } else {
     out << "  reference: no usable cycle at the model's values without the sweep ("
         << ToString(ref.status) << "); rhythms are compared with "
-        << (ref.point >= 0 ? "the first ok point, " + PointLabel(sweep, sweep.points[ref.point])
+        << (ref.point >= 0 ? "the first ok point, " + PointLabel(sweep, PointAt(sweep, ref.point))
                            : std::string("nothing (no point is ok)"))
         << "\n";
   }
@@ -103,6 +125,7 @@ SweepOptions SweepRunOptions::ToSweepOptions(const HybridModel& model) const {
   ValidateFields(*this);
   SweepOptions options = sweep;
   for (const auto& text : params) options.axes.push_back(ParseSweepAxis(text));
+  if (!shard.empty()) options.shard = ParseSweepShard(shard);
   options.cycle = CycleRunOptions{accuracy}.ToCycleOptions();
   options.iprc = iprc;
   options.iprc.accuracy = accuracy;
@@ -121,7 +144,9 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
     writer.emplace(stage.dir(), model, sweep_options,
                    ProvenanceOf(*context.output, options));
   }
-  if (context.progress) context.progress(0, sweep_options.NumPoints());  // the reference first
+  if (context.progress) {  // the reference first
+    context.progress(0, static_cast<int>(sweep_options.PointIndices().size()));
+  }
   run.sweep = RunParameterSweep(model, sweep_options,
                                 [&](const SweepPoint& point, int done, int total) {
                                   if (writer) writer->Add(point);
@@ -138,7 +163,9 @@ SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
   return run;
 }
 
-std::string SweepRun::ResultsReport() const { return SweepReport(*model, sweep); }
+std::string SweepRun::ResultsReport() const {
+  return SweepReport(*model, sweep, merged_shards);
+}
 
 std::string SweepRun::FilesText() const {
   std::string files = FilesReport(output, "iprc");
@@ -152,7 +179,12 @@ std::string SweepRun::FilesText() const {
 }
 
 std::string SweepRun::BriefReport() const {
-  return model->name() + ": sweep of " + std::to_string(sweep.points.size()) + " points, " +
+  std::string part;
+  if (sweep.shard) {
+    part = " (shard " + sweep.shard->Text() + ": " +
+           PointCount(static_cast<int>(sweep.points.size())) + ")";
+  }
+  return model->name() + ": sweep of " + PointCount(sweep.grid_points) + part + ", " +
          std::to_string(sweep.Count(SweepStatus::kOk)) + " ok";
 }
 

@@ -15,6 +15,8 @@ struct SweepRunOptions {
   std::vector<std::string> params;
   IprcOptions iprc;                 // its accuracy is set from `accuracy`
   SweepOptions sweep;               // only its own fields (threads) are read from here
+  // K/N: only shard K of N of the grid (SweepShard); empty: the whole grid
+  std::string shard;
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
@@ -29,6 +31,12 @@ struct SweepRunOptions {
           self.params);
     IprcOptions::Fields(self.iprc, visit);
     SweepOptions::Fields(self.sweep, visit);
+    visit({.name = "shard",
+           .doc = "Compute only shard K of N of the grid, K from 1 to N: point i (counted from "
+                  "0 in grid order) belongs to shard i mod N + 1; sweep-merge joins the shards' "
+                  "folders into the whole sweep's",
+           .type_name = "K/N"},
+          self.shard);
   }
   // The library's options for `model`, validated: throws InputError naming the problem.
   SweepOptions ToSweepOptions(const HybridModel& model) const;
@@ -37,6 +45,7 @@ struct SweepRunOptions {
 struct SweepRun : RunRecord {
   SweepRunOptions options;
   ParameterSweep sweep;
+  int merged_shards = 0;  // the shards it was merged from (MergeSweepShards), else 0
 
   std::string BriefReport() const override;
 
@@ -46,8 +55,9 @@ struct SweepRun : RunRecord {
 };
 
 // Points without a stable cycle are results of the sweep, not its failure: the run is ok unless
-// it was interrupted (the progress callback threw Interrupted; the points done are kept). With an output target it writes as points complete (sweep.csv every few
-// seconds, one iPRC file per ok point) and at the end sweep.csv, summary.json and the plot.
+// it was interrupted (the progress callback threw Interrupted; the points done are kept). With an
+// output target it writes as points complete (sweep.csv every few seconds, one iPRC file per ok
+// point) and at the end sweep.csv, summary.json and the plot (and a shard's shard.csv).
 SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                   const RunContext& context = {});
 

@@ -1,0 +1,137 @@
+// Sweeps on several machines, run as a user would: three shards merged are the single run (every
+// file, provenance and timings aside), rerun repeats a shard and a merged sweep, and the merge
+// refuses missing, repeated, foreign and unfinished shards, naming them (exit 2, nothing written).
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/cli_runner.h"
+#include "cli/same_files.h"
+
+namespace nsprc::cli_test {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using Json = nlohmann::json;
+
+// 5 x 2 points, two without a cycle (w = b); the model's own w = b has none either, so that
+// rhythms are compared with the first ok point, which no shard but the second holds.
+constexpr const char* kGrid = "sweep stuart-landau --set w=1 --param w=1:3:5 --param b=1:1.5:2";
+const std::string kSweep = std::string(kGrid) + " --phases 8";
+
+int FileCount(const std::filesystem::path& dir) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    files += entry.is_regular_file();
+  }
+  return files;
+}
+
+class SweepShardCliTest : public CliTest {
+ protected:
+  CliRun Run(const std::string& arguments, const std::string& out) const {
+    return RunCli(arguments + " --out " + Quoted(out));
+  }
+  // The whole sweep into whole/, and shard K of 3 into shard-K/.
+  void RunWholeAndShards() {
+    const CliRun whole = Run(kSweep, "whole");
+    ASSERT_EQ(whole.exit_code, 0) << whole.output;
+    for (const char* k : {"1", "2", "3"}) {
+      const CliRun shard =
+          Run(kSweep + " --shard " + k + "/3", std::string("shard-") + k);
+      ASSERT_EQ(shard.exit_code, 0) << shard.output;
+    }
+  }
+  std::string Folders(std::initializer_list<const char*> names) const {
+    std::string text;
+    for (const char* name : names) {
+      text += ' ';  // appended apart: GCC 12 warns falsely (-Wrestrict) on " " + string
+      text += Quoted(name);
+    }
+    return text;
+  }
+  void ExpectMergeRefused(const std::string& folders, const std::string& problem) {
+    ExpectBadInput("sweep-merge" + folders + " --out " + Quoted("out"), problem);
+  }
+};
+
+TEST_F(SweepShardCliTest, ThreeShardsMergedAreTheSingleRun) {
+  RunWholeAndShards();
+  const Json shard = Json::parse(ReadFile(dir_ / "shard-2" / "summary.json"));
+  EXPECT_EQ(shard.at("shard").at("index"), 2);
+  EXPECT_EQ(shard.at("shard").at("count"), 3);
+  EXPECT_EQ(shard.at("shard").at("points"), 3);  // 1, 4, 7
+  EXPECT_EQ(shard.at("options").at("shard"), "2/3");
+  EXPECT_EQ(shard.at("status_counts").at("ok"), 3);
+  EXPECT_THAT(ReadFile(dir_ / "shard-2" / "sweep.csv"), HasSubstr("\n7,2.5,1.5,ok,"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "shard-2" / "iprc" / "point_0007.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "shard-2" / "iprc" / "point_0006.csv"));
+
+  const CliRun merge = RunCli("sweep-merge" + Folders({"shard-3", "shard-1", "shard-2"}) +
+                              " --out " + Quoted("merged"));
+  ASSERT_EQ(merge.exit_code, 0) << merge.output;
+  EXPECT_THAT(merge.output, AllOf(HasSubstr("(10 points), merged from 3 shards"),
+                                  HasSubstr("8 ok"), HasSubstr("2 no_oscillation")));
+  // The same files, and no others (no shard.csv): byte for byte but for provenance and timings.
+  EXPECT_EQ(ExpectSameFiles(dir_ / "whole", dir_ / "merged"),
+            FileCount(dir_ / "whole") - std::filesystem::exists(dir_ / "whole" / "sweep.png"));
+  EXPECT_EQ(FileCount(dir_ / "merged"), FileCount(dir_ / "whole"));
+  const Json merged = Json::parse(ReadFile(dir_ / "merged" / "summary.json"));
+  EXPECT_THAT(merged.at("provenance").at("command").get<std::string>(), HasSubstr("sweep-merge"));
+  EXPECT_EQ(merged.at("reference").at("point"), 1);
+  EXPECT_FALSE(merged.contains("shard"));
+  EXPECT_EQ(merged.at("options").at("shard"), "");
+
+  // A shard repeats itself, the merged sweep the whole one.
+  ASSERT_EQ(Run("rerun " + Quoted("shard-2/summary.json"), "shard-2-again").exit_code, 0);
+  ExpectSameFiles(dir_ / "shard-2", dir_ / "shard-2-again");
+  ASSERT_EQ(Run("rerun " + Quoted("merged/summary.json"), "whole-again").exit_code, 0);
+  ExpectSameFiles(dir_ / "whole", dir_ / "whole-again");
+}
+
+TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
+  RunWholeAndShards();
+  ExpectMergeRefused(Folders({"shard-1", "shard-3"}),
+                     "missing shard 2/3 (3 of the 10 points: 1, 4, 7): none of the folders given "
+                     "holds it");
+  ExpectMergeRefused(Folders({"shard-1"}), "missing shards 2/3 and 3/3 (6 of the 10 points:");
+  ExpectMergeRefused(Folders({"shard-1", "shard-2", "shard-3", "shard-2"}),
+                     "shard 2/3 is given twice: ");
+  ExpectMergeRefused(Folders({"whole"}), "holds a sweep run whole, not a shard");
+  ExpectMergeRefused(Folders({"nothing"}), "is not a folder");
+
+  ASSERT_EQ(Run(std::string(kGrid) + " --phases 9 --shard 2/3", "other").exit_code, 0);
+  ExpectMergeRefused(Folders({"shard-1", "other", "shard-3"}),
+                     "are shards of different sweeps: option 'phases' is 9 in ");
+  ASSERT_EQ(Run(kSweep + " --shard 2/4", "quarter").exit_code, 0);
+  ExpectMergeRefused(Folders({"shard-1", "quarter", "shard-3"}), "number of shards is 4 in ");
+
+  // A shard that did not finish, and one whose iPRC file went missing.
+  std::filesystem::copy(dir_ / "shard-2", dir_ / "stopped", std::filesystem::copy_options::recursive);
+  Json summary = Json::parse(ReadFile(dir_ / "stopped" / "summary.json"));
+  summary["status"] = "interrupted";
+  std::ofstream(dir_ / "stopped" / "summary.json") << summary.dump(2);
+  ExpectMergeRefused(Folders({"shard-1", "stopped", "shard-3"}),
+                     "(shard 2/3) did not complete: its status is 'interrupted'");
+  std::filesystem::remove(dir_ / "shard-2" / "iprc" / "point_0004.csv");
+  ExpectMergeRefused(Folders({"shard-1", "shard-2", "shard-3"}),
+                     "(shard 2/3): point 4 is ok but its iprc/point_0004.csv is missing");
+}
+
+TEST_F(SweepShardCliTest, BadShardsAreNamed) {
+  const std::string sweep = "sweep stuart-landau --param w=2:3:4 --out " + Quoted("out");
+  ExpectBadInput(sweep + " --shard 0/3", "--shard '0/3': K must be from 1 to N = 3");
+  ExpectBadInput(sweep + " --shard 4/3", "--shard '4/3': K must be from 1 to N = 3");
+  ExpectBadInput(sweep + " --shard a/b", "--shard 'a/b': expected K/N");
+  ExpectBadInput(sweep + " --shard 1/5", "the grid has 4 points, fewer than its 5 shards");
+  const CliRun run = RunCli("sweep-merge " + Quoted("x"));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
+  EXPECT_THAT(run.output, AllOf(HasSubstr("--out is required"), Not(HasSubstr("internal"))));
+}
+
+}  // namespace
+}  // namespace nsprc::cli_test
