@@ -8,6 +8,7 @@
 One function per analysis, as the command line's subcommands: simulate, cycle, iprc, bruteforce,
 compare, sensitivity, sweep, coupling (of a network file's instances), bench. Their keyword options are the command line's flags (help()
 on each lists them with defaults, bounds and units); out="DIR" writes the command line's files.
+sweep_merge joins the folders of a sweep's shards (sweep(..., shard=(k, n), out=...)).
 
 Every analysis returns a record with .ok, .status, .message, .report(), .to_dict() and, where a
 table makes sense, .to_pandas(). A numerical failure is a record whose .ok is False (with what
@@ -24,14 +25,14 @@ from ._nsprc import (InputError, OutputError, Model, RunRecord, Cycle, Iprc, Bru
                      SweepRun, CouplingRun, BenchRun, models, __version__)
 from . import _nsprc
 from . import plot
-from ._analysis import make_analysis as _make_analysis, path_text as _path_text
+from ._analysis import make_analysis as _make_analysis, path_text as _path_text, sweep_merge
 from ._records import install as _install_records
 
 __all__ = ["InputError", "OutputError", "Model", "RunRecord", "Cycle", "Iprc", "BruteForceIprc",
            "SimulateRun", "CycleRun", "IprcRun", "BruteForceRun", "CompareRun", "SensitivityRun",
            "SweepRun", "CouplingRun", "BenchRun", "models", "load", "simulate", "cycle", "iprc",
-           "bruteforce", "compare", "sensitivity", "sweep", "coupling", "bench", "plot",
-           "__version__"]
+           "bruteforce", "compare", "sensitivity", "sweep", "sweep_merge", "coupling", "bench",
+           "plot", "__version__"]
 
 
 def _regular_file(what, path):

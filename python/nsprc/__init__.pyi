@@ -170,6 +170,7 @@ class SensitivityRun(RunRecord):
 class SweepRun(RunRecord):
     parameters: list[str]
     axes: dict[str, Array]
+    point_index: npt.NDArray[np.int32]
     values: Array
     point_status: list[str]
     point_message: list[str]
@@ -231,7 +232,10 @@ def sensitivity(model: Model | Path, params: str | Sequence[str] | None = None, 
 def sweep(model: Model | Path,
           params: str | Sequence[str] | Mapping[str, npt.ArrayLike] | None = None, *,
           progress: Progress = None, out: Path | None = None, rtol: float = 1e-10,
-          atol: Tolerance = 1e-10, phases: int = 250, threads: int = 0) -> SweepRun: ...
+          atol: Tolerance = 1e-10, phases: int = 250, threads: int = 0,
+          shard: str | tuple[int, int] = '') -> SweepRun: ...
+def sweep_merge(shards: Sequence[Path], *, progress: Progress = None,
+                out: Path | None = None) -> SweepRun: ...
 def coupling(model: Model | Path, *, progress: Progress = None, out: Path | None = None,
              rtol: float = 1e-10, atol: Tolerance = 1e-10, lags: int = 100, check: bool = False,
              lag_params: str | Sequence[str] = [], threads: int = 0) -> CouplingRun: ...

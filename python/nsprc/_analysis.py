@@ -52,6 +52,9 @@ def _docstring(spec, record):
     progress = "progress: " + _PROGRESS_DOC.format(unit=unit)
     if not spec["progress_unit"]:
         progress += " (this analysis reports none)"
+    if spec["name"] == "sweep":
+        lines += ["", _fill("shard may also be a pair (k, n): shard=(2, 3) is shard='2/3'. "
+                            "nsprc.sweep_merge joins the shards' folders.")]
     lines += ["", _fill(progress, "    "), _fill("out: " + _OUT_DOC, "    "), "",
               _fill("Returns an nsprc.%s (help(nsprc.%s) lists its results). Raises InputError "
                     "for bad options or models, before anything is computed or written; a "
@@ -127,6 +130,19 @@ def _sweep_params(params):
     return params
 
 
+def _sweep_shard(shard):
+    """A pair (k, n) as the library's text "k/n"; text passes as it is, None is the whole grid."""
+    if shard is None:
+        return ""
+    if isinstance(shard, str):
+        return shard
+    if (isinstance(shard, (tuple, list)) and len(shard) == 2
+            and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in shard)):
+        return "%d/%d" % tuple(shard)
+    raise _nsprc.InputError("shard must be a pair (k, n) of integers, shard k of n, or the text "
+                            "'k/n', got %r" % (shard,))
+
+
 def _command(name, model, options):
     """What summary.json records as the command: nsprc.iprc('sns-hip', phases=100)."""
     shown = (model.file or model.name) if isinstance(model, _nsprc.Model) else os.fsdecode(model)
@@ -156,6 +172,8 @@ def make_analysis(spec, load):
             options[key] = value
         if name == "sweep" and "params" in options:
             options["params"] = _sweep_params(options["params"])
+        if name == "sweep" and "shard" in options:
+            options["shard"] = _sweep_shard(options["shard"])
         if options.get("params", 0) is None:
             del options["params"]
         for key in paths:  # a file's path may be a pathlib.Path, as a model's may
@@ -176,3 +194,34 @@ def make_analysis(spec, load):
     run.__doc__ = _docstring(spec, record)
     run.__signature__ = _signature(spec, positional)
     return run
+
+
+def sweep_merge(shards, *, progress=None, out=None):
+    """The folders of a sweep's shards (nsprc.sweep(..., shard=(k, n), out=FOLDER), one folder
+    per shard, in any order) joined into the sweep as a single run gives it.
+
+    shards: a list of folders (str or os.PathLike). out: a folder to write the single run's files
+    to (sweep.csv, the iPRC files, summary.json, the plot), whose options are the whole sweep's
+    (nsprc rerun repeats it whole). progress: as the analyses'.
+
+    Returns an nsprc.SweepRun of every point; its iprc(point) is None (the iPRCs are the shards'
+    files, and with out= the merged folder's). Raises InputError, before anything is written,
+    naming the folder and what is wrong: a folder that is not a complete shard, shards of
+    different sweeps (the field that differs), a shard given twice, shards missing (with their
+    points).
+    """
+    if isinstance(shards, (str, bytes, os.PathLike)):
+        raise _nsprc.InputError("shards must be a list of the shards' folders, got one path")
+    try:
+        folders = [path_text("shards", folder, "a shard's folder") for folder in shards]
+    except TypeError:
+        raise _nsprc.InputError("shards must be a list of the shards' folders, got '%s'"
+                                % type(shards).__name__) from None
+    out = None if out is None else path_text("out", out, "a folder's path")
+    callback = progress_callback(progress)
+    command = ("python: nsprc.sweep_merge(%r, out=%r)" % (folders, out)) if out is not None else ""
+    try:
+        return _nsprc.sweep_merge(folders, callback, out, command)
+    finally:
+        if progress is True:
+            callback.close()

@@ -193,19 +193,21 @@ def _install_sensitivity():
 
 def _install_sweep():
     run = _nsprc.SweepRun
-    run._fields = ("parameters", "axes", "values", "point_status", "point_message", "period",
-                   "multipliers", "max_multiplier", "trivial_multiplier_error",
-                   "max_normalization_error", "rhythm", "rhythm_events", "rhythm_period",
-                   "observed", "same_rhythm", "reference", "threads", "interrupted")
+    run._fields = ("parameters", "axes", "point_index", "values", "point_status",
+                   "point_message", "period", "multipliers", "max_multiplier",
+                   "trivial_multiplier_error", "max_normalization_error", "rhythm",
+                   "rhythm_events", "rhythm_period", "observed", "same_rhythm", "reference",
+                   "threads", "interrupted")
     run.__len__ = lambda self: len(self.point_status)
     run.to_pandas = _sweep_frame
 
 
 def _sweep_frame(self):
-    """One row per point: its parameter values, status, message, period, max multiplier,
+    """One row per point: its index in the grid, its parameter values, status, message, period, max multiplier,
     max |z . F - 1|, rhythm, rhythm period, same rhythm and observed."""
     pd = _pandas()
-    columns = {name: self.values[:, a] for a, name in enumerate(self.parameters)}
+    columns = {"index": self.point_index}
+    columns.update({name: self.values[:, a] for a, name in enumerate(self.parameters)})
     columns.update({"status": self.point_status, "message": self.point_message,
                     "period": self.period, "max_multiplier": self.max_multiplier,
                     "max_normalization_error": self.max_normalization_error,

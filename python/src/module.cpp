@@ -6,11 +6,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "model.h"
 #include "nsprc/api/analyses.h"
 #include "nsprc/api/model_catalogue.h"
+#include "nsprc/api/sweep_merge.h"
 #include "nsprc/io/provenance.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
@@ -133,4 +137,21 @@ PYBIND11_MODULE(_nsprc, m) {
   py::list analyses;
   VisitAnalyses(AnalysisBinder{m, analyses});
   m.attr("analyses") = analyses;
+  // After the analyses: its record's class is bound with the sweep's.
+  m.def(
+      "sweep_merge",
+      [](const std::vector<std::string>& shards, py::object progress, py::object out,
+         const std::string& command) {
+        std::vector<std::filesystem::path> folders;
+        for (const std::string& shard : shards) folders.emplace_back(TextValue("shards", shard));
+        std::optional<OutputTarget> output;
+        if (!out.is_none()) {
+          output = OutputTarget{TextValue("out", py::str(out)), MakeProvenance(command)};
+        }
+        return CallWithContext<SweepRun>(
+            [&](const RunContext& context) { return MergeSweepShards(folders, context); },
+            std::move(progress), std::move(output));
+      },
+      py::arg("shards"), py::arg("progress"), py::arg("out"), py::arg("command"),
+      "The folders of a sweep's shards joined into the sweep (use nsprc.sweep_merge)");
 }

@@ -82,6 +82,11 @@ py::class_<SweepRun, RunRecord> BindRecord<SweepRun>(py::module_& m) {
             return d;
           },
           "{parameter: its values along the axis}")
+      .def_property_readonly(
+          "point_index",
+          [](const SweepRun& r) { return Column(r.sweep.points, [](const P& p) { return p.index; }); },
+          "Per point: its index in the grid, from 0 in grid order (of a shard k of n, every n-th "
+          "from k - 1)")
       .def_property_readonly("values", [](const SweepRun& r) { return PointValues(r.sweep); },
                              "Each point's parameter values, one row per point, one column per axis")
       .def_property_readonly(
@@ -153,7 +158,8 @@ py::class_<SweepRun, RunRecord> BindRecord<SweepRun>(py::module_& m) {
             return iprc ? &*iprc : nullptr;
           },
           py::arg("point"), py::return_value_policy::reference_internal,
-          "The iPRC of point `point` (nsprc.Iprc), or None if it has none")
+          "The iPRC of point `point` (nsprc.Iprc), or None if it has none (nor has any point\n"
+          "of a sweep merged from shards: their iPRCs are the folders' files)")
       .def_property_readonly("reference", [](const SweepRun& r) { return Reference(r.sweep); },
                              "What 'same rhythm' compares with: the cycle at the model's values "
                              "without the sweep, or (point) the first ok point")

@@ -36,10 +36,9 @@ template <class Run>
   throw py::error_already_set();
 }
 
-template <class Run, class Options>
-Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext&),
-                 const HybridModel& model, const Options& options, py::object progress,
-                 std::optional<OutputTarget> output) {
+// `run(context)` with the context described above: an analysis's call, or sweep_merge's.
+template <class Run, class Call>
+Run CallWithContext(Call run, py::object progress, std::optional<OutputTarget> output) {
   std::atomic<bool> cancel{false};
   RunContext context;
   context.output = std::move(output);
@@ -64,7 +63,7 @@ Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext
     // on the main thread only.
     std::thread worker([&] {
       try {
-        result.emplace(run(model, options, context));
+        result.emplace(run(context));
       } catch (...) {
         failure = std::current_exception();
       }
@@ -90,6 +89,15 @@ Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext
   if (signalled) RaiseWithRecord(result);
   if (failure) std::rethrow_exception(failure);
   return std::move(*result);
+}
+
+template <class Run, class Options>
+Run CallAnalysis(Run (*run)(const HybridModel&, const Options&, const RunContext&),
+                 const HybridModel& model, const Options& options, py::object progress,
+                 std::optional<OutputTarget> output) {
+  return CallWithContext<Run>(
+      [&](const RunContext& context) { return run(model, options, context); },
+      std::move(progress), std::move(output));
 }
 
 }  // namespace nsprc::python

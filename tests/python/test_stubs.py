@@ -134,6 +134,8 @@ def test_each_analysis_has_its_field_lists_types_and_its_model_default():
         for field in spec["fields"]:
             if field["type"] == "list[str]":  # one name, a list of them (and a sweep's dict)
                 assert types[field["name"]].startswith("str | Sequence[str]"), spec["name"]
+            elif field["form"] == "K/N":  # a sweep's shard: its text, or the pair (k, n)
+                assert types[field["name"]] == "str | tuple[int, int]", spec["name"]
             else:
                 assert types[field["name"]] == FIELD_TYPES[field["type"]], (spec["name"], field)
         assert types["model"] == "Model | Path" and ast.unparse(stub.returns) == spec["record"]
