@@ -13,6 +13,7 @@
 #include "nsprc/api/iprc_run.h"
 #include "nsprc/api/model_catalogue.h"
 #include "nsprc/api/rerun.h"
+#include "nsprc/api/sweep_run.h"
 #include "nsprc/model/errors.h"
 #include "prc/closed_forms.h"
 
@@ -131,6 +132,14 @@ TEST(ApiRuns, RerunRepeatsTheRecordedInputs) {
     EXPECT_EQ(second->iprc.samples[i].z, first.iprc.samples[i].z);  // deterministic, bit for bit
   }
   std::filesystem::remove_all(dir);
+}
+
+// Shards run without an output folder each get their own, beside the whole sweep's.
+TEST(ApiRuns, ASweepShardHasAFolderOfItsOwn) {
+  SweepRunOptions options;
+  EXPECT_EQ(options.FolderName("sns-hip"), "sns-hip");
+  options.shard = "2/10";
+  EXPECT_EQ(options.FolderName("sns-hip"), "sns-hip-shard-2-of-10");
 }
 
 }  // namespace

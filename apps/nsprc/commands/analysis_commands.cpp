@@ -2,6 +2,7 @@
 // list), --out; the run is one api call, then the report and the exit code.
 
 #include <memory>
+#include <string>
 
 #include "command.h"
 #include "model_arguments.h"
@@ -11,6 +12,19 @@
 
 namespace nsprc::cli {
 namespace {
+
+// Options that name their run's folder (a sweep's shard has its own).
+template <class Options>
+concept NamesItsFolder = requires(const Options& o) { o.FolderName(std::string()); };
+
+template <class Options>
+std::string DefaultFolder(const HybridModel& model, const Options& options) {
+  if constexpr (NamesItsFolder<Options>) {
+    return "nsprc-out/" + options.FolderName(model.name());
+  } else {
+    return "nsprc-out/" + model.name();
+  }
+}
 
 template <class Options, class Run>
 Command AddAnalysisCommand(CLI::App& app, const Analysis<Options, Run>& analysis) {
@@ -23,13 +37,16 @@ Command AddAnalysisCommand(CLI::App& app, const Analysis<Options, Run>& analysis
   auto args = std::make_shared<Arguments>();
   args->model.AddTo(*command, analysis.default_model);
   BindOptions(*command, args->options);
-  args->out.AddTo(*command, "nsprc-out/MODEL");
+  args->out.AddTo(*command, NamesItsFolder<Options>
+                                 ? "nsprc-out/MODEL; a shard's nsprc-out/MODEL-shard-K-of-N"
+                                 : "nsprc-out/MODEL");
   return {command, [args, analysis](const Provenance& provenance) {
             const auto model = LoadModel(args->model.Request());
             RunPrinter printer(analysis.name, analysis.progress_unit);
             const Run run = analysis.run(
                 *model, args->options,
-                printer.Context({args->out.DirOr("nsprc-out/" + model->name()), provenance}));
+                printer.Context({args->out.DirOr(DefaultFolder(*model, args->options)),
+                                 provenance}));
             return printer.Finish(run);
           }};
 }

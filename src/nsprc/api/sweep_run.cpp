@@ -133,6 +133,13 @@ SweepOptions SweepRunOptions::ToSweepOptions(const HybridModel& model) const {
   return options;
 }
 
+std::string SweepRunOptions::FolderName(const std::string& model) const {
+  if (shard.empty()) return model;
+  std::string name = model + "-shard-";
+  for (const char c : shard) name += c == '/' ? std::string("-of-") : std::string(1, c);
+  return name;
+}
+
 SweepRun RunSweep(const HybridModel& model, const SweepRunOptions& options,
                   const RunContext& context) {
   const Stopwatch clock;

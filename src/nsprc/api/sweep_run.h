@@ -40,6 +40,9 @@ struct SweepRunOptions {
   }
   // The library's options for `model`, validated: throws InputError naming the problem.
   SweepOptions ToSweepOptions(const HybridModel& model) const;
+  // The name of the folder a front end writes to when given none: the model's, or for a shard
+  // "MODEL-shard-K-of-N", so that shards run without one never replace each other's.
+  std::string FolderName(const std::string& model) const;
 };
 
 struct SweepRun : RunRecord {
