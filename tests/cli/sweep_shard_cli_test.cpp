@@ -37,14 +37,25 @@ class SweepShardCliTest : public CliTest {
     return RunCli(arguments + " --out " + Quoted(out));
   }
   // The whole sweep into whole/, and shard K of 3 into shard-K/.
-  void RunWholeAndShards() {
-    const CliRun whole = Run(kSweep, "whole");
+  void RunWholeAndShards(const std::string& sweep = kSweep) {
+    const CliRun whole = Run(sweep, "whole");
     ASSERT_EQ(whole.exit_code, 0) << whole.output;
     for (const char* k : {"1", "2", "3"}) {
-      const CliRun shard =
-          Run(kSweep + " --shard " + k + "/3", std::string("shard-") + k);
+      const CliRun shard = Run(sweep + " --shard " + k + "/3", std::string("shard-") + k);
       ASSERT_EQ(shard.exit_code, 0) << shard.output;
     }
+  }
+  // Merges the three shards into merged/: the same files as whole/, and no others (no
+  // shard.csv), byte for byte but for provenance and timings. Returns the merge's report.
+  std::string ExpectMergedShardsAreTheSingleRun() {
+    const CliRun merge = RunCli("sweep-merge" + Folders({"shard-3", "shard-1", "shard-2"}) +
+                                " --out " + Quoted("merged"));
+    EXPECT_EQ(merge.exit_code, 0) << merge.output;
+    EXPECT_THAT(merge.output, HasSubstr("points), merged from 3 shards"));
+    EXPECT_EQ(ExpectSameFiles(dir_ / "whole", dir_ / "merged"),
+              FileCount(dir_ / "whole") - std::filesystem::exists(dir_ / "whole" / "sweep.png"));
+    EXPECT_EQ(FileCount(dir_ / "merged"), FileCount(dir_ / "whole"));
+    return merge.output;
   }
   std::string Folders(std::initializer_list<const char*> names) const {
     std::string text;
@@ -71,15 +82,9 @@ TEST_F(SweepShardCliTest, ThreeShardsMergedAreTheSingleRun) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "shard-2" / "iprc" / "point_0007.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "shard-2" / "iprc" / "point_0006.csv"));
 
-  const CliRun merge = RunCli("sweep-merge" + Folders({"shard-3", "shard-1", "shard-2"}) +
-                              " --out " + Quoted("merged"));
-  ASSERT_EQ(merge.exit_code, 0) << merge.output;
-  EXPECT_THAT(merge.output, AllOf(HasSubstr("(10 points), merged from 3 shards"),
-                                  HasSubstr("8 ok"), HasSubstr("2 no_oscillation")));
-  // The same files, and no others (no shard.csv): byte for byte but for provenance and timings.
-  EXPECT_EQ(ExpectSameFiles(dir_ / "whole", dir_ / "merged"),
-            FileCount(dir_ / "whole") - std::filesystem::exists(dir_ / "whole" / "sweep.png"));
-  EXPECT_EQ(FileCount(dir_ / "merged"), FileCount(dir_ / "whole"));
+  EXPECT_THAT(ExpectMergedShardsAreTheSingleRun(),
+              AllOf(HasSubstr("(10 points), merged from 3 shards"), HasSubstr("8 ok"),
+                    HasSubstr("2 no_oscillation")));
   const Json merged = Json::parse(ReadFile(dir_ / "merged" / "summary.json"));
   EXPECT_THAT(merged.at("provenance").at("command").get<std::string>(), HasSubstr("sweep-merge"));
   EXPECT_EQ(merged.at("reference").at("point"), 1);
@@ -91,6 +96,16 @@ TEST_F(SweepShardCliTest, ThreeShardsMergedAreTheSingleRun) {
   ExpectSameFiles(dir_ / "shard-2", dir_ / "shard-2-again");
   ASSERT_EQ(Run("rerun " + Quoted("merged/summary.json"), "whole-again").exit_code, 0);
   ExpectSameFiles(dir_ / "whole", dir_ / "whole-again");
+}
+
+// gfb = 0.3 has no cycle but a rhythm seen in simulation, which the merged summary counts and
+// the plot draws as the single run's do.
+TEST_F(SweepShardCliTest, SnsHipRhythmsSeenInSimulationAreMergedAsTheSingleRun) {
+  RunWholeAndShards("sweep sns-hip --param gfb=0.1,0.25,0.3 --phases 20");
+  ExpectMergedShardsAreTheSingleRun();
+  const Json merged = Json::parse(ReadFile(dir_ / "merged" / "summary.json"));
+  EXPECT_EQ(merged.at("status_counts").at("observed_rhythm"), 1);
+  EXPECT_THAT(ReadFile(dir_ / "merged" / "sweep.gp"), HasSubstr("title \"simulated\""));
 }
 
 TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
