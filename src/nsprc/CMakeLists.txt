@@ -83,7 +83,8 @@ add_library(nsprc_prc
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp
   prc/shape_agreement.cpp
-  prc/shape_response.cpp)
+  prc/shape_response.cpp
+  prc/sweep_shard.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io
@@ -107,7 +108,9 @@ add_library(nsprc_io
   io/simulation_output.cpp
   io/internal/state_tables.cpp
   io/internal/summary_json.cpp
-  io/sweep_output.cpp)
+  io/sweep_output.cpp
+  io/sweep_shard_folder.cpp
+  io/sweep_table.cpp)
 target_link_libraries(nsprc_io PUBLIC nsprc_prc PRIVATE nlohmann_json::nlohmann_json)
 
 foreach(layer model sim orbit prc io)
@@ -126,9 +129,11 @@ add_library(nsprc_api
   api/model_catalogue.cpp
   api/report_text.cpp
   api/rerun.cpp
+  api/internal/recorded_model.cpp
   api/internal/run_steps.cpp
   api/sensitivity_run.cpp
   api/simulate_run.cpp
+  api/sweep_merge.cpp
   api/sweep_run.cpp)
 target_link_libraries(nsprc_api PUBLIC nsprc_io nsprc_models nsprc_model_file)
 set_target_properties(nsprc_api PROPERTIES EXPORT_NAME api)
