@@ -5,6 +5,7 @@ add_library(nsprc_model
   model/hybrid_model.cpp
   model/model_spec.cpp
   model/active_field.cpp
+  model/jacobian_coloring.cpp
   model/format.cpp
   model/option_fields.cpp)
 target_include_directories(nsprc_model PUBLIC

@@ -17,17 +17,16 @@
 namespace nsprc {
 namespace {
 
-constexpr int kRuns = 5;  // the median of five shrugs off one run disturbed by the machine
-
-double MedianSeconds(const std::function<void()>& work) {
+// The median of `runs` (five by default) shrugs off one run disturbed by the machine.
+double MedianSeconds(int runs, const std::function<void()>& work) {
   std::vector<double> seconds;
-  for (int i = 0; i < kRuns; ++i) {
+  for (int i = 0; i < runs; ++i) {
     const Stopwatch clock;
     work();
     seconds.push_back(clock.Seconds());
   }
-  std::nth_element(seconds.begin(), seconds.begin() + kRuns / 2, seconds.end());
-  return seconds[kRuns / 2];
+  std::nth_element(seconds.begin(), seconds.begin() + runs / 2, seconds.end());
+  return seconds[runs / 2];
 }
 
 std::string Milliseconds(double seconds) { return Significant(seconds * 1e3, 3) + " ms"; }
@@ -48,7 +47,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   StagedOutput stage(context);
   BenchReport& report = run.bench;
   report.hardware_threads = static_cast<int>(std::thread::hardware_concurrency());
-  report.runs = kRuns;
+  report.runs = options.runs;
   report.bruteforce_options.phases = options.phases;  // the rest: the one-sided defaults
 
   run.cycle = FindModelCycle(model, {});
@@ -66,9 +65,9 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
   }
   report.one_period_counters = period.counters;
   report.one_period_events_seconds =
-      MedianSeconds([&] { OnePeriod(model, run.cycle, Recording::kEvents); });
+      MedianSeconds(options.runs, [&] { OnePeriod(model, run.cycle, Recording::kEvents); });
   report.one_period_dense_seconds =
-      MedianSeconds([&] { OnePeriod(model, run.cycle, Recording::kFull); });
+      MedianSeconds(options.runs, [&] { OnePeriod(model, run.cycle, Recording::kFull); });
 
   IprcOptions iprc_options;
   iprc_options.phases = options.phases;
@@ -78,14 +77,21 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     run.seconds = clock.Seconds();
     return run;
   }
-  const auto end_to_end = [&](const HybridModel& m) {
-    return MedianSeconds([&] {
-      // The cycle found above, found again: the same deterministic work each time.
+  // The cycle found above, found again: the same deterministic work each time.
+  const auto end_to_end = [&](const HybridModel& m, double* cycle_seconds) {
+    std::vector<double> cycle_times;
+    const double total = MedianSeconds(options.runs, [&] {
       const LimitCycle found = FindModelCycle(m, {});
+      cycle_times.push_back(found.seconds);
       ComputeIprc(m, found, iprc_options);
     });
+    if (cycle_seconds != nullptr) {
+      std::nth_element(cycle_times.begin(), cycle_times.begin() + options.runs / 2, cycle_times.end());
+      *cycle_seconds = cycle_times[options.runs / 2];
+    }
+    return total;
   };
-  report.adjoint_seconds = end_to_end(model);
+  report.adjoint_seconds = end_to_end(model, &report.cycle_seconds);
   if (!options.file.empty()) {
     const auto file = MakeModel(options.file);
     if (file->num_states() != model.num_states() || file->num_parameters() != model.num_parameters()) {
@@ -96,10 +102,18 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     if (!cycle.ok()) throw InputError(OptionName("file") + ": no usable cycle: " + cycle.message);
     report.file = options.file;
     report.file_one_period_events_seconds =
-        MedianSeconds([&] { OnePeriod(*file, cycle, Recording::kEvents); });
-    report.file_adjoint_seconds = end_to_end(*file);
+        MedianSeconds(options.runs, [&] { OnePeriod(*file, cycle, Recording::kEvents); });
+    report.file_adjoint_seconds = end_to_end(*file, nullptr);
   }
 
+  if (options.skip_bruteforce) {
+    if (stage.active()) {
+      const auto file = WriteBenchJson(stage.dir(), model, report, ProvenanceOf(*context.output, options));
+      run.output = stage.Commit({{file}, {}});
+    }
+    run.seconds = clock.Seconds();
+    return run;
+  }
   const BruteForceIprc bruteforce =
       ComputeBruteForceIprc(model, run.cycle, report.bruteforce_options, context.progress);
   report.bruteforce_seconds = bruteforce.seconds;
@@ -126,6 +140,10 @@ std::string BenchRun::ResultsReport() const {
   if (cycle.ok() && r.period > 0) {
     const Accuracy& accuracy = r.bruteforce_options.simulation.accuracy;
     const BruteForceOptions& bf = r.bruteforce_options;
+    // Each figure also as a multiple of one period (events only), measured in the same run.
+    const auto periods = [&](double seconds) {
+      return " = " + Significant(seconds / r.one_period_events_seconds, 3) + " periods";
+    };
     out << "nsprc bench " << model->name() << ": " << r.hardware_threads
         << " hardware threads, rtol " << FormatNumber(accuracy.rtol) << ", atol "
         << FormatNumber(accuracy.atol.all) << "\n";
@@ -133,15 +151,22 @@ std::string BenchRun::ResultsReport() const {
         << " (" << r.one_period_counters.steps << " steps, " << r.one_period_counters.events
         << " events), median of " << r.runs << ": events only "
         << Milliseconds(r.one_period_events_seconds) << ", with dense output "
-        << Milliseconds(r.one_period_dense_seconds) << "\n";
+        << Milliseconds(r.one_period_dense_seconds)
+        << periods(r.one_period_dense_seconds) << "\n";
     if (r.adjoint_seconds > 0) {
-      out << "  analytical iPRC end to end (cycle from the initial state + adjoint, "
-          << options.phases << " phases), median of " << r.runs << ": "
-          << Milliseconds(r.adjoint_seconds) << "\n";
+      out << "  analytical iPRC end to end (" << options.phases << " phases), median of "
+          << r.runs << ": " << Milliseconds(r.adjoint_seconds) << periods(r.adjoint_seconds)
+          << "\n    of which the cycle " << Milliseconds(r.cycle_seconds)
+          << periods(r.cycle_seconds) << ", the adjoint "
+          << Milliseconds(r.adjoint_seconds - r.cycle_seconds)
+          << periods(r.adjoint_seconds - r.cycle_seconds) << "\n";
+    }
+    if (r.adjoint_seconds > 0 && r.bruteforce_seconds > 0) {
       out << "  brute-force iPRC (" << bf.phases << " phases, "
           << (bf.central ? "central" : "one-sided") << ", eps " << FormatNumber(bf.eps_rel)
           << ", settle " << bf.settle_periods << ", " << r.bruteforce_threads
-          << " threads): " << SecondsText(r.bruteforce_seconds) << "\n";
+          << " threads): " << SecondsText(r.bruteforce_seconds) << periods(r.bruteforce_seconds)
+          << "\n";
       out << "  brute force / analytical: " << Significant(r.ratio, 3) << "x\n";
     }
     if (!r.file.empty()) {
@@ -161,7 +186,11 @@ std::string BenchRun::FilesText() const {
 
 std::string BenchRun::BriefReport() const {
   if (!ok()) return model->name() + ": bench: " + StatusLine(*this);
-  return model->name() + ": brute force / analytical " + Significant(bench.ratio, 3) + "x";
+  const std::string iprc = model->name() + ": iPRC end to end " +
+                           Significant(bench.adjoint_seconds / bench.one_period_events_seconds, 3) +
+                           " periods";
+  if (bench.bruteforce_seconds == 0) return iprc;
+  return iprc + ", brute force / analytical " + Significant(bench.ratio, 3) + "x";
 }
 
 }  // namespace nsprc

@@ -10,6 +10,8 @@ namespace nsprc {
 struct BenchRunOptions {
   int phases = 250;  // of both iPRCs
   std::string file;  // the same model as a model file, timed side by side (empty: none)
+  int runs = 5;      // behind each median
+  bool skip_bruteforce = false;
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {
@@ -19,6 +21,13 @@ struct BenchRunOptions {
                   "for it too, side by side, with their ratios to the model's",
            .type_name = "FILE"},
           self.file);
+    visit({"runs", "Runs behind each median, 1 to 100 (1: a quicker run of a large model)",
+           Between(1, 100)},
+          self.runs);
+    visit({.name = "skip_bruteforce",
+           .doc = "Leave out the brute force (for large models, where it takes long)",
+           .flag = "--no-bruteforce"},
+          self.skip_bruteforce);
   }
 };
 

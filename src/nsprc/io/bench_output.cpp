@@ -18,12 +18,22 @@ std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const Hyb
                          {"events_only_seconds", report.one_period_events_seconds},
                          {"dense_output_seconds", report.one_period_dense_seconds},
                          {"counts", CountsJson(report.one_period_counters)}};
-  bench["adjoint"] = {{"runs", report.runs}, {"seconds", report.adjoint_seconds}};
-  bench["bruteforce"] = {{"options", BruteForceOptionsJson(report.bruteforce_options)},
-                         {"threads", report.bruteforce_threads},
-                         {"simulations", report.bruteforce_simulations},
-                         {"seconds", report.bruteforce_seconds}};
-  bench["ratio"] = report.ratio;
+  // Each figure also in periods (events only) of the same run: what holds on any machine.
+  const double period_seconds = report.one_period_events_seconds;
+  bench["one_period"]["dense_output_periods"] = report.one_period_dense_seconds / period_seconds;
+  bench["adjoint"] = {{"runs", report.runs},
+                      {"seconds", report.adjoint_seconds},
+                      {"periods", report.adjoint_seconds / period_seconds},
+                      {"cycle_seconds", report.cycle_seconds},
+                      {"cycle_periods", report.cycle_seconds / period_seconds}};
+  if (report.bruteforce_seconds > 0) {
+    bench["bruteforce"] = {{"options", BruteForceOptionsJson(report.bruteforce_options)},
+                           {"threads", report.bruteforce_threads},
+                           {"simulations", report.bruteforce_simulations},
+                           {"seconds", report.bruteforce_seconds},
+                           {"periods", report.bruteforce_seconds / period_seconds}};
+    bench["ratio"] = report.ratio;
+  }
   if (!report.file.empty()) {
     bench["model_file"] = {
         {"file", report.file},

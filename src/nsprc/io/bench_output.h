@@ -18,7 +18,8 @@ struct BenchReport {
   SimulationCounters one_period_counters;
   // The analytical iPRC end to end (cycle from the default initial state + adjoint), median.
   double adjoint_seconds = 0.0;
-  // One brute-force run on that cycle.
+  double cycle_seconds = 0.0;  // its cycle search, median
+  // One brute-force run on that cycle (none: seconds 0).
   BruteForceOptions bruteforce_options;
   double bruteforce_seconds = 0.0;
   int bruteforce_threads = 0;

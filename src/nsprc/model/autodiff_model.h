@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "nsprc/model/hybrid_model.h"
+#include "nsprc/model/jacobian_coloring.h"
 
 namespace nsprc {
 
@@ -70,9 +71,17 @@ class AutoDiffModel final : public HybridModel {
 
   void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const override {
     const int n = num_states();
-    Differentiate(n, n, [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
+    auto field = [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
       equations_.Field(d, xa, pa, out);
-    }, x, /*wrt_state=*/true, dfdx);
+    };
+    if constexpr (requires { equations_.FieldColoring(); }) {
+      const JacobianColoring* coloring = equations_.FieldColoring();
+      if (coloring != nullptr && coloring->colors < n) {
+        DifferentiateColored(*coloring, field, x, dfdx);
+        return;
+      }
+    }
+    Differentiate(n, n, field, x, /*wrt_state=*/true, dfdx);
   }
 
   void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const override {
@@ -149,6 +158,45 @@ class AutoDiffModel final : public HybridModel {
         for (int c = 0; c < width; ++c) {
           // A result that does not depend on any input has empty derivatives.
           out[r + static_cast<size_t>(rows) * (first + c)] = der.size() == 0 ? 0.0 : der[c];
+        }
+      }
+    }
+  }
+
+  // The n x n state Jacobian of `function` (n outputs) from one derivative direction per colour
+  // of `coloring` (kAutoDiffChunk colours at a time), each column read off its colour's
+  // direction at its structurally nonzero rows.
+  template <class Function>
+  void DifferentiateColored(const JacobianColoring& coloring, const Function& function,
+                            const double* x, double* out) const {
+    const int n = num_states();
+    const int m = num_parameters();
+    thread_local std::vector<AutoDiff> xa, pa, fa;
+    xa.resize(n);
+    pa.resize(m);
+    fa.resize(n);
+    const double* p = parameters().data();
+    std::fill(out, out + static_cast<size_t>(n) * n, 0.0);
+    for (int first = 0; first < coloring.colors; first += kAutoDiffChunk) {
+      const int width = std::min(kAutoDiffChunk, coloring.colors - first);
+      for (int i = 0; i < n; ++i) {
+        xa[i].value() = x[i];
+        xa[i].derivatives().setZero(width);
+        const int c = coloring.color[i] - first;
+        if (c >= 0 && c < width) xa[i].derivatives()[c] = 1.0;
+      }
+      for (int i = 0; i < m; ++i) {
+        pa[i].value() = p[i];
+        pa[i].derivatives().setZero(width);
+      }
+      for (auto& f : fa) f = AutoDiff(0.0, AutoDiffDerivatives::Zero(width));
+      function(xa.data(), pa.data(), fa.data());
+      for (int j = 0; j < n; ++j) {
+        const int c = coloring.color[j] - first;
+        if (c < 0 || c >= width) continue;
+        for (int r : coloring.column_rows[j]) {
+          const auto& der = fa[r].derivatives();
+          out[r + static_cast<size_t>(n) * j] = der.size() == 0 ? 0.0 : der[c];
         }
       }
     }

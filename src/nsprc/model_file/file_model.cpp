@@ -22,6 +22,10 @@ constexpr std::uintmax_t kLargestFile = 4 << 20;
 // The equations of a compiled model file, for AutoDiffModel.
 struct FileEquations {
   std::shared_ptr<const model_file::CompiledModel> model;
+  // The field's Jacobian structure, from its tape: compressed Jacobians for networks.
+  std::shared_ptr<const JacobianColoring> coloring;
+
+  const JacobianColoring* FieldColoring() const { return coloring.get(); }
 
   template <class T>
   void Field(const DiscreteState& d, const T* x, const T* p, T* f) const {
@@ -194,10 +198,17 @@ bool IsNetworkFile(const std::string& path) {
   }
 }
 
+std::shared_ptr<const JacobianColoring> FieldColoringOf(const model_file::CompiledModel& model) {
+  const int n = static_cast<int>(model.spec.states.size());
+  return std::make_shared<const JacobianColoring>(
+      JacobianColoring::FromRows(n, model.field.OutputStates(n)));
+}
+
 std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled) {
   ModelSpec spec = compiled.spec;
   auto shared = std::make_shared<const model_file::CompiledModel>(std::move(compiled));
-  return std::make_unique<AutoDiffModel<FileEquations>>(std::move(spec), FileEquations{shared});
+  return std::make_unique<AutoDiffModel<FileEquations>>(
+      std::move(spec), FileEquations{shared, FieldColoringOf(*shared)});
 }
 
 std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork network) {
@@ -205,6 +216,7 @@ std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork networ
   auto shared = std::make_shared<const model_file::CompiledNetwork>(std::move(network));
   NetworkEquations equations;
   equations.model = std::shared_ptr<const model_file::CompiledModel>(shared, &shared->composite);
+  equations.coloring = FieldColoringOf(shared->composite);
   equations.view = std::make_shared<const FileNetworkView>(shared);
   return std::make_unique<AutoDiffModel<NetworkEquations>>(std::move(spec), std::move(equations));
 }

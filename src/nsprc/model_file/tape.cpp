@@ -1,5 +1,6 @@
 #include "nsprc/model_file/tape.h"
 
+#include <cstdint>
 #include <unordered_map>
 
 namespace nsprc::model_file {
@@ -14,6 +15,7 @@ Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
     Instruction in{n.op, reg(n.a), reg(n.b), reg(n.c), n.index, n.value, 0};
     if (n.op == Op::kChoice) {
       in.first_choice = static_cast<int>(tape.choice_registers.size());
+      in.choice_count = static_cast<int>(n.choices.size());
       for (int v : n.choices) tape.choice_registers.push_back(reg(v));
     }
     register_of[id] = static_cast<int>(tape.code.size());
@@ -21,6 +23,33 @@ Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
   }
   for (int id : outputs) tape.outputs.push_back(register_of.at(id));
   return tape;
+}
+
+std::vector<std::vector<int>> Tape::OutputStates(int num_states) const {
+  // One bit set of states per register, the union of its operands' (every branch's).
+  const size_t words = (static_cast<size_t>(num_states) + 63) / 64;
+  std::vector<std::uint64_t> bits(code.size() * words, 0);
+  auto merge = [&](size_t into, int from) {
+    if (from < 0) return;
+    for (size_t w = 0; w < words; ++w) bits[into * words + w] |= bits[from * words + w];
+  };
+  for (size_t i = 0; i < code.size(); ++i) {
+    const Instruction& in = code[i];
+    if (in.op == Op::kState) bits[i * words + in.index / 64] |= std::uint64_t{1} << (in.index % 64);
+    merge(i, in.a);
+    merge(i, in.b);
+    merge(i, in.c);
+    for (int v = 0; v < in.choice_count; ++v) merge(i, choice_registers[in.first_choice + v]);
+  }
+  std::vector<std::vector<int>> out;
+  for (int reg : outputs) {
+    std::vector<int> states;
+    for (int s = 0; s < num_states; ++s) {
+      if (bits[reg * words + s / 64] >> (s % 64) & 1) states.push_back(s);
+    }
+    out.push_back(std::move(states));
+  }
+  return out;
 }
 
 }  // namespace nsprc::model_file

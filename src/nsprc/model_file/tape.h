@@ -19,6 +19,7 @@ struct Instruction {
   int index = -1;
   double value = 0.0;
   int first_choice = 0;  // kChoice: registers in Tape::choice_registers
+  int choice_count = 0;  // kChoice: how many
 };
 
 struct Tape {
@@ -31,6 +32,9 @@ struct Tape {
 
   template <class T>
   void Run(const DiscreteState& d, const T* x, const T* p, T* out) const;
+
+  // For each output, the states it can depend on, over every side, choice and branch (sorted).
+  std::vector<std::vector<int>> OutputStates(int num_states) const;
 };
 
 // f(x) with derivative f'(x) = slope, for the functions the AutoDiff scalar lacks.
