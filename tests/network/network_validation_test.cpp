@@ -1,7 +1,8 @@
 // Networks against a second method and against the model they extend: the one-joint chain is
 // sns-hip exactly; a composite model's adjoint iPRC equals its brute force; for two sns-hip
 // joints coupled by a weak angle-gated pathway, the lag measured on the network differs from the
-// predicted one by O(strength).
+// predicted one by O(strength); a chain's cycle is found from the predicted locks in a few
+// periods, where its lags would relax from the in-phase initial state for hundreds.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
+#include "nsprc/prc/model_cycle.h"
 #include "nsprc/prc/network_coupling.h"
 
 namespace nsprc {
@@ -102,6 +104,44 @@ TEST(NetworkValidation, TwoSnsHipJointsLockWherePredictedToFirstOrder) {
   // being 0.003 per period. Within O(strength) then means: small, and not growing as it weakens.
   for (const LockCheck& check : c.checks) EXPECT_LT(check.error, 1e-5) << check.coupling_scale;
   EXPECT_LE(c.checks[2].error, c.checks[0].error + 1e-6);
+}
+
+// From the in-phase initial state sns-chain-4's transient lasts 193 periods; from the predicted
+// locks the fast modes die in a few and Newton closes the rest.
+TEST(NetworkValidation, ChainCycleStartsAtThePredictedLocks) {
+  const auto m = Chain(4);
+  const PredictedStart predicted = PredictNetworkStart(*m, {});
+  ASSERT_TRUE(predicted.ok()) << predicted.reason;
+  ASSERT_EQ(predicted.lags.size(), 3u);
+  EXPECT_EQ(predicted.lags[0].pair, "j1-j2");
+  const LimitCycle cycle = FindModelCycle(*m, {});
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  EXPECT_NE(cycle.start.find("predicted lags j1-j2"), std::string::npos) << cycle.start;
+  EXPECT_LE(cycle.transient_periods, 10);
+  // The lags on the network's own cycle are the predicted ones to O(strength).
+  const NetworkView& network = *m->network();
+  auto first_time = [&](int instance) {
+    for (const Event& e : cycle.trajectory.events) {
+      if (IsPhaseReference(network.instances()[instance].phase, e)) return e.t;
+    }
+    return -1.0;
+  };
+  for (int p = 0; p < 3; ++p) {
+    double lag = (first_time(p) - first_time(p + 1)) / cycle.period;
+    lag -= std::floor(lag);
+    EXPECT_NEAR(lag, predicted.lags[p].lag, 1e-2) << predicted.lags[p].pair;
+  }
+}
+
+// A model that is not a network has no predicted start: the cycle is sought from its initial
+// state, and says nothing about where it started.
+TEST(NetworkValidation, ModelsThatAreNotNetworksStartFromTheirInitialState) {
+  const auto hip = MakeBuiltinModel("sns-hip");
+  EXPECT_FALSE(PredictNetworkStart(*hip, {}).ok());
+  EXPECT_TRUE(PredictNetworkStart(*hip, {}).reason.empty());
+  const LimitCycle cycle = FindModelCycle(*hip, {});
+  ASSERT_TRUE(cycle.ok());
+  EXPECT_TRUE(cycle.start.empty());
 }
 
 }  // namespace
