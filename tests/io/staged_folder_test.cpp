@@ -133,5 +133,19 @@ TEST_F(StagedFolderTest, AFolderOfOtherFilesIsBadInputAndKept) {
   EXPECT_NO_THROW(StagedFolder empty(dir_ / "empty"));  // an empty folder is fine
 }
 
+// nsprc bench writes bench.json, not summary.json: its folder is a run's too, and a second bench
+// replaces it.
+TEST_F(StagedFolderTest, ABenchFolderIsARunsFolder) {
+  const auto target = dir_ / "bench";
+  std::filesystem::create_directories(target);
+  std::ofstream(target / "bench.json") << kOldSummary;
+  {
+    StagedFolder folder(target);
+    WriteFileAtomically(folder.staging() / "bench.json", "new\n");
+    folder.Commit();
+  }
+  EXPECT_EQ(Read(target / "bench.json"), "new\n");
+}
+
 }  // namespace
 }  // namespace nsprc

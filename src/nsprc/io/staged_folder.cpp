@@ -21,16 +21,20 @@ std::filesystem::path Sibling(const std::filesystem::path& target, const std::st
   return target.parent_path() / (target.filename().string() + suffix);
 }
 
-// Whether `dir` is empty or an earlier run's output: its summary.json says nsprc wrote it. The
-// target is replaced whole, so a folder of the user's own files must never be one.
+// Whether `dir` is empty or an earlier run's output: its summary.json (bench.json for nsprc
+// bench) says nsprc wrote it. The target is replaced whole, so a folder of the user's own files
+// must never be one.
 bool IsEmptyOrRunFolder(const std::filesystem::path& dir) {
   std::error_code ec;
   if (std::filesystem::is_empty(dir, ec) || ec) return true;
-  std::ifstream in(dir / "summary.json");
-  std::string head(400, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
-  return head.find("\"tool\": \"nsprc\"") != std::string::npos;
+  for (const char* name : {"summary.json", "bench.json"}) {
+    std::ifstream in(dir / name);
+    std::string head(400, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    if (head.find("\"tool\": \"nsprc\"") != std::string::npos) return true;
+  }
+  return false;
 }
 
 }  // namespace

@@ -16,8 +16,11 @@ namespace {
 // The matrices here are n x n with n the number of states, a handful. Up to kPadded states they
 // are held zero-padded in fixed-size matrices, whose unrolled products are several times faster
 // than dynamic ones; the padding stays zero through every step and exp keeps it the identity.
+// Two sizes: one joint (sns-hip has 7 states) and two (a network of two, 14).
 constexpr int kPadded = 8;
 using PaddedMatrix = Eigen::Matrix<double, kPadded, kPadded>;
+constexpr int kPadded2 = 16;
+using PaddedMatrix2 = Eigen::Matrix<double, kPadded2, kPadded2>;
 
 // Coefficient-based: no blocking or packing overhead at this size.
 template <class M>
@@ -148,6 +151,7 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory) {
   const int n = model.num_states();
   if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded);
+  if (n <= kPadded2) return MagnusMonodromy<PaddedMatrix2>(model, trajectory, kPadded2);
   return MagnusMonodromy<Matrix>(model, trajectory, n);
 }
 

@@ -136,7 +136,7 @@ void SetNetworkPeriods(NetworkCoupling& run) {
 // lag, every H times `strength`.
 std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
     const NetworkCoupling& run, const PairLocking& pair, const std::vector<CoupledPair>& coupled,
-    const std::vector<CouplingFunction>& functions, double strength) {
+    const std::vector<CouplingFunction>& functions, double strength, double tolerance = 1e-11) {
   const int n = static_cast<int>(run.lags.size());
   // On the grid psi and -psi are both grid points.
   auto tabulated = [&](int k, double lag) {
@@ -149,12 +149,12 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
   std::vector<double> drift;
   for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
   std::vector<LockedLag> locks =
-      FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); });
+      FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); }, tolerance);
   return {std::move(drift), std::move(locks)};
 }
 
 void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
-               const std::vector<CouplingFunction>& functions) {
+               const std::vector<CouplingFunction>& functions, double tolerance) {
   std::set<std::pair<int, int>> seen;
   for (const CouplingTermResult& term : run.terms) {
     const auto key = std::minmax(term.driven, term.driver);
@@ -162,7 +162,7 @@ void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
     PairLocking pair;
     pair.first = key.first;
     pair.second = key.second;
-    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, coupled, functions, 1.0);
+    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, coupled, functions, 1.0, tolerance);
     run.pairs.push_back(std::move(pair));
   }
 }
@@ -447,7 +447,7 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     out.terms[k].h = InteractionFunction(coupled[k], functions[k], out.lags, options.threads);
     if (progress) progress(k + 1, total);
   }
-  FindPairs(out, coupled, functions);
+  FindPairs(out, coupled, functions, options.lock_tolerance);
   if (options.check) CheckLocks(out, composite, options.cycle, coupled, functions);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
@@ -482,6 +482,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   NetworkCouplingOptions coupling;
   coupling.cycle = options;
   coupling.lags = kStartLags;
+  coupling.lock_tolerance = kStartLockTolerance;
   const NetworkCoupling run = AnalyzeNetworkCoupling(composite, coupling);
   if (!run.failed_instance.empty()) {
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";

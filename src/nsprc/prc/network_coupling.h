@@ -93,6 +93,8 @@ struct NetworkCouplingOptions {
   bool check = false;
   int threads = 0;
   std::vector<int> lag_parameters;  // the composite's parameters whose d psi* / dp to find
+  // The locks' zeros are refined on H at the exact lag to this, in cycles.
+  double lock_tolerance = 1e-11;
 };
 
 // `composite` must show a network (HybridModel::network()) with at least one coupling term
@@ -121,7 +123,8 @@ struct PredictedStart {
   std::string reason;      // why there is none (empty for a model that is not a network)
   bool ok() const { return x0.size() > 0; }
 };
-inline constexpr int kStartLags = 24;
+inline constexpr int kStartLags = 16;
+inline constexpr double kStartLockTolerance = 1e-6;  // well inside Newton's reach
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
 
 // The coupling strengths the check runs the network at, as multiples of its coupling_scale.
