@@ -57,8 +57,9 @@ set output "{out / 'scaling.png'}"
 set logscale xy
 set xlabel "joints N (7 N states)"
 set ylabel "seconds"
-set key left top
+set key right bottom
 set grid
+set xrange [0.8:20]
 set xtics ({", ".join(str(r['joints']) for r in rows)})
 n2(x) = {first['iprc_s']} * (x / {first['joints']})**2
 plot "{data}" using 1:3 with linespoints lw 2 title "analytical iPRC end to end", \\
@@ -78,9 +79,18 @@ def main():
     parser.add_argument("--runs", type=int, default=3, help="runs behind each median (default 3)")
     parser.add_argument("--nsprc", default=str(ROOT / "build/apps/nsprc/nsprc"))
     parser.add_argument("--out", default="nsprc-out/chain-scaling")
+    parser.add_argument("--plot-only", action="store_true",
+                        help="draw DIR/scaling.png again from DIR/scaling.csv")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.plot_only:
+        with (out / "scaling.csv").open() as f:
+            rows = [{k: (float(v) if v else None) for k, v in r.items()} for r in csv.DictReader(f)]
+        for r in rows:
+            r["joints"] = int(r["joints"])
+        plot(rows, out)
+        return 0
     rows = []
     for joints in (int(j) for j in args.joints.split(",")):
         runs = args.runs if joints <= 8 else 1
