@@ -71,9 +71,13 @@ class AutoDiffModel final : public HybridModel {
 
   void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const override {
     const int n = num_states();
-    auto field = [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {
-      equations_.Field(d, xa, pa, out);
-    };
+    auto field = [&](const auto* xa, const auto* pa, auto* out) { equations_.Field(d, xa, pa, out); };
+    if constexpr (kFixedDirections > 0) {
+      if (n == kFixedDirections) {
+        DifferentiateFixed(field, x, dfdx);
+        return;
+      }
+    }
     if constexpr (requires { equations_.FieldColoring(); }) {
       const JacobianColoring* coloring = equations_.FieldColoring();
       if (coloring != nullptr && coloring->colors < n) {
@@ -160,6 +164,36 @@ class AutoDiffModel final : public HybridModel {
           out[r + static_cast<size_t>(rows) * (first + c)] = der.size() == 0 ? 0.0 : der[c];
         }
       }
+    }
+  }
+
+  // Compiled equations with at most 8 states (sns-hip has 7) differentiate their field with
+  // derivative vectors of fixed size: no size checks, unrolled, about twice as fast; their
+  // Jacobian is evaluated at every node of the monodromy's Magnus sweep and along the adjoint.
+  static constexpr int FixedDirections() {
+    if constexpr (requires { Equations::kNumStates; }) {
+      return Equations::kNumStates <= 8 ? Equations::kNumStates : 0;
+    } else {
+      return 0;
+    }
+  }
+  static constexpr int kFixedDirections = FixedDirections();
+
+  template <class Function>
+  void DifferentiateFixed(const Function& function, const double* x, double* out) const {
+    constexpr int n = kFixedDirections > 0 ? kFixedDirections : 1;
+    using Fixed = Eigen::AutoDiffScalar<Eigen::Matrix<double, n, 1>>;
+    const int m = num_parameters();
+    thread_local std::vector<Fixed> pa;
+    pa.resize(m);
+    Fixed xa[n], fa[n];
+    for (int i = 0; i < n; ++i) xa[i] = Fixed(x[i], n, i);  // the i-th unit direction
+    const double* p = parameters().data();
+    for (int i = 0; i < m; ++i) pa[i] = Fixed(p[i]);
+    for (int i = 0; i < n; ++i) fa[i] = Fixed(0.0);
+    function(xa, pa.data(), fa);
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) out[r + n * c] = fa[r].derivatives()[c];
     }
   }
 
