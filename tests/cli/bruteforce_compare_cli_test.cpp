@@ -155,6 +155,28 @@ TEST_F(BruteForceCompareCliTest, BenchWritesItsTimings) {
   EXPECT_EQ(bench.at("bruteforce").at("options").at("phases"), 4);
   EXPECT_GT(bench.at("one_period").at("events_only_seconds").get<double>(), 0.0);
   EXPECT_GT(bench.at("ratio").get<double>(), 0.0);
+  // Every figure also in periods of the same run.
+  const double period = bench.at("one_period").at("events_only_seconds").get<double>();
+  EXPECT_NEAR(bench.at("adjoint").at("periods").get<double>() * period,
+              bench.at("adjoint").at("seconds").get<double>(), 1e-12);
+  EXPECT_LE(bench.at("adjoint").at("cycle_seconds").get<double>(),
+            bench.at("adjoint").at("seconds").get<double>());
+  EXPECT_THAT(run.output, HasSubstr(" periods"));
+}
+
+// A bench without the brute force, one run per median: for large models. A second bench into
+// the same folder replaces the first.
+TEST_F(BruteForceCompareCliTest, BenchWithoutTheBruteForce) {
+  for (int i = 0; i < 2; ++i) {
+    const CliRun run = RunInto("bench stuart-landau --phases 4 --runs 1 --no-bruteforce");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_THAT(run.output, Not(HasSubstr("brute")));
+    const nlohmann::json bench = nlohmann::json::parse(ReadFile(Out("bench.json")));
+    EXPECT_EQ(bench.at("one_period").at("runs"), 1);
+    EXPECT_FALSE(bench.contains("bruteforce"));
+    EXPECT_FALSE(bench.contains("ratio"));
+  }
+  EXPECT_EQ(RunInto("bench stuart-landau --runs 0").exit_code, cli_test::kExitBadInput);
 }
 
 }  // namespace
