@@ -79,10 +79,13 @@ add_library(nsprc_prc
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
   prc/phase_locking.cpp
+  prc/phase_markers.cpp
+  prc/phase_shift_meter.cpp
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp
   prc/shape_agreement.cpp
-  prc/shape_response.cpp)
+  prc/shape_response.cpp
+  prc/shift_settling.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
 add_library(nsprc_io

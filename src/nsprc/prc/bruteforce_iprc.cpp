@@ -10,7 +10,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/parallel_for.h"
-#include "nsprc/sim/hybrid_integrator.h"
+#include "nsprc/prc/phase_shift_meter.h"
 
 namespace nsprc {
 namespace {
@@ -37,72 +37,6 @@ Vector CycleState(const Trajectory& tr, double t) {
   tr.StateAt(tr.SegmentAt(t), t, x.data());
   return x;
 }
-
-struct Shift {
-  double value = kNaN;  // asymptotic phase shift, time units, advance positive
-  bool settled = false;
-  bool failed = false;
-  std::string message;
-};
-
-// Integrates from (t0, x) until successive returns to the section give the same phase shift.
-class PhaseShiftMeter {
- public:
-  PhaseShiftMeter(const HybridModel& model, const BruteForceOptions& options, double period)
-      : model_(model),
-        options_(options),
-        period_(period),
-        integrator_(model, EventsOnly(options)),
-        tolerance_(options.simulation.accuracy.ReturnTolerance() * period) {}
-
-  Shift Measure(double t0, const Vector& x) {
-    Shift shift;
-    const double horizon = (options_.settle_periods + 1) * period_;
-    integrator_.Start(t0, x, horizon);
-    int returns = 0;
-    while (returns < options_.settle_periods && !shift.settled) {
-      const auto progress = integrator_.Advance(t0 + horizon);
-      if (progress == HybridIntegrator::Progress::kFailed) {
-        shift.failed = true;
-        shift.message = integrator_.message();
-        break;
-      }
-      if (progress == HybridIntegrator::Progress::kReached) break;
-      const auto& events = integrator_.trajectory().events;
-      for (size_t i = events.size() - integrator_.new_events(); i < events.size(); ++i) {
-        if (!IsPhaseReference(model_.spec(), events[i])) continue;
-        // The unperturbed cycle crosses at multiples of T: match the nearest one.
-        const double t = events[i].t;
-        const double value = std::round(t / period_) * period_ - t;
-        shift.settled = returns > 0 && std::abs(value - shift.value) < tolerance_;
-        shift.value = value;
-        ++returns;
-      }
-    }
-    events_ += static_cast<long>(integrator_.trajectory().events.size());
-    return shift;
-  }
-
-  SimulationCounters counters() const {
-    SimulationCounters c = integrator_.counters();  // cumulative over every run
-    c.events = events_;
-    return c;
-  }
-
- private:
-  static SimulationOptions EventsOnly(const BruteForceOptions& options) {
-    SimulationOptions s = options.simulation;
-    s.recording = Recording::kEvents;
-    return s;
-  }
-
-  const HybridModel& model_;
-  const BruteForceOptions& options_;
-  double period_;
-  HybridIntegrator integrator_;
-  double tolerance_;
-  long events_ = 0;
-};
 
 bool InsideWalls(const HybridModel& model, const Vector& x, double contact) {
   const DiscreteState d = model.DiscreteAt(x);
@@ -154,7 +88,10 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
   std::vector<int> failures(options.phases, 0), unsettled(options.phases, 0);
   std::vector<std::string> failure(options.phases);
   auto measure = [&](int worker, int j) {
-    if (!meters[worker]) meters[worker] = std::make_unique<PhaseShiftMeter>(model, options, period);
+    if (!meters[worker]) {
+      meters[worker] = std::make_unique<PhaseShiftMeter>(model, cycle, options.simulation,
+                                                         options.settle_periods);
+    }
     PhaseShiftMeter& meter = *meters[worker];
     BruteForceSample& sample = result.samples[j];
     sample.t = period * j / options.phases;
@@ -162,14 +99,8 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     sample.side.assign(n, 0);
     sample.settled.assign(n, true);
     const Vector x = CycleState(cycle.trajectory, sample.t);
-    // The unperturbed run from the same point, by the same integrator: its (tiny) phase error
-    // cancels in the difference, instead of accumulating against multiples of T.
-    const Shift reference = meter.Measure(sample.t, x);
-    if (reference.failed) {
-      ++failures[j];
-      failure[j] = reference.message;
-    }
-    for (int i = 0; i < n; ++i) {
+    meter.StartPhase(sample.t, x);
+    for (int i = 0; i < n && !meter.reference_failed(); ++i) {
       Vector plus = x, minus = x;
       plus[i] += result.eps[i];
       minus[i] -= result.eps[i];
@@ -177,11 +108,13 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       const bool minus_ok = InsideWalls(model, minus, contact);
       // One-sided forward as in Fitzpatrick et al.; inward only where a wall forbids the other
       // side.
-      int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
-      if ((!plus_ok && !minus_ok) || reference.failed) continue;
+      const int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
+      if (!plus_ok && !minus_ok) continue;
       sample.side[i] = side;
-      Shift a = side >= 0 ? meter.Measure(sample.t, plus) : meter.Measure(sample.t, minus);
-      const Shift b = side == 0 ? meter.Measure(sample.t, minus) : reference;
+      const PhaseShift a = meter.Measure(side >= 0 ? plus : minus);
+      // One-sided, the unperturbed run is the other side: the meter measures against it.
+      const PhaseShift b = side == 0 ? meter.Measure(minus) : PhaseShift{0.0, true};
+      if (meter.reference_failed()) break;
       if (a.failed || b.failed) {
         ++failures[j];
         if (failure[j].empty()) failure[j] = a.failed ? a.message : b.message;
@@ -191,6 +124,11 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       unsettled[j] += !sample.settled[i];
       const double width = side == 0 ? 2 * result.eps[i] : result.eps[i];
       sample.z[i] = (side >= 0 ? a.value - b.value : b.value - a.value) / width;
+    }
+    if (meter.reference_failed()) {  // counted once, as the run it is; the phase stays NaN
+      ++failures[j];
+      if (failure[j].empty()) failure[j] = meter.reference_message();
+      sample.z = Vector::Constant(n, kNaN);
     }
     sample.failed = failures[j];
     sample.done = true;
@@ -209,7 +147,9 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     if (result.first_failure.empty()) result.first_failure = failure[j];
   }
   for (const auto& meter : meters) {
-    if (meter) result.counters += meter->counters();
+    if (!meter) continue;
+    result.counters += meter->counters();
+    result.periods_integrated += meter->periods();
   }
 
   for (int j = 0; j < options.phases; ++j) {

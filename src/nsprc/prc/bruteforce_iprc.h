@@ -10,11 +10,13 @@ namespace nsprc {
 
 // The direct (brute-force) iPRC, for validation as in Fitzpatrick et al. (section 2.4): at each of N
 // equally spaced phases, perturb each state component, integrate until the asymptotic phase shift
-// has settled, and divide the shift (advance positive, in time units) by the perturbation.
+// has settled, and divide the shift (advance positive, in time units) by the perturbation. Each
+// run stops as soon as its shift has settled to Accuracy::ReturnTolerance x the period (see
+// PhaseShiftMeter and ShiftSettling).
 struct BruteForceOptions {
   int phases = 250;
   double eps_rel = 1e-2;   // eps_i = eps_rel * mean over one period of |x_i|
-  int settle_periods = 10; // at most this many returns to the section after the perturbation
+  int settle_periods = 10; // at most this many periods after the perturbation
   bool central = false;    // central differences (Fitzpatrick et al.'s are one-sided, +eps)
   int threads = 0;         // 0: every hardware thread
   SimulationOptions simulation;  // recording is ignored: only events are kept
@@ -73,6 +75,7 @@ struct BruteForceIprc {
   int failed = 0;     // perturbed runs that stopped with a failure status (sample is NaN)
   std::string first_failure;
   SimulationCounters counters;
+  double periods_integrated = 0.0;  // model time of every run, perturbed and unperturbed, in periods
   double seconds = 0.0;
   int threads = 1;
   // Stopped by Interrupted from the progress callback: the phases not done are NaN.

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <vector>
+
+#include "nsprc/orbit/limit_cycle.h"
+#include "nsprc/sim/trajectory.h"
+
+namespace nsprc {
+
+// The events of a cycle that happen exactly once per period, each named by its kind, surface or
+// wall, and direction. A run near the cycle passes each of them once per period, so its phase can
+// be read at every one of them, not only at the phase-reference event.
+class PhaseMarkers {
+ public:
+  // From the cycle's events over one period (LimitCycle::trajectory).
+  explicit PhaseMarkers(const std::vector<Event>& one_period);
+
+  int size() const { return static_cast<int>(markers_.size()); }
+  // The marker an event is, or -1.
+  int Find(const Event& event) const;
+
+ private:
+  struct Marker {
+    EventKind kind;
+    int index;
+    int direction;
+  };
+  std::vector<Marker> markers_;
+};
+
+// The modulus of the largest non-trivial Floquet multiplier: at most how much of a perturbation
+// survives each period once the transient has passed. NaN for a one-state model (only the
+// trivial multiplier).
+double LargestNontrivialMultiplier(const LimitCycle& cycle);
+
+}  // namespace nsprc

@@ -1,0 +1,120 @@
+#include "nsprc/prc/phase_shift_meter.h"
+
+#include <cmath>
+
+#include "nsprc/prc/shift_settling.h"
+
+namespace nsprc {
+namespace {
+
+SimulationOptions EventsOnly(SimulationOptions options) {
+  options.recording = Recording::kEvents;
+  return options;
+}
+
+}  // namespace
+
+PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cycle,
+                                 const SimulationOptions& simulation, int settle_periods)
+    : markers_(cycle.trajectory.events),
+      period_(cycle.period),
+      decay_(LargestNontrivialMultiplier(cycle)),
+      tolerance_(simulation.accuracy.ReturnTolerance() * cycle.period),
+      settle_periods_(settle_periods),
+      simulation_(EventsOnly(simulation)),
+      perturbed_(model, simulation_),
+      reference_(model, simulation_) {
+  if (std::isnan(decay_)) decay_ = 0.0;  // one state: nothing but the phase to perturb
+}
+
+// Both runs get the same horizon, so the same minimum step and chattering window; the
+// unperturbed one runs half a period further, to find the events that the perturbed run's last
+// ones are matched with.
+void PhaseShiftMeter::StartPhase(double t0, const Vector& x) {
+  t0_ = t0;
+  reference_times_.assign(markers_.size(), {});
+  reference_failed_ = false;
+  reference_message_.clear();
+  reference_.Start(t0, x, (settle_periods_ + 1) * period_);
+  reference_running_ = true;
+}
+
+bool PhaseShiftMeter::AdvanceReference() {
+  if (!reference_running_) return false;
+  const double t_before = reference_.t();
+  const auto progress = reference_.Advance(t0_ + (settle_periods_ + 1) * period_);
+  time_integrated_ += reference_.t() - t_before;
+  if (progress == HybridIntegrator::Progress::kFailed) {
+    reference_failed_ = true;
+    reference_message_ = "unperturbed run: " + reference_.message();
+  }
+  if (progress != HybridIntegrator::Progress::kEvent) {
+    reference_running_ = false;
+    return false;
+  }
+  const auto& events = reference_.trajectory().events;
+  events_ += reference_.new_events();
+  for (size_t i = events.size() - reference_.new_events(); i < events.size(); ++i) {
+    const int m = markers_.Find(events[i]);
+    if (m >= 0) reference_times_[m].push_back(events[i].t);
+  }
+  return true;
+}
+
+// A marker happens once per period on the cycle, so at most one of its occurrences lies within
+// half a period of t.
+int PhaseShiftMeter::ReferenceOccurrenceNear(int marker, double t) {
+  while (true) {
+    const std::vector<double>& times = reference_times_[marker];
+    for (int k = static_cast<int>(times.size()); k-- > 0;) {
+      if (std::abs(times[k] - t) < 0.5 * period_) return k;
+      if (times[k] < t) break;
+    }
+    if (reference_.t() >= t + 0.5 * period_ || !AdvanceReference()) return -1;
+  }
+}
+
+PhaseShift PhaseShiftMeter::Measure(const Vector& x_perturbed) {
+  PhaseShift shift;
+  ShiftSettling settling(markers_.size(), decay_, tolerance_);
+  perturbed_.Start(t0_, x_perturbed, (settle_periods_ + 1) * period_);
+  while (!settling.settled()) {
+    const auto progress = perturbed_.Advance(t0_ + settle_periods_ * period_);
+    if (progress == HybridIntegrator::Progress::kFailed) {
+      shift.failed = true;
+      shift.message = perturbed_.message();
+      break;
+    }
+    if (progress == HybridIntegrator::Progress::kReached) break;
+    const auto& events = perturbed_.trajectory().events;
+    for (size_t i = events.size() - perturbed_.new_events(); i < events.size(); ++i) {
+      const int m = markers_.Find(events[i]);
+      if (m < 0) continue;
+      const int k = ReferenceOccurrenceNear(m, events[i].t);
+      if (reference_failed_) {
+        shift.failed = true;
+        shift.message = reference_message_;
+        break;
+      }
+      if (k < 0) continue;  // the perturbation added this event, or removed the unperturbed one
+      if (settling.Add(m, k, reference_times_[m][k] - events[i].t)) break;
+    }
+    if (shift.failed) break;
+  }
+  time_integrated_ += perturbed_.t() - t0_;
+  events_ += static_cast<long>(perturbed_.trajectory().events.size());
+  if (!shift.failed) {
+    shift.value = settling.value();
+    shift.settled = settling.settled();
+  }
+  return shift;
+}
+
+SimulationCounters PhaseShiftMeter::counters() const {
+  SimulationCounters c = perturbed_.counters();  // cumulative over every run
+  c += reference_.counters();
+  c.events = events_;
+  return c;
+}
+
+}  // namespace nsprc
