@@ -75,6 +75,7 @@ class BruteForceIprc:
     settled: npt.NDArray[np.bool_]
     eps: Array
     simulations: int
+    periods_integrated: float
     threads: int
     interrupted: bool
     phases_done: int

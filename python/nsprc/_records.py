@@ -43,6 +43,7 @@ def _iprc_dict(iprc):
 def _bruteforce_dict(bf):
     return {"status": bf.status, "t": bf.t, "z": bf.z, "sample_status": bf.sample_status,
             "side": bf.side, "settled": bf.settled, "eps": bf.eps, "simulations": bf.simulations,
+            "periods_integrated": bf.periods_integrated,
             "threads": bf.threads, "interrupted": bf.interrupted, "phases_done": bf.phases_done,
             "unsettled": bf.unsettled, "failed": bf.failed, "first_failure": bf.first_failure,
             "seconds": bf.seconds}

@@ -250,6 +250,8 @@ void BindBruteForceIprc(py::module_& m) {
       .def_property_readonly("eps", [](const BruteForceIprc& b) { return ToArray(b.eps); },
                              "The perturbation of each state")
       .def_readonly("simulations", &BruteForceIprc::simulations, "Perturbed and reference runs")
+      .def_readonly("periods_integrated", &BruteForceIprc::periods_integrated,
+                    "Model time of every run, in periods (each stops once its shift has settled)")
       .def_readonly("threads", &BruteForceIprc::threads, "Worker threads used")
       .def_readonly("interrupted", &BruteForceIprc::interrupted,
                     "Stopped early: the phases not done are NaN")

@@ -1,5 +1,6 @@
 #include "nsprc/api/bruteforce_run.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "nsprc/api/cycle_run.h"
@@ -56,8 +57,10 @@ std::string BruteForceReport(const HybridModel& model, const BruteForceOptions& 
                              const BruteForceIprc& bruteforce) {
   std::ostringstream out;
   out << model.name() << ": brute-force iPRC at " << options.phases << " phases in "
-      << SecondsText(bruteforce.seconds) << " (" << bruteforce.simulations << " simulations on "
-      << bruteforce.threads << (bruteforce.threads == 1 ? " thread" : " threads")
+      << SecondsText(bruteforce.seconds) << " (" << bruteforce.simulations << " simulations of "
+      << Significant(bruteforce.periods_integrated / std::max(1, bruteforce.simulations), 3)
+      << " periods on average, on " << bruteforce.threads
+      << (bruteforce.threads == 1 ? " thread" : " threads")
       << "; eps = " << FormatNumber(options.eps_rel) << " x mean |x_i|, "
       << (options.central ? "central" : "one-sided") << ")\n";
   if (bruteforce.unsettled > 0) {

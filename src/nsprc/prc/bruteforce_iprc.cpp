@@ -86,6 +86,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
   // Per phase, so that the tallies and the first failure (by phase) do not depend on the order
   // in which the workers finish.
   std::vector<int> failures(options.phases, 0), unsettled(options.phases, 0);
+  std::vector<double> periods(options.phases, 0.0);
   std::vector<std::string> failure(options.phases);
   auto measure = [&](int worker, int j) {
     if (!meters[worker]) {
@@ -130,6 +131,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       if (failure[j].empty()) failure[j] = meter.reference_message();
       sample.z = Vector::Constant(n, kNaN);
     }
+    periods[j] = meter.phase_periods();
     sample.failed = failures[j];
     sample.done = true;
     done[j] = 1;
@@ -144,12 +146,11 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
   for (int j = 0; j < options.phases; ++j) {
     result.failed += failures[j];
     result.unsettled += unsettled[j];
+    result.periods_integrated += periods[j];
     if (result.first_failure.empty()) result.first_failure = failure[j];
   }
   for (const auto& meter : meters) {
-    if (!meter) continue;
-    result.counters += meter->counters();
-    result.periods_integrated += meter->periods();
+    if (meter) result.counters += meter->counters();
   }
 
   for (int j = 0; j < options.phases; ++j) {

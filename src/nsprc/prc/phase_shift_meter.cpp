@@ -32,6 +32,7 @@ PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cyc
 // ones are matched with.
 void PhaseShiftMeter::StartPhase(double t0, const Vector& x) {
   t0_ = t0;
+  phase_time_ = 0.0;
   reference_times_.assign(markers_.size(), {});
   reference_failed_ = false;
   reference_message_.clear();
@@ -43,7 +44,7 @@ bool PhaseShiftMeter::AdvanceReference() {
   if (!reference_running_) return false;
   const double t_before = reference_.t();
   const auto progress = reference_.Advance(t0_ + (settle_periods_ + 1) * period_);
-  time_integrated_ += reference_.t() - t_before;
+  phase_time_ += reference_.t() - t_before;
   if (progress == HybridIntegrator::Progress::kFailed) {
     reference_failed_ = true;
     reference_message_ = "unperturbed run: " + reference_.message();
@@ -101,7 +102,7 @@ PhaseShift PhaseShiftMeter::Measure(const Vector& x_perturbed) {
     }
     if (shift.failed) break;
   }
-  time_integrated_ += perturbed_.t() - t0_;
+  phase_time_ += perturbed_.t() - t0_;
   events_ += static_cast<long>(perturbed_.trajectory().events.size());
   if (!shift.failed) {
     shift.value = settling.value();

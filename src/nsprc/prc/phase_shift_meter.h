@@ -39,9 +39,10 @@ class PhaseShiftMeter {
   bool reference_failed() const { return reference_failed_; }
   const std::string& reference_message() const { return reference_message_; }
 
-  // Integration work of every run so far; and the model time integrated, in periods.
+  // Integration work of every run so far.
   SimulationCounters counters() const;
-  double periods() const { return time_integrated_ / period_; }
+  // Model time integrated at this phase (both runs), in periods.
+  double phase_periods() const { return phase_time_ / period_; }
 
  private:
   // Advances the unperturbed run to its next event; false if it has stopped.
@@ -64,7 +65,7 @@ class PhaseShiftMeter {
   bool reference_failed_ = false;
   std::string reference_message_;
   std::vector<std::vector<double>> reference_times_;  // per marker, its occurrences in order
-  double time_integrated_ = 0.0;
+  double phase_time_ = 0.0;
   long events_ = 0;
 };
 

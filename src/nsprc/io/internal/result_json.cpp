@@ -77,6 +77,7 @@ Json BruteForceOptionsJson(const BruteForceOptions& options) {
 Json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce) {
   Json out = {{"eps", StateObject(spec, bruteforce.eps)},
               {"simulations", bruteforce.simulations},
+              {"periods_integrated", bruteforce.periods_integrated},
               {"unsettled", bruteforce.unsettled},
               {"failed", bruteforce.failed}};
   if (!bruteforce.first_failure.empty()) out["first_failure"] = bruteforce.first_failure;

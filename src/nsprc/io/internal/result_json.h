@@ -34,8 +34,8 @@ nlohmann::ordered_json ClearancesJson(const ModelSpec& spec, const LimitCycle& c
 nlohmann::ordered_json IprcDiagnosticsJson(const Iprc& iprc);
 // The options as given: phases, eps_rel, settle_periods, central, threads (0: all).
 nlohmann::ordered_json BruteForceOptionsJson(const BruteForceOptions& options);
-// What the brute force did: eps per state, simulations, unsettled, failed, first failure,
-// threads used.
+// What the brute force did: eps per state, simulations, periods integrated, unsettled, failed,
+// first failure, threads used.
 nlohmann::ordered_json BruteForceRunJson(const ModelSpec& spec, const BruteForceIprc& bruteforce);
 
 // The summary's "plot" entry: the image's file name, or why there is none.

@@ -1,0 +1,54 @@
+// PhaseMarkers: the cycle's events that happen once per period, and the largest non-trivial
+// Floquet multiplier.
+
+#include "nsprc/prc/phase_markers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace nsprc {
+namespace {
+
+Event MakeEvent(EventKind kind, int index, int direction) {
+  Event e;
+  e.kind = kind;
+  e.index = index;
+  e.direction = direction;
+  return e;
+}
+
+TEST(PhaseMarkers, OnlyEventsThatHappenOncePerPeriod) {
+  const Event up = MakeEvent(EventKind::kCrossing, 0, +1);
+  const Event down = MakeEvent(EventKind::kCrossing, 0, -1);
+  const Event other_surface = MakeEvent(EventKind::kCrossing, 1, +1);
+  const Event landing = MakeEvent(EventKind::kLanding, 0, -1);
+  const Event liftoff = MakeEvent(EventKind::kLiftoff, 0, +1);
+  // Surface 1 is crossed upward twice per period: which crossing a run's one is, is ambiguous.
+  const PhaseMarkers markers({up, other_surface, landing, liftoff, other_surface, down});
+  EXPECT_EQ(markers.size(), 4);
+  EXPECT_EQ(markers.Find(up), 0);
+  EXPECT_EQ(markers.Find(landing), 1);
+  EXPECT_EQ(markers.Find(liftoff), 2);
+  EXPECT_EQ(markers.Find(down), 3);
+  EXPECT_EQ(markers.Find(other_surface), -1);
+  EXPECT_EQ(markers.Find(MakeEvent(EventKind::kLanding, 1, -1)), -1);  // another wall
+}
+
+TEST(PhaseMarkers, LargestNontrivialMultiplierSkipsTheTrivialOne) {
+  LimitCycle cycle;
+  cycle.multipliers = {{1.0, 1e-9}, {-0.3, 0.4}, {0.1, 0.0}};
+  cycle.trivial_multiplier = cycle.multipliers[0];
+  EXPECT_DOUBLE_EQ(LargestNontrivialMultiplier(cycle), 0.5);
+  // A weakly stable cycle: the trivial multiplier need not be the largest.
+  cycle.multipliers = {{0.999, 0.0}, {0.99, 0.0}};
+  cycle.trivial_multiplier = cycle.multipliers[1];
+  EXPECT_DOUBLE_EQ(LargestNontrivialMultiplier(cycle), 0.999);
+  cycle.multipliers = {{1.0, 0.0}};
+  cycle.trivial_multiplier = cycle.multipliers[0];
+  EXPECT_TRUE(std::isnan(LargestNontrivialMultiplier(cycle)));
+}
+
+}  // namespace
+}  // namespace nsprc
