@@ -74,12 +74,12 @@ add_library(nsprc_prc
   prc/iprc_agreement.cpp
   prc/interaction_function.cpp
   prc/network_coupling.cpp
+  prc/once_per_period_events.cpp
   prc/parallel_for.cpp
   prc/parameter_forcing.cpp
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
   prc/phase_locking.cpp
-  prc/phase_markers.cpp
   prc/phase_shift_meter.cpp
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp

@@ -1,5 +1,5 @@
-// ShiftSettling: when a perturbed run's phase shift counts as settled, from readings at marker
-// events, on made-up sequences whose remaining error is known.
+// ShiftSettling: when a perturbed run's phase shift counts as settled, from readings at the
+// once-per-period events, on made-up sequences whose remaining error is known.
 
 #include "nsprc/prc/shift_settling.h"
 
@@ -12,12 +12,12 @@ namespace {
 
 constexpr double kTolerance = 1e-6;
 
-// A run that passes two markers per period, each reading the shift with an error that decays by
-// `decay` per period: marker 0 sees error e0 * decay^k, marker 1 sees e1 * decay^k.
+// A run that passes two events per period, each reading the shift with an error that decays by
+// `decay` per period: event 0 sees error e0 * decay^k, event 1 sees e1 * decay^k.
 struct GeometricRun {
   double shift, e0, e1, decay;
-  double Reading(int marker, int k) const {
-    return shift + (marker == 0 ? e0 : e1) * std::pow(decay, k);
+  double Reading(int event, int k) const {
+    return shift + (event == 0 ? e0 : e1) * std::pow(decay, k);
   }
 };
 
@@ -25,9 +25,9 @@ struct GeometricRun {
 int ReadUntilSettled(ShiftSettling& settling, const GeometricRun& run, int periods) {
   int readings = 0;
   for (int k = 0; k < periods; ++k) {
-    for (int m = 0; m < 2; ++m) {
+    for (int e = 0; e < 2; ++e) {
       ++readings;
-      if (settling.Add(m, k, run.Reading(m, k))) return readings;
+      if (settling.Add(e, k, run.Reading(e, k))) return readings;
     }
   }
   return 0;
@@ -55,15 +55,15 @@ TEST(ShiftSettling, AChangeAboveTheToleranceSettlesWhenTheDecayIsFast) {
 }
 
 // In its first period a run can read a shift that the modes vanishing within one period happen
-// to cancel: marker 0's change is then tiny while its error is not. The next reading, of a
-// marker weighted otherwise, disagrees, and the shift is not taken.
-TEST(ShiftSettling, ACancellationAtOneMarkerDoesNotSettleTheShift) {
+// to cancel: event 0's change is then tiny while its error is not. The next reading, of an
+// event weighted otherwise, disagrees, and the shift is not taken.
+TEST(ShiftSettling, ACancellationAtOneEventDoesNotSettleTheShift) {
   const double shift = 0.2, decay = 1e-2;
   ShiftSettling settling(2, decay, kTolerance);
   EXPECT_FALSE(settling.Add(0, 0, shift + 1e-3));       // fast and slow modes: 1e-3 together
   EXPECT_FALSE(settling.Add(1, 0, shift + 0.1));
   EXPECT_FALSE(settling.Add(0, 1, shift + 1e-3 + 1e-8));  // slow mode only, 1e-3: change 1e-8
-  EXPECT_LT(settling.predicted_error(), kTolerance);      // marker 0 alone would be fooled
+  EXPECT_LT(settling.predicted_error(), kTolerance);      // event 0 alone would be fooled
   EXPECT_FALSE(settling.Add(1, 1, shift + 1e-3));         // change 0.099: not within
   EXPECT_FALSE(settling.Add(0, 2, shift + 1e-5));         // change 1e-3: 1e-5 left, not within
   EXPECT_FALSE(settling.Add(1, 2, shift + 1e-5));
@@ -72,16 +72,16 @@ TEST(ShiftSettling, ACancellationAtOneMarkerDoesNotSettleTheShift) {
   EXPECT_NEAR(settling.value(), shift, kTolerance);
 }
 
-TEST(ShiftSettling, ReadingsPairOnlyWithTheSameMarkerOnePeriodEarlier) {
+TEST(ShiftSettling, ReadingsPairOnlyWithTheSameEventOnePeriodEarlier) {
   ShiftSettling settling(2, 0.0, kTolerance);
   EXPECT_FALSE(settling.Add(0, 0, 1.0));
-  EXPECT_FALSE(settling.Add(1, 1, 1.0));  // marker 1's first reading: no pair
+  EXPECT_FALSE(settling.Add(1, 1, 1.0));  // event 1's first reading: no pair
   EXPECT_EQ(settling.predicted_error(), ShiftSettling::kUnknown);
   EXPECT_FALSE(settling.Add(0, 2, 1.0));  // two periods after the last: no pair
   EXPECT_EQ(settling.predicted_error(), ShiftSettling::kUnknown);
   EXPECT_FALSE(settling.Add(0, 3, 1.0));  // paired, but the previous reading was not
   EXPECT_EQ(settling.predicted_error(), 0.0);
-  EXPECT_TRUE(settling.Add(1, 2, 1.0));   // paired with marker 1's reading at 1
+  EXPECT_TRUE(settling.Add(1, 2, 1.0));   // paired with event 1's reading at 1
 }
 
 TEST(ShiftSettling, NothingSettlesWithoutDecay) {
@@ -91,7 +91,7 @@ TEST(ShiftSettling, NothingSettlesWithoutDecay) {
   EXPECT_EQ(settling.value(), 0.5);  // still reported
 }
 
-TEST(ShiftSettling, OneMarkerSettlesOnTwoPairedReadings) {
+TEST(ShiftSettling, OneEventSettlesOnTwoPairedReadings) {
   ShiftSettling settling(1, 0.5, kTolerance);
   EXPECT_FALSE(settling.Add(0, 0, 1.0 + 1e-6));
   EXPECT_FALSE(settling.Add(0, 1, 1.0 + 5e-7));  // change 5e-7: 5e-7 left, within

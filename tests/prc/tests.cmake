@@ -4,7 +4,7 @@ nsprc_add_test(prc_sns_hip_iprc_test prc/sns_hip_iprc_test.cpp LIBS nsprc_prc LA
 nsprc_add_test(prc_bruteforce_iprc_test prc/bruteforce_iprc_test.cpp LIBS nsprc_prc LABEL validation)
 nsprc_add_test(prc_bruteforce_settling_test prc/bruteforce_settling_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_shift_settling_test prc/shift_settling_test.cpp LIBS nsprc_prc)
-nsprc_add_test(prc_phase_markers_test prc/phase_markers_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_once_per_period_events_test prc/once_per_period_events_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp LIBS nsprc_prc)

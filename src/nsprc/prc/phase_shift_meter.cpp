@@ -16,7 +16,7 @@ SimulationOptions EventsOnly(SimulationOptions options) {
 
 PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cycle,
                                  const SimulationOptions& simulation, int settle_periods)
-    : markers_(cycle.trajectory.events),
+    : once_per_period_(cycle.trajectory.events),
       period_(cycle.period),
       decay_(LargestNontrivialMultiplier(cycle)),
       tolerance_(simulation.accuracy.ReturnTolerance() * cycle.period),
@@ -33,7 +33,7 @@ PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cyc
 void PhaseShiftMeter::StartPhase(double t0, const Vector& x) {
   t0_ = t0;
   phase_time_ = 0.0;
-  reference_times_.assign(markers_.size(), {});
+  reference_times_.assign(once_per_period_.size(), {});
   reference_failed_ = false;
   reference_message_.clear();
   reference_.Start(t0, x, (settle_periods_ + 1) * period_);
@@ -56,17 +56,17 @@ bool PhaseShiftMeter::AdvanceReference() {
   const auto& events = reference_.trajectory().events;
   events_ += reference_.new_events();
   for (size_t i = events.size() - reference_.new_events(); i < events.size(); ++i) {
-    const int m = markers_.Find(events[i]);
-    if (m >= 0) reference_times_[m].push_back(events[i].t);
+    const int e = once_per_period_.Find(events[i]);
+    if (e >= 0) reference_times_[e].push_back(events[i].t);
   }
   return true;
 }
 
-// A marker happens once per period on the cycle, so at most one of its occurrences lies within
+// The event happens once per period on the cycle, so at most one of its occurrences lies within
 // half a period of t.
-int PhaseShiftMeter::ReferenceOccurrenceNear(int marker, double t) {
+int PhaseShiftMeter::ReferenceOccurrenceNear(int event, double t) {
   while (true) {
-    const std::vector<double>& times = reference_times_[marker];
+    const std::vector<double>& times = reference_times_[event];
     for (int k = static_cast<int>(times.size()); k-- > 0;) {
       if (std::abs(times[k] - t) < 0.5 * period_) return k;
       if (times[k] < t) break;
@@ -77,7 +77,7 @@ int PhaseShiftMeter::ReferenceOccurrenceNear(int marker, double t) {
 
 PhaseShift PhaseShiftMeter::Measure(const Vector& x_perturbed) {
   PhaseShift shift;
-  ShiftSettling settling(markers_.size(), decay_, tolerance_);
+  ShiftSettling settling(once_per_period_.size(), decay_, tolerance_);
   perturbed_.Start(t0_, x_perturbed, (settle_periods_ + 1) * period_);
   while (!settling.settled()) {
     const auto progress = perturbed_.Advance(t0_ + settle_periods_ * period_);
@@ -89,16 +89,16 @@ PhaseShift PhaseShiftMeter::Measure(const Vector& x_perturbed) {
     if (progress == HybridIntegrator::Progress::kReached) break;
     const auto& events = perturbed_.trajectory().events;
     for (size_t i = events.size() - perturbed_.new_events(); i < events.size(); ++i) {
-      const int m = markers_.Find(events[i]);
-      if (m < 0) continue;
-      const int k = ReferenceOccurrenceNear(m, events[i].t);
+      const int e = once_per_period_.Find(events[i]);
+      if (e < 0) continue;
+      const int k = ReferenceOccurrenceNear(e, events[i].t);
       if (reference_failed_) {
         shift.failed = true;
         shift.message = reference_message_;
         break;
       }
       if (k < 0) continue;  // the perturbation added this event, or removed the unperturbed one
-      if (settling.Add(m, k, reference_times_[m][k] - events[i].t)) break;
+      if (settling.Add(e, k, reference_times_[e][k] - events[i].t)) break;
     }
     if (shift.failed) break;
   }

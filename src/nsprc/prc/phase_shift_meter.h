@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "nsprc/orbit/limit_cycle.h"
-#include "nsprc/prc/phase_markers.h"
+#include "nsprc/prc/once_per_period_events.h"
 #include "nsprc/sim/hybrid_integrator.h"
 
 namespace nsprc {
@@ -21,11 +21,13 @@ struct PhaseShift {
 // unperturbed run from the same point by the same integrator (its small phase error then cancels
 // in the difference instead of counting against multiples of the period).
 //
-// The shift is read at every marker event (PhaseMarkers) as the unperturbed run's time of that
-// event minus the perturbed run's, and a perturbed run stops as soon as its shift has settled to
-// Accuracy::ReturnTolerance x the period (ShiftSettling), or after `settle_periods` periods. The
-// unperturbed run is integrated only as far as the perturbed runs need it, once per phase.
-// Results do not depend on the order of the calls or on what the meter measured before.
+// The shift is read at every event that the cycle passes once per period (OncePerPeriodEvents),
+// as the unperturbed run's time of that event minus the perturbed run's, and a perturbed run
+// stops as soon as its shift has settled to Accuracy::ReturnTolerance x the period
+// (ShiftSettling), or after `settle_periods` periods. The unperturbed run is integrated once per
+// phase, only as far as the perturbed runs need it. Results do not depend on the order of the
+// calls or on what the meter measured before: every run starts afresh, and the unperturbed one
+// steps the same however far it is asked to go.
 class PhaseShiftMeter {
  public:
   PhaseShiftMeter(const HybridModel& model, const LimitCycle& cycle,
@@ -47,11 +49,11 @@ class PhaseShiftMeter {
  private:
   // Advances the unperturbed run to its next event; false if it has stopped.
   bool AdvanceReference();
-  // The unperturbed run's occurrence of `marker` within half a period of t (-1 if none),
-  // integrating it as far as that takes.
-  int ReferenceOccurrenceNear(int marker, double t);
+  // The unperturbed run's occurrence of once-per-period event `event` within half a period of t
+  // (-1 if none), integrating it as far as that takes.
+  int ReferenceOccurrenceNear(int event, double t);
 
-  PhaseMarkers markers_;
+  OncePerPeriodEvents once_per_period_;
   double period_;
   double decay_;      // the largest non-trivial multiplier: see ShiftSettling
   double tolerance_;  // on the shift, time units
@@ -64,7 +66,7 @@ class PhaseShiftMeter {
   bool reference_running_ = false;
   bool reference_failed_ = false;
   std::string reference_message_;
-  std::vector<std::vector<double>> reference_times_;  // per marker, its occurrences in order
+  std::vector<std::vector<double>> reference_times_;  // per event, its occurrences in order
   double phase_time_ = 0.0;
   long events_ = 0;
 };

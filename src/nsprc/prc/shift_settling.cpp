@@ -4,14 +4,14 @@
 
 namespace nsprc {
 
-ShiftSettling::ShiftSettling(int markers, double decay, double tolerance)
-    : last_(markers),
+ShiftSettling::ShiftSettling(int events, double decay, double tolerance)
+    : last_(events),
       error_per_change_(decay >= 0 && decay < 1 ? decay / (1 - decay) : kUnknown),
       tolerance_(tolerance) {}
 
-bool ShiftSettling::Add(int marker, int occurrence, double shift) {
+bool ShiftSettling::Add(int event, int occurrence, double shift) {
   if (settled_) return true;
-  Reading& last = last_[marker];
+  Reading& last = last_[event];
   const bool paired = last.occurrence >= 0 && last.occurrence == occurrence - 1;
   const double change = std::abs(shift - last.shift);
   last = {occurrence, shift};

@@ -10,22 +10,22 @@ namespace nsprc {
 // The events of a cycle that happen exactly once per period, each named by its kind, surface or
 // wall, and direction. A run near the cycle passes each of them once per period, so its phase can
 // be read at every one of them, not only at the phase-reference event.
-class PhaseMarkers {
+class OncePerPeriodEvents {
  public:
   // From the cycle's events over one period (LimitCycle::trajectory).
-  explicit PhaseMarkers(const std::vector<Event>& one_period);
+  explicit OncePerPeriodEvents(const std::vector<Event>& one_period);
 
-  int size() const { return static_cast<int>(markers_.size()); }
-  // The marker an event is, or -1.
+  int size() const { return static_cast<int>(kinds_.size()); }
+  // Which of them an event is (0 .. size() - 1), or -1.
   int Find(const Event& event) const;
 
  private:
-  struct Marker {
+  struct Kind {
     EventKind kind;
     int index;
     int direction;
   };
-  std::vector<Marker> markers_;
+  std::vector<Kind> kinds_;
 };
 
 // The modulus of the largest non-trivial Floquet multiplier: at most how much of a perturbation

@@ -1,7 +1,7 @@
-// PhaseMarkers: the cycle's events that happen once per period, and the largest non-trivial
+// OncePerPeriodEvents: the cycle's events that happen once per period, and the largest non-trivial
 // Floquet multiplier.
 
-#include "nsprc/prc/phase_markers.h"
+#include "nsprc/prc/once_per_period_events.h"
 
 #include <gtest/gtest.h>
 
@@ -19,24 +19,24 @@ Event MakeEvent(EventKind kind, int index, int direction) {
   return e;
 }
 
-TEST(PhaseMarkers, OnlyEventsThatHappenOncePerPeriod) {
+TEST(OncePerPeriodEvents, OnlyEventsThatHappenOncePerPeriod) {
   const Event up = MakeEvent(EventKind::kCrossing, 0, +1);
   const Event down = MakeEvent(EventKind::kCrossing, 0, -1);
   const Event other_surface = MakeEvent(EventKind::kCrossing, 1, +1);
   const Event landing = MakeEvent(EventKind::kLanding, 0, -1);
   const Event liftoff = MakeEvent(EventKind::kLiftoff, 0, +1);
   // Surface 1 is crossed upward twice per period: which crossing a run's one is, is ambiguous.
-  const PhaseMarkers markers({up, other_surface, landing, liftoff, other_surface, down});
-  EXPECT_EQ(markers.size(), 4);
-  EXPECT_EQ(markers.Find(up), 0);
-  EXPECT_EQ(markers.Find(landing), 1);
-  EXPECT_EQ(markers.Find(liftoff), 2);
-  EXPECT_EQ(markers.Find(down), 3);
-  EXPECT_EQ(markers.Find(other_surface), -1);
-  EXPECT_EQ(markers.Find(MakeEvent(EventKind::kLanding, 1, -1)), -1);  // another wall
+  const OncePerPeriodEvents events({up, other_surface, landing, liftoff, other_surface, down});
+  EXPECT_EQ(events.size(), 4);
+  EXPECT_EQ(events.Find(up), 0);
+  EXPECT_EQ(events.Find(landing), 1);
+  EXPECT_EQ(events.Find(liftoff), 2);
+  EXPECT_EQ(events.Find(down), 3);
+  EXPECT_EQ(events.Find(other_surface), -1);
+  EXPECT_EQ(events.Find(MakeEvent(EventKind::kLanding, 1, -1)), -1);  // another wall
 }
 
-TEST(PhaseMarkers, LargestNontrivialMultiplierSkipsTheTrivialOne) {
+TEST(OncePerPeriodEvents, LargestNontrivialMultiplierSkipsTheTrivialOne) {
   LimitCycle cycle;
   cycle.multipliers = {{1.0, 1e-9}, {-0.3, 0.4}, {0.1, 0.0}};
   cycle.trivial_multiplier = cycle.multipliers[0];
