@@ -130,6 +130,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       ++failures[j];
       if (failure[j].empty()) failure[j] = meter.reference_message();
       sample.z = Vector::Constant(n, kNaN);
+      unsettled[j] = 0;
     }
     periods[j] = meter.phase_periods();
     sample.failed = failures[j];

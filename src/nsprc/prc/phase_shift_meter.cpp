@@ -27,9 +27,9 @@ PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cyc
   if (std::isnan(decay_)) decay_ = 0.0;  // one state: nothing but the phase to perturb
 }
 
-// Both runs get the same horizon, so the same minimum step and chattering window; the
-// unperturbed one runs half a period further, to find the events that the perturbed run's last
-// ones are matched with.
+// Both runs get the same horizon, so the same minimum step and chattering window. The unperturbed
+// one may go a period further than the perturbed ones (it needs half a period more, for the
+// events that their last ones are matched with), and always steps towards the same end.
 void PhaseShiftMeter::StartPhase(double t0, const Vector& x) {
   t0_ = t0;
   phase_time_ = 0.0;
