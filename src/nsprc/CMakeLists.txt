@@ -76,15 +76,18 @@ add_library(nsprc_prc
   prc/interaction_function.cpp
   prc/model_cycle.cpp
   prc/network_coupling.cpp
+  prc/once_per_period_events.cpp
   prc/parallel_for.cpp
   prc/parameter_forcing.cpp
   prc/parameter_sweep.cpp
   prc/period_sensitivity.cpp
   prc/phase_locking.cpp
+  prc/phase_shift_meter.cpp
   prc/rhythm_signature.cpp
   prc/sensitivity_analysis.cpp
   prc/shape_agreement.cpp
   prc/shape_response.cpp
+  prc/shift_settling.cpp
   prc/sweep_shard.cpp)
 target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
 
