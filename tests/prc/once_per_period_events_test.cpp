@@ -40,14 +40,14 @@ TEST(OncePerPeriodEvents, LargestNontrivialMultiplierSkipsTheTrivialOne) {
   LimitCycle cycle;
   cycle.multipliers = {{1.0, 1e-9}, {-0.3, 0.4}, {0.1, 0.0}};
   cycle.trivial_multiplier = cycle.multipliers[0];
-  EXPECT_DOUBLE_EQ(LargestNontrivialMultiplier(cycle), 0.5);
+  EXPECT_DOUBLE_EQ(cycle.LargestNontrivialMultiplier(), 0.5);
   // A weakly stable cycle: the trivial multiplier need not be the largest.
   cycle.multipliers = {{0.999, 0.0}, {0.99, 0.0}};
   cycle.trivial_multiplier = cycle.multipliers[1];
-  EXPECT_DOUBLE_EQ(LargestNontrivialMultiplier(cycle), 0.999);
+  EXPECT_DOUBLE_EQ(cycle.LargestNontrivialMultiplier(), 0.999);
   cycle.multipliers = {{1.0, 0.0}};
   cycle.trivial_multiplier = cycle.multipliers[0];
-  EXPECT_TRUE(std::isnan(LargestNontrivialMultiplier(cycle)));
+  EXPECT_TRUE(std::isnan(cycle.LargestNontrivialMultiplier()));
 }
 
 }  // namespace

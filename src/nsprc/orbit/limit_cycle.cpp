@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -264,6 +265,15 @@ const char* ToString(CycleStatus status) {
       return "linear_flow_failed";
   }
   return "?";
+}
+
+double LimitCycle::LargestNontrivialMultiplier() const {
+  // Sorted by decreasing modulus: the first that is not the trivial one.
+  const auto trivial = std::find(multipliers.begin(), multipliers.end(), trivial_multiplier);
+  for (auto it = multipliers.begin(); it != multipliers.end(); ++it) {
+    if (it != trivial) return std::abs(*it);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 const Clearance* LimitCycle::NearGrazing() const {

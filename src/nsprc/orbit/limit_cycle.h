@@ -89,6 +89,10 @@ struct LimitCycle {
   std::string start;
 
   bool ok() const { return status == CycleStatus::kOk; }
+  // The modulus of the largest non-trivial Floquet multiplier: at most how much of a
+  // perturbation survives each period once the transient has passed. NaN for a one-state model
+  // (only the trivial multiplier).
+  double LargestNontrivialMultiplier() const;
   // The clearance that makes the cycle near grazing, the smallest relative to its threshold
   // (nullptr if none).
   const Clearance* NearGrazing() const;

@@ -31,14 +31,4 @@ int OncePerPeriodEvents::Find(const Event& event) const {
   return -1;
 }
 
-double LargestNontrivialMultiplier(const LimitCycle& cycle) {
-  // Sorted by decreasing modulus: the first that is not the trivial one.
-  const auto trivial =
-      std::find(cycle.multipliers.begin(), cycle.multipliers.end(), cycle.trivial_multiplier);
-  for (auto it = cycle.multipliers.begin(); it != cycle.multipliers.end(); ++it) {
-    if (it != trivial) return std::abs(*it);
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 }  // namespace nsprc

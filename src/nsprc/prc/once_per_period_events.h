@@ -28,9 +28,4 @@ class OncePerPeriodEvents {
   std::vector<Kind> kinds_;
 };
 
-// The modulus of the largest non-trivial Floquet multiplier: at most how much of a perturbation
-// survives each period once the transient has passed. NaN for a one-state model (only the
-// trivial multiplier).
-double LargestNontrivialMultiplier(const LimitCycle& cycle);
-
 }  // namespace nsprc

@@ -69,16 +69,6 @@ std::vector<double> PointValues(const std::vector<std::vector<double>>& axis_val
   return values;
 }
 
-double LargestNontrivial(const LimitCycle& cycle) {
-  // Sorted by decreasing modulus: the first that is not the trivial one.
-  const auto trivial =
-      std::find(cycle.multipliers.begin(), cycle.multipliers.end(), cycle.trivial_multiplier);
-  for (auto it = cycle.multipliers.begin(); it != cycle.multipliers.end(); ++it) {
-    if (it != trivial) return std::abs(*it);
-  }
-  return SweepPoint::kNaN;  // a one-state model has only the trivial multiplier
-}
-
 double ObservationTime(const ModelSpec& spec) {
   return spec.default_t_end > 0 ? spec.default_t_end : 100.0;  // as the cycle search's scale
 }
@@ -107,7 +97,7 @@ SweepPoint ComputePoint(HybridModel& local, const SweepOptions& options, int ind
   if (cycle.period > 0 && !cycle.multipliers.empty()) {
     point.period = cycle.period;
     point.multipliers = cycle.multipliers;
-    point.max_multiplier = LargestNontrivial(cycle);
+    point.max_multiplier = cycle.LargestNontrivialMultiplier();
     point.trivial_multiplier_error = cycle.trivial_multiplier_error;
     point.rhythm = RhythmSignature(local.spec(), cycle.trajectory.events);
     point.events = EventSequence(local.spec(), cycle.trajectory.events);

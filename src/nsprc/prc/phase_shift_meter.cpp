@@ -18,7 +18,7 @@ PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cyc
                                  const SimulationOptions& simulation, int settle_periods)
     : once_per_period_(cycle.trajectory.events),
       period_(cycle.period),
-      decay_(LargestNontrivialMultiplier(cycle)),
+      decay_(cycle.LargestNontrivialMultiplier()),
       tolerance_(simulation.accuracy.ReturnTolerance() * cycle.period),
       settle_periods_(settle_periods),
       simulation_(EventsOnly(simulation)),
