@@ -144,5 +144,16 @@ TEST(NetworkValidation, ModelsThatAreNotNetworksStartFromTheirInitialState) {
   EXPECT_TRUE(cycle.start.empty());
 }
 
+// From the in-phase initial state the lags relax at about 0.98 per period: 121 periods until the
+// returns agree to 1e-4. Newton takes over once they contract slowly and steadily and are
+// estimated within its reach (84 periods), and closes the cycle.
+TEST(NetworkValidation, FromTheInPhaseStartNewtonTakesOverTheSlowTransient) {
+  const auto m = Chain(2);
+  const LimitCycle cycle = FindLimitCycle(*m, m->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  EXPECT_LT(cycle.transient_periods, 100);
+  EXPECT_GE(cycle.newton_iterations, 1);
+}
+
 }  // namespace
 }  // namespace nsprc

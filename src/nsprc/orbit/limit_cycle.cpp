@@ -433,9 +433,9 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
 
 namespace {
 
-// Newton shooting converges from this far (relative distance of successive returns) once only
-// slow modes are left.
-constexpr double kNewtonReach = 1e-2;
+// Newton shooting converges from this far (relative distance from the cycle, estimated from
+// the returns' contraction) once only slow modes are left.
+constexpr double kNewtonReach = 1e-3;
 
 // Whether the last returns contract slowly and steadily: the fast modes have died and what is
 // left is nearly linear, where Newton closes the cycle in a few steps and the returns would take
@@ -447,8 +447,10 @@ bool SlowAndSteady(const std::vector<SectionReturn>& returns, size_t first, cons
   for (int i = 0; i < 3; ++i) {
     d[i] = RelativeDistance(returns[k - 1 - i].x, returns[k - 2 - i].x, weights);
   }
-  return d[0] < kNewtonReach && d[0] < d[1] && d[1] < d[2] && d[0] > 0.3 * d[1] &&
-         d[1] > 0.3 * d[2];
+  if (!(d[0] < d[1] && d[1] < d[2] && d[0] > 0.3 * d[1] && d[1] > 0.3 * d[2])) return false;
+  // Returns contracting by rho per period are d rho / (1 - rho) from the cycle.
+  const double rho = d[0] / d[1];
+  return d[0] * rho / (1 - rho) < kNewtonReach;
 }
 
 LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
@@ -530,8 +532,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         const bool close = enough && RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
                                          options.transient_tolerance;
         const bool slow = coarse && newton_early && SlowAndSteady(returns, first_return, weights);
-        settled = enough && (close || slow);
-        handed_over_early = slow && !close;
+        if (coarse) handed_over_early = slow && !close;
+        // Handed over early, the accurate pass only has to bring one return to full accuracy.
+        settled = enough && (close || slow || (!coarse && handed_over_early));
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
           return finish(CycleStatus::kNotConverged,
@@ -596,8 +599,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   // 5. The tests a cycle must pass, in the order of what they rule out.
   if (!(residual < accuracy.ReturnTolerance()) && handed_over_early) {
     // Newton did not close it from where the transient was handed over: the transient goes on
-    // from the last iterate, to the full tolerance. The work of both counts.
-    LimitCycle rest = FindLimitCycleFrom(model, cycle.x0, options, /*newton_early=*/false);
+    // from its last return, to the full tolerance. The work of both counts.
+    LimitCycle rest =
+        FindLimitCycleFrom(model, returns.back().x, options, /*newton_early=*/false);
     rest.transient_periods += cycle.transient_periods;
     rest.transient_time += cycle.transient_time;
     rest.newton_iterations += cycle.newton_iterations;
