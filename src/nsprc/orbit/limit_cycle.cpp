@@ -435,7 +435,7 @@ namespace {
 
 // Newton shooting converges from this far (relative distance from the cycle, estimated from
 // the returns' contraction) once only slow modes are left.
-constexpr double kNewtonReach = 1e-3;
+constexpr double kNewtonReach = 1e-2;
 
 // Whether the last returns contract slowly and steadily: the fast modes have died and what is
 // left is nearly linear, where Newton closes the cycle in a few steps and the returns would take
