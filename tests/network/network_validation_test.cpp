@@ -146,7 +146,7 @@ TEST(NetworkValidation, ModelsThatAreNotNetworksStartFromTheirInitialState) {
 
 // From the in-phase initial state the lags relax at about 0.98 per period: 121 periods until the
 // returns agree to 1e-4. Newton takes over once they contract slowly and steadily and are
-// estimated within its reach (84 periods), and closes the cycle.
+// estimated within its reach, and closes the cycle.
 TEST(NetworkValidation, FromTheInPhaseStartNewtonTakesOverTheSlowTransient) {
   const auto m = Chain(2);
   const LimitCycle cycle = FindLimitCycle(*m, m->InitialState());
