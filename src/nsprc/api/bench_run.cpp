@@ -4,6 +4,7 @@
 #include <functional>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "nsprc/api/model_catalogue.h"
@@ -17,6 +18,11 @@
 namespace nsprc {
 namespace {
 
+double Median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
 // The median of `runs` (five by default) shrugs off one run disturbed by the machine.
 double MedianSeconds(int runs, const std::function<void()>& work) {
   std::vector<double> seconds;
@@ -25,8 +31,7 @@ double MedianSeconds(int runs, const std::function<void()>& work) {
     work();
     seconds.push_back(clock.Seconds());
   }
-  std::nth_element(seconds.begin(), seconds.begin() + runs / 2, seconds.end());
-  return seconds[runs / 2];
+  return Median(std::move(seconds));
 }
 
 std::string Milliseconds(double seconds) { return Significant(seconds * 1e3, 3) + " ms"; }
@@ -85,10 +90,7 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
       cycle_times.push_back(found.seconds);
       ComputeIprc(m, found, iprc_options);
     });
-    if (cycle_seconds != nullptr) {
-      std::nth_element(cycle_times.begin(), cycle_times.begin() + options.runs / 2, cycle_times.end());
-      *cycle_seconds = cycle_times[options.runs / 2];
-    }
+    if (cycle_seconds != nullptr) *cycle_seconds = Median(std::move(cycle_times));
     return total;
   };
   report.adjoint_seconds = end_to_end(model, &report.cycle_seconds);
@@ -106,24 +108,18 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     report.file_adjoint_seconds = end_to_end(*file, nullptr);
   }
 
-  if (options.skip_bruteforce) {
-    if (stage.active()) {
-      const auto file = WriteBenchJson(stage.dir(), model, report, ProvenanceOf(*context.output, options));
-      run.output = stage.Commit({{file}, {}});
+  if (!options.skip_bruteforce) {
+    const BruteForceIprc bruteforce =
+        ComputeBruteForceIprc(model, run.cycle, report.bruteforce_options, context.progress);
+    report.bruteforce_seconds = bruteforce.seconds;
+    report.bruteforce_threads = bruteforce.threads;
+    report.bruteforce_simulations = bruteforce.simulations;
+    report.ratio = bruteforce.seconds / report.adjoint_seconds;
+    if (bruteforce.failed > 0) {
+      run.status = {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
+                                                 " perturbed runs failed; the first: " +
+                                                 bruteforce.first_failure};
     }
-    run.seconds = clock.Seconds();
-    return run;
-  }
-  const BruteForceIprc bruteforce =
-      ComputeBruteForceIprc(model, run.cycle, report.bruteforce_options, context.progress);
-  report.bruteforce_seconds = bruteforce.seconds;
-  report.bruteforce_threads = bruteforce.threads;
-  report.bruteforce_simulations = bruteforce.simulations;
-  report.ratio = bruteforce.seconds / report.adjoint_seconds;
-  if (bruteforce.failed > 0) {
-    run.status = {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
-                                               " perturbed runs failed; the first: " +
-                                               bruteforce.first_failure};
   }
   if (stage.active()) {
     Provenance provenance = ProvenanceOf(*context.output, options);

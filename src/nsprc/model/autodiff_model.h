@@ -132,31 +132,44 @@ class AutoDiffModel final : public HybridModel {
   const Equations& equations() const { return equations_; }
 
  private:
+  // `function` (rows outputs) at x and the parameters, with derivatives in `width` directions:
+  // state i seeded in direction state_direction(i), parameter i in param_direction(i) (none
+  // outside [0, width)). Returns the outputs.
+  template <class Function, class StateDirection, class ParamDirection>
+  const std::vector<AutoDiff>& RunSeeded(int rows, int width, const Function& function,
+                                         const double* x, const StateDirection& state_direction,
+                                         const ParamDirection& param_direction) const {
+    thread_local std::vector<AutoDiff> xa, pa, fa;
+    auto seed = [width](std::vector<AutoDiff>& v, const double* values, int size,
+                        const auto& direction) {
+      v.resize(size);
+      for (int i = 0; i < size; ++i) {
+        v[i].value() = values[i];
+        v[i].derivatives().setZero(width);
+        const int k = direction(i);
+        if (k >= 0 && k < width) v[i].derivatives()[k] = 1.0;
+      }
+    };
+    seed(xa, x, num_states(), state_direction);
+    seed(pa, parameters().data(), num_parameters(), param_direction);
+    fa.resize(rows);
+    for (auto& f : fa) f = AutoDiff(0.0, AutoDiffDerivatives::Zero(width));
+    function(xa.data(), pa.data(), fa.data());
+    return fa;
+  }
+
   // Column-major rows x cols derivative of `function` (rows outputs) with respect to the state
   // (cols = n) or the parameters (cols = m), seeded kAutoDiffChunk directions at a time.
   template <class Function>
   void Differentiate(int rows, int cols, const Function& function, const double* x, bool wrt_state,
                      double* out) const {
-    const int n = num_states();
-    const int m = num_parameters();
-    thread_local std::vector<AutoDiff> xa, pa, fa;
-    xa.resize(n);
-    pa.resize(m);
-    fa.resize(rows);
-    const double* p = parameters().data();
     for (int first = 0; first < cols; first += kAutoDiffChunk) {
       const int width = std::min(kAutoDiffChunk, cols - first);
-      auto seed = [&](std::vector<AutoDiff>& v, const double* values, int size, bool active) {
-        for (int i = 0; i < size; ++i) {
-          v[i].value() = values[i];
-          v[i].derivatives().setZero(width);
-          if (active && i >= first && i < first + width) v[i].derivatives()[i - first] = 1.0;
-        }
-      };
-      seed(xa, x, n, wrt_state);
-      seed(pa, p, m, !wrt_state);
-      for (auto& f : fa) f = AutoDiff(0.0, AutoDiffDerivatives::Zero(width));
-      function(xa.data(), pa.data(), fa.data());
+      const auto active = [first](int i) { return i - first; };
+      const auto none = [](int) { return -1; };
+      const std::vector<AutoDiff>& fa =
+          wrt_state ? RunSeeded(rows, width, function, x, active, none)
+                    : RunSeeded(rows, width, function, x, none, active);
       for (int r = 0; r < rows; ++r) {
         const auto& der = fa[r].derivatives();
         for (int c = 0; c < width; ++c) {
@@ -204,27 +217,12 @@ class AutoDiffModel final : public HybridModel {
   void DifferentiateColored(const JacobianColoring& coloring, const Function& function,
                             const double* x, double* out) const {
     const int n = num_states();
-    const int m = num_parameters();
-    thread_local std::vector<AutoDiff> xa, pa, fa;
-    xa.resize(n);
-    pa.resize(m);
-    fa.resize(n);
-    const double* p = parameters().data();
     std::fill(out, out + static_cast<size_t>(n) * n, 0.0);
     for (int first = 0; first < coloring.colors; first += kAutoDiffChunk) {
       const int width = std::min(kAutoDiffChunk, coloring.colors - first);
-      for (int i = 0; i < n; ++i) {
-        xa[i].value() = x[i];
-        xa[i].derivatives().setZero(width);
-        const int c = coloring.color[i] - first;
-        if (c >= 0 && c < width) xa[i].derivatives()[c] = 1.0;
-      }
-      for (int i = 0; i < m; ++i) {
-        pa[i].value() = p[i];
-        pa[i].derivatives().setZero(width);
-      }
-      for (auto& f : fa) f = AutoDiff(0.0, AutoDiffDerivatives::Zero(width));
-      function(xa.data(), pa.data(), fa.data());
+      const std::vector<AutoDiff>& fa = RunSeeded(
+          n, width, function, x, [&](int i) { return coloring.color[i] - first; },
+          [](int) { return -1; });
       for (int j = 0; j < n; ++j) {
         const int c = coloring.color[j] - first;
         if (c < 0 || c >= width) continue;

@@ -276,6 +276,14 @@ double LimitCycle::LargestNontrivialMultiplier() const {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+void LimitCycle::AddWorkOf(const LimitCycle& earlier) {
+  transient_periods += earlier.transient_periods;
+  transient_time += earlier.transient_time;
+  newton_iterations += earlier.newton_iterations;
+  counters += earlier.counters;
+  seconds += earlier.seconds;
+}
+
 const Clearance* LimitCycle::NearGrazing() const {
   const Clearance* worst = nullptr;
   for (const Clearance& c : clearances) {
@@ -600,13 +608,10 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   if (!(residual < accuracy.ReturnTolerance()) && handed_over_early) {
     // Newton did not close it from where the transient was handed over: the transient goes on
     // from its last return, to the full tolerance. The work of both counts.
+    cycle.seconds = std::chrono::duration<double>(Clock::now() - clock_start).count();
     LimitCycle rest =
         FindLimitCycleFrom(model, returns.back().x, options, /*newton_early=*/false);
-    rest.transient_periods += cycle.transient_periods;
-    rest.transient_time += cycle.transient_time;
-    rest.newton_iterations += cycle.newton_iterations;
-    rest.counters += cycle.counters;
-    rest.seconds += std::chrono::duration<double>(Clock::now() - clock_start).count();
+    rest.AddWorkOf(cycle);
     return rest;
   }
   if (!(residual < accuracy.ReturnTolerance())) {

@@ -93,6 +93,9 @@ struct LimitCycle {
   // perturbation survives each period once the transient has passed. NaN for a one-state model
   // (only the trivial multiplier).
   double LargestNontrivialMultiplier() const;
+  // Adds the work of an earlier attempt this search went on from (transient, Newton, counts,
+  // time): the record then counts every attempt.
+  void AddWorkOf(const LimitCycle& earlier);
   // The clearance that makes the cycle near grazing, the smallest relative to its threshold
   // (nullptr if none).
   const Clearance* NearGrazing() const;

@@ -464,12 +464,7 @@ LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0,
                       cycle.x0.size() == x0.size();
        ++retry) {
     LimitCycle next = FindLimitCycle(model, cycle.x0, options);
-    // The work of every attempt counts.
-    next.transient_periods += cycle.transient_periods;
-    next.transient_time += cycle.transient_time;
-    next.newton_iterations += cycle.newton_iterations;
-    next.counters += cycle.counters;
-    next.seconds += cycle.seconds;
+    next.AddWorkOf(cycle);
     cycle = std::move(next);
   }
   return cycle;
@@ -488,11 +483,12 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";
     return out;
   }
-  const std::vector<double> lags = Configurations(run).empty() ? std::vector<double>{}
-                                                                : Configurations(run).front();
+  const std::vector<std::vector<double>> configurations = Configurations(run);
+  const std::vector<double> lags =
+      configurations.empty() ? std::vector<double>{} : configurations.front();
   for (size_t p = 0; p < run.pairs.size(); ++p) {
-    const std::string pair = composite.network()->instances()[run.pairs[p].first].name + "-" +
-                             composite.network()->instances()[run.pairs[p].second].name;
+    const std::string pair = view->instances()[run.pairs[p].first].name + "-" +
+                             view->instances()[run.pairs[p].second].name;
     if (lags.empty() || std::isnan(lags[p])) {
       out.reason = "the pair " + pair + " has no stable locked lag";
       return out;
