@@ -28,6 +28,8 @@ using AutoDiff = Eigen::AutoDiffScalar<AutoDiffDerivatives>;
 // and, if its spec declares switching surfaces or hard walls,
 //   template <class T> T Surface(int k, const DiscreteState&, const T* x, const T* p) const;
 //   template <class T> T Wall(int j, const DiscreteState&, const T* x, const T* p) const;
+// and, if it declares reset guards (SurfaceKind::kReset), the reset map x+ = R_k(x-):
+//   template <class T> void Reset(int k, const DiscreteState&, const T* x, const T* p, T* x_after) const;
 // written once for any scalar T (use `using std::exp;` etc. so that AutoDiff overloads are found).
 // Equations that index x, p, surfaces, walls or choices by enums declare how many each enum has,
 //   static constexpr int kNumStates, kNumParameters, kNumSurfaces, kNumWalls, kNumChoices;
@@ -125,6 +127,21 @@ class AutoDiffModel final : public HybridModel {
     }, x, /*wrt_state=*/false, grad);
   }
 
+  void Reset(int k, const DiscreteState& d, const double* x, double* x_after) const override {
+    if constexpr (kHasReset) {
+      equations_.Reset(k, d, x, parameters().data(), x_after);
+    } else {
+      HybridModel::Reset(k, d, x, x_after);
+    }
+  }
+  void ResetJacobian(int k, const DiscreteState& d, const double* x, double* dRdx) const override {
+    DifferentiateReset(k, d, x, /*wrt_state=*/true, dRdx);
+  }
+  void ResetParameterJacobian(int k, const DiscreteState& d, const double* x,
+                              double* dRdp) const override {
+    DifferentiateReset(k, d, x, /*wrt_state=*/false, dRdp);
+  }
+
   std::unique_ptr<HybridModel> Clone() const override {
     return std::make_unique<AutoDiffModel>(*this);
   }
@@ -132,6 +149,25 @@ class AutoDiffModel final : public HybridModel {
   const Equations& equations() const { return equations_; }
 
  private:
+  static constexpr bool kHasReset = requires(const Equations& e, const DiscreteState& d,
+                                             const double* x, double* out) {
+    e.Reset(0, d, x, x, out);
+  };
+
+  void DifferentiateReset(int k, const DiscreteState& d, const double* x, bool wrt_state,
+                          double* out) const {
+    if constexpr (kHasReset) {
+      Differentiate(num_states(), wrt_state ? num_states() : num_parameters(),
+                    [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* xr) {
+                      equations_.Reset(k, d, xa, pa, xr);
+                    }, x, wrt_state, out);
+    } else if (wrt_state) {
+      HybridModel::ResetJacobian(k, d, x, out);
+    } else {
+      HybridModel::ResetParameterJacobian(k, d, x, out);
+    }
+  }
+
   // `function` (rows outputs) at x and the parameters, with derivatives in `width` directions:
   // state i seeded in direction state_direction(i), parameter i in param_direction(i) (none
   // outside [0, width)). Returns the outputs.
@@ -237,6 +273,9 @@ class AutoDiffModel final : public HybridModel {
   // std::logic_error naming the list whose size differs from the count the equations declare.
   void CheckCounts() const {
     const ModelSpec& s = spec();
+    if (s.HasResets() && !kHasReset) {
+      throw std::logic_error("model '" + s.name + "' declares reset guards but no Reset map");
+    }
     auto check = [&](const char* what, int declared, size_t listed) {
       if (declared == static_cast<int>(listed)) return;
       throw std::logic_error("model '" + s.name + "': its equations index " +

@@ -1,5 +1,7 @@
 #include "nsprc/model/hybrid_model.h"
 
+#include <stdexcept>
+
 #include <cmath>
 #include <string>
 
@@ -100,6 +102,24 @@ void HybridModel::SetFromText(std::string_view name, std::string_view text) {
 
 Vector HybridModel::InitialState() const {
   return Eigen::Map<const Vector>(spec_.initial_state.data(), num_states());
+}
+
+namespace {
+[[noreturn]] void NoReset(const HybridModel& model, int k) {
+  throw std::logic_error("model '" + model.name() + "' has no reset map for surface " +
+                         std::to_string(k));
+}
+}  // namespace
+
+void HybridModel::Reset(int k, const DiscreteState&, const double*, double*) const {
+  NoReset(*this, k);
+}
+void HybridModel::ResetJacobian(int k, const DiscreteState&, const double*, double*) const {
+  NoReset(*this, k);
+}
+void HybridModel::ResetParameterJacobian(int k, const DiscreteState&, const double*,
+                                         double*) const {
+  NoReset(*this, k);
 }
 
 DiscreteState HybridModel::DiscreteAt(const Vector& x) const {

@@ -64,6 +64,13 @@ class HybridModel {
                                         double* grad) const = 0;
   virtual void WallParameterGradient(int j, const DiscreteState& d, const double* x,
                                      double* grad) const = 0;
+  // The reset map of guard k (a kReset surface), x+ = R_k(x-), and its exact derivatives with
+  // respect to the state (n x n) and the parameters (n x m). Models without guards need not
+  // implement them (the defaults throw std::logic_error).
+  virtual void Reset(int k, const DiscreteState& d, const double* x, double* x_after) const;
+  virtual void ResetJacobian(int k, const DiscreteState& d, const double* x, double* dRdx) const;
+  virtual void ResetParameterJacobian(int k, const DiscreteState& d, const double* x,
+                                      double* dRdp) const;
   virtual std::unique_ptr<HybridModel> Clone() const = 0;
 
   // A network's composite model shows its instances and coupling terms (model/network.h);

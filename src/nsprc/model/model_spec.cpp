@@ -48,6 +48,11 @@ void ModelSpec::Validate() const {
   } else if (phase_reference.surface < 0 || phase_reference.surface >= n_surfaces) {
     fail("phase_reference must name one of the switching surfaces or walls");
   }
+  for (const auto& g : surfaces) {
+    if (g.kind == SurfaceKind::kReset && g.direction != 1 && g.direction != -1) {
+      fail("reset guard '" + g.name + "' needs a direction of +1 or -1");
+    }
+  }
   if (phase_reference.direction != 1 && phase_reference.direction != -1) {
     fail("phase_reference direction must be +1 or -1");
   }
@@ -63,8 +68,16 @@ const char* ToString(SurfaceKind kind) {
     case SurfaceKind::kJump: return "jump";
     case SurfaceKind::kKink: return "kink";
     case SurfaceKind::kMarker: return "marker";
+    case SurfaceKind::kReset: return "reset";
   }
   return "?";
+}
+
+bool ModelSpec::HasResets() const {
+  for (const auto& g : surfaces) {
+    if (g.kind == SurfaceKind::kReset) return true;
+  }
+  return false;
 }
 
 }  // namespace nsprc

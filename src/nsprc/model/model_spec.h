@@ -44,6 +44,7 @@ enum class SurfaceKind {
   kJump,    // the vector field jumps across g = 0: saltation matrix
   kKink,    // field continuous, Jacobian not: identity jump, but integration must stop there
   kMarker,  // the field ignores it: a section such as the phase reference
+  kReset,   // a guard: crossed in its direction, the state jumps to R(x) (HybridModel::Reset)
 };
 
 // Switching surface g_k(x) = 0; the discrete state records the side (sign of g).
@@ -51,6 +52,13 @@ struct SurfaceInfo {
   std::string name;
   SurfaceKind kind = SurfaceKind::kJump;
   std::string description;
+  // A guard (kReset) fires where g crosses zero this way (+1: rising); crossed the other way it
+  // is a marker.
+  int direction = 0;
+
+  bool IsResetGuard(int crossing_direction) const {
+    return kind == SurfaceKind::kReset && crossing_direction == direction;
+  }
 };
 
 // Hard wall c_j(x) >= 0. c must be affine in x (constant normal); the library derives landing,
@@ -61,7 +69,8 @@ struct WallInfo {
 };
 
 // Phase zero: the trajectory crosses `surface` in `direction` (+1: g goes from negative to
-// positive), or, if `liftoff_wall` >= 0, it lifts off that hard wall.
+// positive), or, if `liftoff_wall` >= 0, it lifts off that hard wall. At a reset's guard, phase
+// zero is just after the reset.
 struct PhaseReference {
   int surface = -1;
   int direction = +1;
@@ -87,6 +96,7 @@ struct ModelSpec {
   int StateIndex(std::string_view name) const;      // -1 if absent
   int ParameterIndex(std::string_view name) const;  // -1 if absent
   int ChoiceIndex(std::string_view name) const;     // -1 if absent
+  bool HasResets() const;
   // Checks internal consistency (sizes, indices, unique names); throws std::logic_error.
   void Validate() const;
 };

@@ -43,6 +43,10 @@ struct FileEquations {
     model->walls[j].Run(d, x, p, &c);
     return c;
   }
+  template <class T>
+  void Reset(int k, const DiscreteState& d, const T* x, const T* p, T* x_after) const {
+    model->resets[k].Run(d, x, p, x_after);
+  }
   void InitialState(const double* p, double* x0) const {
     DiscreteState none;
     model->init.Run<double>(none, nullptr, p, x0);
@@ -115,19 +119,6 @@ std::string ReadModelFileText(const std::string& path) {
   if (!in) throw InputError("model file " + QuoteInput(path) + " cannot be read");
   return text.str();
 }
-
-namespace {
-
-const char* KindName(SurfaceKind kind) {
-  switch (kind) {
-    case SurfaceKind::kJump: return "jump";
-    case SurfaceKind::kKink: return "kink";
-    case SurfaceKind::kMarker: return "marker";
-  }
-  return "?";
-}
-
-}  // namespace
 
 bool IsModelFilePath(std::string_view name) {
   return name.ends_with(".toml") || name.find('/') != std::string_view::npos;
@@ -278,10 +269,14 @@ std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
   out << "surfaces (" << s.surfaces.size() << "):\n";
   for (size_t k = 0; k < s.surfaces.size(); ++k) {
     const SurfaceInfo& g = s.surfaces[k];
-    out << "  " << k + 1 << ". " << g.name << "  [" << KindName(g.kind) << "] g = "
+    out << "  " << k + 1 << ". " << g.name << "  [" << ToString(g.kind) << "] g = "
         << model.surface_functions[k] << "  (" << model.surface_origins[k] << ")";
     if (!g.description.empty()) out << "  " << g.description;
     out << "\n";
+    if (g.kind == SurfaceKind::kReset) {
+      out << "     crossed " << (g.direction > 0 ? "rising" : "falling") << ": "
+          << model.reset_maps[k] << "\n";
+    }
   }
   out << "walls (" << s.walls.size() << "):\n";
   for (const WallInfo& w : s.walls) {
@@ -293,6 +288,8 @@ std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
   out << "phase zero: ";
   if (phase.liftoff_wall >= 0) {
     out << "liftoff from wall '" << s.walls[phase.liftoff_wall].name << "'\n";
+  } else if (s.surfaces[phase.surface].kind == SurfaceKind::kReset) {
+    out << "just after reset '" << s.surfaces[phase.surface].name << "'\n";
   } else {
     out << "surface " << phase.surface + 1 << " ('" << s.surfaces[phase.surface].name << "') crossed "
         << (phase.direction > 0 ? "rising" : "falling") << "\n";

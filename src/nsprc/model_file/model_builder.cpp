@@ -227,9 +227,10 @@ class Builder {
         field[u.first_state + i] = Resolve(s.body, u.parts->equations, nullptr, false, "");
       }
       for (size_t j = 0; j < u.parts->wall_c.size(); ++j) walls_.push_back(WallNode(j));
+      for (const ResetParts& r : u.parts->resets) AddReset(r);
       for (size_t i = 0; i < u.parts->init.size(); ++i) init_.push_back(InitNode(i));
       if (u.parts->phase_place.file.empty() && u.parts->phase_surface.text.empty() &&
-          u.parts->phase_liftoff.empty()) {
+          u.parts->phase_liftoff.empty() && u.parts->phase_reset.empty()) {
         continue;  // no phase reference: the network's own unit
       }
       u.phase = ResolvePhase();
@@ -256,6 +257,12 @@ class Builder {
     out.field = Tape::Of(graph_, field);
     for (int g : surfaces_) out.surfaces.push_back(Tape::Of(graph_, {g}));
     for (int c : walls_) out.walls.push_back(Tape::Of(graph_, {c}));
+    out.resets.resize(surfaces_.size());
+    out.reset_maps.resize(surfaces_.size());
+    for (const auto& [k, map] : reset_maps_) {
+      out.resets[k] = Tape::Of(graph_, map.nodes);
+      out.reset_maps[k] = map.text;
+    }
     out.init = Tape::Of(graph_, init_);
     for (int g : surfaces_) out.surface_functions.push_back(GraphText(graph_, g, spec_));
     out.surface_origins = origins_;
@@ -813,6 +820,58 @@ class Builder {
     return c;
   }
 
+  // A smooth function of the state and parameters for a guard or a reset map: no min, max, abs,
+  // if or comparisons (they would make the reset's derivatives jump).
+  int SmoothNode(const Syntax& syntax, const SourceText& source, const std::string& what) {
+    const int node = Resolve(syntax, source, nullptr, /*smooth=*/false, "");
+    if (graph_[node].side_dependent) {
+      FailAt(source, syntax.begin, what + " must be a smooth function of the state (no min, max, "
+                                          "abs, if or comparisons inside)");
+    }
+    return node;
+  }
+
+  // A reset's guard, as a surface of its own (never merged: its crossings reset the state), and
+  // its map over the whole state: the states it sets, every other one unchanged.
+  void AddReset(const ResetParts& r) {
+    const std::string reset = "reset " + QuoteInput(r.name);
+    const int g = SmoothNode(ParseExpression(r.guard), r.guard, reset + ": the guard");
+    if (!graph_[g].state_dependent) FailAt(r.guard, 0, reset + ": the guard does not depend on the state");
+    if (surfaces_.size() >= kMaxSurfaces) {
+      FailAt(r.guard, 0, "more than " + std::to_string(kMaxSurfaces) + " switching surfaces");
+    }
+    const std::string name = unit().prefix + r.name;
+    if (HasSurfaceNamed(name)) FailAt(r.guard, 0, reset + ": a surface already has this name");
+    SurfaceInfo info{name, SurfaceKind::kReset, r.doc};
+    info.direction = r.direction;
+    spec_.surfaces.push_back(std::move(info));
+    surfaces_.push_back(g);
+    origins_.push_back(r.guard.Where(0));
+
+    ResetMap map;
+    for (int i = 0; i < static_cast<int>(spec_.states.size()); ++i) map.nodes.push_back(graph_.State(i));
+    std::set<std::string> set;
+    for (const Statement& statement : ParseEquations(r.set)) {
+      const auto fail = [&](const std::string& message) { FailAt(r.set, statement.begin, message); };
+      if (statement.kind != Statement::Kind::kDefinition) {
+        fail(reset + ": each line of set is STATE = EXPR, the state's value after the reset");
+      }
+      const int i = unit().spec().StateIndex(statement.name);
+      if (i < 0) {
+        std::vector<std::string> names;
+        for (const auto& x : unit().spec().states) names.push_back(x.name);
+        fail(reset + ": " + QuoteInput(statement.name) + " is not a state" +
+             Suggest(statement.name, names));
+      }
+      if (!set.insert(statement.name).second) fail(reset + ": " + QuoteInput(statement.name) + " is set twice");
+      map.nodes[unit().first_state + i] = SmoothNode(statement.body, r.set, reset + ": a new value");
+      map.text += (map.text.empty() ? "" : ", ") + unit().prefix + statement.name + " = " +
+                  TextOf(r.set, statement.body);
+    }
+    if (set.empty()) FailAt(r.set, 0, reset + ": set names no state");
+    reset_maps_.emplace_back(static_cast<int>(surfaces_.size()) - 1, std::move(map));
+  }
+
   int InitNode(size_t i) {
     const SourceText& source = unit().parts->init[i];
     if (source.text.empty()) return graph_.Const(0.0);
@@ -835,6 +894,21 @@ class Builder {
   PhaseReference ResolvePhase() {
     const ModelParts& parts = *unit().parts;
     PhaseReference phase;
+    if (!parts.phase_reset.empty()) {
+      const std::string name = unit().prefix + parts.phase_reset;
+      std::vector<std::string> names;
+      for (size_t k = 0; k < spec_.surfaces.size(); ++k) {
+        if (spec_.surfaces[k].kind != SurfaceKind::kReset) continue;
+        if (spec_.surfaces[k].name == name) {
+          phase.surface = static_cast<int>(k);
+          phase.direction = spec_.surfaces[k].direction;
+          return phase;
+        }
+        names.push_back(spec_.surfaces[k].name);
+      }
+      FailAt(parts.phase_place, 0, "phase reset " + QuoteInput(parts.phase_reset) +
+                                       " is not a reset" + Suggest(parts.phase_reset, names));
+    }
     if (!parts.phase_liftoff.empty()) {
       for (size_t j = 0; j < parts.spec.walls.size(); ++j) {
         if (parts.spec.walls[j].name == parts.phase_liftoff) {
@@ -918,7 +992,12 @@ class Builder {
   std::vector<Unit>& units_;
   Unit* unit_ = nullptr;
   ModelSpec spec_;
+  struct ResetMap {
+    std::vector<int> nodes;  // the new value of every state
+    std::string text;
+  };
   std::vector<int> walls_;
+  std::vector<std::pair<int, ResetMap>> reset_maps_;  // per reset: its guard's surface index
   std::vector<int> init_;
   Graph graph_;
   std::vector<std::string> resolving_;

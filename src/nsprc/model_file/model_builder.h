@@ -15,6 +15,16 @@
 
 namespace nsprc::model_file {
 
+// A reset: where `guard` crosses zero in `direction`, the states `set` names jump to new values,
+// expressions of the state before the reset and the parameters (the others keep theirs).
+struct ResetParts {
+  std::string name;
+  std::string doc;
+  SourceText guard;
+  int direction = +1;
+  SourceText set;  // lines STATE = EXPR
+};
+
 // What the TOML gives, before the equations are understood.
 struct ModelParts {
   ModelSpec spec;                  // states, parameters, choices, walls' names; no surfaces yet
@@ -24,9 +34,11 @@ struct ModelParts {
   std::vector<SourceText> wall_c;                         // per wall
   std::vector<std::pair<std::string, std::string>> surface_docs;  // definition name, doc
   std::vector<SourceText> surface_doc_places;                     // where each was given
-  SourceText phase_surface;  // empty if the phase is a liftoff
+  std::vector<ResetParts> resets;
+  SourceText phase_surface;  // empty if the phase is a liftoff or a reset
   int phase_direction = +1;
   std::string phase_liftoff;
+  std::string phase_reset;  // the name of a reset: phase zero just after it
   SourceText phase_place;  // the [phase] table, for errors
 };
 
@@ -39,6 +51,9 @@ struct CompiledModel {
   Tape field;
   std::vector<Tape> surfaces;
   std::vector<Tape> walls;
+  // Per surface: a reset guard's map (n outputs, the new state); empty for the other surfaces.
+  std::vector<Tape> resets;
+  std::vector<std::string> reset_maps;  // per surface: the map as text ("x = x_r"), or empty
   Tape init;  // parameters -> initial state
 };
 

@@ -21,7 +21,7 @@ class Reader : TomlReader {
     const toml::table root = Parse();
     CheckFormat(root, kFormatVersion);
     CheckKeys(root, {"format", "name", "title", "time_unit", "t_end", "state", "parameters",
-                     "choices", "dynamics", "surfaces", "walls", "phase", "plot"});
+                     "choices", "dynamics", "surfaces", "walls", "resets", "phase", "plot"});
     ModelSpec& spec = parts_.spec;
     spec.name = RequiredString(root, "name", root);
     CheckName(*root.get("name"), spec.name, /*dashes=*/true);
@@ -37,6 +37,7 @@ class Reader : TomlReader {
     parts_.equations = Source(RequiredNode(dynamics, "equations", dynamics));
     ReadSurfaces(root);
     ReadWalls(root);
+    ReadResets(root);
     ReadPhase(root);
     ReadPlot(root);
     return std::move(parts_);
@@ -156,14 +157,60 @@ class Reader : TomlReader {
     }
   }
 
+  // "rising" (+1) or "falling" (-1), the key's default "rising".
+  int Direction(const toml::table& t) {
+    const std::string direction = OptionalString(t, "direction", "rising");
+    if (direction == "rising") return +1;
+    if (direction == "falling") return -1;
+    Fail(*t.get("direction"), "direction must be \"rising\" or \"falling\", got " +
+                                  QuoteInput(direction));
+  }
+
+  void ReadResets(const toml::table& root) {
+    const toml::node* node = root.get("resets");
+    if (node == nullptr) return;
+    const toml::array* resets = node->as_array();
+    if (resets == nullptr) {
+      Fail(*node, "'resets' must be an array: [[resets]] name = ..., guard = ..., set = ...");
+    }
+    for (const toml::node& entry : *resets) {
+      const toml::table* t = entry.as_table();
+      if (t == nullptr) {
+        Fail(entry, "each reset is a table { name = \"spike\", guard = \"v - theta\", set = \"v = v_r\" }");
+      }
+      CheckKeys(*t, {"name", "guard", "direction", "set", "doc"});
+      ResetParts r;
+      r.name = RequiredString(*t, "name", entry);
+      CheckName(*t->get("name"), r.name, /*dashes=*/true);
+      for (const ResetParts& other : parts_.resets) {
+        if (other.name == r.name) Fail(*t->get("name"), "two resets are named " + QuoteInput(r.name));
+      }
+      r.doc = OptionalString(*t, "doc", "");
+      r.guard = Source(RequiredNode(*t, "guard", entry));
+      r.direction = Direction(*t);
+      r.set = Source(RequiredNode(*t, "set", entry));
+      parts_.resets.push_back(std::move(r));
+    }
+  }
+
   void ReadPhase(const toml::table& root) {
     const toml::table& phase = RequiredTable(root, "phase", root);
-    CheckKeys(phase, {"surface", "direction", "liftoff"});
+    CheckKeys(phase, {"surface", "direction", "liftoff", "reset"});
     parts_.phase_place = PlaceOf(phase.source().begin);
     const toml::node* surface = phase.get("surface");
     const toml::node* liftoff = phase.get("liftoff");
-    if ((surface == nullptr) == (liftoff == nullptr)) {
-      Fail(phase, "[phase] needs either surface = \"EXPR\" (with direction) or liftoff = \"WALL\"");
+    const toml::node* reset = phase.get("reset");
+    if ((surface != nullptr) + (liftoff != nullptr) + (reset != nullptr) != 1) {
+      Fail(phase, "[phase] needs one of surface = \"EXPR\" (with direction), liftoff = \"WALL\" "
+                  "or reset = \"RESET\"");
+    }
+    if (reset != nullptr) {
+      if (phase.get("direction") != nullptr) {
+        Fail(*phase.get("direction"), "a reset's direction is its guard's");
+      }
+      parts_.phase_reset = RequiredString(phase, "reset", phase);
+      if (parts_.phase_reset.empty()) Fail(*reset, "reset must name a reset");
+      return;
     }
     if (liftoff != nullptr) {
       if (phase.get("direction") != nullptr) Fail(*phase.get("direction"), "a liftoff has no direction");
@@ -173,15 +220,7 @@ class Reader : TomlReader {
       return;
     }
     parts_.phase_surface = Source(*surface);
-    const std::string direction = OptionalString(phase, "direction", "rising");
-    if (direction == "rising") {
-      parts_.phase_direction = +1;
-    } else if (direction == "falling") {
-      parts_.phase_direction = -1;
-    } else {
-      Fail(*phase.get("direction"), "direction must be \"rising\" or \"falling\", got " +
-                                        QuoteInput(direction));
-    }
+    parts_.phase_direction = Direction(phase);
   }
 
   void ReadPlot(const toml::table& root) {

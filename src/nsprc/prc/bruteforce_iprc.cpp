@@ -46,6 +46,22 @@ bool InsideWalls(const HybridModel& model, const Vector& x, double contact) {
   return true;
 }
 
+// A perturbed start must stay on the cycle's side (`cycle`, its discrete state there) of every
+// reset guard: a run started across one would never apply the reset the perturbation triggered.
+bool OnGuardSides(const HybridModel& model, const DiscreteState& cycle, const Vector& x) {
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    if (model.spec().surfaces[k].kind != SurfaceKind::kReset) continue;
+    if ((model.Surface(k, cycle, x.data()) >= 0 ? 1 : -1) != cycle.side[k]) return false;
+  }
+  return true;
+}
+
+// Where a perturbed start may go: inside the walls, and on the cycle's side of the guards.
+bool Admissible(const HybridModel& model, const DiscreteState& cycle, const Vector& x,
+                double contact) {
+  return InsideWalls(model, x, contact) && OnGuardSides(model, cycle, x);
+}
+
 }  // namespace
 
 void BruteForceOptions::Validate() const {
@@ -100,15 +116,17 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     sample.side.assign(n, 0);
     sample.settled.assign(n, true);
     const Vector x = CycleState(cycle.trajectory, sample.t);
+    const DiscreteState& here =
+        cycle.trajectory.segments[cycle.trajectory.SegmentAt(sample.t)].discrete;
     meter.StartPhase(sample.t, x);
     for (int i = 0; i < n && !meter.reference_failed(); ++i) {
       Vector plus = x, minus = x;
       plus[i] += result.eps[i];
       minus[i] -= result.eps[i];
-      const bool plus_ok = InsideWalls(model, plus, contact);
-      const bool minus_ok = InsideWalls(model, minus, contact);
-      // One-sided forward as in Fitzpatrick et al.; inward only where a wall forbids the other
-      // side.
+      const bool plus_ok = Admissible(model, here, plus, contact);
+      const bool minus_ok = Admissible(model, here, minus, contact);
+      // One-sided forward as in Fitzpatrick et al.; backward only where a wall or a reset guard
+      // forbids the forward side.
       const int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);
       if (!plus_ok && !minus_ok) continue;
       sample.side[i] = side;

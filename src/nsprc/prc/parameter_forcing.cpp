@@ -44,14 +44,25 @@ Matrix ParameterForcing::EventImpulse(const Event& event) {
   Matrix impulse = Matrix::Zero(n_, size());
   if (event.kind == EventKind::kLiftoff) return impulse;
   const DiscreteState& d = event.before;
+  const double* x = event.StateBefore().data();
   if (event.kind == EventKind::kCrossing) {
-    model_.SurfaceParameterGradient(event.index, d, event.x.data(), full_grad_.data());
+    model_.SurfaceParameterGradient(event.index, d, x, full_grad_.data());
   } else {
-    model_.WallParameterGradient(event.index, d, event.x.data(), full_grad_.data());
+    model_.WallParameterGradient(event.index, d, x, full_grad_.data());
   }
   // The integrator refuses grazing events, so n . F- is bounded away from zero here.
-  const Vector jump =
-      (event.field_after - event.field_before) / event.normal.dot(event.field_before);
+  const double rate = event.normal.dot(event.field_before);
+  if (event.IsReset()) {
+    // b_p = dR/dp + (F+ - DR F-) (dh/dp) / (n . F-)
+    model_.ResetParameterJacobian(event.index, d, x, full_dp_.data());
+    const Vector jump =
+        (event.field_after - event.reset_jacobian * event.field_before) / rate;
+    for (int c = 0; c < size(); ++c) {
+      impulse.col(c) = full_dp_.col(parameters_[c]) + jump * full_grad_[parameters_[c]];
+    }
+    return impulse;
+  }
+  const Vector jump = (event.field_after - event.field_before) / rate;
   for (int c = 0; c < size(); ++c) impulse.col(c) = jump * full_grad_[parameters_[c]];
   return impulse;
 }

@@ -11,7 +11,8 @@ namespace nsprc {
 // chosen list of parameters (one column each). Three effects:
 //   the active field changes: du/dt = A u + P dF_free/dp dp (P projects out sliding walls);
 //   a parameter that moves a switching surface or wall shifts the crossing or landing time,
-//   which jumps u by an impulse: u+ = S u- + (F+ - F-) g_p / (n . F-) dp;
+//   which jumps u by an impulse: u+ = S u- + (F+ - F-) g_p / (n . F-) dp; a reset map R that
+//   depends on p adds its own: u+ = S u- + (dR/dp + (F+ - DR F-) g_p / (n . F-)) dp;
 //   while sliding, the wall itself is displaced: u keeps the normal offset w_p dp, with
 //   w_p = -G (G^T G)^-1 c_p (G: gradients of the sliding walls), and the tangential motion feels it
 //   through DF w_p.

@@ -28,7 +28,8 @@ void PhaseCondition(const Event& reference, ParameterForcing& forcing, Vector& c
   const Matrix shift =
       reference.kind == EventKind::kLiftoff
           ? forcing.LiftoffShift(reference.index, reference.before, reference.x.data())
-          : forcing.SurfaceShift(reference.index, reference.before, reference.x.data());
+          : forcing.SurfaceShift(reference.index, reference.before,
+                                 reference.StateBefore().data());
   r = -shift(0, 0);
 }
 
@@ -109,15 +110,25 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   result.dT_dp = -iprc.z0.dot(forced);
 
   // (I - M) gamma_1(0) = u(T) + T_1 F(x0), singular along F, completed by the phase condition.
+  // A reset's guard is met before the reset: there c . gamma_1(T-) = r, with gamma_1(T-) =
+  // Phi(T-) gamma_1(0) + u(T-) + T_1 F(T-) from the sample just before the jump.
+  const Event& reference = tr.events.back();
   Vector c;
   double r = 0.0;
-  PhaseCondition(tr.events.back(), forcing, c, r);
+  PhaseCondition(reference, forcing, c, r);
+  Matrix condition_map = Matrix::Identity(n, n);
+  Vector condition_offset = Vector::Zero(n);
+  if (reference.IsReset()) {
+    const RawSample& before = raw[raw.size() - 2];
+    condition_map = before.y.topLeftCorner(n, n);
+    condition_offset = before.y.topRightCorner(n, 1) + result.dT_dp * before.field;
+  }
   Matrix system(n + 1, n);
   Vector rhs(n + 1);
   system.topRows(n) = Matrix::Identity(n, n) - monodromy;
   rhs.head(n) = forced + result.dT_dp * f0;
-  system.row(n) = c.transpose();
-  rhs[n] = r;
+  system.row(n) = c.transpose() * condition_map;
+  rhs[n] = r - c.dot(condition_offset);
   const Vector gamma0 = system.colPivHouseholderQr().solve(rhs);
 
   // gamma_1(t) = Phi(t) gamma_1(0) + u(t) + (T_1 / T) t F(t): F is carried by the variational
@@ -137,8 +148,11 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   result.periodicity_error = (gamma_end - gamma0).cwiseAbs().maxCoeff() / scale;
   // Scaled by the sizes of the terms, not their product: a section along one state sees only
   // that component of gamma_1(0), which may itself be roundoff.
-  const double phase_scale = c.cwiseAbs().sum() * gamma0.cwiseAbs().maxCoeff() + std::abs(r);
-  result.phase_condition_error = std::abs(c.dot(gamma0) - r) / std::max(phase_scale, 1e-300);
+  const Vector gamma_at_condition = condition_map * gamma0 + condition_offset;
+  const double phase_scale =
+      c.cwiseAbs().sum() * gamma_at_condition.cwiseAbs().maxCoeff() + std::abs(r);
+  result.phase_condition_error =
+      std::abs(c.dot(gamma_at_condition) - r) / std::max(phase_scale, 1e-300);
   result.counters = flow.counters();
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();

@@ -308,6 +308,9 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   const int n = model_.num_states();
   Event e = BeginEvent(kind, index, direction);
   const auto& spec = model_.spec();
+  if (kind == EventKind::kCrossing && spec.surfaces[index].IsResetGuard(direction)) {
+    return ApplyReset(std::move(e));
+  }
   if (kind == EventKind::kCrossing) {
     discrete_.side[index] = static_cast<int8_t>(direction);
   } else if (kind == EventKind::kLanding) {
@@ -351,15 +354,96 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   return CheckChattering();
 }
 
+bool HybridIntegrator::ApplyReset(Event e) {
+  const int n = model_.num_states();
+  const std::string& guard = model_.spec().surfaces[e.index].name;
+  if (IsGrazing(e.normal, e.field_before, e.before, false, options_.accuracy.GrazingMargin())) {
+    return Fail(SimulationStatus::kGrazing, "grazing guard '" + guard + "' at " + At(t_));
+  }
+  e.x_before = x_;
+  e.reset_jacobian.resize(n, n);
+  model_.Reset(e.index, discrete_, x_.data(), work_.data());
+  if (!AllFinite(work_.data(), n)) {
+    return Fail(SimulationStatus::kBadReset,
+                "the reset at guard '" + guard + "' gave a non-finite state at " + At(t_));
+  }
+  model_.ResetJacobian(e.index, discrete_, x_.data(), e.reset_jacobian.data());
+  x_ = work_;
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    if (model_.Wall(j, discrete_, x_.data()) < -contact) {
+      return Fail(SimulationStatus::kBadReset, "the reset at guard '" + guard +
+                                                   "' puts the state behind hard wall '" +
+                                                   model_.spec().walls[j].name + "' at " + At(t_));
+    }
+  }
+  DiscreteAfterReset();
+  // Back on the guard and moving across it the same way: it would fire again at no time.
+  if (discrete_.side[e.index] == e.direction &&
+      NearSurface(e.index, model_.Surface(e.index, discrete_, x_.data()))) {
+    return Fail(SimulationStatus::kZeno, "the reset at guard '" + guard +
+                                             "' leaves the state where the guard fires again at "
+                                             "once (Zeno) at " + At(t_));
+  }
+  e.x = x_;
+  e.after = discrete_;
+  e.field_after.resize(n);
+  active_.Field(discrete_, x_.data(), e.field_after.data());
+  if (options_.recording == Recording::kFull) {  // a second point at t: plots show the jump
+    trajectory_.times.push_back(t_);
+    trajectory_.states.push_back(x_);
+  }
+  trajectory_.events.push_back(std::move(e));
+  ++new_events_;
+  return CheckChattering();
+}
+
+// Within the state's error of g = 0: |g| <= |grad g| . (rtol |x| + atol), with a margin.
+bool HybridIntegrator::NearSurface(int k, double g) {
+  const Accuracy& a = options_.accuracy;
+  model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
+  const Vector state_error = (a.rtol * x_.array().abs() + atol_.array()).matrix();
+  return std::abs(g) <= a.GrazingMargin() * work2_.cwiseAbs().dot(state_error);
+}
+
+void HybridIntegrator::DiscreteAfterReset() {
+  const int ns = model_.num_surfaces();
+  std::vector<double> g(ns);
+  for (int k = 0; k < ns; ++k) {  // in order: a nested surface reads the sides before it
+    g[k] = model_.Surface(k, discrete_, x_.data());
+    discrete_.side[k] = g[k] >= 0 ? 1 : -1;
+  }
+  std::fill(discrete_.sliding.begin(), discrete_.sliding.end(), 0);
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    const double c = model_.Wall(j, discrete_, x_.data());
+    if (std::abs(c) <= contact && active_.WallPush(j, discrete_, x_.data()) < 0) {
+      discrete_.sliding[j] = 1;
+    }
+  }
+  // A reset often lands on a surface (an impact keeps the position on its guard): the side is
+  // the one the field moves into.
+  for (int k = 0; k < ns; ++k) {
+    if (!NearSurface(k, g[k])) continue;
+    active_.Field(discrete_, x_.data(), work_.data());
+    const double rate = work2_.dot(work_);
+    if (rate != 0) discrete_.side[k] = rate > 0 ? 1 : -1;
+  }
+}
+
 bool HybridIntegrator::HandleRoots() {
   const std::vector<int> found = solver_->RootsFound();
   const int ns = model_.num_surfaces();
   const int first_new = static_cast<int>(trajectory_.events.size());
   LoadVariational();
+  // A reset comes after the other events of its instant (it sets every side anew), and only one.
+  int reset = -1;
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
     bool ok = true;
-    if (i < ns) {
+    if (i < ns && model_.spec().surfaces[i].IsResetGuard(found[i])) {
+      if (reset < 0) reset = i;
+    } else if (i < ns) {
       ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
     } else {
       const int j = i - ns;
@@ -368,6 +452,7 @@ bool HybridIntegrator::HandleRoots() {
     }
     if (!ok) return false;
   }
+  if (reset >= 0 && !ApplyEvent(EventKind::kCrossing, reset, found[reset])) return false;
   // A jump in the field can make a wall stop pushing: lift off at once.
   for (int j = 0; j < model_.num_walls(); ++j) {
     if (discrete_.Sliding(j) && active_.WallPush(j, discrete_, x_.data()) > 0) {
@@ -424,10 +509,12 @@ bool HybridIntegrator::CheckChattering() {
   if (static_cast<int>(events.size()) < k) return true;
   const double span = events.back().t - events[events.size() - k].t;
   if (span > options_.chatter_window * horizon_) return true;
+  bool resets = false;
+  for (size_t e = events.size() - k; e < events.size(); ++e) resets = resets || events[e].IsReset();
   std::ostringstream s;
-  s << "chattering: " << k << " events within " << span << " " << model_.spec().time_unit
-    << " up to " << At(t_);
-  return Fail(SimulationStatus::kChattering, s.str());
+  s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span << " "
+    << model_.spec().time_unit << " up to " << At(t_);
+  return Fail(resets ? SimulationStatus::kZeno : SimulationStatus::kChattering, s.str());
 }
 
 bool HybridIntegrator::Fail(SimulationStatus status, std::string message) {

@@ -59,6 +59,11 @@ class HybridIntegrator {
   void CloseSegment();
   bool HandleRoots();                            // false if it failed
   bool ApplyEvent(EventKind kind, int index, int direction);  // logs one event
+  bool ApplyReset(Event event);  // completes and logs a guard's reset
+  // The sides and sliding walls of a state just reset: from the signs of g and c, and where the
+  // state is within its error of a surface, from the way the field moves it.
+  void DiscreteAfterReset();
+  bool NearSurface(int k, double g);
   bool CheckSides();                             // fallback for crossings CVODES cannot see
   bool CheckChattering();
   // Variational: read U- before the events of this instant, apply their saltation matrices after.

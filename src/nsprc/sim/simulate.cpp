@@ -14,6 +14,8 @@ const char* ToString(SimulationStatus status) {
     case SimulationStatus::kGrazing: return "grazing";
     case SimulationStatus::kSurfaceSliding: return "surface_sliding";
     case SimulationStatus::kChattering: return "chattering";
+    case SimulationStatus::kZeno: return "zeno";
+    case SimulationStatus::kBadReset: return "bad_reset";
     case SimulationStatus::kStepTooSmall: return "step_too_small";
     case SimulationStatus::kNonFinite: return "non_finite";
     case SimulationStatus::kTooManySteps: return "too_many_steps";

@@ -14,6 +14,8 @@ enum class SimulationStatus {
   kGrazing,         // a crossing or landing nearly tangent to its surface
   kSurfaceSliding,  // the field points into a switching surface from both sides (Filippov sliding)
   kChattering,      // too many events in too little time
+  kZeno,            // resets ever closer in time, or a reset that would fire again at once
+  kBadReset,        // a reset map gave a non-finite state or one behind a hard wall
   kStepTooSmall,    // the integrator could not make progress
   kNonFinite,       // the state or the field became NaN or infinite
   kTooManySteps,

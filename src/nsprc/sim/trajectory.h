@@ -22,11 +22,21 @@ struct Event {
   EventKind kind = EventKind::kCrossing;
   int index = -1;       // surface (crossing) or wall (landing, liftoff)
   int direction = 0;    // crossing: the new side (+1: into g > 0); landing -1; liftoff +1
-  Vector x;             // state at the event (after projection onto the wall for a landing)
+  // State at the event, where the trajectory goes on from: after the projection onto the wall for
+  // a landing, after the reset at a guard.
+  Vector x;
   Vector field_before;  // active field just before, in the old discrete state
-  Vector field_after;   // active field just after, in the new discrete state
-  Vector normal;        // gradient of the event function at x: grad g, grad c, or grad(n . F_free)
+  Vector field_after;   // active field just after, in the new discrete state (at x)
+  Vector normal;        // gradient of the event function before: grad g, grad c, or grad(n . F_free)
   DiscreteState before, after;
+  // A reset (a guard crossed in its direction): the state before it, on the guard, and the
+  // reset map's Jacobian DR there. Empty for every other event.
+  Vector x_before;
+  Matrix reset_jacobian;
+
+  bool IsReset() const { return reset_jacobian.size() > 0; }
+  // Where the event function was met: x, or before a reset x_before.
+  const Vector& StateBefore() const { return IsReset() ? x_before : x; }
 };
 
 // One piece of the trajectory with the discrete state frozen; its dense output pieces are
