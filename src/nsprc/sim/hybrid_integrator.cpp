@@ -357,6 +357,11 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
 bool HybridIntegrator::ApplyReset(Event e) {
   const int n = model_.num_states();
   const std::string& guard = model_.spec().surfaces[e.index].name;
+  // Before the grazing check: shrinking bounces end in impacts too slow to locate.
+  if (ResetsPileUp(e.index)) {
+    return Fail(SimulationStatus::kZeno, "Zeno: the resets at guard '" + guard +
+                                             "' come at ever shorter intervals up to " + At(t_));
+  }
   if (IsGrazing(e.normal, e.field_before, e.before, false, options_.accuracy.GrazingMargin())) {
     return Fail(SimulationStatus::kGrazing, "grazing guard '" + guard + "' at " + At(t_));
   }
@@ -396,6 +401,25 @@ bool HybridIntegrator::ApplyReset(Event e) {
   trajectory_.events.push_back(std::move(e));
   ++new_events_;
   return CheckChattering();
+}
+
+// The last kZenoResets resets at this guard (this one included) came at intervals each shorter
+// than the one before, the last below kZenoInterval x the horizon: they accumulate (Zeno).
+bool HybridIntegrator::ResetsPileUp(int guard) const {
+  constexpr int kZenoResets = 6;
+  constexpr double kZenoInterval = 1e-6;
+  constexpr size_t kLookBack = 1000;  // events
+  std::vector<double> times{t_};
+  const auto& events = trajectory_.events;
+  for (size_t e = events.size(); e-- > 0 && events.size() - e <= kLookBack;) {
+    if (events[e].IsReset() && events[e].index == guard) times.push_back(events[e].t);
+    if (static_cast<int>(times.size()) == kZenoResets) break;
+  }
+  if (static_cast<int>(times.size()) < kZenoResets) return false;
+  for (size_t i = 1; i + 1 < times.size(); ++i) {  // times run backwards
+    if (!(times[i - 1] - times[i] < times[i] - times[i + 1])) return false;
+  }
+  return times[0] - times[1] < kZenoInterval * horizon_;
 }
 
 // Within the state's error of g = 0: |g| <= |grad g| . (rtol |x| + atol), with a margin.

@@ -64,6 +64,7 @@ class HybridIntegrator {
   // state is within its error of a surface, from the way the field moves it.
   void DiscreteAfterReset();
   bool NearSurface(int k, double g);
+  bool ResetsPileUp(int guard) const;
   bool CheckSides();                             // fallback for crossings CVODES cannot see
   bool CheckChattering();
   // Variational: read U- before the events of this instant, apply their saltation matrices after.

@@ -1,0 +1,230 @@
+// State resets against their closed forms (resets-and-filippov in docs/method.md): the leaky
+// integrate-and-fire neuron (an integrate-and-fire reset, DR = 0) and the bouncing ball with a
+// kick (an impact, DR != 0), both from their model files, and the neuron as compiled equations
+// too. Period, multipliers, z on both sides of the reset, dT/dp for a field parameter, a guard
+// parameter and a reset parameter, the iSRC, and the brute force.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "nsprc/model/autodiff_model.h"
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/bruteforce_iprc.h"
+#include "nsprc/prc/iprc_agreement.h"
+#include "nsprc/prc/period_sensitivity.h"
+#include "nsprc/prc/shape_response.h"
+#include "nsprc/sim/saltation.h"
+
+namespace nsprc {
+namespace {
+
+std::string ModelPath(const std::string& folder) {
+  return std::string(NSPRC_SOURCE_DIR) + "/models/" + folder + "/" + folder + ".toml";
+}
+
+struct ResetCycle {
+  std::unique_ptr<HybridModel> model;
+  LimitCycle cycle;
+  Iprc iprc;
+};
+
+ResetCycle Compute(std::unique_ptr<HybridModel> model) {
+  ResetCycle c;
+  c.model = std::move(model);
+  c.cycle = FindLimitCycle(*c.model, c.model->InitialState());
+  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
+  if (c.cycle.ok()) {
+    c.iprc = ComputeIprc(*c.model, c.cycle, IprcOptions{});
+    EXPECT_TRUE(c.iprc.ok()) << c.iprc.message;
+  }
+  return c;
+}
+
+// dT/dp for every parameter, by name.
+double PeriodSensitivity(const ResetCycle& c, const std::string& name) {
+  const int p = c.model->spec().ParameterIndex(name);
+  const PeriodSensitivities s = ComputePeriodSensitivities(*c.model, c.cycle, c.iprc, {p}, {});
+  EXPECT_TRUE(s.ok()) << s.message;
+  return s.entries.at(0).dT_dp;
+}
+
+// The brute force with central differences, settled to the end, against the adjoint.
+double WorstBruteForceDifference(const ResetCycle& c) {
+  BruteForceOptions options;
+  options.phases = 50;
+  options.eps_rel = 1e-3;
+  options.central = true;
+  options.settle_periods = 80;
+  const BruteForceIprc bruteforce = ComputeBruteForceIprc(*c.model, c.cycle, options);
+  EXPECT_EQ(bruteforce.failed, 0) << bruteforce.first_failure;
+  EXPECT_EQ(bruteforce.unsettled, 0);
+  IprcOptions iprc_options;
+  iprc_options.phases = options.phases;
+  const Iprc adjoint = ComputeIprc(*c.model, c.cycle, iprc_options);
+  const IprcAgreement agreement = CompareIprcs(c.cycle, adjoint, bruteforce, 1e-3 * c.cycle.period);
+  EXPECT_GT(agreement.phases_compared, 40);
+  return agreement.worst;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Leaky integrate-and-fire: v' = I - v, spike at v = theta (rising), v -> v_r. I = 1.5, theta = 1,
+// v_r = 0: T = ln 3, z(t) = e^t / (I - v_r), S = 3, z(T-) = 2, z(0+) = 2/3.
+
+// The same neuron as compiled equations, through AutoDiffModel's Reset.
+struct LifEquations {
+  static constexpr int kNumStates = 1;
+  static ModelSpec Spec() {
+    ModelSpec s;
+    s.name = "lif-compiled";
+    s.time_unit = "1";
+    s.states = {{"v", "1", "membrane potential"}};
+    s.parameters = {{"I", 1.5}, {"theta", 1.0}, {"v_r", 0.0}};
+    SurfaceInfo spike{"spike", SurfaceKind::kReset, "v reaches theta"};
+    spike.direction = +1;
+    s.surfaces = {spike};
+    s.phase_reference = {0, +1, -1};
+    s.initial_state = {0.0};
+    s.default_t_end = 10;
+    return s;
+  }
+  template <class T>
+  void Field(const DiscreteState&, const T* x, const T* p, T* f) const {
+    f[0] = p[0] - x[0];
+  }
+  template <class T>
+  T Surface(int, const DiscreteState&, const T* x, const T* p) const {
+    return x[0] - p[1];
+  }
+  template <class T>
+  T Wall(int, const DiscreteState&, const T*, const T*) const {
+    return T(0.0);
+  }
+  template <class T>
+  void Reset(int, const DiscreteState&, const T*, const T* p, T* x_after) const {
+    x_after[0] = p[2];
+  }
+};
+
+class LeakyIntegrateAndFire : public ::testing::TestWithParam<bool> {
+ protected:
+  static ResetCycle Make(bool compiled) {
+    return Compute(compiled ? std::unique_ptr<HybridModel>(new AutoDiffModel<LifEquations>())
+                            : LoadModelFile(ModelPath("lif")));
+  }
+};
+
+TEST_P(LeakyIntegrateAndFire, PeriodMultiplierAndSaltation) {
+  const ResetCycle c = Make(GetParam());
+  ASSERT_TRUE(c.cycle.ok());
+  EXPECT_NEAR(c.cycle.period, std::log(3.0), 1e-9);
+  ASSERT_EQ(c.cycle.multipliers.size(), 1u);
+  EXPECT_NEAR(std::abs(c.cycle.multipliers[0]), 1.0, 1e-8);
+  const Event& spike = c.cycle.trajectory.events.back();
+  ASSERT_TRUE(spike.IsReset());
+  EXPECT_NEAR(spike.x_before[0], 1.0, 1e-12);  // on the guard
+  EXPECT_EQ(spike.x[0], 0.0);                   // reset to v_r
+  EXPECT_NEAR(SaltationMatrix(spike)(0, 0), 3.0, 1e-9);
+  EXPECT_EQ(c.cycle.x0[0], 0.0);  // phase zero just after the reset
+}
+
+TEST_P(LeakyIntegrateAndFire, IprcOnBothSidesOfTheReset) {
+  const ResetCycle c = Make(GetParam());
+  ASSERT_TRUE(c.iprc.ok());
+  EXPECT_NEAR(c.iprc.z0[0], 2.0 / 3.0, 1e-8);
+  for (const IprcSample& s : c.iprc.samples) {
+    if (s.event >= 0) continue;
+    EXPECT_NEAR(s.z[0], std::exp(s.t) / 1.5, 1e-8) << "t = " << s.t;
+  }
+  // The last two samples are the reset's sides: z(T-) = 2, z(T+) = z(0+) = 2/3.
+  const auto& samples = c.iprc.samples;
+  ASSERT_GE(samples.size(), 2u);
+  EXPECT_NEAR(samples[samples.size() - 2].z[0], 2.0, 1e-8);
+  EXPECT_NEAR(samples.back().z[0], 2.0 / 3.0, 1e-8);
+  EXPECT_LT(c.iprc.max_normalization_error, 1e-8);
+}
+
+TEST_P(LeakyIntegrateAndFire, PeriodSensitivitiesOfFieldGuardAndReset) {
+  const ResetCycle c = Make(GetParam());
+  ASSERT_TRUE(c.iprc.ok());
+  EXPECT_NEAR(PeriodSensitivity(c, "I"), -4.0 / 3.0, 1e-8);     // the field
+  EXPECT_NEAR(PeriodSensitivity(c, "theta"), 2.0, 1e-8);        // the guard
+  EXPECT_NEAR(PeriodSensitivity(c, "v_r"), -2.0 / 3.0, 1e-8);  // the reset map
+}
+
+INSTANTIATE_TEST_SUITE_P(FileAndCompiled, LeakyIntegrateAndFire, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Compiled" : "File"; });
+
+TEST(LeakyIntegrateAndFireBruteForce, AgreesWithTheAdjoint) {
+  const ResetCycle c = Compute(LoadModelFile(ModelPath("lif")));
+  ASSERT_TRUE(c.cycle.ok());
+  EXPECT_LT(WorstBruteForceDifference(c), 1e-4);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bouncing ball with a kick: x' = v, v' = -g; impact at x = l falling, v -> -e v + D. g = 1,
+// e = 0.5, D = 1: v* = 2, T = 4, z(t) = (-1.5, -4 + 1.5 t), S = [[-1, 0], [0.75, -0.5]].
+
+class BouncingBall : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { c_ = new ResetCycle(Compute(LoadModelFile(ModelPath("bouncing_ball")))); }
+  static void TearDownTestSuite() { delete c_; }
+  static ResetCycle* c_;
+};
+ResetCycle* BouncingBall::c_ = nullptr;
+
+TEST_F(BouncingBall, PeriodMultipliersAndSaltation) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_NEAR(c_->cycle.period, 4.0, 1e-8);
+  ASSERT_EQ(c_->cycle.multipliers.size(), 2u);
+  EXPECT_NEAR(std::abs(c_->cycle.multipliers[0]), 1.0, 1e-8);
+  EXPECT_NEAR(std::abs(c_->cycle.multipliers[1]), 0.5, 1e-8);
+  EXPECT_NEAR(c_->cycle.x0[0], 0.0, 1e-9);
+  EXPECT_NEAR(c_->cycle.x0[1], 2.0, 1e-8);
+  Matrix expected(2, 2);
+  expected << -1.0, 0.0, 0.75, -0.5;
+  EXPECT_LT((SaltationMatrix(c_->cycle.trajectory.events.back()) - expected).norm(), 1e-8);
+}
+
+TEST_F(BouncingBall, IprcOnBothSidesOfTheImpact) {
+  ASSERT_TRUE(c_->iprc.ok());
+  for (const IprcSample& s : c_->iprc.samples) {
+    if (s.event >= 0) continue;
+    EXPECT_NEAR(s.z[0], -1.5, 1e-8) << "t = " << s.t;
+    EXPECT_NEAR(s.z[1], -4.0 + 1.5 * s.t, 1e-8) << "t = " << s.t;
+  }
+  const auto& samples = c_->iprc.samples;
+  EXPECT_NEAR(samples[samples.size() - 2].z[1], 2.0, 1e-8);  // z(T-) = (-1.5, 2)
+  EXPECT_NEAR(samples.back().z[1], -4.0, 1e-8);              // z(0+) = (-1.5, -4)
+}
+
+TEST_F(BouncingBall, PeriodSensitivitiesOfFieldGuardAndReset) {
+  ASSERT_TRUE(c_->iprc.ok());
+  EXPECT_NEAR(PeriodSensitivity(*c_, "g"), -4.0, 1e-8);
+  EXPECT_NEAR(PeriodSensitivity(*c_, "D"), 4.0, 1e-8);
+  EXPECT_NEAR(PeriodSensitivity(*c_, "e"), 8.0, 1e-8);
+  EXPECT_NEAR(PeriodSensitivity(*c_, "l"), 0.0, 1e-8);
+}
+
+// Raising the ground lifts the whole hop: gamma_1 = (1, 0) at every phase.
+TEST_F(BouncingBall, ShapeResponseToTheGroundIsATranslation) {
+  ASSERT_TRUE(c_->iprc.ok());
+  const ShapeResponse shape = ComputeShapeResponse(
+      *c_->model, c_->cycle, c_->iprc, c_->model->spec().ParameterIndex("l"), {});
+  ASSERT_TRUE(shape.ok()) << shape.message;
+  for (const ShapeSample& s : shape.samples) {
+    EXPECT_NEAR(s.gamma1[0], 1.0, 1e-8) << "t = " << s.t;
+    EXPECT_NEAR(s.gamma1[1], 0.0, 1e-8) << "t = " << s.t;
+  }
+}
+
+TEST_F(BouncingBall, BruteForceAgreesWithTheAdjoint) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_LT(WorstBruteForceDifference(*c_), 1e-4);
+}
+
+}  // namespace
+}  // namespace nsprc
