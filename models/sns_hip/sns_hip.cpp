@@ -143,6 +143,9 @@ ModelSpec Equations::Spec() {
       {"U2 = R", SurfaceKind::kKink, "synapse from neuron 2 and motor drive saturate"},
       {"theta = 10 deg", SurfaceKind::kMarker, "phase reference"},
   };
+  // With Coulomb friction the hip sticks where the motor torque at a turnaround is below tau_ext:
+  // it slides along omega = 0 (Filippov).
+  s.surfaces[kFrictionSign].filippov = true;
   s.walls = {{"I <= I_max", "current limit of the motor controller"},
              {"I >= -I_max", "current limit of the motor controller"}};
   s.phase_reference = {kPhaseSection, +1};

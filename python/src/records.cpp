@@ -39,7 +39,7 @@ py::list Events(const HybridModel& model, const Trajectory& trajectory) {
     py::dict d;
     d["t"] = e.t;
     d["kind"] = ToString(e.kind);
-    d["name"] = e.kind == EventKind::kCrossing ? spec.surfaces[e.index].name : spec.walls[e.index].name;
+    d["name"] = e.AtSurface() ? spec.surfaces[e.index].name : spec.walls[e.index].name;
     d["direction"] = e.direction;
     d["x"] = ToArray(e.x);
     out.append(d);

@@ -73,7 +73,94 @@ const Matrix& ActiveField::Projector(const DiscreteState& d, const double* x) {
   return projector_;
 }
 
+const ActiveField::FilippovSides& ActiveField::Filippov(const DiscreteState& d, const double* x) {
+  const int n = model_.num_states();
+  const int k = d.filippov;
+  side_state_ = d;
+  side_state_.filippov = -1;
+  sides_.minus.resize(n);
+  sides_.plus.resize(n);
+  sides_.normal.resize(n);
+  side_state_.side[k] = -1;
+  model_.FreeField(side_state_, x, sides_.minus.data());
+  side_state_.side[k] = +1;
+  model_.FreeField(side_state_, x, sides_.plus.data());
+  model_.SurfaceGradient(k, d, x, sides_.normal.data());
+  sides_.rate_minus = sides_.normal.dot(sides_.minus);
+  sides_.rate_plus = sides_.normal.dot(sides_.plus);
+  // The integrator slides only where rate_minus > 0 > rate_plus, so the denominator is positive.
+  sides_.a = sides_.rate_minus / (sides_.rate_minus - sides_.rate_plus);
+  return sides_;
+}
+
+void ActiveField::FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx) {
+  const int n = model_.num_states();
+  const FilippovSides& s = Filippov(d, x);
+  jacobian_minus_.resize(n, n);
+  jacobian_plus_.resize(n, n);
+  side_state_.side[d.filippov] = -1;
+  model_.FreeJacobian(side_state_, x, jacobian_minus_.data());
+  side_state_.side[d.filippov] = +1;
+  model_.FreeJacobian(side_state_, x, jacobian_plus_.data());
+  // grad a = (q- grad q+ - q+ grad q-) / (q- - q+)^2 with grad q = DF^T n (n constant).
+  const double gap = s.rate_minus - s.rate_plus;
+  const Vector grad_a = (s.rate_minus * (jacobian_plus_.transpose() * s.normal) -
+                         s.rate_plus * (jacobian_minus_.transpose() * s.normal)) /
+                        (gap * gap);
+  Eigen::Map<Matrix> out(dfdx, n, n);
+  out = (1 - s.a) * jacobian_minus_ + s.a * jacobian_plus_;
+  out.noalias() += s.Jump() * grad_a.transpose();
+}
+
+void ActiveField::FilippovParameterJacobian(const DiscreteState& d, const double* x,
+                                            double* dfdp) {
+  const int n = model_.num_states();
+  const int m = model_.num_parameters();
+  const FilippovSides& s = Filippov(d, x);
+  dp_minus_.resize(n, m);
+  dp_plus_.resize(n, m);
+  side_state_.side[d.filippov] = -1;
+  model_.FreeParameterJacobian(side_state_, x, dp_minus_.data());
+  side_state_.side[d.filippov] = +1;
+  model_.FreeParameterJacobian(side_state_, x, dp_plus_.data());
+  const double gap = s.rate_minus - s.rate_plus;
+  const Vector grad_a = (s.rate_minus * (dp_plus_.transpose() * s.normal) -
+                         s.rate_plus * (dp_minus_.transpose() * s.normal)) /
+                        (gap * gap);
+  Eigen::Map<Matrix> out(dfdp, n, m);
+  out = (1 - s.a) * dp_minus_ + s.a * dp_plus_;
+  out.noalias() += s.Jump() * grad_a.transpose();
+}
+
+Vector ActiveField::AdjointColumnOf(const Eigen::Ref<const Matrix>& filippov_jacobian) const {
+  const Vector jump = sides_.Jump();
+  const Vector field = (1 - sides_.a) * sides_.minus + sides_.a * sides_.plus;
+  const Vector jump_rate = (jacobian_plus_ - jacobian_minus_) * field;
+  return (jump_rate - filippov_jacobian * jump) / sides_.normal.dot(jump);
+}
+
+Vector ActiveField::FilippovAdjointColumn(const DiscreteState& d, const double* x) {
+  const int n = model_.num_states();
+  work_.resize(n, n);
+  FilippovJacobian(d, x, work_.data());
+  return AdjointColumnOf(work_);
+}
+
+void ActiveField::ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z) {
+  if (d.AnySliding()) z = Projector(d, x) * z;
+  if (d.SlidingOnSurface()) {
+    const FilippovSides& s = Filippov(d, x);
+    const Vector jump = s.Jump();
+    z -= s.normal * (jump.dot(z) / s.normal.dot(jump));
+  }
+}
+
 void ActiveField::Field(const DiscreteState& d, const double* x, double* f) {
+  if (d.SlidingOnSurface()) {
+    const FilippovSides& s = Filippov(d, x);
+    Eigen::Map<Vector>(f, model_.num_states()) = (1 - s.a) * s.minus + s.a * s.plus;
+    return;
+  }
   model_.FreeField(d, x, f);
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
@@ -84,6 +171,10 @@ void ActiveField::Field(const DiscreteState& d, const double* x, double* f) {
 
 void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx) {
   const int n = model_.num_states();
+  if (d.SlidingOnSurface()) {
+    FilippovJacobian(d, x, dfdx);
+    return;
+  }
   model_.FreeJacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
@@ -95,6 +186,14 @@ void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx
 
 void ActiveField::AdjointJacobian(const DiscreteState& d, const double* x, double* dfdx) {
   const int n = model_.num_states();
+  if (d.SlidingOnSurface()) {
+    // A = DF_s + (d' - DF_s d) n^T / (n . d), d' = (DF+ - DF-) F_s: z' = -A^T z keeps z . d = 0
+    // and equals P_d^T of the adjoint of DF_s (docs/method.md, Filippov sliding).
+    FilippovJacobian(d, x, dfdx);
+    Eigen::Map<Matrix> out(dfdx, n, n);
+    out.noalias() += AdjointColumnOf(out) * sides_.normal.transpose();
+    return;
+  }
   Jacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
   const auto b = basis_.leftCols(sliding_rank_);

@@ -12,6 +12,11 @@ namespace nsprc {
 // is constant while sliding and the Jacobian of the sliding field is exactly P DF_free; their
 // unit normals and the basis of each set of sliding walls are computed once (per parameter
 // values) and cached. Holds workspace: one evaluator per thread.
+//
+// Sliding along a switching surface (DiscreteState::filippov, an affine g with normal n) follows
+// the natural extension of the Filippov field, F_s = (1 - a) F- + a F+ with
+// a = n.F- / (n.F- - n.F+), so n.F_s = 0 everywhere; its Jacobian is exact, a's gradient
+// included. The adjoint there keeps z . d = 0 (d = F+ - F-, docs/method.md).
 class ActiveField {
  public:
   explicit ActiveField(const HybridModel& model);
@@ -32,6 +37,24 @@ class ActiveField {
   const Vector& WallNormal(int j, const DiscreteState& d, const double* x);
   // Projector P onto the tangent space of every sliding wall (identity if none).
   const Matrix& Projector(const DiscreteState& d, const double* x);
+  // z -> the adjoint's projection in `d` where the sliding ends: P z for walls,
+  // P_d^T z = z - n (d . z) / (n . d) for a switching surface; z unchanged if not sliding.
+  void ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z);
+
+  // While sliding along a switching surface: both sides' free fields, the normal, n.F-, n.F+
+  // and a, at x (Filippov() evaluates them; the accessors read the last evaluation).
+  struct FilippovSides {
+    Vector minus, plus, normal;
+    double rate_minus = 0.0, rate_plus = 0.0, a = 0.0;
+    Vector Jump() const { return plus - minus; }  // d
+  };
+  const FilippovSides& Filippov(const DiscreteState& d, const double* x);
+  // n x m: the Filippov field's parameter derivative (1 - a) dF-/dp + a dF+/dp + d da/dp.
+  void FilippovParameterJacobian(const DiscreteState& d, const double* x, double* dfdp);
+  // While sliding along a surface: c = (d' - DF_s d) / (n . d), d' = (DF+ - DF-) F_s, so that
+  // the adjoint's Jacobian is DF_s + c n^T (a variation off the surface, n . u != 0, is forced by
+  // -(n . u) c relative to it).
+  Vector FilippovAdjointColumn(const DiscreteState& d, const double* x);
 
  private:
   void RefreshCache(const DiscreteState& d, const double* x);
@@ -40,7 +63,15 @@ class ActiveField {
   // O(n^2) per matrix where P itself would cost O(n^2) and O(n^3).
   void RefreshBasis(const DiscreteState& d, const double* x);
 
+  // The Filippov field's Jacobian into dfdx, both sides' Jacobians into jacobian_minus_/plus_.
+  void FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx);
+  // c of FilippovAdjointColumn from the last FilippovJacobian.
+  Vector AdjointColumnOf(const Eigen::Ref<const Matrix>& filippov_jacobian) const;
+
   const HybridModel& model_;
+  FilippovSides sides_;
+  DiscreteState side_state_;
+  Matrix jacobian_minus_, jacobian_plus_, dp_minus_, dp_plus_;
   Vector free_, normal_;
   Matrix jacobian_, basis_, projector_;
   // Cache: unit normals (one column per wall), valid for `cached_version_` of the parameters,

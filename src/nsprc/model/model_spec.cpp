@@ -52,6 +52,9 @@ void ModelSpec::Validate() const {
     if (g.kind == SurfaceKind::kReset && g.direction != 1 && g.direction != -1) {
       fail("reset guard '" + g.name + "' needs a direction of +1 or -1");
     }
+    if (g.filippov && g.kind != SurfaceKind::kJump) {
+      fail("surface '" + g.name + "' allows sliding but is not a jump surface");
+    }
   }
   if (phase_reference.direction != 1 && phase_reference.direction != -1) {
     fail("phase_reference direction must be +1 or -1");

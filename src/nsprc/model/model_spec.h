@@ -55,6 +55,9 @@ struct SurfaceInfo {
   // A guard (kReset) fires where g crosses zero this way (+1: rising); crossed the other way it
   // is a marker.
   int direction = 0;
+  // A jump surface the state may slide along where both sides' fields point into it (Filippov);
+  // g must then be affine in the state (a constant normal). Without it such a point is a status.
+  bool filippov = false;
 
   bool IsResetGuard(int crossing_direction) const {
     return kind == SurfaceKind::kReset && crossing_direction == direction;
@@ -75,6 +78,8 @@ struct PhaseReference {
   int surface = -1;
   int direction = +1;
   int liftoff_wall = -1;
+  // Phase zero where sliding along `surface` ends, into the side `direction` (+1: g > 0).
+  bool sliding_exit = false;
 };
 
 struct ModelSpec {

@@ -269,7 +269,8 @@ std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
   out << "surfaces (" << s.surfaces.size() << "):\n";
   for (size_t k = 0; k < s.surfaces.size(); ++k) {
     const SurfaceInfo& g = s.surfaces[k];
-    out << "  " << k + 1 << ". " << g.name << "  [" << ToString(g.kind) << "] g = "
+    out << "  " << k + 1 << ". " << g.name << "  [" << ToString(g.kind)
+        << (g.filippov ? ", may slide" : "") << "] g = "
         << model.surface_functions[k] << "  (" << model.surface_origins[k] << ")";
     if (!g.description.empty()) out << "  " << g.description;
     out << "\n";
@@ -288,6 +289,10 @@ std::string DescribeCompiledModel(const model_file::CompiledModel& model) {
   out << "phase zero: ";
   if (phase.liftoff_wall >= 0) {
     out << "liftoff from wall '" << s.walls[phase.liftoff_wall].name << "'\n";
+  } else if (phase.sliding_exit) {
+    out << "end of sliding along surface " << phase.surface + 1 << " ('"
+        << s.surfaces[phase.surface].name << "'), into its "
+        << (phase.direction > 0 ? "positive" : "negative") << " side\n";
   } else if (s.surfaces[phase.surface].kind == SurfaceKind::kReset) {
     out << "just after reset '" << s.surfaces[phase.surface].name << "'\n";
   } else {

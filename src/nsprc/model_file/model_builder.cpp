@@ -230,7 +230,8 @@ class Builder {
       for (const ResetParts& r : u.parts->resets) AddReset(r);
       for (size_t i = 0; i < u.parts->init.size(); ++i) init_.push_back(InitNode(i));
       if (u.parts->phase_place.file.empty() && u.parts->phase_surface.text.empty() &&
-          u.parts->phase_liftoff.empty() && u.parts->phase_reset.empty()) {
+          u.parts->phase_liftoff.empty() && u.parts->phase_reset.empty() &&
+          u.parts->phase_sliding_exit.empty()) {
         continue;  // no phase reference: the network's own unit
       }
       u.phase = ResolvePhase();
@@ -253,6 +254,19 @@ class Builder {
     for (Unit& u : units_) {
       UnitGuard in(*this, u);
       ApplySurfaceDocs();
+    }
+    // A jump surface with a constant normal may be slid along (Filippov sliding).
+    for (size_t k = 0; k < surfaces_.size(); ++k) {
+      int bad = -1;
+      if (spec_.surfaces[k].kind == SurfaceKind::kJump && graph_.IsAffine(surfaces_[k], &bad)) {
+        spec_.surfaces[k].filippov = true;
+      }
+    }
+    const PhaseReference& phase = spec_.phase_reference;
+    if (phase.sliding_exit && !spec_.surfaces[phase.surface].filippov) {
+      FailAt(units_[0].parts->phase_place, 0,
+             "phase sliding_exit: surface " + QuoteInput(spec_.surfaces[phase.surface].name) +
+                 " cannot be slid along (it must be a jump surface, affine in the states)");
     }
     out.field = Tape::Of(graph_, field);
     for (int g : surfaces_) out.surfaces.push_back(Tape::Of(graph_, {g}));
@@ -908,6 +922,25 @@ class Builder {
       }
       FailAt(parts.phase_place, 0, "phase reset " + QuoteInput(parts.phase_reset) +
                                        " is not a reset" + Suggest(parts.phase_reset, names));
+    }
+    if (!parts.phase_sliding_exit.empty()) {
+      // The surface is found in the equations; whether it can be slid along is known in Finish.
+      const std::string name = unit().prefix + parts.phase_sliding_exit;
+      std::vector<std::string> names;
+      for (size_t k = 0; k < spec_.surfaces.size(); ++k) {
+        if (spec_.surfaces[k].name == name) {
+          phase.surface = static_cast<int>(k);
+          phase.direction = parts.phase_direction;
+          phase.sliding_exit = true;
+          return phase;
+        }
+        if (spec_.surfaces[k].kind == SurfaceKind::kJump) names.push_back(spec_.surfaces[k].name);
+      }
+      FailAt(parts.phase_place, 0, "phase sliding_exit " + QuoteInput(parts.phase_sliding_exit) +
+                                       " is not a surface of the equations" +
+                                       Suggest(parts.phase_sliding_exit, names) +
+                                       " (a surface takes the name of the definition it is, as in "
+                                       "stuck = y > v0)");
     }
     if (!parts.phase_liftoff.empty()) {
       for (size_t j = 0; j < parts.spec.walls.size(); ++j) {

@@ -39,6 +39,8 @@ struct ModelParts {
   int phase_direction = +1;
   std::string phase_liftoff;
   std::string phase_reset;  // the name of a reset: phase zero just after it
+  // The name of a surface: phase zero where sliding along it ends, into the side phase_direction.
+  std::string phase_sliding_exit;
   SourceText phase_place;  // the [phase] table, for errors
 };
 

@@ -195,14 +195,21 @@ class Reader : TomlReader {
 
   void ReadPhase(const toml::table& root) {
     const toml::table& phase = RequiredTable(root, "phase", root);
-    CheckKeys(phase, {"surface", "direction", "liftoff", "reset"});
+    CheckKeys(phase, {"surface", "direction", "liftoff", "reset", "sliding_exit"});
     parts_.phase_place = PlaceOf(phase.source().begin);
     const toml::node* surface = phase.get("surface");
     const toml::node* liftoff = phase.get("liftoff");
     const toml::node* reset = phase.get("reset");
-    if ((surface != nullptr) + (liftoff != nullptr) + (reset != nullptr) != 1) {
-      Fail(phase, "[phase] needs one of surface = \"EXPR\" (with direction), liftoff = \"WALL\" "
-                  "or reset = \"RESET\"");
+    const toml::node* exit = phase.get("sliding_exit");
+    if ((surface != nullptr) + (liftoff != nullptr) + (reset != nullptr) + (exit != nullptr) != 1) {
+      Fail(phase, "[phase] needs one of surface = \"EXPR\" (with direction), liftoff = \"WALL\", "
+                  "reset = \"RESET\" or sliding_exit = \"SURFACE\" (with direction)");
+    }
+    if (exit != nullptr) {
+      parts_.phase_sliding_exit = RequiredString(phase, "sliding_exit", phase);
+      if (parts_.phase_sliding_exit.empty()) Fail(*exit, "sliding_exit must name a surface");
+      parts_.phase_direction = Direction(phase);
+      return;
     }
     if (reset != nullptr) {
       if (phase.get("direction") != nullptr) {

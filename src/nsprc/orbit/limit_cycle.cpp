@@ -219,7 +219,7 @@ std::vector<Clearance> FindClearances(const HybridModel& model, const Accuracy& 
                                       const Trajectory& trajectory) {
   std::vector<bool> surface_met(model.num_surfaces(), false), wall_met(model.num_walls(), false);
   for (const Event& e : trajectory.events) {
-    (e.kind == EventKind::kCrossing ? surface_met : wall_met)[e.index] = true;
+    (e.AtSurface() ? surface_met : wall_met)[e.index] = true;
   }
   for (const Segment& seg : trajectory.segments) {
     for (int j = 0; j < model.num_walls(); ++j) {

@@ -1,5 +1,6 @@
 #include "nsprc/prc/finite_difference_sensitivity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,6 +39,16 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   const double h2 = 2.0 * result.step;
   result.dT_dp = (sides[0].period - sides[1].period) / h2;
   const int n = model.num_states();
+  const Accuracy& accuracy = options.simulation.accuracy;
+  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
+  result.dT_dp_resolution = accuracy.rtol * cycle.period / result.step;
+  result.gamma1_resolution = Vector::Zero(n);
+  for (const Vector& x : cycle.trajectory.states) {
+    for (int i = 0; i < n; ++i) {
+      result.gamma1_resolution[i] = std::max(result.gamma1_resolution[i],
+                                             (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
+    }
+  }
   Vector plus(n), minus(n);
   for (double t : times) {
     sides[0].trajectory.dense.Evaluate(t * sides[0].period / cycle.period, plus.data());

@@ -21,6 +21,10 @@ struct FiniteDifferenceSensitivity {
   double dT_dp = 0.0;         // (T(p + h) - T(p - h)) / 2h
   std::vector<double> times;  // as asked for, in [0, T]
   std::vector<Vector> gamma1;  // (gamma_+(t T+ / T) - gamma_-(t T- / T)) / 2h at those times
+  // What the cycles' integration error alone makes of the differences: rtol T / h for dT/dp, and
+  // per state (rtol max |x_i| + atol_i) / h for gamma_1. A derivative below it reads as zero.
+  double dT_dp_resolution = 0.0;
+  Vector gamma1_resolution;
   CycleStatus status = CycleStatus::kOk;  // the first perturbed cycle that failed, if any
   std::string message;
 

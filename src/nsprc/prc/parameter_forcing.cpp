@@ -17,7 +17,11 @@ ParameterForcing::ParameterForcing(const HybridModel& model, std::vector<int> pa
       full_grad_(m_) {}
 
 void ParameterForcing::FreeDerivative(const DiscreteState& d, const double* x) {
-  model_.FreeParameterJacobian(d, x, full_dp_.data());
+  if (d.SlidingOnSurface()) {
+    active_.FilippovParameterJacobian(d, x, full_dp_.data());
+  } else {
+    model_.FreeParameterJacobian(d, x, full_dp_.data());
+  }
   for (int c = 0; c < size(); ++c) free_dp_.col(c) = full_dp_.col(parameters_[c]);
 }
 
@@ -32,6 +36,11 @@ const Matrix& ParameterForcing::FieldDerivative(const DiscreteState& d, const do
 }
 
 const Matrix& ParameterForcing::AdjointForcing(const DiscreteState& d, const double* x) {
+  if (d.SlidingOnSurface()) {
+    FieldDerivative(d, x);
+    result_.noalias() += active_.FilippovAdjointColumn(d, x) * SurfaceShift(d.filippov, d, x);
+    return result_;
+  }
   if (!d.AnySliding()) return FieldDerivative(d, x);
   FreeDerivative(d, x);
   model_.FreeJacobian(d, x, jacobian_.data());
@@ -42,10 +51,11 @@ const Matrix& ParameterForcing::AdjointForcing(const DiscreteState& d, const dou
 
 Matrix ParameterForcing::EventImpulse(const Event& event) {
   Matrix impulse = Matrix::Zero(n_, size());
-  if (event.kind == EventKind::kLiftoff) return impulse;
+  // The field is continuous there: the time shift does not move u.
+  if (event.kind == EventKind::kLiftoff || event.kind == EventKind::kSurfaceExit) return impulse;
   const DiscreteState& d = event.before;
   const double* x = event.StateBefore().data();
-  if (event.kind == EventKind::kCrossing) {
+  if (event.AtSurface()) {
     model_.SurfaceParameterGradient(event.index, d, x, full_grad_.data());
   } else {
     model_.WallParameterGradient(event.index, d, x, full_grad_.data());
@@ -89,6 +99,24 @@ Matrix ParameterForcing::WallOffset(const DiscreteState& d, const double* x) {
 Matrix ParameterForcing::LiftoffShift(int wall, const DiscreteState& d, const double* x) {
   FreeDerivative(d, x);
   return active_.WallNormal(wall, d, x).transpose() * free_dp_;
+}
+
+Matrix ParameterForcing::SurfaceOffset(const DiscreteState& d, const double* x) {
+  if (!d.SlidingOnSurface()) return Matrix::Zero(n_, size());
+  const Matrix shift = SurfaceShift(d.filippov, d, x);
+  const ActiveField::FilippovSides& s = active_.Filippov(d, x);
+  const Vector jump = s.Jump();
+  return -jump * shift / s.normal.dot(jump);
+}
+
+Matrix ParameterForcing::SlidingExitShift(int surface, int side, const DiscreteState& d,
+                                          const double* x) {
+  const Vector normal = active_.Filippov(d, x).normal;
+  DiscreteState leaving = d;
+  leaving.filippov = -1;
+  leaving.side[surface] = static_cast<int8_t>(side);
+  FreeDerivative(leaving, x);
+  return normal.transpose() * free_dp_;
 }
 
 Matrix ParameterForcing::SurfaceShift(int surface, const DiscreteState& d, const double* x) {

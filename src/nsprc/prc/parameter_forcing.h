@@ -15,7 +15,8 @@ namespace nsprc {
 //   depends on p adds its own: u+ = S u- + (dR/dp + (F+ - DR F-) g_p / (n . F-)) dp;
 //   while sliding, the wall itself is displaced: u keeps the normal offset w_p dp, with
 //   w_p = -G (G^T G)^-1 c_p (G: gradients of the sliding walls), and the tangential motion feels it
-//   through DF w_p.
+//   through DF w_p; sliding along a moved switching surface, u keeps n . u = -g_p, which forces the
+//   adjoint's Jacobian DF_s + c n^T by c g_p (ActiveField::FilippovAdjointColumn).
 // Walls are affine with parameter-independent normals. Holds workspace: one per thread.
 class ParameterForcing {
  public:
@@ -39,6 +40,11 @@ class ParameterForcing {
   Matrix LiftoffShift(int wall, const DiscreteState& d, const double* x);
   // 1 x size: how p moves switching surface k: dg_k/dp.
   Matrix SurfaceShift(int surface, const DiscreteState& d, const double* x);
+  // n x size: while sliding along a switching surface (Filippov), u's part along d = F+ - F-
+  // that keeps it on the moved surface: -d (dg/dp) / (n . d) (zero if not sliding on one).
+  Matrix SurfaceOffset(const DiscreteState& d, const double* x);
+  // 1 x size: how p moves the exit condition n . F_side = 0 of a sliding exit into `side`.
+  Matrix SlidingExitShift(int surface, int side, const DiscreteState& d, const double* x);
 
  private:
   // dF_free/dp restricted to the chosen parameters, into free_dp_.

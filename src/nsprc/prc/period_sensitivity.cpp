@@ -70,6 +70,10 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
         // z drops its normal part here, so the wall's offset carried by u until now counts.
         event_terms -= forcing.WallOffset(event.before, event.x.data()).transpose() * z_after;
       }
+      if (event.kind == EventKind::kSurfaceExit) {
+        // The same for a moved switching surface: z drops its part along n, u keeps its offset.
+        event_terms -= forcing.SurfaceOffset(event.before, event.x.data()).transpose() * z_after;
+      }
       y.topRows(n) = AdjointJump(event, z_after, active);
     }
     result.status = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, y);

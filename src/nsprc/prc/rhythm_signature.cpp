@@ -43,6 +43,10 @@ std::string EventToken(const ModelSpec& spec, const Event& event) {
       return "landing " + spec.walls[event.index].name;
     case EventKind::kLiftoff:
       return "liftoff " + spec.walls[event.index].name;
+    case EventKind::kSurfaceEntry:
+      return "sliding on " + spec.surfaces[event.index].name;
+    case EventKind::kSurfaceExit:
+      return "leaving " + spec.surfaces[event.index].name + (event.direction > 0 ? "+" : "-");
   }
   return "?";
 }
@@ -55,7 +59,8 @@ std::string EventSequence(const ModelSpec& spec, const std::vector<Event>& event
 
 bool ShapesRhythm(const ModelSpec& spec, const Event& event) {
   if (event.kind != EventKind::kCrossing) return true;
-  return spec.surfaces[event.index].kind == SurfaceKind::kJump || IsPhaseReference(spec, event);
+  return spec.surfaces[event.index].kind == SurfaceKind::kJump || event.IsReset() ||
+         IsPhaseReference(spec, event);
 }
 
 std::string RhythmSignature(const ModelSpec& spec, const std::vector<Event>& events) {

@@ -50,8 +50,11 @@ void SortByEffect(PeriodSensitivities& periods, std::vector<int>& table) {
   for (size_t i = 0; i < table.size(); ++i) table[i] = periods.entries[i].parameter;
 }
 
-double RelativeDifference(double value, double reference) {
-  if (reference != 0.0) return std::abs(value - reference) / std::abs(reference);
+// |value - reference| relative to the reference, or to `resolution` where the reference is below
+// it (a derivative that is zero).
+double RelativeDifference(double value, double reference, double resolution = 0.0) {
+  const double scale = std::max(std::abs(reference), resolution);
+  if (scale > 0.0) return std::abs(value - reference) / scale;
   return value == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
 }
 
@@ -73,7 +76,8 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
   });
   if (!check.step.ok()) return check;
   const PeriodSensitivity* period = analysis.PeriodOf(parameter);
-  check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp)
+  check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp,
+                                                                   check.fd.dT_dp_resolution)
                                                 : std::numeric_limits<double>::quiet_NaN();
   if (with_shape) {
     check.has_shape = true;

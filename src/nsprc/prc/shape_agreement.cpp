@@ -1,5 +1,6 @@
 #include "nsprc/prc/shape_agreement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,8 +61,12 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
   if (k != fd.times.size()) {
     throw std::logic_error("the finite-difference shape has more times than the iSRC's samples");
   }
-  for (ShapeComponentAgreement& c : a.components) {
-    c.relative_difference = c.max_abs_gamma1 > 0   ? c.max_difference / c.max_abs_gamma1
+  for (int i = 0; i < n; ++i) {
+    ShapeComponentAgreement& c = a.components[i];
+    // A component that is zero is compared with what the differences can resolve.
+    const double resolution = fd.gamma1_resolution.size() == n ? fd.gamma1_resolution[i] : 0.0;
+    const double scale = std::max(c.max_abs_gamma1, resolution);
+    c.relative_difference = scale > 0               ? c.max_difference / scale
                             : c.max_difference > 0 ? INFINITY
                                                    : 0.0;
     a.worst = std::max(a.worst, c.relative_difference);

@@ -28,6 +28,9 @@ void PhaseCondition(const Event& reference, ParameterForcing& forcing, Vector& c
   const Matrix shift =
       reference.kind == EventKind::kLiftoff
           ? forcing.LiftoffShift(reference.index, reference.before, reference.x.data())
+      : reference.kind == EventKind::kSurfaceExit
+          ? forcing.SlidingExitShift(reference.index, reference.direction, reference.before,
+                                     reference.x.data())
           : forcing.SurfaceShift(reference.index, reference.before,
                                  reference.StateBefore().data());
   r = -shift(0, 0);

@@ -1,5 +1,6 @@
 #include "nsprc/sim/hybrid_integrator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -30,8 +31,9 @@ std::string At(double t) {
 // (every surface g_k, then per wall: c_j while free, n . F_free while sliding).
 class HybridIntegrator::System final : public OdeSystem {
  public:
-  System(const HybridModel& model, ActiveField& active, const DiscreteState& discrete)
-      : model_(model), active_(active), discrete_(discrete) {}
+  System(const HybridModel& model, ActiveField& active, const DiscreteState& discrete,
+         const std::vector<int>& exit_slot)
+      : model_(model), active_(active), discrete_(discrete), exit_slot_(exit_slot) {}
 
   int Rhs(double, const double* x, double* f) override {
     active_.Field(discrete_, x, f);
@@ -55,6 +57,15 @@ class HybridIntegrator::System final : public OdeSystem {
   int Roots(double, const double* x, double* g) override {
     const int ns = model_.num_surfaces();
     for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
+    for (size_t k = 0; k < exit_slot_.size(); ++k) {
+      if (exit_slot_[k] >= 0) g[exit_slot_[k]] = 1.0;
+    }
+    if (discrete_.SlidingOnSurface()) {
+      const int k = discrete_.filippov;
+      const ActiveField::FilippovSides& s = active_.Filippov(discrete_, x);
+      g[k] = s.rate_minus;
+      g[exit_slot_[k]] = s.rate_plus;
+    }
     // A sliding wall's root is its push, the others' their constraint.
     active_.SlidingWallPushes(discrete_, x, g + ns);
     for (int j = 0; j < model_.num_walls(); ++j) {
@@ -67,6 +78,7 @@ class HybridIntegrator::System final : public OdeSystem {
   const HybridModel& model_;
   ActiveField& active_;
   const DiscreteState& discrete_;
+  const std::vector<int>& exit_slot_;
   Matrix jacobian_;
 };
 
@@ -79,11 +91,15 @@ HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOpt
   work2_.resize(n);
   jacobian_.resize(n, n);
   trajectory_.dense = DenseOutput(n);
-  system_ = std::make_unique<System>(model_, active_, discrete_);
+  num_roots_ = model.num_surfaces() + model.num_walls();
+  exit_slot_.assign(model.num_surfaces(), -1);
+  for (int k = 0; k < model.num_surfaces(); ++k) {
+    if (model.spec().surfaces[k].filippov) exit_slot_[k] = num_roots_++;
+  }
+  system_ = std::make_unique<System>(model_, active_, discrete_, exit_slot_);
   const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), options_.accuracy);
   atol_ = Eigen::Map<const Vector>(atol.data(), n);
-  solver_ = std::make_unique<CvodeSolver>(n, model.num_surfaces() + model.num_walls(),
-                                          options_.accuracy, *system_, atol);
+  solver_ = std::make_unique<CvodeSolver>(n, num_roots_, options_.accuracy, *system_, atol);
   if (options_.max_step > 0) solver_->SetMaxStep(options_.max_step);
   if (options_.variational) {
     variational_ = Matrix::Identity(n, n);
@@ -170,9 +186,13 @@ void HybridIntegrator::Restart() {
 
 std::vector<int> HybridIntegrator::RootDirections() const {
   const int ns = model_.num_surfaces();
-  std::vector<int> directions(ns + model_.num_walls(), 0);
+  std::vector<int> directions(num_roots_, 0);
   for (int k = 0; k < ns; ++k) {
     directions[k] = -discrete_.side[k];  // only sign changes that leave the current side
+  }
+  if (discrete_.SlidingOnSurface()) {  // n.F- falls to 0, n.F+ rises to 0
+    directions[discrete_.filippov] = -1;
+    directions[exit_slot_[discrete_.filippov]] = +1;
   }
   for (int j = 0; j < model_.num_walls(); ++j) {
     directions[ns + j] = discrete_.Sliding(j) ? +1 : -1;  // liftoff: push rises; landing: c falls
@@ -276,6 +296,15 @@ Event HybridIntegrator::BeginEvent(EventKind kind, int index, int direction) {
     model_.SurfaceGradient(index, discrete_, x_.data(), e.normal.data());
   } else if (kind == EventKind::kLanding) {
     model_.WallGradient(index, discrete_, x_.data(), e.normal.data());
+  } else if (kind == EventKind::kSurfaceExit) {
+    // Exit function n . F_side, n constant: grad = DF_side^T n, the side the state leaves into.
+    const Vector surface_normal = active_.Filippov(discrete_, x_.data()).normal;
+    DiscreteState side = discrete_;
+    side.filippov = -1;
+    side.side[index] = static_cast<int8_t>(direction);
+    Matrix jac(n, n);
+    model_.FreeJacobian(side, x_.data(), jac.data());
+    e.normal = jac.transpose() * surface_normal;
   } else {
     // Liftoff function h = n . F_free, n constant: grad h = DF_free^T n.
     const Vector wall_normal = active_.WallNormal(index, discrete_, x_.data());
@@ -326,6 +355,13 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
     }
     discrete_.sliding[index] = 1;
     if (options_.recording == Recording::kFull) trajectory_.states.back() = x_;
+  } else if (kind == EventKind::kSurfaceExit) {
+    if (IsGrazing(e.normal, e.field_before, discrete_, false, options_.accuracy.GrazingMargin())) {
+      return Fail(SimulationStatus::kGrazing, "grazing exit from sliding along surface '" +
+                                                  spec.surfaces[index].name + "' at " + At(t_));
+    }
+    discrete_.filippov = -1;
+    discrete_.side[index] = static_cast<int8_t>(direction);
   } else {
     discrete_.sliding[index] = 0;
   }
@@ -343,12 +379,41 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
                   "grazing crossing of surface '" + spec.surfaces[index].name + "' at " + At(t_));
     }
     if (after * direction < 0) {
+      if (spec.surfaces[index].filippov) return StartSurfaceSliding(std::move(e));
       return Fail(SimulationStatus::kSurfaceSliding,
                   "the field points back into surface '" + spec.surfaces[index].name +
                       "' from both sides at " + At(t_) +
-                      " (sliding along a switching surface is not supported)");
+                      " (sliding along it needs an affine surface, see docs/model-files.md)");
     }
   }
+  trajectory_.events.push_back(std::move(e));
+  ++new_events_;
+  return CheckChattering();
+}
+
+bool HybridIntegrator::StartSurfaceSliding(Event e) {
+  const int n = model_.num_states();
+  const std::string& name = model_.spec().surfaces[e.index].name;
+  if (e.before.SlidingOnSurface() || e.before.AnySliding()) {
+    return Fail(SimulationStatus::kSurfaceSliding,
+                "sliding along surface '" + name + "' while already sliding along " +
+                    (e.before.SlidingOnSurface()
+                         ? "surface '" + model_.spec().surfaces[e.before.filippov].name + "'"
+                         : std::string("a hard wall")) +
+                    " at " + At(t_) + " (sliding on an intersection is not supported)");
+  }
+  // Onto the surface (exact for an affine g); the side stays the one the state came from.
+  const double g = model_.Surface(e.index, e.before, x_.data());
+  const double g2 = e.normal.squaredNorm();
+  if (g2 > 0) x_ -= (g / g2) * e.normal;
+  if (options_.recording == Recording::kFull) trajectory_.states.back() = x_;
+  discrete_ = e.before;
+  discrete_.filippov = e.index;
+  e.kind = EventKind::kSurfaceEntry;
+  e.x = x_;
+  e.after = discrete_;
+  e.field_after.resize(n);
+  active_.Field(discrete_, x_.data(), e.field_after.data());
   trajectory_.events.push_back(std::move(e));
   ++new_events_;
   return CheckChattering();
@@ -465,7 +530,13 @@ bool HybridIntegrator::HandleRoots() {
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
     bool ok = true;
-    if (i < ns && model_.spec().surfaces[i].IsResetGuard(found[i])) {
+    if (i < ns && discrete_.filippov == i) {
+      ok = ApplyEvent(EventKind::kSurfaceExit, i, -1);  // n.F- fell to 0: into g < 0
+    } else if (i >= ns + model_.num_walls()) {
+      const int k = static_cast<int>(std::find(exit_slot_.begin(), exit_slot_.end(), i) -
+                                     exit_slot_.begin());
+      if (discrete_.filippov == k) ok = ApplyEvent(EventKind::kSurfaceExit, k, +1);
+    } else if (i < ns && model_.spec().surfaces[i].IsResetGuard(found[i])) {
       if (reset < 0) reset = i;
     } else if (i < ns) {
       ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
@@ -496,9 +567,12 @@ bool HybridIntegrator::CheckSides() {
   const int first_new = static_cast<int>(trajectory_.events.size());
   bool loaded = false;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
+    if (discrete_.filippov == k) continue;
     const double g = model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
+    // Just off a surface the state slid along, g is rounding: the side is decided when it grows.
+    if (model_.spec().surfaces[k].filippov && NearSurface(k, g)) continue;
     if (!loaded) LoadVariational();
     loaded = true;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;

@@ -65,6 +65,9 @@ class HybridIntegrator {
   void DiscreteAfterReset();
   bool NearSurface(int k, double g);
   bool ResetsPileUp(int guard) const;
+  // Filippov sliding along surface `index`, reached by a crossing attempt `e` whose other side's
+  // field points back into the surface.
+  bool StartSurfaceSliding(Event e);
   bool CheckSides();                             // fallback for crossings CVODES cannot see
   bool CheckChattering();
   // Variational: read U- before the events of this instant, apply their saltation matrices after.
@@ -94,6 +97,11 @@ class HybridIntegrator {
   std::vector<double> taylor_;  // workspace for dense-output coefficients
   Vector work_, work2_;
   Vector atol_;  // per state (StateAbsoluteTolerances)
+  // Root slot of the second exit function of each surface that allows sliding (-1: none): while
+  // sliding along surface k, slot k holds n.F- (falls to 0: the state leaves into g < 0) and this
+  // one n.F+ (rises to 0: it leaves into g > 0).
+  std::vector<int> exit_slot_;
+  int num_roots_ = 0;
   Matrix jacobian_;
   Matrix variational_;       // U at the last restart (identity at the start)
   bool at_restart_ = true;   // no step taken since the last restart

@@ -4,7 +4,10 @@ namespace nsprc {
 
 Matrix SaltationMatrix(const Event& event) {
   const int n = static_cast<int>(event.x.size());
-  if (event.kind == EventKind::kLiftoff) return Matrix::Identity(n, n);
+  // The field is continuous at a liftoff and at the end of sliding along a surface.
+  if (event.kind == EventKind::kLiftoff || event.kind == EventKind::kSurfaceExit) {
+    return Matrix::Identity(n, n);
+  }
   // The integrator refuses grazing events, so n^T F- is bounded away from zero here.
   const double rate = event.normal.dot(event.field_before);
   if (event.IsReset()) {

@@ -29,6 +29,8 @@ const char* ToString(EventKind kind) {
     case EventKind::kCrossing: return "crossing";
     case EventKind::kLanding: return "landing";
     case EventKind::kLiftoff: return "liftoff";
+    case EventKind::kSurfaceEntry: return "surface_entry";
+    case EventKind::kSurfaceExit: return "surface_exit";
   }
   return "?";
 }
@@ -83,8 +85,8 @@ bool IsPhaseReference(const PhaseReference& ref, const Event& event) {
   if (ref.liftoff_wall >= 0) {
     return event.kind == EventKind::kLiftoff && event.index == ref.liftoff_wall;
   }
-  return event.kind == EventKind::kCrossing && event.index == ref.surface &&
-         event.direction == ref.direction;
+  const EventKind kind = ref.sliding_exit ? EventKind::kSurfaceExit : EventKind::kCrossing;
+  return event.kind == kind && event.index == ref.surface && event.direction == ref.direction;
 }
 
 }  // namespace nsprc

@@ -14,6 +14,11 @@ enum class EventKind {
   kCrossing,  // a switching surface g_k = 0
   kLanding,   // the state reaches a hard wall and starts sliding along it
   kLiftoff,   // the free field turns inward again and the state leaves the wall
+  // Filippov sliding along a switching surface: it starts where both sides' fields point into the
+  // surface (direction: the crossing attempted), and ends where a reaches 0 or 1 (direction: the
+  // side the state leaves into).
+  kSurfaceEntry,
+  kSurfaceExit,
 };
 const char* ToString(EventKind kind);
 
@@ -35,6 +40,8 @@ struct Event {
   Matrix reset_jacobian;
 
   bool IsReset() const { return reset_jacobian.size() > 0; }
+  // Whether `index` is a switching surface's (else a wall's).
+  bool AtSurface() const { return kind != EventKind::kLanding && kind != EventKind::kLiftoff; }
   // Where the event function was met: x, or before a reset x_before.
   const Vector& StateBefore() const { return IsReset() ? x_before : x; }
 };

@@ -4,7 +4,7 @@ namespace nsprc {
 namespace {
 
 std::string EventName(const ModelSpec& spec, const Event& e) {
-  return e.kind == EventKind::kCrossing ? spec.surfaces[e.index].name : spec.walls[e.index].name;
+  return e.AtSurface() ? spec.surfaces[e.index].name : spec.walls[e.index].name;
 }
 
 }  // namespace
