@@ -17,3 +17,6 @@ nsprc_add_test(prc_small_states_test prc/small_states_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_reset_closed_form_test prc/reset_closed_form_test.cpp
   LIBS nsprc_prc nsprc_model_file)
 target_compile_definitions(prc_reset_closed_form_test PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+nsprc_add_test(prc_filippov_closed_form_test prc/filippov_closed_form_test.cpp
+  LIBS nsprc_prc nsprc_model_file)
+target_compile_definitions(prc_filippov_closed_form_test PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

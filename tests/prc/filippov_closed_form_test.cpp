@@ -1,0 +1,256 @@
+// Filippov sliding against closed forms (docs/method.md): the stick-slip oscillator (the field
+// jump d parallel to the normal, where the hard-wall rule would agree) and the oblique-sliding
+// problem (d oblique, where only the Filippov rule z . d = 0 is right). Period, multipliers,
+// z through the arcs, across both crossings and along the sticking segment, dT/dp for field and
+// surface parameters, and the brute force. Integrated at rtol = atol = 1e-12.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/bruteforce_iprc.h"
+#include "nsprc/prc/iprc_agreement.h"
+#include "nsprc/prc/period_sensitivity.h"
+
+namespace nsprc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const double kSqrt3 = std::sqrt(3.0);
+
+std::string ModelPath(const std::string& folder) {
+  return std::string(NSPRC_SOURCE_DIR) + "/models/" + folder + "/" + folder + ".toml";
+}
+
+Accuracy Tight() {
+  Accuracy a;
+  a.rtol = 1e-12;
+  a.atol = 1e-12;
+  return a;
+}
+
+struct SlidingCycle {
+  std::unique_ptr<HybridModel> model;
+  LimitCycle cycle;
+  Iprc iprc;
+
+  // z at t, off events, from the dense adjoint.
+  Vector ZAt(double t) const { return iprc.Evaluate(t, cycle.trajectory.SegmentAt(t)); }
+  double Sensitivity(const std::string& name) const {
+    SensitivityOptions options;
+    options.accuracy = Tight();
+    const PeriodSensitivities s = ComputePeriodSensitivities(
+        *model, cycle, iprc, {model->spec().ParameterIndex(name)}, options);
+    EXPECT_TRUE(s.ok()) << s.message;
+    return s.entries.at(0).dT_dp;
+  }
+};
+
+SlidingCycle Compute(const std::string& folder) {
+  SlidingCycle c;
+  c.model = LoadModelFile(ModelPath(folder));
+  CycleOptions options;
+  options.simulation.accuracy = Tight();
+  c.cycle = FindLimitCycle(*c.model, c.model->InitialState(), options);
+  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
+  if (c.cycle.ok()) {
+    IprcOptions iprc_options;
+    iprc_options.accuracy = Tight();
+    iprc_options.record_dense = true;
+    c.iprc = ComputeIprc(*c.model, c.cycle, iprc_options);
+    EXPECT_TRUE(c.iprc.ok()) << c.iprc.message;
+  }
+  return c;
+}
+
+// The brute force (central, eps = 1e-4, phase marker at the sliding exit) against the adjoint.
+double WorstBruteForceDifference(const SlidingCycle& c) {
+  BruteForceOptions options;
+  options.phases = 40;
+  options.eps_rel = 1e-4;
+  options.central = true;
+  options.simulation.accuracy.rtol = 1e-12;
+  options.simulation.accuracy.atol = 1e-12;
+  const BruteForceIprc bruteforce = ComputeBruteForceIprc(*c.model, c.cycle, options);
+  EXPECT_EQ(bruteforce.failed, 0) << bruteforce.first_failure;
+  IprcOptions iprc_options;
+  iprc_options.phases = options.phases;
+  iprc_options.accuracy = Tight();
+  const Iprc adjoint = ComputeIprc(*c.model, c.cycle, iprc_options);
+  const IprcAgreement agreement = CompareIprcs(c.cycle, adjoint, bruteforce, 1e-2 * c.cycle.period);
+  EXPECT_GT(agreement.phases_compared, 30);
+  return agreement.worst;
+}
+
+// On every arc z rotates with the flow: z(t) = R(t - t_k) z(t_k).
+Vector Rotate(const Vector& z, double tau) {
+  Vector out(2);
+  out << std::cos(tau) * z[0] + std::sin(tau) * z[1], -std::sin(tau) * z[0] + std::cos(tau) * z[1];
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stick-slip (the specification's table): T = 5 pi/3 + sqrt 3, multipliers {1, 0}.
+
+class StickSlip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { c_ = new SlidingCycle(Compute("stick_slip")); }
+  static void TearDownTestSuite() { delete c_; }
+  static SlidingCycle* c_;
+};
+SlidingCycle* StickSlip::c_ = nullptr;
+
+TEST_F(StickSlip, PeriodAndMultipliers) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_NEAR(c_->cycle.period, 5 * kPi / 3 + kSqrt3, 1e-9);
+  ASSERT_EQ(c_->cycle.multipliers.size(), 2u);
+  EXPECT_NEAR(std::abs(c_->cycle.multipliers[0]), 1.0, 1e-9);
+  EXPECT_LT(std::abs(c_->cycle.multipliers[1]), 1e-9);  // sliding kills one direction
+  EXPECT_NEAR(c_->cycle.x0[0], 1.0, 1e-10);
+  EXPECT_NEAR(c_->cycle.x0[1], 1.0, 1e-10);
+}
+
+TEST_F(StickSlip, IprcMatchesTheTable) {
+  ASSERT_TRUE(c_->iprc.ok());
+  struct Row { double t, zx, zy; };
+  const Row rows[] = {
+      {1e-9, 1, -0.866025403784},
+      {0.5, 0.462387866236, -1.239434331119},
+      {kPi / 2 - 1e-9, -0.866025403784, -1},
+      {kPi / 2 + 1e-9, -0.866025403784, -0.666666666667},
+      {3.0, -0.782208509696, 0.763278646239},
+      {3 * kPi / 2 - 1e-9, 0.866025403784, 0.666666666667},
+      {3 * kPi / 2 + 1e-9, 0.866025403784, 0.5},
+      {5.0, 0.972283874895, 0.233803478627},
+      {5 * kPi / 3 + 0.5, 1, 0},  // sticking
+      {c_->cycle.period - 1e-9, 1, 0},
+  };
+  for (const Row& r : rows) {
+    const Vector z = c_->ZAt(r.t);
+    EXPECT_NEAR(z[0], r.zx, 1e-8) << "t = " << r.t;
+    EXPECT_NEAR(z[1], r.zy, 1e-8) << "t = " << r.t;
+  }
+}
+
+TEST_F(StickSlip, PeriodSensitivities) {
+  ASSERT_TRUE(c_->iprc.ok());
+  EXPECT_NEAR(c_->Sensitivity("c1"), -kSqrt3, 1e-8);    // a field parameter
+  EXPECT_NEAR(c_->Sensitivity("c2"), kSqrt3, 1e-8);     // the field and the exit
+  EXPECT_NEAR(c_->Sensitivity("v0"), -kSqrt3 / 2, 1e-8);  // the surface translates
+  EXPECT_NEAR(c_->Sensitivity("mu"), 0.0, 1e-8);        // only in the sliding mix
+}
+
+TEST_F(StickSlip, BruteForceAgreesWithTheAdjoint) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Oblique sliding: above y = v0 the field has an extra x-component s, so d = (s, -(c2 + mu)).
+// The arcs are the stick-slip's; while sliding x' = v0 + kappa (c2 - x), kappa = s/(c2 + mu), and
+// z . d = 0, z . F_s = 1 give z = (1, kappa) / x'. Everything below is closed form.
+
+struct Oblique {
+  double c1 = 0.5, c2 = 1.0, mu = 1.0, v0 = 1.0, s = 0.5;
+
+  double Radius3() const { return 2 * c2 - 2 * c1 + v0; }
+  double Landing() const { return c2 - std::sqrt(Radius3() * Radius3() - v0 * v0); }  // xL
+  double Kappa() const { return s / (c2 + mu); }
+  double ArcsTime() const { return 1.5 * kPi + std::asin(v0 / Radius3()); }
+  double SlidingTime() const {
+    return std::log(1 + Kappa() * (c2 - Landing()) / v0) / Kappa();
+  }
+  double Period() const { return ArcsTime() + SlidingTime(); }
+  // z while sliding at x, and z(0+) carried back from the landing through the arcs and both
+  // jumps at y = 0 (S = diag(1, F+_y / F-_y) there).
+  Vector SlidingZ(double x) const {
+    const double rate = v0 + Kappa() * (c2 - x);
+    Vector z(2);
+    z << 1 / rate, Kappa() / rate;
+    return z;
+  }
+  Vector ZStart() const {
+    const double r1 = v0, r2 = c2 + v0 - c1;
+    Vector z = SlidingZ(Landing());
+    z = Rotate(z, -std::asin(v0 / Radius3()));  // back to (2 c1 - c2 - v0, 0) at 3 pi/2+
+    z[1] *= Radius3() / r2;                       // S^T at y = 0 rising: F_y from r2 to R3
+    z = Rotate(z, -kPi);                          // back to (c2 + v0, 0) at pi/2+
+    z[1] *= r2 / r1;                              // S^T at y = 0 falling: from r1 to r2
+    return Rotate(z, -kPi / 2);                   // back to (c2, v0) at 0+
+  }
+};
+
+class ObliqueSliding : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { c_ = new SlidingCycle(Compute("oblique_sliding")); }
+  static void TearDownTestSuite() { delete c_; }
+  static SlidingCycle* c_;
+};
+SlidingCycle* ObliqueSliding::c_ = nullptr;
+
+TEST_F(ObliqueSliding, PeriodAndMultipliers) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_NEAR(c_->cycle.period, Oblique{}.Period(), 1e-9);
+  ASSERT_EQ(c_->cycle.multipliers.size(), 2u);
+  EXPECT_LT(std::abs(c_->cycle.multipliers[1]), 1e-9);
+}
+
+TEST_F(ObliqueSliding, ZIsOrthogonalToTheFieldJumpNotToTheNormal) {
+  ASSERT_TRUE(c_->iprc.ok());
+  const Oblique o;
+  const Vector start = o.ZStart();
+  EXPECT_NEAR(start[0], 1.0, 1e-12);  // z . F(0+) = 1 with F(0+) = (v0, 0): a check of ZStart
+  EXPECT_NEAR(c_->iprc.z0[0], start[0], 1e-8);
+  EXPECT_NEAR(c_->iprc.z0[1], start[1], 1e-8);
+  // Along the first arc, and along the sticking segment at its state x(t).
+  for (double t : {0.3, 1.2}) {
+    const Vector z = c_->ZAt(t);
+    const Vector expected = Rotate(start, t);
+    EXPECT_NEAR(z[0], expected[0], 1e-8) << "t = " << t;
+    EXPECT_NEAR(z[1], expected[1], 1e-8) << "t = " << t;
+  }
+  const double t_landing = o.ArcsTime();
+  for (double fraction : {0.1, 0.5, 0.9, 1.0 - 1e-9}) {
+    const double t = t_landing + fraction * o.SlidingTime();
+    const int segment = c_->cycle.trajectory.SegmentAt(t);
+    Vector x(2);
+    c_->cycle.trajectory.StateAt(segment, t, x.data());
+    const Vector z = c_->ZAt(t);
+    const Vector expected = o.SlidingZ(x[0]);
+    EXPECT_NEAR(z[0], expected[0], 1e-8) << "t = " << t;
+    EXPECT_NEAR(z[1], expected[1], 1e-8) << "t = " << t;
+    EXPECT_GT(z[1], 0.1);  // the hard-wall rule would make it 0
+  }
+}
+
+// dT/dp of the closed form T(p), by central differences of the formula itself (h = 1e-5: its
+// error is about 1e-10).
+double ClosedFormSensitivity(double Oblique::*parameter) {
+  const double h = 1e-5;
+  Oblique plus, minus;
+  plus.*parameter += h;
+  minus.*parameter -= h;
+  return (plus.Period() - minus.Period()) / (2 * h);
+}
+
+TEST_F(ObliqueSliding, PeriodSensitivities) {
+  ASSERT_TRUE(c_->iprc.ok());
+  EXPECT_NEAR(c_->Sensitivity("s"), ClosedFormSensitivity(&Oblique::s), 1e-8);    // F+ only
+  EXPECT_NEAR(c_->Sensitivity("v0"), ClosedFormSensitivity(&Oblique::v0), 1e-8);  // the surface
+  EXPECT_NEAR(c_->Sensitivity("c1"), ClosedFormSensitivity(&Oblique::c1), 1e-8);
+  EXPECT_NEAR(c_->Sensitivity("mu"), ClosedFormSensitivity(&Oblique::mu), 1e-8);
+}
+
+TEST_F(ObliqueSliding, BruteForceAgreesWithTheAdjoint) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
+}
+
+}  // namespace
+}  // namespace nsprc
