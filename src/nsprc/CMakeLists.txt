@@ -69,6 +69,7 @@ target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
 
 add_library(nsprc_prc
   prc/adjoint_iprc.cpp
+  prc/propagator_sweep.cpp
   prc/bruteforce_iprc.cpp
   prc/event_jumps.cpp
   prc/finite_difference_sensitivity.cpp

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <utility>
 
@@ -302,12 +303,31 @@ struct Shooting {
   DiscreteState d;
   SimulationResult one;
   Matrix monodromy;
+  std::shared_ptr<StepPropagators> propagators;  // the monodromy's steps, when kept
   double residual = INFINITY;
   int iterations = 0;
   bool shrunk = false;
   CycleStatus failure = CycleStatus::kOk;  // kSimulationFailed or kLinearFlowFailed
   std::string message;
 };
+
+// The monodromy of `trajectory` into out.monodromy, with its step propagators kept for the
+// adjoint when the model is small enough (kMaxStatesForStoredPropagators).
+bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
+                      const Accuracy& accuracy, Shooting& out) {
+  auto propagators = model.num_states() <= kMaxStatesForStoredPropagators
+                         ? std::make_shared<StepPropagators>()
+                         : nullptr;
+  MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get());
+  if (!monodromy.ok()) {
+    out.message = monodromy.message;
+    return false;
+  }
+  out.monodromy = std::move(monodromy.matrix);
+  if (propagators) propagators->accuracy = accuracy;
+  out.propagators = std::move(propagators);
+  return true;
+}
 
 // Solves P(x) = x. The return map's derivative is DP = (I - F- n^T / n.F-) Phi- with Phi- the flow
 // up to the return and F- the field that carries the state onto the section. The monodromy
@@ -344,8 +364,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
         x = previous_x;
         d = previous_d;
         if (!monodromy_current) {  // the last iterate's, for what is kept
-          MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
-          if (monodromy.ok()) out.monodromy = std::move(monodromy.matrix);
+          if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) out.message.clear();
         }
         break;
       }
@@ -376,14 +395,9 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     // monodromy costs several periods.
     const bool chord = !stop && iteration > 0 && out.residual < 0.1 * previous_residual;
     monodromy_current = !chord;
-    if (!chord) {
-      MonodromyResult monodromy = Monodromy(model, out.one.trajectory);
-      if (!monodromy.ok()) {
-        out.failure = CycleStatus::kLinearFlowFailed;
-        out.message = monodromy.message;
-        break;
-      }
-      out.monodromy = std::move(monodromy.matrix);
+    if (!chord && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+      out.failure = CycleStatus::kLinearFlowFailed;
+      break;
     }
     if (stop) break;
     previous_residual = out.residual;
@@ -459,6 +473,24 @@ bool SlowAndSteady(const std::vector<SectionReturn>& returns, size_t first, cons
   // Returns contracting by rho per period are d rho / (1 - rho) from the cycle.
   const double rho = d[0] / d[1];
   return d[0] * rho / (1 - rho) < kNewtonReach;
+}
+
+// Below this contraction per period the returns are taken at their word: the next would agree
+// with the last to d rho.
+constexpr double kFastContraction = 0.1;
+
+// Whether the last returns contract so fast that the next one would agree with the last to the
+// tolerance: the coarse pass can stop one return early (a strongly contracting cycle, sns-hip's
+// multipliers are 0.003, is at the coarse accuracy's floor by then).
+bool NextWouldAgree(const std::vector<SectionReturn>& returns, size_t first, const Vector& weights,
+                    double tolerance) {
+  const size_t k = returns.size();
+  if (k < first + 3) return false;
+  const double d0 = RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights);
+  const double d1 = RelativeDistance(returns[k - 2].x, returns[k - 3].x, weights);
+  if (!(d1 > 0)) return false;
+  const double rho = d0 / d1;
+  return rho < kFastContraction && d0 * rho < tolerance;
 }
 
 LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
@@ -540,9 +572,13 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         const bool close = enough && RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
                                          options.transient_tolerance;
         const bool slow = coarse && newton_early && SlowAndSteady(returns, first_return, weights);
-        if (coarse) handed_over_early = slow && !close;
+        // The prediction stands for the next return, which must be within the budget.
+        const bool fast = enough && coarse && newton_early && !close &&
+                          static_cast<int>(k) <= options.max_transient_periods &&
+                          NextWouldAgree(returns, first_return, weights, options.transient_tolerance);
+        if (coarse) handed_over_early = (slow || fast) && !close;
         // Handed over early, the accurate pass only has to bring one return to full accuracy.
-        settled = enough && (close || slow || (!coarse && handed_over_early));
+        settled = enough && (close || slow || fast || (!coarse && handed_over_early));
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
           return finish(CycleStatus::kNotConverged,
@@ -573,7 +609,10 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   const bool shrunk = shot.shrunk;
   const double residual = shot.residual;
   cycle.newton_iterations = shot.iterations;
-  if (!shrunk) cycle.monodromy = std::move(shot.monodromy);
+  if (!shrunk) {
+    cycle.monodromy = std::move(shot.monodromy);
+    cycle.propagators = std::move(shot.propagators);
+  }
 
   // 3. What was computed, kept whatever the status.
   cycle.x0 = x;

@@ -1,10 +1,12 @@
 #pragma once
 
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "nsprc/model/hybrid_model.h"
+#include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/simulate.h"
 
 namespace nsprc {
@@ -69,6 +71,9 @@ struct LimitCycle {
   Trajectory trajectory;      // one period, t in [0, period], full recording; its last event is
                               // the phase-reference event at t = period
   Matrix monodromy;           // variational flow over one period with every saltation matrix
+  // The monodromy's step propagators along `trajectory` (shared by copies; null for large models):
+  // the adjoint sweeps back along them.
+  std::shared_ptr<const StepPropagators> propagators;
   std::vector<std::complex<double>> multipliers;  // Floquet multipliers, by decreasing modulus
   std::complex<double> trivial_multiplier;        // the one for the flow direction (ideally 1)
   // Diagnostics.

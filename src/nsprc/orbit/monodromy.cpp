@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "nsprc/model/active_field.h"
+#include "nsprc/orbit/small_matrix_exp.h"
 #include "nsprc/sim/linear_flow.h"
 #include "nsprc/sim/saltation.h"
 
@@ -70,8 +71,11 @@ class MagnusFlow {
   // u <- U(t_end, t_begin) u over the dense output pieces [first, end) of a segment.
   void Step(const Segment& segment, int first, int end, M& u) {
     const DenseOutput& dense = trajectory_.dense;
-    const double t = dense.t_begin(first);
-    const double h = dense.t_end(end - 1) - t;
+    Step(segment, first, end, dense.t_begin(first), dense.t_end(end - 1), u);
+  }
+  // The same over [t, t_end] inside those pieces.
+  void Step(const Segment& segment, int first, int end, double t, double t_end, M& u) {
+    const double h = t_end - t;
     if (h == 0) return;
     const double c = std::sqrt(15.0) / 10;
     Coefficient(segment, first, end, t + (0.5 - c) * h, a1_);
@@ -90,11 +94,17 @@ class MagnusFlow {
     left_ = c1_ - 20 * a2_ - alpha3_;
     Commutator(left_, right_, work_);
     omega_ = a2_ + alpha3_ / 12 + work_ / 240;
-    // Eigen's scaling and squaring with Pade approximants (Higham 2005).
-    propagator_ = omega_.exp();
+    // Scaling and squaring with Pade approximants (Higham 2005).
+    if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+      propagator_ = omega_.exp();
+    } else {
+      exp_.Compute(omega_, propagator_);
+    }
     Multiply(propagator_, u, product_);
     u = product_;
   }
+  // The last step's propagator (the identity's for a step of zero length is not set: see Step).
+  const M& propagator() const { return propagator_; }
 
  private:
   void Coefficient(const Segment& segment, int first, int end, double t, M& a) {
@@ -114,19 +124,39 @@ class MagnusFlow {
   Vector x_;
   Matrix jacobian_;
   M a1_, a2_, a3_, alpha2_, alpha3_, c1_, left_, right_, omega_, product_, propagator_, work_;
+  SmallMatrixExp<M> exp_;  // used for the fixed sizes only
 };
 
 template <class M>
-MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim) {
+MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim,
+                                StepPropagators* propagators) {
   const int n = model.num_states();
   MagnusFlow<M> flow(model, trajectory, dim);
   M u = M::Identity(dim, dim);
   MonodromyResult result;
+  const M identity = M::Identity(dim, dim);
+  if (propagators) {
+    propagators->n = n;
+    propagators->steps.clear();
+    propagators->matrices.clear();
+    propagators->model_name = model.name();
+    propagators->parameters = model.parameters();
+    propagators->choices = model.choices();
+  }
   for (size_t s = 0; s < trajectory.segments.size(); ++s) {
     const Segment& segment = trajectory.segments[s];
     for (int piece = segment.first_piece; piece < segment.end_piece;) {
       const int end = MagnusStepEnd(trajectory.dense, piece, segment.end_piece);
       flow.Step(segment, piece, end, u);
+      if (propagators) {
+        propagators->steps.push_back({static_cast<int>(s), piece, end});
+        const bool empty = trajectory.dense.t_end(end - 1) == trajectory.dense.t_begin(piece);
+        const M& step = empty ? identity : flow.propagator();
+        for (int j = 0; j < n; ++j) {
+          propagators->matrices.insert(propagators->matrices.end(), step.col(j).data(),
+                                       step.col(j).data() + n);
+        }
+      }
       piece = end;
     }
     const auto [first, end] = trajectory.EventsEnding(s);
@@ -148,11 +178,63 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
 
 }  // namespace
 
-MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory) {
+MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
+                          StepPropagators* propagators) {
   const int n = model.num_states();
-  if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded);
-  if (n <= kPadded2) return MagnusMonodromy<PaddedMatrix2>(model, trajectory, kPadded2);
-  return MagnusMonodromy<Matrix>(model, trajectory, n);
+  if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded, propagators);
+  if (n <= kPadded2) {
+    return MagnusMonodromy<PaddedMatrix2>(model, trajectory, kPadded2, propagators);
+  }
+  return MagnusMonodromy<Matrix>(model, trajectory, n, propagators);
+}
+
+bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
+  return model_name == m.name() && parameters.size() == m.parameters().size() &&
+         parameters == m.parameters() && choices == m.choices() && accuracy.rtol == a.rtol &&
+         accuracy.atol.all == a.atol.all && accuracy.atol.by_name == a.atol.by_name;
+}
+
+// One flow of each size behind the interface.
+struct MagnusPropagator::Impl {
+  virtual ~Impl() = default;
+  virtual void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) = 0;
+};
+
+namespace {
+
+template <class M>
+struct MagnusPropagatorOf final : MagnusPropagator::Impl {
+  MagnusPropagatorOf(const HybridModel& model, const Trajectory& trajectory, int dim)
+      : trajectory_(trajectory), flow_(model, trajectory, dim), n_(model.num_states()), dim_(dim) {}
+  void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) override {
+    u_ = M::Identity(dim_, dim_);
+    flow_.Step(trajectory_.segments[segment], first, end, t0, t1, u_);
+    u = u_.topLeftCorner(n_, n_);
+  }
+  const Trajectory& trajectory_;
+  MagnusFlow<M> flow_;
+  const int n_, dim_;
+  M u_;
+};
+
+}  // namespace
+
+MagnusPropagator::MagnusPropagator(const HybridModel& model, const Trajectory& trajectory) {
+  const int n = model.num_states();
+  if (n <= kPadded) {
+    impl_ = std::make_unique<MagnusPropagatorOf<PaddedMatrix>>(model, trajectory, kPadded);
+  } else if (n <= kPadded2) {
+    impl_ = std::make_unique<MagnusPropagatorOf<PaddedMatrix2>>(model, trajectory, kPadded2);
+  } else {
+    impl_ = std::make_unique<MagnusPropagatorOf<Matrix>>(model, trajectory, n);
+  }
+}
+
+MagnusPropagator::~MagnusPropagator() = default;
+
+void MagnusPropagator::Compute(int segment, int first_piece, int end_piece, double t0, double t1,
+                               Matrix& u) {
+  impl_->Compute(segment, first_piece, end_piece, t0, t1, u);
 }
 
 MonodromyResult MonodromyByLinearFlow(const HybridModel& model, const Trajectory& trajectory,

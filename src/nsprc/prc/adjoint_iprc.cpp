@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/event_jumps.h"
+#include "nsprc/prc/propagator_sweep.h"
 #include "nsprc/sim/linear_flow.h"
 
 namespace nsprc {
@@ -83,14 +85,25 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   result.trivial_multiplier_error = cycle.trivial_multiplier_error;
   result.normalization_tolerance = options.accuracy.InvariantTolerance();
 
-  // dz/dt = -A^T z with A = P DF P (= DF off the walls).
+  // Along the monodromy's own step propagators when the cycle kept them for this model and
+  // accuracy (several times cheaper); else, and for a dense z(t), dz/dt = -A^T z integrated with
+  // A = P DF P (= DF off the walls).
+  std::unique_ptr<PropagatorSweep> stored;
+  if (!options.record_dense && cycle.propagators &&
+      cycle.propagators->HoldFor(model, options.accuracy)) {
+    stored = std::make_unique<PropagatorSweep>(model, cycle);
+  }
   Matrix a(n, n);
-  LinearFlow flow(n, 1, options.accuracy,
-                  [&](const DiscreteState& d, const double* x, double* out) {
-                    active.AdjointJacobian(d, x, a.data());
-                    Eigen::Map<Matrix>(out, n, n) = -a.transpose();
-                  },
-                  AdjointTolerances(model.spec(), options.accuracy, n, 1));
+  std::unique_ptr<LinearFlow> flow;
+  if (!stored) {
+    flow = std::make_unique<LinearFlow>(
+        n, 1, options.accuracy,
+        [&](const DiscreteState& d, const double* x, double* out) {
+          active.AdjointJacobian(d, x, a.data());
+          Eigen::Map<Matrix>(out, n, n) = -a.transpose();
+        },
+        AdjointTolerances(model.spec(), options.accuracy, n, 1));
+  }
 
   // Samples are collected backward in time and reversed at the end; at an event the after-side
   // comes first going backward, so the before-side comes first once reversed.
@@ -124,22 +137,26 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
       const double t = period * i / options.phases;
       if (t > seg.t_begin && t < seg.t_end) times.push_back(t);
     }
-    Matrix zm = z;
-    result.status = flow.Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, zm, times,
-                                   [&](double t, const Matrix& value) {
-                                     const int piece =
-                                         tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
-                                     tr.dense.Evaluate(piece, t, x.data());
-                                     active.Field(seg.discrete, x.data(), field.data());
-                                     add(t, value.col(0), -1, field);
-                                   },
-                                   record);
-    if (result.status != LinearFlowStatus::kOk) {
-      result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
-                       " " + flow.message();
-      break;
+    const auto observe = [&](double t, const Vector& value) {
+      const int piece = tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
+      tr.dense.Evaluate(piece, t, x.data());
+      active.Field(seg.discrete, x.data(), field.data());
+      add(t, value, -1, field);
+    };
+    if (stored) {
+      stored->Sweep(static_cast<int>(s), z, times, observe);
+    } else {
+      Matrix zm = z;
+      result.status =
+          flow->Integrate(tr, static_cast<int>(s), seg.t_end, seg.t_begin, zm, times,
+                          [&](double t, const Matrix& value) { observe(t, value.col(0)); }, record);
+      if (result.status != LinearFlowStatus::kOk) {
+        result.message = "adjoint sweep stopped in " + DescribeSegment(tr, static_cast<int>(s)) +
+                         " " + flow->message();
+        break;
+      }
+      z = zm.col(0);
     }
-    z = zm.col(0);
     if (record) {
       // A segment of zero length (the restart after the event at t = period) has no steps:
       // one constant piece, so that every segment can be evaluated.
@@ -164,7 +181,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   }
 
   result.samples.assign(backward.rbegin(), backward.rend());
-  result.counters = flow.counters();
+  if (flow) result.counters = flow->counters();  // the stored sweep integrates nothing
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return result;

@@ -1,0 +1,54 @@
+#include "nsprc/prc/propagator_sweep.h"
+
+#include <stdexcept>
+
+namespace nsprc {
+
+PropagatorSweep::PropagatorSweep(const HybridModel& model, const LimitCycle& cycle)
+    : trajectory_(cycle.trajectory),
+      propagators_(*cycle.propagators),
+      active_(model),
+      inside_(model, cycle.trajectory),
+      next_step_(cycle.propagators->steps.size()),
+      x_(model.num_states()),
+      w_(model.num_states()) {}
+
+void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& times,
+                            const Observer& observer) {
+  const Segment& seg = trajectory_.segments[segment];
+  const DenseOutput& dense = trajectory_.dense;
+  const bool sliding = seg.discrete.AnySliding() && seg.end_piece > seg.first_piece;
+  if (sliding) {
+    // Walls are affine: P is the same anywhere on the segment.
+    dense.Evaluate(seg.first_piece, seg.t_begin, x_.data());
+    projector_ = active_.Projector(seg.discrete, x_.data());
+  }
+  size_t next_time = 0;
+  while (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment == segment) {
+    const StepPropagators::Step& step = propagators_.steps[next_step_ - 1];
+    const double t_begin = dense.t_begin(step.first_piece);
+    const double t_end = dense.t_end(step.end_piece - 1);
+    for (; next_time < times.size() && times[next_time] >= t_end; ++next_time) {
+      observer(times[next_time], z);
+    }
+    for (; next_time < times.size() && times[next_time] > t_begin; ++next_time) {
+      inside_.Compute(segment, step.first_piece, step.end_piece, times[next_time], t_end, u_);
+      w_.noalias() = u_.transpose() * z;
+      if (sliding) w_ = projector_ * w_;
+      observer(times[next_time], w_);
+    }
+    w_.noalias() = propagators_.U(next_step_ - 1).transpose() * z;
+    if (sliding) {
+      z.noalias() = projector_ * w_;
+    } else {
+      z = w_;
+    }
+    --next_step_;
+  }
+  if (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment > segment) {
+    throw std::logic_error("PropagatorSweep: segments swept out of order");
+  }
+  for (; next_time < times.size(); ++next_time) observer(times[next_time], z);
+}
+
+}  // namespace nsprc
