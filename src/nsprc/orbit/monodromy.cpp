@@ -139,6 +139,10 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
     propagators->n = n;
     propagators->steps.clear();
     propagators->matrices.clear();
+    // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
+    const size_t steps = trajectory.dense.num_pieces() / kPiecesPerStep + trajectory.segments.size();
+    propagators->steps.reserve(steps);
+    propagators->matrices.reserve(steps * n * n);
     propagators->model_name = model.name();
     propagators->parameters = model.parameters();
     propagators->choices = model.choices();
