@@ -42,9 +42,9 @@ TEST_F(CliTest, CheckPrintsTheSurfacesAndTheirOrigins) {
   const CliRun run = RunCli("check " + SourceFile("models/sns_hip/sns_hip.toml"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("surfaces (8):"));
-  EXPECT_THAT(run.output, HasSubstr("flexing  [jump] g = theta - theta_flx*"));
+  EXPECT_THAT(run.output, HasSubstr("flexing  [jump, may slide] g = theta - theta_flx*"));
   EXPECT_THAT(run.output, HasSubstr("U1 = R  [kink] g = U1 - R"));
-  EXPECT_THAT(run.output, HasSubstr("friction_sign  [jump] g = (friction: theta -> theta; omega -> omega)"));
+  EXPECT_THAT(run.output, HasSubstr("friction_sign  [jump, may slide] g = (friction: theta -> theta; omega -> omega)"));
   EXPECT_THAT(run.output, HasSubstr("phase zero: surface 8"));
   EXPECT_THAT(run.output, HasSubstr("is a valid model file"));
 }

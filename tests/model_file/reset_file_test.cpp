@@ -108,12 +108,15 @@ TEST(ResetStatuses, BouncesThatShrinkToNothingAreZeno) {
   EXPECT_LT(r.t_end, std::sqrt(2.0) * 3 + 1e-6);
 }
 
-TEST(ResetStatuses, AResetThatFiresAgainAtOnceIsZeno) {
-  // v -> v: the ball stays on the ground moving down, the guard met again at no time.
+TEST(ResetStatuses, AResetThatKeepsTheStateMovingOnIsPastItsGuard) {
+  // v -> v/2: the ball goes on into the ground, slower; the guard is behind it, not met again.
   const SimulationResult r = Simulated(Ball("name = \"impact\"\nguard = \"x\"\ndirection = \"falling\"\n"
-                                      "set = \"v = v\"\n"));
-  EXPECT_EQ(r.status, SimulationStatus::kZeno) << r.message;
-  EXPECT_THAT(r.message, HasSubstr("fires again at once"));
+                                            "set = \"v = v/2\"\n"),
+                                       3.0);
+  ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+  ASSERT_EQ(r.trajectory.events.size(), 1u);
+  EXPECT_TRUE(r.trajectory.events[0].IsReset());
+  EXPECT_LT(r.final_state[0], 0.0);
 }
 
 TEST(ResetStatuses, AGuardMetTangentiallyIsGrazing) {

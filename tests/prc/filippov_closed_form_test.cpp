@@ -229,6 +229,21 @@ TEST_F(ObliqueSliding, ZIsOrthogonalToTheFieldJumpNotToTheNormal) {
   }
 }
 
+// The adjoint from the Magnus sweep's step propagators (no dense z requested) and from the
+// integrated sweep agree: both keep z . d = 0 along the sliding segment.
+TEST_F(ObliqueSliding, PropagatorAndIntegratedAdjointsAgree) {
+  ASSERT_TRUE(c_->iprc.ok());
+  IprcOptions options;
+  options.accuracy = Tight();
+  const Iprc propagated = ComputeIprc(*c_->model, c_->cycle, options);
+  ASSERT_TRUE(propagated.ok()) << propagated.message;
+  ASSERT_EQ(propagated.samples.size(), c_->iprc.samples.size());
+  for (size_t i = 0; i < propagated.samples.size(); ++i) {
+    EXPECT_LT((propagated.samples[i].z - c_->iprc.samples[i].z).cwiseAbs().maxCoeff(), 1e-8)
+        << "t = " << propagated.samples[i].t;
+  }
+}
+
 // dT/dp of the closed form T(p), by central differences of the formula itself (h = 1e-5: its
 // error is about 1e-10).
 double ClosedFormSensitivity(double Oblique::*parameter) {

@@ -14,6 +14,7 @@
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/adjoint_iprc.h"
 #include "nsprc/prc/bruteforce_iprc.h"
+#include "nsprc/prc/finite_difference_sensitivity.h"
 #include "nsprc/prc/iprc_agreement.h"
 #include "nsprc/prc/period_sensitivity.h"
 #include "nsprc/prc/shape_response.h"
@@ -224,6 +225,48 @@ TEST_F(BouncingBall, ShapeResponseToTheGroundIsATranslation) {
 TEST_F(BouncingBall, BruteForceAgreesWithTheAdjoint) {
   ASSERT_TRUE(c_->cycle.ok());
   EXPECT_LT(WorstBruteForceDifference(*c_), 1e-4);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The hopper: a reset (touchdown) at the same instant as a field jump (flight to stance), and a
+// second jump where the thrust starts. No closed form: the brute force and finite differences.
+
+class Hopper : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { c_ = new ResetCycle(Compute(LoadModelFile(ModelPath("hopper")))); }
+  static void TearDownTestSuite() { delete c_; }
+  static ResetCycle* c_;
+};
+ResetCycle* Hopper::c_ = nullptr;
+
+TEST_F(Hopper, OneResetAndTheSurfacesThroughItsGuard) {
+  ASSERT_TRUE(c_->cycle.ok());
+  int resets = 0;
+  for (const Event& e : c_->cycle.trajectory.events) resets += e.IsReset();
+  EXPECT_EQ(resets, 1);
+  // Touchdown, liftoff, the bottom of stance, the apex: no spurious crossing just after the reset.
+  EXPECT_EQ(c_->cycle.trajectory.events.size(), 6u);
+  EXPECT_GT(c_->cycle.trajectory.events.front().t, 0.1);
+  EXPECT_NEAR(std::abs(c_->cycle.multipliers.at(1)), 0.798, 1e-3);
+}
+
+TEST_F(Hopper, PeriodSensitivitiesAgreeWithFiniteDifferences) {
+  ASSERT_TRUE(c_->iprc.ok());
+  // l0 only translates the hop (y enters as y - l0): dT/dl0 = 0, to the accuracy of z here.
+  EXPECT_NEAR(PeriodSensitivity(*c_, "l0"), 0.0, 1e-4);
+  for (const std::string name : {"thrust", "r", "omega", "g"}) {
+    const int p = c_->model->spec().ParameterIndex(name);
+    const FiniteDifferenceSensitivity fd =
+        FiniteDifferenceSensitivityOf(*c_->model, c_->cycle, p, {});
+    ASSERT_TRUE(fd.ok()) << fd.message;
+    const double analytic = PeriodSensitivity(*c_, name);
+    EXPECT_NEAR(analytic, fd.dT_dp, 1e-5 * std::abs(fd.dT_dp)) << name;
+  }
+}
+
+TEST_F(Hopper, BruteForceAgreesWithTheAdjoint) {
+  ASSERT_TRUE(c_->cycle.ok());
+  EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
 }
 
 }  // namespace

@@ -55,12 +55,23 @@ void ProjectOntoSlidingWalls(const HybridModel& model, const DiscreteState& d, V
 }
 
 // A Newton step may carry the iterate across a switching surface: its discrete state then takes
-// the side it is on (the phase section's own side stays as the projection left it).
-void MatchSides(const HybridModel& model, DiscreteState& d, const Vector& x) {
+// the side it is on (the phase section's own side stays as the projection left it). On a
+// surface to within the state's error (a reset that keeps the position on its guard leaves the
+// state on every surface through it) the side stays the one the return left.
+void MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteState& d,
+                const Vector& x) {
   const int section = model.spec().phase_reference.surface;
+  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
+  const Vector error =
+      accuracy.rtol * x.cwiseAbs() + Eigen::Map<const Vector>(atol.data(), x.size());
+  Vector grad(x.size());
   for (int k = 0; k < model.num_surfaces(); ++k) {
     if (k == section) continue;
-    d.side[k] = model.Surface(k, d, x.data()) >= 0 ? 1 : -1;
+    const double g = model.Surface(k, d, x.data());
+    model.SurfaceGradient(k, d, x.data(), grad.data());
+    constexpr double kOnSurface = 10.0;  // times the state's error, as a landing's contact
+    if (std::abs(g) <= kOnSurface * grad.cwiseAbs().dot(error)) continue;
+    d.side[k] = g >= 0 ? 1 : -1;
   }
 }
 
@@ -303,6 +314,7 @@ struct Shooting {
   DiscreteState d;
   SimulationResult one;
   Matrix monodromy;
+  Matrix before_return;  // the monodromy before the return's own jumps
   std::shared_ptr<StepPropagators> propagators;  // the monodromy's steps, when kept
   double residual = INFINITY;
   int iterations = 0;
@@ -324,9 +336,31 @@ bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
     return false;
   }
   out.monodromy = std::move(monodromy.matrix);
+  out.before_return = std::move(monodromy.before_return);
   if (propagators) propagators->accuracy = accuracy;
   out.propagators = std::move(propagators);
   return true;
+}
+
+// The derivative of the return map at the last iterate (see Shoot).
+Matrix ReturnMapDerivative(const Shooting& out) {
+  const Trajectory& tr = out.one.trajectory;
+  const Event& back = tr.events.back();
+  const int n = static_cast<int>(back.x.size());
+  if (back.IsReset()) {
+    // The guard is met where the arriving field carries the state (the first event of the
+    // return's instant, before any jump), and the reset maps that point:
+    // DP = DR (I - F_arrive n^T / n.F_arrive) Phi-.
+    size_t first = tr.events.size() - 1;
+    while (first > 0 && tr.events[first - 1].t == back.t) --first;
+    const Vector& arrive = tr.events[first].field_before;
+    const Matrix on_guard =
+        Matrix::Identity(n, n) - arrive * back.normal.transpose() / back.normal.dot(arrive);
+    return back.reset_jacobian * on_guard * out.before_return;
+  }
+  const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
+                                                      back.normal.dot(back.field_after);
+  return section * out.monodromy;
 }
 
 // Solves P(x) = x. The return map's derivative is DP = (I - F- n^T / n.F-) Phi- with Phi- the flow
@@ -403,15 +437,13 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
-    if (!chord) {
-      const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
-                                                          back.normal.dot(back.field_after);
-      newton.compute(section * out.monodromy - Matrix::Identity(n, n));
-    }
+    if (!chord) newton.compute(ReturnMapDerivative(out) - Matrix::Identity(n, n));
     x -= newton.solve(back.x - x);
     ProjectOntoSlidingWalls(model, d, x);
-    ProjectOntoSection(model, active, d, x);
-    MatchSides(model, d, x);
+    // After a reset the state lies on the reset's image of the guard, not on the guard: the
+    // return map itself keeps the iterates there.
+    if (!back.IsReset()) ProjectOntoSection(model, active, d, x);
+    MatchSides(model, accuracy, d, x);
   }
   out.x = std::move(x);
   out.d = std::move(d);

@@ -164,6 +164,7 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
       piece = end;
     }
     const auto [first, end] = trajectory.EventsEnding(s);
+    if (end == trajectory.events.size() && end > first) result.before_return = u.topLeftCorner(n, n);
     for (size_t e = first; e < end; ++e) {
       u.topLeftCorner(n, n) = SaltationMatrix(trajectory.events[e]) * u.topLeftCorner(n, n);
     }

@@ -13,6 +13,9 @@ namespace nsprc {
 // The monodromy matrix, or why the variational flow could not be carried over the period.
 struct MonodromyResult {
   Matrix matrix;  // complete only when ok()
+  // The flow up to the events that end the trajectory, before their jumps: Newton on a reset's
+  // section needs it.
+  Matrix before_return;
   LinearFlowStatus status = LinearFlowStatus::kOk;
   std::string message;  // empty when ok: where the sweep stopped and why
 

@@ -18,6 +18,12 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
   const Segment& seg = trajectory_.segments[segment];
   const DenseOutput& dense = trajectory_.dense;
   const bool sliding = seg.discrete.AnySliding() && seg.end_piece > seg.first_piece;
+  // Along a switching surface the projection P_d^T changes with x: applied where z is wanted.
+  const bool on_surface = seg.discrete.SlidingOnSurface() && seg.end_piece > seg.first_piece;
+  auto project_on_surface = [&](int piece, double t, Vector& v) {
+    dense.Evaluate(piece, t, x_.data());
+    active_.ProjectAdjoint(seg.discrete, x_.data(), v);
+  };
   if (sliding) {
     // Walls are affine: P is the same anywhere on the segment.
     dense.Evaluate(seg.first_piece, seg.t_begin, x_.data());
@@ -35,6 +41,10 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
       inside_.Compute(segment, step.first_piece, step.end_piece, times[next_time], t_end, u_);
       w_.noalias() = u_.transpose() * z;
       if (sliding) w_ = projector_ * w_;
+      if (on_surface) {
+        project_on_surface(dense.FindPiece(times[next_time], step.first_piece, step.end_piece),
+                           times[next_time], w_);
+      }
       observer(times[next_time], w_);
     }
     w_.noalias() = propagators_.U(next_step_ - 1).transpose() * z;
@@ -43,6 +53,7 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
     } else {
       z = w_;
     }
+    if (on_surface) project_on_surface(step.first_piece, t_begin, z);
     --next_step_;
   }
   if (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment > segment) {

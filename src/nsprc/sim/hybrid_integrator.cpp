@@ -447,14 +447,9 @@ bool HybridIntegrator::ApplyReset(Event e) {
                                                    model_.spec().walls[j].name + "' at " + At(t_));
     }
   }
+  // A state left on the guard takes the side it moves into: moving on across it (an impact that
+  // only slows the fall), it is past the guard and cannot fire it again at once.
   DiscreteAfterReset();
-  // Back on the guard and moving across it the same way: it would fire again at no time.
-  if (discrete_.side[e.index] == e.direction &&
-      NearSurface(e.index, model_.Surface(e.index, discrete_, x_.data()))) {
-    return Fail(SimulationStatus::kZeno, "the reset at guard '" + guard +
-                                             "' leaves the state where the guard fires again at "
-                                             "once (Zeno) at " + At(t_));
-  }
   e.x = x_;
   e.after = discrete_;
   e.field_after.resize(n);
@@ -571,8 +566,12 @@ bool HybridIntegrator::CheckSides() {
     const double g = model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
-    // Just off a surface the state slid along, g is rounding: the side is decided when it grows.
-    if (model_.spec().surfaces[k].filippov && NearSurface(k, g)) continue;
+    // Just after sliding along it ended, g is rounding: the side is decided when it grows.
+    const auto& events = trajectory_.events;
+    if (!events.empty() && events.back().kind == EventKind::kSurfaceExit &&
+        events.back().index == k && NearSurface(k, g)) {
+      continue;
+    }
     if (!loaded) LoadVariational();
     loaded = true;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
