@@ -186,6 +186,9 @@ void BindIprc(py::module_& m) {
                     "max |z . F - 1| over the samples")
       .def_readonly("periodicity_error", &Iprc::periodicity_error,
                     "|z(0) after one backward sweep - z0| / |z0|")
+      .def_readonly("max_sliding_constraint", &Iprc::max_sliding_constraint,
+                    "max |z . d| / (|z| |d|) on segments sliding along a switching surface "
+                    "(d = F+ - F-; 0 if none)")
       .def_readonly("seconds", &Iprc::seconds, "Wall-clock time of the adjoint sweep, seconds")
       .def("__repr__", [](const Iprc& z) {
         std::string text = "<nsprc.Iprc ";

@@ -227,6 +227,7 @@ TEST_F(ObliqueSliding, ZIsOrthogonalToTheFieldJumpNotToTheNormal) {
     EXPECT_NEAR(z[1], expected[1], 1e-8) << "t = " << t;
     EXPECT_GT(z[1], 0.1);  // the hard-wall rule would make it 0
   }
+  EXPECT_LT(c_->iprc.max_sliding_constraint, 1e-9);
 }
 
 // The adjoint from the Magnus sweep's step propagators (no dense z requested) and from the
@@ -237,6 +238,7 @@ TEST_F(ObliqueSliding, PropagatorAndIntegratedAdjointsAgree) {
   options.accuracy = Tight();
   const Iprc propagated = ComputeIprc(*c_->model, c_->cycle, options);
   ASSERT_TRUE(propagated.ok()) << propagated.message;
+  EXPECT_LT(propagated.max_sliding_constraint, 1e-9);
   ASSERT_EQ(propagated.samples.size(), c_->iprc.samples.size());
   for (size_t i = 0; i < propagated.samples.size(); ++i) {
     EXPECT_LT((propagated.samples[i].z - c_->iprc.samples[i].z).cwiseAbs().maxCoeff(), 1e-8)

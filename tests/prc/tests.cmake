@@ -20,3 +20,4 @@ target_compile_definitions(prc_reset_closed_form_test PRIVATE NSPRC_SOURCE_DIR="
 nsprc_add_test(prc_filippov_closed_form_test prc/filippov_closed_form_test.cpp
   LIBS nsprc_prc nsprc_model_file)
 target_compile_definitions(prc_filippov_closed_form_test PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+nsprc_add_test(prc_sns_hip_sticking_test prc/sns_hip_sticking_test.cpp LIBS nsprc_prc LABEL validation)

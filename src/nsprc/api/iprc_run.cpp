@@ -40,7 +40,11 @@ std::string IprcRun::ResultsReport() const {
         << Significant(iprc.seconds * 1e3, 3) << " ms ("
         << Significant((cycle.seconds + iprc.seconds) * 1e3, 3) << " ms in all)\n";
     out << "  diagnostics: max |z . F - 1| " << Significant(iprc.max_normalization_error, 2)
-        << ", periodicity error " << Significant(iprc.periodicity_error, 2) << "\n";
+        << ", periodicity error " << Significant(iprc.periodicity_error, 2);
+    if (cycle.SlidesAlongASurface()) {
+      out << ", max |z . d| on sliding " << Significant(iprc.max_sliding_constraint, 2);
+    }
+    out << "\n";
   }
   return out.str();
 }

@@ -279,6 +279,13 @@ const char* ToString(CycleStatus status) {
   return "?";
 }
 
+bool LimitCycle::SlidesAlongASurface() const {
+  for (const Segment& s : trajectory.segments) {
+    if (s.discrete.SlidingOnSurface()) return true;
+  }
+  return false;
+}
+
 double LimitCycle::LargestNontrivialMultiplier() const {
   // Sorted by decreasing modulus: the first that is not the trivial one.
   const auto trivial = std::find(multipliers.begin(), multipliers.end(), trivial_multiplier);

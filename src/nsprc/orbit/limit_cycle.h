@@ -98,6 +98,8 @@ struct LimitCycle {
   // perturbation survives each period once the transient has passed. NaN for a one-state model
   // (only the trivial multiplier).
   double LargestNontrivialMultiplier() const;
+  // Whether some segment slides along a switching surface (Filippov sliding).
+  bool SlidesAlongASurface() const;
   // Adds the work of an earlier attempt this search went on from (transient, Newton, counts,
   // time): the record then counts every attempt.
   void AddWorkOf(const LimitCycle& earlier);

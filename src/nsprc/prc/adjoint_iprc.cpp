@@ -142,6 +142,12 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
       tr.dense.Evaluate(piece, t, x.data());
       active.Field(seg.discrete, x.data(), field.data());
       add(t, value, -1, field);
+      if (seg.discrete.SlidingOnSurface()) {
+        const Vector jump = active.Filippov(seg.discrete, x.data()).Jump();
+        result.max_sliding_constraint =
+            std::max(result.max_sliding_constraint,
+                     std::abs(value.dot(jump)) / std::max(value.norm() * jump.norm(), 1e-300));
+      }
     };
     if (stored) {
       stored->Sweep(static_cast<int>(s), z, times, observe);

@@ -41,6 +41,9 @@ struct Iprc {
   double max_normalization_error = 0.0;  // max |z . F - 1| over the samples
   double periodicity_error = 0.0;        // |z(0) after one backward sweep - z0| / |z0|
   double trivial_multiplier_error = 0.0; // copied from the cycle
+  // max |z . d| / (|z| |d|) over the samples on segments that slide along a switching surface
+  // (d = F+ - F-): zero by the Filippov rule, so its size is the sweep's error (0 if none slide).
+  double max_sliding_constraint = 0.0;
   // max |z . F - 1| must not exceed this (Accuracy::InvariantTolerance of the options' accuracy):
   // z . F is conserved exactly by the adjoint and across every jump, so a larger error means the
   // cycle or its monodromy is not what it claims to be.

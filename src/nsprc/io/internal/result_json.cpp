@@ -63,7 +63,8 @@ Json ClearancesJson(const ModelSpec& spec, const LimitCycle& cycle) {
 Json IprcDiagnosticsJson(const Iprc& iprc) {
   return {{"max_normalization_error", iprc.max_normalization_error},
           {"periodicity_error", iprc.periodicity_error},
-          {"trivial_multiplier_error", iprc.trivial_multiplier_error}};
+          {"trivial_multiplier_error", iprc.trivial_multiplier_error},
+          {"max_sliding_constraint", iprc.max_sliding_constraint}};
 }
 
 Json BruteForceOptionsJson(const BruteForceOptions& options) {
