@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -22,8 +24,8 @@ std::unique_ptr<HybridModel> Converted(const std::string& name) {
 }
 
 TEST(OdeImportLoads, EveryFixtureIsAModel) {
-  for (const char* name : {"continued.ode", "fhn.ode", "functions.ode", "missing_init.ode",
-                           "morris_lecar.ode", "relay.ode"}) {
+  for (const char* name : {"continued.ode", "fhn.ode", "functions.ode", "lif.ode",
+                           "missing_init.ode", "morris_lecar.ode", "relay.ode"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(Converted(name));
   }
@@ -35,6 +37,15 @@ TEST(OdeImportLoads, RelayHasItsSurfacesAndCycle) {
   EXPECT_GE(model->num_surfaces(), 2);
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   EXPECT_TRUE(cycle.ok()) << cycle.message;
+}
+
+// XPPAUT's integrate-and-fire, its spike a global flag: the period ln((i - vr)/(i - vth)) = ln 3.
+TEST(OdeImportLoads, IntegrateAndFireResetsAtItsGlobalFlag) {
+  const auto model = Converted("lif.ode");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  EXPECT_NEAR(cycle.period, std::log(3.0), 1e-8);
+  EXPECT_TRUE(cycle.trajectory.events.back().IsReset());
 }
 
 TEST(OdeImportLoads, FitzHughNagumoHasACycle) {

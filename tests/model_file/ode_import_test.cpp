@@ -200,6 +200,23 @@ TEST(OdeImport, ContinuationLines) {
               Contains("XPPAUT options ignored (nsprc sets its own numerics and plots): dt=0.05"));
 }
 
+// global SIGN CONDITION {STATE=EXPR;...} becomes a reset, and phase zero just after it.
+TEST(OdeImport, GlobalFlagsAreResets) {
+  const toml::table model = Parse(ImportFixture("lif.ode"));
+  const toml::table* reset = model["resets"][0].as_table();
+  ASSERT_NE(reset, nullptr);
+  EXPECT_EQ((*reset)["name"].value_or(std::string()), "global_1");
+  EXPECT_EQ((*reset)["guard"].value_or(std::string()), "v - vth");
+  EXPECT_EQ((*reset)["direction"].value_or(std::string()), "rising");
+  EXPECT_EQ((*reset)["set"].value_or(std::string()), "v = vr\nw = w + b");
+  EXPECT_EQ(model["phase"]["reset"].value_or(std::string()), "global_1");
+  EXPECT_THAT(ErrorOf("v'=-v\nglobal -1 v {u=0}\n"),
+              HasSubstr("t.ode:2:14: 'global' sets 'u', which is not a state"));
+  EXPECT_THAT(ErrorOf("v'=-v\nglobal 1 v {v=0\n"), HasSubstr("t.ode:2:12: '{' of 'global' is never closed"));
+  EXPECT_THAT(ErrorOf("v'=-v\nglobal 1 v v=0\n"),
+              HasSubstr("t.ode:2:1: expected 'global SIGN CONDITION {STATE=EXPR;...}'"));
+}
+
 TEST(OdeImport, StateWithoutInitialValueStartsAtZero) {
   const OdeImport result = ImportFixture("missing_init.ode");
   EXPECT_EQ(States(result), (std::vector<State>{{"v", "1"}, {"w", "0"}}));
@@ -216,7 +233,8 @@ TEST(OdeImport, RefusalsNameFileLineAndColumn) {
       {"bad_table.ode", "2:1: tables ('table') are not supported"},
       {"bad_wiener.ode", "1:1: noise ('wiener') is not supported: nsprc models are deterministic"},
       {"bad_global.ode",
-       "4:1: global flags ('global': resets of the state at events) are not supported"},
+       "4:8: 'global 0' (a reset at crossings both ways) is not supported: give 1 (rising) or -1 "
+       "(falling)"},
       {"bad_markov.ode", "2:1: Markov variables ('markov') are not supported"},
       {"bad_volt.ode", "1:1: Volterra equations ('volt') are not supported"},
       {"bad_special.ode", "2:1: 'special' (network and convolution functions) is not supported"},

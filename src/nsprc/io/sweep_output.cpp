@@ -73,7 +73,7 @@ PlotSpec SweepPlot(const ModelSpec& spec, const ParameterSweep& sweep) {
   const std::string same = "strcol(" + std::to_string(c.same_rhythm) + ") eq \"yes\"";
   const std::string unstable = StatusIs(c, "unstable");
   bool any_same = false, any_different = false, any_unstable = false, any_observed = false,
-       any_none = false;
+       any_none = false, any_multiplier = false;
   double low = INFINITY, high = -INFINITY;
   for (const SweepPoint& p : sweep.points) {
     any_same |= p.ok() && p.same_rhythm == RhythmMatch::kSame;
@@ -81,6 +81,8 @@ PlotSpec SweepPlot(const ModelSpec& spec, const ParameterSweep& sweep) {
     any_unstable |= p.status == SweepStatus::kUnstable;
     any_observed |= p.observed;
     any_none |= std::isnan(p.rhythm_period);
+    // A one-state model has no non-trivial multiplier: no panel for it.
+    any_multiplier |= std::isfinite(p.max_multiplier);
     if (!std::isnan(p.rhythm_period)) {
       low = std::min(low, p.rhythm_period);
       high = std::max(high, p.rhythm_period);
@@ -110,7 +112,9 @@ PlotSpec SweepPlot(const ModelSpec& spec, const ParameterSweep& sweep) {
   }
   auto both = [&](const std::string& title, const std::string& condition, int pt, int lt) {
     period.series.push_back(Points(title, Filter(condition, Column(c.rhythm_period)), pt, lt));
-    multiplier.series.push_back(Points(title, Filter(condition, log_multiplier), pt, lt));
+    if (any_multiplier) {
+      multiplier.series.push_back(Points(title, Filter(condition, log_multiplier), pt, lt));
+    }
   };
   if (any_same) both("same rhythm", ok + " && " + same, 7, 1);
   if (any_different) both("other rhythm", ok + " && !(" + same + ")", 5, 7);

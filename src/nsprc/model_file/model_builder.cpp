@@ -856,6 +856,12 @@ class Builder {
     }
     const std::string name = unit().prefix + r.name;
     if (HasSurfaceNamed(name)) FailAt(r.guard, 0, reset + ": a surface already has this name");
+    for (const auto& [k, other] : reset_maps_) {
+      if (surfaces_[k] == g || surfaces_[k] == graph_.Negate(g)) {
+        FailAt(r.guard, 0, reset + " has the guard of reset " + QuoteInput(spec_.surfaces[k].name) +
+                               ": make them one reset (set can assign several states)");
+      }
+    }
     SurfaceInfo info{name, SurfaceKind::kReset, r.doc};
     info.direction = r.direction;
     spec_.surfaces.push_back(std::move(info));

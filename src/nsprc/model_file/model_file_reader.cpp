@@ -208,6 +208,10 @@ class Reader : TomlReader {
     if (exit != nullptr) {
       parts_.phase_sliding_exit = RequiredString(phase, "sliding_exit", phase);
       if (parts_.phase_sliding_exit.empty()) Fail(*exit, "sliding_exit must name a surface");
+      if (phase.get("direction") == nullptr) {
+        Fail(*exit, "sliding_exit needs direction = \"rising\" (leaving into the surface's positive "
+                    "side) or \"falling\"");
+      }
       parts_.phase_direction = Direction(phase);
       return;
     }

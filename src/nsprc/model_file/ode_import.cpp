@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -76,7 +77,25 @@ struct InitialValue {
   Source source;  // of an expression
 };
 
-enum class Command { kParameters, kNumber, kInit, kAux, kDone, kIgnored, kRefused };
+// global SIGN CONDITION {STATE=EXPR;...}: a reset where CONDITION crosses zero (SIGN 1: rising,
+// -1: falling). Its expressions are pieces of the line, each read as a line of its own.
+struct Reset {
+  Pos pos;
+  int direction = 1;
+  Source guard_source;
+  const LogicalLine* guard_line = nullptr;
+  std::string guard;
+  struct Assignment {
+    std::string state;  // as written
+    Pos pos;
+    Source source;
+    const LogicalLine* line = nullptr;
+    std::string text;
+  };
+  std::vector<Assignment> assignments;
+};
+
+enum class Command { kParameters, kNumber, kInit, kAux, kGlobal, kDone, kIgnored, kRefused };
 
 struct CommandWord {
   std::string_view word;  // any non-empty prefix of it is the command (XPPAUT abbreviates)
@@ -100,8 +119,7 @@ constexpr std::array kCommands = {
     CommandWord{"bndry", Command::kRefused, kNoBoundary},
     CommandWord{"bdry", Command::kRefused, kNoBoundary},
     CommandWord{"boundary", Command::kRefused, kNoBoundary},
-    CommandWord{"global", Command::kRefused,
-                "global flags ('global': resets of the state at events) are not supported"},
+    CommandWord{"global", Command::kGlobal},
     CommandWord{"volterra", Command::kRefused, "Volterra equations ('volt') are not supported"},
     CommandWord{"special", Command::kRefused,
                 "'special' (network and convolution functions) is not supported"},
@@ -163,6 +181,7 @@ class Importer {
     ReadStatements();
     if (equations_.empty()) Fail({1, 1}, "no differential equations (x'=... or dx/dt=...)");
     CheckInitialValues();
+    CheckResets();
     TranslateExpressions();
     CheckCycles();
     AddClosingNotes();
@@ -337,6 +356,9 @@ class Importer {
       case Command::kAux:
         ReadNamedExpression(lexer, index, DefinitionKind::kAux, Quote(word.text));
         return true;
+      case Command::kGlobal:
+        ReadGlobal(lexer, word, index);
+        return true;
       case Command::kDone:
         return false;
       case Command::kIgnored:
@@ -346,6 +368,88 @@ class Importer {
         break;
     }
     Fail(word.pos, std::string(command->problem));
+  }
+
+  // The characters [begin, end) of `line` as a line of their own, each keeping its place.
+  const LogicalLine* Piece(const LogicalLine& line, size_t begin, size_t end) {
+    LogicalLine piece;
+    piece.text = line.text.substr(begin, end - begin);
+    piece.pos.assign(line.pos.begin() + begin, line.pos.begin() + end + 1);
+    pieces_.push_back(std::move(piece));
+    return &pieces_.back();
+  }
+
+  // global SIGN CONDITION {STATE=EXPR;STATE=EXPR}
+  void ReadGlobal(Lexer& lexer, const Token& word, size_t index) {
+    const LogicalLine& line = lines_[index];
+    Reset reset;
+    reset.pos = word.pos;
+    Token sign = lexer.Next();
+    const bool negative = sign.Is("-");
+    if (negative) sign = lexer.Next();
+    if (sign.kind != TokenKind::kNumber || (sign.text != "1" && sign.text != "0")) {
+      Fail(sign.pos, "expected the direction of 'global', 1 (rising) or -1 (falling), found " +
+                         Describe(sign));
+    }
+    if (sign.text == "0") {
+      Fail(sign.pos, "'global 0' (a reset at crossings both ways) is not supported: give 1 "
+                     "(rising) or -1 (falling)");
+    }
+    reset.direction = negative ? -1 : 1;
+    const size_t start = lexer.offset();
+    const size_t open = line.text.find('{', start);
+    if (open == std::string::npos) {
+      Fail(word.pos, "expected 'global SIGN CONDITION {STATE=EXPR;...}'");
+    }
+    const size_t close = line.text.find('}', open);
+    if (close == std::string::npos) Fail(line.pos[open], "'{' of 'global' is never closed");
+    for (size_t i = close + 1; i < line.text.size() && line.text[i] != '#'; ++i) {
+      if (!ode::IsBlank(line.text[i])) Fail(line.pos[i], "unexpected text after 'global {...}'");
+    }
+    reset.guard_source = {index, start};
+    reset.guard_line = Piece(line, start, open);
+    for (size_t begin = open + 1; begin < close;) {
+      size_t end = line.text.find(';', begin);
+      if (end == std::string::npos || end > close) end = close;
+      const size_t equals = line.text.find('=', begin);
+      size_t name_begin = begin;
+      while (name_begin < end && ode::IsBlank(line.text[name_begin])) ++name_begin;
+      if (name_begin == end) {  // an empty assignment, as in {v=0;}
+        begin = end + 1;
+        continue;
+      }
+      if (equals == std::string::npos || equals > end) {
+        Fail(line.pos[name_begin], "each assignment of 'global' is STATE=EXPR");
+      }
+      size_t name_end = equals;
+      while (name_end > name_begin && ode::IsBlank(line.text[name_end - 1])) --name_end;
+      reset.assignments.push_back({line.text.substr(name_begin, name_end - name_begin),
+                                   line.pos[name_begin], Source{index, equals + 1},
+                                   Piece(line, equals + 1, end), ""});
+      begin = end + 1;
+    }
+    if (reset.assignments.empty()) Fail(line.pos[open], "'global' assigns nothing");
+    resets_.push_back(std::move(reset));
+  }
+
+  // A global's assignments set states: each is one, once.
+  void CheckResets() {
+    for (Reset& r : resets_) {
+      std::vector<std::string> seen;
+      for (Reset::Assignment& a : r.assignments) {
+        const auto equation = std::find_if(equations_.begin(), equations_.end(), [&](const Equation& e) {
+          return ToLower(e.name) == ToLower(a.state);
+        });
+        if (equation == equations_.end()) {
+          Fail(a.pos, "'global' sets " + Quote(a.state) + ", which is not a state");
+        }
+        a.state = equation->name;
+        if (std::find(seen.begin(), seen.end(), a.state) != seen.end()) {
+          Fail(a.pos, "'global' sets " + Quote(a.state) + " twice");
+        }
+        seen.push_back(a.state);
+      }
+    }
   }
 
   // par a=1, b=2 / number c=3 / init x=1 y=2: commas or blanks between items.
@@ -541,6 +645,7 @@ class Importer {
     std::string* text;
     bool* primary;                       // or null
     std::vector<Reference>* references;  // or null
+    const LogicalLine* line = nullptr;   // a piece of source.line's, or null: the whole line
   };
 
   // In the order of the file, so that the first problem in it is the one reported.
@@ -553,6 +658,13 @@ class Importer {
     }
     for (auto& e : equations_)
       jobs.push_back({e.source, {&symbols_, nullptr, {}}, &e.text, nullptr, nullptr});
+    for (auto& r : resets_) {
+      jobs.push_back({r.guard_source, {&symbols_, nullptr, {}}, &r.guard, nullptr, nullptr,
+                      r.guard_line});
+      for (auto& a : r.assignments) {
+        jobs.push_back({a.source, {&symbols_, nullptr, {}}, &a.text, nullptr, nullptr, a.line});
+      }
+    }
     for (auto& init : inits_) {
       if (!init.expression) continue;
       const std::string what = "the initial value of " + Quote(init.name);
@@ -565,7 +677,8 @@ class Importer {
   }
 
   void Translate(const Job& job) {
-    Lexer lexer(lines_[job.source.line], reporter_, job.source.offset);
+    Lexer lexer(job.line ? *job.line : lines_[job.source.line], reporter_,
+                job.line ? 0 : job.source.offset);
     Expression expression = ode::TranslateExpression(lexer, job.scope, reporter_);
     *job.text = std::move(expression.text);
     if (job.primary != nullptr) *job.primary = expression.primary;
@@ -682,8 +795,23 @@ class Importer {
     AppendStates(out);
     AppendParameters(out);
     AppendDynamics(out);
+    AppendResets(out);
     AppendPhase(out);
     return out;
+  }
+
+  static std::string ResetName(size_t i) { return "global_" + std::to_string(i + 1); }
+
+  void AppendResets(std::string& out) const {
+    for (size_t i = 0; i < resets_.size(); ++i) {
+      const Reset& r = resets_[i];
+      std::string set;
+      for (const auto& a : r.assignments) set += (set.empty() ? "" : "\n") + a.state + " = " + a.text;
+      out += "\n[[resets]]\nname = " + toml_text::String(ResetName(i)) +
+             "\nguard = " + toml_text::String(r.guard) + "\ndirection = " +
+             toml_text::String(r.direction > 0 ? "rising" : "falling") +
+             "\nset = " + toml_text::String(set) + "\n";
+    }
   }
 
   void AppendStates(std::string& out) const {
@@ -727,6 +855,11 @@ class Importer {
 
   void AppendPhase(std::string& out) const {
     out += "\n";
+    if (!resets_.empty()) {
+      out += toml_text::Comment("Chosen by the importer: phase zero just after the first reset.");
+      out += "[phase]\nreset = " + toml_text::String(ResetName(0)) + "\n";
+      return;
+    }
     out += toml_text::Comment(
         "Chosen by the importer (XPPAUT files have no phase reference): check it.");
     out += "[phase]\nsurface = " + toml_text::String(PhaseSurface()) + "\ndirection = \"rising\"\n";
@@ -741,6 +874,8 @@ class Importer {
   std::vector<Equation> equations_;
   std::vector<Parameter> parameters_;
   std::vector<InitialValue> inits_;
+  std::vector<Reset> resets_;
+  std::deque<LogicalLine> pieces_;  // the globals' expressions (a deque: they must not move)
   std::map<std::string, size_t> init_of_;  // state (lower case) -> the initial value used
   std::vector<std::string> ignored_options_;
   std::vector<std::string> notes_;

@@ -1,5 +1,7 @@
 #include "nsprc/orbit/limit_cycle.h"
 
+#include "nsprc/model/format.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -486,7 +488,7 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
   SimulationResult result = integrator.TakeResult(0.0);
   if (result.ok() && !returned) {
     result.status = SimulationStatus::kTooManySteps;
-    result.message = "no return to the phase section within " + std::to_string(max_time) + " " +
+    result.message = "no return to the phase section within " + FormatNumber(max_time) + " " +
                      model.spec().time_unit;
   }
   return result;

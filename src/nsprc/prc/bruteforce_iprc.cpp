@@ -48,18 +48,25 @@ bool InsideWalls(const HybridModel& model, const Vector& x, double contact) {
 
 // A perturbed start must stay on the cycle's side (`cycle`, its discrete state there) of every
 // reset guard: a run started across one would never apply the reset the perturbation triggered.
-bool OnGuardSides(const HybridModel& model, const DiscreteState& cycle, const Vector& x) {
+// A start on the guard itself (just after an impact) counts as on the cycle's side, as long as
+// the perturbation does not move it across (`base`: the unperturbed state).
+bool OnGuardSides(const HybridModel& model, const DiscreteState& cycle, const Vector& base,
+                  const Vector& x) {
   for (int k = 0; k < model.num_surfaces(); ++k) {
     if (model.spec().surfaces[k].kind != SurfaceKind::kReset) continue;
-    if ((model.Surface(k, cycle, x.data()) >= 0 ? 1 : -1) != cycle.side[k]) return false;
+    const double g = model.Surface(k, cycle, x.data());
+    if ((g >= 0 ? 1 : -1) == cycle.side[k]) continue;
+    const double g_base = model.Surface(k, cycle, base.data());
+    if ((g_base >= 0 ? 1 : -1) != cycle.side[k] && std::abs(g) <= std::abs(g_base)) continue;
+    return false;
   }
   return true;
 }
 
 // Where a perturbed start may go: inside the walls, and on the cycle's side of the guards.
-bool Admissible(const HybridModel& model, const DiscreteState& cycle, const Vector& x,
-                double contact) {
-  return InsideWalls(model, x, contact) && OnGuardSides(model, cycle, x);
+bool Admissible(const HybridModel& model, const DiscreteState& cycle, const Vector& base,
+                const Vector& x, double contact) {
+  return InsideWalls(model, x, contact) && OnGuardSides(model, cycle, base, x);
 }
 
 }  // namespace
@@ -123,8 +130,8 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
       Vector plus = x, minus = x;
       plus[i] += result.eps[i];
       minus[i] -= result.eps[i];
-      const bool plus_ok = Admissible(model, here, plus, contact);
-      const bool minus_ok = Admissible(model, here, minus, contact);
+      const bool plus_ok = Admissible(model, here, x, plus, contact);
+      const bool minus_ok = Admissible(model, here, x, minus, contact);
       // One-sided forward as in Fitzpatrick et al.; backward only where a wall or a reset guard
       // forbids the forward side.
       const int side = options.central && plus_ok && minus_ok ? 0 : (plus_ok ? +1 : -1);

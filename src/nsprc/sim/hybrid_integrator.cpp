@@ -532,7 +532,13 @@ bool HybridIntegrator::HandleRoots() {
                                      exit_slot_.begin());
       if (discrete_.filippov == k) ok = ApplyEvent(EventKind::kSurfaceExit, k, +1);
     } else if (i < ns && model_.spec().surfaces[i].IsResetGuard(found[i])) {
-      if (reset < 0) reset = i;
+      if (reset >= 0) {
+        return Fail(SimulationStatus::kBadReset,
+                    "the resets at guards '" + model_.spec().surfaces[reset].name + "' and '" +
+                        model_.spec().surfaces[i].name + "' fire at the same instant (" + At(t_) +
+                        "): their order is undefined; make them one reset");
+      }
+      reset = i;
     } else if (i < ns) {
       ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
     } else {
