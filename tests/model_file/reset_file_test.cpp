@@ -94,6 +94,13 @@ TEST(ResetFiles, ErrorsNameTheirPlace) {
               HasSubstr("a reset's direction is its guard's"));
 }
 
+TEST(ResetFiles, TwoResetsOnOneGuardAreRefused) {
+  const std::string second = "[[resets]]\nname = \"again\"\nguard = \"-x\"\nset = \"v = 0\"\n";
+  EXPECT_THAT(ErrorOf(Ball("name = \"impact\"\nguard = \"x\"\ndirection = \"falling\"\n"
+                           "set = \"v = -e*v + D\"\n" + second)),
+              HasSubstr("reset 'again' has the guard of reset 'impact'"));
+}
+
 SimulationResult Simulated(const std::string& text, double t_end = 50.0) {
   auto model = ModelFromText(text, "ball.toml");
   return Simulate(*model, model->InitialState(), 0.0, t_end);

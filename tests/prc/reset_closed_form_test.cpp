@@ -222,6 +222,23 @@ TEST_F(BouncingBall, ShapeResponseToTheGroundIsATranslation) {
   }
 }
 
+// T = 2 D / (g (1 - e)) where the returns start on the guard itself: a tiny hop at a tight atol
+// (the first step ends with x still a rounding below the ground) and a slowly settling one.
+TEST(BouncingBallCycles, StartsOnTheGuardDoNotFireTheReset) {
+  struct Case { double D, e, atol; };
+  for (const Case& c : {Case{0.01, 0.5, 1e-15}, Case{1e-3, 0.5, 1e-16}, Case{1.0, 0.99, 1e-10}}) {
+    auto model = LoadModelFile(ModelPath("bouncing_ball"));
+    model->SetParameter("D", c.D);
+    model->SetParameter("e", c.e);
+    CycleOptions options;
+    options.simulation.accuracy.atol = c.atol;
+    const LimitCycle cycle = FindLimitCycle(*model, model->InitialState(), options);
+    ASSERT_TRUE(cycle.ok()) << "D = " << c.D << ", e = " << c.e << ": " << cycle.message;
+    const double period = 2 * c.D / (1 - c.e);
+    EXPECT_NEAR(cycle.period, period, 1e-7 * period) << "D = " << c.D << ", e = " << c.e;
+  }
+}
+
 TEST_F(BouncingBall, BruteForceAgreesWithTheAdjoint) {
   ASSERT_TRUE(c_->cycle.ok());
   EXPECT_LT(WorstBruteForceDifference(*c_), 1e-4);

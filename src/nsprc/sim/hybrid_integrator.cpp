@@ -572,10 +572,12 @@ bool HybridIntegrator::CheckSides() {
     const double g = model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
-    // Just after sliding along it ended, g is rounding: the side is decided when it grows.
+    // Just after sliding along it ended, or on a reset's guard (a start just after an impact),
+    // g is rounding: the side is decided when it grows, and a reset fires only when crossed.
     const auto& events = trajectory_.events;
-    if (!events.empty() && events.back().kind == EventKind::kSurfaceExit &&
-        events.back().index == k && NearSurface(k, g)) {
+    const bool exited = !events.empty() && events.back().kind == EventKind::kSurfaceExit &&
+                        events.back().index == k;
+    if ((exited || model_.spec().surfaces[k].kind == SurfaceKind::kReset) && NearSurface(k, g)) {
       continue;
     }
     if (!loaded) LoadVariational();
