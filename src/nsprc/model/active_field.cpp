@@ -93,43 +93,44 @@ const ActiveField::FilippovSides& ActiveField::Filippov(const DiscreteState& d, 
   return sides_;
 }
 
+// (1 - a) D- + a D+ + d grad a^T from the derivatives D-, D+ of both sides' fields (with respect
+// to the state or to the parameters), with grad a = (q- grad q+ - q+ grad q-) / (q- - q+)^2 and
+// grad q = D^T n (n constant).
+void ActiveField::CombineSides(const Matrix& minus, const Matrix& plus, double* out) const {
+  const FilippovSides& s = sides_;
+  const double gap = s.rate_minus - s.rate_plus;
+  const Vector grad_a =
+      (s.rate_minus * (plus.transpose() * s.normal) - s.rate_plus * (minus.transpose() * s.normal)) /
+      (gap * gap);
+  Eigen::Map<Matrix> result(out, minus.rows(), minus.cols());
+  result = (1 - s.a) * minus + s.a * plus;
+  result.noalias() += s.Jump() * grad_a.transpose();
+}
+
 void ActiveField::FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx) {
   const int n = model_.num_states();
-  const FilippovSides& s = Filippov(d, x);
+  Filippov(d, x);
   jacobian_minus_.resize(n, n);
   jacobian_plus_.resize(n, n);
   side_state_.side[d.filippov] = -1;
   model_.FreeJacobian(side_state_, x, jacobian_minus_.data());
   side_state_.side[d.filippov] = +1;
   model_.FreeJacobian(side_state_, x, jacobian_plus_.data());
-  // grad a = (q- grad q+ - q+ grad q-) / (q- - q+)^2 with grad q = DF^T n (n constant).
-  const double gap = s.rate_minus - s.rate_plus;
-  const Vector grad_a = (s.rate_minus * (jacobian_plus_.transpose() * s.normal) -
-                         s.rate_plus * (jacobian_minus_.transpose() * s.normal)) /
-                        (gap * gap);
-  Eigen::Map<Matrix> out(dfdx, n, n);
-  out = (1 - s.a) * jacobian_minus_ + s.a * jacobian_plus_;
-  out.noalias() += s.Jump() * grad_a.transpose();
+  CombineSides(jacobian_minus_, jacobian_plus_, dfdx);
 }
 
 void ActiveField::FilippovParameterJacobian(const DiscreteState& d, const double* x,
                                             double* dfdp) {
   const int n = model_.num_states();
   const int m = model_.num_parameters();
-  const FilippovSides& s = Filippov(d, x);
+  Filippov(d, x);
   dp_minus_.resize(n, m);
   dp_plus_.resize(n, m);
   side_state_.side[d.filippov] = -1;
   model_.FreeParameterJacobian(side_state_, x, dp_minus_.data());
   side_state_.side[d.filippov] = +1;
   model_.FreeParameterJacobian(side_state_, x, dp_plus_.data());
-  const double gap = s.rate_minus - s.rate_plus;
-  const Vector grad_a = (s.rate_minus * (dp_plus_.transpose() * s.normal) -
-                         s.rate_plus * (dp_minus_.transpose() * s.normal)) /
-                        (gap * gap);
-  Eigen::Map<Matrix> out(dfdp, n, m);
-  out = (1 - s.a) * dp_minus_ + s.a * dp_plus_;
-  out.noalias() += s.Jump() * grad_a.transpose();
+  CombineSides(dp_minus_, dp_plus_, dfdp);
 }
 
 Vector ActiveField::AdjointColumnOf(const Eigen::Ref<const Matrix>& filippov_jacobian) const {

@@ -65,6 +65,7 @@ class ActiveField {
 
   // The Filippov field's Jacobian into dfdx, both sides' Jacobians into jacobian_minus_/plus_.
   void FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx);
+  void CombineSides(const Matrix& minus, const Matrix& plus, double* out) const;
   // c of FilippovAdjointColumn from the last FilippovJacobian.
   Vector AdjointColumnOf(const Eigen::Ref<const Matrix>& filippov_jacobian) const;
 
