@@ -557,7 +557,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
     cycle.status = status;
     cycle.message = std::move(message);
     cycle.seconds = std::chrono::duration<double>(Clock::now() - clock_start).count();
-    return cycle;
+    return std::move(cycle);  // the last use: a copy of its trajectory would cost a period
   };
 
   // 1. Transient: run until successive returns to the section agree, first at a coarse accuracy
