@@ -42,6 +42,7 @@ py::list Events(const HybridModel& model, const Trajectory& trajectory) {
     d["name"] = e.AtSurface() ? spec.surfaces[e.index].name : spec.walls[e.index].name;
     d["direction"] = e.direction;
     d["x"] = ToArray(e.x);
+    if (e.IsReset()) d["x_before"] = ToArray(e.x_before);  // x is the state after the reset
     out.append(d);
   }
   return out;

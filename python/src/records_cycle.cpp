@@ -10,7 +10,8 @@ py::class_<CycleRun, RunRecord> BindRecord<CycleRun>(py::module_& m) {
       .def_readonly("cycle", &CycleRun::cycle, "The limit cycle (nsprc.Cycle)")
       .def_property_readonly(
           "events", [](const CycleRun& r) { return Events(*r.model, r.cycle.trajectory); },
-          "The cycle's events over one period: t, kind, name, direction, x");
+          "The cycle's events over one period: t, kind, name, direction, x (after a reset; then "
+          "also x_before)");
 }
 
 template <>
@@ -20,7 +21,8 @@ py::class_<IprcRun, RunRecord> BindRecord<IprcRun>(py::module_& m) {
       .def_readonly("iprc", &IprcRun::iprc, "The adjoint iPRC (nsprc.Iprc; empty without a cycle)")
       .def_property_readonly(
           "events", [](const IprcRun& r) { return Events(*r.model, r.cycle.trajectory); },
-          "The cycle's events over one period: t, kind, name, direction, x");
+          "The cycle's events over one period: t, kind, name, direction, x (after a reset; then "
+          "also x_before)");
 }
 
 }  // namespace nsprc::python

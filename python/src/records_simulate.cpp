@@ -18,7 +18,8 @@ py::class_<SimulateRun, RunRecord> BindRecord<SimulateRun>(py::module_& m) {
           "States at those times, one row per time (N x n)")
       .def_property_readonly(
           "events", [](const SimulateRun& r) { return Events(*r.model, r.result.trajectory); },
-          "Every event in order: t, kind ('crossing', 'landing', 'liftoff'), name, direction, x")
+          "Every event in order: t, kind ('crossing', 'landing', 'liftoff', 'surface_entry', "
+          "'surface_exit'), name, direction, x (after a reset; then also x_before)")
       .def_property_readonly("t_end", [](const SimulateRun& r) { return r.result.t_end; },
                              "Where the run stopped: the requested end unless it failed")
       .def_property_readonly(

@@ -107,29 +107,27 @@ void ActiveField::CombineSides(const Matrix& minus, const Matrix& plus, double* 
   result.noalias() += s.Jump() * grad_a.transpose();
 }
 
-void ActiveField::FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx) {
-  const int n = model_.num_states();
+void ActiveField::SideDerivatives(const DiscreteState& d, const double* x, SideDerivative derivative,
+                                  int cols, Matrix& minus, Matrix& plus) {
   Filippov(d, x);
-  jacobian_minus_.resize(n, n);
-  jacobian_plus_.resize(n, n);
+  minus.resize(model_.num_states(), cols);
+  plus.resize(model_.num_states(), cols);
   side_state_.side[d.filippov] = -1;
-  model_.FreeJacobian(side_state_, x, jacobian_minus_.data());
+  (model_.*derivative)(side_state_, x, minus.data());
   side_state_.side[d.filippov] = +1;
-  model_.FreeJacobian(side_state_, x, jacobian_plus_.data());
+  (model_.*derivative)(side_state_, x, plus.data());
+}
+
+void ActiveField::FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx) {
+  SideDerivatives(d, x, &HybridModel::FreeJacobian, model_.num_states(), jacobian_minus_,
+                  jacobian_plus_);
   CombineSides(jacobian_minus_, jacobian_plus_, dfdx);
 }
 
 void ActiveField::FilippovParameterJacobian(const DiscreteState& d, const double* x,
                                             double* dfdp) {
-  const int n = model_.num_states();
-  const int m = model_.num_parameters();
-  Filippov(d, x);
-  dp_minus_.resize(n, m);
-  dp_plus_.resize(n, m);
-  side_state_.side[d.filippov] = -1;
-  model_.FreeParameterJacobian(side_state_, x, dp_minus_.data());
-  side_state_.side[d.filippov] = +1;
-  model_.FreeParameterJacobian(side_state_, x, dp_plus_.data());
+  SideDerivatives(d, x, &HybridModel::FreeParameterJacobian, model_.num_parameters(), dp_minus_,
+                  dp_plus_);
   CombineSides(dp_minus_, dp_plus_, dfdp);
 }
 

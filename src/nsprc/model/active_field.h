@@ -65,6 +65,10 @@ class ActiveField {
 
   // The Filippov field's Jacobian into dfdx, both sides' Jacobians into jacobian_minus_/plus_.
   void FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx);
+  // Both sides' derivatives (FreeJacobian or FreeParameterJacobian, `cols` columns) at x.
+  using SideDerivative = void (HybridModel::*)(const DiscreteState&, const double*, double*) const;
+  void SideDerivatives(const DiscreteState& d, const double* x, SideDerivative derivative, int cols,
+                       Matrix& minus, Matrix& plus);
   void CombineSides(const Matrix& minus, const Matrix& plus, double* out) const;
   // c of FilippovAdjointColumn from the last FilippovJacobian.
   Vector AdjointColumnOf(const Eigen::Ref<const Matrix>& filippov_jacobian) const;
