@@ -911,42 +911,45 @@ class Builder {
   }
 
   // The current unit's phase reference, in the composite's surfaces and walls.
+  // The surface the current unit names `name`, or -1; `names` gets those of kind `kind`, for a
+  // suggestion.
+  int SurfaceNamed(const std::string& name, SurfaceKind kind, std::vector<std::string>& names) {
+    const std::string full = unit().prefix + name;
+    for (size_t k = 0; k < spec_.surfaces.size(); ++k) {
+      if (spec_.surfaces[k].name == full) return static_cast<int>(k);
+      if (spec_.surfaces[k].kind == kind) names.push_back(spec_.surfaces[k].name);
+    }
+    return -1;
+  }
+
   PhaseReference ResolvePhase() {
     const ModelParts& parts = *unit().parts;
     PhaseReference phase;
     if (!parts.phase_reset.empty()) {
-      const std::string name = unit().prefix + parts.phase_reset;
       std::vector<std::string> names;
-      for (size_t k = 0; k < spec_.surfaces.size(); ++k) {
-        if (spec_.surfaces[k].kind != SurfaceKind::kReset) continue;
-        if (spec_.surfaces[k].name == name) {
-          phase.surface = static_cast<int>(k);
-          phase.direction = spec_.surfaces[k].direction;
-          return phase;
-        }
-        names.push_back(spec_.surfaces[k].name);
+      const int k = SurfaceNamed(parts.phase_reset, SurfaceKind::kReset, names);
+      if (k < 0 || spec_.surfaces[k].kind != SurfaceKind::kReset) {
+        FailAt(parts.phase_place, 0, "phase reset " + QuoteInput(parts.phase_reset) +
+                                         " is not a reset" + Suggest(parts.phase_reset, names));
       }
-      FailAt(parts.phase_place, 0, "phase reset " + QuoteInput(parts.phase_reset) +
-                                       " is not a reset" + Suggest(parts.phase_reset, names));
+      phase.surface = k;
+      phase.direction = spec_.surfaces[k].direction;
+      return phase;
     }
     if (!parts.phase_sliding_exit.empty()) {
       // The surface is found in the equations; whether it can be slid along is known in Finish.
-      const std::string name = unit().prefix + parts.phase_sliding_exit;
       std::vector<std::string> names;
-      for (size_t k = 0; k < spec_.surfaces.size(); ++k) {
-        if (spec_.surfaces[k].name == name) {
-          phase.surface = static_cast<int>(k);
-          phase.direction = parts.phase_direction;
-          phase.sliding_exit = true;
-          return phase;
-        }
-        if (spec_.surfaces[k].kind == SurfaceKind::kJump) names.push_back(spec_.surfaces[k].name);
+      phase.surface = SurfaceNamed(parts.phase_sliding_exit, SurfaceKind::kJump, names);
+      if (phase.surface < 0) {
+        FailAt(parts.phase_place, 0, "phase sliding_exit " + QuoteInput(parts.phase_sliding_exit) +
+                                         " is not a surface of the equations" +
+                                         Suggest(parts.phase_sliding_exit, names) +
+                                         " (a surface takes the name of the definition it is, as "
+                                         "in stuck = y > v0)");
       }
-      FailAt(parts.phase_place, 0, "phase sliding_exit " + QuoteInput(parts.phase_sliding_exit) +
-                                       " is not a surface of the equations" +
-                                       Suggest(parts.phase_sliding_exit, names) +
-                                       " (a surface takes the name of the definition it is, as in "
-                                       "stuck = y > v0)");
+      phase.direction = parts.phase_direction;
+      phase.sliding_exit = true;
+      return phase;
     }
     if (!parts.phase_liftoff.empty()) {
       for (size_t j = 0; j < parts.spec.walls.size(); ++j) {

@@ -1,6 +1,7 @@
 #include "nsprc/orbit/limit_cycle.h"
 
 #include "nsprc/model/format.h"
+#include "nsprc/sim/state_error.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -63,16 +64,15 @@ void ProjectOntoSlidingWalls(const HybridModel& model, const DiscreteState& d, V
 void MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteState& d,
                 const Vector& x) {
   const int section = model.spec().phase_reference.surface;
-  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
-  const Vector error =
-      accuracy.rtol * x.cwiseAbs() + Eigen::Map<const Vector>(atol.data(), x.size());
+  const std::vector<double> tolerances = StateAbsoluteTolerances(model.spec(), accuracy);
+  const Vector atol = Eigen::Map<const Vector>(tolerances.data(), x.size());
   Vector grad(x.size());
   for (int k = 0; k < model.num_surfaces(); ++k) {
     if (k == section) continue;
     const double g = model.Surface(k, d, x.data());
     model.SurfaceGradient(k, d, x.data(), grad.data());
     constexpr double kOnSurface = 10.0;  // times the state's error, as a landing's contact
-    if (std::abs(g) <= kOnSurface * grad.cwiseAbs().dot(error)) continue;
+    if (std::abs(g) <= kOnSurface * ErrorAcross(grad, x, accuracy.rtol, atol)) continue;
     d.side[k] = g >= 0 ? 1 : -1;
   }
 }

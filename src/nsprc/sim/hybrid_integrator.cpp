@@ -7,6 +7,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/sim/internal/cvode_solver.h"
 #include "nsprc/sim/saltation.h"
+#include "nsprc/sim/state_error.h"
 
 namespace nsprc {
 namespace {
@@ -115,11 +116,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, double horizon) {
                      model_.name() + "' has " + std::to_string(model_.num_states()) + " states");
   }
   DiscreteState d = model_.DiscreteAt(x0);
-  const double contact = options_.accuracy.WallContactTolerance();
-  for (int j = 0; j < model_.num_walls(); ++j) {
-    const double c = model_.Wall(j, d, x0.data());
-    if (std::abs(c) <= contact && active_.WallPush(j, d, x0.data()) < 0) d.sliding[j] = 1;
-  }
+  SlideOnWallsInContact(d, x0);
   Start(t0, x0, d, horizon);
   ResolveStartSides();
 }
@@ -326,7 +323,7 @@ bool HybridIntegrator::IsGrazing(const Vector& normal, const Vector& field, cons
   } else {
     active_.Jacobian(d, x_.data(), jacobian_.data());
   }
-  const Vector state_error = (a.rtol * x_.array().abs() + atol_.array()).matrix();
+  const Vector state_error = StateError(x_, a.rtol, atol_);
   const Vector field_error =
       a.rtol * field.cwiseAbs() + jacobian_.cwiseAbs() * state_error;
   const double uncertainty = normal.cwiseAbs().dot(field_error);
@@ -344,9 +341,7 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
     discrete_.side[index] = static_cast<int8_t>(direction);
   } else if (kind == EventKind::kLanding) {
     // Project onto the wall (exact for an affine c) and slide if the free field pushes into it.
-    const double c = model_.Wall(index, discrete_, x_.data());
-    const double g2 = e.normal.squaredNorm();
-    if (g2 > 0) x_ -= (c / g2) * e.normal;
+    ProjectAlong(e.normal, model_.Wall(index, discrete_, x_.data()));
     e.x = x_;
     model_.FreeField(discrete_, x_.data(), work_.data());
     if (IsGrazing(e.normal, work_, discrete_, /*free=*/true, options_.accuracy.LandingMargin())) {
@@ -391,6 +386,11 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   return CheckChattering();
 }
 
+void HybridIntegrator::ProjectAlong(const Vector& normal, double value) {
+  const double norm2 = normal.squaredNorm();
+  if (norm2 > 0) x_ -= (value / norm2) * normal;
+}
+
 bool HybridIntegrator::StartSurfaceSliding(Event e) {
   const int n = model_.num_states();
   const std::string& name = model_.spec().surfaces[e.index].name;
@@ -403,9 +403,7 @@ bool HybridIntegrator::StartSurfaceSliding(Event e) {
                     " at " + At(t_) + " (sliding on an intersection is not supported)");
   }
   // Onto the surface (exact for an affine g); the side stays the one the state came from.
-  const double g = model_.Surface(e.index, e.before, x_.data());
-  const double g2 = e.normal.squaredNorm();
-  if (g2 > 0) x_ -= (g / g2) * e.normal;
+  ProjectAlong(e.normal, model_.Surface(e.index, e.before, x_.data()));
   if (options_.recording == Recording::kFull) trajectory_.states.back() = x_;
   discrete_ = e.before;
   discrete_.filippov = e.index;
@@ -486,8 +484,7 @@ bool HybridIntegrator::ResetsPileUp(int guard) const {
 bool HybridIntegrator::NearSurface(int k, double g) {
   const Accuracy& a = options_.accuracy;
   model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
-  const Vector state_error = (a.rtol * x_.array().abs() + atol_.array()).matrix();
-  return std::abs(g) <= a.GrazingMargin() * work2_.cwiseAbs().dot(state_error);
+  return std::abs(g) <= a.GrazingMargin() * ErrorAcross(work2_, x_, a.rtol, atol_);
 }
 
 void HybridIntegrator::DiscreteAfterReset() {
@@ -497,21 +494,23 @@ void HybridIntegrator::DiscreteAfterReset() {
     g[k] = model_.Surface(k, discrete_, x_.data());
     discrete_.side[k] = g[k] >= 0 ? 1 : -1;
   }
-  std::fill(discrete_.sliding.begin(), discrete_.sliding.end(), 0);
-  const double contact = options_.accuracy.WallContactTolerance();
-  for (int j = 0; j < model_.num_walls(); ++j) {
-    const double c = model_.Wall(j, discrete_, x_.data());
-    if (std::abs(c) <= contact && active_.WallPush(j, discrete_, x_.data()) < 0) {
-      discrete_.sliding[j] = 1;
-    }
-  }
+  SlideOnWallsInContact(discrete_, x_);
   // A reset often lands on a surface (an impact keeps the position on its guard): the side is
   // the one the field moves into.
   for (int k = 0; k < ns; ++k) {
     if (!NearSurface(k, g[k])) continue;
+    model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
     active_.Field(discrete_, x_.data(), work_.data());
     const double rate = work2_.dot(work_);
     if (rate != 0) discrete_.side[k] = rate > 0 ? 1 : -1;
+  }
+}
+
+void HybridIntegrator::SlideOnWallsInContact(DiscreteState& d, const Vector& x) {
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    const double c = model_.Wall(j, d, x.data());
+    d.sliding[j] = std::abs(c) <= contact && active_.WallPush(j, d, x.data()) < 0;
   }
 }
 

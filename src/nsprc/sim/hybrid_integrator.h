@@ -64,6 +64,10 @@ class HybridIntegrator {
   // state is within its error of a surface, from the way the field moves it.
   void DiscreteAfterReset();
   bool NearSurface(int k, double g);
+  // Sliding on every wall the state touches (to the contact tolerance) and is pushed into.
+  void SlideOnWallsInContact(DiscreteState& d, const Vector& x);
+  // Onto the affine surface or wall whose function is `value` with gradient `normal` (exact).
+  void ProjectAlong(const Vector& normal, double value);
   bool ResetsPileUp(int guard) const;
   // Filippov sliding along surface `index`, reached by a crossing attempt `e` whose other side's
   // field points back into the surface.
