@@ -12,6 +12,7 @@
 #include "models/sns_chain/sns_chain.h"
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/orbit/monodromy.h"
 #include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
 #include "nsprc/prc/model_cycle.h"
@@ -131,6 +132,21 @@ TEST(NetworkValidation, ChainCycleStartsAtThePredictedLocks) {
     lag -= std::floor(lag);
     EXPECT_NEAR(lag, predicted.lags[p].lag, 1e-2) << predicted.lags[p].pair;
   }
+}
+
+// Between events the chain's joints are coupled only through the gated synapses' jumps: the
+// Magnus sweep takes one 7 x 7 exponential per joint (StateGroups). CVODES on the whole linear
+// flow, with its own steps, must agree.
+TEST(NetworkValidation, ChainMonodromyByJointsEqualsTheWholeLinearFlow) {
+  const auto m = Chain(3);
+  const LimitCycle cycle = FindModelCycle(*m, {});
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const MonodromyResult by_linear_flow = MonodromyByLinearFlow(*m, cycle.trajectory, Accuracy{});
+  ASSERT_TRUE(by_linear_flow.ok()) << by_linear_flow.message;
+  const double scale = cycle.monodromy.cwiseAbs().maxCoeff();
+  EXPECT_LT((by_linear_flow.matrix - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale);
+  // The joints' rows are coupled: the monodromy is not block diagonal, the steps were.
+  EXPECT_GT(cycle.monodromy.block(7, 0, 7, 7).cwiseAbs().maxCoeff(), 1e-6 * scale);
 }
 
 // A model that is not a network has no predicted start: the cycle is sought from its initial

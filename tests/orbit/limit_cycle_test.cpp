@@ -161,6 +161,8 @@ TEST(LimitCycle, MonodromyByMagnusMatchesSensitivitiesAndALinearFlowSweep) {
 
 TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMultipliers<6>(); }
 TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
+// One group of 20 coupled states: the sweep's dynamic exponential.
+TEST(LimitCycle, DrivenChainMultipliersWithTwentyStates) { ExpectDrivenChainMultipliers<18>(); }
 
 TEST(LimitCycle, WithoutSodiumCurrentTheHipDoesNotOscillate) {
   auto model = MakeBuiltinModel("sns-hip");

@@ -17,16 +17,32 @@ namespace {
 // The matrices here are n x n with n the number of states, a handful. Up to kPadded states they
 // are held zero-padded in fixed-size matrices, whose unrolled products are several times faster
 // than dynamic ones; the padding stays zero through every step and exp keeps it the identity.
-// Two sizes: one joint (sns-hip has 7 states) and two (a network of two, 14).
+// Two sizes: one joint (sns-hip has 7 states) and two; a network's groups of coupled states
+// (StateGroups) take the smallest that holds them.
 constexpr int kPadded = 8;
 using PaddedMatrix = Eigen::Matrix<double, kPadded, kPadded>;
 constexpr int kPadded2 = 16;
 using PaddedMatrix2 = Eigen::Matrix<double, kPadded2, kPadded2>;
 
-// Coefficient-based: no blocking or packing overhead at this size.
+// Fixed sizes: coefficient-based products, no blocking or packing overhead at this size.
+// Dynamic sizes (networks): Eigen's blocked, vectorised products.
 template <class M>
 void Multiply(const M& a, const M& b, M& out) {
-  out.noalias() = a.lazyProduct(b);
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+    out.noalias() = a * b;
+  } else {
+    out.noalias() = a.lazyProduct(b);
+  }
+}
+
+template <class M>
+void Commutator(const M& x, const M& y, M& out) {
+  Multiply(x, y, out);
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+    out.noalias() -= y * x;
+  } else {
+    out.noalias() -= y.lazyProduct(x);
+  }
 }
 
 // The variational flow by the sixth-order Magnus integrator with three Gauss-Legendre nodes
@@ -55,92 +71,305 @@ int MagnusStepEnd(const DenseOutput& dense, int first, int end) {
   return last;
 }
 
+// The Gauss-Legendre nodes of a step [t, t + h], as fractions of h.
+constexpr double kNodeOffset = 0.3872983346207417;  // sqrt(15) / 10
+constexpr double kNodes[3] = {0.5 - kNodeOffset, 0.5, 0.5 + kNodeOffset};
+
+// exp(Omega) of one Magnus step of length h from A at its three nodes (overwritten).
+template <class M>
+class MagnusExponential {
+ public:
+  explicit MagnusExponential(int dim) {
+    for (M* m : {&alpha2_, &alpha3_, &c1_, &left_, &right_, &omega_, &work_}) m->setZero(dim, dim);
+  }
+
+  void Compute(double h, M& a1, M& a2, M& a3, M& propagator) {
+    // alpha1 = h A2, alpha2 = sqrt(15) h / 3 (A3 - A1), alpha3 = 10 h / 3 (A3 - 2 A2 + A1);
+    // C1 = [alpha1, alpha2], C2 = -[alpha1, 2 alpha3 + C1] / 60,
+    // Omega = alpha1 + alpha3 / 12 + [-20 alpha1 - alpha3 + C1, alpha2 + C2] / 240.
+    a2 *= h;  // alpha1
+    alpha2_ = (std::sqrt(15.0) * h / 3) * (a3 - a1);
+    alpha3_ = (10 * h / 3) * (a3 + a1) - (20.0 / 3) * a2;
+    Commutator(a2, alpha2_, c1_);
+    right_ = 2 * alpha3_ + c1_;
+    Commutator(a2, right_, work_);
+    right_ = alpha2_ - work_ / 60;
+    left_ = c1_ - 20 * a2 - alpha3_;
+    Commutator(left_, right_, work_);
+    omega_ = a2 + alpha3_ / 12 + work_ / 240;
+    // Scaling and squaring with Pade approximants (Higham 2005).
+    if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+      propagator = omega_.exp();
+    } else {
+      exp_.Compute(omega_, propagator);
+    }
+  }
+
+ private:
+  M alpha2_, alpha3_, c1_, left_, right_, omega_, work_;
+  SmallMatrixExp<M> exp_;  // used for the fixed sizes only
+};
+
+// The Jacobians of the active field at a step's three nodes.
+class StepJacobians {
+ public:
+  StepJacobians(const HybridModel& model, const Trajectory& trajectory)
+      : trajectory_(trajectory), active_(model), x_(model.num_states()) {}
+
+  void At(const Segment& segment, int first, int end, double t, double* a) {
+    const DenseOutput& dense = trajectory_.dense;
+    dense.Evaluate(dense.FindPiece(t, first, end), t, x_.data());
+    active_.Jacobian(segment.discrete, x_.data(), a);
+  }
+
+ private:
+  const Trajectory& trajectory_;
+  ActiveField active_;
+  Vector x_;
+};
+
+// The flow of the whole state in one fixed-size matrix M (zero-padded to `dim`).
 template <class M>
 class MagnusFlow {
  public:
   MagnusFlow(const HybridModel& model, const Trajectory& trajectory, int dim)
-      : trajectory_(trajectory), active_(model), n_(model.num_states()) {
-    x_.resize(n_);
+      : jacobians_(model, trajectory), n_(model.num_states()), exp_(dim) {
     jacobian_.resize(n_, n_);
-    for (M* m : {&a1_, &a2_, &a3_, &alpha2_, &alpha3_, &c1_, &left_, &right_, &omega_, &product_,
-                 &propagator_, &work_}) {
-      m->setZero(dim, dim);
-    }
+    for (M* m : {&a_[0], &a_[1], &a_[2], &product_, &propagator_}) m->setZero(dim, dim);
   }
 
-  // u <- U(t_end, t_begin) u over the dense output pieces [first, end) of a segment.
-  void Step(const Segment& segment, int first, int end, M& u) {
-    const DenseOutput& dense = trajectory_.dense;
-    Step(segment, first, end, dense.t_begin(first), dense.t_end(end - 1), u);
-  }
-  // The same over [t, t_end] inside those pieces.
+  // u <- U(t_end, t_begin) u over [t, t_end] inside the dense-output pieces [first, end) of a
+  // segment.
   void Step(const Segment& segment, int first, int end, double t, double t_end, M& u) {
     const double h = t_end - t;
     if (h == 0) return;
-    const double c = std::sqrt(15.0) / 10;
-    Coefficient(segment, first, end, t + (0.5 - c) * h, a1_);
-    Coefficient(segment, first, end, t + 0.5 * h, a2_);
-    Coefficient(segment, first, end, t + (0.5 + c) * h, a3_);
-    // alpha1 = h A2, alpha2 = sqrt(15) h / 3 (A3 - A1), alpha3 = 10 h / 3 (A3 - 2 A2 + A1);
-    // C1 = [alpha1, alpha2], C2 = -[alpha1, 2 alpha3 + C1] / 60,
-    // Omega = alpha1 + alpha3 / 12 + [-20 alpha1 - alpha3 + C1, alpha2 + C2] / 240.
-    a2_ *= h;  // alpha1
-    alpha2_ = (std::sqrt(15.0) * h / 3) * (a3_ - a1_);
-    alpha3_ = (10 * h / 3) * (a3_ + a1_) - (20.0 / 3) * a2_;
-    Commutator(a2_, alpha2_, c1_);
-    right_ = 2 * alpha3_ + c1_;
-    Commutator(a2_, right_, work_);
-    right_ = alpha2_ - work_ / 60;
-    left_ = c1_ - 20 * a2_ - alpha3_;
-    Commutator(left_, right_, work_);
-    omega_ = a2_ + alpha3_ / 12 + work_ / 240;
-    // Scaling and squaring with Pade approximants (Higham 2005).
-    if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
-      propagator_ = omega_.exp();
-    } else {
-      exp_.Compute(omega_, propagator_);
+    for (int k = 0; k < 3; ++k) {
+      jacobians_.At(segment, first, end, t + kNodes[k] * h, jacobian_.data());
+      a_[k].topLeftCorner(n_, n_) = jacobian_;
     }
+    exp_.Compute(h, a_[0], a_[1], a_[2], propagator_);
     Multiply(propagator_, u, product_);
     u = product_;
   }
-  // The last step's propagator (the identity's for a step of zero length is not set: see Step).
-  const M& propagator() const { return propagator_; }
+  void Flush(M&) {}  // every step is applied at once
+  // The last step's propagator, n x n column-major into out (the identity for a step of zero
+  // length).
+  void CopyPropagator(bool empty, double* out) const {
+    Eigen::Map<Matrix> step(out, n_, n_);
+    if (empty) {
+      step.setIdentity();
+    } else {
+      step = propagator_.topLeftCorner(n_, n_);
+    }
+  }
 
  private:
-  void Coefficient(const Segment& segment, int first, int end, double t, M& a) {
-    const DenseOutput& dense = trajectory_.dense;
-    dense.Evaluate(dense.FindPiece(t, first, end), t, x_.data());
-    active_.Jacobian(segment.discrete, x_.data(), jacobian_.data());
-    a.topLeftCorner(n_, n_) = jacobian_;
-  }
-  static void Commutator(const M& x, const M& y, M& out) {
-    out.noalias() = x.lazyProduct(y);
-    out.noalias() -= y.lazyProduct(x);
-  }
-
-  const Trajectory& trajectory_;
-  ActiveField active_;
+  StepJacobians jacobians_;
   const int n_;
-  Vector x_;
   Matrix jacobian_;
-  M a1_, a2_, a3_, alpha2_, alpha3_, c1_, left_, right_, omega_, product_, propagator_, work_;
-  SmallMatrixExp<M> exp_;  // used for the fixed sizes only
+  M a_[3], product_, propagator_;
+  MagnusExponential<M> exp_;
 };
 
+// The states a step's Jacobians do not couple, in groups: with no entry between two groups in
+// any of the three, Omega and its exponential are block diagonal, and each block is computed on
+// its own. A network's joints are such groups wherever its pathways act only through jumps at
+// switching surfaces (sns-chain: a 7 x 7 exponential per joint instead of one of 7 N).
+class StateGroups {
+ public:
+  explicit StateGroups(int n) : parent_(n), group_of_(n) {}
+
+  void Find(const Matrix (&a)[3]) {
+    const int n = static_cast<int>(parent_.size());
+    for (int i = 0; i < n; ++i) parent_[i] = i;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        if (i != j && (a[0](i, j) != 0 || a[1](i, j) != 0 || a[2](i, j) != 0)) Join(i, j);
+      }
+    }
+    // Groups numbered by their first state, members ascending: the same order every time.
+    members_.clear();
+    for (int i = 0; i < n; ++i) {
+      const int root = Root(i);
+      if (root == i) {
+        group_of_[i] = static_cast<int>(members_.size());
+        members_.emplace_back();
+      }
+      members_[group_of_[root]].push_back(i);
+    }
+  }
+  const std::vector<std::vector<int>>& members() const { return members_; }
+
+ private:
+  int Root(int i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void Join(int i, int j) {
+    const int a = Root(i), b = Root(j);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);  // the root is a group's first state
+  }
+
+  std::vector<int> parent_, group_of_;
+  std::vector<std::vector<int>> members_;
+};
+
+// The flow of a larger state (a network) in a dynamic matrix, one exponential per group of
+// states the step couples (StateGroups), in the fixed size that holds it when it is small.
+class BlockMagnusFlow {
+ public:
+  // With `keep`, each step's propagator is kept for CopyPropagator.
+  BlockMagnusFlow(const HybridModel& model, const Trajectory& trajectory, bool keep)
+      : jacobians_(model, trajectory),
+        n_(model.num_states()),
+        keep_(keep),
+        groups_(n_),
+        small_(kPadded),
+        medium_(kPadded2),
+        large_(n_) {
+    for (Matrix& a : a_) a.resize(n_, n_);
+  }
+
+  // As MagnusFlow::Step.
+  void Step(const Segment& segment, int first, int end, double t, double t_end, Matrix& u) {
+    const double h = t_end - t;
+    if (h == 0) return;
+    for (int k = 0; k < 3; ++k) jacobians_.At(segment, first, end, t + kNodes[k] * h, a_[k].data());
+    groups_.Find(a_);
+    if (groups_.members() != pending_groups_) {
+      Flush(u);
+      pending_groups_ = groups_.members();
+      pending_.assign(pending_groups_.size(), PaddedMatrix::Identity());
+    }
+    if (keep_) propagator_.setZero(n_, n_);
+    for (size_t g = 0; g < pending_groups_.size(); ++g) {
+      const std::vector<int>& members = pending_groups_[g];
+      const int m = static_cast<int>(members.size());
+      if (m <= kPadded) {
+        Exponential(members, h, small_);
+        product_.noalias() = small_.propagator.lazyProduct(pending_[g]);
+        pending_[g] = product_;
+        pending_changed_ = true;
+      } else if (m <= kPadded2) {
+        Apply(members, Exponential(members, h, medium_), u);
+      } else {
+        Apply(members, Exponential(members, h, large_), u);
+      }
+    }
+  }
+  // Applies the small groups' propagators since the last call to u: the sweep calls it before
+  // each jump and at the end.
+  void Flush(Matrix& u) {
+    if (!pending_changed_) return;
+    for (size_t g = 0; g < pending_groups_.size(); ++g) {
+      const std::vector<int>& members = pending_groups_[g];
+      const int m = static_cast<int>(members.size());
+      if (m > kPadded) continue;
+      Apply(members, pending_[g].topLeftCorner(m, m), u);
+      pending_[g].setIdentity();
+    }
+    pending_changed_ = false;
+  }
+  void CopyPropagator(bool empty, double* out) const {
+    Eigen::Map<Matrix> step(out, n_, n_);
+    if (empty) {
+      step.setIdentity();
+    } else {
+      step = propagator_;
+    }
+  }
+
+ private:
+  template <class M>
+  struct Work {
+    explicit Work(int dim) : exp(dim) {
+      for (M* m : {&a[0], &a[1], &a[2], &propagator}) m->setZero(dim, dim);
+    }
+    M a[3], propagator;
+    MagnusExponential<M> exp;
+  };
+
+  // The group's propagator over the step, in the top left corner of work.propagator.
+  template <class M>
+  Eigen::Block<M> Exponential(const std::vector<int>& members, double h, Work<M>& work) {
+    const int m = static_cast<int>(members.size());
+    // The padding of a group smaller than the last one must be zero again.
+    const int dim = M::RowsAtCompileTime == Eigen::Dynamic ? m : M::RowsAtCompileTime;
+    for (int k = 0; k < 3; ++k) {
+      work.a[k].setZero(dim, dim);
+      work.a[k].topLeftCorner(m, m) = a_[k](members, members);
+    }
+    work.exp.Compute(h, work.a[0], work.a[1], work.a[2], work.propagator);
+    if (keep_) propagator_(members, members) = work.propagator.topLeftCorner(m, m);
+    return work.propagator.topLeftCorner(m, m);
+  }
+  // u's rows of the group <- e times them.
+  template <class E>
+  void Apply(const std::vector<int>& members, const E& e, Matrix& u) {
+    rows_.noalias() = e * u(members, Eigen::all);
+    u(members, Eigen::all) = rows_;
+  }
+
+  StepJacobians jacobians_;
+  const int n_;
+  const bool keep_;
+  Matrix a_[3];
+  StateGroups groups_;
+  Work<PaddedMatrix> small_;
+  Work<PaddedMatrix2> medium_;
+  Work<Matrix> large_;
+  Matrix rows_, propagator_;
+  // The groups of the steps since the groups last changed, and the product of their small
+  // groups' propagators: one 8 x 8 product per group and step instead of one of 8 x n.
+  std::vector<std::vector<int>> pending_groups_;
+  std::vector<PaddedMatrix> pending_;
+  PaddedMatrix product_;
+  bool pending_changed_ = false;
+};
+
+// u <- S u for a jump's saltation matrix S. Most of a network's jumps change a few states (S - I
+// has few nonzero rows): only those rows are updated.
+void ApplyJump(const Matrix& s, Matrix& u) {
+  const int n = static_cast<int>(s.rows());
+  std::vector<int> changed;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (s(i, j) != (i == j ? 1.0 : 0.0)) {
+        changed.push_back(i);
+        break;
+      }
+    }
+  }
+  if (2 * changed.size() > static_cast<size_t>(n)) {
+    u = s * u;
+    return;
+  }
+  const Matrix rows = s(changed, Eigen::all) * u;
+  u(changed, Eigen::all) = rows;
+}
+
 template <class M>
-MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& trajectory, int dim,
-                                StepPropagators* propagators) {
+void ApplyJump(const Matrix& s, M& u, int n) {
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
+    ApplyJump(s, u);
+  } else {
+    u.topLeftCorner(n, n) = s * u.topLeftCorner(n, n);
+  }
+}
+
+// The sweep over the trajectory's segments and events with either flow.
+template <class Flow, class M>
+MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajectory, Flow& flow,
+                            M u, StepPropagators* propagators) {
   const int n = model.num_states();
-  MagnusFlow<M> flow(model, trajectory, dim);
-  M u = M::Identity(dim, dim);
+  const DenseOutput& dense = trajectory.dense;
   MonodromyResult result;
-  const M identity = M::Identity(dim, dim);
   if (propagators) {
     propagators->n = n;
     propagators->steps.clear();
     propagators->matrices.clear();
     // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
-    const size_t steps = trajectory.dense.num_pieces() / kPiecesPerStep + trajectory.segments.size();
+    const size_t steps = dense.num_pieces() / kPiecesPerStep + trajectory.segments.size();
     propagators->steps.reserve(steps);
     propagators->matrices.reserve(steps * n * n);
     propagators->model_name = model.name();
@@ -150,24 +379,20 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
   for (size_t s = 0; s < trajectory.segments.size(); ++s) {
     const Segment& segment = trajectory.segments[s];
     for (int piece = segment.first_piece; piece < segment.end_piece;) {
-      const int end = MagnusStepEnd(trajectory.dense, piece, segment.end_piece);
-      flow.Step(segment, piece, end, u);
+      const int end = MagnusStepEnd(dense, piece, segment.end_piece);
+      const double t0 = dense.t_begin(piece), t1 = dense.t_end(end - 1);
+      flow.Step(segment, piece, end, t0, t1, u);
       if (propagators) {
         propagators->steps.push_back({static_cast<int>(s), piece, end});
-        const bool empty = trajectory.dense.t_end(end - 1) == trajectory.dense.t_begin(piece);
-        const M& step = empty ? identity : flow.propagator();
-        for (int j = 0; j < n; ++j) {
-          propagators->matrices.insert(propagators->matrices.end(), step.col(j).data(),
-                                       step.col(j).data() + n);
-        }
+        propagators->matrices.resize(propagators->matrices.size() + n * n);
+        flow.CopyPropagator(t1 == t0, propagators->matrices.data() + propagators->matrices.size() - n * n);
       }
       piece = end;
     }
+    flow.Flush(u);
     const auto [first, end] = trajectory.EventsEnding(s);
     if (end == trajectory.events.size() && end > first) result.before_return = u.topLeftCorner(n, n);
-    for (size_t e = first; e < end; ++e) {
-      u.topLeftCorner(n, n) = SaltationMatrix(trajectory.events[e]) * u.topLeftCorner(n, n);
-    }
+    for (size_t e = first; e < end; ++e) ApplyJump(SaltationMatrix(trajectory.events[e]), u, n);
     // Once NaN or infinite, it stays so: stop at the segment where it happened.
     if (!u.allFinite()) {
       result.status = LinearFlowStatus::kNonFinite;
@@ -185,12 +410,13 @@ MonodromyResult MagnusMonodromy(const HybridModel& model, const Trajectory& traj
 
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
                           StepPropagators* propagators) {
-  const int n = model.num_states();
-  if (n <= kPadded) return MagnusMonodromy<PaddedMatrix>(model, trajectory, kPadded, propagators);
-  if (n <= kPadded2) {
-    return MagnusMonodromy<PaddedMatrix2>(model, trajectory, kPadded2, propagators);
+  if (model.num_states() <= kPadded) {
+    MagnusFlow<PaddedMatrix> flow(model, trajectory, kPadded);
+    return MagnusSweep(model, trajectory, flow, PaddedMatrix::Identity().eval(), propagators);
   }
-  return MagnusMonodromy<Matrix>(model, trajectory, n, propagators);
+  BlockMagnusFlow flow(model, trajectory, /*keep=*/propagators != nullptr);
+  const int n = model.num_states();
+  return MagnusSweep(model, trajectory, flow, Matrix::Identity(n, n).eval(), propagators);
 }
 
 bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
@@ -199,7 +425,7 @@ bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
          accuracy.atol.all == a.atol.all && accuracy.atol.by_name == a.atol.by_name;
 }
 
-// One flow of each size behind the interface.
+// The flow of either kind behind the interface.
 struct MagnusPropagator::Impl {
   virtual ~Impl() = default;
   virtual void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) = 0;
@@ -207,31 +433,40 @@ struct MagnusPropagator::Impl {
 
 namespace {
 
-template <class M>
-struct MagnusPropagatorOf final : MagnusPropagator::Impl {
-  MagnusPropagatorOf(const HybridModel& model, const Trajectory& trajectory, int dim)
-      : trajectory_(trajectory), flow_(model, trajectory, dim), n_(model.num_states()), dim_(dim) {}
+struct SmallPropagator final : MagnusPropagator::Impl {
+  SmallPropagator(const HybridModel& model, const Trajectory& trajectory)
+      : trajectory_(trajectory), flow_(model, trajectory, kPadded), n_(model.num_states()) {}
   void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) override {
-    u_ = M::Identity(dim_, dim_);
+    u_.setIdentity();
     flow_.Step(trajectory_.segments[segment], first, end, t0, t1, u_);
     u = u_.topLeftCorner(n_, n_);
   }
   const Trajectory& trajectory_;
-  MagnusFlow<M> flow_;
-  const int n_, dim_;
-  M u_;
+  MagnusFlow<PaddedMatrix> flow_;
+  const int n_;
+  PaddedMatrix u_;
+};
+
+struct BlockPropagator final : MagnusPropagator::Impl {
+  BlockPropagator(const HybridModel& model, const Trajectory& trajectory)
+      : trajectory_(trajectory), flow_(model, trajectory, /*keep=*/false), n_(model.num_states()) {}
+  void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) override {
+    u.setIdentity(n_, n_);
+    flow_.Step(trajectory_.segments[segment], first, end, t0, t1, u);
+    flow_.Flush(u);
+  }
+  const Trajectory& trajectory_;
+  BlockMagnusFlow flow_;
+  const int n_;
 };
 
 }  // namespace
 
 MagnusPropagator::MagnusPropagator(const HybridModel& model, const Trajectory& trajectory) {
-  const int n = model.num_states();
-  if (n <= kPadded) {
-    impl_ = std::make_unique<MagnusPropagatorOf<PaddedMatrix>>(model, trajectory, kPadded);
-  } else if (n <= kPadded2) {
-    impl_ = std::make_unique<MagnusPropagatorOf<PaddedMatrix2>>(model, trajectory, kPadded2);
+  if (model.num_states() <= kPadded) {
+    impl_ = std::make_unique<SmallPropagator>(model, trajectory);
   } else {
-    impl_ = std::make_unique<MagnusPropagatorOf<Matrix>>(model, trajectory, n);
+    impl_ = std::make_unique<BlockPropagator>(model, trajectory);
   }
 }
 

@@ -95,19 +95,13 @@ class Interval {
   double mid_ = 0.0, driver_mid_ = 0.0, rate_ = 1.0;
 };
 
-// The driven times in [0, T] where either oscillator's interpolant or segment changes: every
-// step of the driven's integration, and the driver's segment ends (its events), which move with
-// psi.
-std::vector<double> Breakpoints(const CoupledPair& pair, double psi) {
+// The driven times in [0, T] where its interpolant or segment changes: every step of its
+// integration.
+std::vector<double> DrivenBreakpoints(const CoupledPair& pair) {
   const Trajectory& driven = pair.driven->trajectory;
-  const double period = pair.driven->period, driver_period = pair.driver->period;
+  const double period = pair.driven->period;
   std::vector<double> t{0.0, period};
   for (int p = 0; p < driven.dense.num_pieces(); ++p) t.push_back(driven.dense.t_end(p));
-  for (const Segment& s : pair.driver->trajectory.segments) {
-    double u = s.t_end / driver_period - psi;
-    u -= std::floor(u);
-    t.push_back(u * period);
-  }
   std::sort(t.begin(), t.end());
   std::vector<double> kept;
   for (double v : t) {
@@ -117,22 +111,106 @@ std::vector<double> Breakpoints(const CoupledPair& pair, double psi) {
   return kept;
 }
 
-}  // namespace
-
-double InteractionAt(const CoupledPair& pair, const CouplingFunction& g, double psi) {
-  psi -= std::floor(psi);
-  const std::vector<double> t = Breakpoints(pair, psi);
-  double sum = 0.0;
-  for (size_t i = 0; i + 1 < t.size(); ++i) sum += Interval(pair, g, t[i], t[i + 1], psi).Integral();
-  return sum / pair.driven->period;
+// The driven times in (0, T) where the driver's segments end at lag psi, ascending: they move
+// with psi.
+std::vector<double> DriverBreakpoints(const CoupledPair& pair, double psi) {
+  const double period = pair.driven->period, driver_period = pair.driver->period;
+  std::vector<double> t;
+  for (const Segment& s : pair.driver->trajectory.segments) {
+    double u = s.t_end / driver_period - psi;
+    u -= std::floor(u);
+    t.push_back(std::clamp(u * period, 0.0, period));
+  }
+  std::sort(t.begin(), t.end());
+  return t;
 }
 
-std::vector<double> InteractionFunction(const CoupledPair& pair, const CouplingFunction& g,
+}  // namespace
+
+InteractionQuadrature::InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g)
+    : pair_(pair), g_(g), n_(static_cast<int>(pair.driven->x0.size())) {
+  const Trajectory& driven = pair.driven->trajectory;
+  const std::vector<double> t = DrivenBreakpoints(pair);
+  Vector z(n_);
+  for (size_t i = 0; i + 1 < t.size(); ++i) {
+    Step step{t[i], t[i + 1], driven.SegmentAt(0.5 * (t[i] + t[i + 1]))};
+    const double half = 0.5 * (step.b - step.a), centre = 0.5 * (step.a + step.b);
+    const size_t at = x_.size();
+    x_.resize(at + 6 * n_);
+    for (int k = 0; k < 6; ++k) {
+      const double tk = k < 4 ? centre + half * kNodes[k] : (k == 4 ? step.a : step.b);
+      driven.StateAt(step.segment, tk, x_.data() + at + k * n_);
+      if (k < 4) {
+        pair.iprc->Evaluate(tk, step.segment, z.data());
+        z_.push_back(z[g.target]);
+      }
+    }
+    steps_.push_back(step);
+  }
+}
+
+const double* InteractionQuadrature::DrivenState(size_t step, int node) const {
+  return x_.data() + (6 * step + node) * n_;
+}
+
+double InteractionQuadrature::At(double psi) const {
+  psi -= std::floor(psi);
+  const double period = pair_.driven->period, driver_period = pair_.driver->period;
+  const Trajectory& driver = pair_.driver->trajectory;
+  const std::vector<double> cuts = DriverBreakpoints(pair_, psi);
+  Vector x_driver(pair_.driver->x0.size());
+  std::vector<double> at_a(g_.num_switches), at_b(g_.num_switches);
+  double sum = 0.0;
+  size_t c = 0;
+  for (size_t i = 0; i < steps_.size(); ++i) {
+    const Step& step = steps_[i];
+    while (c < cuts.size() && cuts[c] <= step.a) ++c;
+    if (c < cuts.size() && cuts[c] < step.b) {
+      // A driver's event inside the step: split there, every part evaluated afresh.
+      double a = step.a;
+      for (; c < cuts.size() && cuts[c] < step.b; ++c) {
+        if (cuts[c] > a) sum += Interval(pair_, g_, a, cuts[c], psi).Integral();
+        a = std::max(a, cuts[c]);
+      }
+      sum += Interval(pair_, g_, a, step.b, psi).Integral();
+      continue;
+    }
+    // The driver on one segment throughout, at driver time affine in the driven's (as Interval).
+    const double mid = 0.5 * (step.a + step.b);
+    double u = mid / period + psi;
+    u -= std::floor(u);
+    const double driver_mid = u * driver_period, rate = driver_period / period;
+    const int driver_segment = driver.SegmentAt(driver_mid);
+    auto driver_at = [&](double t) {
+      driver.StateAt(driver_segment, driver_mid + (t - mid) * rate, x_driver.data());
+      return x_driver.data();
+    };
+    if (g_.num_switches > 0) {
+      g_.switches(DrivenState(i, 4), driver_at(step.a), at_a.data());
+      g_.switches(DrivenState(i, 5), driver_at(step.b), at_b.data());
+      bool cut = false;
+      for (int k = 0; k < g_.num_switches; ++k) cut |= (at_a[k] > 0) != (at_b[k] > 0);
+      if (cut) {  // G switches inside the step: Interval finds where
+        sum += Interval(pair_, g_, step.a, step.b, psi).Integral();
+        continue;
+      }
+    }
+    const double half = 0.5 * (step.b - step.a);
+    double part = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double t = mid + half * kNodes[k];
+      part += kWeights[k] * z_[4 * i + k] * g_.value(DrivenState(i, k), driver_at(t));
+    }
+    sum += half * part;
+  }
+  return sum / period;
+}
+
+std::vector<double> InteractionFunction(const InteractionQuadrature& h,
                                         const std::vector<double>& lags, int threads) {
-  std::vector<double> h(lags.size());
-  ParallelFor(static_cast<int>(lags.size()), threads,
-              [&](int, int i) { h[i] = InteractionAt(pair, g, lags[i]); });
-  return h;
+  std::vector<double> out(lags.size());
+  ParallelFor(static_cast<int>(lags.size()), threads, [&](int, int i) { out[i] = h.At(lags[i]); });
+  return out;
 }
 
 }  // namespace nsprc

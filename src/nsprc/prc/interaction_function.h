@@ -35,11 +35,38 @@ struct CoupledPair {
   const LimitCycle* driver = nullptr;
 };
 
-// H at one lag psi (any real number; H has period 1 in psi).
-double InteractionAt(const CoupledPair& pair, const CouplingFunction& g, double psi);
+// H of one coupling term at any lag. What does not depend on the lag is computed once: the driven
+// oscillator's state and z_target at every quadrature node of its integration steps. Each lag
+// then evaluates only the driver and G there, and splits afresh just the steps that one of the
+// driver's events or a switch of G cuts. Holds pointers into the pair and g: they must outlive it.
+class InteractionQuadrature {
+ public:
+  InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g);
+
+  // H at lag psi (any real number; H has period 1 in psi). Thread-safe.
+  double At(double psi) const;
+
+ private:
+  struct Step {
+    double a = 0.0, b = 0.0;
+    int segment = 0;  // of the driven's trajectory
+  };
+  const double* DrivenState(size_t step, int node) const;  // node 0..3, 4 for a, 5 for b
+  // The integral over steps[i] at lag psi, with the driver on one segment throughout;
+  // `switches_at_a` holds G's switches at a (and is left holding those at b).
+  double StepIntegral(size_t i, double psi, std::vector<double>& switches_at_a, double* x_driver,
+                      std::vector<double>& switches_at_b) const;
+
+  const CoupledPair& pair_;
+  const CouplingFunction& g_;
+  int n_ = 0;                 // the driven's states
+  std::vector<Step> steps_;   // the driven's integration steps, in order
+  std::vector<double> x_;     // the driven's state at each step's 4 nodes, a and b
+  std::vector<double> z_;     // z_target at each step's 4 nodes
+};
 
 // H at each lag, on `threads` workers (0: all); the same numbers whatever the thread count.
-std::vector<double> InteractionFunction(const CoupledPair& pair, const CouplingFunction& g,
+std::vector<double> InteractionFunction(const InteractionQuadrature& h,
                                         const std::vector<double>& lags, int threads = 0);
 
 }  // namespace nsprc

@@ -29,13 +29,19 @@ CouplingFunction CouplingFunctionOf(const HybridModel& composite, const NetworkV
     DiscreteState d;
   };
   auto at = [&composite, &info, &driven, &driver](const double* xd, const double* xD) -> Point& {
+    // Sized once (the quadrature calls this at every node): what the last term left in other
+    // instances' states and sides is never read.
     thread_local Point p;
-    p.x.setZero(composite.num_states());
+    if (p.x.size() != composite.num_states() ||
+        p.d.side.size() != static_cast<size_t>(composite.num_surfaces()) ||
+        p.d.sliding.size() != static_cast<size_t>(composite.num_walls())) {
+      p.x.setZero(composite.num_states());
+      p.d.side.assign(composite.num_surfaces(), 1);
+      p.d.sliding.assign(composite.num_walls(), 0);
+    }
+    if (p.d.choice != composite.choices()) p.d.choice = composite.choices();
     for (int i = 0; i < driven.num_states; ++i) p.x[driven.first_state + i] = xd[i];
     for (int i = 0; i < driver.num_states; ++i) p.x[driver.first_state + i] = xD[i];
-    p.d.side.assign(composite.num_surfaces(), 1);
-    p.d.sliding.assign(composite.num_walls(), 0);
-    p.d.choice = composite.choices();
     for (int s : info.surfaces) p.d.side[s] = composite.Surface(s, p.d, p.x.data()) >= 0 ? 1 : -1;
     return p;
   };
@@ -55,6 +61,24 @@ CouplingFunction CouplingFunctionOf(const HybridModel& composite, const NetworkV
   return g;
 }
 
+// An earlier instance of the same model with the same parameter values, choices and initial
+// state, whose cycle (and iPRC, if `driven`: it was driven too) instance i can take, as every
+// joint of sns-chain-N after the first can (nullptr if none).
+const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
+                          size_t i, bool driven) {
+  auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
+  const HybridModel& alone = *done[i].model;
+  for (size_t j = 0; j < i; ++j) {
+    const HybridModel& other = *done[j].model;
+    if (network.instances()[j].model == network.instances()[i].model && done[j].cycle.ok() &&
+        (!driven || done[j].driven) && same(other.parameters(), alone.parameters()) &&
+        other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState())) {
+      return &done[j];
+    }
+  }
+  return nullptr;
+}
+
 // The instances' own cycles (and iPRCs of the driven ones); false with the run's status set if
 // one fails.
 bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
@@ -72,6 +96,11 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     run.instances.push_back(std::move(instance));
     InstanceCycle& added = run.instances.back();
     if (!used) continue;
+    if (const InstanceCycle* twin = Twin(run.instances, network, i, added.driven)) {
+      added.cycle = twin->cycle;
+      if (added.driven) added.iprc = twin->iprc;
+      continue;
+    }
     added.cycle = FindLimitCycle(*added.model, added.model->InitialState(), cycles);
     if (!added.cycle.ok()) {
       run.failed_instance = added.name;
@@ -135,8 +164,8 @@ void SetNetworkPeriods(NetworkCoupling& run) {
 // The pair's drift on the lag grid (H from the table) and its zeros refined with H at the exact
 // lag, every H times `strength`.
 std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
-    const NetworkCoupling& run, const PairLocking& pair, const std::vector<CoupledPair>& coupled,
-    const std::vector<CouplingFunction>& functions, double strength, double tolerance = 1e-11) {
+    const NetworkCoupling& run, const PairLocking& pair,
+    const std::vector<InteractionQuadrature>& terms, double strength, double tolerance = 1e-11) {
   const int n = static_cast<int>(run.lags.size());
   // On the grid psi and -psi are both grid points.
   auto tabulated = [&](int k, double lag) {
@@ -144,7 +173,7 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
     return strength * run.terms[k].h[(i + n) % n];
   };
   auto exact = [&](int k, double lag) {
-    return strength * InteractionAt(coupled[k], functions[k], lag);
+    return strength * terms[k].At(lag);
   };
   std::vector<double> drift;
   for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
@@ -153,8 +182,8 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
   return {std::move(drift), std::move(locks)};
 }
 
-void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
-               const std::vector<CouplingFunction>& functions, double tolerance) {
+void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& terms,
+               double tolerance) {
   std::set<std::pair<int, int>> seen;
   for (const CouplingTermResult& term : run.terms) {
     const auto key = std::minmax(term.driven, term.driver);
@@ -162,7 +191,7 @@ void FindPairs(NetworkCoupling& run, const std::vector<CoupledPair>& coupled,
     PairLocking pair;
     pair.first = key.first;
     pair.second = key.second;
-    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, coupled, functions, 1.0, tolerance);
+    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance);
     run.pairs.push_back(std::move(pair));
   }
 }
@@ -221,10 +250,10 @@ double PhaseEventTime(const LimitCycle& cycle, const NetworkInstance& instance) 
 
 // The stable zero of the pair's drift with every H times `strength` nearest `near` (nan if none).
 double PredictedLag(const NetworkCoupling& run, const PairLocking& pair,
-                    const std::vector<CoupledPair>& coupled,
-                    const std::vector<CouplingFunction>& functions, double strength, double near) {
+                    const std::vector<InteractionQuadrature>& terms, double strength,
+                    double near) {
   double best = kNaN;
-  for (const LockedLag& lock : DriftAndLocks(run, pair, coupled, functions, strength).second) {
+  for (const LockedLag& lock : DriftAndLocks(run, pair, terms, strength).second) {
     if (lock.stable() && (std::isnan(best) || LagDistance(lock.lag, near) < LagDistance(best, near))) {
       best = lock.lag;
     }
@@ -240,6 +269,7 @@ struct Prepared {
   NetworkCoupling coupling;  // instances and network periods; terms named, their H not tabulated
   std::vector<CoupledPair> coupled;
   std::vector<CouplingFunction> functions;
+  std::vector<InteractionQuadrature> terms;  // of coupled[k] and functions[k]
 };
 
 // False (with prepared.coupling.failed_instance set) if an instance's cycle or iPRC failed.
@@ -257,13 +287,17 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
     prepared.functions.push_back(CouplingFunctionOf(composite, network, k));
     c.terms.push_back({info.name, info.driven, info.driver, {}});
   }
+  // After the two vectors above are complete: each quadrature points into them.
+  for (size_t k = 0; k < prepared.coupled.size(); ++k) {
+    prepared.terms.emplace_back(prepared.coupled[k], prepared.functions[k]);
+  }
   SetNetworkPeriods(c);
   return true;
 }
 
 double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
   return Drift(p.coupling, pair,
-               [&](int k, double lag) { return InteractionAt(p.coupled[k], p.functions[k], lag); },
+               [&](int k, double lag) { return p.terms[k].At(lag); },
                psi);
 }
 
@@ -315,8 +349,7 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
 }
 
 void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles,
-                const std::vector<CoupledPair>& coupled,
-                const std::vector<CouplingFunction>& functions) {
+                const std::vector<InteractionQuadrature>& terms) {
   const std::vector<std::vector<double>> configurations = Configurations(run);
   const double base = model.parameter(kCouplingScale);
   for (size_t c = 0; c < configurations.size(); ++c) {
@@ -330,7 +363,7 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
         const double predicted =
             std::isnan(start[p])
                 ? kNaN
-                : PredictedLag(run, run.pairs[p], coupled, functions, strength, start[p]);
+                : PredictedLag(run, run.pairs[p], terms, strength, start[p]);
         check.predicted.push_back(predicted);
         if (!std::isnan(predicted)) start[p] = predicted;
       }
@@ -439,16 +472,15 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   NetworkCoupling& out = prepared.coupling;
   for (int i = 0; i < options.lags; ++i) out.lags.push_back(static_cast<double>(i) / options.lags);
   if (!Prepare(composite, options, prepared)) return std::move(out);
-  const std::vector<CoupledPair>& coupled = prepared.coupled;
-  const std::vector<CouplingFunction>& functions = prepared.functions;
+  const std::vector<InteractionQuadrature>& terms = prepared.terms;
   const int count = static_cast<int>(view->couplings().size());
   const int total = count + (options.check ? 1 : 0);
   for (int k = 0; k < count; ++k) {
-    out.terms[k].h = InteractionFunction(coupled[k], functions[k], out.lags, options.threads);
+    out.terms[k].h = InteractionFunction(terms[k], out.lags, options.threads);
     if (progress) progress(k + 1, total);
   }
-  FindPairs(out, coupled, functions, options.lock_tolerance);
-  if (options.check) CheckLocks(out, composite, options.cycle, coupled, functions);
+  FindPairs(out, terms, options.lock_tolerance);
+  if (options.check) CheckLocks(out, composite, options.cycle, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
   return std::move(out);

@@ -124,7 +124,9 @@ struct PredictedStart {
   bool ok() const { return x0.size() > 0; }
 };
 inline constexpr int kStartLags = 16;
-inline constexpr double kStartLockTolerance = 1e-6;  // well inside Newton's reach
+// The weak-coupling prediction itself is off by O(strength) from the network (0.0014 cycles for
+// sns-leg): a finer root would not bring the start closer, and 1e-4 is well inside Newton's reach.
+inline constexpr double kStartLockTolerance = 1e-4;
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
 
 // The coupling strengths the check runs the network at, as multiples of its coupling_scale.
