@@ -65,7 +65,7 @@ target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shar
 add_library(nsprc_orbit
   orbit/limit_cycle.cpp
   orbit/monodromy.cpp)
-target_link_libraries(nsprc_orbit PUBLIC nsprc_sim)
+target_link_libraries(nsprc_orbit PUBLIC nsprc_sim Threads::Threads)
 
 add_library(nsprc_prc
   prc/adjoint_iprc.cpp
@@ -90,7 +90,7 @@ add_library(nsprc_prc
   prc/shape_response.cpp
   prc/shift_settling.cpp
   prc/sweep_shard.cpp)
-target_link_libraries(nsprc_prc PUBLIC nsprc_orbit Threads::Threads)
+target_link_libraries(nsprc_prc PUBLIC nsprc_orbit)
 
 add_library(nsprc_io
   io/atomic_file.cpp

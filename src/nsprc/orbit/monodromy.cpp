@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <string>
+#include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
@@ -357,52 +360,138 @@ void ApplyJump(const Matrix& s, M& u, int n) {
   }
 }
 
-// The sweep over the trajectory's segments and events with either flow.
+// The sweep over segments [begin, end) of the trajectory and the events that end them, from
+// U = I: one part of the monodromy.
+template <class M>
+struct SweepPart {
+  M u;
+  Matrix before_return;  // set if the part holds the return's events
+  std::vector<StepPropagators::Step> steps;
+  std::vector<double> matrices;
+  int non_finite = -1;  // the segment where u stopped being finite
+};
+
 template <class Flow, class M>
-MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajectory, Flow& flow,
-                            M u, StepPropagators* propagators) {
-  const int n = model.num_states();
+void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t end, bool keep,
+           SweepPart<M>& part) {
   const DenseOutput& dense = trajectory.dense;
+  if (keep) {
+    // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
+    const int pieces = begin < end ? trajectory.segments[end - 1].end_piece -
+                                         trajectory.segments[begin].first_piece
+                                   : 0;
+    const size_t steps = pieces / kPiecesPerStep + (end - begin);
+    part.steps.reserve(steps);
+    part.matrices.reserve(steps * n * n);
+  }
+  M& u = part.u;
+  for (size_t s = begin; s < end; ++s) {
+    const Segment& segment = trajectory.segments[s];
+    for (int piece = segment.first_piece; piece < segment.end_piece;) {
+      const int last = MagnusStepEnd(dense, piece, segment.end_piece);
+      const double t0 = dense.t_begin(piece), t1 = dense.t_end(last - 1);
+      flow.Step(segment, piece, last, t0, t1, u);
+      if (keep) {
+        part.steps.push_back({static_cast<int>(s), piece, last});
+        part.matrices.resize(part.matrices.size() + n * n);
+        flow.CopyPropagator(t1 == t0, part.matrices.data() + part.matrices.size() - n * n);
+      }
+      piece = last;
+    }
+    flow.Flush(u);
+    const auto [first, after] = trajectory.EventsEnding(s);
+    if (after == trajectory.events.size() && after > first) part.before_return = u.topLeftCorner(n, n);
+    for (size_t e = first; e < after; ++e) ApplyJump(SaltationMatrix(trajectory.events[e]), u, n);
+    // Once NaN or infinite, it stays so: stop at the segment where it happened.
+    if (!u.allFinite()) {
+      part.non_finite = static_cast<int>(s);
+      return;
+    }
+  }
+}
+
+// Below this many dense-output pieces the sweep is not split: a thread would cost more than it
+// saves.
+constexpr int kPiecesToSplit = 400;
+
+// The monodromy in two parts, the period's first and second half (by pieces, at a segment
+// boundary), swept at once on two threads when there are two, and multiplied: M = U2 U1. The
+// split does not depend on the threads, so neither do the numbers.
+template <class Flow, class M>
+MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajectory,
+                            const std::function<std::unique_ptr<Flow>()>& make_flow,
+                            const M& identity, StepPropagators* propagators) {
+  const int n = model.num_states();
+  const size_t segments = trajectory.segments.size();
+  size_t split = 0;  // the second part's first segment (0: one part)
+  if (trajectory.dense.num_pieces() >= kPiecesToSplit) {
+    const int half = trajectory.dense.num_pieces() / 2;
+    while (split < segments && trajectory.segments[split].end_piece <= half) ++split;
+    if (split == segments) split = 0;
+  }
+  const bool keep = propagators != nullptr;
+  SweepPart<M> first{identity}, second{identity};
+  std::exception_ptr failure;
+  std::thread other;
+  if (split > 0) {
+    auto sweep_second = [&] {
+      try {
+        auto flow = make_flow();
+        Sweep(trajectory, *flow, n, split, segments, keep, second);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    };
+    if (std::thread::hardware_concurrency() > 1) {
+      other = std::thread(sweep_second);
+    } else {
+      sweep_second();
+    }
+  }
+  {
+    auto flow = make_flow();
+    try {
+      Sweep(trajectory, *flow, n, 0, split > 0 ? split : segments, keep, first);
+    } catch (...) {
+      if (other.joinable()) other.join();
+      throw;
+    }
+  }
+  if (other.joinable()) other.join();
+  if (failure) std::rethrow_exception(failure);
+
   MonodromyResult result;
+  int non_finite = first.non_finite >= 0 ? first.non_finite : second.non_finite;
+  if (non_finite < 0 && split > 0) {
+    if (second.before_return.size() > 0) {
+      second.before_return = second.before_return * first.u.topLeftCorner(n, n);
+    }
+    const Matrix product = second.u.topLeftCorner(n, n) * first.u.topLeftCorner(n, n);
+    first.u.topLeftCorner(n, n) = product;
+    if (!product.allFinite()) non_finite = static_cast<int>(segments) - 1;
+  }
+  if (non_finite >= 0) {
+    result.status = LinearFlowStatus::kNonFinite;
+    result.message = "monodromy (Magnus sweep) stopped in " +
+                     DescribeSegment(trajectory, non_finite) +
+                     ": the variational flow is not finite (it left double range)";
+    return result;
+  }
+  result.matrix = first.u.topLeftCorner(n, n);
+  result.before_return = split > 0 && second.before_return.size() > 0
+                             ? std::move(second.before_return)
+                             : std::move(first.before_return);
   if (propagators) {
     propagators->n = n;
-    propagators->steps.clear();
-    propagators->matrices.clear();
-    // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
-    const size_t steps = dense.num_pieces() / kPiecesPerStep + trajectory.segments.size();
-    propagators->steps.reserve(steps);
-    propagators->matrices.reserve(steps * n * n);
+    propagators->steps = std::move(first.steps);
+    propagators->steps.insert(propagators->steps.end(), second.steps.begin(), second.steps.end());
+    propagators->matrices = std::move(first.matrices);
+    propagators->matrices.insert(propagators->matrices.end(), second.matrices.begin(),
+                                 second.matrices.end());
     propagators->model_name = model.name();
     propagators->parameters = model.parameters();
     propagators->choices = model.choices();
   }
-  for (size_t s = 0; s < trajectory.segments.size(); ++s) {
-    const Segment& segment = trajectory.segments[s];
-    for (int piece = segment.first_piece; piece < segment.end_piece;) {
-      const int end = MagnusStepEnd(dense, piece, segment.end_piece);
-      const double t0 = dense.t_begin(piece), t1 = dense.t_end(end - 1);
-      flow.Step(segment, piece, end, t0, t1, u);
-      if (propagators) {
-        propagators->steps.push_back({static_cast<int>(s), piece, end});
-        propagators->matrices.resize(propagators->matrices.size() + n * n);
-        flow.CopyPropagator(t1 == t0, propagators->matrices.data() + propagators->matrices.size() - n * n);
-      }
-      piece = end;
-    }
-    flow.Flush(u);
-    const auto [first, end] = trajectory.EventsEnding(s);
-    if (end == trajectory.events.size() && end > first) result.before_return = u.topLeftCorner(n, n);
-    for (size_t e = first; e < end; ++e) ApplyJump(SaltationMatrix(trajectory.events[e]), u, n);
-    // Once NaN or infinite, it stays so: stop at the segment where it happened.
-    if (!u.allFinite()) {
-      result.status = LinearFlowStatus::kNonFinite;
-      result.message = "monodromy (Magnus sweep) stopped in " +
-                       DescribeSegment(trajectory, static_cast<int>(s)) +
-                       ": the variational flow is not finite (it left double range)";
-      return result;
-    }
-  }
-  result.matrix = u.topLeftCorner(n, n);
   return result;
 }
 
@@ -410,13 +499,19 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
 
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
                           StepPropagators* propagators) {
-  if (model.num_states() <= kPadded) {
-    MagnusFlow<PaddedMatrix> flow(model, trajectory, kPadded);
-    return MagnusSweep(model, trajectory, flow, PaddedMatrix::Identity().eval(), propagators);
-  }
-  BlockMagnusFlow flow(model, trajectory, /*keep=*/propagators != nullptr);
   const int n = model.num_states();
-  return MagnusSweep(model, trajectory, flow, Matrix::Identity(n, n).eval(), propagators);
+  if (n <= kPadded) {
+    using Flow = MagnusFlow<PaddedMatrix>;
+    return MagnusSweep<Flow>(
+        model, trajectory,
+        [&] { return std::make_unique<Flow>(model, trajectory, kPadded); },
+        PaddedMatrix::Identity().eval(), propagators);
+  }
+  const bool keep = propagators != nullptr;
+  return MagnusSweep<BlockMagnusFlow>(
+      model, trajectory,
+      [&] { return std::make_unique<BlockMagnusFlow>(model, trajectory, keep); },
+      Matrix::Identity(n, n).eval(), propagators);
 }
 
 bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
