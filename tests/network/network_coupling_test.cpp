@@ -13,6 +13,7 @@
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/network_coupling.h"
+#include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
 namespace {
@@ -110,6 +111,23 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
   // A central difference over 1e-4 relative: O(h^2) of a smooth drift, 1e-6 here.
   EXPECT_NEAR(w.dlag_dp, 1 / (std::sqrt(2.0) * std::numbers::pi * 0.05), 1e-5);
   EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
+}
+
+// The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.
+TEST(PhaseLocking, ZerosOfTheDriftAndTheirStability) {
+  auto drift = [](double psi) { return -std::sin(2 * std::numbers::pi * (psi - 0.1)); };
+  std::vector<double> grid;
+  for (int i = 0; i < 16; ++i) grid.push_back(drift(i / 16.0));
+  const std::vector<LockedLag> all = FindLockedLags(grid, drift, 1e-12);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_NEAR(all[0].lag, 0.1, 1e-11);
+  EXPECT_TRUE(all[0].stable());
+  EXPECT_NEAR(all[0].slope, -2 * std::numbers::pi, 1e-6);
+  EXPECT_NEAR(all[1].lag, 0.6, 1e-11);
+  EXPECT_FALSE(all[1].stable());
+  const std::vector<LockedLag> stable = FindLockedLags(grid, drift, 1e-12, 1e-6, true);
+  ASSERT_EQ(stable.size(), 1u);
+  EXPECT_NEAR(stable[0].lag, 0.1, 1e-11);
 }
 
 }  // namespace

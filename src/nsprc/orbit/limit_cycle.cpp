@@ -386,7 +386,9 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   ActiveField active(model);
   double previous_residual = INFINITY;
   int stalls = 0;
-  Eigen::FullPivLU<Matrix> newton;  // of DP - I
+  Matrix jacobian;                  // DP - I
+  Eigen::FullPivLU<Matrix> newton;  // of jacobian
+  Vector previous_r;                // P(x) - x at the last iterate
   bool monodromy_current = true;     // out.monodromy is that of out.one
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
@@ -433,21 +435,30 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     stalls = out.residual > 0.5 * previous_residual ? stalls + 1 : 0;
     const bool stop = out.residual < accuracy.ReturnTolerance() ||
                       iteration >= options.max_newton_iterations || stalls >= 2;
-    // The monodromy of the last iterate is the cycle's. Between, the last one's factorization
-    // serves (a chord step) while it shrinks the residual tenfold: for a large network the
-    // monodromy costs several periods.
-    const bool chord = !stop && iteration > 0 && out.residual < 0.1 * previous_residual;
-    monodromy_current = !chord;
-    if (!chord && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+    // The monodromy of the last iterate is the cycle's. Between, while the residual at least
+    // halves, the last Jacobian serves with Broyden's update along the step taken (for a large
+    // network the monodromy costs more than a period, and the first steps from a predicted start
+    // are short of quadratic along the slow lags, which the update learns).
+    const bool update = !stop && iteration > 0 && out.residual < 0.5 * previous_residual;
+    monodromy_current = !update;
+    if (!update && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
       out.failure = CycleStatus::kLinearFlowFailed;
       break;
     }
     if (stop) break;
+    const Vector r = back.x - x;  // P(x) - x
+    if (update) {
+      const Vector dx = x - previous_x;
+      jacobian += (r - previous_r - jacobian * dx) * dx.transpose() / dx.squaredNorm();
+    } else {
+      jacobian = ReturnMapDerivative(out) - Matrix::Identity(n, n);
+    }
+    newton.compute(jacobian);
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
-    if (!chord) newton.compute(ReturnMapDerivative(out) - Matrix::Identity(n, n));
-    x -= newton.solve(back.x - x);
+    previous_r = r;
+    x -= newton.solve(r);
     ProjectOntoSlidingWalls(model, d, x);
     // After a reset the state lies on the reset's image of the guard, not on the guard: the
     // return map itself keeps the iterates there.
@@ -568,7 +579,10 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   std::vector<SectionReturn> returns;
   bool coarse_failed = false;
   bool handed_over_early = false;
+  const bool near = newton_early && options.start_near_cycle;
   for (const bool coarse : {true, false}) {
+    // Near the cycle, Newton starts from the coarse pass's last return.
+    if (!coarse && near && !coarse_failed) break;
     SimulationOptions transient_options = options.simulation;
     transient_options.recording = Recording::kEvents;
     if (coarse) transient_options.accuracy = transient_options.accuracy.Coarse();
@@ -579,7 +593,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
       transient.Start(returns.back().t, returns.back().x, returns.back().discrete, quiet_limit);
     }
     const size_t first_return = returns.size();
-    const size_t needed = coarse || coarse_failed ? 3 : 1;
+    const size_t needed = near ? 2 : coarse || coarse_failed ? 3 : 1;
     bool settled = false;
     while (!settled) {
       const double last = returns.empty() ? 0.0 : returns.back().t;
@@ -617,9 +631,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         const bool fast = enough && coarse && newton_early && !close &&
                           static_cast<int>(k) <= options.max_transient_periods &&
                           NextWouldAgree(returns, first_return, weights, options.transient_tolerance);
-        if (coarse) handed_over_early = (slow || fast) && !close;
+        if (coarse) handed_over_early = (slow || fast || near) && !close;
         // Handed over early, the accurate pass only has to bring one return to full accuracy.
-        settled = enough && (close || slow || fast || (!coarse && handed_over_early));
+        settled = enough && (close || slow || fast || near || (!coarse && handed_over_early));
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
           return finish(CycleStatus::kNotConverged,

@@ -62,16 +62,16 @@ CouplingFunction CouplingFunctionOf(const HybridModel& composite, const NetworkV
 }
 
 // An earlier instance of the same model with the same parameter values, choices and initial
-// state, whose cycle (and iPRC, if `driven`: it was driven too) instance i can take, as every
-// joint of sns-chain-N after the first can (nullptr if none).
+// state, whose cycle (and iPRC, if it has one) instance i can take, as every joint of
+// sns-chain-N after the first can (nullptr if none).
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          size_t i, bool driven) {
+                          size_t i) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
     if (network.instances()[j].model == network.instances()[i].model && done[j].cycle.ok() &&
-        (!driven || done[j].driven) && same(other.parameters(), alone.parameters()) &&
+        same(other.parameters(), alone.parameters()) &&
         other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState())) {
       return &done[j];
     }
@@ -96,22 +96,18 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     run.instances.push_back(std::move(instance));
     InstanceCycle& added = run.instances.back();
     if (!used) continue;
-    if (const InstanceCycle* twin = Twin(run.instances, network, i, added.driven)) {
-      added.cycle = twin->cycle;
-      if (added.driven) added.iprc = twin->iprc;
-      continue;
-    }
-    added.cycle = FindLimitCycle(*added.model, added.model->InitialState(), cycles);
+    const InstanceCycle* twin = Twin(run.instances, network, i);
+    added.cycle = twin ? twin->cycle
+                       : FindLimitCycle(*added.model, added.model->InitialState(), cycles);
     if (!added.cycle.ok()) {
       run.failed_instance = added.name;
       return false;
     }
-    if (added.driven) {
-      added.iprc = ComputeIprc(*added.model, added.cycle, iprc);
-      if (!added.iprc.ok()) {
-        run.failed_instance = added.name;
-        return false;
-      }
+    if (!added.driven) continue;
+    added.iprc = twin && twin->driven ? twin->iprc : ComputeIprc(*added.model, added.cycle, iprc);
+    if (!added.iprc.ok()) {
+      run.failed_instance = added.name;
+      return false;
     }
   }
   return true;
@@ -165,7 +161,8 @@ void SetNetworkPeriods(NetworkCoupling& run) {
 // lag, every H times `strength`.
 std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
     const NetworkCoupling& run, const PairLocking& pair,
-    const std::vector<InteractionQuadrature>& terms, double strength, double tolerance = 1e-11) {
+    const std::vector<InteractionQuadrature>& terms, double strength, double tolerance = 1e-11,
+    bool stable_only = false) {
   const int n = static_cast<int>(run.lags.size());
   // On the grid psi and -psi are both grid points.
   auto tabulated = [&](int k, double lag) {
@@ -178,12 +175,13 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
   std::vector<double> drift;
   for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
   std::vector<LockedLag> locks =
-      FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); }, tolerance);
+      FindLockedLags(drift, [&](double psi) { return Drift(run, pair, exact, psi); }, tolerance,
+                     1e-6, stable_only);
   return {std::move(drift), std::move(locks)};
 }
 
 void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& terms,
-               double tolerance) {
+               double tolerance, bool stable_only) {
   std::set<std::pair<int, int>> seen;
   for (const CouplingTermResult& term : run.terms) {
     const auto key = std::minmax(term.driven, term.driver);
@@ -191,7 +189,7 @@ void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& t
     PairLocking pair;
     pair.first = key.first;
     pair.second = key.second;
-    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance);
+    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance, stable_only);
     run.pairs.push_back(std::move(pair));
   }
 }
@@ -479,7 +477,7 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     out.terms[k].h = InteractionFunction(terms[k], out.lags, options.threads);
     if (progress) progress(k + 1, total);
   }
-  FindPairs(out, terms, options.lock_tolerance);
+  FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only);
   if (options.check) CheckLocks(out, composite, options.cycle, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
@@ -491,11 +489,13 @@ LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0,
   // Weak coupling makes the lags' multipliers close to 1 and Newton's first steps from a
   // prediction short of quadratic: go on from where it stopped.
   constexpr int kNewtonRestarts = 3;
-  LimitCycle cycle = FindLimitCycle(model, x0, options);
+  CycleOptions near = options;
+  near.start_near_cycle = true;  // every instance starts on its own cycle
+  LimitCycle cycle = FindLimitCycle(model, x0, near);
   for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
                       cycle.x0.size() == x0.size();
        ++retry) {
-    LimitCycle next = FindLimitCycle(model, cycle.x0, options);
+    LimitCycle next = FindLimitCycle(model, cycle.x0, near);
     next.AddWorkOf(cycle);
     cycle = std::move(next);
   }
@@ -510,6 +510,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   coupling.cycle = options;
   coupling.lags = kStartLags;
   coupling.lock_tolerance = kStartLockTolerance;
+  coupling.stable_locks_only = true;
   const NetworkCoupling run = AnalyzeNetworkCoupling(composite, coupling);
   if (!run.failed_instance.empty()) {
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";

@@ -95,6 +95,8 @@ struct NetworkCouplingOptions {
   std::vector<int> lag_parameters;  // the composite's parameters whose d psi* / dp to find
   // The locks' zeros are refined on H at the exact lag to this, in cycles.
   double lock_tolerance = 1e-11;
+  // Only the stable locks (the zeros where the grid's drift falls), as a start needs.
+  bool stable_locks_only = false;
 };
 
 // `composite` must show a network (HybridModel::network()) with at least one coupling term

@@ -41,7 +41,7 @@ double LagDistance(double a, double b) {
 
 std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
                                       const std::function<double(double)>& drift_at,
-                                      double tolerance, double slope_step) {
+                                      double tolerance, double slope_step, bool stable_only) {
   const int n = static_cast<int>(drift.size());
   std::vector<LockedLag> locks;
   for (int i = 0; i < n; ++i) {
@@ -51,6 +51,7 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
     if (fa == 0.0) {
       lag = a;
     } else if (fb != 0.0 && (fa > 0) != (fb > 0)) {
+      if (stable_only && fb > 0) continue;  // rising through zero: unstable
       lag = Refine(drift_at, a, fa, b, fb, tolerance);
     } else {
       continue;

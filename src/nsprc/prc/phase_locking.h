@@ -16,10 +16,12 @@ struct LockedLag {
 
 // The zeros of drift, found as sign changes of its values on the grid psi_i = i / n (n =
 // drift_on_grid.size(), wrapping around) and refined with `drift_at` to `tolerance` in psi,
-// ascending in lag. The slope is a central difference of drift_at over `slope_step`.
+// ascending in lag. The slope is a central difference of drift_at over `slope_step`. With
+// `stable_only`, the zeros where the grid's drift rises (unstable ones) are left out unrefined.
 std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift_on_grid,
                                       const std::function<double(double)>& drift_at,
-                                      double tolerance = 1e-11, double slope_step = 1e-6);
+                                      double tolerance = 1e-11, double slope_step = 1e-6,
+                                      bool stable_only = false);
 
 // |a - b| on the circle of circumference 1.
 double LagDistance(double a, double b);
