@@ -11,6 +11,7 @@
 
 #include "nsprc/model/network.h"
 #include "nsprc/prc/interaction_function.h"
+#include "nsprc/prc/parallel_for.h"
 
 namespace nsprc {
 namespace {
@@ -180,8 +181,9 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
   return {std::move(drift), std::move(locks)};
 }
 
+// The pairs in the order of their first term, each refined on its own worker (`threads`, 0: all).
 void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& terms,
-               double tolerance, bool stable_only) {
+               double tolerance, bool stable_only, int threads) {
   std::set<std::pair<int, int>> seen;
   for (const CouplingTermResult& term : run.terms) {
     const auto key = std::minmax(term.driven, term.driver);
@@ -189,9 +191,12 @@ void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& t
     PairLocking pair;
     pair.first = key.first;
     pair.second = key.second;
-    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance, stable_only);
     run.pairs.push_back(std::move(pair));
   }
+  ParallelFor(static_cast<int>(run.pairs.size()), threads, [&](int, int p) {
+    PairLocking& pair = run.pairs[p];
+    std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance, stable_only);
+  });
 }
 
 // Instance phases from the lags of the pairs (nan: that pair is left out), spreading from the
@@ -477,7 +482,7 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     out.terms[k].h = InteractionFunction(terms[k], out.lags, options.threads);
     if (progress) progress(k + 1, total);
   }
-  FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only);
+  FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
   if (options.check) CheckLocks(out, composite, options.cycle, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
