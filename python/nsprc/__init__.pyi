@@ -203,6 +203,7 @@ class CouplingRun(RunRecord):
     checks: list[dict[str, Any]]
     lag_sensitivities: list[dict[str, Any]]
     pairs_are_network: bool
+    network_locks: list[dict[str, Any]]
     def to_pandas(self) -> Any: ...
 
 class BenchRun(RunRecord):

@@ -220,7 +220,7 @@ def _sweep_frame(self):
 def _install_coupling():
     run = _nsprc.CouplingRun
     run._fields = ("lags", "instances", "terms", "pairs", "checks", "lag_sensitivities",
-                   "pairs_are_network")
+                   "pairs_are_network", "network_locks")
     run.to_pandas = _coupling_frame
 
 

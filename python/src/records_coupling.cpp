@@ -61,6 +61,21 @@ py::list Pairs(const NetworkCoupling& c) {
   return out;
 }
 
+py::list NetworkLocks(const NetworkCoupling& c) {
+  py::list out;
+  for (const NetworkLock& l : c.network_locks) {
+    py::dict phases;
+    for (size_t i = 0; i < c.instances.size(); ++i) phases[c.instances[i].name.c_str()] = l.phases[i];
+    py::dict d;
+    d["phases"] = phases;
+    d["period"] = l.period;
+    d["growth"] = l.growth;
+    d["stable"] = l.stable();
+    out.append(d);
+  }
+  return out;
+}
+
 py::list Checks(const NetworkCoupling& c) {
   py::list out;
   for (const LockCheck& k : c.checks) {
@@ -133,7 +148,13 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
       .def_property_readonly(
           "pairs_are_network", [](const CouplingRun& r) { return r.coupling.pairs_are_network; },
           "Whether the pairs' lags are the network's locked state (every instance driven by at "
-          "most one other)");
+          "most one other, no loop of drivers round three or more)")
+      .def_property_readonly(
+          "network_locks", [](const CouplingRun& r) { return NetworkLocks(r.coupling); },
+          "When the pairs are not the network: its stable locks from the whole network's phase "
+          "model, one dict each: phases ({instance: phase in cycles, the first coupled one's 0; "
+          "NaN if uncoupled}), period (the locked network's), growth (the slowest relaxation's "
+          "rate per period, negative) and stable");
 }
 
 }  // namespace nsprc::python

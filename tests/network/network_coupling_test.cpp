@@ -113,6 +113,57 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
   EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
 }
 
+// A ring of three identical oscillators, each driven diffusively by the one before it: every
+// lag delta around the ring is equal at a lock, 3 delta = 0 mod 1, and the ring's nontrivial
+// eigenvalues are H'(delta) (exp(-2 pi i m / 3) - 1), real part -1.5 H'(delta). With
+// H'(psi) = pi k (cos 2 pi psi + sin 2 pi psi), in phase and delta = 1/3 are stable, 2/3 not.
+// The pairs leave the ring out: the whole network's phase model finds the locks.
+TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"ring\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
+      "[parameters]\nk = 0.05\n"
+      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
+      "[[coupling]]\nname = \"b_to_c\"\ntarget = \"c.x\"\nterm = \"k*(b.x - c.x)\"\n"
+      "[[coupling]]\nname = \"c_to_a\"\ntarget = \"a.x\"\nterm = \"k*(c.x - a.x)\"\n";
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "ring.toml"));
+  NetworkCouplingOptions options;
+  options.lags = 40;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  EXPECT_FALSE(c.pairs_are_network);
+  ASSERT_EQ(c.network_locks.size(), 2u);
+  const double k = 0.05, period = c.instances[0].cycle.period;
+  auto slope = [k](double psi) {
+    return std::numbers::pi * k * (std::cos(kTwoPi * psi) + std::sin(kTwoPi * psi));
+  };
+  // Sorted by phase: in phase, then b a third of a cycle behind a (2/3) and c behind b (1/3).
+  const double expected[2][3] = {{0.0, 0.0, 0.0}, {0.0, 2.0 / 3, 1.0 / 3}};
+  const double delta[2] = {0.0, 1.0 / 3};
+  for (int l = 0; l < 2; ++l) {
+    const NetworkLock& lock = c.network_locks[l];
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(lock.phases[i], expected[l][i], 1e-7) << l << " " << i;
+    EXPECT_NEAR(lock.growth, -1.5 * slope(delta[l]), 1e-3) << l;
+    EXPECT_NEAR(lock.period, period / (1 + ClosedFormH(k, 1.0, delta[l])), 1e-8 * period) << l;
+  }
+  // The network's own cycle is sought from the first of them.
+  const PredictedStart start = PredictNetworkStart(*m, {});
+  ASSERT_TRUE(start.ok()) << start.reason;
+  ASSERT_EQ(start.lags.size(), 3u);
+  for (const PredictedStart::Lag& lag : start.lags) EXPECT_NEAR(lag.lag, 0.0, 1e-7) << lag.pair;
+  // Measured on the network, both locks, at every strength (identical oscillators: the lags do
+  // not move with the strength, and the error is the measurement's).
+  options.check = true;
+  const NetworkCoupling checked = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(checked.checks.size(), 2 * std::size(kCheckStrengths));
+  for (const LockCheck& check : checked.checks) {
+    EXPECT_EQ(check.status, "ok") << check.message;
+    EXPECT_LT(check.error, 1e-6) << check.configuration << " at " << check.coupling_scale;
+  }
+}
+
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.
 TEST(PhaseLocking, ZerosOfTheDriftAndTheirStability) {
   auto drift = [](double psi) { return -std::sin(2 * std::numbers::pi * (psi - 0.1)); };

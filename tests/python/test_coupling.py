@@ -54,6 +54,47 @@ def test_h_and_locks_match_the_closed_form(network):
     assert r.instances[0]["period"] == pytest.approx(2 * math.pi, rel=1e-8)
 
 
+RING = """format = "nsprc-network 1"
+name = "ring"
+[instances.a]
+model = "stuart-landau"
+[instances.b]
+model = "stuart-landau"
+init = { x = -0.5 }
+[instances.c]
+model = "stuart-landau"
+init = { y = 0.5 }
+[parameters]
+k = 0.05
+[[coupling]]
+name = "a_to_b"
+target = "b.x"
+term = "k*(a.x - b.x)"
+[[coupling]]
+name = "b_to_c"
+target = "c.x"
+term = "k*(b.x - c.x)"
+[[coupling]]
+name = "c_to_a"
+target = "a.x"
+term = "k*(c.x - a.x)"
+"""
+
+
+def test_a_ring_of_three_has_the_whole_networks_locks(tmp_path):
+    path = tmp_path / "ring.toml"
+    path.write_text(RING)
+    r = nsprc.coupling(path, lags=40)
+    assert r.ok, r.message
+    assert not r.pairs_are_network
+    # Every lag round the ring equal, three of them a whole cycle: in phase and a third of a
+    # cycle are stable (the library's test has the closed forms).
+    phases = [(round(lock["phases"]["b"], 6), round(lock["phases"]["c"], 6))
+              for lock in r.network_locks]
+    assert phases == [(0.0, 0.0), (round(2 / 3, 6), round(1 / 3, 6))]
+    assert all(lock["stable"] and lock["growth"] < 0 for lock in r.network_locks)
+
+
 def test_to_pandas_has_the_columns_of_coupling_csv(network):
     pd = pytest.importorskip("pandas")
     frame = nsprc.coupling(network, lags=10).to_pandas()

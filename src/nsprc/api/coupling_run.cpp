@@ -95,7 +95,19 @@ std::string CouplingRun::ResultsReport() const {
     out << "\n";
   }
   if (!pairs_are_network) {
-    out << "  note: an instance is driven by two others: each pair's lags leave the third out\n";
+    out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "
+           "network's phase model has "
+        << coupling.network_locks.size()
+        << (coupling.network_locks.size() == 1 ? " stable lock" : " stable locks") << "\n";
+    for (const NetworkLock& l : coupling.network_locks) {
+      out << "  network lock: phases";
+      for (size_t i = 0; i < instances.size(); ++i) {
+        if (std::isnan(l.phases[i])) continue;
+        out << " " << instances[i].name << " " << Significant(l.phases[i], 6);
+      }
+      out << ", period " << WithUnit(Significant(l.period, 9, true), spec.time_unit)
+          << ", slowest relaxation " << Significant(l.growth, 3) << " per period\n";
+    }
   }
   for (const LagSensitivity& s : coupling.lag_sensitivities) {
     const PairLocking& p = pairs[s.pair];

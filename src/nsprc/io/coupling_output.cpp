@@ -181,6 +181,18 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   summary["lags"] = coupling.lags.size();
   summary["pairs"] = PairsJson(coupling);
   summary["pairs_are_network"] = coupling.pairs_are_network;
+  if (!coupling.pairs_are_network) {
+    Json locks = Json::array();
+    for (const NetworkLock& l : coupling.network_locks) {
+      Json phases = Json::object();
+      for (size_t i = 0; i < coupling.instances.size(); ++i) {
+        phases[coupling.instances[i].name] = NumberOrNull(l.phases[i]);
+      }
+      locks.push_back({{"phases", phases}, {"period", l.period}, {"growth", l.growth},
+                       {"stable", l.stable()}});
+    }
+    summary["network_locks"] = locks;
+  }
   if (!coupling.checks.empty()) summary["checks"] = ChecksJson(coupling);
   if (!coupling.lag_sensitivities.empty()) {
     Json sensitivities = Json::array();

@@ -148,11 +148,16 @@ void SetNetworkPeriods(NetworkCoupling& run) {
     InstanceCycle& instance = run.instances[i];
     instance.network_period = instance.cycle.period;
     if (drivers[i].size() > 1) run.pairs_are_network = false;
-    std::set<int> visited{static_cast<int>(i)};
+    std::vector<int> path{static_cast<int>(i)};
     int j = static_cast<int>(i);
     while (drivers[j].size() == 1) {
       j = *drivers[j].begin();
-      if (!visited.insert(j).second) break;  // a loop: no root
+      const auto seen = std::find(path.begin(), path.end(), j);
+      if (seen != path.end()) {  // a loop: no root; around three or more, the pairs leave it out
+        if (path.end() - seen >= 3) run.pairs_are_network = false;
+        break;
+      }
+      path.push_back(j);
     }
     if (drivers[j].empty()) instance.network_period = run.instances[j].cycle.period;
   }
@@ -221,10 +226,26 @@ std::vector<double> PhasesFromLags(const NetworkCoupling& run, const std::vector
   return phases;
 }
 
+// Each pair's lag, second minus first, in [0, 1), from the instances' phases.
+std::vector<double> PairLagsOf(const NetworkCoupling& run, const std::vector<double>& phases) {
+  std::vector<double> lags;
+  for (const PairLocking& pair : run.pairs) {
+    double lag = phases[pair.second] - phases[pair.first];
+    lag -= std::floor(lag);
+    if (lag > 1.0 - 1e-9) lag = 0.0;  // in phase, not 0.9999999999
+    lags.push_back(lag);
+  }
+  return lags;
+}
+
 // The predicted configurations, as a lag per pair: each stable lag of a single pair, or the
-// first stable lag of each pair.
+// first stable lag of each pair; when the pairs are not the network, each of its stable locks.
 std::vector<std::vector<double>> Configurations(const NetworkCoupling& run) {
   std::vector<std::vector<double>> out;
+  if (!run.pairs_are_network) {
+    for (const NetworkLock& lock : run.network_locks) out.push_back(PairLagsOf(run, lock.phases));
+    return out;
+  }
   if (run.pairs.size() == 1) {
     for (const LockedLag& lock : run.pairs[0].locks) {
       if (lock.stable()) out.push_back({lock.lag});
@@ -243,12 +264,25 @@ std::vector<std::vector<double>> Configurations(const NetworkCoupling& run) {
   return out;
 }
 
-// The first time instance i's own phase reference occurs on the network's cycle.
-double PhaseEventTime(const LimitCycle& cycle, const NetworkInstance& instance) {
+// The first time instance i's own phase reference occurs on the network's cycle. An instance
+// whose section the network's phase zero lies on (in phase with the instance that sets it, to
+// the state's error) crosses it there: the integration counts that crossing as already past at
+// t = 0 and as still ahead at T, so no event records it.
+double PhaseEventTime(const HybridModel& model, const LimitCycle& cycle,
+                      const NetworkInstance& instance) {
   for (const Event& e : cycle.trajectory.events) {
     if (IsPhaseReference(instance.phase, e)) return e.t;
   }
-  return kNaN;
+  const int k = instance.phase.surface;
+  if (k < 0 || instance.phase.liftoff_wall >= 0 || cycle.x0.size() == 0) return kNaN;
+  Vector grad(model.num_states());
+  model.SurfaceGradient(k, cycle.discrete0, cycle.x0.data(), grad.data());
+  const double g = model.Surface(k, cycle.discrete0, cycle.x0.data());
+  const double scale = std::max(1.0, cycle.x0.norm());
+  // Relative to the state's size: above the integration's noise there (about 1e-9), and a lag
+  // it could hide is below what the check resolves.
+  constexpr double kOnSection = 1e-7;
+  return std::abs(g) <= kOnSection * scale * grad.norm() ? 0.0 : kNaN;
 }
 
 // The stable zero of the pair's drift with every H times `strength` nearest `near` (nan if none).
@@ -298,6 +332,41 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
   return true;
 }
 
+// The whole network's phase model from the instances' periods and the terms' H, every H times
+// `strength`.
+PhaseModel PhaseModelOf(const NetworkCoupling& run,
+                        const std::vector<InteractionQuadrature>& terms, double strength = 1.0) {
+  PhaseModel model;
+  for (const InstanceCycle& instance : run.instances) model.periods.push_back(instance.cycle.period);
+  for (const CouplingTermResult& term : run.terms) {
+    model.terms.push_back({term.driven, term.driver, term.h});
+    for (double& h : model.terms.back().h) h *= strength;
+  }
+  model.exact = [&terms, strength](int k, double lag) { return strength * terms[k].At(lag); };
+  return model;
+}
+
+// The pair lags of the whole network's stable lock with every H times `strength` nearest the
+// pair lags `near` (nan if it has none).
+std::vector<double> PredictedNetworkLags(const NetworkCoupling& run,
+                                         const std::vector<InteractionQuadrature>& terms,
+                                         double strength, const std::vector<double>& near) {
+  std::vector<double> best(run.pairs.size(), kNaN);
+  double best_distance = INFINITY;
+  for (const NetworkLock& lock : FindNetworkLocks(PhaseModelOf(run, terms, strength))) {
+    const std::vector<double> lags = PairLagsOf(run, lock.phases);
+    double distance = 0.0;
+    for (size_t p = 0; p < lags.size(); ++p) {
+      distance = std::max(distance, LagDistance(lags[p], near[p]));
+    }
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = lags;
+    }
+  }
+  return best;
+}
+
 double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
   return Drift(p.coupling, pair,
                [&](int k, double lag) { return p.terms[k].At(lag); },
@@ -336,8 +405,8 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
   for (size_t p = 0; p < run.pairs.size(); ++p) {
     double lag = kNaN;
     if (cycle.ok()) {
-      const double t1 = PhaseEventTime(cycle, network.instances()[run.pairs[p].first]);
-      const double t2 = PhaseEventTime(cycle, network.instances()[run.pairs[p].second]);
+      const double t1 = PhaseEventTime(model, cycle, network.instances()[run.pairs[p].first]);
+      const double t2 = PhaseEventTime(model, cycle, network.instances()[run.pairs[p].second]);
       lag = (t1 - t2) / cycle.period;
       lag -= std::floor(lag);
       // Beside the started lag on the circle: 0.9999999 read as -1e-7 next to a lag of 0.
@@ -362,11 +431,14 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
       check.coupling_scale = base * strength;
       // The prediction at this strength (H scales with it, a detuning does not), started from.
       std::vector<double> start = configurations[c];
+      const std::vector<double> network =
+          run.pairs_are_network ? std::vector<double>{}
+                                : PredictedNetworkLags(run, terms, strength, start);
       for (size_t p = 0; p < run.pairs.size(); ++p) {
         const double predicted =
-            std::isnan(start[p])
-                ? kNaN
-                : PredictedLag(run, run.pairs[p], terms, strength, start[p]);
+            !run.pairs_are_network ? network[p]
+            : std::isnan(start[p]) ? kNaN
+                                   : PredictedLag(run, run.pairs[p], terms, strength, start[p]);
         check.predicted.push_back(predicted);
         if (!std::isnan(predicted)) start[p] = predicted;
       }
@@ -483,6 +555,7 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     if (progress) progress(k + 1, total);
   }
   FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
+  if (!out.pairs_are_network) out.network_locks = FindNetworkLocks(PhaseModelOf(out, terms));
   if (options.check) CheckLocks(out, composite, options.cycle, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
@@ -519,6 +592,10 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   const NetworkCoupling run = AnalyzeNetworkCoupling(composite, coupling);
   if (!run.failed_instance.empty()) {
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";
+    return out;
+  }
+  if (!run.pairs_are_network && run.network_locks.empty()) {
+    out.reason = "the network's phase model has no stable lock";
     return out;
   }
   const std::vector<std::vector<double>> configurations = Configurations(run);

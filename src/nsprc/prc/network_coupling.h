@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "nsprc/prc/adjoint_iprc.h"
+#include "nsprc/prc/network_phase_model.h"
 #include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
@@ -79,8 +80,12 @@ struct NetworkCoupling {
   std::vector<LockCheck> checks;
   std::vector<LagSensitivity> lag_sensitivities;
   // Whether the pairs' lags are the network's locked state: true when every instance is driven
-  // by at most one other (chains, trees, an isolated two-way pair).
+  // by at most one other and no loop of drivers goes round three or more (chains, trees, an
+  // isolated two-way pair).
   bool pairs_are_network = true;
+  // When the pairs are not the network (an instance with two drivers, a loop of three or more):
+  // the whole network's stable locks, from its phase model (network_phase_model.h).
+  std::vector<NetworkLock> network_locks;
   // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
   // `instances`, whose cycle and iPRC say why; nothing after it is computed).
   std::string failed_instance;

@@ -1,0 +1,186 @@
+#include "nsprc/prc/network_phase_model.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "nsprc/model/hybrid_model.h"
+#include "nsprc/prc/phase_locking.h"
+
+namespace nsprc {
+namespace {
+
+double Wrap(double v) { return v - std::floor(v); }
+
+// H from its table on the lags i / n, interpolated linearly (periodic): enough to find which lock
+// a start relaxes to, which the exact H then refines.
+double Tabulated(const std::vector<double>& h, double lag) {
+  const int n = static_cast<int>(h.size());
+  const double u = Wrap(lag) * n;
+  const int i = std::min(static_cast<int>(u), n - 1);
+  const double f = u - i;
+  return (1 - f) * h[i] + f * h[(i + 1) % n];
+}
+
+// The relative phases psi_j = theta(coupled[j + 1]) - theta(coupled[0]) and their drift, in
+// cycles per period of coupled[0].
+class RelativePhases {
+ public:
+  explicit RelativePhases(const PhaseModel& model) : model_(model) {
+    std::vector<bool> in(model.periods.size(), false);
+    for (const PhaseModel::Term& t : model.terms) in[t.driven] = in[t.driver] = true;
+    for (size_t i = 0; i < in.size(); ++i) {
+      if (in[i]) coupled_.push_back(static_cast<int>(i));
+    }
+  }
+  int size() const { return static_cast<int>(coupled_.size()) - 1; }
+  const std::vector<int>& coupled() const { return coupled_; }
+
+  // Each instance's rate (cycles per unit time) at relative phases psi.
+  std::vector<double> Rates(const Vector& psi, bool exact) const {
+    std::vector<double> theta(model_.periods.size(), 0.0);
+    for (int j = 0; j < size(); ++j) theta[coupled_[j + 1]] = psi[j];
+    std::vector<double> rate(model_.periods.size(), 1.0);
+    for (size_t k = 0; k < model_.terms.size(); ++k) {
+      const PhaseModel::Term& t = model_.terms[k];
+      const double lag = theta[t.driver] - theta[t.driven];
+      rate[t.driven] += exact ? model_.exact(static_cast<int>(k), lag) : Tabulated(t.h, lag);
+    }
+    for (size_t i = 0; i < rate.size(); ++i) rate[i] /= model_.periods[i];
+    return rate;
+  }
+  Vector Drift(const Vector& psi, bool exact) const {
+    const std::vector<double> rate = Rates(psi, exact);
+    const double reference = model_.periods[coupled_[0]];
+    Vector d(size());
+    for (int j = 0; j < size(); ++j) d[j] = reference * (rate[coupled_[j + 1]] - rate[coupled_[0]]);
+    return d;
+  }
+  // d drift / d psi by central differences over `step`.
+  Matrix Jacobian(const Vector& psi, bool exact, double step) const {
+    Matrix j(size(), size());
+    for (int c = 0; c < size(); ++c) {
+      Vector plus = psi, minus = psi;
+      plus[c] += step;
+      minus[c] -= step;
+      j.col(c) = (Drift(plus, exact) - Drift(minus, exact)) / (2 * step);
+    }
+    return j;
+  }
+  // A bound on how fast the tabulated drift can change with psi (cycles per cycle per period).
+  double Stiffness() const {
+    double sum = 0.0;
+    for (const PhaseModel::Term& t : model_.terms) {
+      const int n = static_cast<int>(t.h.size());
+      double slope = 0.0;
+      for (int i = 0; i < n; ++i) slope = std::max(slope, std::abs(t.h[(i + 1) % n] - t.h[i]) * n);
+      sum += 2 * slope * model_.periods[coupled_[0]] / model_.periods[t.driven];
+    }
+    return sum;
+  }
+
+ private:
+  const PhaseModel& model_;
+  std::vector<int> coupled_;
+};
+
+// Relaxes psi along the tabulated drift (classical Runge-Kutta, steps well inside its stability
+// for the drift's stiffness); false if it does not settle.
+bool Relax(const RelativePhases& phases, Vector& psi) {
+  const double stiffness = phases.Stiffness();
+  if (!(stiffness > 0)) return false;
+  const double ds = 0.5 / stiffness;
+  constexpr int kMaxSteps = 200000;
+  for (int i = 0; i < kMaxSteps; ++i) {
+    const Vector k1 = phases.Drift(psi, false);
+    if (k1.cwiseAbs().maxCoeff() < 1e-9 * stiffness) return true;
+    const Vector k2 = phases.Drift(psi + 0.5 * ds * k1, false);
+    const Vector k3 = phases.Drift(psi + 0.5 * ds * k2, false);
+    const Vector k4 = phases.Drift(psi + ds * k3, false);
+    psi += ds / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return false;
+}
+
+// Newton's method on the exact drift; false if it does not converge to `tolerance`.
+bool Refine(const RelativePhases& phases, Vector& psi, double tolerance) {
+  constexpr int kMaxIterations = 12;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    const Eigen::FullPivLU<Matrix> lu(phases.Jacobian(psi, true, 1e-6));
+    if (!lu.isInvertible()) return false;
+    const Vector step = lu.solve(phases.Drift(psi, true));
+    psi -= step;
+    if (!step.allFinite()) return false;
+    if (step.cwiseAbs().maxCoeff() < tolerance) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance) {
+  const RelativePhases phases(model);
+  std::vector<NetworkLock> locks;
+  const int m = phases.size();
+  if (m < 1) return locks;
+  // The in-phase state, then quasi-random starts (mt19937_64's output is the same everywhere).
+  constexpr int kStarts = 16;
+  std::mt19937_64 random(1);
+  // Where earlier starts relaxed to: a start that relaxes there too is not refined again (each
+  // refinement evaluates every H at the exact lag some 4 m + 1 times per step).
+  std::vector<Vector> relaxed;
+  auto near = [m](const Vector& a, const Vector& b) {
+    for (int j = 0; j < m; ++j) {
+      if (LagDistance(a[j], b[j]) > 1e-4) return false;
+    }
+    return true;
+  };
+  for (int s = 0; s < kStarts; ++s) {
+    Vector psi = Vector::Zero(m);
+    if (s > 0) {
+      for (int j = 0; j < m; ++j) psi[j] = static_cast<double>(random() >> 11) * 0x1.0p-53;
+    }
+    if (!Relax(phases, psi)) continue;
+    const bool again = std::any_of(relaxed.begin(), relaxed.end(),
+                                   [&](const Vector& r) { return near(r, psi); });
+    if (again) continue;
+    relaxed.push_back(psi);
+    if (!Refine(phases, psi, tolerance)) continue;
+    for (int j = 0; j < m; ++j) {
+      psi[j] = Wrap(psi[j]);
+      // Within the tolerance of in phase: on it (not 1e-13 or 0.9999999999).
+      if (psi[j] < tolerance || psi[j] > 1.0 - tolerance) psi[j] = 0.0;
+    }
+    bool seen = false;
+    for (const NetworkLock& l : locks) {
+      double distance = 0.0;
+      for (int j = 0; j < m; ++j) {
+        distance = std::max(distance, LagDistance(l.phases[phases.coupled()[j + 1]], psi[j]));
+      }
+      seen = seen || distance < 1e3 * tolerance;
+    }
+    if (seen) continue;
+    NetworkLock lock;
+    lock.phases.assign(model.periods.size(), std::numeric_limits<double>::quiet_NaN());
+    lock.phases[phases.coupled()[0]] = 0.0;
+    for (int j = 0; j < m; ++j) lock.phases[phases.coupled()[j + 1]] = psi[j];
+    lock.period = 1.0 / phases.Rates(psi, true)[phases.coupled()[0]];
+    const Eigen::EigenSolver<Matrix> eigen(phases.Jacobian(psi, true, 1e-6), false);
+    lock.growth = eigen.eigenvalues().real().maxCoeff();
+    if (lock.stable()) locks.push_back(std::move(lock));
+  }
+  std::sort(locks.begin(), locks.end(),
+            [](const NetworkLock& a, const NetworkLock& b) {
+              for (size_t i = 0; i < a.phases.size(); ++i) {
+                if (std::isnan(a.phases[i]) || a.phases[i] == b.phases[i]) continue;
+                return a.phases[i] < b.phases[i];
+              }
+              return false;
+            });
+  return locks;
+}
+
+}  // namespace nsprc

@@ -1,0 +1,42 @@
+#pragma once
+
+// The whole network's phase model (docs/method.md, "Coupling"), for networks whose pairs are not
+// the network (an instance driven by two others, a loop of three or more): every coupled
+// instance's phase theta_i, in cycles, advances at
+//
+//   (1 + sum over the terms k driving i of H_k(theta_driver(k) - theta_i)) / T_i
+//
+// per unit time, and a locked state is one where every instance advances at the same rate.
+
+#include <functional>
+#include <vector>
+
+namespace nsprc {
+
+struct NetworkLock {
+  std::vector<double> phases;  // per instance, in cycles in [0, 1), the first coupled one's 0
+                               // (nan for an instance no term touches)
+  double period = 0.0;         // the locked network's: 1 / the common rate
+  // The largest real part of the eigenvalues of the relative phases' Jacobian, per period of the
+  // first coupled instance: negative for a stable lock (the slowest relaxation's rate).
+  double growth = 0.0;
+  bool stable() const { return growth < 0.0; }
+};
+
+struct PhaseModel {
+  std::vector<double> periods;                // per instance, its own cycle's
+  struct Term {
+    int driven = -1, driver = -1;
+    std::vector<double> h;                    // H on the lags i / h.size()
+  };
+  std::vector<Term> terms;
+  // H of term k at any lag, exactly (the quadrature): the locks are refined on it.
+  std::function<double(int term, double lag)> exact;
+};
+
+// The stable locks the phase model relaxes to from a fixed set of starts (the in-phase state and
+// quasi-random ones), each refined by Newton's method on the exact H to `tolerance` in cycles;
+// sorted by their phases, each once. Empty if fewer than two instances are coupled.
+std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9);
+
+}  // namespace nsprc
