@@ -65,7 +65,9 @@ py::list NetworkLocks(const NetworkCoupling& c) {
   py::list out;
   for (const NetworkLock& l : c.network_locks) {
     py::dict phases;
-    for (size_t i = 0; i < c.instances.size(); ++i) phases[c.instances[i].name.c_str()] = l.phases[i];
+    for (size_t i = 0; i < c.instances.size(); ++i) {
+      phases[c.instances[i].name.c_str()] = l.phases[i];
+    }
     py::dict d;
     d["phases"] = phases;
     d["period"] = l.period;

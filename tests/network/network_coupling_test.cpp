@@ -29,6 +29,23 @@ std::unique_ptr<HybridModel> Pair(const std::string& couplings) {
   return ModelFromNetwork(CompileNetworkText(text, "pair.toml"));
 }
 
+// The term k (x_driver - x_driven) added to the driven one's x.
+std::string Diffusive(const std::string& driver, const std::string& driven) {
+  return "[[coupling]]\nname = \"" + driver + "_to_" + driven + "\"\ntarget = \"" + driven +
+         ".x\"\nterm = \"k*(" + driver + ".x - " + driven + ".x)\"\n";
+}
+
+// Three identical Stuart-Landau oscillators a, b, c (k = 0.05) and the given coupling terms.
+std::unique_ptr<HybridModel> Trio(const std::string& couplings) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"trio\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
+      "[parameters]\nk = 0.05\n" + couplings;
+  return ModelFromNetwork(CompileNetworkText(text, "trio.toml"));
+}
+
 double ClosedFormH(double k, double c, double psi) {
   const double phi = kTwoPi * psi;
   return 0.5 * k * (std::sin(phi) - std::cos(phi) + c);
@@ -36,8 +53,7 @@ double ClosedFormH(double k, double c, double psi) {
 
 TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {
   const auto m = Pair(
-      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
-      "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.x\"\nterm = \"k*(b.x - a.x)\"\n");
+      Diffusive("a", "b") + Diffusive("b", "a"));
   NetworkCouplingOptions options;
   options.lags = 40;
   const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
@@ -119,16 +135,8 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
 // H'(psi) = pi k (cos 2 pi psi + sin 2 pi psi), in phase and delta = 1/3 are stable, 2/3 not.
 // The pairs leave the ring out: the whole network's phase model finds the locks.
 TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
-  const std::string text =
-      "format = \"nsprc-network 1\"\nname = \"ring\"\n"
-      "[instances.a]\nmodel = \"stuart-landau\"\n"
-      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
-      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
-      "[parameters]\nk = 0.05\n"
-      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
-      "[[coupling]]\nname = \"b_to_c\"\ntarget = \"c.x\"\nterm = \"k*(b.x - c.x)\"\n"
-      "[[coupling]]\nname = \"c_to_a\"\ntarget = \"a.x\"\nterm = \"k*(c.x - a.x)\"\n";
-  const auto m = ModelFromNetwork(CompileNetworkText(text, "ring.toml"));
+  const auto m = Trio(
+      Diffusive("a", "b") + Diffusive("b", "c") + Diffusive("c", "a"));
   NetworkCouplingOptions options;
   options.lags = 40;
   const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
@@ -162,6 +170,21 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
     EXPECT_EQ(check.status, "ok") << check.message;
     EXPECT_LT(check.error, 1e-6) << check.configuration << " at " << check.coupling_scale;
   }
+}
+
+// Two identical undriven oscillators both driving a third: nothing sets the drivers' relative
+// phase, so the whole network has no stable lock, and the start falls back on the pairs' own.
+TEST(NetworkCoupling, TwoUndrivenDriversLeaveTheNetworkWithoutALock) {
+  const auto m = Trio(
+      Diffusive("a", "b") + Diffusive("c", "b"));
+  NetworkCouplingOptions options;
+  options.lags = 20;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  EXPECT_FALSE(c.pairs_are_network);
+  EXPECT_TRUE(c.network_locks.empty());
+  const PredictedStart start = PredictNetworkStart(*m, {});
+  EXPECT_TRUE(start.ok()) << start.reason;
 }
 
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.

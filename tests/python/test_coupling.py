@@ -54,31 +54,17 @@ def test_h_and_locks_match_the_closed_form(network):
     assert r.instances[0]["period"] == pytest.approx(2 * math.pi, rel=1e-8)
 
 
-RING = """format = "nsprc-network 1"
-name = "ring"
-[instances.a]
-model = "stuart-landau"
-[instances.b]
-model = "stuart-landau"
-init = { x = -0.5 }
-[instances.c]
-model = "stuart-landau"
-init = { y = 0.5 }
-[parameters]
-k = 0.05
-[[coupling]]
-name = "a_to_b"
-target = "b.x"
-term = "k*(a.x - b.x)"
-[[coupling]]
-name = "b_to_c"
-target = "c.x"
-term = "k*(b.x - c.x)"
-[[coupling]]
-name = "c_to_a"
-target = "a.x"
-term = "k*(c.x - a.x)"
-"""
+def diffusive(driver, driven):
+    return (f'[[coupling]]\nname = "{driver}_to_{driven}"\ntarget = "{driven}.x"\n'
+            f'term = "k*({driver}.x - {driven}.x)"\n')
+
+
+# A ring of three: a drives b, b drives c, c drives a.
+THIRD = '[instances.c]\nmodel = "stuart-landau"\ninit = { y = 0.5 }\n'
+RING = (NETWORK.replace('name = "pair"', 'name = "ring"')
+        .replace("[parameters]", THIRD + "[parameters]")
+        .split("[[coupling]]")[0]
+        + diffusive("a", "b") + diffusive("b", "c") + diffusive("c", "a"))
 
 
 def test_a_ring_of_three_has_the_whole_networks_locks(tmp_path):

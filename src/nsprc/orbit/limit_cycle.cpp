@@ -439,7 +439,8 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     // halves, the last Jacobian serves with Broyden's update along the step taken (for a large
     // network the monodromy costs more than a period, and the first steps from a predicted start
     // are short of quadratic along the slow lags, which the update learns).
-    const bool update = !stop && iteration > 0 && out.residual < 0.5 * previous_residual;
+    const bool update = !stop && iteration > 0 && out.residual < 0.5 * previous_residual &&
+                        d == previous_d && (x - previous_x).squaredNorm() > 0;
     monodromy_current = !update;
     if (!update && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
       out.failure = CycleStatus::kLinearFlowFailed;
@@ -631,7 +632,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         const bool fast = enough && coarse && newton_early && !close &&
                           static_cast<int>(k) <= options.max_transient_periods &&
                           NextWouldAgree(returns, first_return, weights, options.transient_tolerance);
-        if (coarse) handed_over_early = (slow || fast || near) && !close;
+        // Near the cycle Newton always starts early (from a coarse return, or from the first
+        // accurate ones if the coarse pass failed): the transient goes on if it does not close.
+        if (coarse || coarse_failed) handed_over_early = near || ((slow || fast) && !close);
         // Handed over early, the accurate pass only has to bring one return to full accuracy.
         settled = enough && (close || slow || fast || near || (!coarse && handed_over_early));
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {

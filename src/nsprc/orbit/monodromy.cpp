@@ -5,6 +5,7 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
@@ -260,8 +261,8 @@ class BlockMagnusFlow {
       }
     }
   }
-  // Applies the small groups' propagators since the last call to u: the sweep calls it before
-  // each jump and at the end.
+  // Applies the small groups' propagators since the last call to u: the sweep calls it at the
+  // end of every segment (before its jumps), and Step when the groups change.
   void Flush(Matrix& u) {
     if (!pending_changed_) return;
     for (size_t g = 0; g < pending_groups_.size(); ++g) {
@@ -400,7 +401,9 @@ void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t
     }
     flow.Flush(u);
     const auto [first, after] = trajectory.EventsEnding(s);
-    if (after == trajectory.events.size() && after > first) part.before_return = u.topLeftCorner(n, n);
+    if (after == trajectory.events.size() && after > first) {
+      part.before_return = u.topLeftCorner(n, n);
+    }
     for (size_t e = first; e < after; ++e) ApplyJump(SaltationMatrix(trajectory.events[e]), u, n);
     // Once NaN or infinite, it stays so: stop at the segment where it happened.
     if (!u.allFinite()) {
@@ -425,57 +428,70 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   const size_t segments = trajectory.segments.size();
   size_t split = 0;  // the second part's first segment (0: one part)
   if (trajectory.dense.num_pieces() >= kPiecesToSplit) {
+    // The segment boundary nearest the middle piece.
     const int half = trajectory.dense.num_pieces() / 2;
-    while (split < segments && trajectory.segments[split].end_piece <= half) ++split;
-    if (split == segments) split = 0;
+    int best = half;
+    for (size_t s = 1; s < segments; ++s) {
+      const int distance = std::abs(trajectory.segments[s].first_piece - half);
+      if (distance < best) {
+        best = distance;
+        split = s;
+      }
+    }
   }
   const bool keep = propagators != nullptr;
   SweepPart<M> first{identity}, second{identity};
   std::exception_ptr failure;
-  std::thread other;
-  if (split > 0) {
-    auto sweep_second = [&] {
-      try {
-        auto flow = make_flow();
-        Sweep(trajectory, *flow, n, split, segments, keep, second);
-      } catch (...) {
-        failure = std::current_exception();
-      }
-    };
-    if (std::thread::hardware_concurrency() > 1) {
-      other = std::thread(sweep_second);
-    } else {
-      sweep_second();
-    }
-  }
-  {
-    auto flow = make_flow();
+  auto sweep_second = [&] {
     try {
-      Sweep(trajectory, *flow, n, 0, split > 0 ? split : segments, keep, first);
+      auto flow = make_flow();
+      Sweep(trajectory, *flow, n, split, segments, keep, second);
     } catch (...) {
-      if (other.joinable()) other.join();
-      throw;
+      failure = std::current_exception();
+    }
+  };
+  std::thread other;
+  if (split > 0 && std::thread::hardware_concurrency() > 1) {
+    try {
+      other = std::thread(sweep_second);
+    } catch (const std::system_error&) {  // no thread to be had: the second half runs here
     }
   }
-  if (other.joinable()) other.join();
+  try {
+    auto flow = make_flow();
+    Sweep(trajectory, *flow, n, 0, split > 0 ? split : segments, keep, first);
+  } catch (...) {
+    if (other.joinable()) other.join();
+    throw;
+  }
+  if (other.joinable()) {
+    other.join();
+  } else if (split > 0) {
+    sweep_second();
+  }
   if (failure) std::rethrow_exception(failure);
 
   MonodromyResult result;
-  int non_finite = first.non_finite >= 0 ? first.non_finite : second.non_finite;
-  if (non_finite < 0 && split > 0) {
-    if (second.before_return.size() > 0) {
-      second.before_return = second.before_return * first.u.topLeftCorner(n, n);
-    }
-    const Matrix product = second.u.topLeftCorner(n, n) * first.u.topLeftCorner(n, n);
-    first.u.topLeftCorner(n, n) = product;
-    if (!product.allFinite()) non_finite = static_cast<int>(segments) - 1;
-  }
+  const int non_finite = first.non_finite >= 0 ? first.non_finite : second.non_finite;
   if (non_finite >= 0) {
     result.status = LinearFlowStatus::kNonFinite;
     result.message = "monodromy (Magnus sweep) stopped in " +
                      DescribeSegment(trajectory, non_finite) +
                      ": the variational flow is not finite (it left double range)";
     return result;
+  }
+  if (split > 0) {
+    if (second.before_return.size() > 0) {
+      second.before_return = second.before_return * first.u.topLeftCorner(n, n);
+    }
+    const Matrix product = second.u.topLeftCorner(n, n) * first.u.topLeftCorner(n, n);
+    first.u.topLeftCorner(n, n) = product;
+    if (!product.allFinite()) {
+      result.status = LinearFlowStatus::kNonFinite;
+      result.message = "monodromy (Magnus sweep): the product of the period's two halves is not "
+                       "finite (the variational flow left double range)";
+      return result;
+    }
   }
   result.matrix = first.u.topLeftCorner(n, n);
   result.before_return = split > 0 && second.before_return.size() > 0

@@ -38,7 +38,7 @@ struct CoupledPair {
 // H of one coupling term at any lag. What does not depend on the lag is computed once: the driven
 // oscillator's state and z_target at every quadrature node of its integration steps. Each lag
 // then evaluates only the driver and G there, and splits afresh just the steps that one of the
-// driver's events or a switch of G cuts. Holds pointers into the pair and g: they must outlive it.
+// driver's events or a switch of G cuts. Holds references to the pair and g: they must outlive it.
 class InteractionQuadrature {
  public:
   InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g);
@@ -52,10 +52,6 @@ class InteractionQuadrature {
     int segment = 0;  // of the driven's trajectory
   };
   const double* DrivenState(size_t step, int node) const;  // node 0..3, 4 for a, 5 for b
-  // The integral over steps[i] at lag psi, with the driver on one segment throughout;
-  // `switches_at_a` holds G's switches at a (and is left holding those at b).
-  double StepIntegral(size_t i, double psi, std::vector<double>& switches_at_a, double* x_driver,
-                      std::vector<double>& switches_at_b) const;
 
   const CoupledPair& pair_;
   const CouplingFunction& g_;

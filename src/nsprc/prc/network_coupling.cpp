@@ -239,10 +239,12 @@ std::vector<double> PairLagsOf(const NetworkCoupling& run, const std::vector<dou
 }
 
 // The predicted configurations, as a lag per pair: each stable lag of a single pair, or the
-// first stable lag of each pair; when the pairs are not the network, each of its stable locks.
-std::vector<std::vector<double>> Configurations(const NetworkCoupling& run) {
+// first stable lag of each pair; when the pairs are not the network (unless `pairs_only`), each
+// of the whole network's stable locks.
+std::vector<std::vector<double>> Configurations(const NetworkCoupling& run,
+                                                bool pairs_only = false) {
   std::vector<std::vector<double>> out;
-  if (!run.pairs_are_network) {
+  if (!run.pairs_are_network && !pairs_only) {
     for (const NetworkLock& lock : run.network_locks) out.push_back(PairLagsOf(run, lock.phases));
     return out;
   }
@@ -273,10 +275,13 @@ double PhaseEventTime(const HybridModel& model, const LimitCycle& cycle,
   for (const Event& e : cycle.trajectory.events) {
     if (IsPhaseReference(instance.phase, e)) return e.t;
   }
-  const int k = instance.phase.surface;
-  if (k < 0 || instance.phase.liftoff_wall >= 0 || cycle.x0.size() == 0) return kNaN;
-  Vector grad(model.num_states());
+  const PhaseReference& ref = instance.phase;
+  const int k = ref.surface;
+  if (k < 0 || ref.liftoff_wall >= 0 || ref.sliding_exit || cycle.x0.size() == 0) return kNaN;
+  Vector grad(model.num_states()), f(model.num_states());
   model.SurfaceGradient(k, cycle.discrete0, cycle.x0.data(), grad.data());
+  model.FreeField(cycle.discrete0, cycle.x0.data(), f.data());
+  if (grad.dot(f) * ref.direction <= 0) return kNaN;  // not crossing it the reference's way
   const double g = model.Surface(k, cycle.discrete0, cycle.x0.data());
   const double scale = std::max(1.0, cycle.x0.norm());
   // Relative to the state's size: above the integration's noise there (about 1e-9), and a lag
@@ -337,7 +342,9 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
 PhaseModel PhaseModelOf(const NetworkCoupling& run,
                         const std::vector<InteractionQuadrature>& terms, double strength = 1.0) {
   PhaseModel model;
-  for (const InstanceCycle& instance : run.instances) model.periods.push_back(instance.cycle.period);
+  for (const InstanceCycle& instance : run.instances) {
+    model.periods.push_back(instance.cycle.period);
+  }
   for (const CouplingTermResult& term : run.terms) {
     model.terms.push_back({term.driven, term.driver, term.h});
     for (double& h : model.terms.back().h) h *= strength;
@@ -555,7 +562,11 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     if (progress) progress(k + 1, total);
   }
   FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
-  if (!out.pairs_are_network) out.network_locks = FindNetworkLocks(PhaseModelOf(out, terms));
+  if (!out.pairs_are_network) {
+    // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
+    out.network_locks =
+        FindNetworkLocks(PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9));
+  }
   if (options.check) CheckLocks(out, composite, options.cycle, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
@@ -594,11 +605,10 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";
     return out;
   }
-  if (!run.pairs_are_network && run.network_locks.empty()) {
-    out.reason = "the network's phase model has no stable lock";
-    return out;
-  }
-  const std::vector<std::vector<double>> configurations = Configurations(run);
+  // Without a stable lock of the whole network (a relative phase that no pathway sets, between
+  // two undriven instances), the pairs' own locks still make a start.
+  const std::vector<std::vector<double>> configurations =
+      Configurations(run, /*pairs_only=*/run.network_locks.empty());
   const std::vector<double> lags =
       configurations.empty() ? std::vector<double>{} : configurations.front();
   for (size_t p = 0; p < run.pairs.size(); ++p) {

@@ -93,7 +93,9 @@ bool Relax(const RelativePhases& phases, Vector& psi) {
   const double stiffness = phases.Stiffness();
   if (!(stiffness > 0)) return false;
   const double ds = 0.5 / stiffness;
-  constexpr int kMaxSteps = 200000;
+  // Enough for a slowest relaxation some 1e3 times below the stiffness (20 e-foldings); a
+  // relative phase that drifts or is neutral (two undriven instances) gives up here.
+  constexpr int kMaxSteps = 50000;
   for (int i = 0; i < kMaxSteps; ++i) {
     const Vector k1 = phases.Drift(psi, false);
     if (k1.cwiseAbs().maxCoeff() < 1e-9 * stiffness) return true;
