@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <functional>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -28,25 +27,21 @@ using PaddedMatrix = Eigen::Matrix<double, kPadded, kPadded>;
 constexpr int kPadded2 = 16;
 using PaddedMatrix2 = Eigen::Matrix<double, kPadded2, kPadded2>;
 
-// Fixed sizes: coefficient-based products, no blocking or packing overhead at this size.
-// Dynamic sizes (networks): Eigen's blocked, vectorised products.
+// a b: for fixed sizes coefficient-based, no blocking or packing overhead at this size; for
+// dynamic sizes (networks) Eigen's blocked, vectorised product.
 template <class M>
-void Multiply(const M& a, const M& b, M& out) {
+auto Times(const M& a, const M& b) {
   if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
-    out.noalias() = a * b;
+    return a * b;
   } else {
-    out.noalias() = a.lazyProduct(b);
+    return a.lazyProduct(b);
   }
 }
 
 template <class M>
 void Commutator(const M& x, const M& y, M& out) {
-  Multiply(x, y, out);
-  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic) {
-    out.noalias() -= y * x;
-  } else {
-    out.noalias() -= y.lazyProduct(x);
-  }
+  out.noalias() = Times(x, y);
+  out.noalias() -= Times(y, x);
 }
 
 // The variational flow by the sixth-order Magnus integrator with three Gauss-Legendre nodes
@@ -114,6 +109,19 @@ class MagnusExponential {
   SmallMatrixExp<M> exp_;  // used for the fixed sizes only
 };
 
+// One Magnus step's matrices in the size M: A at the three nodes, and the step's propagator.
+template <class M>
+struct MagnusWork {
+  explicit MagnusWork(int dim) : exp(dim) {
+    for (M* m : {&a[0], &a[1], &a[2], &propagator}) m->setZero(dim, dim);
+  }
+  // propagator = exp(Omega) over a step of length h (a[] is overwritten).
+  void Compute(double h) { exp.Compute(h, a[0], a[1], a[2], propagator); }
+
+  M a[3], propagator;
+  MagnusExponential<M> exp;
+};
+
 // The Jacobians of the active field at a step's three nodes.
 class StepJacobians {
  public:
@@ -137,9 +145,9 @@ template <class M>
 class MagnusFlow {
  public:
   MagnusFlow(const HybridModel& model, const Trajectory& trajectory, int dim)
-      : jacobians_(model, trajectory), n_(model.num_states()), exp_(dim) {
+      : jacobians_(model, trajectory), n_(model.num_states()), work_(dim) {
     jacobian_.resize(n_, n_);
-    for (M* m : {&a_[0], &a_[1], &a_[2], &product_, &propagator_}) m->setZero(dim, dim);
+    product_.setZero(dim, dim);
   }
 
   // u <- U(t_end, t_begin) u over [t, t_end] inside the dense-output pieces [first, end) of a
@@ -149,10 +157,10 @@ class MagnusFlow {
     if (h == 0) return;
     for (int k = 0; k < 3; ++k) {
       jacobians_.At(segment, first, end, t + kNodes[k] * h, jacobian_.data());
-      a_[k].topLeftCorner(n_, n_) = jacobian_;
+      work_.a[k].topLeftCorner(n_, n_) = jacobian_;
     }
-    exp_.Compute(h, a_[0], a_[1], a_[2], propagator_);
-    Multiply(propagator_, u, product_);
+    work_.Compute(h);
+    product_.noalias() = Times(work_.propagator, u);
     u = product_;
   }
   void Flush(M&) {}  // every step is applied at once
@@ -163,7 +171,7 @@ class MagnusFlow {
     if (empty) {
       step.setIdentity();
     } else {
-      step = propagator_.topLeftCorner(n_, n_);
+      step = work_.propagator.topLeftCorner(n_, n_);
     }
   }
 
@@ -171,8 +179,8 @@ class MagnusFlow {
   StepJacobians jacobians_;
   const int n_;
   Matrix jacobian_;
-  M a_[3], product_, propagator_;
-  MagnusExponential<M> exp_;
+  MagnusWork<M> work_;
+  M product_;
 };
 
 // The states a step's Jacobians do not couple, in groups: with no entry between two groups in
@@ -284,18 +292,9 @@ class BlockMagnusFlow {
   }
 
  private:
-  template <class M>
-  struct Work {
-    explicit Work(int dim) : exp(dim) {
-      for (M* m : {&a[0], &a[1], &a[2], &propagator}) m->setZero(dim, dim);
-    }
-    M a[3], propagator;
-    MagnusExponential<M> exp;
-  };
-
   // The group's propagator over the step, in the top left corner of work.propagator.
   template <class M>
-  Eigen::Block<M> Exponential(const std::vector<int>& members, double h, Work<M>& work) {
+  Eigen::Block<M> Exponential(const std::vector<int>& members, double h, MagnusWork<M>& work) {
     const int m = static_cast<int>(members.size());
     // The padding of a group smaller than the last one must be zero again.
     const int dim = M::RowsAtCompileTime == Eigen::Dynamic ? m : M::RowsAtCompileTime;
@@ -303,7 +302,7 @@ class BlockMagnusFlow {
       work.a[k].setZero(dim, dim);
       work.a[k].topLeftCorner(m, m) = a_[k](members, members);
     }
-    work.exp.Compute(h, work.a[0], work.a[1], work.a[2], work.propagator);
+    work.Compute(h);
     if (keep_) propagator_(members, members) = work.propagator.topLeftCorner(m, m);
     return work.propagator.topLeftCorner(m, m);
   }
@@ -319,9 +318,9 @@ class BlockMagnusFlow {
   const bool keep_;
   Matrix a_[3];
   StateGroups groups_;
-  Work<PaddedMatrix> small_;
-  Work<PaddedMatrix2> medium_;
-  Work<Matrix> large_;
+  MagnusWork<PaddedMatrix> small_;
+  MagnusWork<PaddedMatrix2> medium_;
+  MagnusWork<Matrix> large_;
   Matrix rows_, propagator_;
   // The groups of the steps since the groups last changed, and the product of their small
   // groups' propagators: one 8 x 8 product per group and step instead of one of 8 x n.
@@ -420,10 +419,10 @@ constexpr int kPiecesToSplit = 400;
 // The monodromy in two parts, the period's first and second half (by pieces, at a segment
 // boundary), swept at once on two threads when there are two, and multiplied: M = U2 U1. The
 // split does not depend on the threads, so neither do the numbers.
-template <class Flow, class M>
+template <class MakeFlow, class M>
 MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajectory,
-                            const std::function<std::unique_ptr<Flow>()>& make_flow,
-                            const M& identity, StepPropagators* propagators) {
+                            const MakeFlow& make_flow, const M& identity,
+                            StepPropagators* propagators) {
   const int n = model.num_states();
   const size_t segments = trajectory.segments.size();
   size_t split = 0;  // the second part's first segment (0: one part)
@@ -445,7 +444,7 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   auto sweep_second = [&] {
     try {
       auto flow = make_flow();
-      Sweep(trajectory, *flow, n, split, segments, keep, second);
+      Sweep(trajectory, flow, n, split, segments, keep, second);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -459,7 +458,7 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   }
   try {
     auto flow = make_flow();
-    Sweep(trajectory, *flow, n, 0, split > 0 ? split : segments, keep, first);
+    Sweep(trajectory, flow, n, 0, split > 0 ? split : segments, keep, first);
   } catch (...) {
     if (other.joinable()) other.join();
     throw;
@@ -516,17 +515,16 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
                           StepPropagators* propagators) {
   const int n = model.num_states();
+  // Each part of the sweep makes its own flow (its own workspace): the flows are built in place.
   if (n <= kPadded) {
-    using Flow = MagnusFlow<PaddedMatrix>;
-    return MagnusSweep<Flow>(
+    return MagnusSweep(
         model, trajectory,
-        [&] { return std::make_unique<Flow>(model, trajectory, kPadded); },
+        [&] { return MagnusFlow<PaddedMatrix>(model, trajectory, kPadded); },
         PaddedMatrix::Identity().eval(), propagators);
   }
   const bool keep = propagators != nullptr;
-  return MagnusSweep<BlockMagnusFlow>(
-      model, trajectory,
-      [&] { return std::make_unique<BlockMagnusFlow>(model, trajectory, keep); },
+  return MagnusSweep(
+      model, trajectory, [&] { return BlockMagnusFlow(model, trajectory, keep); },
       Matrix::Identity(n, n).eval(), propagators);
 }
 

@@ -18,6 +18,22 @@ constexpr std::array<double, 4> kWeights = {0.3478548451374538, 0.65214515486254
 // Bisection steps locating a switch of G inside one step: to the last bits of t.
 constexpr int kBisections = 60;
 
+// The driver at lag psi while the driven runs near driven time `mid`: on the segment it is on at
+// mid, at a driver time affine in the driven's.
+struct DriverClock {
+  DriverClock(const CoupledPair& pair, double mid, double psi)
+      : mid(mid), rate(pair.driver->period / pair.driven->period) {
+    double u = mid / pair.driven->period + psi;
+    u -= std::floor(u);
+    driver_mid = u * pair.driver->period;
+    segment = pair.driver->trajectory.SegmentAt(driver_mid);
+  }
+  double TimeAt(double t) const { return driver_mid + (t - mid) * rate; }
+
+  double mid, rate, driver_mid = 0.0;
+  int segment = 0;
+};
+
 // One interval of driven time on which both oscillators stay on one segment each, with the
 // driver's time an affine function of the driven's.
 class Interval {
@@ -25,17 +41,9 @@ class Interval {
   Interval(const CoupledPair& pair, const CouplingFunction& g, double a, double b, double psi)
       : pair_(pair), g_(g), a_(a), b_(b),
         x_(pair.driven->x0.size()), x_driver_(pair.driver->x0.size()),
-        z_(pair.driven->x0.size()), switches_(g.num_switches) {
-    const double mid = 0.5 * (a + b);
-    const double period = pair.driven->period, driver_period = pair.driver->period;
-    segment_ = pair.driven->trajectory.SegmentAt(mid);
-    double u = mid / period + psi;
-    u -= std::floor(u);
-    driver_mid_ = u * driver_period;
-    driver_segment_ = pair.driver->trajectory.SegmentAt(driver_mid_);
-    mid_ = mid;
-    rate_ = driver_period / period;
-  }
+        z_(pair.driven->x0.size()), switches_(g.num_switches),
+        segment_(pair.driven->trajectory.SegmentAt(0.5 * (a + b))),
+        driver_(pair, 0.5 * (a + b), psi) {}
 
   // The integral of z_target G over the interval, split where G's switches change sign.
   double Integral() {
@@ -55,8 +63,7 @@ class Interval {
  private:
   void Evaluate(double t) {
     pair_.driven->trajectory.StateAt(segment_, t, x_.data());
-    pair_.driver->trajectory.StateAt(driver_segment_, driver_mid_ + (t - mid_) * rate_,
-                                     x_driver_.data());
+    pair_.driver->trajectory.StateAt(driver_.segment, driver_.TimeAt(t), x_driver_.data());
   }
   std::vector<double> Switches(double t) {
     Evaluate(t);
@@ -91,8 +98,8 @@ class Interval {
   double a_, b_;
   Vector x_, x_driver_, z_;
   std::vector<double> switches_;
-  int segment_ = 0, driver_segment_ = 0;
-  double mid_ = 0.0, driver_mid_ = 0.0, rate_ = 1.0;
+  int segment_ = 0;
+  DriverClock driver_;
 };
 
 // The driven times in [0, T] where its interpolant or segment changes: every step of its
@@ -155,7 +162,7 @@ const double* InteractionQuadrature::DrivenState(size_t step, int node) const {
 
 double InteractionQuadrature::At(double psi) const {
   psi -= std::floor(psi);
-  const double period = pair_.driven->period, driver_period = pair_.driver->period;
+  const double period = pair_.driven->period;
   const Trajectory& driver = pair_.driver->trajectory;
   const std::vector<double> cuts = DriverBreakpoints(pair_, psi);
   Vector x_driver(pair_.driver->x0.size());
@@ -175,14 +182,11 @@ double InteractionQuadrature::At(double psi) const {
       sum += Interval(pair_, g_, a, step.b, psi).Integral();
       continue;
     }
-    // The driver on one segment throughout, at driver time affine in the driven's (as Interval).
+    // The driver on one segment throughout, at driver time affine in the driven's.
     const double mid = 0.5 * (step.a + step.b);
-    double u = mid / period + psi;
-    u -= std::floor(u);
-    const double driver_mid = u * driver_period, rate = driver_period / period;
-    const int driver_segment = driver.SegmentAt(driver_mid);
+    const DriverClock clock(pair_, mid, psi);
     auto driver_at = [&](double t) {
-      driver.StateAt(driver_segment, driver_mid + (t - mid) * rate, x_driver.data());
+      driver.StateAt(clock.segment, clock.TimeAt(t), x_driver.data());
       return x_driver.data();
     };
     if (g_.num_switches > 0) {

@@ -230,10 +230,7 @@ std::vector<double> PhasesFromLags(const NetworkCoupling& run, const std::vector
 std::vector<double> PairLagsOf(const NetworkCoupling& run, const std::vector<double>& phases) {
   std::vector<double> lags;
   for (const PairLocking& pair : run.pairs) {
-    double lag = phases[pair.second] - phases[pair.first];
-    lag -= std::floor(lag);
-    if (lag > 1.0 - 1e-9) lag = 0.0;  // in phase, not 0.9999999999
-    lags.push_back(lag);
+    lags.push_back(WrapLag(phases[pair.second] - phases[pair.first], 1e-9));
   }
   return lags;
 }
@@ -353,6 +350,19 @@ PhaseModel PhaseModelOf(const NetworkCoupling& run,
   return model;
 }
 
+// Each pair's stable lag with every H times `strength` nearest its lag in `near` (nan where that
+// is nan or there is none).
+std::vector<double> PredictedPairLags(const NetworkCoupling& run,
+                                      const std::vector<InteractionQuadrature>& terms,
+                                      double strength, const std::vector<double>& near) {
+  std::vector<double> lags;
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    lags.push_back(std::isnan(near[p]) ? kNaN
+                                       : PredictedLag(run, run.pairs[p], terms, strength, near[p]));
+  }
+  return lags;
+}
+
 // The pair lags of the whole network's stable lock with every H times `strength` nearest the
 // pair lags `near` (nan if it has none).
 std::vector<double> PredictedNetworkLags(const NetworkCoupling& run,
@@ -438,16 +448,11 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
       check.coupling_scale = base * strength;
       // The prediction at this strength (H scales with it, a detuning does not), started from.
       std::vector<double> start = configurations[c];
-      const std::vector<double> network =
-          run.pairs_are_network ? std::vector<double>{}
-                                : PredictedNetworkLags(run, terms, strength, start);
+      check.predicted = run.pairs_are_network
+                            ? PredictedPairLags(run, terms, strength, start)
+                            : PredictedNetworkLags(run, terms, strength, start);
       for (size_t p = 0; p < run.pairs.size(); ++p) {
-        const double predicted =
-            !run.pairs_are_network ? network[p]
-            : std::isnan(start[p]) ? kNaN
-                                   : PredictedLag(run, run.pairs[p], terms, strength, start[p]);
-        check.predicted.push_back(predicted);
-        if (!std::isnan(predicted)) start[p] = predicted;
+        if (!std::isnan(check.predicted[p])) start[p] = check.predicted[p];
       }
       auto composite = model.Clone();
       composite->SetParameter(kCouplingScale, base * strength);

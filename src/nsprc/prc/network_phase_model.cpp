@@ -13,13 +13,11 @@
 namespace nsprc {
 namespace {
 
-double Wrap(double v) { return v - std::floor(v); }
-
 // H from its table on the lags i / n, interpolated linearly (periodic): enough to find which lock
 // a start relaxes to, which the exact H then refines.
 double Tabulated(const std::vector<double>& h, double lag) {
   const int n = static_cast<int>(h.size());
-  const double u = Wrap(lag) * n;
+  const double u = WrapLag(lag) * n;
   const int i = std::min(static_cast<int>(u), n - 1);
   const double f = u - i;
   return (1 - f) * h[i] + f * h[(i + 1) % n];
@@ -151,11 +149,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
     if (again) continue;
     relaxed.push_back(psi);
     if (!Refine(phases, psi, tolerance)) continue;
-    for (int j = 0; j < m; ++j) {
-      psi[j] = Wrap(psi[j]);
-      // Within the tolerance of in phase: on it (not 1e-13 or 0.9999999999).
-      if (psi[j] < tolerance || psi[j] > 1.0 - tolerance) psi[j] = 0.0;
-    }
+    for (int j = 0; j < m; ++j) psi[j] = WrapLag(psi[j], tolerance);
     bool seen = false;
     for (const NetworkLock& l : locks) {
       double distance = 0.0;

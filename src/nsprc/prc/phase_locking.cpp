@@ -30,12 +30,15 @@ double Refine(const std::function<double(double)>& f, double a, double fa, doubl
   return std::abs(fa) < std::abs(fb) ? a : b;
 }
 
-double Wrap(double psi) { return psi - std::floor(psi); }
-
 }  // namespace
 
+double WrapLag(double lag, double tolerance) {
+  lag -= std::floor(lag);
+  return lag < tolerance || lag > 1.0 - tolerance ? 0.0 : lag;
+}
+
 double LagDistance(double a, double b) {
-  const double d = Wrap(a - b);
+  const double d = WrapLag(a - b);
   return std::min(d, 1.0 - d);
 }
 
@@ -57,9 +60,7 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
       continue;
     }
     LockedLag lock;
-    lock.lag = Wrap(lag);
-    // Within the refinement's tolerance of the circle's origin: on it (not 3e-13 or 0.9999999).
-    if (lock.lag < tolerance || lock.lag > 1.0 - tolerance) lock.lag = 0.0;
+    lock.lag = WrapLag(lag, tolerance);  // the refinement's tolerance
     lock.slope = (drift_at(lag + slope_step) - drift_at(lag - slope_step)) / (2 * slope_step);
     locks.push_back(lock);
   }

@@ -26,4 +26,8 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift_on_grid,
 // |a - b| on the circle of circumference 1.
 double LagDistance(double a, double b);
 
+// `lag` on that circle, in [0, 1); within `tolerance` of its origin (either side) exactly 0: in
+// phase, not 3e-13 or 0.9999999.
+double WrapLag(double lag, double tolerance = 0.0);
+
 }  // namespace nsprc
