@@ -86,5 +86,29 @@ TEST(DenseOutput, ReverseKeepsEachPieceAndOrdersThemAscending) {
   EXPECT_EQ(dense.FindPiece(1.5), 1);
 }
 
+TEST(DenseOutput, LongRecordsKeepEveryPieceAcrossStorageBlocksAndCopies) {
+  // 40 states at order 5 fill a storage block every few hundred pieces; each piece's constant
+  // coefficients are its index, so a piece read from the wrong place shows.
+  const int n = 40, pieces = 3000;
+  DenseOutput dense(n);
+  std::vector<double> c(6 * n);
+  for (int piece = 0; piece < pieces; ++piece) {
+    std::fill(c.begin(), c.end(), 0.0);
+    for (int i = 0; i < n; ++i) c[i] = piece + 0.001 * i;
+    dense.Append(piece, piece + 1.0, piece % 6, c.data());
+  }
+  const DenseOutput copy = dense;
+  dense.Reverse();
+  std::vector<double> x(n), y(n);
+  for (int piece = 0; piece < pieces; ++piece) {
+    copy.Evaluate(piece, piece + 1.0, x.data());
+    dense.Evaluate(pieces - 1 - piece, piece + 1.0, y.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(x[i], piece + 0.001 * i) << "piece " << piece << ", state " << i;
+      ASSERT_EQ(y[i], x[i]) << "reversed piece " << piece << ", state " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace nsprc

@@ -3,7 +3,6 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -132,10 +131,9 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const Accuracy& accuracy, OdeSyst
     Check(flag, "CVodeSVtolerances");
   }
   s.matrix = SUNDenseMatrix(n, n, s.context);
-  s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
+  s.linear_solver = sundials_kernels::NewDenseSolver(n, s.context);
   if (!s.matrix || !s.linear_solver) throw std::runtime_error("CVODES: cannot create linear solver");
   sundials_kernels::UseForMatrix(s.matrix);
-  sundials_kernels::UseForLinearSolver(s.linear_solver);
   Check(CVodeSetLinearSolver(s.memory, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
   Check(CVodeSetJacFn(s.memory, &Impl::Jac), "CVodeSetJacFn");
   if (num_roots > 0) {

@@ -5,29 +5,30 @@
 
 namespace nsprc {
 
+namespace {
+constexpr std::size_t kBlockDoubles = std::size_t{1} << 16;  // 512 KiB
+}  // namespace
+
 void DenseOutput::Append(double t_begin, double t_end, int order, const double* coefficients) {
+  const std::size_t size = static_cast<std::size_t>(order + 1) * n_;
+  if (blocks_.empty() || blocks_.back().size() + size > blocks_.back().capacity()) {
+    blocks_.emplace_back().reserve(std::max(kBlockDoubles, size));
+  }
+  std::vector<double>& block = blocks_.back();
   t_begin_.push_back(t_begin);
   t_end_.push_back(t_end);
   order_.push_back(order);
-  offset_.push_back(coefficients_.size());
-  coefficients_.insert(coefficients_.end(), coefficients, coefficients + (order + 1) * n_);
+  block_.push_back(static_cast<std::uint32_t>(blocks_.size() - 1));
+  offset_.push_back(static_cast<std::uint32_t>(block.size()));
+  block.insert(block.end(), coefficients, coefficients + size);
 }
 
 void DenseOutput::Reverse() {
-  std::vector<double> coefficients;
-  coefficients.reserve(coefficients_.size());
-  std::vector<std::size_t> offset;
-  offset.reserve(offset_.size());
-  for (int piece = num_pieces(); piece-- > 0;) {
-    const auto begin = coefficients_.begin() + static_cast<std::ptrdiff_t>(offset_[piece]);
-    offset.push_back(coefficients.size());
-    coefficients.insert(coefficients.end(), begin, begin + (order_[piece] + 1) * n_);
-  }
-  coefficients_ = std::move(coefficients);
-  offset_ = std::move(offset);
   std::reverse(t_begin_.begin(), t_begin_.end());
   std::reverse(t_end_.begin(), t_end_.end());
   std::reverse(order_.begin(), order_.end());
+  std::reverse(block_.begin(), block_.end());
+  std::reverse(offset_.begin(), offset_.end());
 }
 
 int DenseOutput::FindPiece(double t, int first, int last) const {
@@ -42,7 +43,7 @@ int DenseOutput::FindPiece(double t, int first, int last) const {
 void DenseOutput::Evaluate(int piece, double t, double* x) const {
   const double s = t - t_end_[piece];
   const int q = order_[piece];
-  const double* c = coefficients_.data() + offset_[piece];
+  const double* c = Coefficients(piece);
   for (int i = 0; i < n_; ++i) {
     double v = c[q * n_ + i];
     for (int k = q - 1; k >= 0; --k) v = v * s + c[k * n_ + i];  // Horner
@@ -53,7 +54,7 @@ void DenseOutput::Evaluate(int piece, double t, double* x) const {
 void DenseOutput::EvaluateDerivative(int piece, double t, double* dxdt) const {
   const double s = t - t_end_[piece];
   const int q = order_[piece];
-  const double* c = coefficients_.data() + offset_[piece];
+  const double* c = Coefficients(piece);
   for (int i = 0; i < n_; ++i) {
     double v = q * c[q * n_ + i];
     for (int k = q - 1; k >= 1; --k) v = v * s + k * c[k * n_ + i];

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace nsprc {
@@ -8,6 +9,9 @@ namespace nsprc {
 // Continuous trajectory built from the integrator's own interpolating polynomials: one piece per
 // integration step, stored as Taylor coefficients about the piece's end. Its accuracy is the
 // integrator's, which is what a backward adjoint sweep along the stored cycle needs.
+//
+// The coefficients live in blocks that never move: one growing array would copy the whole
+// record at every doubling (a period of a 56-state network records about 30 MB).
 class DenseOutput {
  public:
   DenseOutput() = default;
@@ -35,11 +39,15 @@ class DenseOutput {
   void Evaluate(double t, double* x) const { Evaluate(FindPiece(t), t, x); }
 
  private:
+  const double* Coefficients(int piece) const {
+    return blocks_[block_[piece]].data() + offset_[piece];
+  }
+
   int n_ = 0;
   std::vector<double> t_begin_, t_end_;
   std::vector<int> order_;
-  std::vector<std::size_t> offset_;  // into coefficients_
-  std::vector<double> coefficients_;
+  std::vector<std::uint32_t> block_, offset_;  // where each piece's coefficients are
+  std::vector<std::vector<double>> blocks_;    // each filled up to its capacity, never grown
 };
 
 }  // namespace nsprc

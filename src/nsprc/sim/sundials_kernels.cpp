@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace nsprc::sundials_kernels {
 
@@ -154,67 +155,115 @@ void UseForMatrix(SUNMatrix a) {
   a->ops->clone = &CloneMatrix;
 }
 
+// The dense LU CVODES solves its Newton systems with. A network's Jacobian is nearly block
+// diagonal, and so are its factors (partial pivoting never picks a zero): each column's nonzero
+// range is kept, so a solve costs the blocks' size, not n^2. Skipping exact zeros leaves every
+// sum as SUNDlsMat_denseGETRF/GETRS form it.
+struct DenseLu {
+  explicit DenseLu(sunindextype n) : n(n), pivots(n), lower_end(n), upper_begin(n) {}
+  sunindextype n;
+  std::vector<sunindextype> pivots;
+  std::vector<sunindextype> lower_end;    // column k of L is zero from this row on
+  std::vector<sunindextype> upper_begin;  // column k of U is zero above this row
+  sunindextype last_flag = 0;
+};
+
+DenseLu& Lu(SUNLinearSolver s) { return *static_cast<DenseLu*>(s->content); }
+
+// One past the last nonzero of column[begin, end), or begin if there is none.
+sunindextype EndOfNonzeros(const realtype* column, sunindextype begin, sunindextype end) {
+  while (end > begin && column[end - 1] == 0) --end;
+  return end;
+}
+
 // In-place LU factorisation with partial pivoting of the n x n matrix with columns a, step for
 // step as SUNDlsMat_denseGETRF: 0, or k + 1 if column k has no nonzero pivot.
-sunindextype Factor(realtype** a, sunindextype n, sunindextype* pivots) {
+sunindextype Factor(realtype** a, DenseLu& lu) {
+  const sunindextype n = lu.n;
   for (sunindextype k = 0; k < n; ++k) {
     realtype* column_k = a[k];
     sunindextype l = k;
     for (sunindextype i = k + 1; i < n; ++i) {
       if (std::abs(column_k[i]) > std::abs(column_k[l])) l = i;
     }
-    pivots[k] = l;
+    lu.pivots[k] = l;
     if (column_k[l] == 0) return k + 1;
     if (l != k) {
       for (sunindextype j = 0; j < n; ++j) std::swap(a[j][l], a[j][k]);
     }
     const realtype multiplier = 1.0 / column_k[k];
-    for (sunindextype i = k + 1; i < n; ++i) column_k[i] *= multiplier;
+    const sunindextype end = EndOfNonzeros(column_k, k + 1, n);
+    for (sunindextype i = k + 1; i < end; ++i) column_k[i] *= multiplier;
     for (sunindextype j = k + 1; j < n; ++j) {
       realtype* column_j = a[j];
       const realtype a_kj = column_j[k];
       if (a_kj == 0) continue;
-      for (sunindextype i = k + 1; i < n; ++i) column_j[i] -= a_kj * column_k[i];
+      for (sunindextype i = k + 1; i < end; ++i) column_j[i] -= a_kj * column_k[i];
     }
+  }
+  // Later row swaps move the entries of earlier columns of L: the ranges are read at the end.
+  for (sunindextype k = 0; k < n; ++k) {
+    lu.lower_end[k] = EndOfNonzeros(a[k], k + 1, n);
+    sunindextype begin = 0;
+    while (begin < k && a[k][begin] == 0) ++begin;
+    lu.upper_begin[k] = begin;
   }
   return 0;
 }
 
 // b <- A^-1 b from the factors, as SUNDlsMat_denseGETRS.
-void SolveFactored(realtype** a, sunindextype n, const sunindextype* pivots, realtype* b) {
+void SolveFactored(realtype** a, const DenseLu& lu, realtype* b) {
+  const sunindextype n = lu.n;
   for (sunindextype k = 0; k < n; ++k) {
-    if (pivots[k] != k) std::swap(b[k], b[pivots[k]]);
+    if (lu.pivots[k] != k) std::swap(b[k], b[lu.pivots[k]]);
   }
   for (sunindextype k = 0; k < n - 1; ++k) {
-    for (sunindextype i = k + 1; i < n; ++i) b[i] -= a[k][i] * b[k];
+    for (sunindextype i = k + 1; i < lu.lower_end[k]; ++i) b[i] -= a[k][i] * b[k];
   }
   for (sunindextype k = n - 1; k > 0; --k) {
     b[k] /= a[k][k];
-    for (sunindextype i = 0; i < k; ++i) b[i] -= a[k][i] * b[k];
+    for (sunindextype i = lu.upper_begin[k]; i < k; ++i) b[i] -= a[k][i] * b[k];
   }
   b[0] /= a[0][0];
 }
 
-SUNLinearSolverContent_Dense Content(SUNLinearSolver s) {
-  return static_cast<SUNLinearSolverContent_Dense>(s->content);
+SUNLinearSolver_Type Type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID Id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int Initialize(SUNLinearSolver s) {
+  Lu(s).last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
 }
-
 int SetupLinearSolver(SUNLinearSolver s, SUNMatrix a) {
-  Content(s)->last_flag = Factor(SM_COLS_D(a), SM_ROWS_D(a), Content(s)->pivots);
-  return Content(s)->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  Lu(s).last_flag = Factor(SM_COLS_D(a), Lu(s));
+  return Lu(s).last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
-
 int Solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, realtype) {
   Scale(1.0, b, x);
-  SolveFactored(SM_COLS_D(a), SM_ROWS_D(a), Content(s)->pivots, Data(x));
-  Content(s)->last_flag = SUNLS_SUCCESS;
+  SolveFactored(SM_COLS_D(a), Lu(s), Data(x));
+  Lu(s).last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+sunindextype LastFlag(SUNLinearSolver s) { return Lu(s).last_flag; }
+int Free(SUNLinearSolver s) {
+  if (!s) return SUNLS_SUCCESS;
+  delete &Lu(s);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
   return SUNLS_SUCCESS;
 }
 
-void UseForLinearSolver(SUNLinearSolver s) {
+SUNLinearSolver NewDenseSolver(sunindextype n, SUNContext context) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(context);
+  if (!s) return nullptr;
+  s->content = new DenseLu(n);
+  s->ops->gettype = &Type;
+  s->ops->getid = &Id;
+  s->ops->initialize = &Initialize;
   s->ops->setup = &SetupLinearSolver;
   s->ops->solve = &Solve;
+  s->ops->lastflag = &LastFlag;
+  s->ops->free = &Free;
+  return s;
 }
-
 
 }  // namespace nsprc::sundials_kernels

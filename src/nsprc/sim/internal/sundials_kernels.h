@@ -8,7 +8,7 @@
 // copies the operation table, and the matrix's clone hook patches the copy CVODES keeps.
 
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 namespace nsprc::sundials_kernels {
@@ -16,6 +16,7 @@ namespace nsprc::sundials_kernels {
 // Each installs the replacements into one object's operation table.
 void UseForVector(N_Vector v);
 void UseForMatrix(SUNMatrix a);
-void UseForLinearSolver(SUNLinearSolver s);
+// The dense LU solver for n x n dense matrices (SUNLinSolFree frees it).
+SUNLinearSolver NewDenseSolver(sunindextype n, SUNContext context);
 
 }  // namespace nsprc::sundials_kernels

@@ -1,0 +1,93 @@
+// The dense LU CVODES solves with gives SUNDIALS' own dense solver's results bit for bit, on a
+// nearly block-diagonal matrix (as a network's) whose zeros it skips, and on a full one.
+
+#include <gtest/gtest.h>
+
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+
+#include <random>
+#include <vector>
+
+#include "nsprc/sim/internal/sundials_kernels.h"
+
+namespace nsprc {
+namespace {
+
+// A x = b solved by `solver` on a fresh copy of the n x n column-major `a`.
+std::vector<double> SolveWith(SUNLinearSolver solver, SUNContext context, int n,
+                              const std::vector<double>& a, const std::vector<double>& b) {
+  SUNMatrix m = SUNDenseMatrix(n, n, context);
+  N_Vector x = N_VNew_Serial(n, context), rhs = N_VNew_Serial(n, context);
+  std::copy(a.begin(), a.end(), SM_DATA_D(m));
+  std::copy(b.begin(), b.end(), N_VGetArrayPointer(rhs));
+  EXPECT_EQ(SUNLinSolInitialize(solver), SUNLS_SUCCESS);
+  EXPECT_EQ(SUNLinSolSetup(solver, m), SUNLS_SUCCESS);
+  EXPECT_EQ(SUNLinSolSolve(solver, m, x, rhs, 0.0), SUNLS_SUCCESS);
+  std::vector<double> out(N_VGetArrayPointer(x), N_VGetArrayPointer(x) + n);
+  N_VDestroy(x);
+  N_VDestroy(rhs);
+  SUNMatDestroy(m);
+  return out;
+}
+
+// Blocks of `block` states on the diagonal, and (if `coupled`) one entry from each block into
+// the next, as a pathway between joints; zero elsewhere.
+std::vector<double> NetworkLikeMatrix(int n, int block, bool coupled, std::mt19937_64& random) {
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  std::vector<double> a(static_cast<size_t>(n) * n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const bool same_block = i / block == j / block;
+      const bool pathway = coupled && i / block == j / block + 1 && i % block == 0 && j % block == 2;
+      if (same_block || pathway || block >= n) a[i + static_cast<size_t>(n) * j] = value(random);
+    }
+  }
+  return a;
+}
+
+TEST(DenseLu, SolvesAsSundialsDenseSolverToTheLastBit) {
+  SUNContext context = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &context), 0);
+  std::mt19937_64 random(7);
+  for (const auto& [n, block, coupled] :
+       std::vector<std::tuple<int, int, bool>>{{56, 7, false}, {56, 7, true}, {21, 7, true},
+                                               {9, 9, false}, {1, 1, false}}) {
+    const std::vector<double> a = NetworkLikeMatrix(n, block, coupled, random);
+    std::vector<double> b(n);
+    for (double& v : b) v = std::uniform_real_distribution<double>(-1.0, 1.0)(random);
+    N_Vector y = N_VNew_Serial(n, context);
+    SUNMatrix shape = SUNDenseMatrix(n, n, context);
+    SUNLinearSolver reference = SUNLinSol_Dense(y, shape, context);
+    SUNLinearSolver ours = sundials_kernels::NewDenseSolver(n, context);
+    const std::vector<double> expected = SolveWith(reference, context, n, a, b);
+    const std::vector<double> got = SolveWith(ours, context, n, a, b);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(got[i], expected[i]) << "n = " << n << ", entry " << i;
+    }
+    SUNLinSolFree(reference);
+    SUNLinSolFree(ours);
+    SUNMatDestroy(shape);
+    N_VDestroy(y);
+  }
+  SUNContext_Free(&context);
+}
+
+TEST(DenseLu, ReportsASingularMatrix) {
+  SUNContext context = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &context), 0);
+  SUNMatrix m = SUNDenseMatrix(2, 2, context);
+  SM_DATA_D(m)[0] = 1.0;  // column 1 is zero
+  SM_DATA_D(m)[1] = 2.0;
+  SM_DATA_D(m)[2] = 0.0;
+  SM_DATA_D(m)[3] = 0.0;
+  SUNLinearSolver ours = sundials_kernels::NewDenseSolver(2, context);
+  EXPECT_EQ(SUNLinSolSetup(ours, m), SUNLS_LUFACT_FAIL);
+  EXPECT_EQ(SUNLinSolLastFlag(ours), 2);
+  SUNLinSolFree(ours);
+  SUNMatDestroy(m);
+  SUNContext_Free(&context);
+}
+
+}  // namespace
+}  // namespace nsprc
