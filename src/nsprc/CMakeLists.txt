@@ -105,6 +105,7 @@ add_library(nsprc_io
   io/iprc_output.cpp
   io/internal/json_text.cpp
   io/internal/output_folder.cpp
+  io/internal/plot_rows.cpp
   io/parameter_file.cpp
   io/provenance.cpp
   io/run_summary.cpp

@@ -1,9 +1,13 @@
 #include "nsprc/io/gnuplot.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include "nsprc/io/atomic_file.h"
+#include "nsprc/io/internal/plot_rows.h"
 
 namespace nsprc {
 namespace {
@@ -23,6 +27,51 @@ std::string ShellQuote(const std::string& text) {
   return out + "'";
 }
 
+// gnuplot's name for the block of `file` in panel `panel`: "$p2_trajectory_csv".
+std::string BlockName(size_t panel, const std::string& file) {
+  std::string name = "$p" + std::to_string(panel) + "_";
+  for (char c : file) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
+}
+
+// The image is 1000 pixels wide: two buckets per pixel.
+constexpr int kPlotBuckets = 2000;
+
+// A block for each panel's long files that it only draws lines of plain columns from.
+PlotData LongFiles(const PlotSpec& spec) {
+  struct Use {
+    int x_column = 0;
+    std::vector<int> y_columns;
+    bool plain = true;  // lines of plain columns, all against one x
+  };
+  std::map<std::string, std::string> texts;  // each file read once
+  PlotData blocks;
+  for (size_t p = 0; p < spec.panels.size(); ++p) {
+    std::map<std::string, Use> uses;
+    for (const PlotSeries& line : spec.panels[p].series) {
+      Use& use = uses[line.file];
+      if (use.x_column == 0) use.x_column = line.x_column;
+      use.plain &= !line.points && line.y_expression.empty() && line.x_column == use.x_column;
+      if (std::find(use.y_columns.begin(), use.y_columns.end(), line.y_column) ==
+          use.y_columns.end()) {
+        use.y_columns.push_back(line.y_column);
+      }
+    }
+    for (const auto& [file, use] : uses) {
+      if (!use.plain) continue;
+      if (!texts.count(file)) {
+        std::ifstream in(spec.script.parent_path() / file, std::ios::binary);
+        std::ostringstream text;
+        if (in) text << in.rdbuf();
+        texts[file] = text.str();
+      }
+      auto rows = PlotRows(texts[file], use.x_column, use.y_columns, kPlotBuckets);
+      if (rows) blocks[{p, file}] = {std::move(*rows), use.y_columns};
+    }
+  }
+  return blocks;
+}
+
 }  // namespace
 
 std::string EnhancedTextLiteral(const std::string& text) {
@@ -36,15 +85,24 @@ std::string EnhancedTextLiteral(const std::string& text) {
   return out;
 }
 
-std::string GnuplotScript(const PlotSpec& spec) {
+std::string GnuplotScript(const PlotSpec& spec, const PlotData& blocks) {
   const int panels = static_cast<int>(spec.panels.size());
   const std::string image = spec.image.filename().string();
   std::ostringstream s;
   s << "# Rendered by nsprc; re-run with: gnuplot " << spec.script.filename().string() << "\n";
-  s << "set terminal pngcairo size 1000," << 220 * panels + 80 << " font 'Sans,10'\n";
+  // Panels of equal height, each tall enough for its key (a line of the key is about 14 pixels).
+  size_t most_series = 0;
+  for (const PlotPanel& panel : spec.panels) most_series = std::max(most_series, panel.series.size());
+  const int panel_height = std::max<int>(220, 14 * static_cast<int>(most_series) + 40);
+  s << "set terminal pngcairo size 1000," << panel_height * panels + 80 << " font 'Sans,10'\n";
   s << "set output " << Quote(image + ".partial") << "\n";
   s << "set datafile separator ','\n";
   s << "set datafile columnheaders\n";
+  for (const auto& [at, block] : blocks) {
+    s << "# The rows and columns of " << at.second << " panel " << at.first + 1
+      << " needs (the same lines as through all of them)\n";
+    s << BlockName(at.first, at.second) << " << EOD\n" << block.rows << "EOD\n";
+  }
   s << "set multiplot layout " << panels << ",1 title " << Quote(spec.title) << "\n";
   s << "set grid\nset key outside right top\nset lmargin 10\nset rmargin " << spec.right_margin
     << "\n";
@@ -58,9 +116,20 @@ std::string GnuplotScript(const PlotSpec& spec) {
     for (size_t i = 0; i < panel.series.size(); ++i) {
       const PlotSeries& line = panel.series[i];
       if (i) s << ", \\\n     ";
-      s << Quote(line.file) << " using " << line.x_column << ":";
+      const auto block = blocks.find({static_cast<size_t>(p), line.file});
+      int x_column = line.x_column, y_column = line.y_column;
+      if (block == blocks.end()) {
+        s << Quote(line.file);
+      } else {
+        const std::vector<int>& columns = block->second.y_columns;
+        s << BlockName(static_cast<size_t>(p), line.file);
+        x_column = 1;
+        y_column = 2 + static_cast<int>(std::find(columns.begin(), columns.end(), line.y_column) -
+                                         columns.begin());
+      }
+      s << " using " << x_column << ":";
       if (line.y_expression.empty()) {
-        s << "($" << line.y_column << "*" << line.scale << ")";
+        s << "($" << y_column << "*" << line.scale << ")";
       } else {
         s << "(" << line.y_expression << ")";
       }
@@ -80,7 +149,7 @@ std::string GnuplotScript(const PlotSpec& spec) {
 }
 
 PlotResult RenderPlot(const PlotSpec& spec) {
-  WriteFileAtomically(spec.script, GnuplotScript(spec));
+  WriteFileAtomically(spec.script, GnuplotScript(spec, LongFiles(spec)));
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     return {false, "gnuplot is not installed; the script " + spec.script.filename().string() +
                        " is ready to render"};

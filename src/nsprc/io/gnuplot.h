@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,16 @@ struct PlotResult {
 std::string EnhancedTextLiteral(const std::string& text);
 
 // Writes the script (always) and runs gnuplot on it (if installed). Never throws for a missing or
-// failing gnuplot: the data files stay valid and the message says what happened.
+// failing gnuplot: the data files stay valid and the message says what happened. A panel's lines
+// from a long CSV are drawn from a data block in the script: the rows and columns of the file
+// that panel needs (PlotRows), so the image is the same and gnuplot reads a fraction.
 PlotResult RenderPlot(const PlotSpec& spec);
-std::string GnuplotScript(const PlotSpec& spec);
+// A data block standing for some of a file's columns: CSV text with x first, then `y_columns`.
+struct PlotBlock {
+  std::string rows;
+  std::vector<int> y_columns;  // the file's, 1-based, in the block's order
+};
+using PlotData = std::map<std::pair<size_t, std::string>, PlotBlock>;  // by (panel, file)
+std::string GnuplotScript(const PlotSpec& spec, const PlotData& blocks = {});
 
 }  // namespace nsprc

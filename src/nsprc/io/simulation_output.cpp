@@ -1,5 +1,7 @@
 #include "nsprc/io/simulation_output.h"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "nsprc/io/internal/output_folder.h"
@@ -41,21 +43,29 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
   }
   const bool per_state = !style.per_state.empty();
   std::vector<PlotPanel> panels;
+  auto label_of = [&](const std::string& name) {
+    // gnuplot's enhanced text: "z_{theta}" draws theta as z's subscript ("z_theta" would
+    // subscript only the t).
+    const std::string shown = EnhancedTextLiteral(name);
+    return per_state ? style.per_state + "_{" + shown + "}" : shown;
+  };
   for (const auto& names : layout) {
     PlotPanel panel;
+    std::vector<std::string> labels, own_labels;  // own: without the network's instance prefix
+    std::string unit;
     for (const auto& name : names) {
       const int k = spec.StateIndex(name);
       const StateInfo& s = spec.states[k];
       const std::string state_unit = s.display_unit.empty() ? s.unit : s.display_unit;
-      std::string unit = state_unit;
+      unit = state_unit;
       if (per_state) unit = PerUnit(spec.time_unit, state_unit);
       if (!style.per_unit.empty()) unit = EnhancedTextLiteral(PerUnit(state_unit, style.per_unit));
-      // gnuplot's enhanced text: "z_{theta}" draws theta as z's subscript ("z_theta" would
-      // subscript only the t).
-      const std::string shown = EnhancedTextLiteral(name);
-      const std::string label = per_state ? style.per_state + "_{" + shown + "}" : shown;
-      if (!panel.y_label.empty()) panel.y_label += ", ";
-      panel.y_label += label;
+      const std::string label = label_of(name);
+      labels.push_back(label);
+      const std::string own = label_of(name.substr(name.find('.') + 1));
+      if (std::find(own_labels.begin(), own_labels.end(), own) == own_labels.end()) {
+        own_labels.push_back(own);
+      }
       PlotSeries series;
       series.file = file;
       series.x_column = 1;
@@ -65,8 +75,13 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       series.title = label;
       series.points = style.points;
       panel.series.push_back(series);
-      if (&name == &names.back()) panel.y_label += " [" + unit + "]";
     }
+    // Many instances' states in one panel: the axis names the states, the key the instances.
+    for (const std::string& label : labels.size() > 4 ? own_labels : labels) {
+      if (!panel.y_label.empty()) panel.y_label += ", ";
+      panel.y_label += label;
+    }
+    panel.y_label += " [" + unit + "]";
     panels.push_back(std::move(panel));
   }
   return panels;

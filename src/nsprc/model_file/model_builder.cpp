@@ -1165,17 +1165,25 @@ CompiledNetwork BuildNetwork(NetworkParts parts) {
   spec.default_t_end = parts.spec.default_t_end;
   spec.plot_panels = parts.spec.plot_panels;
   spec.phase_reference = units[parts.phase_instance].phase;
-  // By default each instance's own panels (one per state if it has none), one after another.
-  for (size_t i = 0; parts.spec.plot_panels.empty() && i < parts.instances.size(); ++i) {
-    const ModelSpec& own_spec = parts.instances[i].parts.spec;
-    std::vector<std::vector<std::string>> panels = own_spec.plot_panels;
-    if (panels.empty()) {
-      for (const StateInfo& s : own_spec.states) panels.push_back({s.name});
-    }
-    for (const auto& panel : panels) {
-      std::vector<std::string> names;
-      for (const std::string& s : panel) names.push_back(units[i].prefix + s);
-      spec.plot_panels.push_back(std::move(names));
+  // By default each instance's own panels (one per state if it has none), instances of one
+  // model drawn together: a chain of 16 joints gets the joint's 5 panels, not 80.
+  if (parts.spec.plot_panels.empty()) {
+    // An instance's model and own layout -> where that layout's panels begin.
+    std::map<std::pair<std::string, std::vector<std::vector<std::string>>>, size_t> first_panel;
+    for (size_t i = 0; i < parts.instances.size(); ++i) {
+      const ModelSpec& own_spec = parts.instances[i].parts.spec;
+      std::vector<std::vector<std::string>> panels = own_spec.plot_panels;
+      if (panels.empty()) {
+        for (const StateInfo& s : own_spec.states) panels.push_back({s.name});
+      }
+      const auto [at, first] =
+          first_panel.emplace(std::pair(own_spec.name, panels), spec.plot_panels.size());
+      if (first) spec.plot_panels.resize(spec.plot_panels.size() + panels.size());
+      for (size_t k = 0; k < panels.size(); ++k) {
+        for (const std::string& s : panels[k]) {
+          spec.plot_panels[at->second + k].push_back(units[i].prefix + s);
+        }
+      }
     }
   }
   out.composite = builder.Finish(field);
