@@ -34,6 +34,18 @@ class OptionBinder {
     Finish(field, Repeatable(command_.add_option(CommandLineFlag(field), value,
                                                  std::string(field.doc))));
   }
+  // Repeatable, the flags' numbers replacing the default list: --strength 1 --strength 0.1.
+  void operator()(const Field& field, std::vector<double>& value) {
+    std::string shown;
+    for (double v : value) shown += (shown.empty() ? "" : " ") + FormatNumber(v);
+    Finish(field, command_
+                      .add_option_function<std::vector<double>>(
+                          CommandLineFlag(field),
+                          [&value](const std::vector<double>& numbers) { value = numbers; },
+                          std::string(field.doc))
+                      ->default_str(shown));
+    Repeatable(command_.get_option(CommandLineFlag(field)));
+  }
   // One flag, repeatable: --atol 1e-12 --atol Ca=1e-16.
   void operator()(const Field& field, NumberByName& value) {
     Finish(field, command_

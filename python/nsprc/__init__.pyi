@@ -241,6 +241,7 @@ def sweep_merge(shards: Sequence[Path], *, progress: Progress = None,
                 out: Path | None = None) -> SweepRun: ...
 def coupling(model: Model | Path, *, progress: Progress = None, out: Path | None = None,
              rtol: float = 1e-10, atol: Tolerance = 1e-10, lags: int = 100, check: bool = False,
+             check_strengths: float | Sequence[float] = [1.0, 0.5, 0.25],
              lag_params: str | Sequence[str] = [], threads: int = 0) -> CouplingRun: ...
 def bench(model: Model | Path = "sns-hip", *, progress: Progress = None, out: Path | None = None,
           phases: int = 250, file: str = "", runs: int = 5,

@@ -151,6 +151,24 @@ void KwargsApplier::operator()(const Field& field, std::vector<std::string>& val
   }
 }
 
+void KwargsApplier::operator()(const Field& field, std::vector<double>& value) {
+  const py::handle v = Take(field);
+  if (!v) return;
+  const std::string name(field.name);
+  if (IsReal(v)) {  // one number for a list of one
+    value = {RealValue(name, v)};
+    return;
+  }
+  if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v)) {
+    WrongType(field, "a list of numbers", v);
+  }
+  value.clear();
+  for (py::handle item : v) {
+    if (!IsReal(item)) WrongType(field, "a list of numbers", item);
+    value.push_back(RealValue(name, item));
+  }
+}
+
 void KwargsApplier::operator()(const Field& field, std::optional<double>& value) {
   const py::handle v = Take(field);
   if (!v) return;
@@ -231,6 +249,12 @@ void FieldLister::operator()(const Field& field, const std::vector<std::string>&
   py::list items;
   for (const std::string& v : value) items.append(v);
   Add(field, Kind::kList, "list[str]", items);
+}
+
+void FieldLister::operator()(const Field& field, const std::vector<double>& value) {
+  py::list items;
+  for (double v : value) items.append(v);
+  Add(field, Kind::kList, "list[float]", items);
 }
 
 void FieldLister::operator()(const Field& field, const std::optional<double>& value) {

@@ -40,6 +40,7 @@ class KwargsApplier {
   void operator()(const Field& field, bool& value);
   void operator()(const Field& field, std::string& value);
   void operator()(const Field& field, std::vector<std::string>& value);
+  void operator()(const Field& field, std::vector<double>& value);  // numbers, or one
   void operator()(const Field& field, std::optional<double>& value);
   void operator()(const Field& field, NumberByName& value);  // a number, or {state: number}
   void CheckAllUsed() const;
@@ -83,6 +84,7 @@ class FieldLister {
     Add(field, Kind::kPlain, "str", py::str(value));
   }
   void operator()(const Field& field, const std::vector<std::string>& value);
+  void operator()(const Field& field, const std::vector<double>& value);
   void operator()(const Field& field, const std::optional<double>& value);
   void operator()(const Field& field, const NumberByName& value);
 

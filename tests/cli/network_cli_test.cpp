@@ -58,6 +58,29 @@ TEST_F(NetworkCliTest, CouplingWritesItsFilesAndRerunsTheSame) {
   EXPECT_EQ(ReadFile(dir_ / "again" / "coupling.csv"), csv);
 }
 
+TEST_F(NetworkCliTest, TheCheckRunsAtTheStrengthsGivenAndRerunsAtThem) {
+  const CliRun run = RunCli("coupling " + Quoted("pair.toml") +
+                            " --lags 16 --set k=0.02 --check --check-strength 0.5 "
+                            "--check-strength 0.125 --out " + Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string checks = ReadFile(dir_ / "out" / "checks.csv");
+  EXPECT_THAT(checks, HasSubstr("\n1,0.5,b-a,"));
+  EXPECT_THAT(checks, HasSubstr("\n1,0.125,b-a,"));
+  EXPECT_EQ(std::count(checks.begin(), checks.end(), '\n'), 3);  // header, one stable lock twice
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"),
+              HasSubstr("\"check_strengths\": [\n      0.5,\n      0.125\n    ]"));
+  const CliRun again = RunCli("rerun " + Quoted("out/summary.json") + " --out " + Quoted("again"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(dir_ / "again" / "checks.csv"), checks);
+}
+
+TEST_F(NetworkCliTest, ACheckStrengthMustBeAPositiveNumber) {
+  ExpectBadInput("coupling " + Quoted("pair.toml") + " --check --check-strength 0",
+                 "--check-strength must be a positive finite multiple, got 0");
+  ExpectBadInput("coupling " + Quoted("pair.toml") + " --check --check-strength half",
+                 "--check-strength");
+}
+
 TEST_F(NetworkCliTest, AnalysesReadANetworkAndItsDottedNames) {
   const CliRun run = RunCli("iprc " + Quoted("pair.toml") + " --set b.w=2.01 --phases 10 --out " +
                             Quoted("out"));

@@ -160,5 +160,32 @@ TEST_F(OptionFieldsTest, NumberByNameEntriesAreChecked) {
             "atol 'h' must be a finite number in (0, 1), got 2");
 }
 
+struct StrengthOptions {
+  std::vector<double> strengths = {1.0, 0.5};
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({.name = "strengths", .doc = "", .bounds = Positive(), .flag = "--strength"},
+          self.strengths);
+  }
+};
+
+TEST_F(OptionFieldsTest, AListOfNumbersIsCheckedEntryByEntryAndRoundTrips) {
+  StrengthOptions o;
+  o.strengths = {1.0, -0.5};
+  SetOptionNaming(OptionNaming::kCommandLine);
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "--strength must be a positive finite number, got -0.5");
+  StrengthOptions given, read;
+  given.strengths = {0.25, 4.0};
+  ApplyOptions(CollectOptions(given), "test", read);
+  EXPECT_EQ(read.strengths, given.strengths);
+  ApplyOptions({{"strengths", std::vector<std::string>{}}}, "test", read);  // JSON's []
+  EXPECT_TRUE(read.strengths.empty());
+  EXPECT_EQ(InputErrorMessage([&] {
+              ApplyOptions({{"strengths", std::vector<std::string>{"a"}}}, "'s.json'", read);
+            }),
+            "'s.json': option 'strengths' must be a list of numbers, got a list of strings");
+}
+
 }  // namespace
 }  // namespace nsprc

@@ -165,7 +165,7 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   // not move with the strength, and the error is the measurement's).
   options.check = true;
   const NetworkCoupling checked = AnalyzeNetworkCoupling(*m, options);
-  ASSERT_EQ(checked.checks.size(), 2 * std::size(kCheckStrengths));
+  ASSERT_EQ(checked.checks.size(), 2 * NetworkCouplingOptions{}.check_strengths.size());
   for (const LockCheck& check : checked.checks) {
     EXPECT_EQ(check.status, "ok") << check.message;
     EXPECT_LT(check.error, 1e-6) << check.configuration << " at " << check.coupling_scale;

@@ -111,3 +111,12 @@ def test_lag_sensitivity_of_a_detuned_drive(tmp_path):
     assert s["lag"] == pytest.approx(7 / 8, abs=1e-8)
     assert s["dlag_dp"] == pytest.approx(1 / (math.sqrt(2) * math.pi * 0.05), abs=1e-5)
     assert math.isnan(s["measured_dlag_dp"])
+
+
+def test_the_check_runs_at_the_strengths_given(network):
+    r = nsprc.coupling(nsprc.load(network, k=0.02), lags=16, check=True, check_strengths=[0.5])
+    assert r.ok, r.message
+    assert [c["coupling_scale"] for c in r.checks] == [0.5]
+    assert r.options["check_strengths"] == [0.5]
+    with pytest.raises(nsprc.InputError, match="check_strengths"):
+        nsprc.coupling(network, check=True, check_strengths=["half"])

@@ -16,7 +16,8 @@ STUB = os.path.join(os.path.dirname(nsprc.__file__), "__init__.pyi")
 
 # The Python type of each field type, as the stub writes it.
 FIELD_TYPES = {"int": "int", "float": "float", "bool": "bool", "str": "str",
-               "float | None": "float | None", "float | dict[str, float]": "Tolerance"}
+               "float | None": "float | None", "float | dict[str, float]": "Tolerance",
+               "list[float]": "float | Sequence[float]"}  # one number, or a list of them
 
 
 def _stub():

@@ -26,11 +26,15 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
     throw InputError("network " + QuoteInput(model.name()) + " has no coupling terms");
   }
   ValidateFields(options);
+  if (options.check && options.check_strengths.empty()) {
+    throw InputError(OptionName("check") + " needs at least one " + OptionName("check_strengths"));
+  }
   NetworkCouplingOptions analysis;
   analysis.cycle = CycleRunOptions{options.accuracy}.ToCycleOptions();
   analysis.iprc.accuracy = options.accuracy;
   analysis.lags = options.lags;
   analysis.check = options.check;
+  analysis.check_strengths = options.check_strengths;
   analysis.threads = options.threads;
   for (const std::string& name : options.lag_params) {
     const int i = model.spec().ParameterIndex(name);

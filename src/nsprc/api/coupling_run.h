@@ -15,6 +15,7 @@ struct CouplingRunOptions {
   Accuracy accuracy;  // of every cycle and iPRC
   int lags = 100;     // H and the drift at psi = i / lags
   bool check = false;
+  std::vector<double> check_strengths = {1.0, 0.5, 0.25};  // multiples of coupling_scale
   std::vector<std::string> lag_params;
   int threads = 0;
 
@@ -27,9 +28,17 @@ struct CouplingRunOptions {
           self.lags);
     visit({"check",
            "Also find the network's own locked cycle, started at each predicted stable lag, at "
-           "coupling_scale times 1, 1/2 and 1/4, and compare its lags with the prediction (the "
-           "error shrinks in proportion to the strength where the weak coupling theory holds)"},
+           "each check strength, and compare its lags with the prediction (the error shrinks in "
+           "proportion to the strength where the weak coupling theory holds)"},
           self.check);
+    visit({.name = "check_strengths",
+           .doc = "With check, a coupling strength to run the network at, as a multiple of its "
+                  "coupling_scale (repeatable)",
+           .bounds = Positive(),
+           .flag = "--check-strength",
+           .type_name = "FACTOR",
+           .noun = "multiple"},
+          self.check_strengths);
     visit({.name = "lag_params",
            .doc = "A parameter whose effect on each stable locked lag, d psi*/dp, to find from H "
                   "(with check, also measured on the network at p +- 1%) (repeatable)",

@@ -33,9 +33,13 @@ std::string OptionText(const OptionValue& value) {
           return FormatNumber(v);
         } else if constexpr (std::is_same_v<T, std::string>) {
           return QuoteInput(v);
-        } else {
+        } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
           std::string text = "[";
           for (const std::string& item : v) text += (text.size() > 1 ? ", " : "") + QuoteInput(item);
+          return text + "]";
+        } else {
+          std::string text = "[";
+          for (double item : v) text += (text.size() > 1 ? ", " : "") + FormatNumber(item);
           return text + "]";
         }
       },

@@ -22,15 +22,23 @@ OptionValue ToOptionValue(const Json& value, const std::string& where) {
   if (value.is_number_integer()) return value.get<long>();
   if (value.is_number()) return value.get<double>();
   if (value.is_string()) return value.get<std::string>();
+  if (value.is_array() && !value.empty() && value.front().is_number()) {
+    std::vector<double> items;
+    for (const Json& item : value) {
+      if (!item.is_number()) throw InputError(where + " must be a list of numbers");
+      items.push_back(item.get<double>());
+    }
+    return items;
+  }
   if (value.is_array()) {
     std::vector<std::string> items;
     for (const Json& item : value) {
-      if (!item.is_string()) throw InputError(where + " must be a list of strings");
+      if (!item.is_string()) throw InputError(where + " must be a list of strings or numbers");
       items.push_back(item.get<std::string>());
     }
     return items;
   }
-  throw InputError(where + " must be a number, a string, true/false, null or a list of strings");
+  throw InputError(where + " must be a number, a string, true/false, null or a list");
 }
 
 }  // namespace

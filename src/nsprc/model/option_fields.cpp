@@ -62,7 +62,8 @@ const char* TypeName(const OptionValue& value) {
     case 2: return "an integer";
     case 3: return "a number";
     case 4: return "a string";
-    default: return "a list of strings";
+    case 5: return "a list of strings";
+    default: return "a list of numbers";
   }
 }
 
@@ -133,6 +134,11 @@ void FieldValidator::operator()(const Field& field, const std::optional<double>&
 
 void FieldValidator::operator()(const Field& field, const std::vector<std::string>& value) const {
   if (field.required && value.empty()) throw InputError(OptionName(field) + " is required");
+}
+
+void FieldValidator::operator()(const Field& field, const std::vector<double>& value) const {
+  if (field.required && value.empty()) throw InputError(OptionName(field) + " is required");
+  for (double v : value) (*this)(field, v);
 }
 
 void FieldValidator::operator()(const Field& field, const NumberByName& value) const {
@@ -226,6 +232,21 @@ void OptionApplier::operator()(const Field& field, std::vector<std::string>& val
     return;
   }
   WrongType(field, "a list of strings");
+}
+
+void OptionApplier::operator()(const Field& field, std::vector<double>& value) {
+  const OptionValue* v = Find(field);
+  if (v == nullptr) return;
+  if (const auto* x = std::get_if<std::vector<double>>(v)) {
+    value = *x;
+    return;
+  }
+  // JSON's [] reads as an empty list of strings.
+  if (const auto* x = std::get_if<std::vector<std::string>>(v); x && x->empty()) {
+    value.clear();
+    return;
+  }
+  WrongType(field, "a list of numbers");
 }
 
 void OptionApplier::operator()(const Field& field, std::optional<double>& value) {

@@ -85,6 +85,7 @@ class FieldValidator {
   void operator()(const Field&, bool) const {}
   void operator()(const Field&, const std::string&) const {}
   void operator()(const Field& field, const std::vector<std::string>& value) const;
+  void operator()(const Field& field, const std::vector<double>& value) const;  // each in bounds
   void operator()(const Field& field, const NumberByName& value) const;
 };
 
@@ -102,8 +103,8 @@ void ValidateFields(const Options& options) {
 
 // A field's value as data, for writing summaries and reading them back (std::monostate: an
 // optional field left unset, written as null).
-using OptionValue =
-    std::variant<std::monostate, bool, long, double, std::string, std::vector<std::string>>;
+using OptionValue = std::variant<std::monostate, bool, long, double, std::string,
+                                 std::vector<std::string>, std::vector<double>>;
 struct OptionEntry {
   std::string name;
   OptionValue value;
@@ -119,6 +120,7 @@ class OptionCollector {
   void operator()(const Field& field, bool value) { Add(field, value); }
   void operator()(const Field& field, const std::string& value) { Add(field, value); }
   void operator()(const Field& field, const std::vector<std::string>& value) { Add(field, value); }
+  void operator()(const Field& field, const std::vector<double>& value) { Add(field, value); }
   void operator()(const Field& field, const std::optional<double>& value) {
     if (value) Add(field, *value); else Add(field, std::monostate{});
   }
@@ -152,6 +154,7 @@ class OptionApplier {
   void operator()(const Field& field, bool& value);
   void operator()(const Field& field, std::string& value);
   void operator()(const Field& field, std::vector<std::string>& value);
+  void operator()(const Field& field, std::vector<double>& value);
   void operator()(const Field& field, std::optional<double>& value);
   void operator()(const Field& field, NumberByName& value);  // a number or texts
   // Throws InputError if an entry of the list named no field.

@@ -438,11 +438,12 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
 }
 
 void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles,
+                const std::vector<double>& strengths,
                 const std::vector<InteractionQuadrature>& terms) {
   const std::vector<std::vector<double>> configurations = Configurations(run);
   const double base = model.parameter(kCouplingScale);
   for (size_t c = 0; c < configurations.size(); ++c) {
-    for (double strength : kCheckStrengths) {
+    for (double strength : strengths) {
       LockCheck check;
       check.configuration = static_cast<int>(c);
       check.coupling_scale = base * strength;
@@ -572,7 +573,7 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
     out.network_locks =
         FindNetworkLocks(PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9));
   }
-  if (options.check) CheckLocks(out, composite, options.cycle, terms);
+  if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
   return std::move(out);

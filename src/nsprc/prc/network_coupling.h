@@ -96,6 +96,8 @@ struct NetworkCouplingOptions {
   IprcOptions iprc;  // record_dense is set by the analysis
   int lags = 100;
   bool check = false;
+  // The coupling strengths the check runs the network at, as multiples of its coupling_scale.
+  std::vector<double> check_strengths = {1.0, 0.5, 0.25};
   int threads = 0;
   std::vector<int> lag_parameters;  // the composite's parameters whose d psi* / dp to find
   // The locks' zeros are refined on H at the exact lag to this, in cycles.
@@ -135,8 +137,5 @@ inline constexpr int kStartLags = 16;
 // sns-leg): a finer root would not bring the start closer, and 1e-4 is well inside Newton's reach.
 inline constexpr double kStartLockTolerance = 1e-4;
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
-
-// The coupling strengths the check runs the network at, as multiples of its coupling_scale.
-inline constexpr double kCheckStrengths[] = {1.0, 0.5, 0.25};
 
 }  // namespace nsprc
