@@ -37,35 +37,69 @@ TEST(JacobianColoring, BlocksShareColoursAndDenseRowsDoNot) {
   ExpectValid(dense, rows);
 }
 
-TEST(JacobianColoring, ChainJacobianFromFewColoursIsTheFieldsDerivative) {
-  const auto compiled = CompileNetworkText(SnsChainNetworkText(6), "chain.toml");
+// The compressed Jacobian of `compiled` at a random state against central differences.
+void ExpectCompressedJacobianIsTheDerivative(const model_file::CompiledNetwork& compiled,
+                                             int min_colors, int max_colors) {
   const int n = static_cast<int>(compiled.composite.spec.states.size());
   const auto rows = compiled.composite.field.OutputStates(n);
   const JacobianColoring coloring = JacobianColoring::FromRows(n, rows);
   ExpectValid(coloring, rows);
-  EXPECT_LE(coloring.colors, 16) << "of " << n << " states";  // the compressed path is taken
-  const auto chain = ModelFromNetwork(compiled);
+  // The compressed path is taken, with derivative vectors of the size aimed at.
+  EXPECT_GE(coloring.colors, min_colors) << "of " << n << " states";
+  EXPECT_LE(coloring.colors, max_colors) << "of " << n << " states";
+  const auto network = ModelFromNetwork(compiled);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Vector x = chain->InitialState();
+  Vector x = network->InitialState();
   for (int i = 0; i < n; ++i) x[i] += u(rng) * (1.0 + 0.1 * std::abs(x[i]));
-  const DiscreteState d = chain->DiscreteAt(x);
+  const DiscreteState d = network->DiscreteAt(x);
   Matrix jacobian(n, n);
-  chain->FreeJacobian(d, x.data(), jacobian.data());
+  network->FreeJacobian(d, x.data(), jacobian.data());
   Vector plus(n), minus(n);
   for (int j = 0; j < n; ++j) {
     const double h = 1e-6 * (1.0 + std::abs(x[j]));
     Vector xp = x, xm = x;
     xp[j] += h;
     xm[j] -= h;
-    chain->FreeField(d, xp.data(), plus.data());
-    chain->FreeField(d, xm.data(), minus.data());
+    network->FreeField(d, xp.data(), plus.data());
+    network->FreeField(d, xm.data(), minus.data());
     const Vector difference = (plus - minus) / (2 * h);
     for (int r = 0; r < n; ++r) {
       EXPECT_NEAR(jacobian(r, j), difference[r], 1e-5 * (1.0 + std::abs(difference[r])))
           << "row " << r << ", column " << j;
     }
   }
+}
+
+// Stuart-Landau oscillators, each pulled towards every other one's x by the `pull` of them after
+// it: more colours as each row reads more instances.
+std::string RingText(int instances, int pull) {
+  std::string text = "format = \"nsprc-network 1\"\nname = \"ring\"\n";
+  for (int i = 0; i < instances; ++i) {
+    text += "[instances.o" + std::to_string(i) + "]\nmodel = \"stuart-landau\"\ninit = { x = " +
+            std::to_string(0.1 * i - 0.5) + " }\n";
+  }
+  text += "[parameters]\nk = 0.01\n";
+  for (int i = 0; i < instances; ++i) {
+    for (int step = 1; step <= pull; ++step) {
+      const std::string to = "o" + std::to_string(i);
+      const std::string from = "o" + std::to_string((i + step) % instances);
+      text += "[[coupling]]\nname = \"" + from + "_" + to + "\"\ntarget = \"" + to +
+              ".x\"\nterm = \"k*(" + from + ".x - " + to + ".x)\"\n";
+    }
+  }
+  return text;
+}
+
+TEST(JacobianColoring, ChainJacobianFromFewColoursIsTheFieldsDerivative) {
+  ExpectCompressedJacobianIsTheDerivative(CompileNetworkText(SnsChainNetworkText(6), "chain.toml"),
+                                          1, 4);
+}
+
+TEST(JacobianColoring, CompressedJacobiansOfEverySizeAreTheFieldsDerivative) {
+  // Up to 4, up to 8 and more colours: each size of derivative vector.
+  ExpectCompressedJacobianIsTheDerivative(CompileNetworkText(RingText(12, 4), "ring.toml"), 5, 8);
+  ExpectCompressedJacobianIsTheDerivative(CompileNetworkText(RingText(16, 9), "ring.toml"), 9, 31);
 }
 
 }  // namespace
