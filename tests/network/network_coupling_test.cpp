@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -129,10 +130,13 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
   EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
 }
 
-// A ring of three identical oscillators, each driven diffusively by the one before it: every
-// lag delta around the ring is equal at a lock, 3 delta = 0 mod 1, and the ring's nontrivial
-// eigenvalues are H'(delta) (exp(-2 pi i m / 3) - 1), real part -1.5 H'(delta). With
-// H'(psi) = pi k (cos 2 pi psi + sin 2 pi psi), in phase and delta = 1/3 are stable, 2/3 not.
+// A ring of three identical oscillators, each driven diffusively by the one before it, with
+// delta_i the lag of each on the one before it (summing to 0 mod 1). A lock has the same H at
+// every delta_i. H = (k/2)(sqrt 2 sin(2 pi psi - pi/4) + 1) takes each value at psi and 3/4 - psi,
+// so the locks are the splay states (every delta equal: 0, 1/3, 2/3) and the three orderings of
+// (1/4, 1/4, 1/2). At a splay state the eigenvalues are H'(delta) (exp(-2 pi i m / 3) - 1), real
+// part -1.5 H'(delta), with H'(psi) = pi k (cos 2 pi psi + sin 2 pi psi): in phase and 1/3 are
+// stable, 2/3 not. At (1/4, 1/4, 1/2) they are pi k (-1 +- sqrt 5) / 2: saddles.
 // The pairs leave the ring out: the whole network's phase model finds the locks.
 TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   const auto m = Trio(
@@ -142,27 +146,45 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
   ASSERT_TRUE(c.failed_instance.empty());
   EXPECT_FALSE(c.pairs_are_network);
-  ASSERT_EQ(c.network_locks.size(), 2u);
+  ASSERT_EQ(c.network_locks.size(), 6u);
   const double k = 0.05, period = c.instances[0].cycle.period;
   auto slope = [k](double psi) {
     return std::numbers::pi * k * (std::cos(kTwoPi * psi) + std::sin(kTwoPi * psi));
   };
-  // Sorted by phase: in phase, then b a third of a cycle behind a (2/3) and c behind b (1/3).
-  const double expected[2][3] = {{0.0, 0.0, 0.0}, {0.0, 2.0 / 3, 1.0 / 3}};
-  const double delta[2] = {0.0, 1.0 / 3};
-  for (int l = 0; l < 2; ++l) {
+  const double saddle = std::numbers::pi * k * (std::sqrt(5.0) - 1) / 2;
+  // Sorted by phase (b's, then c's); b lags a by delta_b, c lags b by delta_c.
+  struct Expected {
+    double b, c, growth, h;  // phases, the slowest relaxation or fastest growth, H at the lock
+  };
+  const Expected expected[6] = {
+      {0.0, 0.0, -1.5 * slope(0.0), ClosedFormH(k, 1.0, 0.0)},
+      {2.0 / 3, 1.0 / 3, -1.5 * slope(1.0 / 3), ClosedFormH(k, 1.0, 1.0 / 3)},
+      {0.5, 0.25, saddle, k},
+      {1.0 / 3, 2.0 / 3, -1.5 * slope(2.0 / 3), ClosedFormH(k, 1.0, 2.0 / 3)},
+      {0.75, 0.25, saddle, k},
+      {0.75, 0.5, saddle, k}};
+  std::vector<const Expected*> order;
+  for (const Expected& e : expected) order.push_back(&e);
+  std::sort(order.begin(), order.end(), [](const Expected* x, const Expected* y) {
+    return x->b != y->b ? x->b < y->b : x->c < y->c;
+  });
+  for (int l = 0; l < 6; ++l) {
     const NetworkLock& lock = c.network_locks[l];
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(lock.phases[i], expected[l][i], 1e-7) << l << " " << i;
-    EXPECT_NEAR(lock.growth, -1.5 * slope(delta[l]), 1e-3) << l;
-    EXPECT_NEAR(lock.period, period / (1 + ClosedFormH(k, 1.0, delta[l])), 1e-8 * period) << l;
+    const Expected& e = *order[l];
+    EXPECT_NEAR(lock.phases[0], 0.0, 1e-12) << l;
+    EXPECT_NEAR(lock.phases[1], e.b, 1e-7) << l;
+    EXPECT_NEAR(lock.phases[2], e.c, 1e-7) << l;
+    EXPECT_NEAR(lock.growth, e.growth, 1e-3) << l;
+    EXPECT_EQ(lock.stable(), e.growth < 0) << l;
+    EXPECT_NEAR(lock.period, period / (1 + e.h), 1e-8 * period) << l;
   }
   // The network's own cycle is sought from the first of them.
   const PredictedStart start = PredictNetworkStart(*m, {});
   ASSERT_TRUE(start.ok()) << start.reason;
   ASSERT_EQ(start.lags.size(), 3u);
   for (const PredictedStart::Lag& lag : start.lags) EXPECT_NEAR(lag.lag, 0.0, 1e-7) << lag.pair;
-  // Measured on the network, both locks, at every strength (identical oscillators: the lags do
-  // not move with the strength, and the error is the measurement's).
+  // Measured on the network, both stable locks, at every strength (identical oscillators: the
+  // lags do not move with the strength, and the error is the measurement's).
   options.check = true;
   const NetworkCoupling checked = AnalyzeNetworkCoupling(*m, options);
   ASSERT_EQ(checked.checks.size(), 2 * NetworkCouplingOptions{}.check_strengths.size());

@@ -74,11 +74,15 @@ def test_a_ring_of_three_has_the_whole_networks_locks(tmp_path):
     assert r.ok, r.message
     assert not r.pairs_are_network
     # Every lag round the ring equal, three of them a whole cycle: in phase and a third of a
-    # cycle are stable (the library's test has the closed forms).
-    phases = [(round(lock["phases"]["b"], 6), round(lock["phases"]["c"], 6))
-              for lock in r.network_locks]
-    assert phases == [(0.0, 0.0), (round(2 / 3, 6), round(1 / 3, 6))]
-    assert all(lock["stable"] and lock["growth"] < 0 for lock in r.network_locks)
+    # cycle are stable; two thirds, and the lags (1/4, 1/4, 1/2) in any order, are not (the
+    # library's test has the closed forms).
+    def phases(stable):
+        return [(round(lock["phases"]["b"], 6), round(lock["phases"]["c"], 6))
+                for lock in r.network_locks if lock["stable"] == stable]
+    assert phases(True) == [(0.0, 0.0), (round(2 / 3, 6), round(1 / 3, 6))]
+    assert phases(False) == [(round(1 / 3, 6), round(2 / 3, 6)), (0.5, 0.25), (0.75, 0.25),
+                             (0.75, 0.5)]
+    assert all((lock["growth"] < 0) == lock["stable"] for lock in r.network_locks)
 
 
 def test_to_pandas_has_the_columns_of_coupling_csv(network):

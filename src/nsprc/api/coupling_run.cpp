@@ -1,5 +1,6 @@
 #include "nsprc/api/coupling_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <tuple>
@@ -99,18 +100,21 @@ std::string CouplingRun::ResultsReport() const {
     out << "\n";
   }
   if (!pairs_are_network) {
+    const auto stable = std::count_if(coupling.network_locks.begin(), coupling.network_locks.end(),
+                                      [](const NetworkLock& l) { return l.stable(); });
     out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "
            "network's phase model has "
-        << coupling.network_locks.size()
-        << (coupling.network_locks.size() == 1 ? " stable lock" : " stable locks") << "\n";
+        << stable << (stable == 1 ? " stable lock" : " stable locks") << " and "
+        << coupling.network_locks.size() - stable << " unstable\n";
     for (const NetworkLock& l : coupling.network_locks) {
-      out << "  network lock: phases";
+      out << "  network lock (" << (l.stable() ? "stable" : "unstable") << "): phases";
       for (size_t i = 0; i < instances.size(); ++i) {
         if (std::isnan(l.phases[i])) continue;
         out << " " << instances[i].name << " " << Significant(l.phases[i], 6);
       }
       out << ", period " << WithUnit(Significant(l.period, 9, true), spec.time_unit)
-          << ", slowest relaxation " << Significant(l.growth, 3) << " per period\n";
+          << (l.stable() ? ", slowest relaxation " : ", fastest growth ")
+          << Significant(l.growth, 3) << " per period\n";
     }
   }
   for (const LagSensitivity& s : coupling.lag_sensitivities) {

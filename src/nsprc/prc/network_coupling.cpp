@@ -242,7 +242,9 @@ std::vector<std::vector<double>> Configurations(const NetworkCoupling& run,
                                                 bool pairs_only = false) {
   std::vector<std::vector<double>> out;
   if (!run.pairs_are_network && !pairs_only) {
-    for (const NetworkLock& lock : run.network_locks) out.push_back(PairLagsOf(run, lock.phases));
+    for (const NetworkLock& lock : run.network_locks) {
+      if (lock.stable()) out.push_back(PairLagsOf(run, lock.phases));
+    }
     return out;
   }
   if (run.pairs.size() == 1) {
@@ -370,7 +372,8 @@ std::vector<double> PredictedNetworkLags(const NetworkCoupling& run,
                                          double strength, const std::vector<double>& near) {
   std::vector<double> best(run.pairs.size(), kNaN);
   double best_distance = INFINITY;
-  for (const NetworkLock& lock : FindNetworkLocks(PhaseModelOf(run, terms, strength))) {
+  for (const NetworkLock& lock :
+       FindNetworkLocks(PhaseModelOf(run, terms, strength), 1e-9, /*stable_only=*/true)) {
     const std::vector<double> lags = PairLagsOf(run, lock.phases);
     double distance = 0.0;
     for (size_t p = 0; p < lags.size(); ++p) {
@@ -571,7 +574,8 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   if (!out.pairs_are_network) {
     // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
     out.network_locks =
-        FindNetworkLocks(PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9));
+        FindNetworkLocks(PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9),
+                         options.stable_locks_only);
   }
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
   FindLagSensitivities(out, composite, options);
@@ -613,8 +617,10 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   }
   // Without a stable lock of the whole network (a relative phase that no pathway sets, between
   // two undriven instances), the pairs' own locks still make a start.
+  const bool stable_lock = std::any_of(run.network_locks.begin(), run.network_locks.end(),
+                                       [](const NetworkLock& l) { return l.stable(); });
   const std::vector<std::vector<double>> configurations =
-      Configurations(run, /*pairs_only=*/run.network_locks.empty());
+      Configurations(run, /*pairs_only=*/!stable_lock);
   const std::vector<double> lags =
       configurations.empty() ? std::vector<double>{} : configurations.front();
   for (size_t p = 0; p < run.pairs.size(); ++p) {

@@ -121,44 +121,29 @@ bool Refine(const RelativePhases& phases, Vector& psi, double tolerance) {
 
 }  // namespace
 
-std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance) {
+std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance,
+                                          bool stable_only) {
   const RelativePhases phases(model);
   std::vector<NetworkLock> locks;
   const int m = phases.size();
   if (m < 1) return locks;
   // The in-phase state, then quasi-random starts (mt19937_64's output is the same everywhere).
   constexpr int kStarts = 16;
+  std::vector<Vector> starts(kStarts, Vector::Zero(m));
   std::mt19937_64 random(1);
-  // Where earlier starts relaxed to: a start that relaxes there too is not refined again (each
-  // refinement evaluates every H at the exact lag some 4 m + 1 times per step).
-  std::vector<Vector> relaxed;
-  auto near = [m](const Vector& a, const Vector& b) {
-    for (int j = 0; j < m; ++j) {
-      if (LagDistance(a[j], b[j]) > 1e-4) return false;
-    }
-    return true;
-  };
-  for (int s = 0; s < kStarts; ++s) {
-    Vector psi = Vector::Zero(m);
-    if (s > 0) {
-      for (int j = 0; j < m; ++j) psi[j] = static_cast<double>(random() >> 11) * 0x1.0p-53;
-    }
-    if (!Relax(phases, psi)) continue;
-    const bool again = std::any_of(relaxed.begin(), relaxed.end(),
-                                   [&](const Vector& r) { return near(r, psi); });
-    if (again) continue;
-    relaxed.push_back(psi);
-    if (!Refine(phases, psi, tolerance)) continue;
+  for (int s = 1; s < kStarts; ++s) {
+    for (int j = 0; j < m; ++j) starts[s][j] = static_cast<double>(random() >> 11) * 0x1.0p-53;
+  }
+  // A refined zero of the drift, kept once (and only if stable, with `stable_only`).
+  auto add = [&](Vector psi) {
     for (int j = 0; j < m; ++j) psi[j] = WrapLag(psi[j], tolerance);
-    bool seen = false;
     for (const NetworkLock& l : locks) {
       double distance = 0.0;
       for (int j = 0; j < m; ++j) {
         distance = std::max(distance, LagDistance(l.phases[phases.coupled()[j + 1]], psi[j]));
       }
-      seen = seen || distance < 1e3 * tolerance;
+      if (distance < 1e3 * tolerance) return;
     }
-    if (seen) continue;
     NetworkLock lock;
     lock.phases.assign(model.periods.size(), std::numeric_limits<double>::quiet_NaN());
     lock.phases[phases.coupled()[0]] = 0.0;
@@ -166,13 +151,41 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
     lock.period = 1.0 / phases.Rates(psi, true)[phases.coupled()[0]];
     const Eigen::EigenSolver<Matrix> eigen(phases.Jacobian(psi, true, 1e-6), false);
     lock.growth = eigen.eigenvalues().real().maxCoeff();
-    if (lock.stable()) locks.push_back(std::move(lock));
+    if (lock.stable() || !stable_only) locks.push_back(std::move(lock));
+  };
+  // The stable locks: where the starts relax to. A start that relaxes where an earlier one did
+  // is not refined again (each refinement evaluates every H at the exact lag some 4 m + 1 times
+  // per step).
+  std::vector<Vector> relaxed;
+  auto near = [m](const Vector& a, const Vector& b) {
+    for (int j = 0; j < m; ++j) {
+      if (LagDistance(a[j], b[j]) > 1e-4) return false;
+    }
+    return true;
+  };
+  for (Vector psi : starts) {
+    if (!Relax(phases, psi)) continue;
+    const bool again = std::any_of(relaxed.begin(), relaxed.end(),
+                                   [&](const Vector& r) { return near(r, psi); });
+    if (again) continue;
+    relaxed.push_back(psi);
+    if (Refine(phases, psi, tolerance)) add(psi);
   }
+  // The unstable ones (saddles and sources, which relaxing never reaches): Newton's method from
+  // the same starts finds zeros of either kind.
+  if (!stable_only) {
+    for (Vector psi : starts) {
+      if (Refine(phases, psi, tolerance)) add(psi);
+    }
+  }
+  // By the phases as far as they are known: 0.7499999998 and 0.7500000002 are one phase.
+  const double grain = 1e3 * tolerance;
   std::sort(locks.begin(), locks.end(),
-            [](const NetworkLock& a, const NetworkLock& b) {
+            [grain](const NetworkLock& a, const NetworkLock& b) {
               for (size_t i = 0; i < a.phases.size(); ++i) {
-                if (std::isnan(a.phases[i]) || a.phases[i] == b.phases[i]) continue;
-                return a.phases[i] < b.phases[i];
+                if (std::isnan(a.phases[i])) continue;
+                const double x = std::round(a.phases[i] / grain), y = std::round(b.phases[i] / grain);
+                if (x != y) return x < y;
               }
               return false;
             });

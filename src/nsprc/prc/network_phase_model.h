@@ -34,9 +34,13 @@ struct PhaseModel {
   std::function<double(int term, double lag)> exact;
 };
 
-// The stable locks the phase model relaxes to from a fixed set of starts (the in-phase state and
-// quasi-random ones), each refined by Newton's method on the exact H to `tolerance` in cycles;
-// sorted by their phases, each once. Empty if fewer than two instances are coupled.
-std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9);
+// The locks of the phase model, found from a fixed set of starts (the in-phase state and
+// quasi-random ones): the stable ones where the starts relax to, and (unless `stable_only`) the
+// unstable ones Newton's method reaches from them; each refined by Newton's method on the exact H
+// to `tolerance` in cycles, sorted by their phases, each once. Empty if fewer than two instances
+// are coupled. A lock whose basin (of relaxation, or of Newton's method) holds none of the starts
+// is missed.
+std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9,
+                                          bool stable_only = false);
 
 }  // namespace nsprc
