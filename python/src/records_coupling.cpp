@@ -14,11 +14,11 @@ py::list Instances(const NetworkCoupling& c) {
     py::dict d;
     d["name"] = i.name;
     d["driven"] = i.driven;
-    d["status"] = ToString(i.cycle.status);
-    d["period"] = i.cycle.period > 0 ? i.cycle.period : std::nan("");
+    d["status"] = ToString(i.cycle->status);
+    d["period"] = i.cycle->period > 0 ? i.cycle->period : std::nan("");
     d["network_period"] = i.network_period > 0 ? i.network_period : std::nan("");
-    d["cycle"] = py::cast(i.cycle);
-    d["iprc"] = i.driven && i.cycle.ok() ? py::cast(i.iprc) : py::object(py::none());
+    d["cycle"] = py::cast(*i.cycle);
+    d["iprc"] = i.driven && i.cycle->ok() ? py::cast(*i.iprc) : py::object(py::none());
     out.append(d);
   }
   return out;

@@ -147,7 +147,7 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   ASSERT_TRUE(c.failed_instance.empty());
   EXPECT_FALSE(c.pairs_are_network);
   ASSERT_EQ(c.network_locks.size(), 6u);
-  const double k = 0.05, period = c.instances[0].cycle.period;
+  const double k = 0.05, period = c.instances[0].cycle->period;
   auto slope = [k](double psi) {
     return std::numbers::pi * k * (std::cos(kTwoPi * psi) + std::sin(kTwoPi * psi));
   };

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "models/registry.h"
@@ -105,6 +107,26 @@ TEST(NetworkValidation, TwoSnsHipJointsLockWherePredictedToFirstOrder) {
   // being 0.003 per period. Within O(strength) then means: small, and not growing as it weakens.
   for (const LockCheck& check : c.checks) EXPECT_LT(check.error, 1e-5) << check.coupling_scale;
   EXPECT_LE(c.checks[2].error, c.checks[0].error + 1e-6);
+}
+
+// The start's coarse H (z between the step propagators, the quadrature over runs of steps) puts
+// the locks where the exact one does, far inside the 1e-4 of a cycle they are refined to.
+TEST(NetworkValidation, TheStartsCoarseInteractionFunctionIsCloseToTheExactOne) {
+  const auto m = Chain(2);
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  const NetworkCoupling exact = AnalyzeNetworkCoupling(*m, options);
+  options.coarse_quadrature = true;
+  const NetworkCoupling coarse = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(exact.failed_instance.empty() && coarse.failed_instance.empty());
+  const std::vector<double>& h = exact.terms[0].h;
+  const double range = *std::max_element(h.begin(), h.end()) - *std::min_element(h.begin(), h.end());
+  double worst = 0.0;
+  for (size_t i = 0; i < h.size(); ++i) worst = std::max(worst, std::abs(coarse.terms[0].h[i] - h[i]));
+  // Measured: 3e-4 of H's range (z's stiff boundary layers in long steps), the lock 1e-8.
+  EXPECT_LT(worst, 1e-3 * range);
+  ASSERT_FALSE(exact.pairs[0].locks.empty());
+  EXPECT_NEAR(coarse.pairs[0].locks[0].lag, exact.pairs[0].locks[0].lag, 1e-6);
 }
 
 // From the in-phase initial state sns-chain-4's transient lasts 193 periods; from the predicted

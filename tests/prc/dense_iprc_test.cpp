@@ -159,6 +159,41 @@ TEST(DenseIprc, SquareWallsMatchesTheClosedFormAtRandomTimesIncludingSliding) {
   EXPECT_GT(sliding, 100);  // the sliding segments are a good part of the period
 }
 
+// The coarse z(t) (IprcOptions::coarse_dense: cubic Hermite pieces between the cycle's step
+// propagators, for a start's H) against the accurate one at random times away from events.
+TEST(DenseIprc, CoarseDenseIsCloseToTheAccurateOneAndCostsNoIntegration) {
+  for (const char* name : {"stuart-landau", "square-walls", "sns-hip"}) {
+    const DenseCycle c = ComputeDense(name, 10);
+    ASSERT_TRUE(c.iprc.has_dense()) << name;
+    ASSERT_TRUE(c.cycle.propagators) << name;
+    IprcOptions options;
+    options.phases = 10;
+    options.record_dense = true;
+    options.coarse_dense = true;
+    const Iprc coarse = ComputeIprc(*c.model, c.cycle, options);
+    ASSERT_TRUE(coarse.ok() && coarse.has_dense()) << name << ": " << coarse.message;
+    EXPECT_EQ(coarse.counters.steps, 0) << name;  // no adjoint integration
+    const Trajectory& tr = c.cycle.trajectory;
+    std::mt19937 random(17);
+    std::uniform_real_distribution<double> uniform(0.0, c.cycle.period);
+    double worst = 0.0, scale = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+      const double t = uniform(random);
+      bool near_event = false;
+      for (const Event& e : tr.events) near_event |= std::abs(e.t - t) < 1e-6 * c.cycle.period;
+      const int s = SegmentStrictlyContaining(tr, t);
+      if (near_event || s < 0) continue;
+      const Vector accurate = c.iprc.Evaluate(t, s);
+      worst = std::max(worst, (coarse.Evaluate(t, s) - accurate).cwiseAbs().maxCoeff());
+      scale = std::max(scale, accurate.cwiseAbs().maxCoeff());
+    }
+    // Inside a long step the stiff modes of z decay in a boundary layer that the cubic only
+    // follows roughly (1e-4 of z's scale, where the step is long for sns-hip's sodium gates);
+    // H averages that out (network_validation_test: the start's H to 1e-6).
+    EXPECT_LT(worst, 1e-3 * scale) << name;
+  }
+}
+
 // --- (c) Just before and after each event: the event-side samples, the jump resolved. ---
 
 class DenseIprcEvents : public ::testing::TestWithParam<std::string> {};

@@ -50,7 +50,7 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
   if (!run.coupling.failed_instance.empty()) {
     const InstanceCycle& failed = run.coupling.instances.back();
-    run.status = failed.cycle.ok() ? AdjointFailureStatus(failed.iprc) : CycleFailureStatus(failed.cycle);
+    run.status = failed.cycle->ok() ? AdjointFailureStatus(*failed.iprc) : CycleFailureStatus(*failed.cycle);
     run.status.message = "instance " + QuoteInput(failed.name) + " alone: " + run.status.message;
   }
   if (stage.active()) {
@@ -70,10 +70,10 @@ std::string CouplingRun::ResultsReport() const {
   std::ostringstream out;
   const ModelSpec& spec = model->spec();
   for (const InstanceCycle& i : instances) {
-    if (!i.cycle.ok()) continue;
+    if (!i.cycle->ok()) continue;
     out << model->name() << ": instance " << i.name << " alone: period "
-        << WithUnit(Significant(i.cycle.period, 9, true), spec.time_unit)
-        << (i.driven ? ", iPRC max |z . F - 1| " + Significant(i.iprc.max_normalization_error, 2) : "")
+        << WithUnit(Significant(i.cycle->period, 9, true), spec.time_unit)
+        << (i.driven ? ", iPRC max |z . F - 1| " + Significant(i.iprc->max_normalization_error, 2) : "")
         << "\n";
   }
   for (const CouplingTermResult& t : terms) {

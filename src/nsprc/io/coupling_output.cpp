@@ -106,13 +106,13 @@ std::string LagSensitivityCsv(const HybridModel& model, const NetworkCoupling& c
 Json InstancesJson(const NetworkCoupling& c) {
   Json out = Json::array();
   for (const InstanceCycle& i : c.instances) {
-    Json j = {{"name", i.name}, {"driven", i.driven}, {"cycle_status", ToString(i.cycle.status)}};
-    if (i.cycle.period > 0) {
-      j["period"] = i.cycle.period;
-      j["multipliers"] = ComplexListJson(i.cycle.multipliers);
-      j["cycle_diagnostics"] = CycleDiagnosticsJson(i.cycle);
+    Json j = {{"name", i.name}, {"driven", i.driven}, {"cycle_status", ToString(i.cycle->status)}};
+    if (i.cycle->period > 0) {
+      j["period"] = i.cycle->period;
+      j["multipliers"] = ComplexListJson(i.cycle->multipliers);
+      j["cycle_diagnostics"] = CycleDiagnosticsJson(*i.cycle);
     }
-    if (i.driven && !i.iprc.samples.empty()) j["iprc_diagnostics"] = IprcDiagnosticsJson(i.iprc);
+    if (i.driven && !i.iprc->samples.empty()) j["iprc_diagnostics"] = IprcDiagnosticsJson(*i.iprc);
     out.push_back(j);
   }
   return out;

@@ -89,7 +89,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   // accuracy (several times cheaper); else, and for a dense z(t), dz/dt = -A^T z integrated with
   // A = P DF P (= DF off the walls).
   std::unique_ptr<PropagatorSweep> stored;
-  if (!options.record_dense && cycle.propagators &&
+  if ((!options.record_dense || options.coarse_dense) && cycle.propagators &&
       cycle.propagators->HoldFor(model, options.accuracy)) {
     stored = std::make_unique<PropagatorSweep>(model, cycle);
   }
@@ -150,7 +150,32 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
       }
     };
     if (stored) {
-      stored->Sweep(static_cast<int>(s), z, times, observe);
+      // Cubic Hermite pieces from z and dz/dt = -A^T z at each step's ends (descending in t).
+      Vector later_z, later_rate, rate(n);
+      double later_t = 0.0;
+      const auto hermite = [&](double t, const Vector& value) {
+        const int piece = tr.dense.FindPiece(t, seg.first_piece, seg.end_piece);
+        tr.dense.Evaluate(piece, t, x.data());
+        active.AdjointJacobian(seg.discrete, x.data(), a.data());
+        rate.noalias() = -a.transpose() * value;
+        if (later_z.size() > 0 && later_t > t) {
+          // p(u) = sum c_k u^k with u = t' - later_t: z, z' at both ends.
+          const double h = later_t - t;
+          const Vector d = (value - later_z + later_rate * h) / (h * h);
+          const Vector e = (rate - later_rate) / h;
+          Matrix c(n, 4);
+          c.col(0) = later_z;
+          c.col(1) = later_rate;
+          c.col(2) = 3 * d + e;
+          c.col(3) = (e + 2 * d) / h;
+          record->Append(t, later_t, 3, c.data());
+        }
+        later_t = t;
+        later_z = value;
+        later_rate = rate;
+      };
+      stored->Sweep(static_cast<int>(s), z, times, observe,
+                    record ? PropagatorSweep::Observer(hermite) : PropagatorSweep::Observer());
     } else {
       Matrix zm = z;
       result.status =

@@ -12,6 +12,10 @@ struct IprcOptions {
   int phases = 250;  // equally spaced output phases (plus both sides of every event)
   Accuracy accuracy;  // of the backward adjoint integration
   bool record_dense = false;  // also keep z(t) between the samples (Iprc::Evaluate): not in Fields
+  // With record_dense, z(t) as cubic Hermite pieces between the cycle's own step propagators
+  // where the cycle kept them (no integration; 1e-4 of z's scale where a long step holds a stiff
+  // mode's boundary layer): for a start.
+  bool coarse_dense = false;
 
   template <class Self, class Visitor>
   static void Fields(Self& self, Visitor& visit) {

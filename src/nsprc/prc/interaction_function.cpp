@@ -134,13 +134,19 @@ std::vector<double> DriverBreakpoints(const CoupledPair& pair, double psi) {
 
 }  // namespace
 
-InteractionQuadrature::InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g)
+InteractionQuadrature::InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g,
+                                             int merged_steps)
     : pair_(pair), g_(g), n_(static_cast<int>(pair.driven->x0.size())) {
   const Trajectory& driven = pair.driven->trajectory;
   const std::vector<double> t = DrivenBreakpoints(pair);
+  auto segment_of = [&](size_t i) { return driven.SegmentAt(0.5 * (t[i] + t[i + 1])); };
   Vector z(n_);
-  for (size_t i = 0; i + 1 < t.size(); ++i) {
-    Step step{t[i], t[i + 1], driven.SegmentAt(0.5 * (t[i] + t[i + 1]))};
+  for (size_t i = 0, j = 1; i + 1 < t.size(); i = j, j = i + 1) {
+    const int segment = segment_of(i);
+    while (j + 1 < t.size() && static_cast<int>(j - i) < merged_steps && segment_of(j) == segment) {
+      ++j;
+    }
+    Step step{t[i], t[j], segment};
     const double half = 0.5 * (step.b - step.a), centre = 0.5 * (step.a + step.b);
     const size_t at = x_.size();
     x_.resize(at + 6 * n_);

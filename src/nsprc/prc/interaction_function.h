@@ -41,7 +41,9 @@ struct CoupledPair {
 // driver's events or a switch of G cuts. Holds references to the pair and g: they must outlive it.
 class InteractionQuadrature {
  public:
-  InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g);
+  // Gauss-Legendre on each of the driven's integration steps, or on up to `merged_steps` of them
+  // in a row (within a segment): a coarser H, for a start that needs the locks only roughly.
+  InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g, int merged_steps = 1);
 
   // H at lag psi (any real number; H has period 1 in psi). Thread-safe.
   double At(double psi) const;
@@ -56,7 +58,7 @@ class InteractionQuadrature {
   const CoupledPair& pair_;
   const CouplingFunction& g_;
   int n_ = 0;                 // the driven's states
-  std::vector<Step> steps_;   // the driven's integration steps, in order
+  std::vector<Step> steps_;   // the driven's integration steps (or runs of them), in order
   std::vector<double> x_;     // the driven's state at each step's 4 nodes, a and b
   std::vector<double> z_;     // z_target at each step's 4 nodes
 };

@@ -71,7 +71,7 @@ const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkV
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
-    if (network.instances()[j].model == network.instances()[i].model && done[j].cycle.ok() &&
+    if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
         same(other.parameters(), alone.parameters()) &&
         other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState())) {
       return &done[j];
@@ -99,14 +99,17 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     if (!used) continue;
     const InstanceCycle* twin = Twin(run.instances, network, i);
     added.cycle = twin ? twin->cycle
-                       : FindLimitCycle(*added.model, added.model->InitialState(), cycles);
-    if (!added.cycle.ok()) {
+                       : std::make_shared<const LimitCycle>(
+                             FindLimitCycle(*added.model, added.model->InitialState(), cycles));
+    if (!added.cycle->ok()) {
       run.failed_instance = added.name;
       return false;
     }
     if (!added.driven) continue;
-    added.iprc = twin && twin->driven ? twin->iprc : ComputeIprc(*added.model, added.cycle, iprc);
-    if (!added.iprc.ok()) {
+    added.iprc = twin && twin->driven
+                     ? twin->iprc
+                     : std::make_shared<const Iprc>(ComputeIprc(*added.model, *added.cycle, iprc));
+    if (!added.iprc->ok()) {
       run.failed_instance = added.name;
       return false;
     }
@@ -133,9 +136,9 @@ double Drift(const NetworkCoupling& run, const PairLocking& pair,
   // An instance that only drives the other runs at the rate its own drivers set.
   const InstanceCycle& a = run.instances[pair.first];
   const InstanceCycle& b = run.instances[pair.second];
-  const double rate_first = first_driven ? first / a.cycle.period : 1.0 / a.network_period;
-  const double rate_second = second_driven ? second / b.cycle.period : 1.0 / b.network_period;
-  return a.cycle.period * (rate_second - rate_first);
+  const double rate_first = first_driven ? first / a.cycle->period : 1.0 / a.network_period;
+  const double rate_second = second_driven ? second / b.cycle->period : 1.0 / b.network_period;
+  return a.cycle->period * (rate_second - rate_first);
 }
 
 // Each instance's period in the locked network as far as a chain of single drivers decides it:
@@ -146,7 +149,7 @@ void SetNetworkPeriods(NetworkCoupling& run) {
   for (const CouplingTermResult& term : run.terms) drivers[term.driven].insert(term.driver);
   for (size_t i = 0; i < run.instances.size(); ++i) {
     InstanceCycle& instance = run.instances[i];
-    instance.network_period = instance.cycle.period;
+    instance.network_period = instance.cycle->period;
     if (drivers[i].size() > 1) run.pairs_are_network = false;
     std::vector<int> path{static_cast<int>(i)};
     int j = static_cast<int>(i);
@@ -159,7 +162,7 @@ void SetNetworkPeriods(NetworkCoupling& run) {
       }
       path.push_back(j);
     }
-    if (drivers[j].empty()) instance.network_period = run.instances[j].cycle.period;
+    if (drivers[j].empty()) instance.network_period = run.instances[j].cycle->period;
   }
 }
 
@@ -319,18 +322,20 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
   const NetworkView& network = *composite.network();
   IprcOptions iprc = options.iprc;
   iprc.record_dense = true;
+  iprc.coarse_dense = options.coarse_quadrature;
   NetworkCoupling& c = prepared.coupling;
   if (!FindInstanceCycles(c, composite, network, options.cycle, iprc)) return false;
   for (int k = 0; k < static_cast<int>(network.couplings().size()); ++k) {
     const CouplingTermInfo& info = network.couplings()[k];
-    prepared.coupled.push_back({&c.instances[info.driven].cycle, &c.instances[info.driven].iprc,
-                                &c.instances[info.driver].cycle});
+    prepared.coupled.push_back({c.instances[info.driven].cycle.get(), c.instances[info.driven].iprc.get(),
+                                c.instances[info.driver].cycle.get()});
     prepared.functions.push_back(CouplingFunctionOf(composite, network, k));
     c.terms.push_back({info.name, info.driven, info.driver, {}});
   }
   // After the two vectors above are complete: each quadrature points into them.
   for (size_t k = 0; k < prepared.coupled.size(); ++k) {
-    prepared.terms.emplace_back(prepared.coupled[k], prepared.functions[k]);
+    prepared.terms.emplace_back(prepared.coupled[k], prepared.functions[k],
+                                options.coarse_quadrature ? kStartQuadratureSteps : 1);
   }
   SetNetworkPeriods(c);
   return true;
@@ -342,7 +347,7 @@ PhaseModel PhaseModelOf(const NetworkCoupling& run,
                         const std::vector<InteractionQuadrature>& terms, double strength = 1.0) {
   PhaseModel model;
   for (const InstanceCycle& instance : run.instances) {
-    model.periods.push_back(instance.cycle.period);
+    model.periods.push_back(instance.cycle->period);
   }
   for (const CouplingTermResult& term : run.terms) {
     model.terms.push_back({term.driven, term.driver, term.h});
@@ -402,10 +407,10 @@ Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
   for (size_t i = 0; i < run.instances.size(); ++i) {
     const NetworkInstance& instance = network.instances()[i];
     const InstanceCycle& own = run.instances[i];
-    if (!own.cycle.ok()) continue;
+    if (!own.cycle->ok()) continue;
     Vector xi(instance.num_states);
-    const double t = (phases[i] - std::floor(phases[i])) * own.cycle.period;
-    own.cycle.trajectory.StateAt(own.cycle.trajectory.SegmentAt(t), t, xi.data());
+    const double t = (phases[i] - std::floor(phases[i])) * own.cycle->period;
+    own.cycle->trajectory.StateAt(own.cycle->trajectory.SegmentAt(t), t, xi.data());
     x0.segment(instance.first_state, instance.num_states) = xi;
   }
   return x0;
@@ -610,6 +615,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   coupling.lags = kStartLags;
   coupling.lock_tolerance = kStartLockTolerance;
   coupling.stable_locks_only = true;
+  coupling.coarse_quadrature = true;
   const NetworkCoupling run = AnalyzeNetworkCoupling(composite, coupling);
   if (!run.failed_instance.empty()) {
     out.reason = "instance '" + run.failed_instance + "' has no cycle of its own";

@@ -21,9 +21,11 @@ namespace nsprc {
 struct InstanceCycle {
   std::string name;
   std::shared_ptr<const HybridModel> model;  // the instance alone, as configured in the network
-  LimitCycle cycle;
+  // Shared with its twins (the same model, parameters and initial state): a cycle and an iPRC
+  // hold a period's trajectory, and a chain of N joints has N - 1 twins.
+  std::shared_ptr<const LimitCycle> cycle = std::make_shared<const LimitCycle>();
   bool driven = false;
-  Iprc iprc;
+  std::shared_ptr<const Iprc> iprc = std::make_shared<const Iprc>();
   // Its period in the locked network as far as single drivers decide it: the period of the
   // undriven instance at the root of its chain of drivers (its own if it has none, several, or a
   // loop of them).
@@ -104,6 +106,9 @@ struct NetworkCouplingOptions {
   double lock_tolerance = 1e-11;
   // Only the stable locks (the zeros where the grid's drift falls), as a start needs.
   bool stable_locks_only = false;
+  // H coarser (z interpolated between the cycle's step propagators, the quadrature over runs of
+  // kStartQuadratureSteps integration steps), as a start needs it.
+  bool coarse_quadrature = false;
 };
 
 // `composite` must show a network (HybridModel::network()) with at least one coupling term
@@ -136,6 +141,10 @@ inline constexpr int kStartLags = 16;
 // The weak-coupling prediction itself is off by O(strength) from the network (0.0014 cycles for
 // sns-leg): a finer root would not bring the start closer, and 1e-4 is well inside Newton's reach.
 inline constexpr double kStartLockTolerance = 1e-4;
+// For the same reason the start's H is coarser (NetworkCouplingOptions::coarse_quadrature), far
+// more accurate than 1e-4 still: its quadrature over runs of 8 of the driven's integration steps
+// (8 times cheaper), and z from the cycle's step propagators (the adjoint integrated no more).
+inline constexpr int kStartQuadratureSteps = 8;
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
 
 }  // namespace nsprc

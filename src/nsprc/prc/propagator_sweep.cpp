@@ -14,7 +14,7 @@ PropagatorSweep::PropagatorSweep(const HybridModel& model, const LimitCycle& cyc
       w_(model.num_states()) {}
 
 void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& times,
-                            const Observer& observer) {
+                            const Observer& observer, const Observer& at_steps) {
   const Segment& seg = trajectory_.segments[segment];
   const DenseOutput& dense = trajectory_.dense;
   const bool sliding = seg.discrete.AnySliding() && seg.end_piece > seg.first_piece;
@@ -30,10 +30,13 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
     projector_ = active_.Projector(seg.discrete, x_.data());
   }
   size_t next_time = 0;
+  bool first_step = true;
   while (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment == segment) {
     const StepPropagators::Step& step = propagators_.steps[next_step_ - 1];
     const double t_begin = dense.t_begin(step.first_piece);
     const double t_end = dense.t_end(step.end_piece - 1);
+    if (at_steps && first_step) at_steps(t_end, z);
+    first_step = false;
     for (; next_time < times.size() && times[next_time] >= t_end; ++next_time) {
       observer(times[next_time], z);
     }
@@ -54,6 +57,7 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
       z = w_;
     }
     if (on_surface) project_on_surface(step.first_piece, t_begin, z);
+    if (at_steps) at_steps(t_begin, z);
     --next_step_;
   }
   if (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment > segment) {

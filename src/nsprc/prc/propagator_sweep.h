@@ -22,8 +22,10 @@ class PropagatorSweep {
   PropagatorSweep(const HybridModel& model, const LimitCycle& cycle);
 
   // Carries z from the end of segment `segment` back to its start, reporting z at `times`
-  // (strictly inside the segment, descending). Segments must be swept from the last to the first.
-  void Sweep(int segment, Vector& z, const std::vector<double>& times, const Observer& observer);
+  // (strictly inside the segment, descending), and (if `at_steps`) z at the end and the start of
+  // each step, from the latest. Segments must be swept from the last to the first.
+  void Sweep(int segment, Vector& z, const std::vector<double>& times, const Observer& observer,
+             const Observer& at_steps = {});
 
  private:
   const Trajectory& trajectory_;
