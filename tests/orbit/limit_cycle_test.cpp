@@ -159,6 +159,19 @@ TEST(LimitCycle, MonodromyByMagnusMatchesSensitivitiesAndALinearFlowSweep) {
   }
 }
 
+// The coarse monodromy a Newton step takes: fewer, longer Magnus steps, close to the cycle's own.
+TEST(LimitCycle, CoarseMonodromyForANewtonStepIsCloseToTheAccurateOne) {
+  for (const char* name : {"sns-hip", "square-walls", "stuart-landau"}) {
+    auto model = MakeBuiltinModel(name);
+    const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+    ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
+    const MonodromyResult coarse = Monodromy(*model, cycle.trajectory, nullptr, /*coarse=*/true);
+    ASSERT_TRUE(coarse.ok()) << coarse.message;
+    const double scale = cycle.monodromy.cwiseAbs().maxCoeff();
+    EXPECT_LT((coarse.matrix - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-5 * scale) << name;
+  }
+}
+
 TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMultipliers<6>(); }
 TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
 // One group of 20 coupled states: the sweep's dynamic exponential.

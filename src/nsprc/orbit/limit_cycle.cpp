@@ -328,18 +328,21 @@ struct Shooting {
   double residual = INFINITY;
   int iterations = 0;
   bool shrunk = false;
+  bool monodromy_coarse = false;  // out.monodromy only good for a Newton step
   CycleStatus failure = CycleStatus::kOk;  // kSimulationFailed or kLinearFlowFailed
   std::string message;
 };
 
 // The monodromy of `trajectory` into out.monodromy, with its step propagators kept for the
-// adjoint when the model is small enough (kMaxStatesForStoredPropagators).
+// adjoint when the model is small enough (kMaxStatesForStoredPropagators); `coarse` for a
+// Newton step only (Monodromy), without them.
 bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
-                      const Accuracy& accuracy, Shooting& out) {
-  auto propagators = model.num_states() <= kMaxStatesForStoredPropagators
+                      const Accuracy& accuracy, Shooting& out, bool coarse = false) {
+  auto propagators = !coarse && model.num_states() <= kMaxStatesForStoredPropagators
                          ? std::make_shared<StepPropagators>()
                          : nullptr;
-  MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get());
+  MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get(), coarse);
+  out.monodromy_coarse = coarse;
   if (!monodromy.ok()) {
     out.message = monodromy.message;
     return false;
@@ -408,7 +411,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
         // from here; the last iterate and its period stand.
         x = previous_x;
         d = previous_d;
-        if (!monodromy_current) {  // the last iterate's, for what is kept
+        if (!monodromy_current || out.monodromy_coarse) {  // the last iterate's, for what is kept
           if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) out.message.clear();
         }
         break;
@@ -442,7 +445,9 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     const bool update = !stop && iteration > 0 && out.residual < 0.5 * previous_residual &&
                         d == previous_d && (x - previous_x).squaredNorm() > 0;
     monodromy_current = !update;
-    if (!update && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+    // The Newton step needs M only roughly (its error is quadratic in the residual anyway); the
+    // cycle's own, from the last iterate, is accurate.
+    if (!update && !ComputeMonodromy(model, out.one.trajectory, accuracy, out, /*coarse=*/!stop)) {
       out.failure = CycleStatus::kLinearFlowFailed;
       break;
     }

@@ -57,13 +57,16 @@ constexpr int kPiecesPerStep = 2;
 // restarts with tiny steps that grow geometrically; those are merged into the step that follows
 // them, which resolves A(t) over their span as well (a network of N joints restarts at every
 // joint's events: most of its pieces are such).
-int MagnusStepEnd(const DenseOutput& dense, int first, int end) {
-  int last = std::min(first + kPiecesPerStep, end);
+int MagnusStepEnd(const DenseOutput& dense, int first, int end,
+                  int pieces_per_step = kPiecesPerStep) {
+  int last = std::min(first + pieces_per_step, end);
   double longest = 0;
   for (int p = first; p < last; ++p) longest = std::max(longest, dense.t_end(p) - dense.t_begin(p));
   while (last < end) {
     const double next = dense.t_end(last) - dense.t_begin(last);
-    if (dense.t_end(last) - dense.t_begin(first) > kPiecesPerStep * std::max(longest, next)) break;
+    if (dense.t_end(last) - dense.t_begin(first) > pieces_per_step * std::max(longest, next)) {
+      break;
+    }
     longest = std::max(longest, next);
     ++last;
   }
@@ -373,7 +376,7 @@ struct SweepPart {
 
 template <class Flow, class M>
 void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t end, bool keep,
-           SweepPart<M>& part) {
+           int pieces_per_step, SweepPart<M>& part) {
   const DenseOutput& dense = trajectory.dense;
   if (keep) {
     // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
@@ -388,7 +391,7 @@ void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t
   for (size_t s = begin; s < end; ++s) {
     const Segment& segment = trajectory.segments[s];
     for (int piece = segment.first_piece; piece < segment.end_piece;) {
-      const int last = MagnusStepEnd(dense, piece, segment.end_piece);
+      const int last = MagnusStepEnd(dense, piece, segment.end_piece, pieces_per_step);
       const double t0 = dense.t_begin(piece), t1 = dense.t_end(last - 1);
       flow.Step(segment, piece, last, t0, t1, u);
       if (keep) {
@@ -422,7 +425,7 @@ constexpr int kPiecesToSplit = 400;
 template <class MakeFlow, class M>
 MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajectory,
                             const MakeFlow& make_flow, const M& identity,
-                            StepPropagators* propagators) {
+                            StepPropagators* propagators, int pieces_per_step) {
   const int n = model.num_states();
   const size_t segments = trajectory.segments.size();
   size_t split = 0;  // the second part's first segment (0: one part)
@@ -444,7 +447,7 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   auto sweep_second = [&] {
     try {
       auto flow = make_flow();
-      Sweep(trajectory, flow, n, split, segments, keep, second);
+      Sweep(trajectory, flow, n, split, segments, keep, pieces_per_step, second);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -458,7 +461,7 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   }
   try {
     auto flow = make_flow();
-    Sweep(trajectory, flow, n, 0, split > 0 ? split : segments, keep, first);
+    Sweep(trajectory, flow, n, 0, split > 0 ? split : segments, keep, pieces_per_step, first);
   } catch (...) {
     if (other.joinable()) other.join();
     throw;
@@ -513,19 +516,20 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
 }  // namespace
 
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
-                          StepPropagators* propagators) {
+                          StepPropagators* propagators, bool coarse) {
   const int n = model.num_states();
+  const int pieces_per_step = coarse ? 3 * kPiecesPerStep : kPiecesPerStep;
   // Each part of the sweep makes its own flow (its own workspace): the flows are built in place.
   if (n <= kPadded) {
     return MagnusSweep(
         model, trajectory,
         [&] { return MagnusFlow<PaddedMatrix>(model, trajectory, kPadded); },
-        PaddedMatrix::Identity().eval(), propagators);
+        PaddedMatrix::Identity().eval(), propagators, pieces_per_step);
   }
   const bool keep = propagators != nullptr;
   return MagnusSweep(
       model, trajectory, [&] { return BlockMagnusFlow(model, trajectory, keep); },
-      Matrix::Identity(n, n).eval(), propagators);
+      Matrix::Identity(n, n).eval(), propagators, pieces_per_step);
 }
 
 bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {

@@ -56,9 +56,10 @@ constexpr int kMaxStatesForStoredPropagators = 16;
 // sensitivities and more accurate (about 1e-9 of |M| for sns-hip, where those err by 1e-8).
 // kNonFinite when the flow leaves double range on the way (a transient growth beyond 1e308).
 // With `propagators`, each step's propagator is kept there too (the model's name, parameters and
-// choices set, the accuracy left to the caller).
+// choices set, the accuracy left to the caller). `coarse`: steps of three times as many pieces,
+// about three times cheaper and some 1e-6 of |M| (for a Newton step, not for the cycle's M).
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
-                          StepPropagators* propagators = nullptr);
+                          StepPropagators* propagators = nullptr, bool coarse = false);
 
 // U(t1, t0) over [t0, t1] inside the dense-output pieces [first_piece, end_piece) of a segment, by
 // one sixth-order Magnus step: the flow from a point inside a step of the sweep to its end.
