@@ -32,8 +32,8 @@ struct CouplingRunOptions {
            "proportion to the strength where the weak coupling theory holds)"},
           self.check);
     visit({.name = "check_strengths",
-           .doc = "With check, a coupling strength to run the network at, as a multiple of its "
-                  "coupling_scale (repeatable)",
+           .doc = "With check, the coupling strengths to run the network at, as multiples of "
+                  "its coupling_scale (repeatable)",
            .bounds = Positive(),
            .flag = "--check-strength",
            .type_name = "FACTOR",
