@@ -138,9 +138,10 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "drift (d psi/dt times first's period, on the lags) and locks (lag, slope, stable)")
       .def_property_readonly(
           "checks", [](const CouplingRun& r) { return Checks(r.coupling); },
-          "With check=True, one dict per configuration and strength: configuration, "
-          "coupling_scale, status, message, period, predicted and measured (per pair, in "
-          "cycles) and error (the largest |measured - predicted|)")
+          "With check=True, one dict per configuration and strength: configuration (which "
+          "stable configuration, counting stable locks only), coupling_scale, status, message, "
+          "period, predicted and measured (per pair, in cycles) and error (the largest "
+          "|measured - predicted|)")
       .def_property_readonly(
           "lag_sensitivities",
           [](const CouplingRun& r) { return LagSensitivities(*r.model, r.coupling); },
@@ -153,10 +154,11 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "most one other, no loop of drivers round three or more)")
       .def_property_readonly(
           "network_locks", [](const CouplingRun& r) { return NetworkLocks(r.coupling); },
-          "When the pairs are not the network: its stable locks from the whole network's phase "
-          "model, one dict each: phases ({instance: phase in cycles, the first coupled one's 0; "
-          "NaN if uncoupled}), period (the locked network's), growth (the slowest relaxation's "
-          "rate per period, negative) and stable");
+          "When the pairs are not the network: its locks from the whole network's phase model, "
+          "stable and unstable, one dict each: phases ({instance: phase in cycles, the first "
+          "coupled one's 0; NaN if uncoupled}), period (the locked network's), growth (the "
+          "largest real part of the relative phases' eigenvalues per period: the slowest "
+          "relaxation's rate, negative, for a stable lock) and stable");
 }
 
 }  // namespace nsprc::python

@@ -53,6 +53,18 @@ TEST(PlotRows, KeepAOneRowSpikeAndTheEndsOfALongTable) {
   EXPECT_TRUE(spike);
 }
 
+TEST(PlotRows, AGapInTheLineNeitherHidesASpikeNorCloses) {
+  std::string table = "t,y\n";
+  for (int i = 0; i < 10000; ++i) {
+    const std::string y = i % 100 == 0 ? "nan" : i == 4321 ? "9" : "0";  // each bucket opens with nan
+    table += std::to_string(i) + "," + y + "\n";
+  }
+  const auto rows = PlotRows(table, 1, {2}, 100);
+  ASSERT_TRUE(rows.has_value());
+  EXPECT_NE(rows->find("\n4321,9\n"), std::string::npos);
+  EXPECT_NE(rows->find("\n4300,nan\n"), std::string::npos);
+}
+
 TEST(PlotRows, LeaveShortAndNonNumericTablesWhole) {
   EXPECT_FALSE(PlotRows(Table(4000, 5), 1, {2, 3}, 1000).has_value());
   EXPECT_FALSE(PlotRows(Table(10000, 5) + "200,not a number,0\n", 1, {2}, 1000).has_value());

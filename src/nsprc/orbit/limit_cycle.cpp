@@ -342,12 +342,12 @@ bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
                          ? std::make_shared<StepPropagators>()
                          : nullptr;
   MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get(), coarse);
-  out.monodromy_coarse = coarse;
   if (!monodromy.ok()) {
     out.message = monodromy.message;
     return false;
   }
   out.monodromy = std::move(monodromy.matrix);
+  out.monodromy_coarse = coarse;
   out.before_return = std::move(monodromy.before_return);
   if (propagators) propagators->accuracy = accuracy;
   out.propagators = std::move(propagators);
@@ -412,7 +412,14 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
         x = previous_x;
         d = previous_d;
         if (!monodromy_current || out.monodromy_coarse) {  // the last iterate's, for what is kept
-          if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) out.message.clear();
+          if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+            // A coarse one is no cycle's monodromy: say so rather than keep it.
+            if (out.monodromy_coarse) {
+              out.failure = CycleStatus::kLinearFlowFailed;
+            } else {
+              out.message.clear();
+            }
+          }
         }
         break;
       }

@@ -42,7 +42,8 @@ struct CoupledPair {
 class InteractionQuadrature {
  public:
   // Gauss-Legendre on each of the driven's integration steps, or on up to `merged_steps` of them
-  // in a row (within a segment): a coarser H, for a start that needs the locks only roughly.
+  // in a row (within a segment): a coarser H, for a start that needs the locks only roughly (a
+  // switch of G that crosses twice inside such a run is then missed).
   InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g, int merged_steps = 1);
 
   // H at lag psi (any real number; H has period 1 in psi). Thread-safe.

@@ -612,6 +612,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   if (view == nullptr || view->couplings().empty()) return out;
   NetworkCouplingOptions coupling;
   coupling.cycle = options;
+  coupling.iprc.accuracy = options.simulation.accuracy;  // the cycle's: its propagators serve
   coupling.lags = kStartLags;
   coupling.lock_tolerance = kStartLockTolerance;
   coupling.stable_locks_only = true;

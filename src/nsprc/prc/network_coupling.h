@@ -51,7 +51,10 @@ struct PairLocking {
 
 // The network's own cycle, started at a predicted configuration at one coupling strength.
 struct LockCheck {
-  int configuration = 0;  // which predicted configuration (a stable lag of the first pair ...)
+  // Which predicted configuration, counting the stable ones only: the single pair's stable lags,
+  // the pairs' first stable lags (one configuration), or the whole network's stable locks in the
+  // order of network_locks (which lists the unstable ones too).
+  int configuration = 0;
   double coupling_scale = 1.0;
   std::string status;   // the cycle's: "ok" or why not
   std::string message;  // the cycle's message when not ok

@@ -87,14 +87,17 @@ std::optional<std::string> PlotRows(const std::string& csv, int x_column,
     while (end < rows.size() && bucket_of(rows[end].value[0]) == bucket) ++end;
     keep[first] = keep[end - 1] = true;
     for (size_t c = 1; c < columns.size(); ++c) {
-      size_t low = first, high = first;
+      size_t low = end, high = end;  // none yet
       for (size_t i = first; i < end; ++i) {
         const double y = rows[i].value[c];
-        if (std::isnan(y)) keep[i] = true;  // a gap in the line stays a gap
-        if (y < rows[low].value[c]) low = i;
-        if (y > rows[high].value[c]) high = i;
+        if (std::isnan(y)) {
+          keep[i] = true;  // a gap in the line stays a gap
+          continue;
+        }
+        if (low == end || y < rows[low].value[c]) low = i;
+        if (high == end || y > rows[high].value[c]) high = i;
       }
-      keep[low] = keep[high] = true;
+      if (low != end) keep[low] = keep[high] = true;
     }
     first = end;
   }
