@@ -33,13 +33,11 @@ std::string OptionText(const OptionValue& value) {
           return FormatNumber(v);
         } else if constexpr (std::is_same_v<T, std::string>) {
           return QuoteInput(v);
-        } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+        } else {  // a list: each item as an option of its own
           std::string text = "[";
-          for (const std::string& item : v) text += (text.size() > 1 ? ", " : "") + QuoteInput(item);
-          return text + "]";
-        } else {
-          std::string text = "[";
-          for (double item : v) text += (text.size() > 1 ? ", " : "") + FormatNumber(item);
+          for (const auto& item : v) {
+            text += (text.size() > 1 ? ", " : "") + OptionText(OptionValue(item));
+          }
           return text + "]";
         }
       },

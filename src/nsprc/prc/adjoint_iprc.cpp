@@ -32,6 +32,21 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
   return z / z.dot(f);
 }
 
+// The cubic on [t0, t1] with values z0, z1 and derivatives r0, r1 at its ends, appended to
+// `record` as DenseOutput stores it: sum c_k (t - t1)^k.
+void AppendHermite(double t0, const Vector& z0, const Vector& r0, double t1, const Vector& z1,
+                   const Vector& r1, DenseOutput& record) {
+  const double h = t1 - t0;
+  const Vector d = (z0 - z1 + r1 * h) / (h * h);
+  const Vector e = (r0 - r1) / h;
+  Matrix c(z0.size(), 4);
+  c.col(0) = z1;
+  c.col(1) = r1;
+  c.col(2) = 3 * d + e;
+  c.col(3) = (e + 2 * d) / h;
+  record.Append(t0, t1, 3, c.data());
+}
+
 // Puts the pieces of the backward sweep in ascending order and returns Iprc::segment_pieces;
 // recorded[s]: how many pieces had been recorded once segment s was swept.
 std::vector<int> AscendingSegmentPieces(DenseOutput& dense, const std::vector<int>& recorded) {
@@ -159,16 +174,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
         active.AdjointJacobian(seg.discrete, x.data(), a.data());
         rate.noalias() = -a.transpose() * value;
         if (later_z.size() > 0 && later_t > t) {
-          // p(u) = sum c_k u^k with u = t' - later_t: z, z' at both ends.
-          const double h = later_t - t;
-          const Vector d = (value - later_z + later_rate * h) / (h * h);
-          const Vector e = (rate - later_rate) / h;
-          Matrix c(n, 4);
-          c.col(0) = later_z;
-          c.col(1) = later_rate;
-          c.col(2) = 3 * d + e;
-          c.col(3) = (e + 2 * d) / h;
-          record->Append(t, later_t, 3, c.data());
+          AppendHermite(t, value, rate, later_t, later_z, later_rate, *record);
         }
         later_t = t;
         later_z = value;

@@ -14,19 +14,24 @@ struct Row {
   std::vector<double> value;
 };
 
-// The fields of `line` at the 1-based `columns` (x first), or nullopt if one is missing or not
-// a number.
-std::optional<Row> ReadRow(std::string_view line, const std::vector<int>& columns, int last) {
+// The comma-separated fields of `line`, as they are.
+std::vector<std::string_view> Fields(std::string_view line) {
   std::vector<std::string_view> fields;
-  size_t begin = 0;
-  for (int c = 1; c <= last; ++c) {
-    if (begin > line.size()) return std::nullopt;
+  for (size_t begin = 0; begin <= line.size();) {
     const size_t end = std::min(line.find(',', begin), line.size());
     fields.push_back(line.substr(begin, end - begin));
     begin = end + 1;
   }
+  return fields;
+}
+
+// The fields of `line` at the 1-based `columns` (x first), or nullopt if one is missing or not
+// a number.
+std::optional<Row> ReadRow(std::string_view line, const std::vector<int>& columns) {
+  const std::vector<std::string_view> fields = Fields(line);
   Row row;
   for (int column : columns) {
+    if (column > static_cast<int>(fields.size())) return std::nullopt;
     const std::string_view field = fields[column - 1];
     if (field.empty()) return std::nullopt;
     const std::string copy(field);
@@ -37,6 +42,18 @@ std::optional<Row> ReadRow(std::string_view line, const std::vector<int>& column
     row.value.push_back(value);
   }
   return row;
+}
+
+// The header's names at the 1-based `columns`, or nullopt if it has too few.
+std::optional<std::vector<std::string_view>> ReadHeader(std::string_view line,
+                                                        const std::vector<int>& columns) {
+  const std::vector<std::string_view> all = Fields(line);
+  std::vector<std::string_view> names;
+  for (int column : columns) {
+    if (column > static_cast<int>(all.size())) return std::nullopt;
+    names.push_back(all[column - 1]);
+  }
+  return names;
 }
 
 }  // namespace
@@ -53,25 +70,13 @@ std::optional<std::string> PlotRows(const std::string& csv, int x_column,
   if (lines.size() <= 1 + 4 * static_cast<size_t>(buckets)) return std::nullopt;
   std::vector<int> columns = {x_column};
   columns.insert(columns.end(), y_columns.begin(), y_columns.end());
-  const int last = *std::max_element(columns.begin(), columns.end());
   // The header's names of the columns, as they are.
-  std::vector<std::string_view> names;
-  {
-    std::vector<std::string_view> all;
-    size_t begin = 0;
-    const std::string_view header = lines.front();
-    while (begin <= header.size()) {
-      const size_t end = std::min(header.find(',', begin), header.size());
-      all.push_back(header.substr(begin, end - begin));
-      begin = end + 1;
-    }
-    if (static_cast<int>(all.size()) < last) return std::nullopt;
-    for (int column : columns) names.push_back(all[column - 1]);
-  }
+  const auto names = ReadHeader(lines.front(), columns);
+  if (!names) return std::nullopt;
   std::vector<Row> rows;
   rows.reserve(lines.size() - 1);
   for (size_t i = 1; i < lines.size(); ++i) {
-    auto row = ReadRow(lines[i], columns, last);
+    auto row = ReadRow(lines[i], columns);
     if (!row || !std::isfinite(row->value[0])) return std::nullopt;
     rows.push_back(std::move(*row));
   }
@@ -109,7 +114,7 @@ std::optional<std::string> PlotRows(const std::string& csv, int x_column,
     }
     out += '\n';
   };
-  append(names);
+  append(*names);
   for (size_t i = 0; i < rows.size(); ++i) {
     if (keep[i]) append(rows[i].text);
   }
