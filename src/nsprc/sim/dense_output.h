@@ -6,12 +6,32 @@
 
 namespace nsprc {
 
+// Allocates large arrays on huge pages where the system offers them (Linux's transparent huge
+// pages on request): a network's period records tens of MB, and touching it 4 KiB at a time
+// costs a page fault each, dearer than the integration that writes it on a virtual machine.
+struct HugePageAllocatorBase {
+  static void* Allocate(std::size_t bytes);
+  static void Deallocate(void* p) noexcept;
+};
+template <class T>
+struct HugePageAllocator : HugePageAllocatorBase {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(Allocate(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t) noexcept { Deallocate(p); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const { return true; }
+};
+
 // Continuous trajectory built from the integrator's own interpolating polynomials: one piece per
 // integration step, stored as Taylor coefficients about the piece's end. Its accuracy is the
 // integrator's, which is what a backward adjoint sweep along the stored cycle needs.
 //
 // The coefficients live in blocks that never move: one growing array would copy the whole
-// record at every doubling (a period of a 56-state network records about 30 MB).
+// record at every doubling (a period of a 56-state network records about 30 MB). The blocks
+// double from 64 KiB up to 2 MiB, and those of 2 MiB sit on huge pages (HugePageAllocator).
 class DenseOutput {
  public:
   DenseOutput() = default;
@@ -47,7 +67,8 @@ class DenseOutput {
   std::vector<double> t_begin_, t_end_;
   std::vector<int> order_;
   std::vector<std::uint32_t> block_, offset_;  // where each piece's coefficients are
-  std::vector<std::vector<double>> blocks_;    // each filled up to its capacity, never grown
+  using Block = std::vector<double, HugePageAllocator<double>>;
+  std::vector<Block> blocks_;  // each filled up to its capacity, never grown
 };
 
 }  // namespace nsprc
