@@ -15,6 +15,7 @@
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/orbit/monodromy.h"
+#include "nsprc/prc/adjoint_iprc.h"
 #include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
 #include "nsprc/prc/model_cycle.h"
@@ -169,6 +170,38 @@ TEST(NetworkValidation, ChainMonodromyByJointsEqualsTheWholeLinearFlow) {
   EXPECT_LT((by_linear_flow.matrix - cycle.monodromy).cwiseAbs().maxCoeff(), 1e-6 * scale);
   // The joints' rows are coupled: the monodromy is not block diagonal, the steps were.
   EXPECT_GT(cycle.monodromy.block(7, 0, 7, 7).cwiseAbs().maxCoeff(), 1e-6 * scale);
+}
+
+// The sweep keeps each step's propagator as its joints' 7 x 7 blocks, and the adjoint runs back
+// along them: it must agree with the adjoint integrated by CVODES (a dense z(t) integrates).
+TEST(NetworkValidation, ChainAdjointAlongTheJointsBlocksEqualsTheIntegratedOne) {
+  const auto m = Chain(3);
+  const LimitCycle cycle = FindModelCycle(*m, {});
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  ASSERT_NE(cycle.propagators, nullptr);
+  size_t blocks_of_a_joint = 0;
+  for (const auto& groups : cycle.propagators->group_sets) {
+    blocks_of_a_joint += std::count_if(groups.begin(), groups.end(),
+                                       [](const std::vector<int>& g) { return g.size() == 7; });
+  }
+  EXPECT_GT(blocks_of_a_joint, 0u);
+  IprcOptions options;
+  options.phases = 40;
+  const Iprc stored = ComputeIprc(*m, cycle, options);
+  options.record_dense = true;
+  const Iprc integrated = ComputeIprc(*m, cycle, options);
+  ASSERT_TRUE(stored.ok()) << stored.message;
+  ASSERT_TRUE(integrated.ok()) << integrated.message;
+  EXPECT_EQ(stored.counters.steps, 0);  // nothing integrated
+  EXPECT_GT(integrated.counters.steps, 0);
+  ASSERT_EQ(stored.samples.size(), integrated.samples.size());
+  double scale = 0, worst = 0;
+  for (size_t k = 0; k < stored.samples.size(); ++k) {
+    scale = std::max(scale, integrated.samples[k].z.cwiseAbs().maxCoeff());
+    worst = std::max(worst, (stored.samples[k].z - integrated.samples[k].z).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-7 * scale);  // measured 2e-8 at sns-chain-8: the integration's own error
+  EXPECT_LT(stored.periodicity_error, 1e-7);
 }
 
 // A model that is not a network has no predicted start: the cycle is sought from its initial

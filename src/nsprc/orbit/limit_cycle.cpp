@@ -334,14 +334,13 @@ struct Shooting {
 };
 
 // The monodromy of `trajectory` into out.monodromy, with its step propagators kept for the
-// adjoint when the model is small enough (kMaxStatesForStoredPropagators); `coarse` for a
-// Newton step only (Monodromy), without them.
+// adjoint (unless they outgrow kMaxStoredPropagatorDoubles); `coarse` for a Newton step only
+// (Monodromy), without them.
 bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
                       const Accuracy& accuracy, Shooting& out, bool coarse = false) {
-  auto propagators = !coarse && model.num_states() <= kMaxStatesForStoredPropagators
-                         ? std::make_shared<StepPropagators>()
-                         : nullptr;
+  auto propagators = coarse ? nullptr : std::make_shared<StepPropagators>();
   MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get(), coarse);
+  if (!monodromy.propagators_kept) propagators = nullptr;
   if (!monodromy.ok()) {
     out.message = monodromy.message;
     return false;

@@ -76,7 +76,8 @@ struct LimitCycle {
   Trajectory trajectory;      // one period, t in [0, period], full recording; its last event is
                               // the phase-reference event at t = period
   Matrix monodromy;           // variational flow over one period with every saltation matrix
-  // The monodromy's step propagators along `trajectory` (shared by copies; null for large models):
+  // The monodromy's step propagators along `trajectory` (shared by copies; null when they would
+  // outgrow kMaxStoredPropagatorDoubles):
   // the adjoint sweeps back along them.
   std::shared_ptr<const StepPropagators> propagators;
   std::vector<std::complex<double>> multipliers;  // Floquet multipliers, by decreasing modulus

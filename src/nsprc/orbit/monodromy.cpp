@@ -167,15 +167,14 @@ class MagnusFlow {
     u = product_;
   }
   void Flush(M&) {}  // every step is applied at once
-  // The last step's propagator, n x n column-major into out (the identity for a step of zero
-  // length).
-  void CopyPropagator(bool empty, double* out) const {
-    Eigen::Map<Matrix> step(out, n_, n_);
-    if (empty) {
-      step.setIdentity();
-    } else {
-      step = work_.propagator.topLeftCorner(n_, n_);
+  // Appends the last step's propagator (one group, every state) to `out`.
+  void Keep(bool empty, StepPropagators::Step step, StepPropagators& out) {
+    if (all_.empty()) {
+      all_.emplace_back(n_);
+      for (int i = 0; i < n_; ++i) all_[0][i] = i;
     }
+    kept_ = work_.propagator.topLeftCorner(n_, n_);
+    out.Append(step, empty ? std::vector<std::vector<int>>{} : all_, kept_.data());
   }
 
  private:
@@ -184,6 +183,8 @@ class MagnusFlow {
   Matrix jacobian_;
   MagnusWork<M> work_;
   M product_;
+  Matrix kept_;
+  std::vector<std::vector<int>> all_;
 };
 
 // The states a step's Jacobians do not couple, in groups: with no entry between two groups in
@@ -256,7 +257,7 @@ class BlockMagnusFlow {
       pending_groups_ = groups_.members();
       pending_.assign(pending_groups_.size(), PaddedMatrix::Identity());
     }
-    if (keep_) propagator_.setZero(n_, n_);
+    kept_.clear();
     for (size_t g = 0; g < pending_groups_.size(); ++g) {
       const std::vector<int>& members = pending_groups_[g];
       const int m = static_cast<int>(members.size());
@@ -285,13 +286,9 @@ class BlockMagnusFlow {
     }
     pending_changed_ = false;
   }
-  void CopyPropagator(bool empty, double* out) const {
-    Eigen::Map<Matrix> step(out, n_, n_);
-    if (empty) {
-      step.setIdentity();
-    } else {
-      step = propagator_;
-    }
+  // Appends the last step's propagator, block by block, to `out`.
+  void Keep(bool empty, StepPropagators::Step step, StepPropagators& out) const {
+    out.Append(step, empty ? std::vector<std::vector<int>>{} : pending_groups_, kept_.data());
   }
 
  private:
@@ -306,7 +303,11 @@ class BlockMagnusFlow {
       work.a[k].topLeftCorner(m, m) = a_[k](members, members);
     }
     work.Compute(h);
-    if (keep_) propagator_(members, members) = work.propagator.topLeftCorner(m, m);
+    if (keep_) {
+      const size_t at = kept_.size();
+      kept_.resize(at + m * m);
+      Eigen::Map<Matrix>(kept_.data() + at, m, m) = work.propagator.topLeftCorner(m, m);
+    }
     return work.propagator.topLeftCorner(m, m);
   }
   // u's rows of the group <- e times them.
@@ -324,7 +325,8 @@ class BlockMagnusFlow {
   MagnusWork<PaddedMatrix> small_;
   MagnusWork<PaddedMatrix2> medium_;
   MagnusWork<Matrix> large_;
-  Matrix rows_, propagator_;
+  Matrix rows_;
+  std::vector<double> kept_;  // the last step's blocks, with `keep`
   // The groups of the steps since the groups last changed, and the product of their small
   // groups' propagators: one 8 x 8 product per group and step instead of one of 8 x n.
   std::vector<std::vector<int>> pending_groups_;
@@ -369,8 +371,8 @@ template <class M>
 struct SweepPart {
   M u;
   Matrix before_return;  // set if the part holds the return's events
-  std::vector<StepPropagators::Step> steps;
-  std::vector<double> matrices;
+  StepPropagators kept;  // with `keep`, until they outgrow their share of the budget
+  bool kept_all = true;
   int non_finite = -1;  // the segment where u stopped being finite
 };
 
@@ -378,15 +380,6 @@ template <class Flow, class M>
 void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t end, bool keep,
            int pieces_per_step, SweepPart<M>& part) {
   const DenseOutput& dense = trajectory.dense;
-  if (keep) {
-    // A step spans kPiecesPerStep pieces or more, but the last of a segment: no reallocation.
-    const int pieces = begin < end ? trajectory.segments[end - 1].end_piece -
-                                         trajectory.segments[begin].first_piece
-                                   : 0;
-    const size_t steps = pieces / kPiecesPerStep + (end - begin);
-    part.steps.reserve(steps);
-    part.matrices.reserve(steps * n * n);
-  }
   M& u = part.u;
   for (size_t s = begin; s < end; ++s) {
     const Segment& segment = trajectory.segments[s];
@@ -394,10 +387,12 @@ void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t
       const int last = MagnusStepEnd(dense, piece, segment.end_piece, pieces_per_step);
       const double t0 = dense.t_begin(piece), t1 = dense.t_end(last - 1);
       flow.Step(segment, piece, last, t0, t1, u);
-      if (keep) {
-        part.steps.push_back({static_cast<int>(s), piece, last});
-        part.matrices.resize(part.matrices.size() + n * n);
-        flow.CopyPropagator(t1 == t0, part.matrices.data() + part.matrices.size() - n * n);
+      if (keep && part.kept_all) {
+        flow.Keep(t1 == t0, {static_cast<int>(s), piece, last}, part.kept);
+        if (part.kept.matrices.size() > kMaxStoredPropagatorDoubles / 2) {
+          part.kept = StepPropagators();
+          part.kept_all = false;
+        }
       }
       piece = last;
     }
@@ -499,13 +494,11 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   result.before_return = split > 0 && second.before_return.size() > 0
                              ? std::move(second.before_return)
                              : std::move(first.before_return);
-  if (propagators) {
+  result.propagators_kept = keep && first.kept_all && second.kept_all;
+  if (result.propagators_kept) {
+    *propagators = std::move(first.kept);
+    propagators->Append(second.kept);
     propagators->n = n;
-    propagators->steps = std::move(first.steps);
-    propagators->steps.insert(propagators->steps.end(), second.steps.begin(), second.steps.end());
-    propagators->matrices = std::move(first.matrices);
-    propagators->matrices.insert(propagators->matrices.end(), second.matrices.begin(),
-                                 second.matrices.end());
     propagators->model_name = model.name();
     propagators->parameters = model.parameters();
     propagators->choices = model.choices();
@@ -536,6 +529,54 @@ bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
   return model_name == m.name() && parameters.size() == m.parameters().size() &&
          parameters == m.parameters() && choices == m.choices() && accuracy.rtol == a.rtol &&
          accuracy.atol.all == a.atol.all && accuracy.atol.by_name == a.atol.by_name;
+}
+
+void StepPropagators::Append(const Step& step, const std::vector<std::vector<int>>& groups,
+                             const double* blocks) {
+  Step added = step;
+  added.offset = matrices.size();
+  if (groups.empty()) {
+    added.groups = -1;
+  } else {
+    // Groups change at the jumps that couple them: most steps share the last step's set.
+    if (group_sets.empty() || group_sets.back() != groups) group_sets.push_back(groups);
+    added.groups = static_cast<int>(group_sets.size()) - 1;
+    size_t size = 0;
+    for (const std::vector<int>& g : groups) size += g.size() * g.size();
+    matrices.insert(matrices.end(), blocks, blocks + size);
+  }
+  steps.push_back(added);
+}
+
+void StepPropagators::Append(const StepPropagators& later) {
+  const int sets = static_cast<int>(group_sets.size());
+  const size_t offset = matrices.size();
+  group_sets.insert(group_sets.end(), later.group_sets.begin(), later.group_sets.end());
+  matrices.insert(matrices.end(), later.matrices.begin(), later.matrices.end());
+  for (Step step : later.steps) {
+    if (step.groups >= 0) step.groups += sets;
+    step.offset += offset;
+    steps.push_back(step);
+  }
+}
+
+void StepPropagators::ApplyTransposed(size_t step, const Vector& z, Vector& out) const {
+  const Step& s = steps[step];
+  if (s.groups < 0) {
+    out = z;
+    return;
+  }
+  const double* block = matrices.data() + s.offset;
+  for (const std::vector<int>& members : group_sets[s.groups]) {
+    const int m = static_cast<int>(members.size());
+    const Eigen::Map<const Matrix> u(block, m, m);
+    if (members.back() - members.front() + 1 == m) {  // consecutive states (a joint's)
+      out.segment(members.front(), m).noalias() = u.transpose() * z.segment(members.front(), m);
+    } else {
+      out(members) = (u.transpose() * z(members)).eval();
+    }
+    block += m * m;
+  }
 }
 
 // The flow of either kind behind the interface.

@@ -18,20 +18,28 @@ struct MonodromyResult {
   Matrix before_return;
   LinearFlowStatus status = LinearFlowStatus::kOk;
   std::string message;  // empty when ok: where the sweep stopped and why
+  // The step propagators asked for were kept (within kMaxStoredPropagatorDoubles).
+  bool propagators_kept = false;
 
   bool ok() const { return status == LinearFlowStatus::kOk; }
 };
 
 // The propagators of a Magnus sweep, one per step: the adjoint runs along the same steps backward
-// (z <- U^T z) instead of integrating again.
+// (z <- U^T z) instead of integrating again. A step's propagator is block diagonal in the groups
+// of states its Jacobians couple (a network's joints, between the jumps that couple them), and is
+// kept as those blocks: n^2 per step for one joint, 7^2 N for a chain of N.
 struct StepPropagators {
   struct Step {
     int segment = 0;
     int first_piece = 0, end_piece = 0;  // the dense-output pieces it spans
+    int groups = -1;                     // its groups (group_sets), -1 for the identity
+    size_t offset = 0;                   // its blocks in `matrices`, group after group
   };
   int n = 0;
-  std::vector<Step> steps;       // in the sweep's order, ascending in t
-  std::vector<double> matrices;  // U(t_end, t_begin) of each step, n x n column-major
+  std::vector<Step> steps;  // in the sweep's order, ascending in t
+  // Each set partitions the states into groups, members ascending; steps share the sets.
+  std::vector<std::vector<std::vector<int>>> group_sets;
+  std::vector<double> matrices;  // each group's block m x m, column-major
   // What they hold for: the adjoint uses them only for this model at these parameter values and
   // choices, at this accuracy (set by the caller of Monodromy).
   std::string model_name;
@@ -39,15 +47,19 @@ struct StepPropagators {
   std::vector<int> choices;
   Accuracy accuracy;
 
-  Eigen::Map<const Matrix> U(size_t step) const {
-    return Eigen::Map<const Matrix>(matrices.data() + step * n * n, n, n);
-  }
+  // out = U^T z for step `step` (out must not alias z).
+  void ApplyTransposed(size_t step, const Vector& z, Vector& out) const;
+  // Appends a step whose blocks, for the groups `groups`, follow in `blocks` (ignored for the
+  // identity: groups empty).
+  void Append(const Step& step, const std::vector<std::vector<int>>& groups, const double* blocks);
+  // Appends the steps of `later`, swept after these.
+  void Append(const StepPropagators& later);
   bool HoldFor(const HybridModel& m, const Accuracy& a) const;
 };
 
-// Kept up to this many states (the fixed sizes of the sweep): beyond, the memory of n^2 per step
-// would grow with a network, and the adjoint's integration is a small share of its work.
-constexpr int kMaxStatesForStoredPropagators = 16;
+// The stored propagators' largest size, in doubles (256 MB): a larger network's adjoint
+// integrates again instead.
+constexpr size_t kMaxStoredPropagatorDoubles = size_t{1} << 25;
 
 // The variational flow over a stored trajectory: dU/dt = DF_active U on every segment (P DF_free
 // while sliding), U+ = S U- at every event, from U = I at the start to just after the last event.
@@ -56,7 +68,8 @@ constexpr int kMaxStatesForStoredPropagators = 16;
 // sensitivities and more accurate (about 1e-9 of |M| for sns-hip, where those err by 1e-8).
 // kNonFinite when the flow leaves double range on the way (a transient growth beyond 1e308).
 // With `propagators`, each step's propagator is kept there too (the model's name, parameters and
-// choices set, the accuracy left to the caller). `coarse`: steps of three times as many pieces,
+// choices set, the accuracy left to the caller), unless they would outgrow
+// kMaxStoredPropagatorDoubles (see propagators_kept). `coarse`: steps of three times as many pieces,
 // about three times cheaper and some 1e-6 of |M| (for a Newton step, not for the cycle's M).
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
                           StepPropagators* propagators = nullptr, bool coarse = false);

@@ -50,7 +50,7 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
       }
       observer(times[next_time], w_);
     }
-    w_.noalias() = propagators_.U(next_step_ - 1).transpose() * z;
+    propagators_.ApplyTransposed(next_step_ - 1, z, w_);
     if (sliding) {
       z.noalias() = projector_ * w_;
     } else {
