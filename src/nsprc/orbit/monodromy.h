@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nsprc/sim/accuracy.h"
+#include "nsprc/sim/huge_page_allocator.h"
 #include "nsprc/sim/linear_flow_status.h"
 #include "nsprc/sim/trajectory.h"
 
@@ -39,7 +40,8 @@ struct StepPropagators {
   std::vector<Step> steps;  // in the sweep's order, ascending in t
   // Each set partitions the states into groups, members ascending; steps share the sets.
   std::vector<std::vector<std::vector<int>>> group_sets;
-  std::vector<double> matrices;  // each group's block m x m, column-major
+  // Each group's block m x m, column-major (tens of MB for a network: on huge pages).
+  std::vector<double, HugePageAllocator<double>> matrices;
   // What they hold for: the adjoint uses them only for this model at these parameter values and
   // choices, at this accuracy (set by the caller of Monodromy).
   std::string model_name;

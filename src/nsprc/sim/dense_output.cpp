@@ -1,40 +1,16 @@
 #include "nsprc/sim/dense_output.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <new>
 #include <utility>
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace nsprc {
 
 namespace {
-constexpr std::size_t kHugePage = std::size_t{1} << 21;  // 2 MiB
 // Blocks grow with the record (each twice the last) from 64 KiB to one huge page:
 // a short record takes little memory, a long one whole huge pages.
 constexpr std::size_t kFirstBlockDoubles = (std::size_t{1} << 16) / sizeof(double);
-constexpr std::size_t kLargestBlockDoubles = kHugePage / sizeof(double);
+constexpr std::size_t kLargestBlockDoubles = (std::size_t{1} << 21) / sizeof(double);  // 2 MiB
 }  // namespace
-
-void* HugePageAllocatorBase::Allocate(std::size_t bytes) {
-  if (bytes < kHugePage) {
-    void* p = std::malloc(bytes);
-    if (!p) throw std::bad_alloc();
-    return p;
-  }
-  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = std::aligned_alloc(kHugePage, rounded);
-  if (!p) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-  madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without huge pages, ordinary ones
-#endif
-  return p;
-}
-
-void HugePageAllocatorBase::Deallocate(void* p) noexcept { std::free(p); }
 
 void DenseOutput::Append(double t_begin, double t_end, int order, const double* coefficients) {
   const std::size_t size = static_cast<std::size_t>(order + 1) * n_;

@@ -4,26 +4,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace nsprc {
+#include "nsprc/sim/huge_page_allocator.h"
 
-// Allocates large arrays on huge pages where the system offers them (Linux's transparent huge
-// pages on request): a network's period records tens of MB, and touching it 4 KiB at a time
-// costs a page fault each, dearer than the integration that writes it on a virtual machine.
-struct HugePageAllocatorBase {
-  static void* Allocate(std::size_t bytes);
-  static void Deallocate(void* p) noexcept;
-};
-template <class T>
-struct HugePageAllocator : HugePageAllocatorBase {
-  using value_type = T;
-  HugePageAllocator() = default;
-  template <class U>
-  HugePageAllocator(const HugePageAllocator<U>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(Allocate(n * sizeof(T))); }
-  void deallocate(T* p, std::size_t) noexcept { Deallocate(p); }
-  template <class U>
-  bool operator==(const HugePageAllocator<U>&) const { return true; }
-};
+namespace nsprc {
 
 // Continuous trajectory built from the integrator's own interpolating polynomials: one piece per
 // integration step, stored as Taylor coefficients about the piece's end. Its accuracy is the
