@@ -14,6 +14,7 @@
 #include "models/sns_chain/sns_chain.h"
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/orbit/limit_cycle.h"
 #include "nsprc/orbit/monodromy.h"
 #include "nsprc/prc/adjoint_iprc.h"
 #include "nsprc/prc/bruteforce_iprc.h"
@@ -155,6 +156,21 @@ TEST(NetworkValidation, ChainCycleStartsAtThePredictedLocks) {
     lag -= std::floor(lag);
     EXPECT_NEAR(lag, predicted.lags[p].lag, 1e-2) << predicted.lags[p].pair;
   }
+}
+
+// From the predicted start Newton's first iterate is integrated at a looser tolerance (the
+// coarse return is some 2e-5 from the cycle); the cycle is still the one a settled transient
+// closes: same period and phase-zero state, and a period integrated as accurately.
+TEST(NetworkValidation, ChainCycleFromTheRoughStartIsTheSettledOne) {
+  const auto m = Chain(4);
+  const LimitCycle rough = FindModelCycle(*m, {});
+  ASSERT_TRUE(rough.ok()) << rough.message;
+  const LimitCycle settled = FindLimitCycle(*m, rough.x0, {});
+  ASSERT_TRUE(settled.ok()) << settled.message;
+  EXPECT_NEAR(rough.period, settled.period, 1e-9 * settled.period);
+  EXPECT_LT((rough.x0 - settled.x0).cwiseAbs().maxCoeff(), 1e-7 * settled.x0.cwiseAbs().maxCoeff());
+  const double steps = static_cast<double>(settled.trajectory.times.size());
+  EXPECT_NEAR(static_cast<double>(rough.trajectory.times.size()), steps, 0.02 * steps);
 }
 
 // Between events the chain's joints are coupled only through the gated synapses' jumps: the

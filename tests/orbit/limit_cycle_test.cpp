@@ -172,6 +172,33 @@ TEST(LimitCycle, CoarseMonodromyForANewtonStepIsCloseToTheAccurateOne) {
   }
 }
 
+// Started near the cycle, Newton starts from a coarse return and integrates its first iterate
+// at a looser tolerance (or, if that iterate is already closer than the looser integration
+// resolves, integrates it again accurately). Either way the cycle is the one found from a
+// settled transient: same period, phase-zero state and steps (its period integrated accurately).
+TEST(LimitCycle, AStartNearTheCycleFindsTheSameCycle) {
+  for (const char* name : {"sns-hip", "stuart-landau", "square-walls"}) {
+    auto model = MakeBuiltinModel(name);
+    const LimitCycle settled = FindLimitCycle(*model, model->InitialState());
+    ASSERT_EQ(settled.status, CycleStatus::kOk) << settled.message;
+    for (const double offset : {0.0, 1e-3}) {  // on the cycle, and off it (inward: walls)
+      CycleOptions near;
+      near.start_near_cycle = true;
+      Vector x0 = settled.x0;
+      x0 *= 1 - offset;
+      const LimitCycle cycle = FindLimitCycle(*model, x0, near);
+      ASSERT_EQ(cycle.status, CycleStatus::kOk) << name << " " << offset << ": " << cycle.message;
+      EXPECT_NEAR(cycle.period, settled.period, 1e-9 * settled.period) << name << " " << offset;
+      EXPECT_LT((cycle.x0 - settled.x0).cwiseAbs().maxCoeff(),
+                1e-7 * settled.x0.cwiseAbs().maxCoeff())
+          << name << " " << offset;
+      const double steps = static_cast<double>(cycle.trajectory.times.size());
+      EXPECT_NEAR(steps, static_cast<double>(settled.trajectory.times.size()), 0.02 * steps)
+          << name << " " << offset;
+    }
+  }
+}
+
 TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMultipliers<6>(); }
 TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
 // One group of 20 coupled states: the sweep's dynamic exponential.

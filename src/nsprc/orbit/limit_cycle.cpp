@@ -380,45 +380,51 @@ Matrix ReturnMapDerivative(const Shooting& out) {
 // or liftoff, not at a jump surface); since n^T S = (n.F+ / n.F-) n^T,
 // (I - F- n^T / n.F-) = (I - F+ n^T / n.F+) S, so DP = (I - F+ n^T / n.F+) M: the section
 // projector pairs with the field after the return.
+//
+// `rough_start`: x is a coarse return (a network's predicted start), likely some
+// kRoughStartResidual or more from the cycle, so the first iterate is integrated at kLooseRtol
+// only (if it is closer, it is integrated again accurately).
+constexpr double kLooseRtol = 1e-8;
+// A hundred times the loose integration's error over a period (about 10 kLooseRtol on the chains):
+// Newton's next residual, some C r^2, stays above it.
+constexpr double kRoughStartResidual = 1000 * kLooseRtol;
+
 Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double period_guess,
-               const CycleOptions& options, const Vector& weights, SimulationCounters& counters) {
+               const CycleOptions& options, const Vector& weights, bool rough_start,
+               SimulationCounters& counters) {
   const Accuracy& accuracy = options.simulation.accuracy;
   Shooting out;
   const int n = model.num_states();
   ActiveField active(model);
   double previous_residual = INFINITY;
   int stalls = 0;
-  Matrix jacobian;                  // DP - I
-  Eigen::FullPivLU<Matrix> newton;  // of jacobian
-  Vector previous_r;                // P(x) - x at the last iterate
-  bool monodromy_current = true;     // out.monodromy is that of out.one
+  Eigen::FullPivLU<Matrix> newton;  // of DP - I
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
   SimulationOptions recorded = options.simulation;
   recorded.recording = Recording::kFull;
   recorded.variational = false;
+  SimulationOptions loose = recorded;
+  loose.accuracy.rtol = std::max(accuracy.rtol, kLooseRtol);
+  loose.accuracy.atol.all = std::max(accuracy.atol.all, kLooseRtol);
+  for (auto& entry : loose.accuracy.atol.by_name) entry.second = std::max(entry.second, kLooseRtol);
+  bool loose_iterate = rough_start && loose.accuracy.rtol > accuracy.rtol;
   Vector previous_x = x;
   DiscreteState previous_d = d;
   for (int iteration = 0;; ++iteration) {
+    const SimulationOptions& these = loose_iterate ? loose : recorded;
     if (iteration == 0) {
-      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
+      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
     } else {
       try {
-        out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
+        out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
       } catch (const InputError&) {
         // The step left the model's domain (beyond a hard wall): Newton is not converging
-        // from here; the last iterate and its period stand.
+        // from here; the last iterate and its period stand, with its accurate monodromy.
         x = previous_x;
         d = previous_d;
-        if (!monodromy_current || out.monodromy_coarse) {  // the last iterate's, for what is kept
-          if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
-            // A coarse one is no cycle's monodromy: say so rather than keep it.
-            if (out.monodromy_coarse) {
-              out.failure = CycleStatus::kLinearFlowFailed;
-            } else {
-              out.message.clear();
-            }
-          }
+        if (out.monodromy_coarse && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+          out.failure = CycleStatus::kLinearFlowFailed;  // a coarse one is no cycle's monodromy
         }
         break;
       }
@@ -437,39 +443,37 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     }
     const Event& back = out.one.trajectory.events.back();
     out.residual = RelativeDistance(back.x, x, weights);
-    // Newton converges quadratically: a residual that twice in a row does not even halve has hit
-    // roundoff. One such step is allowed: the first step from a transient can land off the
-    // cycle in directions that contract fast (seen on chains of weakly coupled joints), and the
-    // next step corrects it.
-    stalls = out.residual > 0.5 * previous_residual ? stalls + 1 : 0;
-    const bool stop = out.residual < accuracy.ReturnTolerance() ||
-                      iteration >= options.max_newton_iterations || stalls >= 2;
-    // The monodromy of the last iterate is the cycle's. Between, while the residual at least
-    // halves, the last Jacobian serves with Broyden's update along the step taken (for a large
-    // network the monodromy costs more than a period, and the first steps from a predicted start
-    // are short of quadratic along the slow lags, which the update learns).
-    const bool update = !stop && iteration > 0 && out.residual < 0.5 * previous_residual &&
-                        d == previous_d && (x - previous_x).squaredNorm() > 0;
-    monodromy_current = !update;
+    const bool loose_first = loose_iterate;
+    if (loose_iterate) {
+      loose_iterate = false;
+      if (out.residual < kRoughStartResidual) {
+        // Closer than the loose integration resolves: the same start again, accurately.
+        --iteration;
+        continue;
+      }
+    } else {
+      // Newton converges quadratically: a residual that twice in a row does not even halve has
+      // hit roundoff. One such step is allowed: the first step from a transient can land off
+      // the cycle in directions that contract fast (seen on chains of weakly coupled joints),
+      // and the next step corrects it.
+      stalls = out.residual > 0.5 * previous_residual ? stalls + 1 : 0;
+    }
+    const bool stop = !loose_first && (out.residual < accuracy.ReturnTolerance() ||
+                                       iteration >= options.max_newton_iterations || stalls >= 2);
     // The Newton step needs M only roughly (its error is quadratic in the residual anyway); the
-    // cycle's own, from the last iterate, is accurate.
-    if (!update && !ComputeMonodromy(model, out.one.trajectory, accuracy, out, /*coarse=*/!stop)) {
+    // cycle's own, from the last iterate, is accurate. A fresh one at every step: the coarse
+    // monodromy costs half a period, and an approximate Jacobian (Broyden's update) took an
+    // iteration more on chains of joints.
+    if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out, /*coarse=*/!stop)) {
       out.failure = CycleStatus::kLinearFlowFailed;
       break;
     }
     if (stop) break;
     const Vector r = back.x - x;  // P(x) - x
-    if (update) {
-      const Vector dx = x - previous_x;
-      jacobian += (r - previous_r - jacobian * dx) * dx.transpose() / dx.squaredNorm();
-    } else {
-      jacobian = ReturnMapDerivative(out) - Matrix::Identity(n, n);
-    }
-    newton.compute(jacobian);
+    newton.compute(ReturnMapDerivative(out) - Matrix::Identity(n, n));
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
-    previous_r = r;
     x -= newton.solve(r);
     ProjectOntoSlidingWalls(model, d, x);
     // After a reset the state lies on the reset's image of the guard, not on the guard: the
@@ -667,7 +671,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
 
   // 2. Newton shooting on the section.
   Shooting shot = Shoot(model, returns.back().x, returns.back().discrete, period_guess, options,
-                        weights, cycle.counters);
+                        weights, /*rough_start=*/near && !coarse_failed, cycle.counters);
   if (shot.failure != CycleStatus::kOk) {
     cycle.newton_iterations = shot.iterations;
     return finish(shot.failure, shot.message);
