@@ -383,11 +383,13 @@ Matrix ReturnMapDerivative(const Shooting& out) {
 //
 // `rough_start`: x is a coarse return (a network's predicted start), likely some
 // kRoughStartResidual or more from the cycle, so the first iterate is integrated at kLooseRtol
-// only (if it is closer, it is integrated again accurately).
-constexpr double kLooseRtol = 1e-8;
-// A hundred times the loose integration's error over a period (about 10 kLooseRtol on the chains):
-// Newton's next residual, some C r^2, stays above it.
-constexpr double kRoughStartResidual = 1000 * kLooseRtol;
+// only (if it is closer, it is integrated again accurately). At 1e-8 the step from it fell short
+// of the tolerance where an accurate iterate's closed it (sns-chain-4: an iteration more).
+constexpr double kLooseRtol = 1e-9;
+// Ten times the loose integration's error over a period (about 10 kLooseRtol on the chains): the
+// Newton step from the loose iterate lands within that error, about as close as from an
+// accurate one (some C r^2, with C of a few hundred on the chains).
+constexpr double kRoughStartResidual = 100 * kLooseRtol;
 
 Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double period_guess,
                const CycleOptions& options, const Vector& weights, bool rough_start,
