@@ -53,7 +53,7 @@ add_library(nsprc_sim
   sim/accuracy.cpp
   sim/cvode_solver.cpp
   sim/dense_output.cpp
-  sim/huge_page_allocator.cpp
+  sim/chunked_doubles.cpp
   sim/hybrid_integrator.cpp
   sim/linear_flow.cpp
   sim/rhythm.cpp

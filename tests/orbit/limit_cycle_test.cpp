@@ -183,7 +183,7 @@ TEST(LimitCycle, AStartNearTheCycleFindsTheSameCycle) {
     ASSERT_EQ(settled.status, CycleStatus::kOk) << settled.message;
     for (const double offset : {0.0, 1e-3}) {  // on the cycle, and off it (inward: walls)
       CycleOptions near;
-      near.start_near_cycle = true;
+      near.near_cycle_period = settled.period;
       Vector x0 = settled.x0;
       x0 *= 1 - offset;
       const LimitCycle cycle = FindLimitCycle(*model, x0, near);

@@ -413,24 +413,29 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   bool loose_iterate = rough_start && loose.accuracy.rtol > accuracy.rtol;
   Vector previous_x = x;
   DiscreteState previous_d = d;
+  const SimulationOptions* previous_options = &recorded;  // how the last iterate was integrated
   for (int iteration = 0;; ++iteration) {
     const SimulationOptions& these = loose_iterate ? loose : recorded;
-    if (iteration == 0) {
+    // The last iterate's record goes first: the new one takes its memory (on a virtual machine
+    // fresh memory costs more than the integration that fills it).
+    out.one = SimulationResult();
+    try {
       out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
-    } else {
-      try {
-        out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
-      } catch (const InputError&) {
-        // The step left the model's domain (beyond a hard wall): Newton is not converging
-        // from here; the last iterate and its period stand, with its accurate monodromy.
-        x = previous_x;
-        d = previous_d;
-        if (out.monodromy_coarse && !ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
-          out.failure = CycleStatus::kLinearFlowFailed;  // a coarse one is no cycle's monodromy
-        }
-        break;
+    } catch (const InputError&) {
+      if (iteration == 0) throw;
+      // The step left the model's domain (beyond a hard wall): Newton is not converging from
+      // here; the last iterate and its period stand (integrated again), with its accurate
+      // monodromy.
+      x = previous_x;
+      d = previous_d;
+      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, *previous_options);
+      counters += out.one.counters;
+      if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+        out.failure = CycleStatus::kLinearFlowFailed;  // a coarse one is no cycle's monodromy
       }
+      break;
     }
+    previous_options = &these;
     counters += out.one.counters;
     if (!out.one.ok()) {
       out.failure = CycleStatus::kSimulationFailed;
@@ -500,6 +505,9 @@ void CycleOptions::Validate() const {
     throw InputError("max_quiet_time_factor must be positive");
   }
   if (max_newton_iterations < 1) throw InputError("max_newton_iterations must be at least 1");
+  if (!std::isfinite(near_cycle_period) || near_cycle_period < 0) {
+    throw InputError("near_cycle_period must be finite and not negative");
+  }
 }
 
 SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
@@ -597,7 +605,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   std::vector<SectionReturn> returns;
   bool coarse_failed = false;
   bool handed_over_early = false;
-  const bool near = newton_early && options.start_near_cycle;
+  const bool near = newton_early && options.near_cycle_period > 0;
   for (const bool coarse : {true, false}) {
     // Near the cycle, Newton starts from the coarse pass's last return.
     if (!coarse && near && !coarse_failed) break;
@@ -611,7 +619,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
       transient.Start(returns.back().t, returns.back().x, returns.back().discrete, quiet_limit);
     }
     const size_t first_return = returns.size();
-    const size_t needed = near ? 2 : coarse || coarse_failed ? 3 : 1;
+    const size_t needed = near ? 1 : coarse || coarse_failed ? 3 : 1;
     bool settled = false;
     while (!settled) {
       const double last = returns.empty() ? 0.0 : returns.back().t;
@@ -642,8 +650,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         returns.push_back({events[i].t, events[i].x, events[i].after});
         const size_t k = returns.size();
         const bool enough = k - first_return >= needed;
-        const bool close = enough && RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
-                                         options.transient_tolerance;
+        const bool close = enough && k >= 2 &&
+                           RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
+                               options.transient_tolerance;
         const bool slow = coarse && newton_early && SlowAndSteady(returns, first_return, weights);
         // The prediction stands for the next return, which must be within the budget.
         const bool fast = enough && coarse && newton_early && !close &&
@@ -669,7 +678,10 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   }
   cycle.transient_time = returns.back().t;
   cycle.transient_periods = static_cast<int>(returns.size()) - 1;
-  const double period_guess = returns.back().t - returns[returns.size() - 2].t;
+  // From the start near a cycle there is one return (the start itself need not be on the section).
+  const double period_guess = returns.size() >= 2
+                                  ? returns.back().t - returns[returns.size() - 2].t
+                                  : std::max(returns.back().t, options.near_cycle_period);
 
   // 2. Newton shooting on the section.
   Shooting shot = Shoot(model, returns.back().x, returns.back().discrete, period_guess, options,

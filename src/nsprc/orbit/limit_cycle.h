@@ -38,11 +38,12 @@ struct CycleOptions {
   // No phase-reference event within this many times the model's default run time: no oscillation.
   double max_quiet_time_factor = 10.0;
   int max_newton_iterations = 8;
-  // The start is near the cycle already (a network's predicted locks: every instance on its own
-  // cycle): two returns at the coarse accuracy kill the fast modes and Newton takes over from the
-  // second, whatever their contraction. If Newton does not close the cycle from there, the
-  // transient goes on as usual.
-  bool start_near_cycle = false;
+  // If positive, the start is near a cycle of about this period already (a network's predicted
+  // locks: every instance on its own cycle): one return at the coarse accuracy kills the fast
+  // modes and Newton takes over from it, whatever the contraction (the period bounds Newton's
+  // first integration, as the returns' spacing does otherwise). If Newton does not close the
+  // cycle from there, the transient goes on as usual.
+  double near_cycle_period = 0.0;
 
   void Validate() const;  // throws InputError naming the bad option
 };

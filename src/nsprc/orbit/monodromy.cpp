@@ -389,7 +389,7 @@ void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t
       flow.Step(segment, piece, last, t0, t1, u);
       if (keep && part.kept_all) {
         flow.Keep(t1 == t0, {static_cast<int>(s), piece, last}, part.kept);
-        if (part.kept.matrices.size() > kMaxStoredPropagatorDoubles / 2) {
+        if (part.kept.doubles > kMaxStoredPropagatorDoubles / 2) {
           part.kept = StepPropagators();
           part.kept_all = false;
         }
@@ -497,7 +497,7 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   result.propagators_kept = keep && first.kept_all && second.kept_all;
   if (result.propagators_kept) {
     *propagators = std::move(first.kept);
-    propagators->Append(second.kept);
+    propagators->Append(std::move(second.kept));
     propagators->n = n;
     propagators->model_name = model.name();
     propagators->parameters = model.parameters();
@@ -534,7 +534,6 @@ bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
 void StepPropagators::Append(const Step& step, const std::vector<std::vector<int>>& groups,
                              const double* blocks) {
   Step added = step;
-  added.offset = matrices.size();
   if (groups.empty()) {
     added.groups = -1;
   } else {
@@ -543,19 +542,22 @@ void StepPropagators::Append(const Step& step, const std::vector<std::vector<int
     added.groups = static_cast<int>(group_sets.size()) - 1;
     size_t size = 0;
     for (const std::vector<int>& g : groups) size += g.size() * g.size();
-    matrices.insert(matrices.end(), blocks, blocks + size);
+    added.blocks = matrices.Append(blocks, size);
+    doubles += size;
   }
   steps.push_back(added);
 }
 
-void StepPropagators::Append(const StepPropagators& later) {
+void StepPropagators::Append(StepPropagators&& later) {
   const int sets = static_cast<int>(group_sets.size());
-  const size_t offset = matrices.size();
+  const std::uint32_t chunks = matrices.Splice(std::move(later.matrices));
+  doubles += later.doubles;
   group_sets.insert(group_sets.end(), later.group_sets.begin(), later.group_sets.end());
-  matrices.insert(matrices.end(), later.matrices.begin(), later.matrices.end());
   for (Step step : later.steps) {
-    if (step.groups >= 0) step.groups += sets;
-    step.offset += offset;
+    if (step.groups >= 0) {
+      step.groups += sets;
+      step.blocks.chunk += chunks;
+    }
     steps.push_back(step);
   }
 }
@@ -566,7 +568,7 @@ void StepPropagators::ApplyTransposed(size_t step, const Vector& z, Vector& out)
     out = z;
     return;
   }
-  const double* block = matrices.data() + s.offset;
+  const double* block = matrices.At(s.blocks);
   for (const std::vector<int>& members : group_sets[s.groups]) {
     const int m = static_cast<int>(members.size());
     const Eigen::Map<const Matrix> u(block, m, m);

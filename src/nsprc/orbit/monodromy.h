@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "nsprc/sim/accuracy.h"
-#include "nsprc/sim/huge_page_allocator.h"
+#include "nsprc/sim/chunked_doubles.h"
 #include "nsprc/sim/linear_flow_status.h"
 #include "nsprc/sim/trajectory.h"
 
@@ -34,14 +34,14 @@ struct StepPropagators {
     int segment = 0;
     int first_piece = 0, end_piece = 0;  // the dense-output pieces it spans
     int groups = -1;                     // its groups (group_sets), -1 for the identity
-    size_t offset = 0;                   // its blocks in `matrices`, group after group
+    ChunkedDoubles::Position blocks;     // its blocks in `matrices`, group after group
   };
   int n = 0;
   std::vector<Step> steps;  // in the sweep's order, ascending in t
   // Each set partitions the states into groups, members ascending; steps share the sets.
   std::vector<std::vector<std::vector<int>>> group_sets;
-  // Each group's block m x m, column-major (tens of MB for a network: on huge pages).
-  std::vector<double, HugePageAllocator<double>> matrices;
+  ChunkedDoubles matrices;  // each group's block m x m, column-major
+  size_t doubles = 0;       // how many `matrices` holds
   // What they hold for: the adjoint uses them only for this model at these parameter values and
   // choices, at this accuracy (set by the caller of Monodromy).
   std::string model_name;
@@ -55,7 +55,7 @@ struct StepPropagators {
   // identity: groups empty).
   void Append(const Step& step, const std::vector<std::vector<int>>& groups, const double* blocks);
   // Appends the steps of `later`, swept after these.
-  void Append(const StepPropagators& later);
+  void Append(StepPropagators&& later);
   bool HoldFor(const HybridModel& m, const Accuracy& a) const;
 };
 

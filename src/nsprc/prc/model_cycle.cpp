@@ -23,7 +23,7 @@ LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options)
       start += lag.pair;
       start += value;
     }
-    LimitCycle cycle = FindNetworkCycleFrom(model, predicted.x0, options);
+    LimitCycle cycle = FindNetworkCycleFrom(model, predicted.x0, predicted.period, options);
     cycle.start = start;
     cycle.seconds += predicting;
     if (cycle.ok()) return cycle;

@@ -400,6 +400,15 @@ double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
 
 // The composite state with each instance on its own cycle at `phases` (in cycles; an instance
 // without a cycle at its initial state).
+// The longest period of the instances on their own: about the network's, for the search's horizon.
+double LongestOwnPeriod(const NetworkCoupling& run) {
+  double longest = 0.0;
+  for (const InstanceCycle& own : run.instances) {
+    if (own.cycle->ok()) longest = std::max(longest, own.cycle->period);
+  }
+  return longest;
+}
+
 Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
                      const std::vector<double>& phases) {
   const NetworkView& network = *model.network();
@@ -423,7 +432,8 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
                                  std::string& status, double* period = nullptr) {
   const NetworkView& network = *model.network();
   const LimitCycle cycle =
-      FindNetworkCycleFrom(model, StateAtPhases(run, model, PhasesFromLags(run, lags)), cycles);
+      FindNetworkCycleFrom(model, StateAtPhases(run, model, PhasesFromLags(run, lags)),
+                           LongestOwnPeriod(run), cycles);
   status = cycle.ok() ? "ok" : std::string(ToString(cycle.status)) + ": " + cycle.message;
   if (period != nullptr) *period = cycle.period;
   std::vector<double> measured;
@@ -588,13 +598,13 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   return std::move(out);
 }
 
-LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0,
+LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0, double period,
                                  const CycleOptions& options) {
   // Weak coupling makes the lags' multipliers close to 1 and Newton's first steps from a
   // prediction short of quadratic: go on from where it stopped.
   constexpr int kNewtonRestarts = 3;
   CycleOptions near = options;
-  near.start_near_cycle = true;  // every instance starts on its own cycle
+  near.near_cycle_period = period;  // every instance starts on its own cycle
   LimitCycle cycle = FindLimitCycle(model, x0, near);
   for (int retry = 0; retry < kNewtonRestarts && cycle.status == CycleStatus::kNotConverged &&
                       cycle.x0.size() == x0.size();
@@ -640,6 +650,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
     out.lags.push_back({pair, lags[p]});
   }
   out.x0 = StateAtPhases(run, composite, PhasesFromLags(run, lags));
+  out.period = LongestOwnPeriod(run);
   return out;
 }
 

@@ -121,9 +121,10 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
                                        const std::function<void(int, int)>& progress = {});
 
-// The network's own cycle sought from x0 (FindLimitCycle), Newton restarted from where it
-// stopped while it has not converged: the lags relax slowly under weak coupling.
-LimitCycle FindNetworkCycleFrom(const HybridModel& composite, const Vector& x0,
+// The network's own cycle sought from x0, near a cycle of about `period` (FindLimitCycle with
+// CycleOptions::near_cycle_period), Newton restarted from where it stopped while it has not
+// converged: the lags relax slowly under weak coupling.
+LimitCycle FindNetworkCycleFrom(const HybridModel& composite, const Vector& x0, double period,
                                 const CycleOptions& options);
 
 // Where to seek a network's cycle: every coupled instance on its own cycle, at the phases of the
@@ -136,6 +137,7 @@ struct PredictedStart {
     double lag = 0.0;  // in cycles
   };
   Vector x0;               // empty if there is no prediction
+  double period = 0.0;     // the longest of the instances' own periods
   std::vector<Lag> lags;   // per coupled pair
   std::string reason;      // why there is none (empty for a model that is not a network)
   bool ok() const { return x0.size() > 0; }

@@ -5,37 +5,18 @@
 
 namespace nsprc {
 
-namespace {
-// Blocks grow with the record (each twice the last) from 64 KiB to one huge page:
-// a short record takes little memory, a long one whole huge pages.
-constexpr std::size_t kFirstBlockDoubles = (std::size_t{1} << 16) / sizeof(double);
-constexpr std::size_t kLargestBlockDoubles = (std::size_t{1} << 21) / sizeof(double);  // 2 MiB
-}  // namespace
-
 void DenseOutput::Append(double t_begin, double t_end, int order, const double* coefficients) {
-  const std::size_t size = static_cast<std::size_t>(order + 1) * n_;
-  if (blocks_.empty() || blocks_.back().size() + size > blocks_.back().capacity()) {
-    const std::size_t block =
-        blocks_.empty() ? kFirstBlockDoubles
-                        : std::clamp(2 * blocks_.back().capacity(), kFirstBlockDoubles,
-                                     kLargestBlockDoubles);
-    blocks_.emplace_back().reserve(std::max(block, size));
-  }
-  Block& block = blocks_.back();
   t_begin_.push_back(t_begin);
   t_end_.push_back(t_end);
   order_.push_back(order);
-  block_.push_back(static_cast<std::uint32_t>(blocks_.size() - 1));
-  offset_.push_back(static_cast<std::uint32_t>(block.size()));
-  block.insert(block.end(), coefficients, coefficients + size);
+  where_.push_back(coefficients_.Append(coefficients, static_cast<std::size_t>(order + 1) * n_));
 }
 
 void DenseOutput::Reverse() {
   std::reverse(t_begin_.begin(), t_begin_.end());
   std::reverse(t_end_.begin(), t_end_.end());
   std::reverse(order_.begin(), order_.end());
-  std::reverse(block_.begin(), block_.end());
-  std::reverse(offset_.begin(), offset_.end());
+  std::reverse(where_.begin(), where_.end());
 }
 
 int DenseOutput::FindPiece(double t, int first, int last) const {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "nsprc/sim/huge_page_allocator.h"
+#include "nsprc/sim/chunked_doubles.h"
 
 namespace nsprc {
 
@@ -12,9 +12,8 @@ namespace nsprc {
 // integration step, stored as Taylor coefficients about the piece's end. Its accuracy is the
 // integrator's, which is what a backward adjoint sweep along the stored cycle needs.
 //
-// The coefficients live in blocks that never move: one growing array would copy the whole
-// record at every doubling (a period of a 56-state network records about 30 MB). The blocks
-// double from 64 KiB up to 2 MiB, and those of 2 MiB sit on huge pages (HugePageAllocator).
+// The coefficients live in chunks that never move (ChunkedDoubles): a period of a 56-state
+// network records about 30 MB.
 class DenseOutput {
  public:
   DenseOutput() = default;
@@ -42,16 +41,13 @@ class DenseOutput {
   void Evaluate(double t, double* x) const { Evaluate(FindPiece(t), t, x); }
 
  private:
-  const double* Coefficients(int piece) const {
-    return blocks_[block_[piece]].data() + offset_[piece];
-  }
+  const double* Coefficients(int piece) const { return coefficients_.At(where_[piece]); }
 
   int n_ = 0;
   std::vector<double> t_begin_, t_end_;
   std::vector<int> order_;
-  std::vector<std::uint32_t> block_, offset_;  // where each piece's coefficients are
-  using Block = std::vector<double, HugePageAllocator<double>>;
-  std::vector<Block> blocks_;  // each filled up to its capacity, never grown
+  std::vector<ChunkedDoubles::Position> where_;  // each piece's coefficients
+  ChunkedDoubles coefficients_;
 };
 
 }  // namespace nsprc
