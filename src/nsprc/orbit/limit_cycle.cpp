@@ -677,7 +677,8 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
     cycle.counters += transient.counters();
   }
   cycle.transient_time = returns.back().t;
-  cycle.transient_periods = static_cast<int>(returns.size()) - 1;
+  // Periods between returns; from a start near the cycle, the way to its one return counts too.
+  cycle.transient_periods = static_cast<int>(returns.size()) - (returns.size() == 1 ? 0 : 1);
   // From the start near a cycle there is one return (the start itself need not be on the section).
   const double period_guess = returns.size() >= 2
                                   ? returns.back().t - returns[returns.size() - 2].t
