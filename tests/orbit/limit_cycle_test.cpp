@@ -199,6 +199,34 @@ TEST(LimitCycle, AStartNearTheCycleFindsTheSameCycle) {
   }
 }
 
+// A step's propagator kept as the blocks of its groups (states 0 and 2 coupled, 1 alone), or as
+// the identity: U^T z equals the block-diagonal matrix's, also after the steps of a later part
+// are appended (their chunks move over).
+TEST(LimitCycle, StepPropagatorsApplyTheirBlocksTransposed) {
+  const std::vector<std::vector<int>> groups = {{0, 2}, {1}};
+  Matrix u(3, 3);
+  u << 1, 0, 2,  //
+      0, 5, 0,   //
+      3, 0, 4;
+  const double blocks[] = {1, 3, 2, 4, 5};  // {0, 2} column-major, then {1}
+  StepPropagators first, later;
+  first.n = later.n = 3;
+  first.Append({}, groups, blocks);
+  later.Append({}, {}, nullptr);  // the identity
+  later.Append({}, groups, blocks);
+  first.Append(std::move(later));
+  ASSERT_EQ(first.steps.size(), 3u);
+  EXPECT_TRUE(later.steps.empty());
+  const Vector z = (Vector(3) << 0.5, -1.0, 2.0).finished();
+  Vector out(3);
+  for (size_t step : {size_t{0}, size_t{2}}) {
+    first.ApplyTransposed(step, z, out);
+    EXPECT_LT((out - u.transpose() * z).cwiseAbs().maxCoeff(), 1e-15) << step;
+  }
+  first.ApplyTransposed(1, z, out);
+  EXPECT_EQ(out, z);
+}
+
 TEST(LimitCycle, DrivenChainMultipliersWithEightStates) { ExpectDrivenChainMultipliers<6>(); }
 TEST(LimitCycle, DrivenChainMultipliersWithTwelveStates) { ExpectDrivenChainMultipliers<10>(); }
 // One group of 20 coupled states: the sweep's dynamic exponential.

@@ -413,7 +413,6 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   bool loose_iterate = rough_start && loose.accuracy.rtol > accuracy.rtol;
   Vector previous_x = x;
   DiscreteState previous_d = d;
-  const SimulationOptions* previous_options = &recorded;  // how the last iterate was integrated
   for (int iteration = 0;; ++iteration) {
     const SimulationOptions& these = loose_iterate ? loose : recorded;
     // The last iterate's record goes first: the new one takes its memory (on a virtual machine
@@ -424,18 +423,23 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     } catch (const InputError&) {
       if (iteration == 0) throw;
       // The step left the model's domain (beyond a hard wall): Newton is not converging from
-      // here; the last iterate and its period stand (integrated again), with its accurate
-      // monodromy.
+      // here; the last iterate and its period stand, integrated again (accurately, if it was
+      // the loose one), with its accurate monodromy.
       x = previous_x;
       d = previous_d;
-      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, *previous_options);
+      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
       counters += out.one.counters;
-      if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
-        out.failure = CycleStatus::kLinearFlowFailed;  // a coarse one is no cycle's monodromy
+      if (!out.one.ok()) {
+        out.failure = CycleStatus::kSimulationFailed;
+        out.message = "one period: " + out.one.message;
+      } else {
+        out.residual = RelativeDistance(out.one.trajectory.events.back().x, x, weights);
+        if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+          out.failure = CycleStatus::kLinearFlowFailed;
+        }
       }
       break;
     }
-    previous_options = &these;
     counters += out.one.counters;
     if (!out.one.ok()) {
       out.failure = CycleStatus::kSimulationFailed;
@@ -649,7 +653,10 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         if (!IsPhaseReference(spec, events[i])) continue;
         returns.push_back({events[i].t, events[i].x, events[i].after});
         const size_t k = returns.size();
-        const bool enough = k - first_return >= needed;
+        // From a start near the cycle the one return must come after most of a period: one just
+        // after the start (not on the section) leaves the fast modes as they were.
+        const bool enough = k - first_return >= needed &&
+                            !(near && k == 1 && returns[0].t < 0.5 * options.near_cycle_period);
         const bool close = enough && k >= 2 &&
                            RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights) <
                                options.transient_tolerance;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -143,6 +144,9 @@ class StepJacobians {
   Vector x_;
 };
 
+// A kept step without groups: the identity (a step of zero length).
+const std::vector<std::vector<int>> kIdentity;
+
 // The flow of the whole state in one fixed-size matrix M (zero-padded to `dim`).
 template <class M>
 class MagnusFlow {
@@ -174,7 +178,7 @@ class MagnusFlow {
       for (int i = 0; i < n_; ++i) all_[0][i] = i;
     }
     kept_ = work_.propagator.topLeftCorner(n_, n_);
-    out.Append(step, empty ? std::vector<std::vector<int>>{} : all_, kept_.data());
+    out.Append(step, empty ? kIdentity : all_, kept_.data());
   }
 
  private:
@@ -234,7 +238,7 @@ class StateGroups {
 // states the step couples (StateGroups), in the fixed size that holds it when it is small.
 class BlockMagnusFlow {
  public:
-  // With `keep`, each step's propagator is kept for CopyPropagator.
+  // With `keep`, each step's propagator is kept for Keep.
   BlockMagnusFlow(const HybridModel& model, const Trajectory& trajectory, bool keep)
       : jacobians_(model, trajectory),
         n_(model.num_states()),
@@ -288,7 +292,7 @@ class BlockMagnusFlow {
   }
   // Appends the last step's propagator, block by block, to `out`.
   void Keep(bool empty, StepPropagators::Step step, StepPropagators& out) const {
-    out.Append(step, empty ? std::vector<std::vector<int>>{} : pending_groups_, kept_.data());
+    out.Append(step, empty ? kIdentity : pending_groups_, kept_.data());
   }
 
  private:
@@ -378,7 +382,7 @@ struct SweepPart {
 
 template <class Flow, class M>
 void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t end, bool keep,
-           int pieces_per_step, SweepPart<M>& part) {
+           int pieces_per_step, size_t budget, SweepPart<M>& part) {
   const DenseOutput& dense = trajectory.dense;
   M& u = part.u;
   for (size_t s = begin; s < end; ++s) {
@@ -389,7 +393,7 @@ void Sweep(const Trajectory& trajectory, Flow& flow, int n, size_t begin, size_t
       flow.Step(segment, piece, last, t0, t1, u);
       if (keep && part.kept_all) {
         flow.Keep(t1 == t0, {static_cast<int>(s), piece, last}, part.kept);
-        if (part.kept.doubles > kMaxStoredPropagatorDoubles / 2) {
+        if (part.kept.doubles > budget) {
           part.kept = StepPropagators();
           part.kept_all = false;
         }
@@ -442,7 +446,8 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   auto sweep_second = [&] {
     try {
       auto flow = make_flow();
-      Sweep(trajectory, flow, n, split, segments, keep, pieces_per_step, second);
+      Sweep(trajectory, flow, n, split, segments, keep, pieces_per_step,
+            kMaxStoredPropagatorDoubles / 2, second);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -456,7 +461,8 @@ MonodromyResult MagnusSweep(const HybridModel& model, const Trajectory& trajecto
   }
   try {
     auto flow = make_flow();
-    Sweep(trajectory, flow, n, 0, split > 0 ? split : segments, keep, pieces_per_step, first);
+    Sweep(trajectory, flow, n, 0, split > 0 ? split : segments, keep, pieces_per_step,
+          split > 0 ? kMaxStoredPropagatorDoubles / 2 : kMaxStoredPropagatorDoubles, first);
   } catch (...) {
     if (other.joinable()) other.join();
     throw;
@@ -549,6 +555,7 @@ void StepPropagators::Append(const Step& step, const std::vector<std::vector<int
 }
 
 void StepPropagators::Append(StepPropagators&& later) {
+  if (&later == this) throw std::logic_error("StepPropagators::Append: appended to itself");
   const int sets = static_cast<int>(group_sets.size());
   const std::uint32_t chunks = matrices.Splice(std::move(later.matrices));
   doubles += later.doubles;
@@ -560,6 +567,7 @@ void StepPropagators::Append(StepPropagators&& later) {
     }
     steps.push_back(step);
   }
+  later = StepPropagators();  // its blocks are ours now
 }
 
 void StepPropagators::ApplyTransposed(size_t step, const Vector& z, Vector& out) const {

@@ -398,8 +398,6 @@ double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
                psi);
 }
 
-// The composite state with each instance on its own cycle at `phases` (in cycles; an instance
-// without a cycle at its initial state).
 // The longest period of the instances on their own: about the network's, for the search's horizon.
 double LongestOwnPeriod(const NetworkCoupling& run) {
   double longest = 0.0;
@@ -409,6 +407,8 @@ double LongestOwnPeriod(const NetworkCoupling& run) {
   return longest;
 }
 
+// The composite state with each instance on its own cycle at `phases` (in cycles; an instance
+// without a cycle at its initial state).
 Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
                      const std::vector<double>& phases) {
   const NetworkView& network = *model.network();
@@ -603,6 +603,7 @@ LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0, doub
   // Weak coupling makes the lags' multipliers close to 1 and Newton's first steps from a
   // prediction short of quadratic: go on from where it stopped.
   constexpr int kNewtonRestarts = 3;
+  if (!(period > 0)) throw std::logic_error("FindNetworkCycleFrom needs the instances' period");
   CycleOptions near = options;
   near.near_cycle_period = period;  // every instance starts on its own cycle
   LimitCycle cycle = FindLimitCycle(model, x0, near);

@@ -6,10 +6,21 @@
 namespace nsprc {
 
 void DenseOutput::Append(double t_begin, double t_end, int order, const double* coefficients) {
-  t_begin_.push_back(t_begin);
-  t_end_.push_back(t_end);
-  order_.push_back(order);
-  where_.push_back(coefficients_.Append(coefficients, static_cast<std::size_t>(order + 1) * n_));
+  const ChunkedDoubles::Position at =
+      coefficients_.Append(coefficients, static_cast<std::size_t>(order + 1) * n_);
+  const size_t pieces = t_begin_.size();
+  try {
+    t_begin_.push_back(t_begin);
+    t_end_.push_back(t_end);
+    order_.push_back(order);
+    where_.push_back(at);
+  } catch (...) {  // a failed append leaves the record as it was (its coefficients unreferenced)
+    t_begin_.resize(pieces);
+    t_end_.resize(pieces);
+    order_.resize(pieces);
+    where_.resize(pieces);
+    throw;
+  }
 }
 
 void DenseOutput::Reverse() {
