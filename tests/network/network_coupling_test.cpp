@@ -13,6 +13,7 @@
 
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/model_cycle.h"
 #include "nsprc/prc/network_coupling.h"
 #include "nsprc/prc/phase_locking.h"
 
@@ -207,6 +208,31 @@ TEST(NetworkCoupling, TwoUndrivenDriversLeaveTheNetworkWithoutALock) {
   EXPECT_TRUE(c.network_locks.empty());
   const PredictedStart start = PredictNetworkStart(*m, {});
   EXPECT_TRUE(start.ok()) << start.reason;
+}
+
+// An instance that no term reads or drives: no cycle of its own is sought for it (it is no
+// other instance's twin), the start leaves it at its initial state, and the network's search
+// fails with a message that names the separate groups (their relative phase is neutral).
+TEST(NetworkCoupling, AnInstanceInNoTermIsAGroupOfItsOwn) {
+  const auto m = Trio(Diffusive("a", "b"));
+  const std::vector<std::vector<int>> groups = CoupledGroups(*m->network());
+  EXPECT_EQ(groups, (std::vector<std::vector<int>>{{0, 1}, {2}}));
+  NetworkCouplingOptions options;
+  options.lags = 20;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  ASSERT_EQ(c.instances.size(), 3u);
+  EXPECT_TRUE(c.instances[0].cycle->ok());
+  EXPECT_FALSE(c.instances[2].cycle->ok());
+  EXPECT_NE(c.instances[2].cycle->message.find("not sought"), std::string::npos);
+  const PredictedStart start = PredictNetworkStart(*m, {});
+  ASSERT_TRUE(start.ok()) << start.reason;
+  EXPECT_EQ(start.x0.segment(4, 2), m->InitialState().segment(4, 2));  // c where it starts
+  const LimitCycle cycle = FindModelCycle(*m, {});
+  EXPECT_FALSE(cycle.ok());
+  EXPECT_NE(cycle.message.find("no coupling term connects the instances' groups {a, b}, {c}"),
+            std::string::npos)
+      << cycle.message;
 }
 
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.

@@ -2,10 +2,40 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include "nsprc/model/network.h"
 #include "nsprc/prc/network_coupling.h"
 
 namespace nsprc {
+namespace {
+
+// Why a network whose instances form separate groups has no cycle, for the message of a search
+// that failed ("" if it is no such network).
+std::string SeparateGroupsNote(const HybridModel& model) {
+  if (model.network() == nullptr) return "";
+  const auto groups = CoupledGroups(*model.network());
+  if (groups.size() < 2) return "";
+  std::string text = "; no coupling term connects the instances' groups";
+  for (const std::vector<int>& group : groups) {
+    text += &group == &groups.front() ? " {" : ", {";
+    for (int i : group) {
+      text += (i == group.front() ? "" : ", ") + model.network()->instances()[i].name;
+    }
+    text += "}";
+  }
+  return text +
+         ": their relative phases are neutral, so the network has no isolated cycle (analyze each "
+         "group as a network, or a model, of its own)";
+}
+
+LimitCycle WithNote(LimitCycle cycle, const HybridModel& model) {
+  if (!cycle.ok()) cycle.message += SeparateGroupsNote(model);
+  return cycle;
+}
+
+}  // namespace
 
 LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options) {
   const auto clock_start = std::chrono::steady_clock::now();
@@ -27,6 +57,7 @@ LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options)
     cycle.start = start;
     cycle.seconds += predicting;
     if (cycle.ok()) return cycle;
+    if (!SeparateGroupsNote(model).empty()) return WithNote(std::move(cycle), model);
     fallback = start;
     fallback += " gave ";
     fallback += ToString(cycle.status);
@@ -38,7 +69,7 @@ LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options)
   LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options);
   cycle.seconds += predicting;
   if (!fallback.empty()) cycle.start = "the model's initial state (" + fallback + ")";
-  return cycle;
+  return WithNote(std::move(cycle), model);
 }
 
 }  // namespace nsprc

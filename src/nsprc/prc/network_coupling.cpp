@@ -80,6 +80,20 @@ const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkV
   return nullptr;
 }
 
+}  // namespace
+
+std::shared_ptr<const LimitCycle> NotSoughtCycle() {
+  static const std::shared_ptr<const LimitCycle> not_sought = [] {
+    LimitCycle cycle;
+    cycle.status = CycleStatus::kNotConverged;
+    cycle.message = "not sought: no coupling term reads or drives this instance";
+    return std::make_shared<const LimitCycle>(std::move(cycle));
+  }();
+  return not_sought;
+}
+
+namespace {
+
 // The instances' own cycles (and iPRCs of the driven ones); false with the run's status set if
 // one fails.
 bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
@@ -596,6 +610,33 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   FindLagSensitivities(out, composite, options);
   if (progress && total > count) progress(total, total);
   return std::move(out);
+}
+
+std::vector<std::vector<int>> CoupledGroups(const NetworkView& network) {
+  const int n = static_cast<int>(network.instances().size());
+  std::vector<int> group(n);
+  for (int i = 0; i < n; ++i) group[i] = i;
+  // Relabel until every term's two instances share the smaller label (networks are small).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const CouplingTermInfo& c : network.couplings()) {
+      if (c.driven < 0 || c.driver < 0 || group[c.driven] == group[c.driver]) continue;
+      const int from = std::max(group[c.driven], group[c.driver]);
+      const int to = std::min(group[c.driven], group[c.driver]);
+      for (int& g : group) g = g == from ? to : g;
+      changed = true;
+    }
+  }
+  std::vector<std::vector<int>> groups;
+  std::vector<int> index(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (index[group[i]] < 0) {
+      index[group[i]] = static_cast<int>(groups.size());
+      groups.emplace_back();
+    }
+    groups[index[group[i]]].push_back(i);
+  }
+  return groups;
 }
 
 LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0, double period,

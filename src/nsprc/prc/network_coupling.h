@@ -18,12 +18,15 @@
 namespace nsprc {
 
 // An instance's own cycle, and its iPRC if a coupling term drives it.
+// The cycle of an instance that no coupling term reads or drives: not sought, so not ok.
+std::shared_ptr<const LimitCycle> NotSoughtCycle();
+
 struct InstanceCycle {
   std::string name;
   std::shared_ptr<const HybridModel> model;  // the instance alone, as configured in the network
   // Shared with its twins (the same model, parameters and initial state): a cycle and an iPRC
   // hold a period's trajectory, and a chain of N joints has N - 1 twins.
-  std::shared_ptr<const LimitCycle> cycle = std::make_shared<const LimitCycle>();
+  std::shared_ptr<const LimitCycle> cycle = NotSoughtCycle();
   bool driven = false;
   std::shared_ptr<const Iprc> iprc = std::make_shared<const Iprc>();
   // Its period in the locked network as far as single drivers decide it: the period of the
@@ -120,6 +123,11 @@ struct NetworkCouplingOptions {
 NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
                                        const std::function<void(int, int)>& progress = {});
+
+// The network's instances in the groups that coupling terms connect (either way), each
+// ascending, in the order of their first instance. More than one: their relative phases are
+// neutral, and the network has no isolated cycle.
+std::vector<std::vector<int>> CoupledGroups(const NetworkView& network);
 
 // The network's own cycle sought from x0, near a cycle of about `period` (FindLimitCycle with
 // CycleOptions::near_cycle_period), Newton restarted from where it stopped while it has not
