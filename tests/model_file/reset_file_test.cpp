@@ -147,5 +147,28 @@ TEST(ResetStatuses, AResetBehindAWallOrToNonFiniteStatesIsBad) {
   EXPECT_EQ(infinite.status, SimulationStatus::kBadReset) << infinite.message;
 }
 
+// Two integrate-and-fire states, u 1e-5 behind v: after u's reset, v is 3e-6 below its
+// threshold and rising. It must still fire there, not be taken as already past its guard.
+TEST(ResetStatuses, AGuardReachedJustAfterAnotherResetStillFires) {
+  const std::string text =
+      "format = \"nsprc-model 1\"\nname = \"two\"\n"
+      "state = [{ name = \"v\", init = 0 }, { name = \"u\", init = 1e-5 }]\n"
+      "[parameters]\nI = 1.5\n"
+      "[dynamics]\nequations = \"\"\"\nv' = I - v\nu' = I - u\n\"\"\"\n"
+      "[[resets]]\nname = \"sv\"\nguard = \"v - 1\"\ndirection = \"rising\"\nset = \"v = 0\"\n"
+      "[[resets]]\nname = \"su\"\nguard = \"u - 1\"\ndirection = \"rising\"\nset = \"u = 0\"\n"
+      "[phase]\nreset = \"sv\"\n";
+  const SimulationResult r = Simulated(text, 10.0);
+  ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+  int v_resets = 0, u_resets = 0;
+  for (const Event& e : r.trajectory.events) {
+    v_resets += e.IsReset() && e.index == 0;
+    u_resets += e.IsReset() && e.index == 1;
+  }
+  EXPECT_EQ(u_resets, 9);  // every log(3) = 1.0986
+  EXPECT_EQ(v_resets, 9);
+  EXPECT_LT(r.final_state[0], 1.0);
+}
+
 }  // namespace
 }  // namespace nsprc

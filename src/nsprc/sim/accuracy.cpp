@@ -15,6 +15,10 @@ double Accuracy::GrazingMargin() const { return 1.0 / std::sqrt(rtol); }
 // from a tangency that turns back.
 double Accuracy::LandingMargin() const { return 10.0; }
 
+// 100: far above where a located root leaves g (about 1 uncertainty), far below the grazing
+// margin (1e5 at rtol = 1e-10), which after a reset swallowed a second guard reached 3e-5 later.
+double Accuracy::OnSurfaceMargin() const { return 100.0; }
+
 Accuracy Accuracy::Coarse() const {
   Accuracy coarse = *this;
   coarse.rtol = std::max(rtol, 1e-5);

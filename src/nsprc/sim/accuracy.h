@@ -45,6 +45,11 @@ struct Accuracy {
   // the wall whatever the rate, and only the rate's sign (whether the state lands at all) must be
   // known.
   double LandingMargin() const;
+  // A state just reset is on a surface (an impact keeps the position on its guard) when its g is
+  // within this many times its uncertainty: a located event leaves g at about one of them, while
+  // a state that only approaches the surface (another guard, reached a moment later) must still
+  // cross it.
+  double OnSurfaceMargin() const;
   // Smallest step the integrator may take over a run spanning `horizon`: below it, t + h cannot
   // be told from t at double precision anyway.
   double MinStep(double horizon) const;

@@ -481,10 +481,10 @@ bool HybridIntegrator::ResetsPileUp(int guard) const {
 }
 
 // Within the state's error of g = 0: |g| <= |grad g| . (rtol |x| + atol), with a margin.
-bool HybridIntegrator::NearSurface(int k, double g) {
+bool HybridIntegrator::NearSurface(int k, double g, double margin) {
   const Accuracy& a = options_.accuracy;
   model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
-  return std::abs(g) <= a.GrazingMargin() * ErrorAcross(work2_, x_, a.rtol, atol_);
+  return std::abs(g) <= margin * ErrorAcross(work2_, x_, a.rtol, atol_);
 }
 
 void HybridIntegrator::DiscreteAfterReset() {
@@ -498,7 +498,7 @@ void HybridIntegrator::DiscreteAfterReset() {
   // A reset often lands on a surface (an impact keeps the position on its guard): the side is
   // the one the field moves into.
   for (int k = 0; k < ns; ++k) {
-    if (!NearSurface(k, g[k])) continue;
+    if (!NearSurface(k, g[k], options_.accuracy.OnSurfaceMargin())) continue;
     model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
     active_.Field(discrete_, x_.data(), work_.data());
     const double rate = work2_.dot(work_);
@@ -576,7 +576,8 @@ bool HybridIntegrator::CheckSides() {
     const auto& events = trajectory_.events;
     const bool exited = !events.empty() && events.back().kind == EventKind::kSurfaceExit &&
                         events.back().index == k;
-    if ((exited || model_.spec().surfaces[k].kind == SurfaceKind::kReset) && NearSurface(k, g)) {
+    if ((exited || model_.spec().surfaces[k].kind == SurfaceKind::kReset) &&
+        NearSurface(k, g, options_.accuracy.GrazingMargin())) {
       continue;
     }
     if (!loaded) LoadVariational();

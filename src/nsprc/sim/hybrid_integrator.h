@@ -61,9 +61,10 @@ class HybridIntegrator {
   bool ApplyEvent(EventKind kind, int index, int direction);  // logs one event
   bool ApplyReset(Event event);  // completes and logs a guard's reset
   // The sides and sliding walls of a state just reset: from the signs of g and c, and where the
-  // state is within its error of a surface, from the way the field moves it.
+  // state is on a surface (Accuracy::OnSurfaceMargin), from the way the field moves it.
   void DiscreteAfterReset();
-  bool NearSurface(int k, double g);
+  // |g| within `margin` times its uncertainty at the current state.
+  bool NearSurface(int k, double g, double margin);
   // Sliding on every wall the state touches (to the contact tolerance) and is pushed into.
   void SlideOnWallsInContact(DiscreteState& d, const Vector& x);
   // Onto the affine surface or wall whose function is `value` with gradient `normal` (exact).
