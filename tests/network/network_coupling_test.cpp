@@ -235,6 +235,24 @@ TEST(NetworkCoupling, AnInstanceInNoTermIsAGroupOfItsOwn) {
       << cycle.message;
 }
 
+// A per-state tolerance names a state of the network ("a.x"): each instance alone takes its own
+// ("x" for a, none for b) instead of refusing a name it does not have.
+TEST(NetworkCoupling, PerStateTolerancesReachTheInstancesAlone) {
+  const auto m = Pair(Diffusive("a", "b"));
+  CycleOptions cycle;
+  cycle.simulation.accuracy.atol.by_name = {{"a.x", 1e-12}};
+  NetworkCouplingOptions options;
+  options.lags = 20;
+  options.cycle = cycle;
+  options.iprc.accuracy = cycle.simulation.accuracy;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  ASSERT_EQ(c.instances.size(), 2u);
+  EXPECT_TRUE(c.instances[1].cycle->ok());
+  const LimitCycle found = FindModelCycle(*m, cycle);
+  EXPECT_TRUE(found.ok()) << found.message;
+}
+
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.
 TEST(PhaseLocking, ZerosOfTheDriftAndTheirStability) {
   auto drift = [](double psi) { return -std::sin(2 * std::numbers::pi * (psi - 0.1)); };

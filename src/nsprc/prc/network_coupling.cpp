@@ -62,18 +62,32 @@ CouplingFunction CouplingFunctionOf(const HybridModel& composite, const NetworkV
   return g;
 }
 
-// An earlier instance of the same model with the same parameter values, choices and initial
-// state, whose cycle (and iPRC, if it has one) instance i can take, as every joint of
+// The network's accuracy for instance `name` alone: its per-state tolerances ("hip.I") by the
+// instance's own state names ("I"), the other instances' left out.
+Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
+  const std::string prefix = name + ".";
+  std::vector<std::pair<std::string, double>> own;
+  for (const auto& [state, value] : accuracy.atol.by_name) {
+    if (state.starts_with(prefix)) own.emplace_back(state.substr(prefix.size()), value);
+  }
+  accuracy.atol.by_name = std::move(own);
+  return accuracy;
+}
+
+// An earlier instance of the same model with the same parameter values, choices, initial state
+// and tolerances, whose cycle (and iPRC, if it has one) instance i can take, as every joint of
 // sns-chain-N after the first can (nullptr if none).
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          size_t i) {
+                          const Accuracy& accuracy, size_t i) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
     if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
         same(other.parameters(), alone.parameters()) &&
-        other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState())) {
+        other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState()) &&
+        AccuracyForInstance(accuracy, done[j].name).atol.by_name ==
+            AccuracyForInstance(accuracy, done[i].name).atol.by_name) {
       return &done[j];
     }
   }
@@ -111,10 +125,14 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     run.instances.push_back(std::move(instance));
     InstanceCycle& added = run.instances.back();
     if (!used) continue;
-    const InstanceCycle* twin = Twin(run.instances, network, i);
+    const InstanceCycle* twin = Twin(run.instances, network, cycles.simulation.accuracy, i);
+    CycleOptions own_cycles = cycles;
+    own_cycles.simulation.accuracy = AccuracyForInstance(cycles.simulation.accuracy, added.name);
+    IprcOptions own_iprc = iprc;
+    own_iprc.accuracy = AccuracyForInstance(iprc.accuracy, added.name);
     added.cycle = twin ? twin->cycle
-                       : std::make_shared<const LimitCycle>(
-                             FindLimitCycle(*added.model, added.model->InitialState(), cycles));
+                       : std::make_shared<const LimitCycle>(FindLimitCycle(
+                             *added.model, added.model->InitialState(), own_cycles));
     if (!added.cycle->ok()) {
       run.failed_instance = added.name;
       return false;
@@ -122,7 +140,8 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     if (!added.driven) continue;
     added.iprc = twin && twin->driven
                      ? twin->iprc
-                     : std::make_shared<const Iprc>(ComputeIprc(*added.model, *added.cycle, iprc));
+                     : std::make_shared<const Iprc>(
+                           ComputeIprc(*added.model, *added.cycle, own_iprc));
     if (!added.iprc->ok()) {
       run.failed_instance = added.name;
       return false;
