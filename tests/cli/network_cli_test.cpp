@@ -89,6 +89,17 @@ TEST_F(NetworkCliTest, AnalysesReadANetworkAndItsDottedNames) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,a.x,a.y,b.x,b.y");
 }
 
+// sqrt(a.x) of a state that goes negative: H is NaN, and the run says so instead of "ok".
+TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
+  std::string text = kPair;
+  text.replace(text.find("k*(a.x - b.x)"), 13, "k*sqrt(a.x)");
+  std::ofstream(dir_ / "root.toml") << text;
+  const CliRun run = RunCli("coupling " + Quoted("root.toml") + " --lags 16 --out " + Quoted("out"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("coupling term 'a_to_b': H is not finite"));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_not_finite"));
+}
+
 TEST_F(NetworkCliTest, CouplingRefusesASingleModel) {
   ExpectBadInput("coupling stuart-landau", "coupling reads a network");
 }

@@ -53,6 +53,17 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
     run.status = failed.cycle->ok() ? AdjointFailureStatus(*failed.iprc) : CycleFailureStatus(*failed.cycle);
     run.status.message = "instance " + QuoteInput(failed.name) + " alone: " + run.status.message;
   }
+  for (const CouplingTermResult& term : run.coupling.terms) {
+    if (!run.status.ok()) break;
+    const auto bad = std::find_if(term.h.begin(), term.h.end(),
+                                  [](double h) { return !std::isfinite(h); });
+    if (bad == term.h.end()) continue;
+    run.status = {"interaction_not_finite",
+                  "coupling term " + QuoteInput(term.name) + ": H is not finite at lag " +
+                      FormatNumber(run.coupling.lags[bad - term.h.begin()]) +
+                      " (the term is not finite somewhere along the cycles); its locks are "
+                      "meaningless"};
+  }
   if (stage.active()) {
     run.output = stage.Commit(WriteCouplingOutput(
         stage.dir(), *run.model, run.coupling,
