@@ -100,6 +100,20 @@ TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_not_finite"));
 }
 
+// A third instance that no term touches: the network has no isolated cycle, so every check
+// fails, and the run says so (the predictions and the checks' statuses are still written).
+TEST_F(NetworkCliTest, ChecksThatFindNoNetworkCycleFailTheRun) {
+  std::string text = kPair;
+  text.insert(text.find("[parameters]"), "[instances.c]\nmodel = \"stuart-landau\"\n");
+  std::ofstream(dir_ / "trio.toml") << text;
+  const CliRun run =
+      RunCli("coupling " + Quoted("trio.toml") + " --lags 16 --check --out " + Quoted("out"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("the check at coupling_scale 1"));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("check_failed"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "checks.csv"));
+}
+
 TEST_F(NetworkCliTest, CouplingRefusesASingleModel) {
   ExpectBadInput("coupling stuart-landau", "coupling reads a network");
 }

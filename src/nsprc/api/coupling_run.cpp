@@ -64,6 +64,14 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
                       " (the term is not finite somewhere along the cycles); its locks are "
                       "meaningless"};
   }
+  // A check that found no network cycle leaves its prediction unmeasured: the others are kept.
+  for (const LockCheck& check : run.coupling.checks) {
+    if (!run.status.ok() || check.status == "ok") continue;
+    run.status = {"check_failed", "the check at coupling_scale " +
+                                      FormatNumber(check.coupling_scale) + " (configuration " +
+                                      std::to_string(check.configuration) + "): " + check.status +
+                                      (check.message.empty() ? "" : ": " + check.message)};
+  }
   if (stage.active()) {
     run.output = stage.Commit(WriteCouplingOutput(
         stage.dir(), *run.model, run.coupling,
