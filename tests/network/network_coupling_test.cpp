@@ -270,5 +270,12 @@ TEST(PhaseLocking, ZerosOfTheDriftAndTheirStability) {
   EXPECT_NEAR(stable[0].lag, 0.1, 1e-11);
 }
 
+// No coupling and no detuning: every lag is neutral, and none is reported as a lock (there were
+// as many "locks" as grid points).
+TEST(PhaseLocking, AZeroDriftHasNoLocks) {
+  const std::vector<double> grid(16, 0.0);
+  EXPECT_TRUE(FindLockedLags(grid, [](double) { return 0.0; }, 1e-12).empty());
+}
+
 }  // namespace
 }  // namespace nsprc

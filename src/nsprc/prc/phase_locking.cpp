@@ -47,6 +47,8 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
                                       double tolerance, double slope_step, bool stable_only) {
   const int n = static_cast<int>(drift.size());
   std::vector<LockedLag> locks;
+  // A drift that is zero everywhere (no coupling at all) leaves every lag neutral: none is a lock.
+  if (std::all_of(drift.begin(), drift.end(), [](double d) { return d == 0.0; })) return locks;
   for (int i = 0; i < n; ++i) {
     const double a = static_cast<double>(i) / n, b = static_cast<double>(i + 1) / n;
     const double fa = drift[i], fb = drift[(i + 1) % n];
