@@ -512,14 +512,17 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
       check.measured = MeasuredLags(run, *composite, cycles, start, status, &check.period);
       check.status = status.substr(0, status.find(':'));
       check.message = status.find(": ") == std::string::npos ? "" : status.substr(status.find(": ") + 2);
+      int compared = 0;
       for (size_t p = 0; p < run.pairs.size(); ++p) {
         const double predicted = check.predicted[p], measured = check.measured[p];
         if (!std::isnan(predicted) && !std::isnan(measured)) {
           check.error = std::max(check.error, LagDistance(predicted, measured));
+          ++compared;
         } else if (!std::isnan(predicted)) {
           check.error = kNaN;
         }
       }
+      if (compared == 0) check.error = kNaN;  // nothing measured against a prediction
       run.checks.push_back(std::move(check));
     }
   }

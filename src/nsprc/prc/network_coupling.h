@@ -64,7 +64,9 @@ struct LockCheck {
   double period = 0.0;
   std::vector<double> predicted;  // per pair (nan: the pair has no stable lag)
   std::vector<double> measured;   // per pair (nan if the cycle was not found)
-  double error = 0.0;             // largest |measured - predicted| over the pairs, in cycles
+  // Largest |measured - predicted| over the pairs, in cycles; nan if a predicted lag went
+  // unmeasured or none was compared.
+  double error = 0.0;
 };
 
 // How a parameter moves a stable locked lag: d psi* / dp = -(d drift / dp) / (d drift / d psi)
