@@ -108,8 +108,7 @@ std::string CouplingRun::ResultsReport() const {
   for (const PairLocking& p : pairs) {
     out << "  " << instances[p.second].name << " relative to " << instances[p.first].name << ": ";
     if (p.locks.empty()) {
-      const bool zero = std::all_of(p.drift.begin(), p.drift.end(), [](double d) { return d == 0; });
-      out << (zero ? "no locked lag (the drift is zero at every lag: the pair is not coupled)\n"
+      out << (ZeroDrift(p.drift) ? "no locked lag (the drift is zero at every lag: the pair is not coupled)\n"
                    : "no locked lag (the drift never changes sign: the detuning exceeds the "
                      "coupling)\n");
       continue;

@@ -30,15 +30,11 @@ std::string SeparateGroupsNote(const HybridModel& model) {
          "group as a network, or a model, of its own)";
 }
 
-LimitCycle WithNote(LimitCycle cycle, const HybridModel& model) {
-  if (!cycle.ok()) cycle.message += SeparateGroupsNote(model);
-  return cycle;
-}
-
 }  // namespace
 
 LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options) {
   const auto clock_start = std::chrono::steady_clock::now();
+  const std::string separate = SeparateGroupsNote(model);
   const PredictedStart predicted = PredictNetworkStart(model, options);
   // The prediction's time counts as the search's.
   const double predicting =
@@ -57,7 +53,10 @@ LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options)
     cycle.start = start;
     cycle.seconds += predicting;
     if (cycle.ok()) return cycle;
-    if (!SeparateGroupsNote(model).empty()) return WithNote(std::move(cycle), model);
+    if (!separate.empty()) {  // the initial state has no isolated cycle to settle to either
+      cycle.message += separate;
+      return cycle;
+    }
     fallback = start;
     fallback += " gave ";
     fallback += ToString(cycle.status);
@@ -69,7 +68,8 @@ LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options)
   LimitCycle cycle = FindLimitCycle(model, model.InitialState(), options);
   cycle.seconds += predicting;
   if (!fallback.empty()) cycle.start = "the model's initial state (" + fallback + ")";
-  return WithNote(std::move(cycle), model);
+  if (!cycle.ok()) cycle.message += separate;
+  return cycle;
 }
 
 }  // namespace nsprc

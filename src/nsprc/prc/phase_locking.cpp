@@ -42,13 +42,17 @@ double LagDistance(double a, double b) {
   return std::min(d, 1.0 - d);
 }
 
+bool ZeroDrift(const std::vector<double>& drift) {
+  return std::all_of(drift.begin(), drift.end(), [](double d) { return d == 0.0; });
+}
+
 std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
                                       const std::function<double(double)>& drift_at,
                                       double tolerance, double slope_step, bool stable_only) {
   const int n = static_cast<int>(drift.size());
   std::vector<LockedLag> locks;
   // A drift that is zero everywhere (no coupling at all) leaves every lag neutral: none is a lock.
-  if (std::all_of(drift.begin(), drift.end(), [](double d) { return d == 0.0; })) return locks;
+  if (ZeroDrift(drift)) return locks;
   for (int i = 0; i < n; ++i) {
     const double a = static_cast<double>(i) / n, b = static_cast<double>(i + 1) / n;
     const double fa = drift[i], fb = drift[(i + 1) % n];

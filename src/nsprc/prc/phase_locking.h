@@ -14,6 +14,9 @@ struct LockedLag {
   bool stable() const { return slope < 0.0; }
 };
 
+// A drift that is zero at every lag (no coupling and no detuning): every lag is neutral.
+bool ZeroDrift(const std::vector<double>& drift);
+
 // The zeros of drift, found as sign changes of its values on the grid psi_i = i / n (n =
 // drift_on_grid.size(), wrapping around) and refined with `drift_at` to `tolerance` in psi,
 // ascending in lag. The slope is a central difference of drift_at over `slope_step`. With
