@@ -407,9 +407,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   recorded.recording = Recording::kFull;
   recorded.variational = false;
   SimulationOptions loose = recorded;
-  loose.accuracy.rtol = std::max(accuracy.rtol, kLooseRtol);
-  loose.accuracy.atol.all = std::max(accuracy.atol.all, kLooseRtol);
-  for (auto& entry : loose.accuracy.atol.by_name) entry.second = std::max(entry.second, kLooseRtol);
+  loose.accuracy = accuracy.NoTighterThan(kLooseRtol);
   bool loose_iterate = rough_start && loose.accuracy.rtol > accuracy.rtol;
   Vector previous_x = x;
   DiscreteState previous_d = d;

@@ -19,12 +19,14 @@ double Accuracy::LandingMargin() const { return 10.0; }
 // margin (1e5 at rtol = 1e-10), which after a reset swallowed a second guard reached 3e-5 later.
 double Accuracy::OnSurfaceMargin() const { return 100.0; }
 
-Accuracy Accuracy::Coarse() const {
-  Accuracy coarse = *this;
-  coarse.rtol = std::max(rtol, 1e-5);
-  coarse.atol.all = std::max(atol.all, 1e-5);
-  for (auto& entry : coarse.atol.by_name) entry.second = std::max(entry.second, 1e-5);
-  return coarse;
+Accuracy Accuracy::Coarse() const { return NoTighterThan(1e-5); }
+
+Accuracy Accuracy::NoTighterThan(double tolerance) const {
+  Accuracy loose = *this;
+  loose.rtol = std::max(rtol, tolerance);
+  loose.atol.all = std::max(atol.all, tolerance);
+  for (auto& entry : loose.atol.by_name) entry.second = std::max(entry.second, tolerance);
+  return loose;
 }
 
 double Accuracy::MinStep(double horizon) const { return 1e-13 * horizon; }

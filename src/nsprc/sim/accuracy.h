@@ -36,6 +36,9 @@ struct Accuracy {
 
   // For work that only has to approach an answer (a transient): at most 1e-5.
   Accuracy Coarse() const;
+  // This accuracy with every tolerance (rtol, atol and each state's) raised to at least
+  // `tolerance`.
+  Accuracy NoTighterThan(double tolerance) const;
 
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
   // at this accuracy (so the saltation matrix would be known to worse than 1 / margin).
