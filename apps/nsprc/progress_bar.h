@@ -7,8 +7,10 @@ namespace nsprc::cli {
 
 // A one-line progress report on stderr, redrawn in place
 //   brute force: [=========>          ] 120/250 phases, 14.2 s, ~15 s left
-// and cleared by Clear() or the destructor. Only when stderr is a terminal, so that logs, pipes
-// and tests stay clean. Not thread-safe: callers serialise (ProgressCallback does).
+// and cleared by Clear() or the destructor, when stderr is a terminal. Into a log or a pipe it
+// writes the same as a plain line every 30 s of a long run instead (a batch job's log shows how
+// far it got), and nothing for a run shorter than that, so that tests stay clean. Not
+// thread-safe: callers serialise (ProgressCallback does).
 class ProgressBar {
  public:
   ProgressBar(std::string label, std::string unit);
@@ -22,7 +24,7 @@ class ProgressBar {
  private:
   using Clock = std::chrono::steady_clock;
 
-  bool enabled_;
+  bool terminal_;
   bool drawn_ = false;
   std::string label_;
   std::string unit_;

@@ -47,6 +47,7 @@ RunContext RunPrinter::Context(OutputTarget output) {
     std::cout << CycleReport(model, cycle) << std::flush;
     StopIfInterrupted();
   };
+  context.interrupt_requested = [] { return InterruptRequested(); };
   ProgressBar* bar = bar_.get();
   context.progress = [bar](int done, int total) {
     StopIfInterrupted();

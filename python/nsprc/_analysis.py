@@ -60,7 +60,8 @@ def _docstring(spec, record):
                     "for bad options or models, before anything is computed or written; a "
                     "numerical failure is a record whose ok is False; OutputError if the system "
                     "refuses a write of out= (a full disk); Ctrl-C raises KeyboardInterrupt, "
-                    "whose .record holds what was done." % (record, record))]
+                    "whose .record holds what was done (an exception the progress callable "
+                    "raises stops the run the same way, and is raised with that .record)." % (record, record))]
     return "\n".join(lines)
 
 

@@ -31,6 +31,9 @@ py::dict Terms(const NetworkCoupling& c) {
     d["driven"] = c.instances[t.driven].name;
     d["driver"] = c.instances[t.driver].name;
     d["h"] = ToArray(t.h);
+    d["quadrature_error"] = t.quadrature_error;
+    d["state_error"] = t.state_error;
+    d["zero_to_accuracy"] = t.zero_to_accuracy;
     out[py::str(t.name)] = d;
   }
   return out;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -40,8 +41,12 @@ template <class Run>
 template <class Run, class Call>
 Run CallWithContext(Call run, py::object progress, std::optional<OutputTarget> output) {
   std::atomic<bool> cancel{false};
+  // An exception the progress callable raised (a KeyboardInterrupt of its own, any other): it
+  // stops the run as Ctrl-C does, and is raised again with the record of what was done.
+  std::unique_ptr<py::error_already_set> raised;
   RunContext context;
   context.output = std::move(output);
+  context.interrupt_requested = [&cancel] { return cancel.load(); };
   context.cycle_found = [&](const HybridModel&, const LimitCycle&) {
     if (cancel) throw Interrupted();
   };
@@ -49,7 +54,13 @@ Run CallWithContext(Call run, py::object progress, std::optional<OutputTarget> o
     if (cancel) throw Interrupted();
     if (progress.is_none()) return;
     py::gil_scoped_acquire gil;
-    progress(done, total);
+    try {
+      progress(done, total);
+    } catch (py::error_already_set& e) {
+      if (!raised) raised = std::make_unique<py::error_already_set>(std::move(e));
+      cancel = true;
+      throw Interrupted();
+    }
   };
   std::optional<Run> result;
   std::exception_ptr failure;
@@ -87,6 +98,11 @@ Run CallWithContext(Call run, py::object progress, std::optional<OutputTarget> o
     worker.join();
   }
   if (signalled) RaiseWithRecord(result);
+  if (raised) {
+    raised->restore();
+    raised.reset();
+    RaiseWithRecord(result);
+  }
   if (failure) std::rethrow_exception(failure);
   return std::move(*result);
 }

@@ -137,5 +137,26 @@ TEST_F(InterruptTest, ABruteForceFolderIsAlwaysOneRunWhole) {
   EXPECT_GE(interrupted, 1);  // the runs take longer than most delays
 }
 
+// A simulation and a cycle search have no work items to stop between: the integrator asks every
+// thousand steps. Both used to run on to the end; the simulation now stops at once and writes
+// what it integrated, status interrupted; the search stops with nothing to write.
+TEST_F(InterruptTest, ASimulationAndACycleSearchStopAtOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  const int simulated = RunAndSignal(
+      {"simulate", "sns-chain-8", "--t-end", "100000", "--out", (dir_ / "sim").string()},
+      std::chrono::milliseconds(1000), SIGINT);
+  EXPECT_EQ(simulated, 130);
+  const Json summary = Json::parse(ReadFile(dir_ / "sim" / "summary.json"));
+  EXPECT_EQ(summary.at("status"), "interrupted");
+  EXPECT_GT(ReadCsv(dir_ / "sim" / "trajectory.csv").rows.size(), 100u);
+  ExpectNoStagingLeft(dir_ / "sim");
+  const int searched = RunAndSignal({"cycle", "sns-chain-16", "--out", (dir_ / "cyc").string()},
+                                    std::chrono::milliseconds(500), SIGTERM);
+  EXPECT_EQ(searched, 130);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "cyc"));
+  // Each alone takes many seconds (the simulation some minutes).
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+}
+
 }  // namespace
 }  // namespace nsprc::cli_test

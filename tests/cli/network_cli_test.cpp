@@ -100,6 +100,47 @@ TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_not_finite"));
 }
 
+// k / a.x diverges where a.x crosses zero: H is finite on every lag but means nothing.
+TEST_F(NetworkCliTest, ACouplingTermSingularOnTheCyclesFails) {
+  std::string text = kPair;
+  text.replace(text.find("k*(a.x - b.x)"), 13, "k/a.x");
+  std::ofstream(dir_ / "singular.toml") << text;
+  const CliRun run =
+      RunCli("coupling " + Quoted("singular.toml") + " --lags 16 --out " + Quoted("out"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("coupling term 'a_to_b': H changes by"));
+  EXPECT_THAT(run.output, HasSubstr("singular on the cycles"));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_unresolved"));
+}
+
+// Two identical integrate-and-fire instances in step spike at one instant. CVODES may report one
+// of the two equal roots; the other instance's reset must still fire then, and the period stay
+// log 3, where the second reset used to be lost for good.
+TEST_F(NetworkCliTest, TwoInstancesThatResetAtOneInstantBothReset) {
+  std::ofstream(dir_ / "lif.toml")
+      << "format = \"nsprc-model 1\"\nname = \"lif\"\nt_end = 10\n"
+         "state = [{ name = \"v\", init = 0 }]\n[parameters]\nI = 1.5\n"
+         "[dynamics]\nequations = \"v' = I - v\"\n"
+         "[[resets]]\nname = \"spike\"\nguard = \"v - 1\"\ndirection = \"rising\"\n"
+         "set = \"v = 0\"\n[phase]\nreset = \"spike\"\n";
+  std::ofstream(dir_ / "sync.toml")
+      << "format = \"nsprc-network 1\"\nname = \"sync\"\n"
+         "[instances.a]\nmodel = \"lif.toml\"\n[instances.b]\nmodel = \"lif.toml\"\n"
+         "[[coupling]]\nname = \"ab\"\ntarget = \"b.v\"\nterm = \"-0.05*(a.v - b.v)\"\n"
+         "[[coupling]]\nname = \"ba\"\ntarget = \"a.v\"\nterm = \"-0.05*(b.v - a.v)\"\n";
+  const CliRun run = RunCli("simulate " + Quoted("sync.toml") + " --out " + Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("phase-reference events: 1.09861229"));
+  const std::string events = ReadFile(dir_ / "out" / "events.csv");
+  const auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = events.find(what); at != std::string::npos; at = events.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(",a.spike,"), 9u);  // every log 3 = 1.0986 up to 10
+  EXPECT_EQ(count(",b.spike,"), 9u);
+}
+
 // A third instance that no term touches: the network has no isolated cycle, so every check
 // fails, and the run says so (the predictions and the checks' statuses are still written).
 TEST_F(NetworkCliTest, ChecksThatFindNoNetworkCycleFailTheRun) {
@@ -112,6 +153,15 @@ TEST_F(NetworkCliTest, ChecksThatFindNoNetworkCycleFailTheRun) {
   EXPECT_THAT(run.output, HasSubstr("the check at coupling_scale 1"));
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("check_failed"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "checks.csv"));
+}
+
+// A network of a later format is still a network: the error names the network format.
+TEST_F(NetworkCliTest, ANetworkOfAnotherFormatVersionIsNamedAsANetwork) {
+  std::string text = kPair;
+  text.replace(text.find("nsprc-network 1"), 15, "nsprc-network 2");
+  std::ofstream(dir_ / "later.toml") << text;
+  ExpectBadInput("check " + Quoted("later.toml"),
+                 "later.toml:1:10: format must be \"nsprc-network 1\", got 'nsprc-network 2'");
 }
 
 TEST_F(NetworkCliTest, CouplingRefusesASingleModel) {

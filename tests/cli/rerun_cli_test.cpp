@@ -61,5 +61,15 @@ TEST_F(CliTest, RerunNamesAnUnknownOption) {
   EXPECT_THAT(run.output, HasSubstr("unknown option 'speed'"));
 }
 
+// A hand-edited value out of its bounds is the summary's mistake: the error names the file.
+TEST_F(CliTest, RerunNamesTheSummaryOfABadValue) {
+  std::ofstream(dir_ / "summary.json")
+      << R"({"result": "bruteforce", "model": "stuart-landau", "parameters": {}, "choices": {},
+            "options": {"phases": 5, "threads": -1}})";
+  const CliRun run = RunCli("rerun " + Quoted("summary.json") + " --out " + Quoted("out"));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("summary.json': --threads must be at least 0"));
+}
+
 }  // namespace
 }  // namespace nsprc::cli_test

@@ -118,6 +118,11 @@ TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
                      "shard 2/3 is given twice: ");
   ExpectMergeRefused(Folders({"whole"}), "holds a sweep run whole, not a shard");
   ExpectMergeRefused(Folders({"nothing"}), "is not a folder");
+  // Into one of the shards' own folders: it would be replaced by the merge, and gone.
+  ExpectBadInput("sweep-merge" + Folders({"shard-1", "shard-2", "shard-3"}) + " --out " +
+                     Quoted("shard-1/"),
+                 "is one of the shards' folders: the merged sweep would replace it");
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "shard-1" / "shard.csv"));
 
   ASSERT_EQ(Run(std::string(kGrid) + " --phases 9 --shard 2/3", "other").exit_code, 0);
   ExpectMergeRefused(Folders({"shard-1", "other", "shard-3"}),

@@ -13,6 +13,7 @@
 
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/io/staged_folder.h"
+#include "test_util.h"
 #include "nsprc/model/errors.h"
 
 namespace nsprc {
@@ -145,6 +146,37 @@ TEST_F(StagedFolderTest, ABenchFolderIsARunsFolder) {
     folder.Commit();
   }
   EXPECT_EQ(Read(target / "bench.json"), "new\n");
+}
+
+// A run's folder with files of the user's added beside its own ("written" in its summary) is
+// not replaced: those files would go with it.
+TEST_F(StagedFolderTest, ARunsFolderWithTheUsersFilesAddedIsRefused) {
+  const std::filesystem::path target = dir_ / "out";
+  std::filesystem::create_directories(target / "myplots");
+  std::ofstream(target / "summary.json")
+      << "{\n  \"provenance\": {\n    \"tool\": \"nsprc\"\n  },\n"
+         "  \"written\": [\"iprc.csv\", \"summary.json\"]\n}\n";
+  std::ofstream(target / "iprc.csv") << "1\n";
+  std::ofstream(target / "notes.txt") << "mine\n";
+  EXPECT_THAT(testing::InputErrorMessage([&] { StagedFolder folder(target); }),
+              ::testing::HasSubstr("holds files that its nsprc run did not write (myplots, notes.txt)"));
+  std::filesystem::remove_all(target / "myplots");
+  std::filesystem::remove(target / "notes.txt");
+  StagedFolder folder(target);  // its own files only: replaced
+  folder.Commit();
+}
+
+// A killed run's staging folder (a second signal ends a run before it cleans up) goes with the
+// next run into the same target; another target's is left alone.
+TEST_F(StagedFolderTest, AKilledRunsStagingFolderIsRemovedByTheNextRun) {
+  std::filesystem::create_directories(dir_ / "out.nsprc-running-99999999" / "iprc");
+  std::filesystem::create_directories(dir_ / "other.nsprc-running-99999999");
+  {
+    StagedFolder folder(dir_ / "out");
+    folder.Commit();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out.nsprc-running-99999999"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "other.nsprc-running-99999999"));
 }
 
 }  // namespace

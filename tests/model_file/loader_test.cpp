@@ -162,7 +162,7 @@ TEST(ModelFileErrors, NameTheirPlace) {
   EXPECT_EQ(ErrorOf(File("x' = yy\ny' = -x")),
             "m.toml:9:6: unknown name 'yy' (did you mean 'y'?)");
   EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x + mx(x, 1)")),
-            "m.toml:10:11: unknown function 'mx' (did you mean 'max' or 'x'?)");
+            "m.toml:10:11: unknown function 'mx' (did you mean 'max'?)");
   EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x + max(x)")), "m.toml:10:11: 'max' takes 2 arguments, got 1");
   EXPECT_EQ(ErrorOf(File("p = q\nq = p + x\nx' = p\ny' = -x")),
             "m.toml:10:5: definitions refer to each other in a cycle: p -> q -> p");

@@ -71,6 +71,31 @@ TEST_F(CliTest, ImportOdeBadInputExitsWith2) {
   ExpectBadInput("import-ode", "file");
 }
 
+// -o writes a file: never over the .ode itself, a folder or a device; through a link to its file.
+TEST_F(CliTest, ImportOdeWritesOnlyAFile) {
+  std::ofstream(dir_ / "decay.ode") << "x'=-x\n";
+  ExpectBadInput("import-ode " + Quoted("decay.ode") + " -o " + Quoted("decay.ode"),
+                 "is the .ode file being imported");
+  EXPECT_EQ(ReadFile(dir_ / "decay.ode"), "x'=-x\n");
+  std::filesystem::create_directories(dir_ / "folder");
+  ExpectBadInput("import-ode " + Quoted("decay.ode") + " -o " + Quoted("folder"),
+                 "-o '" + (dir_ / "folder").string() + "' exists and is not a regular file");
+  std::filesystem::create_symlink("model.toml", dir_ / "link.toml");
+  const CliRun run = RunCli("import-ode " + Quoted("decay.ode") + " -o " + Quoted("link.toml"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(std::filesystem::is_symlink(dir_ / "link.toml"));
+  EXPECT_THAT(ReadFile(dir_ / "model.toml"), HasSubstr("name = \"decay\""));
+}
+
+// What the converter passes but the loader refuses is refused at the import, not by a later
+// check: here a global flag whose new value is not smooth.
+TEST_F(CliTest, ImportOdeRefusesAConvertedModelThatDoesNotLoad) {
+  std::ofstream(dir_ / "kick.ode") << "x'=1\nglobal 1 x-1 {x=abs(x)}\n";
+  ExpectBadInput("import-ode " + Quoted("kick.ode") + " -o " + Quoted("kick.toml"),
+                 "a new value must be a smooth function of the state");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "kick.toml"));
+}
+
 TEST_F(CliTest, ImportOdeHelp) {
   const CliRun run = RunCli("import-ode --help");
   EXPECT_EQ(run.exit_code, 0) << run.output;

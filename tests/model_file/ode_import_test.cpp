@@ -188,6 +188,13 @@ TEST(OdeImport, FunctionsNumbersAndCase) {
   EXPECT_THAT(result.notes, Contains("no '@ total': t_end = 20 (XPPAUT's default)"));
 }
 
+// Some editors begin a UTF-8 file with a byte order mark: it is not part of the text.
+TEST(OdeImport, AByteOrderMarkIsSkipped) {
+  const OdeImport with = ImportOde("\xEF\xBB\xBFx'=-x\ninit x=1\n", "bom.ode", "bom");
+  const OdeImport without = ImportOde("x'=-x\ninit x=1\n", "bom.ode", "bom");
+  EXPECT_EQ(with.toml, without.toml);
+}
+
 TEST(OdeImport, ContinuationLines) {
   const OdeImport result = ImportFixture("continued.ode");
   EXPECT_EQ(Equations(result),

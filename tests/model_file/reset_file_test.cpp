@@ -5,10 +5,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/sim/saltation.h"
 #include "nsprc/sim/simulate.h"
 #include "test_util.h"
 
@@ -168,6 +170,81 @@ TEST(ResetStatuses, AGuardReachedJustAfterAnotherResetStillFires) {
   EXPECT_EQ(u_resets, 9);  // every log(3) = 1.0986
   EXPECT_EQ(v_resets, 9);
   EXPECT_LT(r.final_state[0], 1.0);
+}
+
+// v -> 0 on the guard: the state is left on it, tangent, and the next instant is undefined (it
+// used to fire again below the ground and then fall through it, status ok).
+TEST(ResetStatuses, AResetThatLeavesTheStateTangentOnItsGuardIsGrazing) {
+  const std::string text =
+      "format = \"nsprc-model 1\"\nname = \"drop\"\n"
+      "state = [{ name = \"x\", init = 1 }, { name = \"v\", init = 0 }]\n"
+      "[dynamics]\nequations = \"\"\"\nx' = v\nv' = -1\n\"\"\"\n"
+      "[[resets]]\nname = \"impact\"\nguard = \"x\"\ndirection = \"falling\"\nset = \"v = 0\"\n"
+      "[phase]\nreset = \"impact\"\n";
+  const SimulationResult r = Simulated(text, 10.0);
+  EXPECT_EQ(r.status, SimulationStatus::kGrazing) << r.message;
+  EXPECT_THAT(r.message, HasSubstr("leaves the state on the guard, tangent to it"));
+  EXPECT_NEAR(r.t_end, std::sqrt(2.0), 1e-6);
+}
+
+// Stick-slip on a belt at y = 1 with a push h that switches on at x > 0.8: crossed while the
+// mass sticks, it makes both fields point down (y' = -(x + 1) above, -(x - 1) - 5 below), so the
+// mass leaves the belt there, into y < 1, where it used to stick on until the end.
+TEST(EventsAtOneInstant, AJumpThatEndsFilippovSlidingEndsItThen) {
+  const std::string text =
+      "format = \"nsprc-model 1\"\nname = \"slide-exit\"\n"
+      "state = [{ name = \"x\", init = 0 }, { name = \"y\", init = 0.5 }]\n"
+      "[parameters]\nh = -5\n"
+      "[dynamics]\nequations = \"\"\"\nfaster = y > 1\nforward = y > 0\nright = x > 0.8\n"
+      "c = if forward then 1 else 0.5\nx' = y\n"
+      "y' = if faster then -(x + 1) else -(x - c) + h*right\n\"\"\"\n"
+      "[phase]\nsliding_exit = \"faster\"\ndirection = \"falling\"\n";
+  const SimulationResult r = Simulated(text, 3.0);
+  ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+  const auto& events = r.trajectory.events;
+  const auto entry = std::find_if(events.begin(), events.end(), [](const Event& e) {
+    return e.kind == EventKind::kSurfaceEntry;
+  });
+  ASSERT_NE(entry, events.end());
+  // The crossing of x = 0.8 and the exit into y < 1 at the same instant.
+  ASSERT_GE(events.end() - entry, 3);
+  EXPECT_EQ(entry[1].kind, EventKind::kCrossing);
+  EXPECT_EQ(entry[2].kind, EventKind::kSurfaceExit);
+  EXPECT_EQ(entry[2].direction, -1);
+  EXPECT_EQ(entry[1].t, entry[2].t);
+  EXPECT_NEAR(entry[2].x[0], 0.8, 1e-9);
+  EXPECT_LT(r.final_state[1], 1.0);
+  // The jump's field after is the free one below the belt: its saltation matrix carries the
+  // whole change, the exit's is the identity.
+  EXPECT_LT(entry[1].field_after[1], 0.0);
+}
+
+// A marker at the instant of a jump that ends sliding on a wall: the jump's saltation carries the
+// change to the free field; the marker's and the liftoff's are the identity (the marker's used
+// to take the change again with its own normal).
+TEST(EventsAtOneInstant, AMarkerAfterAJumpThatEndsSlidingSeesTheFreeField) {
+  const std::string text =
+      "format = \"nsprc-model 1\"\nname = \"belt\"\n"
+      "state = [{ name = \"x\", init = 0 }, { name = \"y\", init = 0.5 }]\n"
+      "[parameters]\nxs = 0.8\n"  // the jump at x = xs, the marker at x = 0.8: two surfaces
+      "[dynamics]\nequations = \"\"\"\nright = x > xs\nc = if y > 0 then 1 else 0.5\n"
+      "x' = y\ny' = -(x - c) - 0.5*right\n\"\"\"\n"
+      "[[walls]]\nname = \"belt\"\nc = \"1 - y\"\n"
+      "[phase]\nsurface = \"x - 0.8\"\ndirection = \"rising\"\n";
+  const SimulationResult r = Simulated(text, 3.0);
+  ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+  const auto& events = r.trajectory.events;
+  const auto jump = std::find_if(events.begin(), events.end(), [](const Event& e) {
+    return e.kind == EventKind::kCrossing && e.direction == 1 && e.t > 0.9 && e.t < 1.0;
+  });
+  ASSERT_GE(events.end() - jump, 3);
+  EXPECT_EQ(jump[2].kind, EventKind::kLiftoff);
+  EXPECT_TRUE(jump[2].at_jump);
+  EXPECT_EQ(jump[1].t, jump[0].t);
+  EXPECT_LT(jump[0].field_after[1], 0.0);  // off the belt, y' = -0.3
+  EXPECT_EQ(jump[1].field_before, jump[0].field_after);
+  EXPECT_EQ(jump[1].field_after, jump[0].field_after);
+  EXPECT_TRUE(SaltationMatrix(jump[1]).isIdentity(1e-15));
 }
 
 }  // namespace

@@ -66,6 +66,12 @@ TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {
       // The cycles and z to rtol 1e-10, H an average of their product.
       EXPECT_NEAR(term.h[i], ClosedFormH(0.05, 1.0, c.lags[i]), 1e-8) << term.name << " at " << c.lags[i];
     }
+    // The quadrature converged far below the cycles' own error, which is far below H.
+    EXPECT_TRUE(term.Resolved());
+    EXPECT_FALSE(term.zero_to_accuracy);
+    EXPECT_LT(term.quadrature_error, 1e-12);
+    EXPECT_GT(term.state_error, 1e-14);
+    EXPECT_LT(term.state_error, 1e-9);
   }
   // drift = H(-psi) - H(psi) = -k sin(2 pi psi): in phase stable, antiphase unstable.
   ASSERT_EQ(c.pairs.size(), 1u);
@@ -80,6 +86,41 @@ TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {
   EXPECT_NEAR(p.locks[1].lag, 0.5, 1e-8);
   EXPECT_FALSE(p.locks[1].stable());
   EXPECT_TRUE(c.pairs_are_network);
+}
+
+// r2 = x^2 + y^2 is 1 on both cycles: the term vanishes there, and its H (some 1e-12 of
+// interpolation noise) is zero to the cycles' accuracy, with no locks in that noise.
+TEST(NetworkCoupling, ATermThatVanishesOnTheCyclesIsZeroToTheirAccuracy) {
+  const auto m = Pair(
+      "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"k*(a.r2 - b.r2)\"\n"
+      "[[coupling]]\nname = \"ba\"\ntarget = \"a.x\"\nterm = \"k*(b.r2 - a.r2)*a.y\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.terms.size(), 2u);
+  for (const CouplingTermResult& term : c.terms) {
+    EXPECT_TRUE(term.zero_to_accuracy) << term.name;
+    EXPECT_TRUE(term.Resolved());
+    EXPECT_TRUE(std::all_of(term.h.begin(), term.h.end(), [](double h) { return h == 0.0; }));
+  }
+  ASSERT_EQ(c.pairs.size(), 1u);
+  EXPECT_TRUE(c.pairs[0].locks.empty());
+}
+
+// k / a.x: the driver's x crosses zero twice a cycle, where the integral of 1 / x diverges. Each
+// quadrature gives a finite number, but halving its steps moves it by as much as H itself.
+TEST(NetworkCoupling, ATermSingularOnTheCyclesIsNotResolved) {
+  const auto m = Pair("[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"k/a.x\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.terms.size(), 1u);
+  const CouplingTermResult& term = c.terms[0];
+  EXPECT_FALSE(term.Resolved());
+  EXPECT_FALSE(term.zero_to_accuracy);
+  const double largest = std::abs(*std::max_element(
+      term.h.begin(), term.h.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }));
+  EXPECT_GT(term.quadrature_error, 1e-3 * largest);
 }
 
 // One-way drive G = k x_a: drift = H(-psi) = (k/2)(-sin phi - cos phi), locked at psi = 7/8

@@ -15,7 +15,9 @@
 namespace nsprc {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::InputErrorMessage;
 
 // Two Stuart-Landau oscillators a and b (b faster), and `couplings` after them.
@@ -150,6 +152,12 @@ TEST(NetworkFile, MistakesNameTheirPlace) {
               HasSubstr("unknown instance 'q' in 'q.x'"));
   EXPECT_THAT(ErrorOf(Network("[[coupling]]\nname = \"c\"\ntarget = \"b.x\"\nterm = \"k*b.y\"\n")),
               HasSubstr("reads no state of an instance other than 'b'"));
+  EXPECT_THAT(ErrorOf(Network("[[coupling]]\nname = \"c\"\ntarget = \"b.x\"\nterm = \"0*(a.x - b.x)\"\n")),
+              HasSubstr("its target's: it names 'a''s states, but its value does not depend on "
+                        "them (a factor of zero?)"));
+  // A function is suggested from the functions, not from the states it resembles.
+  EXPECT_THAT(ErrorOf(Network("[[coupling]]\nname = \"c\"\ntarget = \"b.x\"\nterm = \"a.w(b.x)\"\n")),
+              AllOf(HasSubstr("unknown function 'a.w'"), Not(HasSubstr("did you mean"))));
   EXPECT_THAT(ErrorOf(Network("[[coupling]]\nname = \"c\"\ntarget = \"b.x\"\nterm = \"x\"\n")),
               HasSubstr("unknown name 'x'"));
   EXPECT_THAT(ErrorOf(Network("", "definitions = \"a.x' = 1\"\n")),

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -70,6 +71,22 @@ SlidingCycle Compute(const std::string& folder) {
 }
 
 // The brute force (central, eps = 1e-4, phase marker at the sliding exit) against the adjoint.
+SlidingCycle ComputeFromText(const std::string& text) {
+  SlidingCycle c;
+  c.model = ModelFromText(text, "jump.toml");
+  CycleOptions options;
+  options.simulation.accuracy = Tight();
+  c.cycle = FindLimitCycle(*c.model, c.model->InitialState(), options);
+  EXPECT_TRUE(c.cycle.ok()) << c.cycle.message;
+  if (c.cycle.ok()) {
+    IprcOptions iprc_options;
+    iprc_options.accuracy = Tight();
+    c.iprc = ComputeIprc(*c.model, c.cycle, iprc_options);
+    EXPECT_TRUE(c.iprc.ok()) << c.iprc.message;
+  }
+  return c;
+}
+
 double WorstBruteForceDifference(const SlidingCycle& c) {
   BruteForceOptions options;
   options.phases = 40;
@@ -149,6 +166,132 @@ TEST_F(StickSlip, PeriodSensitivities) {
 TEST_F(StickSlip, BruteForceAgreesWithTheAdjoint) {
   ASSERT_TRUE(c_->cycle.ok());
   EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sliding ended by a jump: the mass slides along y = v0 until x = 0.8, where a push h switches on
+// and turns the field away from the line at once. The jump's saltation matrix must carry the
+// whole change of field, to the free one (with the sliding one the monodromy had no multiplier 1
+// and the cycle was not found), and the adjoint must not project at the liftoff or exit that
+// the jump forced.
+
+// On a hard wall y <= v0: a liftoff at the jump.
+constexpr const char* kWallLiftedByAJump = R"(format = "nsprc-model 1"
+name = "wall-lifted-by-a-jump"
+state = [{ name = "x", init = 0 }, { name = "y", init = 0.5 }]
+[parameters]
+h = 0.5
+[dynamics]
+equations = """
+right = x > 0.8
+c = if y > 0 then 1 else 0.5
+x' = y
+y' = -(x - c) - h*right
+"""
+[[walls]]
+name = "belt"
+c = "1 - y"
+[phase]
+liftoff = "belt"
+)";
+
+// Along a Filippov surface y = 1 (stick-slip): an exit into y < 1 at the jump.
+constexpr const char* kSlidingEndedByAJump = R"(format = "nsprc-model 1"
+name = "sliding-ended-by-a-jump"
+state = [{ name = "x", init = 0 }, { name = "y", init = 0.5 }]
+[parameters]
+h = -5
+[dynamics]
+equations = """
+faster = y > 1
+right = x > 0.8
+c = if y > 0 then 1 else 0.5
+x' = y
+y' = if faster then -(x + 1) else -(x - c) + h*right
+"""
+[phase]
+sliding_exit = "faster"
+direction = "falling"
+)";
+
+// Sliding along y = b x ends where x = a switches both sides' y' to -k2 < 0, and a reset closes
+// the cycle: every piece is linear, and the period is 0.8504761905 by hand. The crossing used to
+// be taken for the start of sliding along x = a as well; with b = 0 the iPRC was NaN.
+constexpr const char* kSlidingEndedAtACorner = R"(format = "nsprc-model 1"
+name = "sliding-ended-at-a-corner"
+state = [{ name = "x", init = 0 }, { name = "y", init = 0.4 }]
+[parameters]
+a = 0.6
+b = 0.3
+k = 2.0
+s = 0.8
+k2 = 1.5
+d = 0.5
+r = 0.4
+[dynamics]
+equations = """
+above = y > b*x
+early = x < a
+x' = if above then 1 + s else 1
+y' = if early then (if above then -k else k) else -k2
+"""
+[[resets]]
+name = "drop"
+guard = "y + d"
+direction = "falling"
+set = """
+x = 0
+y = r
+"""
+[phase]
+sliding_exit = "above"
+direction = "falling"
+)";
+
+TEST(SlidingEndedByAJump, AdjointAgreesWithTheBruteForce) {
+  for (const char* text : {kWallLiftedByAJump, kSlidingEndedByAJump, kSlidingEndedAtACorner}) {
+    const SlidingCycle c = ComputeFromText(text);
+    ASSERT_TRUE(c.cycle.ok()) << c.model->name();
+    const auto& events = c.cycle.trajectory.events;
+    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const Event& e) { return e.at_jump; }))
+        << c.model->name();
+    EXPECT_LT(c.iprc.max_normalization_error, 1e-8) << c.model->name();
+    EXPECT_LT(WorstBruteForceDifference(c), 1e-3) << c.model->name();
+  }
+  EXPECT_NEAR(ComputeFromText(kSlidingEndedAtACorner).cycle.period, 0.8504761905, 1e-9);
+}
+
+// A reset onto a switching surface that the state then leaves: x = 0 on "neg = x < 0", with
+// x' = 1 beyond it. Met there, not grazed (the cycle used to be near_grazing, "within 0 of
+// surface 'neg'"); T = k1 + sqrt(k1^2 + 2 h) from y' = k1 - t, y(0) = h, y(T) = 0.
+TEST(ResetOntoASurface, IsMetNotGrazed) {
+  const SlidingCycle c = ComputeFromText(R"(format = "nsprc-model 1"
+name = "reset-onto-a-surface"
+state = [{ name = "x", init = 0 }, { name = "y", init = 1 }]
+[parameters]
+k1 = 0.7
+h = 1.0
+w = 5.0
+[dynamics]
+equations = """
+neg = x < 0
+x' = if neg then w else 1
+y' = k1 - x
+"""
+[[resets]]
+name = "drop"
+guard = "y"
+direction = "falling"
+set = """
+x = 0
+y = h
+"""
+[phase]
+reset = "drop"
+)");
+  ASSERT_TRUE(c.cycle.ok()) << c.cycle.message;
+  EXPECT_NEAR(c.cycle.period, 0.7 + std::sqrt(0.49 + 2.0), 1e-9);
+  EXPECT_LT(WorstBruteForceDifference(c), 1e-3);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -5,7 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+#include <utility>
+
 #include "models/registry.h"
+#include "nsprc/model_file/file_model.h"
 #include "prc/computed_cycle.h"
 
 namespace nsprc {
@@ -51,6 +56,64 @@ TEST(SensitivityAnalysis, ChecksPeriodAndShapeAgainstFiniteDifferences) {
   EXPECT_LT(a->shape.worst, 1e-3);
   EXPECT_FALSE(analysis.CheckOf(1)->has_shape);  // w has no iSRC here
   EXPECT_LT(analysis.CheckOf(1)->relative_difference, 1e-6);
+}
+
+// The square-walls model as a file, with a third parameter (after a and w) and its four walls
+// c >= 0, right, top, left and bottom; phase zero at the liftoff from the right one.
+std::unique_ptr<HybridModel> Square(const std::string& parameter, const std::string& right,
+                                    const std::string& top, const std::string& left,
+                                    const std::string& bottom) {
+  std::string text =
+      "format = \"nsprc-model 1\"\nname = \"square\"\n"
+      "state = [{ name = \"x\", init = 1 }, { name = \"y\", init = 0 }]\n"
+      "[parameters]\na = 0.2\nw = 1.0\n" + parameter + "\n"
+      "[dynamics]\nequations = \"\"\"\nx' = a*x - w*y\ny' = w*x + a*y\n\"\"\"\n";
+  for (const auto& [name, c] : {std::pair{"right", right}, std::pair{"top", top},
+                                std::pair{"left", left}, std::pair{"bottom", bottom}}) {
+    text += "[[walls]]\nname = \"" + std::string(name) + "\"\nc = \"" + c + "\"\n";
+  }
+  return ModelFromText(text + "[phase]\nliftoff = \"right\"\n", "square.toml");
+}
+
+// The square's top wall tilted by a parameter, y <= 1 - b x: while the state slides along it,
+// b turns the projector P = I - n n^T / |n|^2, and dT/db takes dP/db F_free (it was 0.403 where
+// the periods' differences give 0.00656, with the check printing the difference and status ok).
+TEST(SensitivityAnalysis, AParameterThatTiltsAWallIsRightAndAWrongOneFailsTheCheck) {
+  const auto model = Square("b = 0.1", "1 - x", "1 - y - b*x", "1 + x", "1 + y");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  SensitivityRequest request;
+  request.table = {0, 1, 2};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  ASSERT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  for (int p : {0, 1, 2}) {
+    EXPECT_LT(analysis.CheckOf(p)->relative_difference, 1e-4) << p;
+    EXPECT_TRUE(analysis.CheckOf(p)->disagreement.empty()) << p;
+  }
+  EXPECT_NEAR(analysis.PeriodOf(2)->dT_dp, 0.0065568, 1e-6);
+  // A derivative the check disagrees with fails the analysis, naming the parameter.
+  SensitivityAnalysis wrong = analysis;
+  ParameterCheck& b = wrong.checks.back();
+  b.disagreement = "dT/dp of 'b': ...";
+  EXPECT_EQ(wrong.Overall().status, "check_failed");
+  EXPECT_EQ(wrong.Overall().message, "dT/dp of 'b': ...");
+}
+
+// Phase zero is the liftoff from x <= R: the cycles at R - h start on the moved wall, where they
+// started behind it and the check was bad input (exit 2).
+TEST(SensitivityAnalysis, TheCheckOfAParameterThatMovesThePhaseZerosWallStartsOnIt) {
+  const auto model = Square("R = 1.0", "R - x", "R - y", "R + x", "R + y");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  SensitivityRequest request;
+  request.table = {2};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  ASSERT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  // The field is linear: a larger square is the same cycle scaled, of the same period.
+  EXPECT_NEAR(analysis.PeriodOf(2)->dT_dp, 0.0, 1e-7);
+  EXPECT_NEAR(analysis.CheckOf(2)->fd.dT_dp, 0.0, 1e-5);
 }
 
 // With b = 1.5 and w = 2, a step of a third of b takes b + h to w, where the rotation stops: the

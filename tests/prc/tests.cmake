@@ -7,7 +7,8 @@ nsprc_add_test(prc_shift_settling_test prc/shift_settling_test.cpp LIBS nsprc_pr
 nsprc_add_test(prc_once_per_period_events_test prc/once_per_period_events_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIBS nsprc_prc)
-nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp LIBS nsprc_prc)
+nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp
+  LIBS nsprc_prc nsprc_model_file)
 nsprc_add_test(prc_linear_flow_status_test prc/linear_flow_status_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_parallel_for_test prc/parallel_for_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_interruption_test prc/interruption_test.cpp LIBS nsprc_prc)

@@ -95,7 +95,7 @@ def test_a_numerical_failure_is_a_record(tmp_path):
         assert json.load(f)["status"] == r.cycle.status
 
 
-def test_an_exception_from_the_progress_callable_comes_through_and_writes_nothing(tmp_path):
+def test_an_exception_from_the_progress_callable_comes_through_with_what_was_done(tmp_path):
     class Stop(Exception):
         pass
 
@@ -103,10 +103,14 @@ def test_an_exception_from_the_progress_callable_comes_through_and_writes_nothin
         if done == 2:
             raise Stop("enough")
 
-    with pytest.raises(Stop, match="enough"):
+    with pytest.raises(Stop, match="enough") as raised:
         nsprc.bruteforce("stuart-landau", phases=8, threads=1, progress=progress,
                          out=tmp_path / "out")
-    assert [name for name in os.listdir(tmp_path) if not name.startswith(".")] == []
+    # It stopped the run as Ctrl-C does: the record and the folder hold the phases done.
+    assert raised.value.record.status == "interrupted"
+    assert [name for name in os.listdir(tmp_path) if not name.startswith(".")] == ["out"]
+    with open(tmp_path / "out" / "summary.json") as f:
+        assert json.load(f)["status"] == "interrupted"
 
 
 def test_an_internal_error_is_a_runtime_error():

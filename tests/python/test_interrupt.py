@@ -78,3 +78,26 @@ def test_an_uncaught_interrupt_ends_a_sweep_as_python_does(tmp_path):
     with open(tmp_path / "out" / "summary.json") as f:
         assert json.load(f)["status"] == "interrupted"
     assert [n for n in os.listdir(tmp_path) if not n.startswith(".")] == ["out"]
+
+
+def test_a_progress_callable_that_raises_stops_the_run_and_keeps_what_was_done(tmp_path):
+    import nsprc
+
+    for raised in (KeyboardInterrupt(), ValueError("enough")):
+        out = tmp_path / type(raised).__name__
+
+        def progress(done, total):
+            if done >= 3:
+                raise raised
+
+        try:
+            nsprc.bruteforce("stuart-landau", phases=40, progress=progress, out=out, threads=1)
+        except (KeyboardInterrupt, ValueError) as e:
+            assert type(e) is type(raised)
+            assert e.record.status == "interrupted" and not e.record.ok
+        else:
+            raise AssertionError("the callable's exception was not raised")
+        with open(out / "summary.json") as f:
+            summary = json.load(f)
+        assert summary["status"] == "interrupted"
+        assert 3 <= summary["bruteforce"]["phases_done"] < 40

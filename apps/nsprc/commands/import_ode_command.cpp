@@ -1,9 +1,11 @@
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "command.h"
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model_file/file_model.h"
 #include "nsprc/model_file/ode_import.h"
 
 namespace nsprc::cli {
@@ -16,16 +18,49 @@ struct ImportOdeArguments {
   CLI::Option* output_option = nullptr;
 };
 
+// Where -o writes: through a symbolic link to its file, never over a folder, a device or the
+// .ode file itself (checked before the conversion, so that bad input exits 2 at once).
+std::filesystem::path OutputFile(const ImportOdeArguments& args) {
+  std::error_code ec;
+  std::filesystem::path out = args.output;
+  for (int links = 0; links < 40 && std::filesystem::is_symlink(out, ec); ++links) {
+    const std::filesystem::path target = std::filesystem::read_symlink(out, ec);
+    out = target.is_absolute() ? target : out.parent_path() / target;
+  }
+  const std::filesystem::file_status status = std::filesystem::status(out, ec);
+  if (!std::filesystem::exists(status)) return out;
+  if (!std::filesystem::is_regular_file(status)) {
+    throw InputError("-o '" + args.output + "' exists and is not a regular file");
+  }
+  if (std::filesystem::equivalent(out, args.input, ec)) {
+    throw InputError("-o '" + args.output + "' is the .ode file being imported: give another name");
+  }
+  return out;
+}
+
 int RunImportOde(const ImportOdeArguments& args) {
   if (args.output_option->count() > 0 && args.output.empty()) {
     throw InputError("-o needs a file name, got ''");
   }
+  const std::filesystem::path out = args.output.empty() ? "" : OutputFile(args);
   const OdeImport result = ImportOdeFile(args.input, args.name);
+  if (result.toml.size() > kLargestModelFile) {
+    throw InputError(args.input + ": the converted model file would be larger than 4 MB, more "
+                     "than a model file may be");
+  }
+  // The converted text must load: what the converter passes and the loader refuses (a guard that
+  // is not smooth, too deep a nesting, too large a file) is reported now, not by a later check.
+  try {
+    CompileModelText(result.toml, args.input + " converted");
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (in the model file converted from " + args.input +
+                     ")");
+  }
   if (args.output.empty()) {
     std::cout << result.toml;  // the notes are in it, as comments
     return kExitOk;
   }
-  WriteFileAtomically(args.output, result.toml);
+  WriteFileAtomically(out, result.toml);
   std::cout << "wrote " << args.output << "\n";
   for (const auto& note : result.notes) std::cout << "note: " << note << "\n";
   return kExitOk;

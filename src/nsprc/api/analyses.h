@@ -72,7 +72,7 @@ void VisitAnalyses(Visitor&& visit) {
       "instance's iPRC and its driver's cycle, the drift of each pair's relative phase and "
       "the locked lags it predicts for weak coupling; --check measures them on the network; "
       "writes coupling.csv, locks.csv and a plot (the model must be a network file)",
-      &RunCoupling, "terms"});
+      &RunCoupling, "steps"});
   visit(Analysis<BenchRunOptions, BenchRun>{
       "bench",
       "Time, on this machine: one period, the analytical iPRC end to end and the brute-force "

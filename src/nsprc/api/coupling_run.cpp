@@ -64,6 +64,15 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
                       " (the term is not finite somewhere along the cycles); its locks are "
                       "meaningless"};
   }
+  for (const CouplingTermResult& term : run.coupling.terms) {
+    if (!run.status.ok() || term.Resolved()) continue;
+    run.status = {"interaction_unresolved",
+                  "coupling term " + QuoteInput(term.name) + ": H changes by " +
+                      Significant(term.quadrature_error, 2) +
+                      " when its quadrature steps are halved (is the term singular on the "
+                      "cycles, such as a division by a state that crosses zero?); its locks are "
+                      "meaningless"};
+  }
   // A check that found no network cycle leaves its prediction unmeasured: the others are kept.
   for (const LockCheck& check : run.coupling.checks) {
     if (!run.status.ok() || check.status == "ok") continue;
@@ -103,12 +112,18 @@ std::string CouplingRun::ResultsReport() const {
     }
     out << "  coupling " << t.name << " (" << instances[t.driver].name << " -> "
         << instances[t.driven].name << "): H from " << Significant(lo, 4) << " to "
-        << Significant(hi, 4) << " over " << lags.size() << " lags\n";
+        << Significant(hi, 4) << " over " << lags.size() << " lags"
+        << (t.zero_to_accuracy ? " (zero to within its error of " +
+                                     Significant(t.state_error, 2) +
+                                     ": the term vanishes on the cycles)"
+                               : "")
+        << "\n";
   }
   for (const PairLocking& p : pairs) {
     out << "  " << instances[p.second].name << " relative to " << instances[p.first].name << ": ";
     if (p.locks.empty()) {
-      out << (ZeroDrift(p.drift) ? "no locked lag (the drift is zero at every lag: the pair is not coupled)\n"
+      out << (ZeroDrift(p.drift) ? "no locked lag (the drift is zero at every lag, to the cycles' "
+                                   "accuracy: the pair is not coupled)\n"
                    : "no locked lag (the drift never changes sign: the detuning exceeds the "
                      "coupling)\n");
       continue;

@@ -22,6 +22,11 @@ std::unique_ptr<RunRecord> Rerun(const std::filesystem::path& summary, const Run
     if (record || inputs.result != analysis.name) return;
     typename std::decay_t<decltype(analysis)>::OptionsType options;
     ApplyOptions(inputs.options, source, options);
+    try {  // a hand-edited value is the summary's mistake: name it
+      ValidateFields(options);
+    } catch (const InputError& e) {
+      throw InputError(source + ": " + e.what());
+    }
     record = std::make_unique<typename std::decay_t<decltype(analysis)>::RunType>(
         analysis.run(*model, options, context));
   });

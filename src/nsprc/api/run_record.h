@@ -39,6 +39,9 @@ struct RunContext {
   // (done, total) as work items complete, serialised; it may throw to cancel the run (the
   // exception propagates once the workers have stopped).
   std::function<void(int done, int total)> progress;
+  // Asked now and then by what has no work items to stop between (a simulation, a cycle
+  // search), from any thread: true stops it as an interrupt (SimulationOptions::stop_requested).
+  std::function<bool()> interrupt_requested;
   // If set, the run writes its files here as its results come (summary.json last).
   std::optional<OutputTarget> output;
 };

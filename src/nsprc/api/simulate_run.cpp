@@ -22,6 +22,7 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
   SimulationOptions simulation;
   simulation.accuracy = options.accuracy;
   simulation.Validate();
+  simulation.stop_requested = context.interrupt_requested;
   const double t_end = options.t_end.value_or(model.spec().default_t_end);
   // The integrator's smallest step is a fixed fraction of the horizon (Accuracy::MinStep): far
   // beyond the model's own run time it grows coarser than its events need.

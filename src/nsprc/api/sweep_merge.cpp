@@ -168,6 +168,19 @@ SweepRun MergeSweepShards(const std::vector<std::filesystem::path>& folders,
   if (folders.empty()) {
     throw InputError("no folders given: a merge needs the folders of the sweep's shards");
   }
+  // The merged sweep replaces its folder whole: into a shard's, that shard would be gone.
+  if (context.output) {
+    std::error_code ec;
+    const auto out = std::filesystem::weakly_canonical(context.output->dir, ec);
+    for (const auto& dir : folders) {
+      std::error_code same_ec;
+      if (!ec && std::filesystem::weakly_canonical(dir, same_ec) == out && !same_ec) {
+        throw InputError("the output folder '" + context.output->dir.string() +
+                         "' is one of the shards' folders: the merged sweep would replace it; "
+                         "choose another --out");
+      }
+    }
+  }
   std::vector<SweepShardSummary> shards;
   for (const auto& dir : folders) shards.push_back(ReadSweepShardSummary(dir));
   // Shard 1 first: the merged sweep takes its thread count and reference.

@@ -66,7 +66,7 @@ BruteForceOutput WriteBruteForceOutput(const std::filesystem::path& dir, const H
   BruteForceOutput out;
   out.plot = folder.Plot(BruteForcePlot(spec, options), "bruteforce");
   summary["plot"] = PlotJson(out.plot, "bruteforce");
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

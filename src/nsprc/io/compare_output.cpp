@@ -108,7 +108,7 @@ CompareOutput WriteCompareOutput(const std::filesystem::path& dir, const HybridM
   CompareOutput out;
   out.plot = folder.Plot(ComparePlot(spec, options), "compare");
   summary["plot"] = PlotJson(out.plot, "compare");
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

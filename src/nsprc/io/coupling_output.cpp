@@ -175,7 +175,10 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   for (const CouplingTermResult& t : coupling.terms) {
     terms.push_back({{"name", t.name},
                      {"driven", coupling.instances[t.driven].name},
-                     {"driver", coupling.instances[t.driver].name}});
+                     {"driver", coupling.instances[t.driver].name},
+                     {"quadrature_error", NumberOrNull(t.quadrature_error)},
+                     {"state_error", NumberOrNull(t.state_error)},
+                     {"zero_to_accuracy", t.zero_to_accuracy}});
   }
   summary["terms"] = terms;
   summary["lags"] = coupling.lags.size();
@@ -211,7 +214,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     out.plot = folder.Plot(CouplingPlot(network.spec(), coupling), "coupling");
     summary["plot"] = PlotJson(out.plot, "coupling");
   }
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

@@ -64,7 +64,7 @@ CycleOutput WriteCycleOutput(const std::filesystem::path& dir, const HybridModel
     out.plot = folder.Plot(CyclePlot(spec, cycle.period), "cycle");
     summary["plot"] = PlotJson(out.plot, "cycle");
   }
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }
@@ -82,7 +82,7 @@ CycleOutput WriteStoppedRun(const std::filesystem::path& dir, const HybridModel&
   summary["diagnostics"] = CycleDiagnosticsJson(cycle);
   summary["counts"] = {{"cycle", CountsJson(cycle.counters)}};
   summary["timing"] = {{"cycle_seconds", cycle.seconds}, {"total_seconds", cycle.seconds}};
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   return {folder.files(), {}};
 }
 

@@ -69,7 +69,7 @@ IprcOutput WriteIprcOutput(const std::filesystem::path& dir, const HybridModel& 
   IprcOutput out;
   out.plot = folder.Plot(IprcPlot(spec), "iprc");
   summary["plot"] = PlotJson(out.plot, "iprc");
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

@@ -270,7 +270,7 @@ SensitivityOutput WriteSensitivityOutput(const std::filesystem::path& dir, const
   summary["counts"] = counts;
   summary["timing"] = TimingJson(cycle, analysis);
   summary["files"] = FileNames(folder.files());
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

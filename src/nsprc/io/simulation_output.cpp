@@ -118,7 +118,7 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
   SimulationOutput out;
   out.plot = folder.Plot(plot, "trajectory");
   summary["plot"] = PlotJson(out.plot, "trajectory");
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   return out;
 }

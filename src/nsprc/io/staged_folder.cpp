@@ -8,8 +8,12 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/model/errors.h"
@@ -21,20 +25,39 @@ std::filesystem::path Sibling(const std::filesystem::path& target, const std::st
   return target.parent_path() / (target.filename().string() + suffix);
 }
 
-// Whether `dir` is empty or an earlier run's output: its summary.json (bench.json for nsprc
-// bench) says nsprc wrote it. The target is replaced whole, so a folder of the user's own files
-// must never be one.
-bool IsEmptyOrRunFolder(const std::filesystem::path& dir) {
+// Why `dir` may not be replaced ("" if it may): it must be empty or an earlier run's output, its
+// summary.json (bench.json for nsprc bench) saying nsprc wrote it, and hold nothing beyond what
+// that run wrote ("written" in its summary, where it has one). The target is replaced whole, so a
+// folder of the user's own files, or a run's with files of the user's added, must never be one.
+std::string WhyNotReplaceable(const std::filesystem::path& dir) {
   std::error_code ec;
-  if (std::filesystem::is_empty(dir, ec) || ec) return true;
+  if (std::filesystem::is_empty(dir, ec) || ec) return "";
   for (const char* name : {"summary.json", "bench.json"}) {
     std::ifstream in(dir / name);
-    std::string head(400, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<size_t>(in.gcount()));
-    if (head.find("\"tool\": \"nsprc\"") != std::string::npos) return true;
+    std::ostringstream text;
+    text << in.rdbuf();
+    // nsprc's provenance comes first: "tool": "nsprc" near the top.
+    if (text.str().substr(0, 400).find("\"tool\": \"nsprc\"") == std::string::npos) continue;
+    // A run's summary without "written" (an earlier version's, a truncated one) is replaced.
+    const nlohmann::json summary = nlohmann::json::parse(text.str(), nullptr, false);
+    if (!summary.is_object()) return "";
+    const auto written = summary.find("written");
+    if (written == summary.end() || !written->is_array()) return "";
+    std::set<std::string> ours;
+    for (const auto& w : *written) {
+      if (w.is_string()) ours.insert(w.get<std::string>());
+    }
+    std::set<std::string> others;  // in order: the message is the same every time
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+      const std::string file = entry.path().filename().string();
+      if (!file.starts_with(".") && ours.count(file) == 0) others.insert(file);
+    }
+    if (others.empty()) return "";
+    std::string list;
+    for (const std::string& file : others) list += (list.empty() ? "" : ", ") + file;
+    return "holds files that its nsprc run did not write (" + list + ")";
   }
-  return false;
+  return "holds files that are not an nsprc run's (no summary.json of one)";
 }
 
 }  // namespace
@@ -48,10 +71,13 @@ StagedFolder::StagedFolder(std::filesystem::path target) {
   if (std::filesystem::exists(target_, ec) && !std::filesystem::is_directory(target_, ec)) {
     throw InputError("output path '" + target.string() + "' exists and is not a folder");
   }
-  if (std::filesystem::is_directory(target_, ec) && !IsEmptyOrRunFolder(target_)) {
-    throw InputError("output folder '" + target.string() +
-                     "' holds files that are not an nsprc run's (no summary.json of one): a run "
-                     "replaces its output folder whole, so choose a new or empty folder");
+  if (std::filesystem::is_directory(target_, ec)) {
+    const std::string why = WhyNotReplaceable(target_);
+    if (!why.empty()) {
+      throw InputError("output folder '" + target.string() + "' " + why +
+                       ": a run replaces its output folder whole, so choose a new or empty "
+                       "folder");
+    }
   }
   EnsureDirectory(target_.parent_path());
 
@@ -69,6 +95,20 @@ StagedFolder::StagedFolder(std::filesystem::path target) {
     lock_fd_ = -1;
     throw InputError("output folder '" + target.string() +
                      "' is in use by another nsprc run; wait for it or choose another --out");
+  }
+  // With the lock held no other run writes this target: a staging folder beside it is a killed
+  // run's (one that a second signal or SIGKILL ended before it could clean up).
+  const std::string name = target_.filename().string();
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(target_.parent_path(), ec)) {
+    const std::string sibling = entry.path().filename().string();
+    if (sibling.starts_with(name + ".nsprc-running-")) {
+      stale.push_back(entry.path());
+    }
+  }
+  for (const auto& path : stale) {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
   }
   staging_ = Sibling(target_, ".nsprc-running-" + std::to_string(getpid()));
   std::filesystem::remove_all(staging_, ec);

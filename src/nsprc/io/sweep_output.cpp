@@ -323,7 +323,7 @@ SweepOutput SweepWriter::Finish(const ParameterSweep& sweep) {
   SweepOutput out;
   out.plot = folder.Plot(SweepPlot(model_.spec(), sweep), "sweep");
   summary["plot"] = PlotJson(out.plot, "sweep");
-  folder.Write("summary.json", summary.dump(2) + "\n");
+  folder.WriteSummary(summary);
   out.files = folder.files();
   out.files.insert(out.files.end(), files_.begin(), files_.end());
   return out;

@@ -16,8 +16,6 @@
 namespace nsprc {
 namespace {
 
-// A model file's largest accepted size: far above any real model, small enough to parse at once.
-constexpr std::uintmax_t kLargestFile = 4 << 20;
 
 // The equations of a compiled model file, for AutoDiffModel.
 struct FileEquations {
@@ -110,7 +108,7 @@ std::string ReadModelFileText(const std::string& path) {
   if (!std::filesystem::is_regular_file(status)) {  // a pipe would block, a device never end
     throw InputError("model file " + QuoteInput(path) + " is not a regular file");
   }
-  if (std::filesystem::file_size(path, error) > kLargestFile) {
+  if (std::filesystem::file_size(path, error) > kLargestModelFile) {
     throw InputError("model file " + QuoteInput(path) + " is larger than 4 MB");
   }
   std::ifstream in(path, std::ios::binary);
@@ -155,7 +153,7 @@ model_file::ModelParts InstanceModelParts(const std::string& model, const std::s
     for (const auto& f : model_file::BuiltinModelFiles()) known += (known.empty() ? "" : ", ") + std::string(f.name);
     throw InputError("unknown model " + QuoteInput(model) + " (a model file, or one of " + known + ")");
   }
-  if (model_file::FileFormat(text, file) == model_file::kNetworkFormatVersion) {
+  if (model_file::IsNetworkFormat(model_file::FileFormat(text, file))) {
     throw InputError(file + " is a network: an instance is a model");
   }
   return model_file::ReadModelParts(text, file);
@@ -183,7 +181,7 @@ model_file::CompiledNetwork CompileNetworkFile(const std::string& path) {
 
 bool IsNetworkFile(const std::string& path) {
   try {
-    return model_file::FileFormat(ReadModelFileText(path), path) == model_file::kNetworkFormatVersion;
+    return model_file::IsNetworkFormat(model_file::FileFormat(ReadModelFileText(path), path));
   } catch (const InputError&) {
     return false;
   }
@@ -218,7 +216,7 @@ std::unique_ptr<HybridModel> ModelFromText(std::string_view text, const std::str
 
 model_file::CompiledModel CompileModelFile(const std::string& path) {
   const std::string text = ReadModelFileText(path);
-  if (model_file::FileFormat(text, path) == model_file::kNetworkFormatVersion) {
+  if (model_file::IsNetworkFormat(model_file::FileFormat(text, path))) {
     return CompileNetworkText(text, path).composite;
   }
   return CompileModelText(text, path);
@@ -229,7 +227,7 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   std::error_code error;
   const auto absolute = std::filesystem::absolute(path, error);
   const std::string source_file = error ? path : absolute.lexically_normal().string();
-  if (model_file::FileFormat(text, path) == model_file::kNetworkFormatVersion) {
+  if (model_file::IsNetworkFormat(model_file::FileFormat(text, path))) {
     model_file::CompiledNetwork network = CompileNetworkText(text, path);
     network.composite.spec.source_file = source_file;
     return ModelFromNetwork(std::move(network));

@@ -3,6 +3,7 @@
 // Models read from model files (docs/model-files.md) behind the same HybridModel interface as the
 // compiled ones, with exact derivatives: the tapes are evaluated on AutoDiff scalars.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -38,6 +39,9 @@ bool IsNetworkFile(const std::string& path);
 
 // A model file's or network file's text; a missing, unreadable or oversized file is an
 // InputError naming it.
+// A model file's largest accepted size (4 MB): far above any real model, small enough to parse
+// at once.
+inline constexpr std::uintmax_t kLargestModelFile = 4 << 20;
 std::string ReadModelFileText(const std::string& path);
 
 // What the loader understood, as `nsprc check` prints it: states, parameters, choices, each

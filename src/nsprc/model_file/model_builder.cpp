@@ -1,6 +1,7 @@
 #include "nsprc/model_file/model_builder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -420,6 +421,16 @@ class Builder {
     return names;
   }
 
+  // The functions `u` knows, each with `prefix`, and without one the built-in functions too.
+  static std::vector<std::string> KnownFunctions(const Unit& u, const std::string& prefix = "") {
+    std::vector<std::string> names;
+    for (const auto& [name, f] : u.functions) names.push_back(prefix + name);
+    if (prefix.empty()) {
+      for (const auto& b : kBuiltins) names.push_back(b.name);
+    }
+    return names;
+  }
+
   // The names `u` knows, each with `prefix` (the instance's, when read from the network).
   static std::vector<std::string> KnownNames(const Unit& u, const std::string& prefix = "") {
     std::vector<std::string> names = StateNames(u);
@@ -580,7 +591,8 @@ class Builder {
     if (!known) {
       FailAt(source, s.begin, std::string(function ? "unknown function " : "unknown name ") +
                                   QuoteInput(s.name) +
-                                  Suggest(s.name, KnownNames(u, instance + ".")));
+                                  Suggest(s.name, function ? KnownFunctions(u, instance + ".")
+                                                           : KnownNames(u, instance + ".")));
     }
     return it->second;
   }
@@ -671,7 +683,7 @@ class Builder {
         FailAt(source, s.begin, QuoteInput(s.name) + " is not a function (write * to multiply)");
       }
       FailAt(source, s.begin,
-             "unknown function " + QuoteInput(s.name) + Suggest(s.name, KnownNames(unit())));
+             "unknown function " + QuoteInput(s.name) + Suggest(s.name, KnownFunctions(unit())));
     }
     if (given != b->arity) {
       FailAt(source, s.begin, QuoteInput(s.name) + " takes " + std::to_string(b->arity) +
@@ -1137,8 +1149,24 @@ CompiledNetwork BuildNetwork(NetworkParts parts) {
     }
     const std::string coupling = "coupling " + QuoteInput(c.name);
     if (others.empty()) {
-      FailAt(c.term, 0, coupling + " reads no state of an instance other than " +
-                            QuoteInput(parts.instances[driven].name) + ", its target's");
+      // It may name another instance's state whose value it does not depend on (0 * a.x).
+      std::string named;
+      for (size_t i = 0; i < parts.instances.size() && named.empty(); ++i) {
+        const std::string prefix = parts.instances[i].name + ".";
+        const size_t at = c.term.text.find(prefix);
+        if (static_cast<int>(i) != driven && at != std::string::npos &&
+            (at == 0 || !(std::isalnum(static_cast<unsigned char>(c.term.text[at - 1])) ||
+                          c.term.text[at - 1] == '_' || c.term.text[at - 1] == '.'))) {
+          named = parts.instances[i].name;
+        }
+      }
+      FailAt(c.term, 0,
+             coupling + " reads no state of an instance other than " +
+                 QuoteInput(parts.instances[driven].name) + ", its target's" +
+                 (named.empty() ? std::string()
+                                : ": it names " + QuoteInput(named) +
+                                      "'s states, but its value does not depend on them (a "
+                                      "factor of zero?)"));
     }
     if (others.size() > 1) {
       FailAt(c.term, 0, coupling + " reads the states of more than one other instance: a "

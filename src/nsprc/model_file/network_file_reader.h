@@ -26,5 +26,8 @@ NetworkParts ReadNetworkParts(std::string_view text, const std::string& file,
 // The `format` key of a TOML file ("" if it has none): tells a model file from a network file.
 // A syntax error is an InputError at its place.
 std::string FileFormat(std::string_view text, const std::string& file);
+// A network's format, of this version or another ("nsprc-network 2" is a network that this
+// version cannot read, not a model file).
+inline bool IsNetworkFormat(const std::string& format) { return format.starts_with("nsprc-network"); }
 
 }  // namespace nsprc::model_file

@@ -887,6 +887,8 @@ class Importer {
 
 OdeImport ImportOde(std::string_view text, const std::string& file_name,
                     const std::string& model_name) {
+  // A UTF-8 byte order mark, as some editors write: not part of the text.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   return Importer(text, file_name, model_name).Run();
 }
 

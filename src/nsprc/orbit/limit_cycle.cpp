@@ -17,6 +17,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/hybrid_integrator.h"
+#include "nsprc/sim/saltation.h"
 
 namespace nsprc {
 namespace {
@@ -232,8 +233,25 @@ class ClearanceFinder {
 std::vector<Clearance> FindClearances(const HybridModel& model, const Accuracy& accuracy,
                                       const Trajectory& trajectory) {
   std::vector<bool> surface_met(model.num_surfaces(), false), wall_met(model.num_walls(), false);
+  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
+  Vector grad(model.num_states());
   for (const Event& e : trajectory.events) {
     (e.AtSurface() ? surface_met : wall_met)[e.index] = true;
+    if (!e.IsReset()) continue;
+    // A reset that puts the state on a surface it then leaves (its image on the surface, the
+    // field across it): met there, as at a crossing, not grazed.
+    for (int k = 0; k < model.num_surfaces(); ++k) {
+      model.SurfaceGradient(k, e.after, e.x.data(), grad.data());
+      double uncertainty = 0;
+      for (int i = 0; i < grad.size(); ++i) {
+        uncertainty += std::abs(grad[i]) * (accuracy.rtol * std::abs(e.x[i]) + atol[i]);
+      }
+      const double g = model.Surface(k, e.after, e.x.data());
+      if (std::abs(g) <= accuracy.GrazingMargin() * uncertainty &&
+          std::abs(grad.dot(e.field_after)) > accuracy.GrazingMargin() * uncertainty) {
+        surface_met[k] = true;
+      }
+    }
   }
   for (const Segment& seg : trajectory.segments) {
     for (int j = 0; j < model.num_walls(); ++j) {
@@ -354,20 +372,26 @@ bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
 }
 
 // The derivative of the return map at the last iterate (see Shoot).
-Matrix ReturnMapDerivative(const Shooting& out) {
+Matrix ReturnMapDerivative(const ModelSpec& spec, const Shooting& out) {
   const Trajectory& tr = out.one.trajectory;
-  const Event& back = tr.events.back();
+  const size_t reference = PhaseReferenceIndex(spec, tr);
+  const Event& back = tr.events[reference];
   const int n = static_cast<int>(back.x.size());
   if (back.IsReset()) {
     // The guard is met where the arriving field carries the state (the first event of the
     // return's instant, before any jump), and the reset maps that point:
     // DP = DR (I - F_arrive n^T / n.F_arrive) Phi-.
-    size_t first = tr.events.size() - 1;
+    size_t first = reference;
     while (first > 0 && tr.events[first - 1].t == back.t) --first;
     const Vector& arrive = tr.events[first].field_before;
     const Matrix on_guard =
         Matrix::Identity(n, n) - arrive * back.normal.transpose() / back.normal.dot(arrive);
-    return back.reset_jacobian * on_guard * out.before_return;
+    // The events after it at that instant (another instance's reset) follow it.
+    Matrix after = Matrix::Identity(n, n);
+    for (size_t e = reference + 1; e < tr.events.size(); ++e) {
+      after = SaltationMatrix(tr.events[e]) * after;
+    }
+    return after * back.reset_jacobian * on_guard * out.before_return;
   }
   const Matrix section = Matrix::Identity(n, n) - back.field_after * back.normal.transpose() /
                                                       back.normal.dot(back.field_after);
@@ -479,7 +503,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     }
     if (stop) break;
     const Vector r = back.x - x;  // P(x) - x
-    newton.compute(ReturnMapDerivative(out) - Matrix::Identity(n, n));
+    newton.compute(ReturnMapDerivative(model.spec(), out) - Matrix::Identity(n, n));
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
@@ -487,7 +511,10 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     ProjectOntoSlidingWalls(model, d, x);
     // After a reset the state lies on the reset's image of the guard, not on the guard: the
     // return map itself keeps the iterates there.
-    if (!back.IsReset()) ProjectOntoSection(model, active, d, x);
+    if (!out.one.trajectory.events[PhaseReferenceIndex(model.spec(), out.one.trajectory)]
+             .IsReset()) {
+      ProjectOntoSection(model, active, d, x);
+    }
     MatchSides(model, accuracy, d, x);
   }
   out.x = std::move(x);

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -126,8 +128,11 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   Vector field(n), x(n);
   auto add = [&](double t, const Vector& z, int event, const Vector& f) {
     backward.push_back({t, z, event});
-    result.max_normalization_error =
-        std::max(result.max_normalization_error, std::abs(z.dot(f) - 1.0));
+    // NaN sticks (std::max would drop it): a z that is not finite is never normalised.
+    const double error = std::abs(z.dot(f) - 1.0);
+    result.max_normalization_error = std::isnan(error) || std::isnan(result.max_normalization_error)
+                                         ? std::numeric_limits<double>::quiet_NaN()
+                                         : std::max(result.max_normalization_error, error);
   };
 
   // The dense z is recorded in the sweep's order, descending in t, and reversed at the end.

@@ -6,7 +6,7 @@ namespace nsprc {
 
 Vector AdjointJump(const Event& event, const Vector& z_after, ActiveField& active) {
   Vector z = SaltationMatrix(event).transpose() * z_after;
-  active.ProjectAdjoint(event.before, event.StateBefore().data(), z);
+  if (!event.at_jump) active.ProjectAdjoint(event.before, event.StateBefore().data(), z);
   return z;
 }
 

@@ -20,6 +20,19 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   }
   const std::string& name = model.spec().parameters.at(parameter).name;
   const double p = model.parameters()[parameter];
+  // The cycle's phase zero may lie on a wall the parameter moves (phase zero at a liftoff): the
+  // perturbed cycles start on the moved wall, not behind it.
+  const auto OnPerturbedWalls = [](const HybridModel& m, Vector x) {
+    const DiscreteState d = m.DiscreteAt(x);
+    Vector grad(m.num_states());
+    for (int j = 0; j < m.num_walls(); ++j) {
+      const double c = m.Wall(j, d, x.data());
+      if (c >= 0) continue;
+      m.WallGradient(j, d, x.data(), grad.data());
+      if (grad.squaredNorm() > 0) x -= (c / grad.squaredNorm()) * grad;  // affine: exact
+    }
+    return x;
+  };
   FiniteDifferenceSensitivity result;
   result.parameter = parameter;
   result.step = p != 0.0 ? relative_step * std::abs(p) : relative_step;
@@ -29,7 +42,7 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   for (int side = 0; side < 2; ++side) {
     const std::unique_ptr<HybridModel> perturbed = model.Clone();
     perturbed->SetParameter(name, p + (side == 0 ? result.step : -result.step));
-    sides[side] = FindLimitCycle(*perturbed, cycle.x0, options);
+    sides[side] = FindLimitCycle(*perturbed, OnPerturbedWalls(*perturbed, cycle.x0), options);
     if (!sides[side].ok()) {
       result.status = sides[side].status;
       result.message = name + (side == 0 ? " + h: " : " - h: ") + sides[side].message;

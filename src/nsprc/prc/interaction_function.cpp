@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "nsprc/prc/parallel_for.h"
 
@@ -214,6 +215,59 @@ double InteractionQuadrature::At(double psi) const {
     sum += half * part;
   }
   return sum / period;
+}
+
+double InteractionQuadrature::AtHalvedSteps(double psi) const {
+  psi -= std::floor(psi);
+  const std::vector<double> cuts = DriverBreakpoints(pair_, psi);
+  double sum = 0.0;
+  size_t c = 0;
+  for (const Step& step : steps_) {
+    const double mid = 0.5 * (step.a + step.b);
+    for (const auto& [a, b] : {std::pair{step.a, mid}, std::pair{mid, step.b}}) {
+      while (c < cuts.size() && cuts[c] <= a) ++c;
+      double from = a;
+      for (size_t d = c; d < cuts.size() && cuts[d] < b; ++d) {
+        if (cuts[d] > from) sum += Interval(pair_, g_, from, cuts[d], psi).Integral();
+        from = std::max(from, cuts[d]);
+      }
+      if (b > from) sum += Interval(pair_, g_, from, b, psi).Integral();
+    }
+  }
+  return sum / pair_.driven->period;
+}
+
+double InteractionQuadrature::StateErrorFloor(double rtol, const Vector& atol_driven,
+                                              const Vector& atol_driver) const {
+  const Trajectory& driver = pair_.driver->trajectory;
+  const int m = static_cast<int>(pair_.driver->x0.size());
+  Vector x(n_), y(m);
+  // |G(x + d_i e_i) - G(x)| summed over the states of one oscillator, v perturbed in place.
+  auto spread = [&](Vector& v, const Vector& atol, double base) {
+    double sum = 0.0;
+    for (int i = 0; i < v.size(); ++i) {
+      const double kept = v[i];
+      v[i] += rtol * std::abs(kept) + atol[i];
+      sum += std::abs(g_.value(x.data(), y.data()) - base);
+      v[i] = kept;
+    }
+    return sum;
+  };
+  double sum = 0.0;
+  for (size_t i = 0; i < steps_.size(); ++i) {
+    const Step& step = steps_[i];
+    const double half = 0.5 * (step.b - step.a), mid = 0.5 * (step.a + step.b);
+    for (int k = 0; k < 4; ++k) {
+      const double t = mid + half * kNodes[k];
+      const DriverClock clock(pair_, t, 0.0);
+      x = Eigen::Map<const Vector>(DrivenState(i, k), n_);
+      driver.StateAt(clock.segment, clock.TimeAt(t), y.data());
+      const double base = g_.value(x.data(), y.data());
+      sum += kWeights[k] * half * std::abs(z_[4 * i + k]) *
+             (spread(x, atol_driven, base) + spread(y, atol_driver, base));
+    }
+  }
+  return sum / pair_.driven->period;
 }
 
 std::vector<double> InteractionFunction(const InteractionQuadrature& h,

@@ -48,6 +48,15 @@ class InteractionQuadrature {
 
   // H at lag psi (any real number; H has period 1 in psi). Thread-safe.
   double At(double psi) const;
+  // The same with every step halved and evaluated afresh, about three times slower: At's
+  // quadrature error is about |At - AtHalvedSteps|, or at least that large where the quadrature
+  // does not converge (a term singular on the cycles).
+  double AtHalvedSteps(double psi) const;
+  // The error H inherits from the cycles' own, at lag 0: (1/T) times the integral of |z_target|
+  // sum_i |G(x + d_i e_i) - G(x)| over the period, d_i = rtol |x_i| + atol_i for each state of
+  // either oscillator. An H within some 100 times this is zero to the cycles' accuracy (a term
+  // that vanishes on both cycles, such as a difference of two equal quantities).
+  double StateErrorFloor(double rtol, const Vector& atol_driven, const Vector& atol_driver) const;
 
  private:
   struct Step {

@@ -211,8 +211,9 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
     const int i = static_cast<int>(std::lround(lag * n)) % n;
     return strength * run.terms[k].h[(i + n) % n];
   };
+  // A term zero to the cycles' accuracy is zero here too: its noise has no zeros to refine.
   auto exact = [&](int k, double lag) {
-    return strength * terms[k].At(lag);
+    return run.terms[k].zero_to_accuracy ? 0.0 : strength * terms[k].At(lag);
   };
   std::vector<double> drift;
   for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
@@ -386,7 +387,9 @@ PhaseModel PhaseModelOf(const NetworkCoupling& run,
     model.terms.push_back({term.driven, term.driver, term.h});
     for (double& h : model.terms.back().h) h *= strength;
   }
-  model.exact = [&terms, strength](int k, double lag) { return strength * terms[k].At(lag); };
+  model.exact = [&run, &terms, strength](int k, double lag) {
+    return run.terms[k].zero_to_accuracy ? 0.0 : strength * terms[k].At(lag);
+  };
   return model;
 }
 
@@ -600,8 +603,45 @@ void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
   }
 }
 
+// The term's quadrature_error and state_error, and whether its H is zero to that accuracy.
+void CheckQuadrature(const InteractionQuadrature& quadrature, const std::vector<double>& lags,
+                     const Accuracy& accuracy, const std::vector<InstanceCycle>& instances,
+                     int threads, CouplingTermResult& term) {
+  const int n = static_cast<int>(lags.size());
+  std::vector<double> change(kQuadratureCheckLags);
+  ParallelFor(kQuadratureCheckLags, threads, [&](int, int q) {
+    const int i = q * n / kQuadratureCheckLags;
+    change[q] = std::abs(term.h[i] - quadrature.AtHalvedSteps(lags[i]));
+  });
+  term.quadrature_error = *std::max_element(change.begin(), change.end());
+  auto atol = [&](int instance) {
+    const InstanceCycle& c = instances[instance];
+    const std::vector<double> v =
+        StateAbsoluteTolerances(c.model->spec(), AccuracyForInstance(accuracy, c.name));
+    return Vector(Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  term.state_error = quadrature.StateErrorFloor(accuracy.rtol, atol(term.driven), atol(term.driver));
+  double largest = 0.0;
+  for (double h : term.h) largest = std::max(largest, std::abs(h));  // NaN: not zero
+  const bool finite = std::all_of(term.h.begin(), term.h.end(), [](double h) { return std::isfinite(h); });
+  // Both H and its quadrature's change within the states' error: a singular term's quadrature
+  // changes by more.
+  if (finite && largest <= kZeroMargin * term.state_error &&
+      term.quadrature_error <= term.state_error) {
+    term.zero_to_accuracy = true;
+    std::fill(term.h.begin(), term.h.end(), 0.0);
+  }
+}
+
 }  // namespace
 
+bool CouplingTermResult::Resolved() const {
+  double largest = 0.0;
+  for (double v : h) largest = std::max(largest, std::abs(v));
+  // Within the states' own error the quadrature is as good as the cycles allow.
+  return zero_to_accuracy ||
+         !(quadrature_error > std::max(kQuadratureTolerance * largest, state_error));
+}
 
 NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
@@ -616,17 +656,25 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   if (!Prepare(composite, options, prepared)) return std::move(out);
   const std::vector<InteractionQuadrature>& terms = prepared.terms;
   const int count = static_cast<int>(view->couplings().size());
-  const int total = count + (options.check ? 1 : 0);
+  const int phase_model =
+      out.pairs_are_network ? 0 : kNetworkLockStarts * (options.stable_locks_only ? 1 : 2);
+  const int total = count + phase_model + (options.check ? 1 : 0);
   for (int k = 0; k < count; ++k) {
     out.terms[k].h = InteractionFunction(terms[k], out.lags, options.threads);
+    if (!options.coarse_quadrature) {
+      CheckQuadrature(terms[k], out.lags, options.cycle.simulation.accuracy, out.instances,
+                      options.threads, out.terms[k]);
+    }
     if (progress) progress(k + 1, total);
   }
   FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
   if (!out.pairs_are_network) {
     // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
-    out.network_locks =
-        FindNetworkLocks(PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9),
-                         options.stable_locks_only);
+    out.network_locks = FindNetworkLocks(
+        PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9),
+        options.stable_locks_only, [&](int done, int) {
+          if (progress) progress(count + done, total);
+        });
   }
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
   FindLagSensitivities(out, composite, options);

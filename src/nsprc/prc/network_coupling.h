@@ -41,7 +41,21 @@ struct CouplingTermResult {
   std::string name;
   int driven = -1, driver = -1;  // instances
   std::vector<double> h;
+  // How far H moves when the quadrature's steps are halved (the largest change over
+  // kQuadratureCheckLags lags): some 1e-13 of max |H| for a term that is finite on the cycles.
+  // Beyond kQuadratureTolerance of it, H is not resolved (a term singular on the cycles).
+  double quadrature_error = 0.0;
+  // The error H inherits from the cycles' states (InteractionQuadrature::StateErrorFloor).
+  double state_error = 0.0;
+  // Every |H| within kZeroMargin times state_error, and quadrature_error within state_error: H
+  // is zero to the cycles' accuracy, and h is set to zeros (the term vanishes on the cycles: its
+  // noise has no locks).
+  bool zero_to_accuracy = false;
+  bool Resolved() const;  // quadrature_error within kQuadratureTolerance of max |H|
 };
+inline constexpr int kQuadratureCheckLags = 4;
+inline constexpr double kQuadratureTolerance = 1e-6;
+inline constexpr double kZeroMargin = 100.0;
 
 // Two coupled instances: psi is the phase of `second` minus that of `first`, in cycles, and its
 // drift d psi / dt times the period of `first` (cycles per cycle), from every term between them;
@@ -121,7 +135,8 @@ struct NetworkCouplingOptions {
 
 // `composite` must show a network (HybridModel::network()) with at least one coupling term
 // (std::logic_error otherwise: the api checks it as input). `progress(done, total)` counts the
-// terms, then the check.
+// terms, the starts of the whole network's phase model (when the pairs are not the network), then
+// the check.
 NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
                                        const std::function<void(int, int)>& progress = {});

@@ -122,13 +122,19 @@ bool Refine(const RelativePhases& phases, Vector& psi, double tolerance) {
 }  // namespace
 
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance,
-                                          bool stable_only) {
+                                          bool stable_only,
+                                          const std::function<void(int, int)>& progress) {
   const RelativePhases phases(model);
   std::vector<NetworkLock> locks;
   const int m = phases.size();
   if (m < 1) return locks;
   // The in-phase state, then quasi-random starts (mt19937_64's output is the same everywhere).
-  constexpr int kStarts = 16;
+  constexpr int kStarts = kNetworkLockStarts;
+  const int total = stable_only ? kStarts : 2 * kStarts;
+  int done = 0;
+  auto step = [&] {
+    if (progress) progress(++done, total);
+  };
   std::vector<Vector> starts(kStarts, Vector::Zero(m));
   std::mt19937_64 random(1);
   for (int s = 1; s < kStarts; ++s) {
@@ -164,6 +170,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
     return true;
   };
   for (Vector psi : starts) {
+    step();
     if (!Relax(phases, psi)) continue;
     const bool again = std::any_of(relaxed.begin(), relaxed.end(),
                                    [&](const Vector& r) { return near(r, psi); });
@@ -175,6 +182,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
   // the same starts finds zeros of either kind.
   if (!stable_only) {
     for (Vector psi : starts) {
+      step();
       if (Refine(phases, psi, tolerance)) add(psi);
     }
   }

@@ -40,7 +40,10 @@ struct PhaseModel {
 // to `tolerance` in cycles, sorted by their phases, each once. Empty if fewer than two instances
 // are coupled. A lock whose basin (of relaxation, or of Newton's method) holds none of the starts
 // is missed.
+// `progress(done, total)` counts the starts: kNetworkLockStarts, twice unless `stable_only`.
+inline constexpr int kNetworkLockStarts = 16;
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9,
-                                          bool stable_only = false);
+                                          bool stable_only = false,
+                                          const std::function<void(int, int)>& progress = {});
 
 }  // namespace nsprc

@@ -29,6 +29,7 @@ const Matrix& ParameterForcing::FieldDerivative(const DiscreteState& d, const do
   FreeDerivative(d, x);
   if (d.AnySliding()) {
     result_.noalias() = active_.Projector(d, x) * free_dp_;
+    AddProjectorChange(d, x, result_);
   } else {
     result_ = free_dp_;
   }
@@ -46,12 +47,65 @@ const Matrix& ParameterForcing::AdjointForcing(const DiscreteState& d, const dou
   model_.FreeJacobian(d, x, jacobian_.data());
   free_dp_.noalias() += jacobian_ * WallOffset(d, x);
   result_.noalias() = active_.Projector(d, x) * free_dp_;
+  AddProjectorChange(d, x, result_);
   return result_;
+}
+
+// P = I - N (N^T N)^-1 N^T for the sliding walls' normals N (affine walls: constant in x, but
+// a parameter may tilt them). dP = -(dN G N^T + N G dN^T - N G (dN^T N + N^T dN) G N^T), G the
+// inverse of N^T N.
+void ParameterForcing::AddProjectorChange(const DiscreteState& d, const double* x, Matrix& out) {
+  std::vector<int> walls;
+  bool tilted = false;
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    if (!d.Sliding(j)) continue;
+    walls.push_back(j);
+    tilted = tilted || !NormalChange(j, d, x).isZero();
+  }
+  if (!tilted) return;  // the usual case: parameters that only shift walls
+  const int k = static_cast<int>(walls.size());
+  Matrix normals(n_, k);
+  for (int i = 0; i < k; ++i) model_.WallGradient(walls[i], d, x, normals.col(i).data());
+  Vector field(n_);
+  model_.FreeField(d, x, field.data());
+  const Matrix gram_inverse = (normals.transpose() * normals).inverse();
+  Matrix dn(n_, k);
+  for (int c = 0; c < size(); ++c) {
+    for (int i = 0; i < k; ++i) dn.col(i) = normal_change_[walls[i]].col(c);
+    if (dn.isZero()) continue;
+    const Matrix change = dn * gram_inverse * normals.transpose() +
+                          normals * gram_inverse * dn.transpose() -
+                          normals * gram_inverse *
+                              (dn.transpose() * normals + normals.transpose() * dn) *
+                              gram_inverse * normals.transpose();
+    out.col(c).noalias() -= change * field;
+  }
+}
+
+// d n_j / dp for the chosen parameters (n x size), once per wall: the gradient of dc_j/dp, exact
+// from differences at unit steps since c_j is affine in x (so it is the same anywhere).
+const Matrix& ParameterForcing::NormalChange(int wall, const DiscreteState& d, const double* x) {
+  if (normal_change_.empty()) normal_change_.resize(model_.num_walls());
+  Matrix& change = normal_change_[wall];
+  if (change.size() > 0) return change;
+  change.setZero(n_, size());
+  Vector at_x(m_), shifted(n_);
+  model_.WallParameterGradient(wall, d, x, at_x.data());
+  for (int s = 0; s < n_; ++s) {
+    shifted = Eigen::Map<const Vector>(x, n_);
+    shifted[s] += 1.0;
+    model_.WallParameterGradient(wall, d, shifted.data(), full_grad_.data());
+    for (int c = 0; c < size(); ++c) {
+      change(s, c) = full_grad_[parameters_[c]] - at_x[parameters_[c]];
+    }
+  }
+  return change;
 }
 
 Matrix ParameterForcing::EventImpulse(const Event& event) {
   Matrix impulse = Matrix::Zero(n_, size());
-  // The field is continuous there: the time shift does not move u.
+  // The field is continuous there (or, at_jump, the jump's own impulse carries its change): the
+  // time shift does not move u.
   if (event.kind == EventKind::kLiftoff || event.kind == EventKind::kSurfaceExit) return impulse;
   const DiscreteState& d = event.before;
   const double* x = event.StateBefore().data();

@@ -49,6 +49,9 @@ class ParameterForcing {
  private:
   // dF_free/dp restricted to the chosen parameters, into free_dp_.
   void FreeDerivative(const DiscreteState& d, const double* x);
+  // out += (dP/dp) F_free while sliding: a parameter that tilts a wall turns the projector.
+  void AddProjectorChange(const DiscreteState& d, const double* x, Matrix& out);
+  const Matrix& NormalChange(int wall, const DiscreteState& d, const double* x);
 
   const HybridModel& model_;
   std::vector<int> parameters_;
@@ -59,6 +62,7 @@ class ParameterForcing {
   Matrix jacobian_;    // n x n
   Matrix result_;      // n x size
   Vector full_grad_;   // m
+  std::vector<Matrix> normal_change_;  // per wall, n x size once computed (NormalChange)
 };
 
 }  // namespace nsprc

@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "nsprc/model/format.h"
+
 namespace nsprc {
 namespace {
 
@@ -79,6 +81,16 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
   check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp,
                                                                    check.fd.dT_dp_resolution)
                                                 : std::numeric_limits<double>::quiet_NaN();
+  // Below the differences' resolution they cannot tell a derivative from zero.
+  if (period != nullptr && std::abs(period->dT_dp - check.fd.dT_dp) >
+                               kCheckTolerance * std::abs(check.fd.dT_dp) +
+                                   check.fd.dT_dp_resolution) {
+    check.disagreement = "dT/dp of '" + name + "': the adjoint's " + FormatNumber(period->dT_dp) +
+                         " and the periods' central difference " + FormatNumber(check.fd.dT_dp) +
+                         " differ by " + FormatNumber(check.relative_difference) +
+                         " of it (beyond " + FormatNumber(kCheckTolerance) +
+                         "): the adjoint's dT/dp is not right for this parameter";
+  }
   if (with_shape) {
     check.has_shape = true;
     check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
@@ -121,6 +133,9 @@ StepStatus SensitivityAnalysis::Overall() const {
   }
   for (const ParameterCheck& c : checks) {
     if (!c.step.ok()) return failed("check_failed", c.step);
+  }
+  for (const ParameterCheck& c : checks) {
+    if (!c.disagreement.empty()) return {"check_failed", c.disagreement, c.step.seconds};
   }
   return {};
 }

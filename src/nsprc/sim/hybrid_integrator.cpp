@@ -26,6 +26,9 @@ std::string At(double t) {
   return s.str();
 }
 
+// How often SimulationOptions::stop_requested is asked: some milliseconds of a network's steps.
+constexpr long kStepsBetweenStopChecks = 1024;
+
 }  // namespace
 
 // The frozen-discrete-state ODE CVODES sees: active field, its Jacobian, and the event functions
@@ -262,7 +265,13 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       return Progress::kFailed;
     }
     RecordStep(t_previous);
-    if (solver_->counters().steps - steps_at_start_ > options_.max_steps) {
+    const long steps = solver_->counters().steps - steps_at_start_;
+    if (options_.stop_requested && steps % kStepsBetweenStopChecks == 0 &&
+        options_.stop_requested()) {
+      Fail(SimulationStatus::kInterrupted, "interrupted at " + At(t_));
+      return Progress::kFailed;
+    }
+    if (steps > options_.max_steps) {
       Fail(SimulationStatus::kTooManySteps,
            "more than " + std::to_string(options_.max_steps) + " steps at " + At(t_));
       return Progress::kFailed;
@@ -287,7 +296,10 @@ Event HybridIntegrator::BeginEvent(EventKind kind, int index, int direction) {
   e.direction = direction;
   e.before = discrete_;
   e.field_before.resize(n);
-  active_.Field(discrete_, x_.data(), e.field_before.data());
+  // After a jump at this instant that ends sliding, the field is already the free one (the
+  // jump's saltation carries the change, not a marker's or kink's after it).
+  active_.Field(kind == EventKind::kCrossing ? SlidingTheJumpLeaves(discrete_) : discrete_,
+                x_.data(), e.field_before.data());
   e.normal.resize(n);
   if (kind == EventKind::kCrossing) {
     model_.SurfaceGradient(index, discrete_, x_.data(), e.normal.data());
@@ -363,7 +375,10 @@ bool HybridIntegrator::ApplyEvent(EventKind kind, int index, int direction) {
   e.x = x_;
   e.after = discrete_;
   e.field_after.resize(n);
-  active_.Field(discrete_, x_.data(), e.field_after.data());
+  // A jump that ends sliding goes on with the free field (EndSlidingTheJumpsEnd leaves the wall
+  // or surface once the instant's events are in).
+  active_.Field(kind == EventKind::kCrossing ? SlidingTheJumpLeaves(discrete_) : discrete_,
+                x_.data(), e.field_after.data());
 
   if (kind == EventKind::kCrossing && spec.surfaces[index].kind == SurfaceKind::kJump) {
     const double after = e.normal.dot(e.field_after);
@@ -447,7 +462,20 @@ bool HybridIntegrator::ApplyReset(Event e) {
   }
   // A state left on the guard takes the side it moves into: moving on across it (an impact that
   // only slows the fall), it is past the guard and cannot fire it again at once.
-  DiscreteAfterReset();
+  DiscreteAfterReset(e.index, e.x_before, e.before);
+  // Left on its guard with no motion across it (an impact of restitution zero): whether, and
+  // when, it crosses the guard again is below the integrator's resolution.
+  if (NearSurface(e.index, model_.Surface(e.index, discrete_, x_.data()),
+                  options_.accuracy.OnSurfaceMargin())) {
+    model_.SurfaceGradient(e.index, discrete_, x_.data(), work2_.data());
+    active_.Field(discrete_, x_.data(), work_.data());
+    const Vector normal = work2_, field = work_;
+    if (IsGrazing(normal, field, discrete_, false, options_.accuracy.GrazingMargin())) {
+      return Fail(SimulationStatus::kGrazing,
+                  "the reset at guard '" + guard + "' leaves the state on the guard, tangent to "
+                  "it, at " + At(t_) + " (a restitution of zero?): its motion after is undefined");
+    }
+  }
   e.x = x_;
   e.after = discrete_;
   e.field_after.resize(n);
@@ -458,7 +486,40 @@ bool HybridIntegrator::ApplyReset(Event e) {
   }
   trajectory_.events.push_back(std::move(e));
   ++new_events_;
-  return CheckChattering();
+  if (!CheckChattering()) return false;
+  // Another guard the flow has reached by now (CVODES may report one of two equal roots), or
+  // within its resolution and moving onto it (two instances in step: their guards differ by
+  // rounding), and that this reset did not move, fires at this instant too, after this one.
+  const Event& done = trajectory_.events.back();
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    const SurfaceInfo& other = model_.spec().surfaces[k];
+    if (k == done.index || other.kind != SurfaceKind::kReset ||
+        discrete_.side[k] != -other.direction) {
+      continue;
+    }
+    const double g = model_.Surface(k, discrete_, x_.data());
+    if (g != model_.Surface(k, done.before, done.x_before.data())) continue;
+    if (g * other.direction < 0) {
+      if (!NearSurface(k, g, options_.accuracy.OnSurfaceMargin())) continue;
+      model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
+      active_.Field(discrete_, x_.data(), work_.data());
+      if (!(work2_.dot(work_) * other.direction > 0)) continue;
+    }
+    const int fired = done.index;
+    if (!Commute(fired, k)) return SimultaneousResets(fired, k);
+    return ApplyEvent(EventKind::kCrossing, k, other.direction);
+  }
+  return true;
+}
+
+// Two resets at one instant whose order does not matter: those of two instances of a network,
+// each reading and setting only its own states.
+bool HybridIntegrator::Commute(int guard, int other) const {
+  const auto instance = [&](int k) {
+    const std::string& name = model_.spec().surfaces[k].name;
+    return name.substr(0, name.find('.'));
+  };
+  return model_.network() != nullptr && instance(guard) != instance(other);
 }
 
 // The last kZenoResets resets at this guard (this one included) came at intervals each shorter
@@ -487,18 +548,25 @@ bool HybridIntegrator::NearSurface(int k, double g, double margin) {
   return std::abs(g) <= margin * ErrorAcross(work2_, x_, a.rtol, atol_);
 }
 
-void HybridIntegrator::DiscreteAfterReset() {
+void HybridIntegrator::DiscreteAfterReset(int guard, const Vector& x_before,
+                                          const DiscreteState& before) {
   const int ns = model_.num_surfaces();
   std::vector<double> g(ns);
+  // Another reset's guard that the reset left where it was keeps its side: the flow decides it
+  // (another instance's guard reached at this instant is still to fire). Every other surface
+  // takes its side from g, or on it from the field, below.
+  std::vector<bool> untouched(ns);
   for (int k = 0; k < ns; ++k) {  // in order: a nested surface reads the sides before it
     g[k] = model_.Surface(k, discrete_, x_.data());
-    discrete_.side[k] = g[k] >= 0 ? 1 : -1;
+    untouched[k] = k != guard && model_.spec().surfaces[k].kind == SurfaceKind::kReset &&
+                   g[k] == model_.Surface(k, before, x_before.data());
+    discrete_.side[k] = untouched[k] ? before.side[k] : (g[k] >= 0 ? 1 : -1);
   }
   SlideOnWallsInContact(discrete_, x_);
   // A reset often lands on a surface (an impact keeps the position on its guard): the side is
   // the one the field moves into.
   for (int k = 0; k < ns; ++k) {
-    if (!NearSurface(k, g[k], options_.accuracy.OnSurfaceMargin())) continue;
+    if (untouched[k] || !NearSurface(k, g[k], options_.accuracy.OnSurfaceMargin())) continue;
     model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
     active_.Field(discrete_, x_.data(), work_.data());
     const double rate = work2_.dot(work_);
@@ -531,13 +599,8 @@ bool HybridIntegrator::HandleRoots() {
                                      exit_slot_.begin());
       if (discrete_.filippov == k) ok = ApplyEvent(EventKind::kSurfaceExit, k, +1);
     } else if (i < ns && model_.spec().surfaces[i].IsResetGuard(found[i])) {
-      if (reset >= 0) {
-        return Fail(SimulationStatus::kBadReset,
-                    "the resets at guards '" + model_.spec().surfaces[reset].name + "' and '" +
-                        model_.spec().surfaces[i].name + "' fire at the same instant (" + At(t_) +
-                        "): their order is undefined; make them one reset");
-      }
-      reset = i;
+      if (reset >= 0 && !Commute(reset, i)) return SimultaneousResets(reset, i);
+      if (reset < 0) reset = i;  // a second that commutes fires after it (ApplyReset)
     } else if (i < ns) {
       ok = ApplyEvent(EventKind::kCrossing, i, found[i] > 0 ? +1 : -1);
     } else {
@@ -548,12 +611,7 @@ bool HybridIntegrator::HandleRoots() {
     if (!ok) return false;
   }
   if (reset >= 0 && !ApplyEvent(EventKind::kCrossing, reset, found[reset])) return false;
-  // A jump in the field can make a wall stop pushing: lift off at once.
-  for (int j = 0; j < model_.num_walls(); ++j) {
-    if (discrete_.Sliding(j) && active_.WallPush(j, discrete_, x_.data()) > 0) {
-      if (!ApplyEvent(EventKind::kLiftoff, j, +1)) return false;
-    }
-  }
+  if (!EndSlidingTheJumpsEnd(first_new)) return false;
   // Restart even at a marker: continuing CVODES past a located root that stays near zero can
   // fail its root check ("root found at and very near t").
   JumpVariational(first_new);
@@ -584,8 +642,75 @@ bool HybridIntegrator::CheckSides() {
     loaded = true;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
   }
+  if (new_events_ > 0 && !EndSlidingTheJumpsEnd(first_new)) return false;
   JumpVariational(first_new);
   if (new_events_ > 0) Restart();
+  return true;
+}
+
+// The discrete state with the sliding ended that the field in `d` no longer supports: a wall
+// that stops pushing lifts off; a surface whose fields no longer both point into it is left into
+// the side they point to (both away: left as it is, for EndSlidingTheJumpsEnd to refuse).
+DiscreteState HybridIntegrator::SlidingTheJumpLeaves(const DiscreteState& d) {
+  DiscreteState left = d;
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    if (d.Sliding(j) && active_.WallPush(j, d, x_.data()) > 0) left.sliding[j] = 0;
+  }
+  if (d.SlidingOnSurface()) {
+    const ActiveField::FilippovSides& sides = active_.Filippov(d, x_.data());
+    const bool down = sides.rate_minus < 0, up = sides.rate_plus > 0;
+    if (down != up) {
+      left.side[d.filippov] = static_cast<int8_t>(down ? -1 : +1);
+      left.filippov = -1;
+    }
+  }
+  return left;
+}
+
+// A jump in the field (the events from first_new on, at this instant) can end sliding at once
+// (SlidingTheJumpLeaves). The field is then the free one from this instant, so the jump's own
+// event takes it as its field after (its saltation matrix carries the whole change; the
+// liftoff's and the exit's are the identity, with no projection in the adjoint: at_jump).
+bool HybridIntegrator::EndSlidingTheJumpsEnd(int first_new) {
+  const int jumps_end = static_cast<int>(trajectory_.events.size());
+  if (jumps_end == first_new) return true;
+  const DiscreteState left = SlidingTheJumpLeaves(discrete_);
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    if (discrete_.Sliding(j) && !left.Sliding(j)) {
+      if (!ApplyEvent(EventKind::kLiftoff, j, +1)) return false;
+      trajectory_.events.back().at_jump = true;
+    }
+  }
+  if (discrete_.SlidingOnSurface()) {
+    const int k = discrete_.filippov;
+    if (left.SlidingOnSurface()) {
+      const ActiveField::FilippovSides& sides = active_.Filippov(discrete_, x_.data());
+      if (sides.rate_minus < 0 && sides.rate_plus > 0) {
+        return Fail(SimulationStatus::kSurfaceSliding,
+                    "the fields on both sides of surface '" + model_.spec().surfaces[k].name +
+                        "' point away from it after a jump at " + At(t_) +
+                        ": which side the state leaves into is undefined");
+      }
+    } else {
+      Event e = BeginEvent(EventKind::kSurfaceExit, k, left.side[k]);
+      discrete_.filippov = -1;
+      discrete_.side[k] = left.side[k];
+      e.x = x_;
+      e.after = discrete_;
+      e.at_jump = true;
+      trajectory_.events.push_back(std::move(e));
+      ++new_events_;
+      if (!CheckChattering()) return false;
+    }
+  }
+  // No state between the jump and the end of sliding: the field is the free one on both sides
+  // of the liftoff or exit, and the jump's field after.
+  std::vector<Event>& events = trajectory_.events;
+  if (static_cast<int>(events.size()) > jumps_end) {
+    Vector& free = events[jumps_end - 1].field_after;
+    active_.Field(discrete_, x_.data(), free.data());
+    for (size_t e = jumps_end; e < events.size(); ++e) events[e].field_before = events[e].field_after = free;
+  }
   return true;
 }
 
@@ -620,6 +745,14 @@ bool HybridIntegrator::CheckChattering() {
   s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span << " "
     << model_.spec().time_unit << " up to " << At(t_);
   return Fail(resets ? SimulationStatus::kZeno : SimulationStatus::kChattering, s.str());
+}
+
+// Two resets at one instant that do not commute: which comes first is undefined.
+bool HybridIntegrator::SimultaneousResets(int first, int second) {
+  return Fail(SimulationStatus::kBadReset,
+              "the resets at guards '" + model_.spec().surfaces[first].name + "' and '" +
+                  model_.spec().surfaces[second].name + "' fire at the same instant (" + At(t_) +
+                  "): their order is undefined; make them one reset");
 }
 
 bool HybridIntegrator::Fail(SimulationStatus status, std::string message) {

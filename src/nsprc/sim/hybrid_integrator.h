@@ -61,8 +61,9 @@ class HybridIntegrator {
   bool ApplyEvent(EventKind kind, int index, int direction);  // logs one event
   bool ApplyReset(Event event);  // completes and logs a guard's reset
   // The sides and sliding walls of a state just reset: from the signs of g and c, and where the
-  // state is on a surface (Accuracy::OnSurfaceMargin), from the way the field moves it.
-  void DiscreteAfterReset();
+  // state is on a surface (Accuracy::OnSurfaceMargin), from the way the field moves it; another
+  // reset's guard the reset did not move keeps its side (the flow reached it: it fires next).
+  void DiscreteAfterReset(int guard, const Vector& x_before, const DiscreteState& before);
   // |g| within `margin` times its uncertainty at the current state.
   bool NearSurface(int k, double g, double margin);
   // Sliding on every wall the state touches (to the contact tolerance) and is pushed into.
@@ -78,6 +79,10 @@ class HybridIntegrator {
   // Variational: read U- before the events of this instant, apply their saltation matrices after.
   void LoadVariational();
   void JumpVariational(int first_new_event);
+  DiscreteState SlidingTheJumpLeaves(const DiscreteState& d);
+  bool EndSlidingTheJumpsEnd(int first_new);
+  bool Commute(int guard, int other) const;
+  bool SimultaneousResets(int first, int second);  // fails, naming them
   bool Fail(SimulationStatus status, std::string message);
   Event BeginEvent(EventKind kind, int index, int direction);
   // True if the rate normal . field is within `margin` times its uncertainty at the integration

@@ -4,7 +4,8 @@ namespace nsprc {
 
 Matrix SaltationMatrix(const Event& event) {
   const int n = static_cast<int>(event.x.size());
-  // The field is continuous at a liftoff and at the end of sliding along a surface.
+  // The field is continuous at a liftoff and at the end of sliding along a surface (one that a
+  // jump forced, Event::at_jump, leaves the change to the jump's own matrix).
   if (event.kind == EventKind::kLiftoff || event.kind == EventKind::kSurfaceExit) {
     return Matrix::Identity(n, n);
   }

@@ -20,6 +20,7 @@ const char* ToString(SimulationStatus status) {
     case SimulationStatus::kNonFinite: return "non_finite";
     case SimulationStatus::kTooManySteps: return "too_many_steps";
     case SimulationStatus::kSolverFailure: return "solver_failure";
+    case SimulationStatus::kInterrupted: return "interrupted";
   }
   return "?";
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "nsprc/model/hybrid_model.h"
@@ -20,6 +21,7 @@ enum class SimulationStatus {
   kNonFinite,       // the state or the field became NaN or infinite
   kTooManySteps,
   kSolverFailure,
+  kInterrupted,  // SimulationOptions::stop_requested said so
 };
 const char* ToString(SimulationStatus status);
 
@@ -39,6 +41,10 @@ struct SimulationOptions {
   // Chattering: this many consecutive events within chatter_window x (t_end - t0).
   int chatter_events = 50;
   double chatter_window = 1e-9;
+  // Asked every 1024 steps (from the integrating thread, so it must be thread-safe):
+  // true stops the run with status kInterrupted, what it integrated kept (Ctrl-C in a long
+  // simulation or cycle search, which has no work items to stop between).
+  std::function<bool()> stop_requested;
 
   void Validate() const;  // throws InputError naming the bad option
 };

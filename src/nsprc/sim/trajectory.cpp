@@ -1,5 +1,7 @@
 #include "nsprc/sim/trajectory.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 
 namespace nsprc {
@@ -14,6 +16,15 @@ int Trajectory::SegmentAt(double t) const {
 void Trajectory::StateAt(int segment, double t, double* x) const {
   const Segment& s = segments[segment];
   dense.Evaluate(dense.FindPiece(t, s.first_piece, s.end_piece), t, x);
+}
+
+size_t PhaseReferenceIndex(const ModelSpec& spec, const Trajectory& trajectory) {
+  const std::vector<Event>& events = trajectory.events;
+  if (events.empty()) throw std::logic_error("PhaseReferenceIndex: no events");
+  for (size_t e = events.size(); e-- > 0 && events[e].t == events.back().t;) {
+    if (IsPhaseReference(spec, events[e])) return e;
+  }
+  return events.size() - 1;
 }
 
 }  // namespace nsprc

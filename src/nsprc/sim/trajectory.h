@@ -31,13 +31,19 @@ struct Event {
   // a landing, after the reset at a guard.
   Vector x;
   Vector field_before;  // active field just before, in the old discrete state
-  Vector field_after;   // active field just after, in the new discrete state (at x)
+  // Active field just after, in the new discrete state (at x). For a jump that ends sliding at
+  // once (see at_jump), the free field the trajectory goes on with.
+  Vector field_after;
   Vector normal;        // gradient of the event function before: grad g, grad c, or grad(n . F_free)
   DiscreteState before, after;
   // A reset (a guard crossed in its direction): the state before it, on the guard, and the
   // reset map's Jacobian DR there. Empty for every other event.
   Vector x_before;
   Matrix reset_jacobian;
+  // A liftoff or a sliding exit that a jump at this instant forced (the jump's event before it
+  // carries the change of field): the variation after it is not tangent to what was slid along,
+  // so the adjoint does not project there.
+  bool at_jump = false;
 
   bool IsReset() const { return reset_jacobian.size() > 0; }
   // Whether `index` is a switching surface's (else a wall's).
@@ -87,5 +93,8 @@ namespace nsprc {
 bool IsPhaseReference(const ModelSpec& spec, const Event& event);
 // True if the event is `reference`'s (a network instance's own phase zero, say).
 bool IsPhaseReference(const PhaseReference& reference, const Event& event);
+// The phase-reference event among the events of the trajectory's last instant (others may come
+// after it then: another instance's reset at that instant, say); the last event if none is.
+size_t PhaseReferenceIndex(const ModelSpec& spec, const Trajectory& trajectory);
 
 }  // namespace nsprc

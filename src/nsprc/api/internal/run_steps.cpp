@@ -1,6 +1,7 @@
 #include "nsprc/api/internal/run_steps.h"
 
 #include "nsprc/prc/model_cycle.h"
+#include "nsprc/prc/parallel_for.h"
 
 namespace nsprc {
 
@@ -21,7 +22,11 @@ WrittenFiles StagedOutput::Commit(const CycleOutput& written) {
 
 LimitCycle FindCycleFor(const HybridModel& model, const CycleOptions& options,
                         const RunContext& context) {
-  LimitCycle cycle = FindModelCycle(model, options);
+  CycleOptions asked = options;
+  asked.simulation.stop_requested = context.interrupt_requested;
+  LimitCycle cycle = FindModelCycle(model, asked);
+  // An interrupted search stops the run: there is no cycle to write.
+  if (context.interrupt_requested && context.interrupt_requested()) throw Interrupted();
   if (cycle.ok() && context.cycle_found) context.cycle_found(model, cycle);
   return cycle;
 }

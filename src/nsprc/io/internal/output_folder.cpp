@@ -1,5 +1,7 @@
 #include "nsprc/io/internal/output_folder.h"
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
 #include <utility>
 
 #include "nsprc/io/atomic_file.h"
@@ -13,6 +15,18 @@ OutputFolder::OutputFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
 void OutputFolder::Write(const std::string& name, const std::string& text) {
   WriteFileAtomically(dir_ / name, text);
   files_.push_back(dir_ / name);
+}
+
+void OutputFolder::WriteSummary(nlohmann::ordered_json& summary) {
+  std::vector<std::string> names{"summary.json"};
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(".") && name != "summary.json") names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  summary["written"] = names;
+  Write("summary.json", summary.dump(2) + "\n");
 }
 
 PlotResult OutputFolder::Plot(PlotSpec spec, const std::string& name) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "nsprc/io/gnuplot.h"
 
 namespace nsprc {
@@ -18,6 +20,9 @@ class OutputFolder {
 
   // Writes DIR/name atomically.
   void Write(const std::string& name, const std::string& text);
+  // Writes DIR/summary.json, last, with "written": the folder's entries, this file among them
+  // (a later run into the folder refuses it if it holds others: files of the user's own).
+  void WriteSummary(nlohmann::ordered_json& summary);
   // Writes DIR/name.gp and, if gnuplot runs, DIR/name.png; `spec`'s script and image are set here.
   PlotResult Plot(PlotSpec spec, const std::string& name);
   // Removes result files an earlier run left here (DIR/name for each name), so that a failed run's
