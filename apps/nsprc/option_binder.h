@@ -62,7 +62,18 @@ class OptionBinder {
                       ->default_str(FormatNumber(value.all)));
     Repeatable(command_.get_option(CommandLineFlag(field)));  // after Finish: keeps its type
   }
-  template <class T>  // int, long, std::string
+  // Given on the command line, a text must say something: an empty one (--shard "", an unset
+  // shell variable) would silently mean the default.
+  void operator()(const Field& field, std::string& value) {
+    Finish(field, command_.add_option(CommandLineFlag(field), value, std::string(field.doc))
+                      ->capture_default_str()
+                      ->check(CLI::Validator(
+                          [](const std::string& text) {
+                            return text.empty() ? std::string("an empty value") : std::string();
+                          },
+                          "", "not empty")));
+  }
+  template <class T>  // int, long
   void operator()(const Field& field, T& value) {
     Finish(field, command_.add_option(CommandLineFlag(field), value, std::string(field.doc))
                       ->capture_default_str());

@@ -136,6 +136,9 @@ def _sweep_shard(shard):
     if shard is None:
         return ""
     if isinstance(shard, str):
+        if not shard:
+            raise _nsprc.InputError("shard '' is empty: give 'k/n' or (k, n), or None for the "
+                                    "whole grid")
         return shard
     if (isinstance(shard, (tuple, list)) and len(shard) == 2
             and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in shard)):

@@ -148,6 +148,8 @@ TEST_F(SweepShardCliTest, BadShardsAreNamed) {
   ExpectBadInput(sweep + " --shard 4/3", "--shard '4/3': K must be from 1 to N = 3");
   ExpectBadInput(sweep + " --shard a/b", "--shard 'a/b': expected K/N");
   ExpectBadInput(sweep + " --shard 1/5", "the grid has 4 points, fewer than its 5 shards");
+  // An empty value (an unset shell variable) is not the whole grid.
+  ExpectBadInput(sweep + " --shard ''", "--shard: an empty value");
   const CliRun run = RunCli("sweep-merge " + Quoted("x"));
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.output;
   EXPECT_THAT(run.output, AllOf(HasSubstr("--out is required"), Not(HasSubstr("internal"))));

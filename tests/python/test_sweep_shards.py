@@ -68,6 +68,7 @@ def test_merged_shards_are_the_whole_sweep(runs):
     ((1.5, 3), "shard must be a pair (k, n) of integers"),
     ((True, 3), "shard must be a pair (k, n) of integers"),
     (3, "shard must be a pair (k, n) of integers"),
+    ("", "shard '' is empty"),
 ])
 def test_bad_shards_are_named(tmp_path, shard, problem):
     with pytest.raises(nsprc.InputError, match=problem.replace("(", r"\(").replace(")", r"\)")):

@@ -115,14 +115,19 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   // (I - M) gamma_1(0) = u(T) + T_1 F(x0), singular along F, completed by the phase condition.
   // A reset's guard is met before the reset: there c . gamma_1(T-) = r, with gamma_1(T-) =
   // Phi(T-) gamma_1(0) + u(T-) + T_1 F(T-) from the sample just before the jump.
-  const Event& reference = tr.events.back();
+  // Other events may follow the reference at its instant (another instance's reset).
+  const size_t reference_index = PhaseReferenceIndex(model.spec(), tr);
+  const Event& reference = tr.events[reference_index];
   Vector c;
   double r = 0.0;
   PhaseCondition(reference, forcing, c, r);
   Matrix condition_map = Matrix::Identity(n, n);
   Vector condition_offset = Vector::Zero(n);
   if (reference.IsReset()) {
-    const RawSample& before = raw[raw.size() - 2];
+    // The sample just before the reference's jump: the first of the two recorded at it.
+    const RawSample& before = *std::find_if(raw.begin(), raw.end(), [&](const RawSample& sample) {
+      return sample.event == static_cast<int>(reference_index);
+    });
     condition_map = before.y.topLeftCorner(n, n);
     condition_offset = before.y.topRightCorner(n, 1) + result.dT_dp * before.field;
   }
