@@ -61,8 +61,10 @@ void ProjectOntoSlidingWalls(const HybridModel& model, const DiscreteState& d, V
 // A Newton step may carry the iterate across a switching surface: its discrete state then takes
 // the side it is on (the phase section's own side stays as the projection left it). On a
 // surface to within the state's error (a reset that keeps the position on its guard leaves the
-// state on every surface through it) the side stays the one the return left.
-void MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteState& d,
+// state on every surface through it) the side stays the one the return left. False if the step
+// went beyond a reset's guard: no trajectory rests there (crossing it resets), so the iterate is
+// off the model's domain (a cycle from it would never fire that reset).
+bool MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteState& d,
                 const Vector& x) {
   const int section = model.spec().phase_reference.surface;
   const std::vector<double> tolerances = StateAbsoluteTolerances(model.spec(), accuracy);
@@ -74,8 +76,11 @@ void MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteStat
     model.SurfaceGradient(k, d, x.data(), grad.data());
     constexpr double kOnSurface = 10.0;  // times the state's error, as a landing's contact
     if (std::abs(g) <= kOnSurface * ErrorAcross(grad, x, accuracy.rtol, atol)) continue;
-    d.side[k] = g >= 0 ? 1 : -1;
+    const int side = g >= 0 ? 1 : -1;
+    if (side != d.side[k] && model.spec().surfaces[k].IsResetGuard(side)) return false;
+    d.side[k] = side;
   }
+  return true;
 }
 
 // Keeps a Newton iterate on the phase section, on the side the flow leaves it to, so that the
@@ -435,6 +440,24 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   bool loose_iterate = rough_start && loose.accuracy.rtol > accuracy.rtol;
   Vector previous_x = x;
   DiscreteState previous_d = d;
+  // The step left the model's domain (beyond a hard wall or a reset's guard): Newton is not
+  // converging from here; the last iterate and its period stand, integrated again (accurately,
+  // if it was the loose one), with its accurate monodromy.
+  auto stand_on_last_iterate = [&] {
+    x = previous_x;
+    d = previous_d;
+    out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
+    counters += out.one.counters;
+    if (!out.one.ok()) {
+      out.failure = CycleStatus::kSimulationFailed;
+      out.message = "one period: " + out.one.message;
+    } else {
+      out.residual = RelativeDistance(out.one.trajectory.events.back().x, x, weights);
+      if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
+        out.failure = CycleStatus::kLinearFlowFailed;
+      }
+    }
+  };
   for (int iteration = 0;; ++iteration) {
     const SimulationOptions& these = loose_iterate ? loose : recorded;
     // The last iterate's record goes first: the new one takes its memory (on a virtual machine
@@ -444,22 +467,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
       out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
     } catch (const InputError&) {
       if (iteration == 0) throw;
-      // The step left the model's domain (beyond a hard wall): Newton is not converging from
-      // here; the last iterate and its period stand, integrated again (accurately, if it was
-      // the loose one), with its accurate monodromy.
-      x = previous_x;
-      d = previous_d;
-      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, recorded);
-      counters += out.one.counters;
-      if (!out.one.ok()) {
-        out.failure = CycleStatus::kSimulationFailed;
-        out.message = "one period: " + out.one.message;
-      } else {
-        out.residual = RelativeDistance(out.one.trajectory.events.back().x, x, weights);
-        if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out)) {
-          out.failure = CycleStatus::kLinearFlowFailed;
-        }
-      }
+      stand_on_last_iterate();
       break;
     }
     counters += out.one.counters;
@@ -515,7 +523,11 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
              .IsReset()) {
       ProjectOntoSection(model, active, d, x);
     }
-    MatchSides(model, accuracy, d, x);
+    if (!MatchSides(model, accuracy, d, x)) {
+      out.one = SimulationResult();
+      stand_on_last_iterate();
+      break;
+    }
   }
   out.x = std::move(x);
   out.d = std::move(d);
@@ -676,7 +688,11 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
       const auto& events = transient.trajectory().events;
       for (size_t i = events.size() - transient.new_events(); i < events.size() && !settled; ++i) {
         if (!IsPhaseReference(spec, events[i])) continue;
-        returns.push_back({events[i].t, events[i].x, events[i].after});
+        // The state after every event of that instant (another instance's reset may follow),
+        // as a period's return ends.
+        size_t last = i;
+        while (last + 1 < events.size() && events[last + 1].t == events[i].t) ++last;
+        returns.push_back({events[i].t, events[last].x, events[last].after});
         const size_t k = returns.size();
         // From a start near the cycle the one return must come after most of a period: one just
         // after the start (not on the section) leaves the fast modes as they were.

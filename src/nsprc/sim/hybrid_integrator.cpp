@@ -158,22 +158,43 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
 
 // A start exactly on a surface (g = 0) takes the side the active field moves into. When the field
 // is tangent there, the side stays as DiscreteAt chose (g >= 0) and CheckSides() settles it.
+// A start on a reset's guard (to within the state's error: a cycle's state read just before its
+// reset) moving across it the guard's way has reached it: the reset fires at once. On the far
+// side the state would never fire it (a neuron held above its threshold).
 void HybridIntegrator::ResolveStartSides() {
   bool changed = false;
+  int reached_guard = -1;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
-    if (model_.Surface(k, discrete_, x_.data()) != 0.0) continue;
+    const double g = model_.Surface(k, discrete_, x_.data());
+    const SurfaceInfo& surface = model_.spec().surfaces[k];
+    const bool guard = surface.kind == SurfaceKind::kReset;
+    if (g != 0.0 && !(guard && NearSurface(k, g, options_.accuracy.OnSurfaceMargin()))) continue;
     model_.SurfaceGradient(k, discrete_, x_.data(), work_.data());
     active_.Field(discrete_, x_.data(), work2_.data());
     const double rate = work_.dot(work2_);
-    if (rate < 0) {
+    if (guard && rate * surface.direction > 0) {
+      if (reached_guard < 0) reached_guard = k;
+      discrete_.side[k] = static_cast<int8_t>(-surface.direction);  // arriving at it
+      changed = true;
+    } else if (g == 0.0 && rate < 0) {
       discrete_.side[k] = -1;
       changed = true;
     }
   }
-  if (changed) {
-    trajectory_.segments.clear();
-    Restart();
+  if (!changed) return;
+  trajectory_.segments.clear();
+  Restart();
+  if (reached_guard < 0) return;
+  // The reset (and any other guard reached with it, see ApplyReset), recorded at t0.
+  LoadVariational();
+  const int first_new = static_cast<int>(trajectory_.events.size());
+  if (!ApplyEvent(EventKind::kCrossing, reached_guard,
+                  model_.spec().surfaces[reached_guard].direction)) {
+    return;  // the status says why
   }
+  JumpVariational(first_new);
+  trajectory_.segments.clear();
+  Restart();
 }
 
 void HybridIntegrator::Restart() {
