@@ -3,8 +3,11 @@
 
 #include "nsprc/prc/sensitivity_analysis.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -17,6 +20,7 @@ namespace nsprc {
 namespace {
 
 using ModelCycle = nsprc::testing::ComputedCycle;
+using ::testing::HasSubstr;
 
 // The cycle only: the analysis computes its own iPRC.
 ModelCycle Cycle(const std::string& name) { return nsprc::testing::ComputeCycle(name, 0); }
@@ -98,6 +102,36 @@ TEST(SensitivityAnalysis, AParameterThatTiltsAWallIsRightAndAWrongOneFailsTheChe
   b.disagreement = "dT/dp of 'b': ...";
   EXPECT_EQ(wrong.Overall().status, "check_failed");
   EXPECT_EQ(wrong.Overall().message, "dT/dp of 'b': ...");
+}
+
+// The square's walls rotated by phi about the origin: the field commutes with rotations, so the
+// cycle turns with them, dT/dphi = 0 and gamma_1(t) = J gamma(t), J the rotation by 90 degrees.
+// The liftoff condition n . F_free = 0 turns with the wall: without dn/dphi . F_free in it the
+// iSRC was off by 1.7 of its size, and the check printed that with status ok; such a difference
+// now fails the check.
+TEST(SensitivityAnalysis, TheISRCOfARotationOfTheWallsTurnsTheCycle) {
+  const auto model = Square("phi = 0.2", "1 - (x*cos(phi) + y*sin(phi))",
+                            "1 - (y*cos(phi) - x*sin(phi))", "1 + (x*cos(phi) + y*sin(phi))",
+                            "1 + (y*cos(phi) - x*sin(phi))");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  SensitivityRequest request;
+  request.table = {2};
+  request.shapes = {2};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  ASSERT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  EXPECT_NEAR(analysis.PeriodOf(2)->dT_dp, 0.0, 1e-7);
+  EXPECT_LT(analysis.CheckOf(2)->shape.worst, 1e-5);
+  const ShapeResponse& shape = analysis.ShapeOf(2)->response;
+  ASSERT_FALSE(shape.samples.empty());
+  double worst = 0.0;
+  Vector x(2);
+  for (const ShapeSample& sample : shape.samples) {
+    cycle.trajectory.StateAt(cycle.trajectory.SegmentAt(sample.t), sample.t, x.data());
+    worst = std::max({worst, std::abs(sample.gamma1[0] + x[1]), std::abs(sample.gamma1[1] - x[0])});
+  }
+  EXPECT_LT(worst, 1e-6);
 }
 
 // Phase zero is the liftoff from x <= R: the cycles at R - h start on the moved wall, where they

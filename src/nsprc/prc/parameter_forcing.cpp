@@ -152,7 +152,17 @@ Matrix ParameterForcing::WallOffset(const DiscreteState& d, const double* x) {
 
 Matrix ParameterForcing::LiftoffShift(int wall, const DiscreteState& d, const double* x) {
   FreeDerivative(d, x);
-  return active_.WallNormal(wall, d, x).transpose() * free_dp_;
+  Matrix shift = active_.WallNormal(wall, d, x).transpose() * free_dp_;
+  // A parameter that tilts the wall turns n = grad c / |grad c| too; where n . F_free = 0 the
+  // change of 1 / |grad c| drops out, leaving (d grad c/dp) . F_free / |grad c|.
+  const Matrix& tilt = NormalChange(wall, d, x);
+  if (!tilt.isZero()) {
+    Vector free(n_), grad(n_);
+    model_.FreeField(d, x, free.data());
+    model_.WallGradient(wall, d, x, grad.data());
+    shift += free.transpose() * tilt / grad.norm();
+  }
+  return shift;
 }
 
 Matrix ParameterForcing::SurfaceOffset(const DiscreteState& d, const double* x) {

@@ -36,7 +36,8 @@ class ParameterForcing {
   Matrix EventImpulse(const Event& event);
   // n x size: the normal offset w_p of the walls slid along in `d` (zero if none).
   Matrix WallOffset(const DiscreteState& d, const double* x);
-  // 1 x size: how p moves the liftoff condition n . F_free = 0 of wall j: n . dF_free/dp.
+  // 1 x size: how p moves the liftoff condition n . F_free = 0 of wall j: n . dF_free/dp, and
+  // dn/dp . F_free for a parameter that tilts the wall.
   Matrix LiftoffShift(int wall, const DiscreteState& d, const double* x);
   // 1 x size: how p moves switching surface k: dg_k/dp.
   Matrix SurfaceShift(int surface, const DiscreteState& d, const double* x);

@@ -1,5 +1,7 @@
 #include "nsprc/prc/sensitivity_analysis.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -94,6 +96,22 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
   if (with_shape) {
     check.has_shape = true;
     check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
+    if (!(check.shape.worst <= kShapeCheckTolerance) && check.disagreement.empty()) {
+      int worst = 0;
+      for (size_t i = 0; i < check.shape.components.size(); ++i) {
+        if (check.shape.components[i].relative_difference >
+            check.shape.components[worst].relative_difference) {
+          worst = static_cast<int>(i);
+        }
+      }
+      char worst_text[32];
+      std::snprintf(worst_text, sizeof worst_text, "%.2g", check.shape.worst);
+      check.disagreement = "iSRC of '" + name + "': it and the cycles' central difference differ by " +
+                           worst_text + " of the state's max |gamma_1| (" +
+                           model.spec().states[worst].name + ", beyond " +
+                           FormatNumber(kShapeCheckTolerance) +
+                           "): the iSRC is not right for this parameter";
+    }
   }
   return check;
 }

@@ -50,8 +50,9 @@ struct ParameterCheck {
   StepStatus step;                   // the perturbed cycles' status
   FiniteDifferenceSensitivity fd;    // when step.ok()
   double relative_difference = 0.0;  // |adjoint - fd| / |fd| of dT/dp (NaN without the adjoint)
-  // The two differ by more than kCheckTolerance of the differences' dT/dp plus their resolution:
-  // the adjoint's dT/dp is not right (why, in the message).
+  // The two differ by more than kCheckTolerance of the differences' dT/dp plus their resolution,
+  // or the iSRC's shape by more than kShapeCheckTolerance: that result is not right (why, in the
+  // message).
   std::string disagreement;
   bool has_shape = false;            // an iSRC was compared
   ShapeAgreement shape;
@@ -59,6 +60,9 @@ struct ParameterCheck {
 // The finite differences' own error is some 1e-5 of dT/dp at most (sns-hip's 22 parameters:
 // 1e-9 to 1.2e-5): a difference beyond 1e-3 is the adjoint's.
 inline constexpr double kCheckTolerance = 1e-3;
+// The shapes' differences are coarser where gamma_1 is nearly zero (Stuart-Landau's w: 0.019 of
+// the resolution-floored scale, from their O(h^2) truncation): beyond a tenth it is the iSRC's.
+inline constexpr double kShapeCheckTolerance = 0.1;
 
 struct SensitivityAnalysis {
   StepStatus iprc_step;
