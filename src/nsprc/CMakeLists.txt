@@ -77,6 +77,7 @@ add_library(nsprc_prc
   prc/iprc_agreement.cpp
   prc/interaction_function.cpp
   prc/model_cycle.cpp
+  prc/connected_groups.cpp
   prc/network_coupling.cpp
   prc/network_phase_model.cpp
   prc/once_per_period_events.cpp

@@ -236,6 +236,51 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   }
 }
 
+// The ring of three beside a two-way pair d, e that no term joins to it: the relative phase of
+// the two groups is neutral (the whole network's Jacobian is singular there, and no lock was
+// found), so each group's locks are found on their own: the ring's six, then the pair's in phase
+// (stable) and in antiphase (unstable, drift -k sin 2 pi psi), each with the other group nan.
+TEST(NetworkCoupling, SeparateGroupsLockEachOnItsOwn) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"ring-and-pair\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
+      "[instances.d]\nmodel = \"stuart-landau\"\n"
+      "[instances.e]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[parameters]\nk = 0.05\n" +
+      Diffusive("a", "b") + Diffusive("b", "c") + Diffusive("c", "a") + Diffusive("d", "e") +
+      Diffusive("e", "d");
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "ring-and-pair.toml"));
+  NetworkCouplingOptions options;
+  options.lags = 40;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  EXPECT_FALSE(c.pairs_are_network);
+  ASSERT_EQ(c.network_locks.size(), 8u);
+  const auto ring = Trio(Diffusive("a", "b") + Diffusive("b", "c") + Diffusive("c", "a"));
+  const NetworkCoupling alone = AnalyzeNetworkCoupling(*ring, options);
+  ASSERT_EQ(alone.network_locks.size(), 6u);
+  for (int l = 0; l < 6; ++l) {
+    const NetworkLock& lock = c.network_locks[l];
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(lock.phases[i], alone.network_locks[l].phases[i], 1e-9) << l << " " << i;
+    }
+    EXPECT_TRUE(std::isnan(lock.phases[3]) && std::isnan(lock.phases[4])) << l;
+    EXPECT_NEAR(lock.growth, alone.network_locks[l].growth, 1e-9) << l;
+  }
+  const double k = 0.05;
+  for (int l = 6; l < 8; ++l) {
+    const NetworkLock& lock = c.network_locks[l];
+    EXPECT_TRUE(std::isnan(lock.phases[0]) && std::isnan(lock.phases[2])) << l;
+    EXPECT_EQ(lock.phases[3], 0.0) << l;
+    const double psi = l == 6 ? 0.0 : 0.5;
+    EXPECT_NEAR(lock.phases[4], psi, 1e-7) << l;
+    // d drift / d psi = -2 pi k cos 2 pi psi, per period of d.
+    EXPECT_NEAR(lock.growth, -kTwoPi * k * std::cos(kTwoPi * psi), 1e-3) << l;
+  }
+}
+
 // Two identical undriven oscillators both driving a third: nothing sets the drivers' relative
 // phase, so the whole network has no stable lock, and the start falls back on the pairs' own.
 TEST(NetworkCoupling, TwoUndrivenDriversLeaveTheNetworkWithoutALock) {

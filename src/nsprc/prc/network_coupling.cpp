@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "nsprc/model/network.h"
+#include "nsprc/prc/connected_groups.h"
 #include "nsprc/prc/interaction_function.h"
 #include "nsprc/prc/parallel_for.h"
 
@@ -683,30 +684,9 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
 }
 
 std::vector<std::vector<int>> CoupledGroups(const NetworkView& network) {
-  const int n = static_cast<int>(network.instances().size());
-  std::vector<int> group(n);
-  for (int i = 0; i < n; ++i) group[i] = i;
-  // Relabel until every term's two instances share the smaller label (networks are small).
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const CouplingTermInfo& c : network.couplings()) {
-      if (c.driven < 0 || c.driver < 0 || group[c.driven] == group[c.driver]) continue;
-      const int from = std::max(group[c.driven], group[c.driver]);
-      const int to = std::min(group[c.driven], group[c.driver]);
-      for (int& g : group) g = g == from ? to : g;
-      changed = true;
-    }
-  }
-  std::vector<std::vector<int>> groups;
-  std::vector<int> index(n, -1);
-  for (int i = 0; i < n; ++i) {
-    if (index[group[i]] < 0) {
-      index[group[i]] = static_cast<int>(groups.size());
-      groups.emplace_back();
-    }
-    groups[index[group[i]]].push_back(i);
-  }
-  return groups;
+  std::vector<std::pair<int, int>> links;
+  for (const CouplingTermInfo& c : network.couplings()) links.emplace_back(c.driven, c.driver);
+  return ConnectedGroups(static_cast<int>(network.instances().size()), links);
 }
 
 LimitCycle FindNetworkCycleFrom(const HybridModel& model, const Vector& x0, double period,

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "nsprc/model/hybrid_model.h"
+#include "nsprc/prc/connected_groups.h"
 #include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
@@ -119,11 +120,70 @@ bool Refine(const RelativePhases& phases, Vector& psi, double tolerance) {
   return false;
 }
 
+// The model's terms in groups that no term connects, each group's terms in their order (one
+// group for a connected network), the groups in the order of their first terms.
+std::vector<std::vector<int>> TermGroups(const PhaseModel& model) {
+  std::vector<std::pair<int, int>> links;
+  for (const PhaseModel::Term& t : model.terms) links.emplace_back(t.driven, t.driver);
+  const auto instances = ConnectedGroups(static_cast<int>(model.periods.size()), links);
+  std::vector<int> group_of(model.periods.size());
+  for (size_t g = 0; g < instances.size(); ++g) {
+    for (int i : instances[g]) group_of[i] = static_cast<int>(g);
+  }
+  std::vector<int> order;  // instance groups, by their first term
+  std::vector<std::vector<int>> groups;
+  for (size_t k = 0; k < model.terms.size(); ++k) {
+    const int g = group_of[model.terms[k].driven];
+    const auto at = std::find(order.begin(), order.end(), g);
+    if (at == order.end()) {
+      order.push_back(g);
+      groups.push_back({static_cast<int>(k)});
+    } else {
+      groups[at - order.begin()].push_back(static_cast<int>(k));
+    }
+  }
+  return groups;
+}
+
+std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tolerance,
+                                            bool stable_only,
+                                            const std::function<void(int, int)>& progress);
+
 }  // namespace
 
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance,
                                           bool stable_only,
                                           const std::function<void(int, int)>& progress) {
+  const std::vector<std::vector<int>> groups = TermGroups(model);
+  if (groups.size() < 2) return FindConnectedLocks(model, tolerance, stable_only, progress);
+  // Separate groups keep their relative phase wherever it starts (a neutral direction, which
+  // leaves the whole network's Jacobian singular): each group's locks are found on its own.
+  const int total = kNetworkLockStarts * (stable_only ? 1 : 2);
+  const int count = static_cast<int>(groups.size());
+  std::vector<NetworkLock> locks;
+  for (int g = 0; g < count; ++g) {
+    PhaseModel group = model;
+    group.terms.clear();
+    for (int k : groups[g]) group.terms.push_back(model.terms[k]);
+    // Its terms are numbered anew: the exact H is the whole model's term of that number.
+    group.exact = [&model, &groups, g](int term, double lag) {
+      return model.exact(groups[g][term], lag);
+    };
+    const auto each = [&](int done, int of) {
+      if (progress) progress((g * of + done) * total / (count * of), total);
+    };
+    for (NetworkLock& lock : FindConnectedLocks(group, tolerance, stable_only, each)) {
+      locks.push_back(std::move(lock));
+    }
+  }
+  return locks;
+}
+
+namespace {
+
+std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tolerance,
+                                            bool stable_only,
+                                            const std::function<void(int, int)>& progress) {
   const RelativePhases phases(model);
   std::vector<NetworkLock> locks;
   const int m = phases.size();
@@ -199,5 +259,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
             });
   return locks;
 }
+
+}  // namespace
 
 }  // namespace nsprc

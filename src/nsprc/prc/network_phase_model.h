@@ -15,8 +15,8 @@ namespace nsprc {
 
 struct NetworkLock {
   std::vector<double> phases;  // per instance, in cycles in [0, 1), the first coupled one's 0
-                               // (nan for an instance no term touches)
-  double period = 0.0;         // the locked network's: 1 / the common rate
+                               // (nan for an instance no term touches, or of another group)
+  double period = 0.0;         // the locked network's (group's): 1 / the common rate
   // The largest real part of the eigenvalues of the relative phases' Jacobian, per period of the
   // first coupled instance: negative for a stable lock (the slowest relaxation's rate).
   double growth = 0.0;
@@ -39,8 +39,11 @@ struct PhaseModel {
 // unstable ones Newton's method reaches from them; each refined by Newton's method on the exact H
 // to `tolerance` in cycles, sorted by their phases, each once. Empty if fewer than two instances
 // are coupled. A lock whose basin (of relaxation, or of Newton's method) holds none of the starts
-// is missed.
-// `progress(done, total)` counts the starts: kNetworkLockStarts, twice unless `stable_only`.
+// is missed. Instances in groups that no term connects keep their groups' relative phase
+// wherever it starts: each group's locks are found on their own, listed group by group (in the
+// order of their first terms), with the other groups' instances nan.
+// `progress(done, total)` counts the starts: kNetworkLockStarts, twice unless `stable_only`
+// (shared among the groups).
 inline constexpr int kNetworkLockStarts = 16;
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9,
                                           bool stable_only = false,
