@@ -725,9 +725,12 @@ bool HybridIntegrator::EndSlidingTheJumpsEnd(int first_new) {
     }
   }
   // No state between the jump and the end of sliding: the field is the free one on both sides
-  // of the liftoff or exit, and the jump's field after.
+  // of the liftoff or exit, and the jump's field after. The variation leaves what was slid along
+  // at the instant's first event, so only that one projects the adjoint (a marker recorded after
+  // the jump used to project it before the jump's saltation: z . F off by 0.4).
   std::vector<Event>& events = trajectory_.events;
   if (static_cast<int>(events.size()) > jumps_end) {
+    for (size_t e = first_new + 1; e < events.size(); ++e) events[e].at_jump = true;
     Vector& free = events[jumps_end - 1].field_after;
     active_.Field(discrete_, x_.data(), free.data());
     for (size_t e = jumps_end; e < events.size(); ++e) events[e].field_before = events[e].field_after = free;

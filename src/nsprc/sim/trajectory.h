@@ -41,8 +41,9 @@ struct Event {
   Vector x_before;
   Matrix reset_jacobian;
   // A liftoff or a sliding exit that a jump at this instant forced (the jump's event before it
-  // carries the change of field): the variation after it is not tangent to what was slid along,
-  // so the adjoint does not project there.
+  // carries the change of field), and every other event of that instant after its first: the
+  // variation after it is not tangent to what was slid along, so the adjoint does not project
+  // there (the instant's first event does, once, after every saltation of the instant).
   bool at_jump = false;
 
   bool IsReset() const { return reset_jacobian.size() > 0; }
