@@ -142,29 +142,14 @@ TEST_F(NetworkCliTest, TwoInstancesThatResetAtOneInstantBothReset) {
   EXPECT_EQ(count(",b.spike,"), 9u);
 
   // Its cycle is the in-phase one, period log 3, with both instances spiking at the section.
-  // The predicted start puts b at phase 0 read at the period's end, on its guard just before the
-  // spike: it fires at once. b used to take the far side of its guard and never fire, and the
-  // search returned a cycle of period 1.16 with b held above threshold, status ok.
+  // The predicted start put b at a phase a rounding short of 1, on its guard just before the
+  // spike, where it took the far side and never fired: the search returned a cycle of period 1.16
+  // with b held above threshold, status ok.
   const CliRun cycle = RunCli("cycle " + Quoted("sync.toml") + " --out " + Quoted("cycle"));
   ASSERT_EQ(cycle.exit_code, 0) << cycle.output;
   EXPECT_THAT(cycle.output, HasSubstr("period: 1.09861229"));
   const std::string cycle_events = ReadFile(dir_ / "cycle" / "events.csv");
   EXPECT_THAT(cycle_events, AllOf(HasSubstr(",a.spike,"), HasSubstr(",b.spike,")));
-}
-
-// A start on a reset's guard, moving across it its way, has reached it: the reset fires at t0.
-TEST_F(NetworkCliTest, AStartOnAResetsGuardFiresIt) {
-  std::ofstream(dir_ / "lif.toml")
-      << "format = \"nsprc-model 1\"\nname = \"lif\"\nt_end = 2\n"
-         "state = [{ name = \"v\", init = 1 }]\n[parameters]\nI = 1.5\n"
-         "[dynamics]\nequations = \"v' = I - v\"\n"
-         "[[resets]]\nname = \"spike\"\nguard = \"v - 1\"\ndirection = \"rising\"\n"
-         "set = \"v = 0\"\n[phase]\nreset = \"spike\"\n";
-  const CliRun run = RunCli("simulate " + Quoted("lif.toml") + " --out " + Quoted("out"));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const std::string events = ReadFile(dir_ / "out" / "events.csv");
-  EXPECT_THAT(events, HasSubstr("\n0,crossing,spike,1,0\n")) << events;
-  EXPECT_THAT(events, HasSubstr("\n1.0986122")) << events;  // and again log 3 later
 }
 
 // A third instance that no term touches: the network has no isolated cycle, so every check

@@ -286,5 +286,32 @@ TEST_F(Hopper, BruteForceAgreesWithTheAdjoint) {
   EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
 }
 
+// A reset that ends sliding: x' = 1, y' = 1 up to y = h, then along it until x + y = L resets
+// (x, y) to (0, 0). T = L - h, dT/dL = 1, dT/dh = -1; h is where the state slides, along a hard
+// wall y <= h or along a switching surface whose sides both point into it (Filippov). The reset
+// used to leave the Filippov sliding on (T = 2.5), and dT/dh missed the wall's offset that the
+// reset ends (0).
+TEST(SlidingEndedByAReset, PeriodAndSensitivitiesInClosedForm) {
+  const std::string head =
+      "format = \"nsprc-model 1\"\nname = \"slide-then-reset\"\n"
+      "state = [{ name = \"x\", init = 0 }, { name = \"y\", init = 0 }]\n"
+      "[parameters]\nL = 2.5\nh = 1.0\n";
+  const std::string reset =
+      "[[resets]]\nname = \"back\"\nguard = \"x + y - L\"\nset = \"\"\"\nx = 0\ny = 0\"\"\"\n"
+      "[phase]\nreset = \"back\"\n";
+  const std::string wall = head + "[dynamics]\nequations = \"\"\"\nx' = 1\ny' = 1\n\"\"\"\n" +
+                           "[[walls]]\nname = \"top\"\nc = \"h - y\"\n" + reset;
+  const std::string surface =
+      head + "[dynamics]\nequations = \"\"\"\nabove = y > h\nx' = 1\n"
+             "y' = if above then -1 else 1\n\"\"\"\n" + reset;
+  for (const std::string& text : {wall, surface}) {
+    const ResetCycle c = Compute(ModelFromText(text, "slide-then-reset.toml"));
+    ASSERT_TRUE(c.iprc.ok());
+    EXPECT_NEAR(c.cycle.period, 1.5, 1e-9);
+    EXPECT_NEAR(PeriodSensitivity(c, "L"), 1.0, 1e-8);
+    EXPECT_NEAR(PeriodSensitivity(c, "h"), -1.0, 1e-8);
+  }
+}
+
 }  // namespace
 }  // namespace nsprc

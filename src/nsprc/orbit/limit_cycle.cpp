@@ -62,10 +62,11 @@ void ProjectOntoSlidingWalls(const HybridModel& model, const DiscreteState& d, V
 // the side it is on (the phase section's own side stays as the projection left it). On a
 // surface to within the state's error (a reset that keeps the position on its guard leaves the
 // state on every surface through it) the side stays the one the return left. False if the step
-// went beyond a reset's guard: no trajectory rests there (crossing it resets), so the iterate is
-// off the model's domain (a cycle from it would never fire that reset).
+// went beyond a reset's guard to a side the last period never visited (crossing the guard resets
+// the state away from it: a neuron past its threshold would never fire); a reset that keeps the
+// state on its guard (a hopper's touchdown) visits the far side, where iterates may go.
 bool MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteState& d,
-                const Vector& x) {
+                const Vector& x, const Trajectory& last_period) {
   const int section = model.spec().phase_reference.surface;
   const std::vector<double> tolerances = StateAbsoluteTolerances(model.spec(), accuracy);
   const Vector atol = Eigen::Map<const Vector>(tolerances.data(), x.size());
@@ -77,7 +78,11 @@ bool MatchSides(const HybridModel& model, const Accuracy& accuracy, DiscreteStat
     constexpr double kOnSurface = 10.0;  // times the state's error, as a landing's contact
     if (std::abs(g) <= kOnSurface * ErrorAcross(grad, x, accuracy.rtol, atol)) continue;
     const int side = g >= 0 ? 1 : -1;
-    if (side != d.side[k] && model.spec().surfaces[k].IsResetGuard(side)) return false;
+    if (side != d.side[k] && model.spec().surfaces[k].IsResetGuard(side) &&
+        std::none_of(last_period.segments.begin(), last_period.segments.end(),
+                     [&](const Segment& s) { return s.discrete.side[k] == side; })) {
+      return false;
+    }
     d.side[k] = side;
   }
   return true;
@@ -523,7 +528,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
              .IsReset()) {
       ProjectOntoSection(model, active, d, x);
     }
-    if (!MatchSides(model, accuracy, d, x)) {
+    if (!MatchSides(model, accuracy, d, x, out.one.trajectory)) {
       out.one = SimulationResult();
       stand_on_last_iterate();
       break;

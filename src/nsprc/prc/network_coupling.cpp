@@ -446,6 +446,9 @@ double LongestOwnPeriod(const NetworkCoupling& run) {
 
 // The composite state with each instance on its own cycle at `phases` (in cycles; an instance
 // without a cycle at its initial state).
+// Phases, in cycles, this close below 1 are read as 0 (well below the locks' 1e-9 tolerance).
+constexpr double kPhaseRounding = 1e-12;
+
 Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
                      const std::vector<double>& phases) {
   const NetworkView& network = *model.network();
@@ -455,7 +458,12 @@ Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
     const InstanceCycle& own = run.instances[i];
     if (!own.cycle->ok()) continue;
     Vector xi(instance.num_states);
-    const double t = (phases[i] - std::floor(phases[i])) * own.cycle->period;
+    // A phase a rounding short of 1 is phase 0: the state after the cycle's last events, not the
+    // one arriving at them (an instance read just before its reset, on its guard, would be held
+    // past the guard and never fire).
+    double phase = phases[i] - std::floor(phases[i]);
+    if (1.0 - phase < kPhaseRounding) phase = 0.0;
+    const double t = phase * own.cycle->period;
     own.cycle->trajectory.StateAt(own.cycle->trajectory.SegmentAt(t), t, xi.data());
     x0.segment(instance.first_state, instance.num_states) = xi;
   }

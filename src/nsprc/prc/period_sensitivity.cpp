@@ -7,6 +7,7 @@
 #include "nsprc/prc/event_jumps.h"
 #include "nsprc/prc/parameter_forcing.h"
 #include "nsprc/sim/linear_flow.h"
+#include "nsprc/sim/saltation.h"
 
 namespace nsprc {
 
@@ -66,13 +67,15 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
       const Event& event = tr.events[e];
       const Vector z_after = y.topRows(n);
       event_terms -= forcing.EventImpulse(event).transpose() * z_after;
-      if (event.kind == EventKind::kLiftoff) {
-        // z drops its normal part here, so the wall's offset carried by u until now counts.
-        event_terms -= forcing.WallOffset(event.before, event.x.data()).transpose() * z_after;
-      }
-      if (event.kind == EventKind::kSurfaceExit) {
-        // The same for a moved switching surface: z drops its part along n, u keeps its offset.
-        event_terms -= forcing.SurfaceOffset(event.before, event.x.data()).transpose() * z_after;
+      if (!event.at_jump) {
+        // Where z drops its normal part (AdjointJump: z- = P S^T z+), the offset that u carried
+        // along the walls or the switching surface slid along until now counts, through S: at a
+        // liftoff (S = I) and equally where a reset or a jump ends the sliding (a reset off a
+        // wall whose parameter moves it: dT/dh was 0 for -1).
+        const double* x = event.StateBefore().data();
+        const Vector z_jumped = SaltationMatrix(event).transpose() * z_after;
+        event_terms -= forcing.WallOffset(event.before, x).transpose() * z_jumped;
+        event_terms -= forcing.SurfaceOffset(event.before, x).transpose() * z_jumped;
       }
       y.topRows(n) = AdjointJump(event, z_after, active);
     }

@@ -158,43 +158,22 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
 
 // A start exactly on a surface (g = 0) takes the side the active field moves into. When the field
 // is tangent there, the side stays as DiscreteAt chose (g >= 0) and CheckSides() settles it.
-// A start on a reset's guard (to within the state's error: a cycle's state read just before its
-// reset) moving across it the guard's way has reached it: the reset fires at once. On the far
-// side the state would never fire it (a neuron held above its threshold).
 void HybridIntegrator::ResolveStartSides() {
   bool changed = false;
-  int reached_guard = -1;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
-    const double g = model_.Surface(k, discrete_, x_.data());
-    const SurfaceInfo& surface = model_.spec().surfaces[k];
-    const bool guard = surface.kind == SurfaceKind::kReset;
-    if (g != 0.0 && !(guard && NearSurface(k, g, options_.accuracy.OnSurfaceMargin()))) continue;
+    if (model_.Surface(k, discrete_, x_.data()) != 0.0) continue;
     model_.SurfaceGradient(k, discrete_, x_.data(), work_.data());
     active_.Field(discrete_, x_.data(), work2_.data());
     const double rate = work_.dot(work2_);
-    if (guard && rate * surface.direction > 0) {
-      if (reached_guard < 0) reached_guard = k;
-      discrete_.side[k] = static_cast<int8_t>(-surface.direction);  // arriving at it
-      changed = true;
-    } else if (g == 0.0 && rate < 0) {
+    if (rate < 0) {
       discrete_.side[k] = -1;
       changed = true;
     }
   }
-  if (!changed) return;
-  trajectory_.segments.clear();
-  Restart();
-  if (reached_guard < 0) return;
-  // The reset (and any other guard reached with it, see ApplyReset), recorded at t0.
-  LoadVariational();
-  const int first_new = static_cast<int>(trajectory_.events.size());
-  if (!ApplyEvent(EventKind::kCrossing, reached_guard,
-                  model_.spec().surfaces[reached_guard].direction)) {
-    return;  // the status says why
+  if (changed) {
+    trajectory_.segments.clear();
+    Restart();
   }
-  JumpVariational(first_new);
-  trajectory_.segments.clear();
-  Restart();
 }
 
 void HybridIntegrator::Restart() {
@@ -582,6 +561,12 @@ void HybridIntegrator::DiscreteAfterReset(int guard, const Vector& x_before,
     untouched[k] = k != guard && model_.spec().surfaces[k].kind == SurfaceKind::kReset &&
                    g[k] == model_.Surface(k, before, x_before.data());
     discrete_.side[k] = untouched[k] ? before.side[k] : (g[k] >= 0 ? 1 : -1);
+  }
+  // Sliding along a switching surface ends where the reset puts the state off it (it went on
+  // with the sliding field, y' = 0 far below the surface: a period of 2.5 for 1.5).
+  if (discrete_.SlidingOnSurface() &&
+      !NearSurface(discrete_.filippov, g[discrete_.filippov], options_.accuracy.OnSurfaceMargin())) {
+    discrete_.filippov = -1;
   }
   SlideOnWallsInContact(discrete_, x_);
   // A reset often lands on a surface (an impact keeps the position on its guard): the side is
