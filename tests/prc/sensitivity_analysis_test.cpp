@@ -134,6 +134,38 @@ TEST(SensitivityAnalysis, TheISRCOfARotationOfTheWallsTurnsTheCycle) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// The two criteria a result fails by: the iSRC's forward dT/dp against the adjoint's (two zeros
+// computed as 1e-8 and 3e-8 agree; 0 against -1 does not), and the iSRC against the shapes'
+// differences (beyond a tenth of a component's largest |gamma_1|, naming the worst).
+TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
+  const Accuracy accuracy;  // rtol 1e-10: sqrt(rtol) = 1e-5 of the dot product's terms
+  ShapeResponse shape;
+  shape.dT_dp = 3e-8;
+  shape.dT_dp_scale = 1.0;
+  EXPECT_EQ(ForwardDisagreement("R", shape, 1e-8, accuracy), "");
+  shape.dT_dp = -1.0;
+  EXPECT_THAT(ForwardDisagreement("h", shape, 0.0, accuracy),
+              HasSubstr("iSRC of 'h': its forward dT/dp -1 and the adjoint's 0 differ"));
+  shape.dT_dp = 0.0065568 * (1 + 2e-3);
+  shape.dT_dp_scale = 0.01;
+  EXPECT_NE(ForwardDisagreement("b", shape, 0.0065568, accuracy), "");
+
+  ModelSpec spec;
+  spec.states.resize(2);
+  spec.states[0].name = "x";
+  spec.states[1].name = "y";
+  ShapeAgreement agreement;
+  agreement.components.resize(2);
+  agreement.components[0].relative_difference = 0.05;
+  agreement.components[1].relative_difference = 0.3;
+  agreement.worst = 0.3;
+  EXPECT_THAT(ShapeDisagreement("phi", agreement, spec),
+              HasSubstr("iSRC of 'phi': it and the cycles' central difference differ by 0.3 of "
+                        "the state's max |gamma_1| (y, beyond 0.1)"));
+  agreement.worst = agreement.components[1].relative_difference = 0.09;
+  EXPECT_EQ(ShapeDisagreement("phi", agreement, spec), "");
+}
+
 // Phase zero is the liftoff from x <= R: the cycles at R - h start on the moved wall, where they
 // started behind it and the check was bad input (exit 2).
 TEST(SensitivityAnalysis, TheCheckOfAParameterThatMovesThePhaseZerosWallStartsOnIt) {

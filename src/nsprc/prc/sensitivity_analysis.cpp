@@ -1,6 +1,5 @@
 #include "nsprc/prc/sensitivity_analysis.h"
 
-#include <cstdio>
 
 #include <algorithm>
 #include <chrono>
@@ -96,27 +95,42 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
   if (with_shape) {
     check.has_shape = true;
     check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
-    if (!(check.shape.worst <= kShapeCheckTolerance) && check.disagreement.empty()) {
-      int worst = 0;
-      for (size_t i = 0; i < check.shape.components.size(); ++i) {
-        if (check.shape.components[i].relative_difference >
-            check.shape.components[worst].relative_difference) {
-          worst = static_cast<int>(i);
-        }
-      }
-      char worst_text[32];
-      std::snprintf(worst_text, sizeof worst_text, "%.2g", check.shape.worst);
-      check.disagreement = "iSRC of '" + name + "': it and the cycles' central difference differ by " +
-                           worst_text + " of the state's max |gamma_1| (" +
-                           model.spec().states[worst].name + ", beyond " +
-                           FormatNumber(kShapeCheckTolerance) +
-                           "): the iSRC is not right for this parameter";
+    if (check.disagreement.empty()) {
+      check.disagreement = ShapeDisagreement(name, check.shape, model.spec());
     }
   }
   return check;
 }
 
 }  // namespace
+
+std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
+                                double adjoint_dT_dp, const Accuracy& accuracy) {
+  const double difference = std::abs(shape.dT_dp - adjoint_dT_dp);
+  if (difference <= kCheckTolerance * std::abs(adjoint_dT_dp) +
+                        accuracy.InvariantTolerance() * shape.dT_dp_scale) {
+    return "";
+  }
+  return "iSRC of '" + parameter + "': its forward dT/dp " + FormatNumber(shape.dT_dp) +
+         " and the adjoint's " + FormatNumber(adjoint_dT_dp) +
+         " differ beyond what either resolves: one of them is not right for this parameter";
+}
+
+std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
+                              const ModelSpec& spec) {
+  if (agreement.worst <= kShapeCheckTolerance) return "";
+  size_t worst = 0;
+  for (size_t i = 0; i < agreement.components.size(); ++i) {
+    if (!(agreement.components[i].relative_difference <=
+          agreement.components[worst].relative_difference)) {
+      worst = i;
+    }
+  }
+  return "iSRC of '" + parameter + "': it and the cycles' central difference differ by " +
+         FormatNumber(agreement.worst) + " of the state's max |gamma_1| (" +
+         (worst < spec.states.size() ? spec.states[worst].name : std::string("?")) + ", beyond " +
+         FormatNumber(kShapeCheckTolerance) + "): the iSRC is not right for this parameter";
+}
 
 const PeriodSensitivity* SensitivityAnalysis::PeriodOf(int parameter) const {
   if (!periods_step.ok()) return nullptr;
@@ -148,6 +162,9 @@ StepStatus SensitivityAnalysis::Overall() const {
   if (!periods_step.ok()) return failed("period_sensitivity_failed", periods_step);
   for (const ShapeResult& s : shapes) {
     if (!s.step.ok()) return failed("isrc_failed", s.step);
+  }
+  for (const ShapeResult& s : shapes) {
+    if (!s.disagreement.empty()) return {"isrc_failed", s.disagreement, s.step.seconds};
   }
   for (const ParameterCheck& c : checks) {
     if (!c.step.ok()) return failed("check_failed", c.step);
@@ -195,6 +212,8 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
     });
     if (const PeriodSensitivity* period = analysis.PeriodOf(p); shape.step.ok() && period) {
       shape.forward_relative_difference = RelativeDifference(shape.response.dT_dp, period->dT_dp);
+      shape.disagreement = ForwardDisagreement(model.spec().parameters[p].name, shape.response,
+                                               period->dT_dp, request.options.accuracy);
     }
     analysis.shapes.push_back(std::move(shape));
   }

@@ -43,6 +43,8 @@ struct ShapeResult {
   ShapeResponse response;  // when step.ok()
   // |forward dT/dp - adjoint dT/dp| / |adjoint dT/dp| (NaN without both)
   double forward_relative_difference = std::numeric_limits<double>::quiet_NaN();
+  // The two differ beyond what either resolves (ForwardDisagreement): the message, else empty.
+  std::string disagreement;
 };
 
 struct ParameterCheck {
@@ -64,6 +66,16 @@ inline constexpr double kCheckTolerance = 1e-3;
 // the resolution-floored scale, from their O(h^2) truncation): beyond a tenth it is the iSRC's.
 inline constexpr double kShapeCheckTolerance = 0.1;
 
+// Why the iSRC's forward dT/dp (-z0 . u(T)) and the adjoint's are not one number, or "" if they
+// agree to kCheckTolerance of the adjoint's plus sqrt(rtol) of the forward dot product's terms
+// (two zeros computed as 1e-8 and 3e-8 agree).
+std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
+                                double adjoint_dT_dp, const Accuracy& accuracy);
+// Why the iSRC and the shapes' central difference are not one curve (beyond kShapeCheckTolerance
+// of a component's largest |gamma_1|, naming the worst), or "".
+std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
+                              const ModelSpec& spec);
+
 struct SensitivityAnalysis {
   StepStatus iprc_step;
   Iprc iprc;
@@ -78,7 +90,8 @@ struct SensitivityAnalysis {
   const ShapeResult* ShapeOf(int parameter) const;         // nullptr if not asked for
   const ParameterCheck* CheckOf(int parameter) const;      // nullptr if not checked
   // "ok", or the first failed step as "iprc_failed", "period_sensitivity_failed", "isrc_failed"
-  // or "check_failed", with that step's message.
+  // (its sweep, or its forward dT/dp against the adjoint's) or "check_failed", with that step's
+  // message.
   StepStatus Overall() const;
 };
 

@@ -111,6 +111,7 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   const Vector forced = y.topRightCorner(n, 1);
   const Vector& f0 = tr.events.back().field_after;
   result.dT_dp = -iprc.z0.dot(forced);
+  result.dT_dp_scale = iprc.z0.norm() * forced.norm();
 
   // (I - M) gamma_1(0) = u(T) + T_1 F(x0), singular along F, completed by the phase condition.
   // A reset's guard is met before the reset: there c . gamma_1(T-) = r, with gamma_1(T-) =

@@ -25,6 +25,7 @@ struct ShapeResponse {
   int parameter = -1;
   double dT_dp = 0.0;  // from the forward sweep: -z0 . u(T), a second method for the period
                        // sensitivity (compare with ComputePeriodSensitivities)
+  double dT_dp_scale = 0.0;  // |z0| |u(T)|: the size of the terms that dot product sums
   std::vector<ShapeSample> samples;  // ordered by t in [0, period]
   // Diagnostics.
   double periodicity_error = 0.0;  // |gamma_1(T) - gamma_1(0)| / max(|gamma_1|, |u(T)|)
