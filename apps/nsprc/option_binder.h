@@ -62,16 +62,20 @@ class OptionBinder {
                       ->default_str(FormatNumber(value.all)));
     Repeatable(command_.get_option(CommandLineFlag(field)));  // after Finish: keeps its type
   }
-  // Given on the command line, a text must say something: an empty one (--shard "", an unset
-  // shell variable) would silently mean the default.
+  // A text that must say something when given: an empty one (--shard "", an unset shell
+  // variable) would silently mean the default.
   void operator()(const Field& field, std::string& value) {
-    Finish(field, command_.add_option(CommandLineFlag(field), value, std::string(field.doc))
-                      ->capture_default_str()
-                      ->check(CLI::Validator(
-                          [](const std::string& text) {
-                            return text.empty() ? std::string("an empty value") : std::string();
-                          },
-                          "", "not empty")));
+    CLI::Option* option =
+        command_.add_option(CommandLineFlag(field), value, std::string(field.doc))
+            ->capture_default_str();
+    if (field.nonempty) {
+      option->check(CLI::Validator(
+          [](const std::string& text) {
+            return text.empty() ? std::string("an empty value") : std::string();
+          },
+          "", "not empty"));
+    }
+    Finish(field, option);
   }
   template <class T>  // int, long
   void operator()(const Field& field, T& value) {

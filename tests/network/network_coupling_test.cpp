@@ -279,6 +279,12 @@ TEST(NetworkCoupling, SeparateGroupsLockEachOnItsOwn) {
     // d drift / d psi = -2 pi k cos 2 pi psi, per period of d.
     EXPECT_NEAR(lock.growth, -kTwoPi * k * std::cos(kTwoPi * psi), 1e-3) << l;
   }
+  // The start combines a stable lock of each group: every pair has its lag, all in phase here
+  // (it used to take the ring's lock alone and say the pair d-e had no stable lag).
+  const PredictedStart start = PredictNetworkStart(*m, {});
+  ASSERT_TRUE(start.ok()) << start.reason;
+  ASSERT_EQ(start.lags.size(), 4u);
+  for (const PredictedStart::Lag& lag : start.lags) EXPECT_NEAR(lag.lag, 0.0, 1e-7) << lag.pair;
 }
 
 // Two identical undriven oscillators both driving a third: nothing sets the drivers' relative

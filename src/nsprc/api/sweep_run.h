@@ -35,7 +35,8 @@ struct SweepRunOptions {
            .doc = "Compute only shard K of N of the grid, K from 1 to N: point i (counted from "
                   "0 in grid order) belongs to shard i mod N + 1; sweep-merge joins the shards' "
                   "folders into the whole sweep's",
-           .type_name = "K/N"},
+           .type_name = "K/N",
+           .nonempty = true},
           self.shard);
   }
   // The library's options for `model`, validated: throws InputError naming the problem.

@@ -64,6 +64,7 @@ struct Field {
   std::string_view type_name = {};  // what --help shows for the value, e.g. "NAME=START:STOP:COUNT"
   std::string_view noun = "number";  // in messages: "must be a positive finite time"
   bool required = false;             // a list that must not be empty
+  bool nonempty = false;             // a text that, given, must not be empty (--shard "")
 };
 
 // How a front end names options in its messages: "event_window" (the library, Python) or

@@ -273,18 +273,50 @@ std::vector<double> PairLagsOf(const NetworkCoupling& run, const std::vector<dou
   return lags;
 }
 
+// The stable locks as lags per pair. Groups of instances that no term joins lock each on its
+// own (FindNetworkLocks: the others' phases nan): each group's stable locks, each with the first
+// stable lock of every other group, so that every pair has its lag.
+std::vector<std::vector<double>> StableLockLags(const NetworkCoupling& run,
+                                                const std::vector<NetworkLock>& locks) {
+  std::vector<std::vector<const NetworkLock*>> groups;  // by the instances they lock
+  for (const NetworkLock& lock : locks) {
+    if (!lock.stable()) continue;
+    auto same_group = [&](const std::vector<const NetworkLock*>& g) {
+      for (size_t i = 0; i < lock.phases.size(); ++i) {
+        if (std::isnan(lock.phases[i]) != std::isnan(g.front()->phases[i])) return false;
+      }
+      return true;
+    };
+    const auto at = std::find_if(groups.begin(), groups.end(), same_group);
+    if (at == groups.end()) {
+      groups.push_back({&lock});
+    } else {
+      at->push_back(&lock);
+    }
+  }
+  std::vector<std::vector<double>> out;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (size_t l = g == 0 ? 0 : 1; l < groups[g].size(); ++l) {
+      std::vector<double> phases = groups[g][l]->phases;
+      for (size_t other = 0; other < groups.size(); ++other) {
+        if (other == g) continue;
+        for (size_t i = 0; i < phases.size(); ++i) {
+          if (std::isnan(phases[i])) phases[i] = groups[other].front()->phases[i];
+        }
+      }
+      out.push_back(PairLagsOf(run, phases));
+    }
+  }
+  return out;
+}
+
 // The predicted configurations, as a lag per pair: each stable lag of a single pair, or the
 // first stable lag of each pair; when the pairs are not the network (unless `pairs_only`), each
 // of the whole network's stable locks.
 std::vector<std::vector<double>> Configurations(const NetworkCoupling& run,
                                                 bool pairs_only = false) {
   std::vector<std::vector<double>> out;
-  if (!run.pairs_are_network && !pairs_only) {
-    for (const NetworkLock& lock : run.network_locks) {
-      if (lock.stable()) out.push_back(PairLagsOf(run, lock.phases));
-    }
-    return out;
-  }
+  if (!run.pairs_are_network && !pairs_only) return StableLockLags(run, run.network_locks);
   if (run.pairs.size() == 1) {
     for (const LockedLag& lock : run.pairs[0].locks) {
       if (lock.stable()) out.push_back({lock.lag});
@@ -414,12 +446,14 @@ std::vector<double> PredictedNetworkLags(const NetworkCoupling& run,
                                          double strength, const std::vector<double>& near) {
   std::vector<double> best(run.pairs.size(), kNaN);
   double best_distance = INFINITY;
-  for (const NetworkLock& lock :
-       FindNetworkLocks(PhaseModelOf(run, terms, strength), 1e-9, /*stable_only=*/true)) {
-    const std::vector<double> lags = PairLagsOf(run, lock.phases);
+  const std::vector<NetworkLock> locks =
+      FindNetworkLocks(PhaseModelOf(run, terms, strength), 1e-9, /*stable_only=*/true);
+  for (const std::vector<double>& lags : StableLockLags(run, locks)) {
     double distance = 0.0;
     for (size_t p = 0; p < lags.size(); ++p) {
-      distance = std::max(distance, LagDistance(lags[p], near[p]));
+      // A pair without a lag (a group with no stable lock) is as far as a lag can be.
+      const double d = LagDistance(lags[p], near[p]);
+      distance = std::max(distance, std::isnan(d) ? 0.5 : d);
     }
     if (distance < best_distance) {
       best_distance = distance;
@@ -444,11 +478,11 @@ double LongestOwnPeriod(const NetworkCoupling& run) {
   return longest;
 }
 
-// The composite state with each instance on its own cycle at `phases` (in cycles; an instance
-// without a cycle at its initial state).
 // Phases, in cycles, this close below 1 are read as 0 (well below the locks' 1e-9 tolerance).
 constexpr double kPhaseRounding = 1e-12;
 
+// The composite state with each instance on its own cycle at `phases` (in cycles; an instance
+// without a cycle at its initial state).
 Vector StateAtPhases(const NetworkCoupling& run, const HybridModel& model,
                      const std::vector<double>& phases) {
   const NetworkView& network = *model.network();

@@ -37,7 +37,8 @@ struct PhaseModel {
 // The locks of the phase model, found from a fixed set of starts (the in-phase state and
 // quasi-random ones): the stable ones where the starts relax to, and (unless `stable_only`) the
 // unstable ones Newton's method reaches from them; each refined by Newton's method on the exact H
-// to `tolerance` in cycles, sorted by their phases, each once. Empty if fewer than two instances
+// to `tolerance` in cycles, each once, sorted by their phases (group by group, below). Empty if
+// fewer than two instances
 // are coupled. A lock whose basin (of relaxation, or of Newton's method) holds none of the starts
 // is missed. Instances in groups that no term connects keep their groups' relative phase
 // wherever it starts: each group's locks are found on their own, listed group by group (in the

@@ -82,8 +82,9 @@ void ParameterForcing::AddProjectorChange(const DiscreteState& d, const double* 
   }
 }
 
-// d n_j / dp for the chosen parameters (n x size), once per wall: the gradient of dc_j/dp, exact
-// from differences at unit steps since c_j is affine in x (so it is the same anywhere).
+// d(grad c_j)/dp for the chosen parameters (n x size, not normalised), once per wall: the
+// gradient of dc_j/dp, exact from differences at unit steps since c_j is affine in x (so it is
+// the same anywhere).
 const Matrix& ParameterForcing::NormalChange(int wall, const DiscreteState& d, const double* x) {
   if (normal_change_.empty()) normal_change_.resize(model_.num_walls());
   Matrix& change = normal_change_[wall];

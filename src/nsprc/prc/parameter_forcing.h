@@ -17,7 +17,8 @@ namespace nsprc {
 //   w_p = -G (G^T G)^-1 c_p (G: gradients of the sliding walls), and the tangential motion feels it
 //   through DF w_p; sliding along a moved switching surface, u keeps n . u = -g_p, which forces the
 //   adjoint's Jacobian DF_s + c n^T by c g_p (ActiveField::FilippovAdjointColumn).
-// Walls are affine with parameter-independent normals. Holds workspace: one per thread.
+// Walls are affine in the state; a parameter may tilt them (their normals' change enters the
+// sliding projector and the liftoff condition). Holds workspace: one per thread.
 class ParameterForcing {
  public:
   ParameterForcing(const HybridModel& model, std::vector<int> parameters);
