@@ -224,6 +224,24 @@ TEST(OdeImport, GlobalFlagsAreResets) {
               HasSubstr("t.ode:2:1: expected 'global SIGN CONDITION {STATE=EXPR;...}'"));
 }
 
+// XPPAUT applies a global's assignments in order, each seeing what the ones before it set; the
+// reset reads every state from before it, so the earlier assignments are substituted (w = w + v
+// after v = 0 adds nothing; it used to add the v at the threshold). The condition may be braced.
+TEST(OdeImport, GlobalAssignmentsInOrderAndABracedCondition) {
+  const OdeImport result =
+      ImportText("v'=1.5-v\nw'=-w\nu'=0\nglobal 1 {v-1} {v=0; w=w+v; u=u+w}\n");
+  const toml::table model = Parse(result);
+  const toml::table* reset = model["resets"][0].as_table();
+  ASSERT_NE(reset, nullptr);
+  EXPECT_EQ((*reset)["guard"].value_or(std::string()), "v - 1");
+  EXPECT_EQ((*reset)["set"].value_or(std::string()), "v = 0\nw = w + (0)\nu = u + (w + (0))");
+  EXPECT_THAT(result.notes, Contains(HasSubstr("'w' is set after the assignments before it")));
+  EXPECT_THAT(result.notes, Contains(HasSubstr("[phase] chosen by the importer (XPPAUT files have "
+                                               "none): just after the first reset, 'global_1'")));
+  EXPECT_THAT(ErrorOf("v'=-v\nglobal 1 {v} x {v=0}\n"),
+              HasSubstr("unexpected text between the braced condition and the assignments"));
+}
+
 TEST(OdeImport, StateWithoutInitialValueStartsAtZero) {
   const OdeImport result = ImportFixture("missing_init.ode");
   EXPECT_EQ(States(result), (std::vector<State>{{"v", "1"}, {"w", "0"}}));

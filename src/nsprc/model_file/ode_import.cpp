@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <deque>
@@ -183,6 +184,7 @@ class Importer {
     CheckInitialValues();
     CheckResets();
     TranslateExpressions();
+    SequenceAssignments();
     CheckCycles();
     AddClosingNotes();
     return {Toml(), notes_};
@@ -396,8 +398,16 @@ class Importer {
                      "(rising) or -1 (falling)");
     }
     reset.direction = negative ? -1 : 1;
-    const size_t start = lexer.offset();
-    const size_t open = line.text.find('{', start);
+    size_t start = lexer.offset();
+    while (start < line.text.size() && ode::IsBlank(line.text[start])) ++start;
+    // The condition may be braced too: global 1 {v-vth} {v=0}.
+    size_t guard_end = std::string::npos;
+    if (start < line.text.size() && line.text[start] == '{') {
+      guard_end = line.text.find('}', start);
+      if (guard_end == std::string::npos) Fail(line.pos[start], "'{' of 'global' is never closed");
+      ++start;
+    }
+    const size_t open = line.text.find('{', guard_end == std::string::npos ? start : guard_end);
     if (open == std::string::npos) {
       Fail(word.pos, "expected 'global SIGN CONDITION {STATE=EXPR;...}'");
     }
@@ -406,8 +416,15 @@ class Importer {
     for (size_t i = close + 1; i < line.text.size() && line.text[i] != '#'; ++i) {
       if (!ode::IsBlank(line.text[i])) Fail(line.pos[i], "unexpected text after 'global {...}'");
     }
+    if (guard_end != std::string::npos) {
+      for (size_t i = guard_end + 1; i < open; ++i) {
+        if (!ode::IsBlank(line.text[i])) {
+          Fail(line.pos[i], "unexpected text between the braced condition and the assignments");
+        }
+      }
+    }
     reset.guard_source = {index, start};
-    reset.guard_line = Piece(line, start, open);
+    reset.guard_line = Piece(line, start, guard_end == std::string::npos ? open : guard_end);
     for (size_t begin = open + 1; begin < close;) {
       size_t end = line.text.find(';', begin);
       if (end == std::string::npos || end > close) end = close;
@@ -686,6 +703,47 @@ class Importer {
     for (auto& note : expression.notes) notes_.push_back(std::move(note));
   }
 
+  // XPPAUT applies a global's assignments one after the other, each seeing the states the ones
+  // before it set ({v=0; w=w+v} adds 0); nsprc's reset reads every state from before it. So a
+  // state an earlier assignment set is replaced, in the later ones, by that assignment's
+  // expression (itself already so replaced).
+  void SequenceAssignments() {
+    for (Reset& r : resets_) {
+      for (size_t j = 1; j < r.assignments.size(); ++j) {
+        std::string& text = r.assignments[j].text;
+        const std::string before = text;
+        for (size_t i = 0; i < j; ++i) {
+          text = ReplaceName(text, r.assignments[i].state, "(" + r.assignments[i].text + ")");
+        }
+        if (text != before) {
+          Note(r.assignments[j].pos, Quote(r.assignments[j].state) +
+                                         " is set after the assignments before it, as XPPAUT "
+                                         "does: " + r.assignments[j].state + " = " + text);
+        }
+      }
+    }
+  }
+
+  // `text` with every whole name `name` (not part of a longer name or of a number) replaced.
+  static std::string ReplaceName(const std::string& text, const std::string& name,
+                                 const std::string& with) {
+    std::string out;
+    for (size_t i = 0; i < text.size();) {
+      const bool starts = (std::isalpha(static_cast<unsigned char>(text[i])) || text[i] == '_') &&
+                          (i == 0 || !(ode::IsNameChar(text[i - 1]) || text[i - 1] == '.'));
+      if (!starts) {
+        out += text[i++];
+        continue;
+      }
+      size_t end = i;
+      while (end < text.size() && ode::IsNameChar(text[end])) ++end;
+      const std::string word = text.substr(i, end - i);
+      out += word == name ? with : word;
+      i = end;
+    }
+    return out;
+  }
+
   // Definitions and functions in nsprc may come in any order but not in a cycle.
   void CheckCycles() const {
     std::map<std::string, size_t> index;
@@ -755,6 +813,11 @@ class Importer {
         list += option;
       }
       notes_.push_back("XPPAUT options ignored (nsprc sets its own numerics and plots): " + list);
+    }
+    if (!resets_.empty()) {
+      notes_.push_back("[phase] chosen by the importer (XPPAUT files have none): just after the "
+                       "first reset, " + Quote(ResetName(0)));
+      return;
     }
     notes_.push_back("[phase] chosen by the importer (XPPAUT files have none): surface " +
                      Quote(PhaseSurface()) +
