@@ -69,6 +69,9 @@ TEST_F(CliTest, UnknownParameter) {
 TEST_F(CliTest, MalformedSet) {
   ExpectBadInput("simulate sns-hip --set gfb", "--set expects NAME=VALUE, got 'gfb'");
   ExpectBadInput("simulate sns-hip --set =1", "--set expects NAME=VALUE, got '=1'");
+  // Given twice, it used to take the last value silently.
+  ExpectBadInput("simulate sns-hip --set gfb=0.2 --set gfb=0.3",
+                 "'gfb' is set twice (to '0.2' and to '0.3'): give it once");
 }
 
 TEST_F(CliTest, BadParameterValue) {

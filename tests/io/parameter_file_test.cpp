@@ -80,6 +80,13 @@ TEST_F(ParameterFileTest, MalformedJson) {
   EXPECT_THAT(ErrorFor(empty), AllOf(HasSubstr(empty.string()), HasSubstr("not valid JSON")));
 }
 
+// A key given twice would take its last value silently.
+TEST_F(ParameterFileTest, AKeyGivenTwiceIsRefused) {
+  const auto path = Write("twice.json", R"({"gfb": 0.2, "gfb": 0.3})");
+  EXPECT_THAT(ErrorFor(path), AllOf(HasSubstr(path.string()),
+                                    HasSubstr("the key \"gfb\" is given twice in one object")));
+}
+
 TEST_F(ParameterFileTest, NotAnObject) {
   const auto path = Write("array.json", "[0.1, 0.2]");
   EXPECT_THAT(ErrorFor(path), AllOf(HasSubstr(path.string()), HasSubstr("JSON object")));

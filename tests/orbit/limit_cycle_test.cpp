@@ -13,6 +13,7 @@
 
 #include "models/registry.h"
 #include "nsprc/model/active_field.h"
+#include "nsprc/model_file/file_model.h"
 #include "nsprc/model/autodiff_model.h"
 #include "nsprc/orbit/monodromy.h"
 #include "sim/test_models.h"
@@ -240,7 +241,27 @@ TEST(LimitCycle, WithoutSodiumCurrentTheHipDoesNotOscillate) {
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState(), options);
   EXPECT_EQ(cycle.status, CycleStatus::kNoOscillation);
   EXPECT_NE(cycle.message.find("theta = 10 deg"), std::string::npos) << cycle.message;
+  EXPECT_NE(cycle.message.find("settles to a fixed point"), std::string::npos) << cycle.message;
   EXPECT_EQ(cycle.period, 0.0);  // no number that could be mistaken for a period
+}
+
+// Oscillating between its walls but never reaching x = 5, the phase reference asked for: the
+// message says it may oscillate without crossing it (it only said it settles or wanders off).
+TEST(LimitCycle, AnOscillationThatNeverReachesItsPhaseReferenceIsSaidToSwitch) {
+  const auto model = ModelFromText(
+      "format = \"nsprc-model 1\"\nname = \"square\"\nt_end = 10\n"
+      "state = [{ name = \"x\", init = 1 }, { name = \"y\", init = 0 }]\n"
+      "[parameters]\na = 0.2\nw = 1.0\n"
+      "[dynamics]\nequations = \"\"\"\nx' = a*x - w*y\ny' = w*x + a*y\n\"\"\"\n"
+      "[[walls]]\nname = \"right\"\nc = \"1 - x\"\n[[walls]]\nname = \"top\"\nc = \"1 - y\"\n"
+      "[[walls]]\nname = \"left\"\nc = \"1 + x\"\n[[walls]]\nname = \"bottom\"\nc = \"1 + y\"\n"
+      "[phase]\nsurface = \"x - 5\"\ndirection = \"rising\"\n",
+      "square.toml");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  EXPECT_EQ(cycle.status, CycleStatus::kNoOscillation);
+  EXPECT_NE(cycle.message.find("or oscillates without crossing its phase reference that way"),
+            std::string::npos)
+      << cycle.message;
 }
 
 TEST(LimitCycle, TransientBudgetTooShortIsNotConverged) {

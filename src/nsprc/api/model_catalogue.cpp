@@ -53,7 +53,18 @@ std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
 std::unique_ptr<HybridModel> LoadModel(const ModelRequest& request) {
   auto model = MakeModel(request.model);
   if (!request.parameter_file.empty()) ApplyParameterFile(*model, request.parameter_file);
-  for (const auto& [name, value] : request.settings) model->SetFromText(name, value);
+  for (size_t i = 0; i < request.settings.size(); ++i) {
+    const auto& [name, value] = request.settings[i];
+    for (size_t j = 0; j < i; ++j) {
+      // Given twice, it would silently take the last value.
+      if (request.settings[j].first == name) {
+        throw InputError(QuoteInput(name) + " is set twice (to " +
+                         QuoteInput(request.settings[j].second) + " and to " + QuoteInput(value) +
+                         "): give it once");
+      }
+    }
+    model->SetFromText(name, value);
+  }
   return model;
 }
 

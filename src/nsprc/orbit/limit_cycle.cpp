@@ -688,6 +688,17 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         s << "no phase-reference event (" << PhaseReferenceName(spec) << ") for " << quiet_limit
           << unit << " after t = " << last
           << ": the model settles to a fixed point or wanders off without oscillating";
+        // Still switching in the window's second half, it may oscillate without ever crossing
+        // its phase reference that way.
+        const auto& seen = transient.trajectory().events;
+        const auto others = std::count_if(seen.begin(), seen.end(), [&](const Event& e) {
+          return e.t > last + 0.5 * quiet_limit;
+        });
+        if (others > 0) {
+          s << ", or oscillates without crossing its phase reference that way (" << others
+            << " other events in the last " << 0.5 * quiet_limit << unit
+            << ": check [phase], a surface it crosses in the direction it crosses it)";
+        }
         return finish(CycleStatus::kNoOscillation, s.str());
       }
       const auto& events = transient.trajectory().events;

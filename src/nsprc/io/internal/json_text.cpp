@@ -2,6 +2,8 @@
 
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <vector>
 
 #include "nsprc/model/errors.h"
 
@@ -70,8 +72,22 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where) 
     throw InputError(where + " is nested more than " + std::to_string(kMaxDepth) +
                      " levels deep");
   }
+  // A key given twice in one object would silently take its last value ({"I": 1.6, "I": 1.7}).
+  std::vector<std::set<std::string>> keys;  // of each object being read
+  const auto refuse_repeated_keys = [&](int, nlohmann::json::parse_event_t event,
+                                        nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys.emplace_back();
+    } else if (event == Event::object_end) {
+      keys.pop_back();
+    } else if (event == Event::key && !keys.back().insert(parsed.get<std::string>()).second) {
+      throw InputError(where + ": the key " + JsonExcerpt(parsed) + " is given twice in one object");
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, refuse_repeated_keys);
   } catch (const nlohmann::json::exception& e) {  // syntax errors, numbers beyond a double
     throw InputError(where + " is not valid JSON: " + ShortParseMessage(e.what()));
   }
