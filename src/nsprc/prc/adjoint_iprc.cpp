@@ -119,7 +119,7 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
           active.AdjointJacobian(d, x, a.data());
           Eigen::Map<Matrix>(out, n, n) = -a.transpose();
         },
-        AdjointTolerances(model.spec(), options.accuracy, n, 1));
+        AdjointTolerances(model.spec(), options.accuracy, n, 1, cycle.period));
   }
 
   // Samples are collected backward in time and reversed at the end; at an event the after-side

@@ -54,7 +54,7 @@ PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const L
                     coefficient.topLeftCorner(n, n) = -a.transpose();
                     coefficient.bottomLeftCorner(m, n) = forcing.AdjointForcing(d, x).transpose();
                   },
-                  AdjointTolerances(model.spec(), options.accuracy, n + m, 1));
+                  AdjointTolerances(model.spec(), options.accuracy, n + m, 1, cycle.period));
 
   PeriodSensitivities result;
   Vector event_terms = Vector::Zero(m);

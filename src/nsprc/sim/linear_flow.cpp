@@ -102,11 +102,13 @@ std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy&
 }
 
 std::vector<double> AdjointTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
-                                      int columns) {
-  return EntryTolerances(spec, accuracy, rows, columns,
-                         [](double atol, const std::vector<double>& s, int i, int) {
-                           return atol / s[i];
-                         });
+                                      int columns, double period) {
+  std::vector<double> atol = EntryTolerances(spec, accuracy, rows, columns,
+                                             [](double atol, const std::vector<double>& s, int i,
+                                                int) { return atol / s[i]; });
+  const double scale = period > 0 ? std::min(1.0, period) : 1.0;
+  for (double& a : atol) a *= scale;
+  return atol;
 }
 
 LinearFlow::~LinearFlow() = default;

@@ -61,12 +61,14 @@ class LinearFlow {
 // the scale of state i:
 //   forward (variational, dx_i / dx_j): atol s_i / s_j in column j < n, atol_i in columns >= n
 //   (the response to a parameter, in state i's units);
-//   adjoint (z_i, per unit of state i): atol / s_i in every column.
+//   adjoint (z_i, per unit of state i): atol / s_i in every column, times min(1, period): z and
+//   the quadratures of dT/dp are in time units, so a cycle of 1e-6 time units has z of that size
+//   (its dT/dI was good to 7e-6 only).
 // Without per-state tolerances every entry is accuracy.atol.
 std::vector<double> VariationalTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
                                           int columns);
 std::vector<double> AdjointTolerances(const ModelSpec& spec, const Accuracy& accuracy, int rows,
-                                      int columns);
+                                      int columns, double period);
 
 // "segment 3 of 12 (t = 10.5 to 20.25)": where a linear-flow sweep stopped, for its message.
 std::string DescribeSegment(const Trajectory& trajectory, int segment);
