@@ -251,29 +251,16 @@ direction = "falling"
 // The wall lifted by the jump, with phase zero at a marker on the jump's surface: the marker is
 // recorded between the jump and the liftoff, and its adjoint projection used to come before the
 // jump's saltation (max |z . F - 1| 0.42, status adjoint_failed).
-constexpr const char* kMarkerAtTheJump = R"(format = "nsprc-model 1"
-name = "marker-at-the-jump"
-state = [{ name = "x", init = 0 }, { name = "y", init = 0.5 }]
-[parameters]
-h = 0.5
-[dynamics]
-equations = """
-right = x > 0.8
-c = if y > 0 then 1 else 0.5
-x' = y
-y' = -(x - c) - h*right
-"""
-[[walls]]
-name = "belt"
-c = "1 - y"
-[phase]
-surface = "x - 0.8"
-direction = "rising"
-)";
+std::string MarkerAtTheJump() {
+  std::string text = kWallLiftedByAJump;
+  const std::string liftoff = "liftoff = \"belt\"";
+  return text.replace(text.find(liftoff), liftoff.size(),
+                      "surface = \"x - 0.8\"\ndirection = \"rising\"");
+}
 
 TEST(SlidingEndedByAJump, AdjointAgreesWithTheBruteForce) {
-  for (const char* text :
-       {kWallLiftedByAJump, kSlidingEndedByAJump, kSlidingEndedAtACorner, kMarkerAtTheJump}) {
+  for (const std::string& text : {std::string(kWallLiftedByAJump), std::string(kSlidingEndedByAJump),
+                                  std::string(kSlidingEndedAtACorner), MarkerAtTheJump()}) {
     const SlidingCycle c = ComputeFromText(text);
     ASSERT_TRUE(c.cycle.ok()) << c.model->name();
     const auto& events = c.cycle.trajectory.events;
