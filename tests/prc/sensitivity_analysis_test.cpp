@@ -134,6 +134,38 @@ TEST(SensitivityAnalysis, TheISRCOfARotationOfTheWallsTurnsTheCycle) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// A square whose field jumps on x + y = c, crossed while the state slides along the top wall
+// y <= h, and again on the right wall x <= 1.2 at y = c - 1.2, where the jump lifts the state off
+// at once: phase zero (that liftoff) sits on the jump's surface, so gamma_1(0) = (0, 1) for c
+// (from the liftoff condition it was (0.05, 0.01)). dT/dh takes the top wall's offset through
+// the jump's saltation; both agree with the periods' and shapes' differences.
+TEST(SensitivityAnalysis, PhaseZeroAtALiftoffThatAJumpForces) {
+  const auto model = ModelFromText(
+      "format = \"nsprc-model 1\"\nname = \"jump-while-sliding\"\n"
+      "state = [{ name = \"x\", init = 1 }, { name = \"y\", init = 0 }]\n"
+      "[parameters]\na = 0.2\nw = 1.0\nh = 0.9\nc = 1.2\nk = 0.3\n"
+      "[dynamics]\nequations = \"\"\"\npast = x + y > c\nx' = a*x - w*y - k*past\n"
+      "y' = w*x + a*y\n\"\"\"\n"
+      "[[walls]]\nname = \"top\"\nc = \"h - y\"\n[[walls]]\nname = \"bottom\"\nc = \"1 + y\"\n"
+      "[[walls]]\nname = \"left\"\nc = \"1.2 + x\"\n[[walls]]\nname = \"right\"\nc = \"1.2 - x\"\n"
+      "[phase]\nliftoff = \"right\"\n",
+      "jump-while-sliding.toml");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const int h = model->spec().ParameterIndex("h"), c = model->spec().ParameterIndex("c");
+  SensitivityRequest request;
+  request.table = {h, c};
+  request.shapes = {c};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  ASSERT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  const ShapeSample& zero = analysis.ShapeOf(c)->response.samples.front();
+  EXPECT_NEAR(zero.gamma1[0], 0.0, 1e-7);
+  EXPECT_NEAR(zero.gamma1[1], 1.0, 1e-7);
+  EXPECT_LT(analysis.CheckOf(h)->relative_difference, 1e-5);
+  EXPECT_LT(analysis.CheckOf(c)->shape.worst, 1e-5);
+}
+
 // The two criteria a result fails by: the iSRC's forward dT/dp against the adjoint's (two zeros
 // computed as 1e-8 and 3e-8 agree; 0 against -1 does not), and the iSRC against the shapes'
 // differences (beyond a tenth of a component's largest |gamma_1|, naming the worst).

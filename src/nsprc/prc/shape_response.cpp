@@ -36,6 +36,22 @@ void PhaseCondition(const Event& reference, ParameterForcing& forcing, Vector& c
   r = -shift(0, 0);
 }
 
+// The event whose condition places phase zero: the reference, or for a liftoff or sliding exit
+// that a jump forced (at_jump) that jump, the instant's crossing: the perturbed cycle leaves
+// where the jump's surface moved to, not where its push would vanish (off by the whole shift of
+// the surface: gamma_1(0) 0.01 where it is 1).
+const Event& PhaseSettingEvent(const Trajectory& tr, size_t reference) {
+  const Event& event = tr.events[reference];
+  if (!event.at_jump || (event.kind != EventKind::kLiftoff && event.kind != EventKind::kSurfaceExit)) {
+    return event;
+  }
+  for (size_t e = reference; e-- > 0 && tr.events[e].t == event.t;) {
+    const Event& jump = tr.events[e];
+    if (jump.kind == EventKind::kCrossing && jump.field_after != jump.field_before) return jump;
+  }
+  return event;
+}
+
 }  // namespace
 
 ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& cycle,
@@ -121,7 +137,7 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   const Event& reference = tr.events[reference_index];
   Vector c;
   double r = 0.0;
-  PhaseCondition(reference, forcing, c, r);
+  PhaseCondition(PhaseSettingEvent(tr, reference_index), forcing, c, r);
   Matrix condition_map = Matrix::Identity(n, n);
   Vector condition_offset = Vector::Zero(n);
   if (reference.IsReset()) {
