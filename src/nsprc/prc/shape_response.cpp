@@ -47,7 +47,11 @@ const Event& PhaseSettingEvent(const Trajectory& tr, size_t reference) {
   }
   for (size_t e = reference; e-- > 0 && tr.events[e].t == event.t;) {
     const Event& jump = tr.events[e];
-    if (jump.kind == EventKind::kCrossing && jump.field_after != jump.field_before) return jump;
+    // Not a reset: its guard is met before the jump of the state, not at phase zero.
+    if (jump.kind == EventKind::kCrossing && !jump.IsReset() &&
+        jump.field_after != jump.field_before) {
+      return jump;
+    }
   }
   return event;
 }
