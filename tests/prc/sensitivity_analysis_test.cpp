@@ -191,6 +191,7 @@ TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
   agreement.components[0].relative_difference = 0.05;
   agreement.components[1].relative_difference = 0.3;
   agreement.worst = 0.3;
+  agreement.worst_component = 1;
   EXPECT_THAT(ShapeDisagreement("phi", agreement, spec),
               HasSubstr("iSRC of 'phi': it and the cycles' central difference differ by 0.3 of "
                         "the state's max |gamma_1| (y, beyond 0.1)"));

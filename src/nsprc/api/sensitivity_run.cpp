@@ -146,14 +146,9 @@ void ShapesReport(std::ostream& out, const HybridModel& model,
     const ParameterCheck* check = analysis.CheckOf(shape.parameter);
     if (check == nullptr || !check->has_shape) continue;
     const ShapeAgreement& a = check->shape;
-    size_t worst = 0;
-    for (size_t k = 0; k < a.components.size(); ++k) {
-      if (a.components[k].relative_difference > a.components[worst].relative_difference) {
-        worst = k;
-      }
-    }
     out << "    against finite differences: max difference " << Significant(a.worst, 2)
-        << " of the state's max |gamma_1| (" << spec.states[worst].name << "), at "
+        << " of the state's max |gamma_1| (" << spec.states[std::max(a.worst_component, 0)].name
+        << "), at "
         << a.samples_compared << " samples (" << a.samples_near_events << " within "
         << WithUnit(Significant(a.event_window, 3), spec.time_unit)
         << " of an event set apart)\n";

@@ -243,7 +243,8 @@ class ClearanceFinder {
 std::vector<Clearance> FindClearances(const HybridModel& model, const Accuracy& accuracy,
                                       const Trajectory& trajectory) {
   std::vector<bool> surface_met(model.num_surfaces(), false), wall_met(model.num_walls(), false);
-  const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
+  const std::vector<double> tolerances = StateAbsoluteTolerances(model.spec(), accuracy);
+  const Vector atol = Eigen::Map<const Vector>(tolerances.data(), model.num_states());
   Vector grad(model.num_states());
   for (const Event& e : trajectory.events) {
     (e.AtSurface() ? surface_met : wall_met)[e.index] = true;
@@ -252,10 +253,7 @@ std::vector<Clearance> FindClearances(const HybridModel& model, const Accuracy& 
     // field across it): met there, as at a crossing, not grazed.
     for (int k = 0; k < model.num_surfaces(); ++k) {
       model.SurfaceGradient(k, e.after, e.x.data(), grad.data());
-      double uncertainty = 0;
-      for (int i = 0; i < grad.size(); ++i) {
-        uncertainty += std::abs(grad[i]) * (accuracy.rtol * std::abs(e.x[i]) + atol[i]);
-      }
+      const double uncertainty = ErrorAcross(grad, e.x, accuracy.rtol, atol);
       const double g = model.Surface(k, e.after, e.x.data());
       if (std::abs(g) <= accuracy.GrazingMargin() * uncertainty &&
           std::abs(grad.dot(e.field_after)) > accuracy.GrazingMargin() * uncertainty) {
@@ -706,9 +704,11 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         if (!IsPhaseReference(spec, events[i])) continue;
         // The state after every event of that instant (another instance's reset may follow),
         // as a period's return ends.
-        size_t last = i;
-        while (last + 1 < events.size() && events[last + 1].t == events[i].t) ++last;
-        returns.push_back({events[i].t, events[last].x, events[last].after});
+        size_t instant_end = i;
+        while (instant_end + 1 < events.size() && events[instant_end + 1].t == events[i].t) {
+          ++instant_end;
+        }
+        returns.push_back({events[i].t, events[instant_end].x, events[instant_end].after});
         const size_t k = returns.size();
         // From a start near the cycle the one return must come after most of a period: one just
         // after the start (not on the section) leaves the fast modes as they were.

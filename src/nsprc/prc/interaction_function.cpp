@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <utility>
 
 #include "nsprc/prc/parallel_for.h"
 
@@ -133,6 +132,20 @@ std::vector<double> DriverBreakpoints(const CoupledPair& pair, double psi) {
   return t;
 }
 
+// The integral of z . G over [a, b] by adaptive intervals, split at the driver's events inside
+// it: `cuts` ascending, `c` the first not before a, left at the first not before b.
+double SplitAtCuts(const CoupledPair& pair, const CouplingFunction& g, double a, double b,
+                   double psi, const std::vector<double>& cuts, size_t& c) {
+  while (c < cuts.size() && cuts[c] <= a) ++c;
+  double sum = 0.0;
+  for (; c < cuts.size() && cuts[c] < b; ++c) {
+    if (cuts[c] > a) sum += Interval(pair, g, a, cuts[c], psi).Integral();
+    a = std::max(a, cuts[c]);
+  }
+  if (b > a) sum += Interval(pair, g, a, b, psi).Integral();
+  return sum;
+}
+
 }  // namespace
 
 InteractionQuadrature::InteractionQuadrature(const CoupledPair& pair, const CouplingFunction& g,
@@ -181,12 +194,7 @@ double InteractionQuadrature::At(double psi) const {
     while (c < cuts.size() && cuts[c] <= step.a) ++c;
     if (c < cuts.size() && cuts[c] < step.b) {
       // A driver's event inside the step: split there, every part evaluated afresh.
-      double a = step.a;
-      for (; c < cuts.size() && cuts[c] < step.b; ++c) {
-        if (cuts[c] > a) sum += Interval(pair_, g_, a, cuts[c], psi).Integral();
-        a = std::max(a, cuts[c]);
-      }
-      sum += Interval(pair_, g_, a, step.b, psi).Integral();
+      sum += SplitAtCuts(pair_, g_, step.a, step.b, psi, cuts, c);
       continue;
     }
     // The driver on one segment throughout, at driver time affine in the driven's.
@@ -224,15 +232,8 @@ double InteractionQuadrature::AtHalvedSteps(double psi) const {
   size_t c = 0;
   for (const Step& step : steps_) {
     const double mid = 0.5 * (step.a + step.b);
-    for (const auto& [a, b] : {std::pair{step.a, mid}, std::pair{mid, step.b}}) {
-      while (c < cuts.size() && cuts[c] <= a) ++c;
-      double from = a;
-      for (size_t d = c; d < cuts.size() && cuts[d] < b; ++d) {
-        if (cuts[d] > from) sum += Interval(pair_, g_, from, cuts[d], psi).Integral();
-        from = std::max(from, cuts[d]);
-      }
-      if (b > from) sum += Interval(pair_, g_, from, b, psi).Integral();
-    }
+    sum += SplitAtCuts(pair_, g_, step.a, mid, psi, cuts, c);
+    sum += SplitAtCuts(pair_, g_, mid, step.b, psi, cuts, c);
   }
   return sum / pair_.driven->period;
 }

@@ -200,6 +200,13 @@ void SetNetworkPeriods(NetworkCoupling& run) {
   }
 }
 
+// Term k's H at the exact lag, times `strength`. A term zero to the cycles' accuracy is zero here
+// too: its noise has no zeros to refine.
+double ExactH(const NetworkCoupling& run, const std::vector<InteractionQuadrature>& terms, int k,
+              double strength, double lag) {
+  return run.terms[k].zero_to_accuracy ? 0.0 : strength * terms[k].At(lag);
+}
+
 // The pair's drift on the lag grid (H from the table) and its zeros refined with H at the exact
 // lag, every H times `strength`.
 std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
@@ -212,10 +219,7 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
     const int i = static_cast<int>(std::lround(lag * n)) % n;
     return strength * run.terms[k].h[(i + n) % n];
   };
-  // A term zero to the cycles' accuracy is zero here too: its noise has no zeros to refine.
-  auto exact = [&](int k, double lag) {
-    return run.terms[k].zero_to_accuracy ? 0.0 : strength * terms[k].At(lag);
-  };
+  auto exact = [&](int k, double lag) { return ExactH(run, terms, k, strength, lag); };
   std::vector<double> drift;
   for (double psi : run.lags) drift.push_back(Drift(run, pair, tabulated, psi));
   std::vector<LockedLag> locks =
@@ -421,7 +425,7 @@ PhaseModel PhaseModelOf(const NetworkCoupling& run,
     for (double& h : model.terms.back().h) h *= strength;
   }
   model.exact = [&run, &terms, strength](int k, double lag) {
-    return run.terms[k].zero_to_accuracy ? 0.0 : strength * terms[k].At(lag);
+    return ExactH(run, terms, k, strength, lag);
   };
   return model;
 }

@@ -1,6 +1,5 @@
 #include "nsprc/prc/sensitivity_analysis.h"
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -119,16 +118,12 @@ std::string ForwardDisagreement(const std::string& parameter, const ShapeRespons
 std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
                               const ModelSpec& spec) {
   if (agreement.worst <= kShapeCheckTolerance) return "";
-  size_t worst = 0;
-  for (size_t i = 0; i < agreement.components.size(); ++i) {
-    if (!(agreement.components[i].relative_difference <=
-          agreement.components[worst].relative_difference)) {
-      worst = i;
-    }
-  }
+  const int worst = agreement.worst_component;
   return "iSRC of '" + parameter + "': it and the cycles' central difference differ by " +
          FormatNumber(agreement.worst) + " of the state's max |gamma_1| (" +
-         (worst < spec.states.size() ? spec.states[worst].name : std::string("?")) + ", beyond " +
+         (worst >= 0 && worst < static_cast<int>(spec.states.size()) ? spec.states[worst].name
+                                                                     : std::string("?")) +
+         ", beyond " +
          FormatNumber(kShapeCheckTolerance) + "): the iSRC is not right for this parameter";
 }
 

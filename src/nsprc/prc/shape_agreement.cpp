@@ -69,7 +69,10 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
     c.relative_difference = scale > 0               ? c.max_difference / scale
                             : c.max_difference > 0 ? INFINITY
                                                    : 0.0;
-    a.worst = std::max(a.worst, c.relative_difference);
+    if (a.worst_component < 0 || c.relative_difference > a.worst) {
+      a.worst = c.relative_difference;
+      a.worst_component = i;
+    }
   }
   return a;
 }

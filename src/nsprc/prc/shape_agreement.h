@@ -22,6 +22,7 @@ struct ShapeAgreement {
   int samples_compared = 0;
   int samples_near_events = 0;  // event sides included
   double worst = 0.0;           // max over components of relative_difference
+  int worst_component = -1;     // the component it is at (-1 with none)
 };
 
 // The times of the iSRC samples to compare: not an event side, and farther than `event_window`

@@ -162,9 +162,7 @@ void HybridIntegrator::ResolveStartSides() {
   bool changed = false;
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     if (model_.Surface(k, discrete_, x_.data()) != 0.0) continue;
-    model_.SurfaceGradient(k, discrete_, x_.data(), work_.data());
-    active_.Field(discrete_, x_.data(), work2_.data());
-    const double rate = work_.dot(work2_);
+    const double rate = RateAcross(k);
     if (rate < 0) {
       discrete_.side[k] = -1;
       changed = true;
@@ -501,9 +499,7 @@ bool HybridIntegrator::ApplyReset(Event e) {
     if (g != model_.Surface(k, done.before, done.x_before.data())) continue;
     if (g * other.direction < 0) {
       if (!NearSurface(k, g, options_.accuracy.OnSurfaceMargin())) continue;
-      model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
-      active_.Field(discrete_, x_.data(), work_.data());
-      if (!(work2_.dot(work_) * other.direction > 0)) continue;
+      if (!(RateAcross(k) * other.direction > 0)) continue;
     }
     const int fired = done.index;
     if (!Commute(fired, k)) return SimultaneousResets(fired, k);
@@ -541,6 +537,13 @@ bool HybridIntegrator::ResetsPileUp(int guard) const {
   return times[0] - times[1] < kZenoInterval * horizon_;
 }
 
+// dg_k/dt = grad g_k . F at the current state, in the current discrete state.
+double HybridIntegrator::RateAcross(int k) {
+  model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
+  active_.Field(discrete_, x_.data(), work_.data());
+  return work2_.dot(work_);
+}
+
 // Within the state's error of g = 0: |g| <= |grad g| . (rtol |x| + atol), with a margin.
 bool HybridIntegrator::NearSurface(int k, double g, double margin) {
   const Accuracy& a = options_.accuracy;
@@ -573,9 +576,7 @@ void HybridIntegrator::DiscreteAfterReset(int guard, const Vector& x_before,
   // the one the field moves into.
   for (int k = 0; k < ns; ++k) {
     if (untouched[k] || !NearSurface(k, g[k], options_.accuracy.OnSurfaceMargin())) continue;
-    model_.SurfaceGradient(k, discrete_, x_.data(), work2_.data());
-    active_.Field(discrete_, x_.data(), work_.data());
-    const double rate = work2_.dot(work_);
+    const double rate = RateAcross(k);
     if (rate != 0) discrete_.side[k] = rate > 0 ? 1 : -1;
   }
 }

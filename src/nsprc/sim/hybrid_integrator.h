@@ -66,6 +66,7 @@ class HybridIntegrator {
   void DiscreteAfterReset(int guard, const Vector& x_before, const DiscreteState& before);
   // |g| within `margin` times its uncertainty at the current state.
   bool NearSurface(int k, double g, double margin);
+  double RateAcross(int k);  // grad g_k . F at the current state (uses work_, work2_)
   // Sliding on every wall the state touches (to the contact tolerance) and is pushed into.
   void SlideOnWallsInContact(DiscreteState& d, const Vector& x);
   // Onto the affine surface or wall whose function is `value` with gradient `normal` (exact).

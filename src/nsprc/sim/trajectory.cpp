@@ -1,8 +1,7 @@
 #include "nsprc/sim/trajectory.h"
 
-#include <stdexcept>
-
 #include <algorithm>
+#include <stdexcept>
 
 namespace nsprc {
 
