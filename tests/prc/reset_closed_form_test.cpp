@@ -11,6 +11,7 @@
 #include <string>
 
 #include "nsprc/model/autodiff_model.h"
+#include "nsprc/model/format.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/adjoint_iprc.h"
 #include "nsprc/prc/bruteforce_iprc.h"
@@ -313,23 +314,37 @@ TEST(SlidingEndedByAReset, PeriodAndSensitivitiesInClosedForm) {
   }
 }
 
-// The integrate-and-fire neuron on a microsecond scale, v' = (I - v) / tau with tau = 1e-6:
-// T = tau log(I / (I - theta)), dT/dI = tau (1/I - 1/(I - theta)), dT/dtau = T / tau. The
-// adjoint and its quadratures are in time units: with absolute tolerances of 1e-10 they were
-// good to 7e-6 only.
-TEST(LeakyIntegrateAndFireOnAFastScale, PeriodSensitivitiesInClosedForm) {
-  const ResetCycle c = Compute(ModelFromText(
-      "format = \"nsprc-model 1\"\nname = \"fast-lif\"\nt_end = 1e-5\n"
-      "state = [{ name = \"v\", init = 0 }]\n[parameters]\nI = 1.5\ntheta = 1.0\ntau = 1e-6\n"
-      "[dynamics]\nequations = \"v' = (I - v)/tau\"\n"
-      "[[resets]]\nname = \"spike\"\nguard = \"v - theta\"\ndirection = \"rising\"\n"
-      "set = \"v = 0\"\n[phase]\nreset = \"spike\"\n",
+// The integrate-and-fire neuron on a fast scale, v' = (I - v) / tau:
+// T = tau log(I / (I - theta)), dT/dI = tau (1/I - 1/(I - theta)), dT/dtau = T / tau.
+ResetCycle FastLif(double tau, double t_end) {
+  return Compute(ModelFromText(
+      "format = \"nsprc-model 1\"\nname = \"fast-lif\"\nt_end = " + FormatNumber(t_end) +
+          "\nstate = [{ name = \"v\", init = 0 }]\n[parameters]\nI = 1.5\ntheta = 1.0\ntau = " +
+          FormatNumber(tau) +
+          "\n[dynamics]\nequations = \"v' = (I - v)/tau\"\n"
+          "[[resets]]\nname = \"spike\"\nguard = \"v - theta\"\ndirection = \"rising\"\n"
+          "set = \"v = 0\"\n[phase]\nreset = \"spike\"\n",
       "fast-lif.toml"));
-  ASSERT_TRUE(c.iprc.ok());
-  const double tau = 1e-6, period = tau * std::log(3.0);
+}
+
+void ExpectFastLifClosedForm(const ResetCycle& c, double tau) {
+  ASSERT_TRUE(c.iprc.ok()) << c.cycle.message;
+  const double period = tau * std::log(3.0);
   EXPECT_NEAR(c.cycle.period, period, 1e-9 * period);
   EXPECT_NEAR(PeriodSensitivity(c, "I"), tau * (1 / 1.5 - 2.0), 1e-8 * tau);
   EXPECT_NEAR(PeriodSensitivity(c, "tau"), std::log(3.0), 1e-8);
+}
+
+// The adjoint and its quadratures are in time units: with absolute tolerances of 1e-10 they were
+// good to 7e-6 only on a microsecond scale.
+TEST(LeakyIntegrateAndFireOnAFastScale, PeriodSensitivitiesInClosedForm) {
+  ExpectFastLifClosedForm(FastLif(1e-6, 1e-5), 1e-6);
+}
+
+// A period 1e-9 of the model's run time: the steps after each reset start far below 1e-13 of the
+// horizon, where a fixed minimum step stopped the transient with step_too_small.
+TEST(LeakyIntegrateAndFireOnAFastScale, FarBelowTheModelsRunTime) {
+  ExpectFastLifClosedForm(FastLif(1e-8, 10.0), 1e-8);
 }
 
 }  // namespace

@@ -53,8 +53,9 @@ struct Accuracy {
   // a state that only approaches the surface (another guard, reached a moment later) must still
   // cross it.
   double OnSurfaceMargin() const;
-  // Smallest step the integrator may take over a run spanning `horizon`: below it, t + h cannot
-  // be told from t at double precision anyway.
+  // Shortest step worth taking over a run spanning `horizon`: below it t + h is hardly told from
+  // t. The integrator may take a few shorter ones (a restart at a time scale far below the
+  // horizon's), not many in a row (a crawl).
   double MinStep(double horizon) const;
   // A wall counts as touched when |c(x)| is below this (in units of c).
   double WallContactTolerance() const;

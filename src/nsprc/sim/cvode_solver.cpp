@@ -195,10 +195,6 @@ void CvodeSolver::Sensitivities(double t, double* out) const {
   }
 }
 
-void CvodeSolver::SetMinStep(double h_min) {
-  Check(CVodeSetMinStep(impl_->memory, h_min), "CVodeSetMinStep");
-}
-
 CvodeSolver::StepResult CvodeSolver::Step(double t_stop) {
   Impl& s = *impl_;
   Check(CVodeSetStopTime(s.memory, t_stop), "CVodeSetStopTime");

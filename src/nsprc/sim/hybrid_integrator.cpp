@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/sim/internal/cvode_solver.h"
 #include "nsprc/sim/saltation.h"
 #include "nsprc/sim/state_error.h"
@@ -29,6 +30,11 @@ std::string At(double t) {
 // How often SimulationOptions::stop_requested is asked: some milliseconds of a network's steps.
 constexpr long kStepsBetweenStopChecks = 1024;
 
+// Steps in a row shorter than Accuracy::MinStep before the run fails with step_too_small. After a
+// restart at a fast time scale (tau = 1e-8 in a model whose run time is 10) a few such steps are
+// needed before the order and the step grow; a run that crawls takes thousands.
+constexpr int kMaxShortSteps = 100;
+
 }  // namespace
 
 // The frozen-discrete-state ODE CVODES sees: active field, its Jacobian, and the event functions
@@ -41,7 +47,9 @@ class HybridIntegrator::System final : public OdeSystem {
 
   int Rhs(double, const double* x, double* f) override {
     active_.Field(discrete_, x, f);
-    return AllFinite(f, model_.num_states()) ? 0 : 1;  // recoverable: CVODES retries smaller
+    if (AllFinite(f, model_.num_states())) return 0;
+    ++non_finite_fields;
+    return 1;  // recoverable: CVODES retries smaller
   }
   int Jacobian(double, const double* x, double* dfdx) override {
     active_.Jacobian(discrete_, x, dfdx);
@@ -58,6 +66,8 @@ class HybridIntegrator::System final : public OdeSystem {
     }
     return jacobian_.allFinite() ? 0 : 1;
   }
+  long non_finite_fields = 0;  // field evaluations CVODES was refused
+
   int Roots(double, const double* x, double* g) override {
     const int ns = model_.num_surfaces();
     for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
@@ -142,7 +152,9 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   discrete_ = discrete;
   horizon_ = horizon > 0 ? horizon : 1.0;
   steps_at_start_ = solver_->counters().steps;
-  solver_->SetMinStep(options_.accuracy.MinStep(horizon_));
+  min_step_ = options_.accuracy.MinStep(horizon_);
+  short_steps_ = 0;
+  non_finite_before_short_ = system_ ? system_->non_finite_fields : 0;
   status_ = SimulationStatus::kOk;
   message_.clear();
   new_events_ = 0;
@@ -263,6 +275,22 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       return Progress::kFailed;
     }
     RecordStep(t_previous);
+    if (t_ - t_previous >= min_step_) {
+      short_steps_ = 0;
+      non_finite_before_short_ = system_->non_finite_fields;
+    } else if (++short_steps_ > kMaxShortSteps) {
+      // Crawling towards where the field is undefined (sqrt of a negative, say), or a singularity.
+      if (system_->non_finite_fields > non_finite_before_short_) {
+        Fail(SimulationStatus::kNonFinite,
+             "the vector field became non-finite just past " + At(t_) + " (the steps shrank to " +
+                 FormatNumber(t_ - t_previous) + " approaching it)");
+      } else {
+        Fail(SimulationStatus::kStepTooSmall,
+             "step size too small: " + std::to_string(short_steps_) +
+                 " steps in a row shorter than " + FormatNumber(min_step_) + " at " + At(t_));
+      }
+      return Progress::kFailed;
+    }
     const long steps = solver_->counters().steps - steps_at_start_;
     if (options_.stop_requested && steps % kStepsBetweenStopChecks == 0 &&
         options_.stop_requested()) {

@@ -116,6 +116,9 @@ class HybridIntegrator {
   Matrix jacobian_;
   Matrix variational_;       // U at the last restart (identity at the start)
   bool at_restart_ = true;   // no step taken since the last restart
+  double min_step_ = 0.0;     // Accuracy::MinStep of the horizon
+  int short_steps_ = 0;       // steps in a row shorter than that
+  long non_finite_before_short_ = 0;  // System::non_finite_fields before them
   long steps_at_start_ = 0;  // the solver's step count when this run started (it is reused)
 };
 

@@ -48,8 +48,6 @@ class CvodeSolver {
   void Restart(double t0, const double* x0);
   void SetRootDirections(const std::vector<int>& directions);
   void SetMaxStep(double h_max);
-  // Without a floor CVODES can spin forever with t + h == t (e.g. where the field is undefined).
-  void SetMinStep(double h_min);
 
   // Forward sensitivities (the variational equation) with the simultaneous corrector, which reuses
   // the Newton matrix of the state; they stay out of the error test. `s0` is n x ns, column-major.
