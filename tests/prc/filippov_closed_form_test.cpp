@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -166,6 +168,25 @@ TEST_F(StickSlip, PeriodSensitivities) {
 TEST_F(StickSlip, BruteForceAgreesWithTheAdjoint) {
   ASSERT_TRUE(c_->cycle.ok());
   EXPECT_LT(WorstBruteForceDifference(*c_), 1e-3);
+}
+
+// Phase zero at a marker crossed while sticking (x = 0.3 on y = v0): the monodromy carries a
+// variation off the belt unchanged, so its left eigenvector had a normal part, (1, -0.17), that
+// the sweep never brings back (periodicity error 0.16, status ok) and that went into dT/dv0
+// through the surface's offset: -0.70 for -sqrt 3 / 2. z0 now drops it, as the sweep does.
+TEST(StickSlipWithPhaseZeroWhileSticking, PeriodSensitivitiesAsFromTheSlidingExit) {
+  std::ifstream file(ModelPath("stick_slip"));
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const size_t phase = text.find("[phase]");
+  ASSERT_NE(phase, std::string::npos);
+  text = text.substr(0, phase) + "[phase]\nsurface = \"x - 0.3\"\ndirection = \"rising\"\n";
+  SlidingCycle c = ComputeFromText(text);
+  ASSERT_TRUE(c.iprc.ok()) << c.iprc.message;
+  EXPECT_LT(c.iprc.periodicity_error, 1e-8);
+  EXPECT_NEAR(c.iprc.z0[0], 1.0, 1e-8);
+  EXPECT_NEAR(c.iprc.z0[1], 0.0, 1e-8);
+  EXPECT_NEAR(c.Sensitivity("v0"), -kSqrt3 / 2, 1e-8);
+  EXPECT_NEAR(c.Sensitivity("c2"), kSqrt3, 1e-8);
 }
 
 // ---------------------------------------------------------------------------------------------

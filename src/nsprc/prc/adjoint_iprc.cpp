@@ -20,7 +20,10 @@ namespace nsprc {
 namespace {
 
 // z at phase zero: the left eigenvector of the monodromy for the multiplier nearest 1,
-// scaled so that z . F(x0) = 1.
+// scaled so that z . F(x0) = 1. Where phase zero slides, its normal part is dropped: the
+// monodromy carries a variation normal to what is slid along unchanged up to the first event
+// that projects it, so its left eigenvector has a normal part the sweep never reproduces (the
+// phase response to a kick off a wall or an attracting surface is only the tangential one).
 Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
   Eigen::EigenSolver<Matrix> eigen(cycle.monodromy.transpose());
   int best = 0;
@@ -29,6 +32,7 @@ Vector InitialAdjoint(const LimitCycle& cycle, ActiveField& active) {
       best = i;
   }
   Vector z = eigen.eigenvectors().col(best).real();
+  active.ProjectAdjoint(cycle.discrete0, cycle.x0.data(), z);
   Vector f(z.size());
   active.Field(cycle.discrete0, cycle.x0.data(), f.data());
   return z / z.dot(f);
@@ -63,7 +67,8 @@ std::vector<int> AscendingSegmentPieces(DenseOutput& dense, const std::vector<in
 
 const char* Iprc::code() const {
   if (status != LinearFlowStatus::kOk) return ToString(status);
-  return normalization_ok() ? "ok" : "normalization_failed";
+  if (!normalization_ok()) return "normalization_failed";
+  return periodicity_ok() ? "ok" : "periodicity_failed";
 }
 
 void Iprc::Evaluate(double t, int segment, double* z) const {
@@ -211,6 +216,12 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+    if (!result.periodicity_ok()) {
+      result.message = "z after one backward sweep differs from z0 by " +
+                       FormatNumber(result.periodicity_error) + " of |z0|, beyond " +
+                       FormatNumber(result.normalization_tolerance) +
+                       ": the cycle or its monodromy is not accurate";
+    }
     if (!result.normalization_ok()) {
       result.message = "max |z . F - 1| = " + FormatNumber(result.max_normalization_error) +
                        " exceeds the tolerance " + FormatNumber(result.normalization_tolerance) +

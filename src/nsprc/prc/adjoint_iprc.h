@@ -40,7 +40,9 @@ struct Iprc {
   // Empty when ok(): the segment where the sweep stopped and why, or by how much z . F = 1 failed.
   std::string message;
   std::vector<IprcSample> samples;  // ordered by t in [0, period]
-  Vector z0;                         // z at phase zero: left eigenvector of the monodromy, z . F = 1
+  // z at phase zero: left eigenvector of the monodromy, z . F = 1 (its normal part dropped where
+  // phase zero slides, as the sweep drops it at every event while sliding).
+  Vector z0;
   // Diagnostics carried by every result.
   double max_normalization_error = 0.0;  // max |z . F - 1| over the samples
   double periodicity_error = 0.0;        // |z(0) after one backward sweep - z0| / |z0|
@@ -63,9 +65,13 @@ struct Iprc {
   std::vector<int> segment_pieces;  // one more than the trajectory's segments, or empty
 
   bool normalization_ok() const { return max_normalization_error <= normalization_tolerance; }
-  // Right to the requested accuracy: the sweep completed and z . F = 1 held.
-  bool ok() const { return status == LinearFlowStatus::kOk && normalization_ok(); }
-  // "ok", the sweep's LinearFlowStatus code, or "normalization_failed".
+  // One backward sweep brought z0 back to within the same tolerance.
+  bool periodicity_ok() const { return periodicity_error <= normalization_tolerance; }
+  // Right to the requested accuracy: the sweep completed, z . F = 1 held and z came back to z0.
+  bool ok() const {
+    return status == LinearFlowStatus::kOk && normalization_ok() && periodicity_ok();
+  }
+  // "ok", the sweep's LinearFlowStatus code, "normalization_failed" or "periodicity_failed".
   const char* code() const;
 
   bool has_dense() const { return !segment_pieces.empty(); }
@@ -84,7 +90,8 @@ struct Iprc {
 // z- = S^T z+ at crossings, (P DF P)^T while sliding and z- = P z+ at liftoffs. Works for any
 // model written against the public API. The cycle must be ok() (std::logic_error); a sweep that
 // stops comes back as the result's status, a normalization error above its tolerance as
-// ok() == false with normalization_ok() == false and the message saying so.
+// ok() == false with normalization_ok() == false and the message saying so (and likewise a z
+// that one sweep does not bring back to z0).
 Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOptions& options = {});
 
 }  // namespace nsprc
