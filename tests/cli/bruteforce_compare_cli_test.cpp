@@ -102,7 +102,7 @@ TEST_F(BruteForceCompareCliTest, CompareOfSquareWalls) {
   // 20 phases x (1 + 2 x 2) perturbed runs against one adjoint sweep: far more than break-even.
   EXPECT_GT(summary.at("timing").at("speedup").get<double>(), 1.0);
   EXPECT_THAT(ReadFile(Out("compare.gp")),
-              AllOf(HasSubstr("\"iprc.csv\""), HasSubstr("\"bruteforce.csv\"")));
+              AllOf(HasSubstr("'iprc.csv'"), HasSubstr("'bruteforce.csv'")));
 }
 
 // Each phase is computed on its own, so the split over threads cannot change a digit.

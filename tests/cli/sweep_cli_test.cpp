@@ -120,8 +120,8 @@ TEST_F(SweepCliTest, StuartLandauTableFilesAndPlot) {
   EXPECT_EQ(summary.at("reference").at("status"), "ok");
   EXPECT_GT(summary.at("timing").at("total_seconds").get<double>(), 0.0);
   EXPECT_THAT(ReadFile(Out("sweep.gp")),
-              AllOf(HasSubstr("\"sweep.csv\" using 2:"), HasSubstr("title \"same rhythm\""),
-                    HasSubstr("title \"no cycle\""), HasSubstr("pt 2")));
+              AllOf(HasSubstr("'sweep.csv' using 2:"), HasSubstr("title 'same rhythm'"),
+                    HasSubstr("title 'no cycle'"), HasSubstr("pt 2")));
 }
 
 // Listed values are swept in their order, recorded as given, and rerun reads them back.
@@ -212,7 +212,7 @@ TEST_F(SweepCliTest, SnsHipReboundRhythmAtStrongFeedback) {
   if (summary.at("plot") == "sweep.png") {  // else gnuplot is missing and the script is there
     EXPECT_TRUE(std::filesystem::exists(Out("sweep.png")));
   }
-  EXPECT_THAT(ReadFile(Out("sweep.gp")), HasSubstr("title \"simulated\""));
+  EXPECT_THAT(ReadFile(Out("sweep.gp")), HasSubstr("title 'simulated'"));
 }
 
 }  // namespace

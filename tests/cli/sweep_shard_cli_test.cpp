@@ -105,7 +105,7 @@ TEST_F(SweepShardCliTest, SnsHipRhythmsSeenInSimulationAreMergedAsTheSingleRun) 
   ExpectMergedShardsAreTheSingleRun();
   const Json merged = Json::parse(ReadFile(dir_ / "merged" / "summary.json"));
   EXPECT_EQ(merged.at("status_counts").at("observed_rhythm"), 1);
-  EXPECT_THAT(ReadFile(dir_ / "merged" / "sweep.gp"), HasSubstr("title \"simulated\""));
+  EXPECT_THAT(ReadFile(dir_ / "merged" / "sweep.gp"), HasSubstr("title 'simulated'"));
 }
 
 TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {

@@ -12,13 +12,19 @@
 namespace nsprc {
 namespace {
 
+// A gnuplot string literal in single quotes: gnuplot expands `command` inside double quotes, even
+// with the quotes escaped, and a model's title or unit must never run anything. A line break
+// would end the command: it becomes a space.
 std::string Quote(const std::string& text) {
-  std::string out = "\"";
+  std::string out = "'";
   for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '\'') {
+      out += "''";
+    } else {
+      out += c == '\n' || c == '\r' ? ' ' : c;
+    }
   }
-  return out + "\"";
+  return out + "'";
 }
 
 std::string ShellQuote(const std::string& text) {
@@ -144,7 +150,8 @@ std::string GnuplotScript(const PlotSpec& spec, const PlotData& blocks) {
     s << "\n";
   }
   s << "unset multiplot\nset output\n";
-  s << "system " << Quote("mv -f " + image + ".partial " + image) << "\n";
+  s << "system " << Quote("mv -f " + ShellQuote(image + ".partial") + " " + ShellQuote(image))
+    << "\n";
   return s.str();
 }
 
