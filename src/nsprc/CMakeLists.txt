@@ -40,6 +40,7 @@ set(NSPRC_MODEL_FILE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/file_model.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/graph_text.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/model_builder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_file/model_digest.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/model_file_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/network_file_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_file/internal/toml_reader.cpp

@@ -142,6 +142,40 @@ TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
                      "(shard 2/3): point 4 is ok but its iprc/point_0004.csv is missing");
 }
 
+// Shards are told apart by what their model file computes, not by its path: the same file at two
+// paths merges; an edited one (its equations, not only its defaults) does not, nor reruns.
+TEST_F(SweepShardCliTest, ShardsOfAnEditedModelFileAreRefused) {
+  const std::string lif =
+      "format = \"nsprc-model 1\"\nname = \"lif\"\nt_end = 10\n"
+      "state = [{ name = \"v\", init = 0 }]\n[parameters]\nI = 1.5\n"
+      "[dynamics]\nequations = \"v' = I - v\"\n"
+      "[[resets]]\nname = \"spike\"\nguard = \"v - 1\"\ndirection = \"rising\"\n"
+      "set = \"v = 0\"\n[phase]\nreset = \"spike\"\n";
+  for (const char* folder : {"a", "b", "c"}) std::filesystem::create_directories(dir_ / folder);
+  std::ofstream(dir_ / "a" / "lif.toml") << lif;
+  std::ofstream(dir_ / "b" / "lif.toml") << "# the same model, commented\n" << lif;
+  std::string edited = lif;
+  edited.replace(edited.find("I - v"), 5, "I - v + 0.01");
+  std::ofstream(dir_ / "c" / "lif.toml") << edited;
+  const auto shard = [&](const char* folder, const char* k) {
+    const CliRun run = Run("sweep " + Quoted(std::string(folder) + "/lif.toml") +
+                               " --param I=1.2:2:4 --phases 4 --shard " + k + "/2",
+                           std::string("lif-") + folder + "-" + k);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  };
+  shard("a", "1");
+  shard("b", "2");
+  shard("c", "2");
+  const CliRun merge = RunCli("sweep-merge" + Folders({"lif-a-1", "lif-b-2"}) + " --out " +
+                              Quoted("lif-merged"));
+  EXPECT_EQ(merge.exit_code, 0) << merge.output;
+  ExpectMergeRefused(Folders({"lif-a-1", "lif-c-2"}),
+                     "are shards of different sweeps: the model's definition (digest) is ");
+  std::ofstream(dir_ / "a" / "lif.toml") << edited;
+  ExpectBadInput("rerun " + Quoted("lif-a-1/summary.json") + " --out " + Quoted("out"),
+                 "has changed since this run (its definition's digest was ");
+}
+
 TEST_F(SweepShardCliTest, BadShardsAreNamed) {
   const std::string sweep = "sweep stuart-landau --param w=2:3:4 --out " + Quoted("out");
   ExpectBadInput(sweep + " --shard 0/3", "--shard '0/3': K must be from 1 to N = 3");

@@ -47,7 +47,12 @@ std::string OptionText(const OptionValue& value) {
 // Everything that makes two shards parts of one sweep, by name: what each field is, as text.
 std::map<std::string, std::string> SweepIdentity(const SweepShardSummary& s) {
   std::map<std::string, std::string> fields;
-  fields["the model"] = QuoteInput(s.inputs.model);
+  // The same definition wherever the file was: the digest, where runs record one, else the name.
+  if (s.inputs.model_digest.empty()) {
+    fields["the model"] = QuoteInput(s.inputs.model);
+  } else {
+    fields["the model's definition (digest)"] = s.inputs.model_digest;
+  }
   fields["nsprc's version"] = QuoteInput(s.version);
   fields["number of shards"] = std::to_string(s.shard.count);
   for (const auto& [name, value] : s.inputs.parameters) {

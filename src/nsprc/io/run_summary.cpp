@@ -66,6 +66,10 @@ RunInputs RunInputsFromText(const std::string& text, const std::string& where) {
     inputs.model = field("model_file", &Json::is_string, "the model file").get<std::string>();
     if (inputs.model.size() > 4096) throw InputError(where + ": the model file's path is too long");
   }
+  if (document.contains("model_digest")) {
+    inputs.model_digest = field("model_digest", &Json::is_string, "the model's digest").get<std::string>();
+    CheckNameLength(inputs.model_digest, where);
+  }
   for (const auto& [name, entry] :
        field("parameters", &Json::is_object, "the parameter values").items()) {
     CheckNameLength(name, where);

@@ -13,6 +13,7 @@ namespace nsprc {
 struct RunInputs {
   std::string result;  // the analysis: "iprc", "compare", ...
   std::string model;  // a built-in model's name, or the path of the model file
+  std::string model_digest;  // ModelSpec::definition_digest of the model run (empty: none kept)
   std::vector<std::pair<std::string, double>> parameters;   // every parameter's value
   std::vector<std::pair<std::string, std::string>> choices;  // every choice's value
   OptionList options;

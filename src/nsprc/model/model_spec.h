@@ -85,6 +85,9 @@ struct PhaseReference {
 struct ModelSpec {
   std::string name;
   std::string source_file;  // the model file it was read from, as an absolute path (or empty)
+  // What a model file's equations compute (model_file::DefinitionDigest), whatever its path or
+  // comments; empty for a model compiled into nsprc.
+  std::string definition_digest;
   std::string title;
   std::string time_unit;
   std::vector<StateInfo> states;

@@ -9,6 +9,7 @@
 #include "nsprc/model/format.h"
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/builtin_model_files.h"
+#include "nsprc/model_file/model_digest.h"
 #include "nsprc/model_file/model_file_reader.h"
 #include "nsprc/model_file/network_file_reader.h"
 #include "nsprc/model_file/tape.h"
@@ -195,6 +196,7 @@ std::shared_ptr<const JacobianColoring> FieldColoringOf(const model_file::Compil
 
 std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compiled) {
   ModelSpec spec = compiled.spec;
+  spec.definition_digest = model_file::DefinitionDigest(compiled);
   auto shared = std::make_shared<const model_file::CompiledModel>(std::move(compiled));
   return std::make_unique<AutoDiffModel<FileEquations>>(
       std::move(spec), FileEquations{shared, FieldColoringOf(*shared)});
@@ -202,6 +204,7 @@ std::unique_ptr<HybridModel> ModelFromCompiled(model_file::CompiledModel compile
 
 std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork network) {
   ModelSpec spec = network.composite.spec;
+  spec.definition_digest = model_file::DefinitionDigest(network.composite);
   auto shared = std::make_shared<const model_file::CompiledNetwork>(std::move(network));
   NetworkEquations equations;
   equations.model = std::shared_ptr<const model_file::CompiledModel>(shared, &shared->composite);

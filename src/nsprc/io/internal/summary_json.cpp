@@ -16,6 +16,7 @@ nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance&
   out["result"] = command;
   out["model"] = spec.name;
   if (!spec.source_file.empty()) out["model_file"] = spec.source_file;
+  if (!spec.definition_digest.empty()) out["model_digest"] = spec.definition_digest;
   out["title"] = spec.title;
   out["time_unit"] = spec.time_unit;
   nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
