@@ -166,6 +166,63 @@ TEST(SensitivityAnalysis, PhaseZeroAtALiftoffThatAJumpForces) {
   EXPECT_LT(analysis.CheckOf(c)->shape.worst, 1e-5);
 }
 
+// Parameters that leave a state's shape or the period alone: omega only rescales the relay's
+// time, so gamma_1 of x is zero (the iSRC's 2e-7 and the differences' 4e-6 are both noise: the
+// check failed by 1.9 of its floor); the friction mu of a rotated stick-slip acts only off the
+// cycle's sliding, so dT/dmu is roundoff on both sides (isrc_failed with no message).
+TEST(SensitivityAnalysis, ZerosAreNotDisagreements) {
+  {
+    auto model = LoadModelFile(std::string(NSPRC_SOURCE_DIR) +
+                               "/examples/relay_oscillator/relay_oscillator.toml");
+    model->SetParameter("zeta", 0.9);
+    const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+    ASSERT_TRUE(cycle.ok()) << cycle.message;
+    SensitivityRequest request;
+    request.table = {model->spec().ParameterIndex("omega")};
+    request.shapes = request.table;
+    request.check = true;
+    const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+    EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  }
+  {
+    auto model = ModelFromText(R"(format = "nsprc-model 1"
+name = "rotated-stick-slip"
+t_end = 50
+state = [{ name = "u", init = 0 }, { name = "w", init = 0.5 }]
+[parameters]
+c1 = 0.5
+c2 = 1.0
+mu = 1.0
+v0 = 1.0
+phi = 0.7
+[dynamics]
+equations = """
+x = cos(phi)*u + sin(phi)*w
+y = -sin(phi)*u + cos(phi)*w
+above = y > v0
+forward = y > 0
+c = if forward then c2 else c1
+yd = if above then -(x + mu) else -(x - c)
+u' = cos(phi)*y - sin(phi)*yd
+w' = sin(phi)*y + cos(phi)*yd
+"""
+[phase]
+sliding_exit = "above"
+direction = "falling"
+)",
+                               "rotated.toml");
+    const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+    ASSERT_TRUE(cycle.ok()) << cycle.message;
+    SensitivityRequest request;
+    request.table = {model->spec().ParameterIndex("mu")};
+    request.shapes = request.table;
+    const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+    EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+    ASSERT_EQ(analysis.shapes.size(), 1u);
+    EXPECT_EQ(analysis.shapes[0].disagreement, "");
+  }
+}
+
 // The two criteria a result fails by: the iSRC's forward dT/dp against the adjoint's (two zeros
 // computed as 1e-8 and 3e-8 agree; 0 against -1 does not), and the iSRC against the shapes'
 // differences (beyond a tenth of a component's largest |gamma_1|, naming the worst).
@@ -181,6 +238,15 @@ TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
   shape.dT_dp = 0.0065568 * (1 + 2e-3);
   shape.dT_dp_scale = 0.01;
   EXPECT_NE(ForwardDisagreement("b", shape, 0.0065568, accuracy), "");
+  // A parameter the cycle does not depend on: roundoff on both sides, with no terms to speak of.
+  shape.dT_dp = 3e-17;
+  shape.dT_dp_scale = 1e-17;
+  EXPECT_NE(ForwardDisagreement("mu", shape, -2e-17, accuracy), "");
+  const double unresolved = UnresolvedPeriodSensitivity(accuracy, 6.97, 1.0);
+  EXPECT_DOUBLE_EQ(unresolved, 6.97e-10);
+  EXPECT_EQ(ForwardDisagreement("mu", shape, -2e-17, accuracy, unresolved), "");
+  shape.dT_dp = 1e-6;
+  EXPECT_NE(ForwardDisagreement("mu", shape, -2e-17, accuracy, unresolved), "");
 
   ModelSpec spec;
   spec.states.resize(2);

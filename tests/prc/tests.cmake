@@ -9,6 +9,7 @@ nsprc_add_test(prc_period_sensitivity_test prc/period_sensitivity_test.cpp LIBS 
 nsprc_add_test(prc_sns_hip_sensitivity_test prc/sns_hip_sensitivity_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_sensitivity_analysis_test prc/sensitivity_analysis_test.cpp
   LIBS nsprc_prc nsprc_model_file)
+target_compile_definitions(prc_sensitivity_analysis_test PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nsprc_add_test(prc_linear_flow_status_test prc/linear_flow_status_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_parallel_for_test prc/parallel_for_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_interruption_test prc/interruption_test.cpp LIBS nsprc_prc)

@@ -164,6 +164,9 @@ std::string FailedSteps(const SensitivityAnalysis& analysis) {
   add(analysis.iprc_step);
   add(analysis.periods_step);
   for (const ShapeResult& s : analysis.shapes) add(s.step);
+  for (const ShapeResult& s : analysis.shapes) {
+    if (!s.disagreement.empty()) text += (text.empty() ? "" : "\n") + s.disagreement;
+  }
   for (const ParameterCheck& c : analysis.checks) add(c.step);
   for (const ParameterCheck& c : analysis.checks) {
     if (!c.disagreement.empty()) text += (text.empty() ? "" : "\n") + c.disagreement;

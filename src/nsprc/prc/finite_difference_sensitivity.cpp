@@ -49,6 +49,8 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
       return result;
     }
   }
+  // A period's integration error in units of one step's tolerance (Accuracy::ReturnTolerance).
+  constexpr double kPeriodErrorFactor = 100.0;
   const double h2 = 2.0 * result.step;
   result.dT_dp = (sides[0].period - sides[1].period) / h2;
   const int n = model.num_states();
@@ -58,8 +60,9 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   result.gamma1_resolution = Vector::Zero(n);
   for (const Vector& x : cycle.trajectory.states) {
     for (int i = 0; i < n; ++i) {
-      result.gamma1_resolution[i] = std::max(result.gamma1_resolution[i],
-                                             (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
+      result.gamma1_resolution[i] =
+          std::max(result.gamma1_resolution[i],
+                   kPeriodErrorFactor * (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
     }
   }
   Vector plus(n), minus(n);

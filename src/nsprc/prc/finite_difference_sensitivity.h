@@ -22,7 +22,10 @@ struct FiniteDifferenceSensitivity {
   std::vector<double> times;  // as asked for, in [0, T]
   std::vector<Vector> gamma1;  // (gamma_+(t T+ / T) - gamma_-(t T- / T)) / 2h at those times
   // What the cycles' integration error alone makes of the differences: rtol T / h for dT/dp, and
-  // per state (rtol max |x_i| + atol_i) / h for gamma_1. A derivative below it reads as zero.
+  // per state a period's error (100 (rtol max |x_i| + atol_i), as Accuracy::ReturnTolerance
+  // allows a return) over h for gamma_1: a state the parameter does not move (the relay's x under
+  // omega, which only rescales time) differs by some 2 (rtol + atol) / h. A derivative below it
+  // reads as zero.
   double dT_dp_resolution = 0.0;
   Vector gamma1_resolution;
   CycleStatus status = CycleStatus::kOk;  // the first perturbed cycle that failed, if any

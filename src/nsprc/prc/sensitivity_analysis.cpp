@@ -103,11 +103,16 @@ ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
 
 }  // namespace
 
+double UnresolvedPeriodSensitivity(const Accuracy& accuracy, double period, double value) {
+  return accuracy.rtol * period / std::max(std::abs(value), 1.0);
+}
+
 std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
-                                double adjoint_dT_dp, const Accuracy& accuracy) {
+                                double adjoint_dT_dp, const Accuracy& accuracy,
+                                double unresolved) {
   const double difference = std::abs(shape.dT_dp - adjoint_dT_dp);
   if (difference <= kCheckTolerance * std::abs(adjoint_dT_dp) +
-                        accuracy.InvariantTolerance() * shape.dT_dp_scale) {
+                        accuracy.InvariantTolerance() * shape.dT_dp_scale + unresolved) {
     return "";
   }
   return "iSRC of '" + parameter + "': its forward dT/dp " + FormatNumber(shape.dT_dp) +
@@ -207,8 +212,10 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
     });
     if (const PeriodSensitivity* period = analysis.PeriodOf(p); shape.step.ok() && period) {
       shape.forward_relative_difference = RelativeDifference(shape.response.dT_dp, period->dT_dp);
-      shape.disagreement = ForwardDisagreement(model.spec().parameters[p].name, shape.response,
-                                               period->dT_dp, request.options.accuracy);
+      shape.disagreement = ForwardDisagreement(
+          model.spec().parameters[p].name, shape.response, period->dT_dp, request.options.accuracy,
+          UnresolvedPeriodSensitivity(request.options.accuracy, cycle.period,
+                                      model.parameters()[p]));
     }
     analysis.shapes.push_back(std::move(shape));
   }

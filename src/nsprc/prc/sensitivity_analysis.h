@@ -68,9 +68,14 @@ inline constexpr double kShapeCheckTolerance = 0.1;
 
 // Why the iSRC's forward dT/dp (-z0 . u(T)) and the adjoint's are not one number, or "" if they
 // agree to kCheckTolerance of the adjoint's plus sqrt(rtol) of the forward dot product's terms
-// (two zeros computed as 1e-8 and 3e-8 agree).
+// (two zeros computed as 1e-8 and 3e-8 agree) plus `unresolved` (UnresolvedPeriodSensitivity).
 std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
-                                double adjoint_dT_dp, const Accuracy& accuracy);
+                                double adjoint_dT_dp, const Accuracy& accuracy,
+                                double unresolved = 0.0);
+// A dT/dp below which the run cannot tell it from zero: a relative effect p/T dT/dp of rtol (p
+// taken as 1 where smaller). A parameter the cycle does not depend on has a dT/dp of roundoff
+// from both sides (3e-17 against -2e-17), which no relative criterion accepts.
+double UnresolvedPeriodSensitivity(const Accuracy& accuracy, double period, double value);
 // Why the iSRC and the shapes' central difference are not one curve (beyond kShapeCheckTolerance
 // of a component's largest |gamma_1|, naming the worst), or "".
 std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
