@@ -178,6 +178,11 @@ TEST(NetworkFile, MistakesNameTheirPlace) {
               HasSubstr("choice 'friction' is one of theta, omega"));
   EXPECT_THAT(ErrorOf(Network("", "[phase]\ninstance = \"c\"\n")),
               HasSubstr("'c' is not an instance"));
+  // The network's own parameter, which it adds: an input error, not a clash found later.
+  EXPECT_THAT(ErrorOf(Network("coupling_scale = 2\n")),
+              HasSubstr("net.toml:11:1: 'coupling_scale' is already defined"));
+  EXPECT_THAT(ErrorOf(Network("", "definitions = \"coupling_scale = 2\"\n")),
+              HasSubstr("net.toml:3:16: 'coupling_scale' is already defined"));
 }
 
 TEST(NetworkFile, AModelFileIsNotANetworkAndBackAgain) {

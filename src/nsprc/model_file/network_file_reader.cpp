@@ -4,6 +4,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model/network.h"
 #include "nsprc/model_file/internal/toml_reader.h"
 
 namespace nsprc::model_file {
@@ -35,7 +36,10 @@ class NetworkReader : TomlReader {
     }
     spec.default_t_end = OptionalNumber(root, "t_end", spec.default_t_end);
     if (!(spec.default_t_end > 0)) Fail(*root.get("t_end"), "t_end must be a positive number");
-    if (const toml::node* parameters = root.get("parameters")) ReadParameters(*parameters, spec);
+    if (const toml::node* parameters = root.get("parameters")) {
+      ReadParameters(*parameters, spec);
+      CheckReservedParameter(*parameters->as_table());
+    }
     if (const toml::node* definitions = root.get("definitions")) {
       parts_.definitions = Source(*definitions);
     } else {
@@ -48,6 +52,16 @@ class NetworkReader : TomlReader {
   }
 
  private:
+  // The network adds coupling_scale to its own parameters: a file cannot define it too.
+  void CheckReservedParameter(const toml::table& parameters) const {
+    for (const auto& [key, value] : parameters) {
+      if (key.str() != kCouplingScale) continue;
+      FailAtKey(key, QuoteInput(key.str()) + " is already defined: it is the network's own "
+                                       "parameter that multiplies every coupling term (default "
+                                       "1: set it with --set coupling_scale=VALUE)");
+    }
+  }
+
   void ReadInstances(const toml::table& instances) {
     if (instances.empty()) Fail(instances, "a network needs at least one instance");
     for (const auto& [key, value] : InFileOrder(instances)) {
