@@ -168,6 +168,46 @@ TEST(ModelFileRobustness, DeepFunctionChainIsRefused) {
   ExpectRefused(ModelText(equations), "nest too deeply");
 }
 
+// The limit is in levels, each reference and each operation around it one: the message says so
+// (the documented 500 read as 500 definitions, of which a chain of 249 was refused).
+TEST(ModelFileRobustness, NestingLimitSaysWhatItCounts) {
+  std::string equations = "x' = y\ny' = -d300\nd0 = x\n";
+  for (int i = 1; i <= 300; ++i) {
+    equations += 'd';
+    equations += std::to_string(i);
+    equations += " = d";
+    equations += std::to_string(i - 1);
+    equations += " + 1\n";
+  }
+  ExpectRefused(ModelText(equations), "nest too deeply here (more than 500 levels");
+}
+
+// Functions that call another twice, nested: g25 is a tree of 2^25 calls but only 2 distinct
+// ones per level (g(x), g(-x)). Inlining every call took 11 s, with max() no end.
+TEST(ModelFileRobustness, NestedFunctionCallsAreInlinedOncePerArguments) {
+  for (const std::string leaf : {"a*a", "max(a, 0)"}) {
+    std::string equations = "x' = y\ny' = -x + 0.001*g40(x)\ng0(a) = " + leaf + "\n";
+    for (int i = 1; i <= 40; ++i) {
+      const std::string inner = "g" + std::to_string(i - 1);
+      equations += "g" + std::to_string(i) + "(a) = " + inner + "(a) + " + inner + "(-a)\n";
+    }
+    ExpectLoads(ModelText(equations));
+  }
+}
+
+// Where the calls differ (a + 1, 2*a), the expansion is exponential and bounded: refused at the
+// outermost call, quickly.
+TEST(ModelFileRobustness, ExponentialExpansionIsRefused) {
+  std::string equations = "x' = y\ny' = -x + g40(x)\ng0(a) = a*a\n";
+  for (int i = 1; i <= 40; ++i) {
+    const std::string inner = "g" + std::to_string(i - 1);
+    equations += "g" + std::to_string(i) + "(a) = " + inner + "(a + 1) + " + inner + "(2*a)\n";
+  }
+  ExpectRefused(ModelText(equations),
+                "m.toml:11:11: the definitions and functions expand to more than 1000000 "
+                "expression nodes here");
+}
+
 // A chain of definitions as deep as the nesting limit allows loads.
 TEST(ModelFileRobustness, DefinitionChainLoads) {
   std::string equations = "x' = y\ny' = -d200\nd0 = x\n";

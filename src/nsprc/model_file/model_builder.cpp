@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "nsprc/model/errors.h"
@@ -18,8 +19,14 @@ namespace {
 
 // Definitions referring to definitions (and functions to functions), with the expressions they
 // are written in, nest at most this deep: a level of it takes up to 7 KB of stack under
-// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8.
+// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8. Each
+// reference counts a level and each operation or call it sits in another.
 constexpr int kMaxResolveDepth = 500;
+// A file expands to at most this many expression nodes (a step per node of the syntax read, a
+// function's body once per distinct call): functions that call others twice, nested, would take
+// exponential time. The models in models/ take under a thousand (a network of 256 hip joints
+// some 60000); a million takes half a second and 80 MB.
+constexpr long kMaxExpandedNodes = 1'000'000;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
 // A copy of a surface split by an outer one is named "NAME (where OUTER is above)", OUTER cut to
@@ -459,8 +466,11 @@ class Builder {
   struct DepthGuard {
     DepthGuard(Builder& b, const SourceText& source, size_t at) : builder(b) {
       if (++builder.depth_ > kMaxResolveDepth) {
-        FailAt(source, at, "definitions and functions nest too deeply here");
+        FailAt(source, at, "definitions and functions nest too deeply here (more than " +
+                               std::to_string(kMaxResolveDepth) +
+                               " levels, each reference and each operation around it one)");
       }
+      if (++builder.expanded_ > kMaxExpandedNodes) builder.FailExpansion(source, at);
     }
     ~DepthGuard() { --builder.depth_; }
     Builder& builder;
@@ -658,6 +668,7 @@ class Builder {
     surfaces_.resize(first_new[1]);
     origins_.resize(first_new[1]);
     spec_.surfaces.resize(first_new[1]);
+    ForgetInlinedCalls();
     return graph_.Choice(choice, std::move(values));
   }
 
@@ -730,7 +741,9 @@ class Builder {
     return a[0];
   }
 
-  // The body of function `f` (of the current unit) called at `s` with `args`.
+  // The body of function `f` (of the current unit) called at `s` with `args`. A call with the
+  // arguments of an earlier one is that call's node: resolving it again would find the same
+  // nodes and surfaces, and f(a) = g(a) + g(-a) nested would take time exponential in the depth.
   int Inline(const Statement& f, const Syntax& s, std::vector<int> args, const SourceText& source,
              bool smooth, const std::string& hint) {
     if (args.size() != f.parameters.size()) {
@@ -742,14 +755,30 @@ class Builder {
     if (std::find(calling_.begin(), calling_.end(), key) != calling_.end()) {
       FailAt(source, s.begin, "function " + QuoteInput(s.name) + " calls itself");
     }
+    InlineKey memo_key{key, args, smooth};
+    if (auto it = inlined_.find(memo_key); it != inlined_.end()) return it->second;
     Scope inner{&f.parameters, std::move(args)};
     calling_.push_back(key);
     call_sites_.push_back(source.Where(s.begin));
     const int node = Resolve(f.body, unit().parts->equations, &inner, smooth, hint);
     call_sites_.pop_back();
     calling_.pop_back();
+    inlined_.emplace(std::move(memo_key), node);
     return node;
   }
+
+  // Refuses a file that expands to more than kMaxExpandedNodes, at the outermost call being
+  // inlined (the expression that expands), or where the expansion is.
+  [[noreturn]] void FailExpansion(const SourceText& source, size_t at) const {
+    const std::string where = call_sites_.empty() ? source.Where(at) : call_sites_.front();
+    throw InputError(where + ": the definitions and functions expand to more than " +
+                     std::to_string(kMaxExpandedNodes) +
+                     " expression nodes here (functions calling others several times, nested?)");
+  }
+
+  // Nodes found by calls inlined before read surfaces by index: once surfaces are merged or
+  // dropped, they are resolved again.
+  void ForgetInlinedCalls() { inlined_.clear(); }
 
   // A surface's name and place. Inside a function the body's text names the arguments, not what
   // they are at this call, so the surface is named by its function and placed at the outermost
@@ -1018,6 +1047,7 @@ class Builder {
     surfaces_.resize(surfaces);
     origins_.resize(surfaces);
     spec_.surfaces.resize(surfaces);
+    ForgetInlinedCalls();
   }
 
   // [surfaces] NAME = "doc": NAME is a definition that is a surface.
@@ -1058,6 +1088,10 @@ class Builder {
   std::vector<const Definition*> resolved_;  // in the order their nodes were found
   std::vector<std::string> calling_;
   std::vector<std::string> call_sites_;  // "file:line:column" of each function call being inlined
+  // The node of each call inlined: by function (prefixed), argument nodes and smooth.
+  using InlineKey = std::tuple<std::string, std::vector<int>, bool>;
+  std::map<InlineKey, int> inlined_;
+  long expanded_ = 0;  // Resolve steps so far
   std::vector<int> surfaces_;
   std::vector<std::string> origins_;
   int depth_ = 0;
