@@ -99,6 +99,23 @@ TEST(ModelFileSurfaces, APhaseSurfaceTheFieldSwitchesOnIsThatSurface) {
   EXPECT_EQ(m.spec.phase_reference.direction, +1);
 }
 
+// sliding_exit names a comparison's definition: "falling" leaves into where it is false however
+// the comparison is written (v0 < y made the surface v0 - y, and "falling" the other exit).
+TEST(ModelFileSurfaces, ASlidingExitsDirectionIsTowardTheComparisonBeingTrue) {
+  for (const std::string faster : {"y > a", "a < y"}) {
+    SCOPED_TRACE(faster);
+    std::string text = File("faster = " + faster + "\nx' = y\ny' = if faster then -x - 1 else 1 - x");
+    text = text.substr(0, text.find("[phase]")) +
+           "[phase]\nsliding_exit = \"faster\"\ndirection = \"falling\"\n";
+    const auto m = Compile(text);
+    const PhaseReference& phase = m.spec.phase_reference;
+    ASSERT_TRUE(phase.sliding_exit);
+    // Into y < a: g = y - a falls, a - y rises.
+    const int expected = m.surface_functions[phase.surface] == "y - a" ? -1 : +1;
+    EXPECT_EQ(phase.direction, expected) << m.surface_functions[phase.surface];
+  }
+}
+
 // Surfaces found only in definitions that nothing uses are dropped, with a note.
 TEST(ModelFileSurfaces, UnusedDefinitionsAddNoSurface) {
   const auto m = Compile(File("unused = max(y, 3)\nx' = y\ny' = -x"));

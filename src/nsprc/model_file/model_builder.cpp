@@ -963,6 +963,22 @@ class Builder {
     return -1;
   }
 
+  // For a node that is a comparison (one surface's side, a constant on each), that surface and
+  // the sense of g toward the larger constant (true); else {-1, 0}.
+  std::pair<int, int> SideSurface(int node) const {
+    const Node& n = graph_[node];
+    if (n.op != Op::kSide || !graph_.IsConst(n.a) || !graph_.IsConst(n.b)) return {-1, 0};
+    const int toward = graph_.ConstValue(n.a) > graph_.ConstValue(n.b) ? +1 : -1;
+    return {n.index, static_cast<int>(n.value) * toward};
+  }
+
+  // SideSurface of the current unit's definition `name`, once the equations resolved it.
+  std::pair<int, int> ComparisonSurface(const std::string& name) const {
+    const auto it = unit().definitions.find(name);
+    if (it == unit().definitions.end() || it->second.node < 0) return {-1, 0};
+    return SideSurface(it->second.node);
+  }
+
   PhaseReference ResolvePhase() {
     const ModelParts& parts = *unit().parts;
     PhaseReference phase;
@@ -981,6 +997,13 @@ class Builder {
       // The surface is found in the equations; whether it can be slid along is known in Finish.
       std::vector<std::string> names;
       phase.surface = SurfaceNamed(parts.phase_sliding_exit, SurfaceKind::kJump, names);
+      int sense = +1;
+      // A comparison's definition is its surface, "rising" toward true however it is written
+      // (faster = y > v0 or v0 < y), as for a phase surface.
+      if (const auto [k, toward] = ComparisonSurface(parts.phase_sliding_exit); k >= 0) {
+        phase.surface = k;
+        sense = toward;
+      }
       if (phase.surface < 0) {
         FailAt(parts.phase_place, 0, "phase sliding_exit " + QuoteInput(parts.phase_sliding_exit) +
                                          " is not a surface of the equations" +
@@ -988,7 +1011,7 @@ class Builder {
                                          " (a surface takes the name of the definition it is, as "
                                          "in stuck = y > v0)");
       }
-      phase.direction = parts.phase_direction;
+      phase.direction = sense * parts.phase_direction;
       phase.sliding_exit = true;
       return phase;
     }
@@ -1011,10 +1034,9 @@ class Builder {
     const int g = Resolve(syntax, source, nullptr, false, "");
     const Node& n = graph_[g];
     // A comparison's definition: phase zero where its surface is crossed toward true.
-    if (n.op == Op::kSide && graph_.IsConst(n.a) && graph_.IsConst(n.b)) {
-      const double toward = graph_.ConstValue(n.a) > graph_.ConstValue(n.b) ? 1.0 : -1.0;
-      phase.surface = n.index;
-      phase.direction = static_cast<int>(n.value * toward) * parts.phase_direction;
+    if (const auto [k, toward] = SideSurface(g); k >= 0) {
+      phase.surface = k;
+      phase.direction = toward * parts.phase_direction;
       return phase;
     }
     if (!n.state_dependent) FailAt(source, 0, "the phase surface does not depend on the state");

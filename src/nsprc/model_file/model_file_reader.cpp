@@ -210,7 +210,7 @@ class Reader : TomlReader {
       if (parts_.phase_sliding_exit.empty()) Fail(*exit, "sliding_exit must name a surface");
       if (phase.get("direction") == nullptr) {
         Fail(*exit, "sliding_exit needs direction = \"rising\" (leaving into the surface's positive "
-                    "side) or \"falling\"");
+                    "side, where its comparison is true) or \"falling\"");
       }
       parts_.phase_direction = Direction(phase);
       return;
