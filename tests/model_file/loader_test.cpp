@@ -211,6 +211,23 @@ TEST(ModelFileErrors, TomlAndMetadata) {
               HasSubstr("m.toml:12:2: unknown key 'phase2' (known here: format, name,"));
 }
 
+// Two walls that are one constraint (c of one a positive or negative multiple of the other's)
+// passed the loader and failed at run time as linear_flow_failed.
+TEST(ModelFileErrors, WallsThatAreOneConstraint) {
+  const auto walls = [](const std::string& c1, const std::string& c2) {
+    return File("x' = y\ny' = -x", "[[walls]]\nname = \"w1\"\nc = \"" + c1 +
+                                       "\"\n[[walls]]\nname = \"w2\"\nc = \"" + c2 + "\"\n");
+  };
+  EXPECT_EQ(ErrorOf(walls("1 - x", "2 - 2*x")),
+            "m.toml:17:6: walls 'w1' and 'w2' are the same constraint (parallel normals, one zero "
+            "set): keep one");
+  EXPECT_THAT(ErrorOf(walls("b - x + 0*y", "x/b - 1")),
+              HasSubstr("m.toml:17:6: walls 'w1' and 'w2' face each other on one zero set"));
+  // Parallel with another zero set, or through one point with another normal: both may hold.
+  EXPECT_NO_THROW(Compile(walls("1 - x", "3 - 2*x")));
+  EXPECT_NO_THROW(Compile(walls("1 - x", "1 - x + a*y")));
+}
+
 TEST(ModelFileErrors, PhaseAndFiles) {
   const std::string no_state = "format = \"nsprc-model 1\"\nname = \"m\"\n"
                                "state = [{ name = \"x\" }]\n[parameters]\na = 1\n"

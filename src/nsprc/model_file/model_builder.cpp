@@ -9,6 +9,9 @@
 #include <tuple>
 #include <unordered_map>
 
+#include <Eigen/Core>  // before the AutoDiff module, which does not include it itself
+#include <unsupported/Eigen/AutoDiff>
+
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/model_file/equation_parser.h"
@@ -234,7 +237,10 @@ class Builder {
         const int i = u.spec().StateIndex(s.name);
         field[u.first_state + i] = Resolve(s.body, u.parts->equations, nullptr, false, "");
       }
-      for (size_t j = 0; j < u.parts->wall_c.size(); ++j) walls_.push_back(WallNode(j));
+      for (size_t j = 0; j < u.parts->wall_c.size(); ++j) {
+        walls_.push_back(WallNode(j));
+        wall_sources_.push_back(&u.parts->wall_c[j]);
+      }
       for (const ResetParts& r : u.parts->resets) AddReset(r);
       for (size_t i = 0; i < u.parts->init.size(); ++i) init_.push_back(InitNode(i));
       if (u.parts->phase_place.file.empty() && u.parts->phase_surface.text.empty() &&
@@ -270,6 +276,7 @@ class Builder {
         spec_.surfaces[k].filippov = true;
       }
     }
+    CheckWallsDiffer();
     const PhaseReference& phase = spec_.phase_reference;
     if (phase.sliding_exit && !spec_.surfaces[phase.surface].filippov) {
       FailAt(units_[0].parts->phase_place, 0,
@@ -875,6 +882,62 @@ class Builder {
     return c;
   }
 
+  // An affine node n.x + b at the default parameters and choices, as [n..., b]: b its value at
+  // x = 0 and n its exact derivatives there.
+  std::vector<double> AffineForm(int c) const {
+    using Scalar = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+    const int n = static_cast<int>(spec_.states.size());
+    std::vector<Scalar> x, p;
+    for (int i = 0; i < n; ++i) x.emplace_back(0.0, n, i);
+    for (const ParameterInfo& info : spec_.parameters) p.emplace_back(info.value);
+    DiscreteState d;
+    for (const ChoiceInfo& choice : spec_.choices) d.choice.push_back(choice.value);
+    Scalar value;
+    Tape::Of(graph_, {c}).Run(d, x.data(), p.data(), &value);
+    std::vector<double> form(n + 1, 0.0);
+    for (int i = 0; i < n && i < value.derivatives().size(); ++i) form[i] = value.derivatives()[i];
+    form[n] = value.value();
+    return form;
+  }
+
+  // Two walls that are one constraint (c of one a multiple of the other's: parallel normals, one
+  // zero set) would both hold the state at once, and the projection onto them is singular.
+  void CheckWallsDiffer() const {
+    std::vector<std::vector<double>> forms;
+    for (int c : walls_) forms.push_back(AffineForm(c));
+    for (size_t j = 0; j < forms.size(); ++j) {
+      for (size_t i = 0; i < j; ++i) {
+        const double ratio = Multiple(forms[i], forms[j]);
+        if (ratio == 0.0) continue;
+        const std::string walls = "walls " + QuoteInput(spec_.walls[i].name) + " and " +
+                                  QuoteInput(spec_.walls[j].name);
+        FailAt(*wall_sources_[j], 0,
+               ratio > 0 ? walls + " are the same constraint (parallel normals, one zero set): "
+                                   "keep one"
+                         : walls + " face each other on one zero set: the state could only stay "
+                                   "on it");
+      }
+    }
+  }
+
+  // r with b = r a (to rounding; its sign), or 0 if there is none or a's normal is zero.
+  static double Multiple(const std::vector<double>& a, const std::vector<double>& b) {
+    size_t m = 0;
+    double scale = 0.0;
+    for (size_t i = 0; i + 1 < a.size(); ++i) {
+      if (std::abs(a[i]) > std::abs(a[m])) m = i;
+      scale = std::max({scale, std::abs(a[i]), std::abs(b[i])});
+    }
+    if (a[m] == 0.0) return 0.0;
+    const double r = b[m] / a[m];
+    scale = std::max({scale, std::abs(a.back()), std::abs(b.back())});
+    constexpr double kRounding = 1e-12;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (std::abs(b[i] - r * a[i]) > kRounding * scale * std::max(1.0, std::abs(r))) return 0.0;
+    }
+    return r;
+  }
+
   // A smooth function of the state and parameters for a guard or a reset map: no min, max, abs,
   // if or comparisons (they would make the reset's derivatives jump).
   int SmoothNode(const Syntax& syntax, const SourceText& source, const std::string& what) {
@@ -1103,6 +1166,7 @@ class Builder {
     std::string text;
   };
   std::vector<int> walls_;
+  std::vector<const SourceText*> wall_sources_;  // per wall: its c
   std::vector<std::pair<int, ResetMap>> reset_maps_;  // per reset: its guard's surface index
   std::vector<int> init_;
   Graph graph_;
