@@ -96,6 +96,17 @@ TEST_F(CliTest, ImportOdeRefusesAConvertedModelThatDoesNotLoad) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "kick.toml"));
 }
 
+// Such a refusal is placed in the .ode file, at the statement the converted line came from: it
+// named a line of the converted text, which the user never sees.
+TEST_F(CliTest, ImportOdeRefusalsOfTheConvertedModelNameTheOdeLine) {
+  std::ofstream(dir_ / "gns.ode") << "x'=1\nglobal 1 heav(x-1)-0.5 {x=0}\ndone\n";
+  ExpectBadInput("import-ode " + Quoted("gns.ode"),
+                 "gns.ode:2:10: reset 'global_1': the guard must be a smooth function");
+  std::ofstream(dir_ / "kick.ode") << "x'=1\n\nglobal 1 x-1 {x=abs(x)}\n";
+  ExpectBadInput("import-ode " + Quoted("kick.ode"),
+                 "kick.ode:3:15: reset 'global_1': a new value must be a smooth function");
+}
+
 TEST_F(CliTest, ImportOdeHelp) {
   const CliRun run = RunCli("import-ode --help");
   EXPECT_EQ(run.exit_code, 0) << run.output;

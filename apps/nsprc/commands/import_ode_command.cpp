@@ -50,11 +50,12 @@ int RunImportOde(const ImportOdeArguments& args) {
   }
   // The converted text must load: what the converter passes and the loader refuses (a guard that
   // is not smooth, too deep a nesting, too large a file) is reported now, not by a later check.
+  const std::string converted = args.input + " converted";
   try {
-    CompileModelText(result.toml, args.input + " converted");
+    CompileModelText(result.toml, converted);
   } catch (const InputError& e) {
-    throw InputError(std::string(e.what()) + " (in the model file converted from " + args.input +
-                     ")");
+    throw InputError(AtOdeStatement(result, converted, e.what()) +
+                     " (in the model file converted from " + args.input + ")");
   }
   if (args.output.empty()) {
     std::cout << result.toml;  // the notes are in it, as comments

@@ -187,7 +187,11 @@ class Importer {
     SequenceAssignments();
     CheckCycles();
     AddClosingNotes();
-    return {Toml(), notes_};
+    OdeImport out;
+    out.toml = Toml();
+    out.notes = notes_;
+    out.origins = Origins(out.toml);
+    return out;
   }
 
  private:
@@ -846,7 +850,30 @@ class Importer {
   std::string BaseName() const { return std::filesystem::path(file_name_).filename().string(); }
   std::string Title() const { return BaseName() + " (imported from XPPAUT)"; }
 
-  std::string Toml() const {
+  // Where the lines of the model file appended from now on come from ({0, 0}: no statement).
+  void From(const std::string& out, Pos pos) { marks_.emplace_back(out.size(), pos); }
+  void FromNone(const std::string& out) { From(out, Pos{0, 0}); }
+  Pos PosOf(Source source) const {
+    const LogicalLine& line = lines_[source.line];
+    return source.offset < line.pos.size() ? line.pos[source.offset] : line.pos.back();
+  }
+
+  // Per line of `toml`, "FILE:LINE:COLUMN" of the statement it came from, or "".
+  std::vector<std::string> Origins(const std::string& toml) const {
+    std::vector<std::string> origins;
+    size_t mark = 0;
+    Pos from{0, 0};
+    for (size_t start = 0; start < toml.size();) {
+      while (mark < marks_.size() && marks_[mark].first <= start) from = marks_[mark++].second;
+      origins.push_back(from.line > 0 ? reporter_.Where(from) : std::string());
+      const size_t end = toml.find('\n', start);
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    return origins;
+  }
+
+  std::string Toml() {
     std::string out =
         toml_text::Comment("Imported from the XPPAUT file " + BaseName() + " by nsprc import-ode.");
     for (const auto& note : notes_) out += toml_text::Comment("note: " + note);
@@ -865,25 +892,33 @@ class Importer {
 
   static std::string ResetName(size_t i) { return "global_" + std::to_string(i + 1); }
 
-  void AppendResets(std::string& out) const {
+  void AppendResets(std::string& out) {
     for (size_t i = 0; i < resets_.size(); ++i) {
       const Reset& r = resets_[i];
       std::string set;
       for (const auto& a : r.assignments) set += (set.empty() ? "" : "\n") + a.state + " = " + a.text;
-      out += "\n[[resets]]\nname = " + toml_text::String(ResetName(i)) +
-             "\nguard = " + toml_text::String(r.guard) + "\ndirection = " +
-             toml_text::String(r.direction > 0 ? "rising" : "falling") +
-             "\nset = " + toml_text::String(set) + "\n";
+      out += "\n";
+      From(out, r.pos);
+      out += "[[resets]]\nname = " + toml_text::String(ResetName(i)) + "\n";
+      From(out, PosOf(r.guard_source));
+      out += "guard = " + toml_text::String(r.guard) + "\n";
+      From(out, r.pos);
+      out += "direction = " + toml_text::String(r.direction > 0 ? "rising" : "falling") + "\n";
+      From(out, r.assignments.front().pos);
+      out += "set = " + toml_text::String(set) + "\n";
+      FromNone(out);
     }
   }
 
-  void AppendStates(std::string& out) const {
+  void AppendStates(std::string& out) {
     out += "\nstate = [\n";
     for (const auto& e : equations_) {
       const InitialValue* init = InitOf(e.name);
+      From(out, init ? init->pos : e.pos);
       out += "  { name = " + toml_text::String(e.name) +
              ", init = " + toml_text::String(init ? init->text : "0") + " },\n";
     }
+    FromNone(out);
     out += "]\n";
   }
 
@@ -894,11 +929,19 @@ class Importer {
       out += p.name + " = { value = " + toml_text::Number(p.value) + " }\n";
   }
 
-  void AppendDynamics(std::string& out) const {
-    std::string block;
-    for (const auto& d : definitions_) block += DefinitionLine(d);
-    for (const auto& e : equations_) block += e.name + "' = " + e.text + "\n";
-    out += "\n[dynamics]\nequations = \"\"\"\n" + toml_text::MultilineBody(block) + "\"\"\"\n";
+  // One line per definition and equation, each from its statement.
+  void AppendDynamics(std::string& out) {
+    out += "\n[dynamics]\nequations = \"\"\"\n";
+    for (const auto& d : definitions_) {
+      From(out, d.pos);
+      out += toml_text::MultilineBody(DefinitionLine(d));
+    }
+    for (const auto& e : equations_) {
+      From(out, e.pos);
+      out += toml_text::MultilineBody(e.name + "' = " + e.text + "\n");
+    }
+    FromNone(out);
+    out += "\"\"\"\n";
   }
 
   static std::string DefinitionLine(const Definition& d) {
@@ -942,6 +985,7 @@ class Importer {
   std::map<std::string, size_t> init_of_;  // state (lower case) -> the initial value used
   std::vector<std::string> ignored_options_;
   std::vector<std::string> notes_;
+  std::vector<std::pair<size_t, Pos>> marks_;  // offsets in the model file, and their statements
   double t_end_ = kXppTotal;
   bool has_total_ = false;
 };
@@ -978,6 +1022,24 @@ std::string DefaultModelName(const std::string& path) {
 }
 
 }  // namespace
+
+std::string AtOdeStatement(const OdeImport& import, const std::string& converted,
+                           const std::string& message) {
+  const std::string prefix = converted + ":";
+  if (!message.starts_with(prefix)) return message;
+  size_t line = 0;
+  const char* begin = message.data() + prefix.size();
+  const char* end = message.data() + message.size();
+  const auto [after, ec] = std::from_chars(begin, end, line);
+  if (ec != std::errc() || after == end || *after != ':' || line == 0 ||
+      line > import.origins.size() || import.origins[line - 1].empty()) {
+    return message;
+  }
+  // Past the column: "LINE:COLUMN: problem".
+  const size_t problem = message.find(": ", static_cast<size_t>(after - message.data()));
+  if (problem == std::string::npos) return message;
+  return import.origins[line - 1] + message.substr(problem);
+}
 
 OdeImport ImportOdeFile(const std::string& path, const std::string& model_name) {
   return ImportOde(ReadOdeFile(path), path, model_name.empty() ? DefaultModelName(path) : model_name);
