@@ -99,6 +99,23 @@ TEST(ModelFileSurfaces, APhaseSurfaceTheFieldSwitchesOnIsThatSurface) {
   EXPECT_EQ(m.spec.phase_reference.direction, +1);
 }
 
+// sliding_exit names a comparison's definition: "falling" leaves into where it is false however
+// the comparison is written (v0 < y made the surface v0 - y, and "falling" the other exit).
+TEST(ModelFileSurfaces, ASlidingExitsDirectionIsTowardTheComparisonBeingTrue) {
+  for (const std::string faster : {"y > a", "a < y"}) {
+    SCOPED_TRACE(faster);
+    std::string text = File("faster = " + faster + "\nx' = y\ny' = if faster then -x - 1 else 1 - x");
+    text = text.substr(0, text.find("[phase]")) +
+           "[phase]\nsliding_exit = \"faster\"\ndirection = \"falling\"\n";
+    const auto m = Compile(text);
+    const PhaseReference& phase = m.spec.phase_reference;
+    ASSERT_TRUE(phase.sliding_exit);
+    // Into y < a: g = y - a falls, a - y rises.
+    const int expected = m.surface_functions[phase.surface] == "y - a" ? -1 : +1;
+    EXPECT_EQ(phase.direction, expected) << m.surface_functions[phase.surface];
+  }
+}
+
 // Surfaces found only in definitions that nothing uses are dropped, with a note.
 TEST(ModelFileSurfaces, UnusedDefinitionsAddNoSurface) {
   const auto m = Compile(File("unused = max(y, 3)\nx' = y\ny' = -x"));
@@ -192,6 +209,23 @@ TEST(ModelFileErrors, TomlAndMetadata) {
   EXPECT_EQ(ErrorOf(wall_file), "m.toml:14:6: wall 'w': c is not affine in the states: 'x*y'");
   EXPECT_THAT(ErrorOf(File("x' = y\ny' = -x", "[phase2]\n")),
               HasSubstr("m.toml:12:2: unknown key 'phase2' (known here: format, name,"));
+}
+
+// Two walls that are one constraint (c of one a positive or negative multiple of the other's)
+// passed the loader and failed at run time as linear_flow_failed.
+TEST(ModelFileErrors, WallsThatAreOneConstraint) {
+  const auto walls = [](const std::string& c1, const std::string& c2) {
+    return File("x' = y\ny' = -x", "[[walls]]\nname = \"w1\"\nc = \"" + c1 +
+                                       "\"\n[[walls]]\nname = \"w2\"\nc = \"" + c2 + "\"\n");
+  };
+  EXPECT_EQ(ErrorOf(walls("1 - x", "2 - 2*x")),
+            "m.toml:17:6: walls 'w1' and 'w2' are the same constraint (parallel normals, one zero "
+            "set): keep one");
+  EXPECT_THAT(ErrorOf(walls("b - x + 0*y", "x/b - 1")),
+              HasSubstr("m.toml:17:6: walls 'w1' and 'w2' face each other on one zero set"));
+  // Parallel with another zero set, or through one point with another normal: both may hold.
+  EXPECT_NO_THROW(Compile(walls("1 - x", "3 - 2*x")));
+  EXPECT_NO_THROW(Compile(walls("1 - x", "1 - x + a*y")));
 }
 
 TEST(ModelFileErrors, PhaseAndFiles) {

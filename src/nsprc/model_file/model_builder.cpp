@@ -6,7 +6,11 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <tuple>
 #include <unordered_map>
+
+#include <Eigen/Core>  // before the AutoDiff module, which does not include it itself
+#include <unsupported/Eigen/AutoDiff>
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
@@ -18,8 +22,14 @@ namespace {
 
 // Definitions referring to definitions (and functions to functions), with the expressions they
 // are written in, nest at most this deep: a level of it takes up to 7 KB of stack under
-// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8.
+// AddressSanitizer (1.3 KB in a release build), so this keeps within 4 MB of a thread's 8. Each
+// reference counts a level and each operation or call it sits in another.
 constexpr int kMaxResolveDepth = 500;
+// A file expands to at most this many expression nodes (a step per node of the syntax read, a
+// function's body once per distinct call): functions that call others twice, nested, would take
+// exponential time. The models in models/ take under a thousand (a network of 256 hip joints
+// some 60000); a million takes half a second and 80 MB.
+constexpr long kMaxExpandedNodes = 1'000'000;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
 // A copy of a surface split by an outer one is named "NAME (where OUTER is above)", OUTER cut to
@@ -227,7 +237,10 @@ class Builder {
         const int i = u.spec().StateIndex(s.name);
         field[u.first_state + i] = Resolve(s.body, u.parts->equations, nullptr, false, "");
       }
-      for (size_t j = 0; j < u.parts->wall_c.size(); ++j) walls_.push_back(WallNode(j));
+      for (size_t j = 0; j < u.parts->wall_c.size(); ++j) {
+        walls_.push_back(WallNode(j));
+        wall_sources_.push_back(&u.parts->wall_c[j]);
+      }
       for (const ResetParts& r : u.parts->resets) AddReset(r);
       for (size_t i = 0; i < u.parts->init.size(); ++i) init_.push_back(InitNode(i));
       if (u.parts->phase_place.file.empty() && u.parts->phase_surface.text.empty() &&
@@ -263,6 +276,7 @@ class Builder {
         spec_.surfaces[k].filippov = true;
       }
     }
+    CheckWallsDiffer();
     const PhaseReference& phase = spec_.phase_reference;
     if (phase.sliding_exit && !spec_.surfaces[phase.surface].filippov) {
       FailAt(units_[0].parts->phase_place, 0,
@@ -459,8 +473,11 @@ class Builder {
   struct DepthGuard {
     DepthGuard(Builder& b, const SourceText& source, size_t at) : builder(b) {
       if (++builder.depth_ > kMaxResolveDepth) {
-        FailAt(source, at, "definitions and functions nest too deeply here");
+        FailAt(source, at, "definitions and functions nest too deeply here (more than " +
+                               std::to_string(kMaxResolveDepth) +
+                               " levels, each reference and each operation around it one)");
       }
+      if (++builder.expanded_ > kMaxExpandedNodes) builder.FailExpansion(source, at);
     }
     ~DepthGuard() { --builder.depth_; }
     Builder& builder;
@@ -658,6 +675,7 @@ class Builder {
     surfaces_.resize(first_new[1]);
     origins_.resize(first_new[1]);
     spec_.surfaces.resize(first_new[1]);
+    ForgetInlinedCalls();
     return graph_.Choice(choice, std::move(values));
   }
 
@@ -730,7 +748,9 @@ class Builder {
     return a[0];
   }
 
-  // The body of function `f` (of the current unit) called at `s` with `args`.
+  // The body of function `f` (of the current unit) called at `s` with `args`. A call with the
+  // arguments of an earlier one is that call's node: resolving it again would find the same
+  // nodes and surfaces, and f(a) = g(a) + g(-a) nested would take time exponential in the depth.
   int Inline(const Statement& f, const Syntax& s, std::vector<int> args, const SourceText& source,
              bool smooth, const std::string& hint) {
     if (args.size() != f.parameters.size()) {
@@ -742,14 +762,30 @@ class Builder {
     if (std::find(calling_.begin(), calling_.end(), key) != calling_.end()) {
       FailAt(source, s.begin, "function " + QuoteInput(s.name) + " calls itself");
     }
+    InlineKey memo_key{key, args, smooth};
+    if (auto it = inlined_.find(memo_key); it != inlined_.end()) return it->second;
     Scope inner{&f.parameters, std::move(args)};
     calling_.push_back(key);
     call_sites_.push_back(source.Where(s.begin));
     const int node = Resolve(f.body, unit().parts->equations, &inner, smooth, hint);
     call_sites_.pop_back();
     calling_.pop_back();
+    inlined_.emplace(std::move(memo_key), node);
     return node;
   }
+
+  // Refuses a file that expands to more than kMaxExpandedNodes, at the outermost call being
+  // inlined (the expression that expands), or where the expansion is.
+  [[noreturn]] void FailExpansion(const SourceText& source, size_t at) const {
+    const std::string where = call_sites_.empty() ? source.Where(at) : call_sites_.front();
+    throw InputError(where + ": the definitions and functions expand to more than " +
+                     std::to_string(kMaxExpandedNodes) +
+                     " expression nodes here (functions calling others several times, nested?)");
+  }
+
+  // Nodes found by calls inlined before read surfaces by index: once surfaces are merged or
+  // dropped, they are resolved again.
+  void ForgetInlinedCalls() { inlined_.clear(); }
 
   // A surface's name and place. Inside a function the body's text names the arguments, not what
   // they are at this call, so the surface is named by its function and placed at the outermost
@@ -846,6 +882,62 @@ class Builder {
     return c;
   }
 
+  // An affine node n.x + b at the default parameters and choices, as [n..., b]: b its value at
+  // x = 0 and n its exact derivatives there.
+  std::vector<double> AffineForm(int c) const {
+    using Scalar = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+    const int n = static_cast<int>(spec_.states.size());
+    std::vector<Scalar> x, p;
+    for (int i = 0; i < n; ++i) x.emplace_back(0.0, n, i);
+    for (const ParameterInfo& info : spec_.parameters) p.emplace_back(info.value);
+    DiscreteState d;
+    for (const ChoiceInfo& choice : spec_.choices) d.choice.push_back(choice.value);
+    Scalar value;
+    Tape::Of(graph_, {c}).Run(d, x.data(), p.data(), &value);
+    std::vector<double> form(n + 1, 0.0);
+    for (int i = 0; i < n && i < value.derivatives().size(); ++i) form[i] = value.derivatives()[i];
+    form[n] = value.value();
+    return form;
+  }
+
+  // Two walls that are one constraint (c of one a multiple of the other's: parallel normals, one
+  // zero set) would both hold the state at once, and the projection onto them is singular.
+  void CheckWallsDiffer() const {
+    std::vector<std::vector<double>> forms;
+    for (int c : walls_) forms.push_back(AffineForm(c));
+    for (size_t j = 0; j < forms.size(); ++j) {
+      for (size_t i = 0; i < j; ++i) {
+        const double ratio = Multiple(forms[i], forms[j]);
+        if (ratio == 0.0) continue;
+        const std::string walls = "walls " + QuoteInput(spec_.walls[i].name) + " and " +
+                                  QuoteInput(spec_.walls[j].name);
+        FailAt(*wall_sources_[j], 0,
+               ratio > 0 ? walls + " are the same constraint (parallel normals, one zero set): "
+                                   "keep one"
+                         : walls + " face each other on one zero set: the state could only stay "
+                                   "on it");
+      }
+    }
+  }
+
+  // r with b = r a (to rounding; its sign), or 0 if there is none or a's normal is zero.
+  static double Multiple(const std::vector<double>& a, const std::vector<double>& b) {
+    size_t m = 0;
+    double scale = 0.0;
+    for (size_t i = 0; i + 1 < a.size(); ++i) {
+      if (std::abs(a[i]) > std::abs(a[m])) m = i;
+      scale = std::max({scale, std::abs(a[i]), std::abs(b[i])});
+    }
+    if (a[m] == 0.0) return 0.0;
+    const double r = b[m] / a[m];
+    scale = std::max({scale, std::abs(a.back()), std::abs(b.back())});
+    constexpr double kRounding = 1e-12;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (std::abs(b[i] - r * a[i]) > kRounding * scale * std::max(1.0, std::abs(r))) return 0.0;
+    }
+    return r;
+  }
+
   // A smooth function of the state and parameters for a guard or a reset map: no min, max, abs,
   // if or comparisons (they would make the reset's derivatives jump).
   int SmoothNode(const Syntax& syntax, const SourceText& source, const std::string& what) {
@@ -934,6 +1026,22 @@ class Builder {
     return -1;
   }
 
+  // For a node that is a comparison (one surface's side, a constant on each), that surface and
+  // the sense of g toward the larger constant (true); else {-1, 0}.
+  std::pair<int, int> SideSurface(int node) const {
+    const Node& n = graph_[node];
+    if (n.op != Op::kSide || !graph_.IsConst(n.a) || !graph_.IsConst(n.b)) return {-1, 0};
+    const int toward = graph_.ConstValue(n.a) > graph_.ConstValue(n.b) ? +1 : -1;
+    return {n.index, static_cast<int>(n.value) * toward};
+  }
+
+  // SideSurface of the current unit's definition `name`, once the equations resolved it.
+  std::pair<int, int> ComparisonSurface(const std::string& name) const {
+    const auto it = unit().definitions.find(name);
+    if (it == unit().definitions.end() || it->second.node < 0) return {-1, 0};
+    return SideSurface(it->second.node);
+  }
+
   PhaseReference ResolvePhase() {
     const ModelParts& parts = *unit().parts;
     PhaseReference phase;
@@ -952,6 +1060,13 @@ class Builder {
       // The surface is found in the equations; whether it can be slid along is known in Finish.
       std::vector<std::string> names;
       phase.surface = SurfaceNamed(parts.phase_sliding_exit, SurfaceKind::kJump, names);
+      int sense = +1;
+      // A comparison's definition is its surface, "rising" toward true however it is written
+      // (faster = y > v0 or v0 < y), as for a phase surface.
+      if (const auto [k, toward] = ComparisonSurface(parts.phase_sliding_exit); k >= 0) {
+        phase.surface = k;
+        sense = toward;
+      }
       if (phase.surface < 0) {
         FailAt(parts.phase_place, 0, "phase sliding_exit " + QuoteInput(parts.phase_sliding_exit) +
                                          " is not a surface of the equations" +
@@ -959,7 +1074,7 @@ class Builder {
                                          " (a surface takes the name of the definition it is, as "
                                          "in stuck = y > v0)");
       }
-      phase.direction = parts.phase_direction;
+      phase.direction = sense * parts.phase_direction;
       phase.sliding_exit = true;
       return phase;
     }
@@ -982,10 +1097,9 @@ class Builder {
     const int g = Resolve(syntax, source, nullptr, false, "");
     const Node& n = graph_[g];
     // A comparison's definition: phase zero where its surface is crossed toward true.
-    if (n.op == Op::kSide && graph_.IsConst(n.a) && graph_.IsConst(n.b)) {
-      const double toward = graph_.ConstValue(n.a) > graph_.ConstValue(n.b) ? 1.0 : -1.0;
-      phase.surface = n.index;
-      phase.direction = static_cast<int>(n.value * toward) * parts.phase_direction;
+    if (const auto [k, toward] = SideSurface(g); k >= 0) {
+      phase.surface = k;
+      phase.direction = toward * parts.phase_direction;
       return phase;
     }
     if (!n.state_dependent) FailAt(source, 0, "the phase surface does not depend on the state");
@@ -1018,6 +1132,7 @@ class Builder {
     surfaces_.resize(surfaces);
     origins_.resize(surfaces);
     spec_.surfaces.resize(surfaces);
+    ForgetInlinedCalls();
   }
 
   // [surfaces] NAME = "doc": NAME is a definition that is a surface.
@@ -1051,6 +1166,7 @@ class Builder {
     std::string text;
   };
   std::vector<int> walls_;
+  std::vector<const SourceText*> wall_sources_;  // per wall: its c
   std::vector<std::pair<int, ResetMap>> reset_maps_;  // per reset: its guard's surface index
   std::vector<int> init_;
   Graph graph_;
@@ -1058,6 +1174,10 @@ class Builder {
   std::vector<const Definition*> resolved_;  // in the order their nodes were found
   std::vector<std::string> calling_;
   std::vector<std::string> call_sites_;  // "file:line:column" of each function call being inlined
+  // The node of each call inlined: by function (prefixed), argument nodes and smooth.
+  using InlineKey = std::tuple<std::string, std::vector<int>, bool>;
+  std::map<InlineKey, int> inlined_;
+  long expanded_ = 0;  // Resolve steps so far
   std::vector<int> surfaces_;
   std::vector<std::string> origins_;
   int depth_ = 0;
