@@ -182,14 +182,21 @@ TEST(ModelFileRobustness, NestingLimitSaysWhatItCounts) {
   ExpectRefused(ModelText(equations), "nest too deeply here (more than 500 levels");
 }
 
+// "gK", appended apart: GCC 12 warns falsely (-Wrestrict) on "g" + string.
+std::string FunctionName(int k) {
+  std::string name = "g";
+  name += std::to_string(k);
+  return name;
+}
+
 // Functions that call another twice, nested: g25 is a tree of 2^25 calls but only 2 distinct
 // ones per level (g(x), g(-x)). Inlining every call took 11 s, with max() no end.
 TEST(ModelFileRobustness, NestedFunctionCallsAreInlinedOncePerArguments) {
   for (const std::string leaf : {"a*a", "max(a, 0)"}) {
     std::string equations = "x' = y\ny' = -x + 0.001*g40(x)\ng0(a) = " + leaf + "\n";
     for (int i = 1; i <= 40; ++i) {
-      const std::string inner = "g" + std::to_string(i - 1);
-      equations += "g" + std::to_string(i) + "(a) = " + inner + "(a) + " + inner + "(-a)\n";
+      const std::string inner = FunctionName(i - 1);
+      equations += FunctionName(i) + "(a) = " + inner + "(a) + " + inner + "(-a)\n";
     }
     ExpectLoads(ModelText(equations));
   }
@@ -200,8 +207,8 @@ TEST(ModelFileRobustness, NestedFunctionCallsAreInlinedOncePerArguments) {
 TEST(ModelFileRobustness, ExponentialExpansionIsRefused) {
   std::string equations = "x' = y\ny' = -x + g40(x)\ng0(a) = a*a\n";
   for (int i = 1; i <= 40; ++i) {
-    const std::string inner = "g" + std::to_string(i - 1);
-    equations += "g" + std::to_string(i) + "(a) = " + inner + "(a + 1) + " + inner + "(2*a)\n";
+    const std::string inner = FunctionName(i - 1);
+    equations += FunctionName(i) + "(a) = " + inner + "(a + 1) + " + inner + "(2*a)\n";
   }
   ExpectRefused(ModelText(equations),
                 "m.toml:11:11: the definitions and functions expand to more than 1000000 "
