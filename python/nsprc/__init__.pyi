@@ -64,6 +64,7 @@ class Iprc:
     z0: Array
     max_normalization_error: float
     periodicity_error: float
+    eigenvector_error: float
     max_sliding_constraint: float
     seconds: float
 

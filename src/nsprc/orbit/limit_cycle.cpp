@@ -379,6 +379,22 @@ bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
   return true;
 }
 
+// 1 - |mu| of the largest non-trivial Floquet multiplier of `monodromy` (the one nearest 1 is the
+// trivial one): how much of its distance from the cycle one return takes off a state.
+double ContractionGap(const Matrix& monodromy) {
+  const Eigen::VectorXcd mu = Eigen::EigenSolver<Matrix>(monodromy, false).eigenvalues();
+  if (mu.size() < 2) return 1.0;
+  int trivial = 0;
+  for (int i = 1; i < mu.size(); ++i) {
+    if (std::abs(mu[i] - 1.0) < std::abs(mu[trivial] - 1.0)) trivial = i;
+  }
+  double largest = 0.0;
+  for (int i = 0; i < mu.size(); ++i) {
+    if (i != trivial) largest = std::max(largest, std::abs(mu[i]));
+  }
+  return std::max(1.0 - largest, 0.0);
+}
+
 // The derivative of the return map at the last iterate (see Shoot).
 Matrix ReturnMapDerivative(const ModelSpec& spec, const Shooting& out) {
   const Trajectory& tr = out.one.trajectory;
@@ -502,7 +518,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
       // and the next step corrects it.
       stalls = out.residual > 0.5 * previous_residual ? stalls + 1 : 0;
     }
-    const bool stop = !loose_first && (out.residual < accuracy.ReturnTolerance() ||
+    bool stop = !loose_first && (out.residual < accuracy.ReturnTolerance() ||
                                        iteration >= options.max_newton_iterations || stalls >= 2);
     // The Newton step needs M only roughly (its error is quadratic in the residual anyway); the
     // cycle's own, from the last iterate, is accurate. A fresh one at every step: the coarse
@@ -511,6 +527,14 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out, /*coarse=*/!stop)) {
       out.failure = CycleStatus::kLinearFlowFailed;
       break;
+    }
+    // A return that closes is not yet the cycle where it contracts slowly: near a Hopf
+    // bifurcation (|mu| = 0.99994) a residual of 1.6e-9 left the state 3e-5 from it, and z wrong
+    // by as much. Newton goes on while residual / (1 - |mu|) is beyond what the iPRC resolves.
+    if (stop && out.residual < accuracy.ReturnTolerance() && stalls == 0 &&
+        iteration < options.max_newton_iterations) {
+      const double gap = ContractionGap(out.monodromy);  // 0 where unstable: that is a status
+      stop = gap == 0.0 || out.residual <= accuracy.InvariantTolerance() * gap;
     }
     if (stop) break;
     const Vector r = back.x - x;  // P(x) - x

@@ -68,7 +68,8 @@ std::vector<int> AscendingSegmentPieces(DenseOutput& dense, const std::vector<in
 const char* Iprc::code() const {
   if (status != LinearFlowStatus::kOk) return ToString(status);
   if (!normalization_ok()) return "normalization_failed";
-  return periodicity_ok() ? "ok" : "periodicity_failed";
+  if (!periodicity_ok()) return "periodicity_failed";
+  return conditioning_ok() ? "ok" : "ill_conditioned";
 }
 
 void Iprc::Evaluate(double t, int segment, double* z) const {
@@ -105,6 +106,8 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
   Iprc result;
   result.z0 = InitialAdjoint(cycle, active);
   result.trivial_multiplier_error = cycle.trivial_multiplier_error;
+  const double gap = 1.0 - cycle.LargestNontrivialMultiplier();  // NaN for one state: no other
+  result.eigenvector_error = gap > 0 ? cycle.trivial_multiplier_error / gap : 0.0;
   result.normalization_tolerance = options.accuracy.InvariantTolerance();
 
   // Along the monodromy's own step propagators when the cycle kept them for this model and
@@ -216,6 +219,14 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
+    if (!result.conditioning_ok()) {
+      result.message = "the cycle contracts by only 1 - |mu| = " + FormatNumber(gap) +
+                       " per period, so z0, the monodromy's left eigenvector, is uncertain by the "
+                       "monodromy's error over that gap, about " +
+                       FormatNumber(result.eigenvector_error) + ", beyond " +
+                       FormatNumber(result.normalization_tolerance) +
+                       ": the cycle is too near a bifurcation for this accuracy";
+    }
     if (!result.periodicity_ok()) {
       result.message = "z after one backward sweep differs from z0 by " +
                        FormatNumber(result.periodicity_error) + " of |z0|, beyond " +

@@ -47,6 +47,10 @@ struct Iprc {
   double max_normalization_error = 0.0;  // max |z . F - 1| over the samples
   double periodicity_error = 0.0;        // |z(0) after one backward sweep - z0| / |z0|
   double trivial_multiplier_error = 0.0; // copied from the cycle
+  // z0's own uncertainty: the monodromy's error (its trivial multiplier's) over the gap between
+  // 1 and the largest other multiplier, as perturbation theory bounds an eigenvector. Near a Hopf
+  // bifurcation (|mu| = 0.99994) it is 1.7e-4 where every other diagnostic reads 1e-8.
+  double eigenvector_error = 0.0;
   // max |z . d| / (|z| |d|) over the samples on segments that slide along a switching surface
   // (d = F+ - F-): zero by the Filippov rule, so its size is the sweep's error (0 if none slide).
   double max_sliding_constraint = 0.0;
@@ -67,11 +71,16 @@ struct Iprc {
   bool normalization_ok() const { return max_normalization_error <= normalization_tolerance; }
   // One backward sweep brought z0 back to within the same tolerance.
   bool periodicity_ok() const { return periodicity_error <= normalization_tolerance; }
-  // Right to the requested accuracy: the sweep completed, z . F = 1 held and z came back to z0.
+  // z0 is known to the same tolerance.
+  bool conditioning_ok() const { return eigenvector_error <= normalization_tolerance; }
+  // Right to the requested accuracy: the sweep completed, z . F = 1 held, z came back to z0 and
+  // z0 is known well enough.
   bool ok() const {
-    return status == LinearFlowStatus::kOk && normalization_ok() && periodicity_ok();
+    return status == LinearFlowStatus::kOk && normalization_ok() && periodicity_ok() &&
+           conditioning_ok();
   }
-  // "ok", the sweep's LinearFlowStatus code, "normalization_failed" or "periodicity_failed".
+  // "ok", the sweep's LinearFlowStatus code, "normalization_failed", "periodicity_failed" or
+  // "ill_conditioned".
   const char* code() const;
 
   bool has_dense() const { return !segment_pieces.empty(); }

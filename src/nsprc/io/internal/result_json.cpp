@@ -64,6 +64,7 @@ Json IprcDiagnosticsJson(const Iprc& iprc) {
   return {{"max_normalization_error", iprc.max_normalization_error},
           {"periodicity_error", iprc.periodicity_error},
           {"trivial_multiplier_error", iprc.trivial_multiplier_error},
+          {"eigenvector_error", iprc.eigenvector_error},
           {"max_sliding_constraint", iprc.max_sliding_constraint}};
 }
 
