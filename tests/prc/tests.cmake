@@ -15,6 +15,7 @@ nsprc_add_test(prc_parallel_for_test prc/parallel_for_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_interruption_test prc/interruption_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_iprc_status_test prc/iprc_status_test.cpp LIBS nsprc_prc)
 nsprc_add_test(prc_near_bifurcation_test prc/near_bifurcation_test.cpp LIBS nsprc_prc nsprc_model_file)
+nsprc_add_test(prc_small_amplitude_test prc/small_amplitude_test.cpp LIBS nsprc_prc nsprc_model_file)
 nsprc_add_test(prc_small_states_test prc/small_states_test.cpp LIBS nsprc_prc)
 # Resets against their closed forms, from the models' files in the source tree.
 nsprc_add_test(prc_reset_closed_form_test prc/reset_closed_form_test.cpp

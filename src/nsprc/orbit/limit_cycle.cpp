@@ -24,12 +24,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Distances between states are measured with state i scaled by W_i = atol / atol_i: the identity
-// unless the model gives a state its own absolute tolerance, which declares that state's scale.
+// Distances between states are measured with state i scaled by W_i = rtol / atol_i, in units of
+// the size below which its absolute tolerance governs: the identity with the defaults (atol =
+// rtol), and a cycle of amplitude 1e-6 integrated with atol 1e-16 is of size 1, not a point.
 Vector StateWeights(const HybridModel& model, const Accuracy& accuracy) {
   const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
   Vector w(model.num_states());
-  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.atol.all / atol[i];
+  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.rtol / atol[i];
   return w;
 }
 

@@ -24,8 +24,10 @@ Accuracy Accuracy::Coarse() const { return NoTighterThan(1e-5); }
 Accuracy Accuracy::NoTighterThan(double tolerance) const {
   Accuracy loose = *this;
   loose.rtol = std::max(rtol, tolerance);
-  loose.atol.all = std::max(atol.all, tolerance);
-  for (auto& entry : loose.atol.by_name) entry.second = std::max(entry.second, tolerance);
+  const double factor = loose.rtol / rtol;
+  const auto raise = [&](double a) { return std::min(std::max(a, tolerance), a * factor); };
+  loose.atol.all = raise(atol.all);
+  for (auto& entry : loose.atol.by_name) entry.second = raise(entry.second);
   return loose;
 }
 

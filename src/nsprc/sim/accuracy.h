@@ -37,7 +37,8 @@ struct Accuracy {
   // For work that only has to approach an answer (a transient): at most 1e-5.
   Accuracy Coarse() const;
   // This accuracy with every tolerance (rtol, atol and each state's) raised to at least
-  // `tolerance`.
+  // `tolerance`, an absolute tolerance by no more than rtol is: a state whose atol declares it
+  // small (1e-16 for a cycle of size 1e-6) keeps its scale, and is not swamped by 1e-5.
   Accuracy NoTighterThan(double tolerance) const;
 
   // A crossing is grazing when its rate n . F is within GrazingMargin() times its own uncertainty
