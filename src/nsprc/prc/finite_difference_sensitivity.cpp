@@ -7,6 +7,28 @@
 #include "nsprc/model/errors.h"
 
 namespace nsprc {
+namespace {
+
+// Where the perturbed cycles start: the middle of the cycle's longest segment that slides along
+// nothing, away from every event. Phase zero itself may be a tangency (a sliding exit), which
+// the perturbed model's moved surface turns into a grazing start.
+Vector StartAwayFromEvents(const LimitCycle& cycle) {
+  const Trajectory& tr = cycle.trajectory;
+  int best = -1;
+  for (int s = 0; s < static_cast<int>(tr.segments.size()); ++s) {
+    const Segment& seg = tr.segments[s];
+    if (seg.discrete.AnySliding() || seg.end_piece <= seg.first_piece) continue;
+    if (best < 0 || seg.t_end - seg.t_begin > tr.segments[best].t_end - tr.segments[best].t_begin) {
+      best = s;
+    }
+  }
+  if (best < 0) return cycle.x0;
+  Vector x(cycle.x0.size());
+  tr.StateAt(best, 0.5 * (tr.segments[best].t_begin + tr.segments[best].t_end), x.data());
+  return x;
+}
+
+}  // namespace
 
 FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& model,
                                                           const LimitCycle& cycle, int parameter,
@@ -42,7 +64,8 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   for (int side = 0; side < 2; ++side) {
     const std::unique_ptr<HybridModel> perturbed = model.Clone();
     perturbed->SetParameter(name, p + (side == 0 ? result.step : -result.step));
-    sides[side] = FindLimitCycle(*perturbed, OnPerturbedWalls(*perturbed, cycle.x0), options);
+    sides[side] =
+        FindLimitCycle(*perturbed, OnPerturbedWalls(*perturbed, StartAwayFromEvents(cycle)), options);
     if (!sides[side].ok()) {
       result.status = sides[side].status;
       result.message = name + (side == 0 ? " + h: " : " - h: ") + sides[side].message;
