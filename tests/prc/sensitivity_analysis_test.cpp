@@ -166,6 +166,35 @@ TEST(SensitivityAnalysis, PhaseZeroAtALiftoffThatAJumpForces) {
   EXPECT_LT(analysis.CheckOf(c)->shape.worst, 1e-5);
 }
 
+// The stick-slip oscillator rotated by phi; s shifts x' while faster than the belt.
+constexpr const char* kRotatedStickSlip = R"(format = "nsprc-model 1"
+name = "rotated-stick-slip"
+t_end = 50
+state = [{ name = "u", init = 0 }, { name = "w", init = 0.5 }]
+[parameters]
+c1 = 0.5
+c2 = 1.0
+mu = 1.0
+v0 = 1.0
+phi = 0.7
+s = 0
+[dynamics]
+equations = """
+x = cos(phi)*u + sin(phi)*w
+y = -sin(phi)*u + cos(phi)*w
+above = y > v0
+forward = y > 0
+c = if forward then c2 else c1
+yd = if above then -(x + mu) else -(x - c)
+xd = if above then y + s else y
+u' = cos(phi)*xd - sin(phi)*yd
+w' = sin(phi)*xd + cos(phi)*yd
+"""
+[phase]
+sliding_exit = "above"
+direction = "falling"
+)";
+
 // Parameters that leave a state's shape or the period alone: omega only rescales the relay's
 // time, so gamma_1 of x is zero (the iSRC's 2e-7 and the differences' 4e-6 are both noise: the
 // check failed by 1.9 of its floor); the friction mu of a rotated stick-slip acts only off the
@@ -185,32 +214,7 @@ TEST(SensitivityAnalysis, ZerosAreNotDisagreements) {
     EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
   }
   {
-    auto model = ModelFromText(R"(format = "nsprc-model 1"
-name = "rotated-stick-slip"
-t_end = 50
-state = [{ name = "u", init = 0 }, { name = "w", init = 0.5 }]
-[parameters]
-c1 = 0.5
-c2 = 1.0
-mu = 1.0
-v0 = 1.0
-phi = 0.7
-[dynamics]
-equations = """
-x = cos(phi)*u + sin(phi)*w
-y = -sin(phi)*u + cos(phi)*w
-above = y > v0
-forward = y > 0
-c = if forward then c2 else c1
-yd = if above then -(x + mu) else -(x - c)
-u' = cos(phi)*y - sin(phi)*yd
-w' = sin(phi)*y + cos(phi)*yd
-"""
-[phase]
-sliding_exit = "above"
-direction = "falling"
-)",
-                               "rotated.toml");
+    auto model = ModelFromText(kRotatedStickSlip, "rotated.toml");
     const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
     ASSERT_TRUE(cycle.ok()) << cycle.message;
     SensitivityRequest request;
@@ -221,6 +225,23 @@ direction = "falling"
     ASSERT_EQ(analysis.shapes.size(), 1u);
     EXPECT_EQ(analysis.shapes[0].disagreement, "");
   }
+}
+
+// Phase zero at the sliding exit is a tangency: the finite differences' perturbed cycles started
+// there, and the moved surface made the start a grazing one (check_failed for c1).
+TEST(SensitivityAnalysis, FiniteDifferencesStartAwayFromATangentPhaseZero) {
+  auto model = ModelFromText(kRotatedStickSlip, "rotated.toml");
+  model->SetParameter("phi", 0.3);
+  model->SetParameter("s", 0.5);
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  SensitivityRequest request;
+  request.table = {model->spec().ParameterIndex("c1")};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.checks.size(), 1u);
+  EXPECT_LT(analysis.checks[0].relative_difference, 1e-5);
 }
 
 // The two criteria a result fails by: the iSRC's forward dT/dp against the adjoint's (two zeros
