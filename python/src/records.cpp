@@ -90,8 +90,14 @@ void BindRunRecord(py::module_& m) {
                              "'ok', or the failure's code (docs/architecture.md lists them)")
       .def_property_readonly("message", [](const RunRecord& r) { return r.status.message; },
                              "What stopped and where, when not ok ('' when ok)")
-      .def_property_readonly("model", [](const RunRecord& r) { return r.model; },
-                             "The model as configured for the run (a copy)")
+      .def_property_readonly(
+          "model",
+          [](const RunRecord& r) {
+            // A copy at each access: setting a parameter on it must not rewrite the record's
+            // inputs next to results computed for the old value.
+            return r.model ? std::shared_ptr<HybridModel>(r.model->Clone()) : nullptr;
+          },
+          "The model as configured for the run (a copy: changing it leaves the record as it is)")
       .def_readonly("seconds", &RunRecord::seconds, "Wall-clock time of the whole run, seconds")
       .def_property_readonly(
           "files",

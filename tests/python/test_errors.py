@@ -64,6 +64,8 @@ def test_bad_models_and_files_raise_input_error(tmp_path):
         nsprc.load("sns-hip", gfb=[0.1])
     with pytest.raises(nsprc.InputError, match="does not exist"):
         nsprc.load(tmp_path / "missing.toml")
+    with pytest.raises(nsprc.InputError, match="looks like a model's text: save it as a .toml file"):
+        nsprc.load('format = "nsprc-model 1"\nname = "m"\n')
     with pytest.raises(nsprc.InputError, match="cannot be read"):
         nsprc.load("stuart-landau", params=tmp_path / "missing.json")
     bad = tmp_path / "bad.toml"

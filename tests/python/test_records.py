@@ -162,6 +162,9 @@ def test_a_run_is_on_a_copy_of_the_model():
     r = nsprc.cycle(m)
     m["w"] = 4
     assert r.model["w"] == 3 and r.period == pytest.approx(math.pi, rel=1e-8)
+    # Nor can the record's own model be changed next to results computed for w = 3.
+    r.model["w"] = 5
+    assert r.model["w"] == 3 and r.to_dict()["parameters"]["w"] == 3
 
 
 # One small run of each analysis with a table, shared by the to_pandas tests.
