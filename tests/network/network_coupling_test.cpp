@@ -369,5 +369,17 @@ TEST(PhaseLocking, AZeroDriftHasNoLocks) {
   EXPECT_TRUE(FindLockedLags(grid, [](double) { return 0.0; }, 1e-12).empty());
 }
 
+// A drift that only touches zero, 1 - cos(2 pi psi) with rounding of 4e-14 at psi = 0: its
+// sign there is the rounding's, and was reported as a stable lock at 3e-7 (slope -2.5e-7) and
+// an unstable one at 0.9999997. Nothing the linear theory can decide: no lock.
+TEST(PhaseLocking, ATouchingZeroIsNoLock) {
+  auto drift = [](double psi) {
+    return 1 - std::cos(2 * std::numbers::pi * psi) - (std::abs(psi) < 1e-3 ? 4e-14 : 0.0);
+  };
+  std::vector<double> grid;
+  for (int i = 0; i < 16; ++i) grid.push_back(drift(i / 16.0));
+  EXPECT_TRUE(FindLockedLags(grid, drift, 1e-12).empty());
+}
+
 }  // namespace
 }  // namespace nsprc

@@ -124,8 +124,9 @@ std::string CouplingRun::ResultsReport() const {
     if (p.locks.empty()) {
       out << (ZeroDrift(p.drift) ? "no locked lag (the drift is zero at every lag, to the cycles' "
                                    "accuracy: the pair is not coupled)\n"
-                   : "no locked lag (the drift never changes sign: the detuning exceeds the "
-                     "coupling)\n");
+                   : "no locked lag (the drift never crosses zero with a slope the cycles' "
+                     "accuracy resolves: where the instances differ, their detuning exceeds "
+                     "the coupling)\n");
       continue;
     }
     out << p.locks.size() << (p.locks.size() == 1 ? " locked lag:" : " locked lags:");

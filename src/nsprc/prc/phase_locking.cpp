@@ -53,6 +53,8 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
   std::vector<LockedLag> locks;
   // A drift that is zero everywhere (no coupling at all) leaves every lag neutral: none is a lock.
   if (ZeroDrift(drift)) return locks;
+  double largest = 0.0;
+  for (double d : drift) largest = std::max(largest, std::abs(d));
   for (int i = 0; i < n; ++i) {
     const double a = static_cast<double>(i) / n, b = static_cast<double>(i + 1) / n;
     const double fa = drift[i], fb = drift[(i + 1) % n];
@@ -68,6 +70,7 @@ std::vector<LockedLag> FindLockedLags(const std::vector<double>& drift,
     LockedLag lock;
     lock.lag = WrapLag(lag, tolerance);  // the refinement's tolerance
     lock.slope = (drift_at(lag + slope_step) - drift_at(lag - slope_step)) / (2 * slope_step);
+    if (!(std::abs(lock.slope) > kLockSlopeResolution * largest)) continue;
     locks.push_back(lock);
   }
   std::sort(locks.begin(), locks.end(),
