@@ -40,8 +40,9 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   for (const std::string& name : options.lag_params) {
     const int i = model.spec().ParameterIndex(name);
     if (i < 0) {
-      throw InputError("--lag-param " + QuoteInput(name) + " is not a parameter of " +
-                       QuoteInput(model.name()) + " (nsprc params lists them)");
+      throw InputError(OptionName(Field{.name = "lag_params", .flag = "--lag-param"}) + " " +
+                       QuoteInput(name) + " is not a parameter of " + QuoteInput(model.name()) +
+                       " (nsprc params lists them)");
     }
     analysis.lag_parameters.push_back(i);
   }
