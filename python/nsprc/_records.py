@@ -50,7 +50,11 @@ def _bruteforce_dict(bf):
 
 
 def _to_plain(value):
-    """Nested library objects as dicts; everything else as it is."""
+    """Nested library objects as dicts, inside dicts and lists too; everything else as it is."""
+    if isinstance(value, dict):
+        return {k: _to_plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_to_plain(v) for v in value]
     if isinstance(value, _nsprc.Cycle):
         return _cycle_dict(value)
     if isinstance(value, _nsprc.Iprc):
@@ -63,10 +67,11 @@ def _to_plain(value):
 def _run_to_dict(self):
     """The record as plain Python data: status, options, files, and its results (numpy arrays
     for the curves and tables, dicts and lists for the rest)."""
+    model = self.model  # a copy at each access
     out = {"command": self.command, "ok": self.ok, "status": self.status,
-           "message": self.message, "seconds": self.seconds, "model": self.model.name,
-           "parameters": {p["name"]: p["value"] for p in self.model.parameters},
-           "choices": {c["name"]: c["value"] for c in self.model.choices},
+           "message": self.message, "seconds": self.seconds, "model": model.name,
+           "parameters": {p["name"]: p["value"] for p in model.parameters},
+           "choices": {c["name"]: c["value"] for c in model.choices},
            "options": self.options, "files": self.files}
     for name in getattr(type(self), "_fields", ()):
         out[name] = _to_plain(getattr(self, name))

@@ -92,6 +92,13 @@ def test_to_pandas_has_the_columns_of_coupling_csv(network):
     assert isinstance(frame, pd.DataFrame) and len(frame) == 10
 
 
+def test_to_dict_is_plain_data_down_to_the_instances(network):
+    d = nsprc.coupling(network, lags=10).to_dict()
+    instance = d["instances"][0]
+    assert isinstance(instance["cycle"], dict) and "period" in instance["cycle"]
+    assert instance["iprc"] is None or isinstance(instance["iprc"], dict)
+
+
 def test_a_single_model_is_refused():
     with pytest.raises(nsprc.InputError, match="coupling reads a network"):
         nsprc.coupling("stuart-landau")
