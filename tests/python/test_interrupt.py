@@ -27,6 +27,7 @@ CHILD = textwrap.dedent("""
                                                progress=progress),
         "sweep": lambda: nsprc.sweep("stuart-landau", ["w=1.5:3:5000"], phases=10, out=out,
                                      progress=progress),
+        "coupling": lambda: nsprc.coupling(sys.argv[4], check=True, out=out, progress=progress),
     }[kind]
     if not catch:
         long_call()
@@ -38,11 +39,13 @@ CHILD = textwrap.dedent("""
 """)
 
 PROMPT = 3.0  # seconds from the signal to the end of the process, at most
+LEG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "models", "sns_leg",
+                   "sns_leg.toml")
 
 
 def _interrupt(kind, out, catch):
     child = subprocess.Popen([sys.executable, "-c", CHILD, kind, str(out or ""),
-                              "catch" if catch else "raise"], stdout=subprocess.PIPE,
+                              "catch" if catch else "raise", LEG], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=python_env())
     assert child.stdout.readline().strip() == "running"
     time.sleep(0.3)  # well into the long part
@@ -68,6 +71,19 @@ def test_an_interrupted_bruteforce_raises_keyboard_interrupt_with_its_record(tmp
     done = sum("nan" not in row for row in rows)
     assert 0 < done < 20000 and done == summary["bruteforce"]["phases_done"]
     assert [n for n in os.listdir(tmp_path) if not n.startswith(".")] == ["out"]
+
+
+def test_an_interrupted_coupling_analysis_keeps_what_it_did(tmp_path):
+    # It used to run on to the end (the command line) or lose everything (no record).
+    out = tmp_path / "out"
+    code, stdout, stderr, seconds = _interrupt("coupling", out, catch=True)
+    assert code == 0, stderr
+    assert stdout.strip() == "interrupted interrupted False", stdout + stderr
+    assert seconds < PROMPT
+    with open(out / "summary.json") as f:
+        summary = json.load(f)
+    assert summary["status"] == "interrupted"
+    assert len(summary["instances"]) == 3
 
 
 def test_an_uncaught_interrupt_ends_a_sweep_as_python_does(tmp_path):

@@ -32,6 +32,7 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   }
   NetworkCouplingOptions analysis;
   analysis.cycle = CycleRunOptions{options.accuracy}.ToCycleOptions();
+  analysis.cycle.simulation.stop_requested = context.interrupt_requested;
   analysis.iprc.accuracy = options.accuracy;
   analysis.lags = options.lags;
   analysis.check = options.check;
@@ -49,7 +50,15 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   auto run = StartRecord<CouplingRun>("coupling", model, options);
   StagedOutput stage(context);
   run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
-  if (!run.coupling.failed_instance.empty()) {
+  if (run.coupling.interrupted) {
+    run.status = {"interrupted",
+                  "interrupted: " + std::to_string(run.coupling.instances.size()) +
+                      " instances' cycles, " +
+                      (run.coupling.pairs.empty() ? std::string("no locks")
+                                                  : std::string("the locks")) +
+                      " and " + std::to_string(run.coupling.checks.size()) +
+                      " checks were done; what follows is missing"};
+  } else if (!run.coupling.failed_instance.empty()) {
     const InstanceCycle& failed = run.coupling.instances.back();
     run.status = failed.cycle->ok() ? AdjointFailureStatus(*failed.iprc) : CycleFailureStatus(*failed.cycle);
     run.status.message = "instance " + QuoteInput(failed.name) + " alone: " + run.status.message;

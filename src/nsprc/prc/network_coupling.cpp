@@ -690,17 +690,14 @@ bool CouplingTermResult::Resolved() const {
          !(quadrature_error > std::max(kQuadratureTolerance * largest, state_error));
 }
 
-NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
-                                       const NetworkCouplingOptions& options,
-                                       const std::function<void(int, int)>& progress) {
+namespace {
+
+// Everything after the instances' own cycles and iPRCs, stage by stage (stop_here between them).
+void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions& options,
+                     const std::function<void(int, int)>& progress,
+                     const std::function<void()>& stop_here, Prepared& prepared) {
   const NetworkView* view = composite.network();
-  if (view == nullptr || view->couplings().empty()) {
-    throw std::logic_error("AnalyzeNetworkCoupling: the model shows no network with coupling terms");
-  }
-  Prepared prepared;
   NetworkCoupling& out = prepared.coupling;
-  for (int i = 0; i < options.lags; ++i) out.lags.push_back(static_cast<double>(i) / options.lags);
-  if (!Prepare(composite, options, prepared)) return std::move(out);
   const std::vector<InteractionQuadrature>& terms = prepared.terms;
   const int count = static_cast<int>(view->couplings().size());
   const int phase_model =
@@ -713,8 +710,10 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                       options.threads, out.terms[k]);
     }
     if (progress) progress(k + 1, total);
+    stop_here();
   }
   FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
+  stop_here();
   if (!out.pairs_are_network) {
     // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
     out.network_locks = FindNetworkLocks(
@@ -723,11 +722,45 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
           if (progress) progress(count + done, total);
         });
   }
+  stop_here();
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
+  stop_here();
   FindLagSensitivities(out, composite, options);
+  stop_here();
   if (progress && total > count) progress(total, total);
+}
+
+}  // namespace
+
+NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
+                                       const NetworkCouplingOptions& options,
+                                       const std::function<void(int, int)>& progress) {
+  const NetworkView* view = composite.network();
+  if (view == nullptr || view->couplings().empty()) {
+    throw std::logic_error("AnalyzeNetworkCoupling: the model shows no network with coupling terms");
+  }
+  Prepared prepared;
+  NetworkCoupling& out = prepared.coupling;
+  for (int i = 0; i < options.lags; ++i) out.lags.push_back(static_cast<double>(i) / options.lags);
+  const auto& stop = options.cycle.simulation.stop_requested;
+  const auto stop_here = [&] {
+    if (stop && stop()) throw Interrupted();
+  };
+  try {
+    const bool prepared_all = Prepare(composite, options, prepared);
+    stop_here();  // an instance's cycle search it stopped is no failure of that instance
+    if (prepared_all) AnalyzePrepared(composite, options, progress, stop_here, prepared);
+  } catch (const Interrupted&) {
+    out.interrupted = true;
+    out.failed_instance.clear();
+    // A check whose network cycle the interrupt stopped measured nothing.
+    std::erase_if(out.checks, [](const LockCheck& c) {
+      return c.message.find("interrupted at t =") != std::string::npos;
+    });
+  }
   return std::move(out);
 }
+
 
 std::vector<std::vector<int>> CoupledGroups(const NetworkView& network) {
   std::vector<std::pair<int, int>> links;

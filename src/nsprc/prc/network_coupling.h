@@ -113,6 +113,9 @@ struct NetworkCoupling {
   // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
   // `instances`, whose cycle and iPRC say why; nothing after it is computed).
   std::string failed_instance;
+  // Stopped by the cycle options' SimulationOptions::stop_requested (or an Interrupted thrown by
+  // `progress`): the stages before it are complete, the rest is missing.
+  bool interrupted = false;
 };
 
 struct NetworkCouplingOptions {
@@ -136,7 +139,8 @@ struct NetworkCouplingOptions {
 // `composite` must show a network (HybridModel::network()) with at least one coupling term
 // (std::logic_error otherwise: the api checks it as input). `progress(done, total)` counts the
 // terms, the starts of the whole network's phase model (when the pairs are not the network), then
-// the check.
+// the check. options.cycle.simulation.stop_requested is asked between stages and inside every
+// cycle search (NetworkCoupling::interrupted).
 NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
                                        const NetworkCouplingOptions& options,
                                        const std::function<void(int, int)>& progress = {});
