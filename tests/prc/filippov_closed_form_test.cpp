@@ -20,6 +20,7 @@
 #include "nsprc/prc/bruteforce_iprc.h"
 #include "nsprc/prc/iprc_agreement.h"
 #include "nsprc/prc/period_sensitivity.h"
+#include "nsprc/prc/sensitivity_analysis.h"
 
 namespace nsprc {
 namespace {
@@ -187,6 +188,17 @@ TEST(StickSlipWithPhaseZeroWhileSticking, PeriodSensitivitiesAsFromTheSlidingExi
   EXPECT_NEAR(c.iprc.z0[1], 0.0, 1e-8);
   EXPECT_NEAR(c.Sensitivity("v0"), -kSqrt3 / 2, 1e-8);
   EXPECT_NEAR(c.Sensitivity("c2"), kSqrt3, 1e-8);
+  // The iSRC of v0, which moves the belt phase zero slides along: its forced response starts at
+  // the surface's offset (from 0, its forward dT/dp was off by 0.19 and its shape by 0.3).
+  SensitivityRequest request;
+  request.table = {c.model->spec().ParameterIndex("v0")};
+  request.shapes = request.table;
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*c.model, c.cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.shapes.size(), 1u);
+  EXPECT_LT(analysis.shapes[0].response.periodicity_error, 1e-8);
+  EXPECT_LT(analysis.checks.at(0).shape.worst, 1e-5);
 }
 
 // ---------------------------------------------------------------------------------------------

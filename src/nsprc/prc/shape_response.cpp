@@ -91,6 +91,14 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   std::vector<RawSample> raw;
   Vector x(n), field(n);
   Matrix y = Matrix::Identity(n + 1, n + 1);
+  // Where phase zero slides along walls or a surface that p moves, the perturbed cycle starts on
+  // the moved ones: the forced response starts at their offset, as a landing sets it (from 0,
+  // the sliding forcing, which assumes it, and the periodicity contradicted each other).
+  const Event& last = tr.events.back();
+  const Vector start_offset = (forcing.WallOffset(last.after, last.x.data()) +
+                               forcing.SurfaceOffset(last.after, last.x.data()))
+                                  .col(0);
+  y.topRightCorner(n, 1) = start_offset;
   for (size_t s = 0; s < tr.segments.size(); ++s) {
     const Segment& seg = tr.segments[s];
     std::vector<double> times;
@@ -155,7 +163,9 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
   Matrix system(n + 1, n);
   Vector rhs(n + 1);
   system.topRows(n) = Matrix::Identity(n, n) - monodromy;
-  rhs.head(n) = forced + result.dT_dp * f0;
+  // gamma_1(0) = gamma0 + start_offset, and gamma_1(T) = M gamma0 + u(T) + T_1 F.
+  rhs.head(n) = forced - start_offset + result.dT_dp * f0;
+  if (!reference.IsReset()) condition_offset = start_offset;
   system.row(n) = c.transpose() * condition_map;
   rhs[n] = r - c.dot(condition_offset);
   const Vector gamma0 = system.colPivHouseholderQr().solve(rhs);
@@ -172,9 +182,10 @@ ShapeResponse ComputeShapeResponse(const HybridModel& model, const LimitCycle& c
     result.samples.push_back({sample.t, g, sample.event});
   }
   const Vector gamma_end = result.samples.back().gamma1;
+  const Vector gamma_start = result.samples.front().gamma1;  // gamma0 + start_offset
   // Scaled by gamma_1 or, where the shape hardly changes, by the forced response it balances.
   const double scale = std::max({max_norm, forced.cwiseAbs().maxCoeff(), 1e-300});
-  result.periodicity_error = (gamma_end - gamma0).cwiseAbs().maxCoeff() / scale;
+  result.periodicity_error = (gamma_end - gamma_start).cwiseAbs().maxCoeff() / scale;
   // Scaled by the sizes of the terms, not their product: a section along one state sees only
   // that component of gamma_1(0), which may itself be roundoff.
   const Vector gamma_at_condition = condition_map * gamma0 + condition_offset;
