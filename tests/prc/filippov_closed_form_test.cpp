@@ -201,6 +201,30 @@ TEST(StickSlipWithPhaseZeroWhileSticking, PeriodSensitivitiesAsFromTheSlidingExi
   EXPECT_LT(analysis.checks.at(0).shape.worst, 1e-5);
 }
 
+// A belt surface that k tilts, y = v0 + k x: the sliding mix a = q- / (q- - q+) moves with the
+// normal, and so does the exit condition n . F- = 0. Without those terms the iSRC of k failed
+// (forward dT/dp off by 0.18, shape by 1.6); dT/dk was right, z . d being 0 while sliding.
+TEST(StickSlipOnATiltedBelt, TheIsrcOfTheTiltAgreesWithFiniteDifferences) {
+  std::ifstream file(ModelPath("stick_slip"));
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::string faster = "faster = y > v0";
+  ASSERT_NE(text.find(faster), std::string::npos);
+  text.replace(text.find(faster), faster.size(), "faster = y - v0 - k*x > 0");
+  const std::string mu = "mu = {";
+  text.replace(text.find(mu), mu.size(), "k = 0.2\nmu = {");
+  SlidingCycle c = ComputeFromText(text);
+  ASSERT_TRUE(c.iprc.ok()) << c.iprc.message;
+  SensitivityRequest request;
+  request.table = {c.model->spec().ParameterIndex("k")};
+  request.shapes = request.table;
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*c.model, c.cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.shapes.size(), 1u);
+  EXPECT_LT(analysis.shapes[0].forward_relative_difference, 1e-6);
+  EXPECT_LT(analysis.checks.at(0).shape.worst, 1e-4);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sliding ended by a jump: the mass slides along y = v0 until x = 0.8, where a push h switches on
 // and turns the field away from the line at once. The jump's saltation matrix must carry the

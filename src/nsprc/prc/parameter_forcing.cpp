@@ -23,6 +23,18 @@ void ParameterForcing::FreeDerivative(const DiscreteState& d, const double* x) {
     model_.FreeParameterJacobian(d, x, full_dp_.data());
   }
   for (int c = 0; c < size(); ++c) free_dp_.col(c) = full_dp_.col(parameters_[c]);
+  if (!d.SlidingOnSurface()) return;
+  // A parameter that tilts the surface moves the sliding mix a = q- / (q- - q+) through
+  // q+- = n . F+-: da/dp gains (q- dn . F+ - q+ dn . F-) / (q- - q+)^2 along d = F+ - F-.
+  const Matrix& dn = SurfaceNormalChange(d.filippov, d, x);
+  if (dn.isZero()) return;
+  const ActiveField::FilippovSides& s = active_.Filippov(d, x);
+  const double gap = s.rate_minus - s.rate_plus;
+  for (int c = 0; c < size(); ++c) {
+    const double da =
+        (s.rate_minus * dn.col(c).dot(s.plus) - s.rate_plus * dn.col(c).dot(s.minus)) / (gap * gap);
+    free_dp_.col(c) += da * s.Jump();
+  }
 }
 
 const Matrix& ParameterForcing::FieldDerivative(const DiscreteState& d, const double* x) {
@@ -80,6 +92,25 @@ void ParameterForcing::AddProjectorChange(const DiscreteState& d, const double* 
                               gram_inverse * normals.transpose();
     out.col(c).noalias() -= change * field;
   }
+}
+
+const Matrix& ParameterForcing::SurfaceNormalChange(int surface, const DiscreteState& d,
+                                                    const double* x) {
+  if (surface_normal_change_.empty()) surface_normal_change_.resize(model_.num_surfaces());
+  Matrix& change = surface_normal_change_[surface];
+  if (change.size() > 0) return change;
+  change.setZero(n_, size());
+  Vector at_x(m_), shifted(n_);
+  model_.SurfaceParameterGradient(surface, d, x, at_x.data());
+  for (int s = 0; s < n_; ++s) {
+    shifted = Eigen::Map<const Vector>(x, n_);
+    shifted[s] += 1.0;
+    model_.SurfaceParameterGradient(surface, d, shifted.data(), full_grad_.data());
+    for (int c = 0; c < size(); ++c) {
+      change(s, c) = full_grad_[parameters_[c]] - at_x[parameters_[c]];
+    }
+  }
+  return change;
 }
 
 // d(grad c_j)/dp for the chosen parameters (n x size, not normalised), once per wall: the
@@ -181,7 +212,15 @@ Matrix ParameterForcing::SlidingExitShift(int surface, int side, const DiscreteS
   leaving.filippov = -1;
   leaving.side[surface] = static_cast<int8_t>(side);
   FreeDerivative(leaving, x);
-  return normal.transpose() * free_dp_;
+  Matrix shift = normal.transpose() * free_dp_;
+  // A tilted surface moves the exit condition n . F_side = 0 by dn/dp . F_side too.
+  const Matrix& dn = SurfaceNormalChange(surface, d, x);
+  if (!dn.isZero()) {
+    Vector field(n_);
+    model_.FreeField(leaving, x, field.data());
+    shift.noalias() += field.transpose() * dn;
+  }
+  return shift;
 }
 
 Matrix ParameterForcing::SurfaceShift(int surface, const DiscreteState& d, const double* x) {

@@ -54,6 +54,8 @@ class ParameterForcing {
   // out += (dP/dp) F_free while sliding: a parameter that tilts a wall turns the projector.
   void AddProjectorChange(const DiscreteState& d, const double* x, Matrix& out);
   const Matrix& NormalChange(int wall, const DiscreteState& d, const double* x);
+  // The same for switching surface k's gradient (a Filippov surface is affine in x).
+  const Matrix& SurfaceNormalChange(int surface, const DiscreteState& d, const double* x);
 
   const HybridModel& model_;
   std::vector<int> parameters_;
@@ -65,6 +67,7 @@ class ParameterForcing {
   Matrix result_;      // n x size
   Vector full_grad_;   // m
   std::vector<Matrix> normal_change_;  // per wall, n x size once computed (NormalChange)
+  std::vector<Matrix> surface_normal_change_;  // per surface (SurfaceNormalChange)
 };
 
 }  // namespace nsprc
