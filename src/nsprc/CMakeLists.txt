@@ -65,6 +65,7 @@ add_library(nsprc_sim
 target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shared)
 
 add_library(nsprc_orbit
+  orbit/coincident_events.cpp
   orbit/limit_cycle.cpp
   orbit/monodromy.cpp)
 target_link_libraries(nsprc_orbit PUBLIC nsprc_sim Threads::Threads)

@@ -381,5 +381,32 @@ TEST(PhaseLocking, ATouchingZeroIsNoLock) {
   EXPECT_TRUE(FindLockedLags(grid, drift, 1e-12).empty());
 }
 
+// Two integrate-and-fire neurons that excite each other lock in phase and fire at one instant:
+// the cycle stands, but a perturbation that lets a fire first and one that lets b fire first
+// shift the phase differently (-1.33 and +2.02 per unit of a.v), so there is no iPRC. It was ok,
+// with z and dT/dp that depended on which event was handled first.
+TEST(CoincidentEvents, InstancesFiringTogetherHaveNoIprc) {
+  const std::string lif = std::string(NSPRC_SOURCE_DIR) + "/models/lif/lif.toml";
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"lif-pair\"\n"
+      "[instances.a]\nmodel = \"" + lif + "\"\n"
+      "[instances.b]\nmodel = \"" + lif + "\"\ninit = { v = 0.5 }\n"
+      "[parameters]\nk = 0.05\n"
+      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.v\"\nterm = \"k*heav(a.v - 0.8)\"\n"
+      "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.v\"\nterm = \"k*heav(b.v - 0.8)\"\n";
+  const auto model = ModelFromNetwork(CompileNetworkText(text, "lif-pair.toml"));
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  EXPECT_NE(cycle.coincident_events.find("a."), std::string::npos) << cycle.coincident_events;
+  EXPECT_NE(cycle.coincident_events.find("b."), std::string::npos) << cycle.coincident_events;
+  const Iprc iprc = ComputeIprc(*model, cycle);
+  EXPECT_FALSE(iprc.ok());
+  EXPECT_STREQ(iprc.code(), "not_differentiable");
+  EXPECT_NE(iprc.message.find("not differentiable"), std::string::npos) << iprc.message;
+  // Each neuron alone fires alone.
+  const auto alone = model->network()->Alone(0, *model);
+  EXPECT_EQ(FindLimitCycle(*alone, alone->InitialState()).coincident_events, "");
+}
+
 }  // namespace
 }  // namespace nsprc

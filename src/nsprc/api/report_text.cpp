@@ -39,6 +39,11 @@ std::string CycleReport(const HybridModel& model, const LimitCycle& cycle) {
   out << "\n  diagnostics: trivial multiplier error "
       << Significant(cycle.trivial_multiplier_error, 2) << ", closure residual "
       << Significant(cycle.closure_residual, 2) << "\n";
+  if (!cycle.coincident_events.empty()) {
+    out << "  note: " << cycle.coincident_events
+        << " change the flow at one instant: the return map is not differentiable there, so the "
+           "multipliers are one side's and the cycle has no iPRC\n";
+  }
   return out.str();
 }
 

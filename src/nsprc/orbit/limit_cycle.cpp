@@ -15,6 +15,7 @@
 
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/orbit/coincident_events.h"
 #include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/hybrid_integrator.h"
 #include "nsprc/sim/saltation.h"
@@ -819,6 +820,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   cycle.trivial_multiplier = *trivial;
   cycle.trivial_multiplier_error = std::abs(*trivial - 1.0);
   cycle.clearances = FindClearances(model, accuracy, cycle.trajectory);
+  cycle.coincident_events = CoincidentEvents(model, accuracy, cycle.trajectory);
 
   // 5. The tests a cycle must pass, in the order of what they rule out.
   if (!(residual < accuracy.ReturnTolerance()) && handed_over_early) {

@@ -88,9 +88,13 @@ struct LimitCycle {
   double closure_residual = 0.0;          // |W (x(T) - x(0))| / max(1, |W x(0)|), W as below
   // Largest |W (x(t) - x(0))| / max(1, |W x(0)|) over the period: below
   // Accuracy::StallTolerance the returns have shrunk to a point. W scales each state by
-  // atol / atol_i (the identity unless the model gives a state its own absolute tolerance).
+  // rtol / atol_i (the identity with the default tolerances).
   double extent = 0.0;
   std::vector<Clearance> clearances;      // per surface and wall the cycle does not cross
+  // Two events that change the flow met together by it (CoincidentEvents: instances firing in
+  // phase), or empty. The cycle stands, but its return map is not differentiable there: its
+  // multipliers, iPRC and dT/dp are one-sided, and the iPRC refuses it.
+  std::string coincident_events;
   int newton_iterations = 0;
   double transient_time = 0.0;            // model time integrated before Newton shooting
   int transient_periods = 0;

@@ -67,6 +67,7 @@ std::vector<int> AscendingSegmentPieces(DenseOutput& dense, const std::vector<in
 
 const char* Iprc::code() const {
   if (status != LinearFlowStatus::kOk) return ToString(status);
+  if (!differentiable) return "not_differentiable";
   if (!normalization_ok()) return "normalization_failed";
   if (!periodicity_ok()) return "periodicity_failed";
   return conditioning_ok() ? "ok" : "ill_conditioned";
@@ -219,7 +220,14 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
-    if (!result.conditioning_ok()) {
+    if (!cycle.coincident_events.empty()) {
+      result.differentiable = false;
+      result.message = cycle.coincident_events +
+                       " change the flow at one instant, both met by it: the phase response "
+                       "is not differentiable there (a perturbation that lets one come first and "
+                       "one that lets the other come first shift the phase differently), so the "
+                       "cycle has no iPRC; its samples are one side's";
+    } else if (!result.conditioning_ok()) {
       result.message = "the cycle contracts by only 1 - |mu| = " + FormatNumber(gap) +
                        " per period, so z0, the monodromy's left eigenvector, is uncertain by the "
                        "monodromy's error over that gap, about " +

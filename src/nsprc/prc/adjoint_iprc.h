@@ -73,14 +73,16 @@ struct Iprc {
   bool periodicity_ok() const { return periodicity_error <= normalization_tolerance; }
   // z0 is known to the same tolerance.
   bool conditioning_ok() const { return eigenvector_error <= normalization_tolerance; }
-  // Right to the requested accuracy: the sweep completed, z . F = 1 held, z came back to z0 and
-  // z0 is known well enough.
+  // The cycle's return map is differentiable (LimitCycle::coincident_events is empty).
+  bool differentiable = true;
+  // Right to the requested accuracy: the cycle has an iPRC, the sweep completed, z . F = 1 held,
+  // z came back to z0 and z0 is known well enough.
   bool ok() const {
-    return status == LinearFlowStatus::kOk && normalization_ok() && periodicity_ok() &&
-           conditioning_ok();
+    return differentiable && status == LinearFlowStatus::kOk && normalization_ok() &&
+           periodicity_ok() && conditioning_ok();
   }
-  // "ok", the sweep's LinearFlowStatus code, "normalization_failed", "periodicity_failed" or
-  // "ill_conditioned".
+  // "ok", the sweep's LinearFlowStatus code, "not_differentiable", "normalization_failed",
+  // "periodicity_failed" or "ill_conditioned".
   const char* code() const;
 
   bool has_dense() const { return !segment_pieces.empty(); }
