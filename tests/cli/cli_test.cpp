@@ -152,6 +152,11 @@ TEST_F(CliTest, BadTolerance) {
   ExpectBadInput("simulate square-walls --atol =1e-3", "--atol expects VALUE|STATE=VALUE");
   ExpectBadInput("simulate square-walls --atol Ca=1e-12",
                  "--atol: model 'square-walls' has no state 'Ca' (states: x, y)");
+  // Given twice, it used to take the last value silently (a repeated --set is refused).
+  ExpectBadInput("simulate square-walls --atol x=1e-8 --atol x=1e-6",
+                 "--atol 'x' is given twice (1e-08 and 1e-06): give it once");
+  ExpectBadInput("simulate square-walls --atol 1e-8 --atol 1e-6",
+                 "--atol is given twice ('1e-8' and '1e-6'): give it once");
 }
 
 // Per-state tolerances reach the run and its summary, and a list option takes one value per flag,

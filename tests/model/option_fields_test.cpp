@@ -125,20 +125,21 @@ struct ToleranceOptions {
 };
 
 // A number for all items is written as a number; with overrides, as the texts a user types, and
-// read back either way. The last override of a name wins.
+// read back either way.
 TEST_F(OptionFieldsTest, NumberByNameRoundTripsAsANumberOrTexts) {
   ToleranceOptions given;
   EXPECT_TRUE(std::holds_alternative<double>(CollectOptions(given)[0].value));
   given.atol.all = 1e-12;
-  given.atol.by_name = {{"Ca", 1e-16}, {"Ca", 1e-17}};
+  given.atol.by_name = {{"Ca", 1e-16}, {"K", 1e-17}};
   const OptionList list = CollectOptions(given);
   EXPECT_EQ(std::get<std::vector<std::string>>(list[0].value),
-            (std::vector<std::string>{"1e-12", "Ca=1e-16", "Ca=1e-17"}));
+            (std::vector<std::string>{"1e-12", "Ca=1e-16", "K=1e-17"}));
   ToleranceOptions read;
   ApplyOptions(list, "test", read);
   EXPECT_EQ(read.atol.all, 1e-12);
   ASSERT_NE(read.atol.Find("Ca"), nullptr);
-  EXPECT_EQ(*read.atol.Find("Ca"), 1e-17);
+  EXPECT_EQ(*read.atol.Find("Ca"), 1e-16);
+  EXPECT_EQ(*read.atol.Find("K"), 1e-17);
   EXPECT_EQ(read.atol.Find("h"), nullptr);
   // Overrides alone keep the number for all items.
   ToleranceOptions only;
@@ -158,6 +159,26 @@ TEST_F(OptionFieldsTest, NumberByNameEntriesAreChecked) {
   o.atol.by_name = {{"h", 2.0}};
   EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
             "atol 'h' must be a finite number in (0, 1), got 2");
+}
+
+// A value given twice would silently take the last one, as a repeated --set would: refused.
+TEST_F(OptionFieldsTest, NumberByNameRefusesAValueGivenTwice) {
+  const Field field{"atol", "", OpenInterval(0, 1), {}, "VALUE|STATE=VALUE"};
+  NumberByName value;
+  EXPECT_EQ(InputErrorMessage([&] { ReadNumberByName(field, {"1e-8", "h=1e-3", "1e-6"}, value); }),
+            "atol is given twice ('1e-8' and '1e-6'): give it once");
+  ToleranceOptions o;
+  ReadNumberByName(field, {"h=1e-8", "v=1e-3", "h=1e-6"}, o.atol);
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "atol 'h' is given twice (1e-08 and 1e-06): give it once");
+  // Through a summary's option list too.
+  ToleranceOptions read;
+  EXPECT_EQ(InputErrorMessage([&] {
+              ApplyOptions({{"atol", std::vector<std::string>{"1e-9", "h=1e-8", "h=1e-7"}}},
+                           "test", read);
+              ValidateFields(read);
+            }),
+            "atol 'h' is given twice (1e-08 and 1e-07): give it once");
 }
 
 struct StrengthOptions {

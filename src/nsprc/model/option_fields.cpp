@@ -1,5 +1,6 @@
 #include "nsprc/model/option_fields.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -85,6 +86,7 @@ std::vector<std::string> NumberByName::Texts() const {
 void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
                       NumberByName& value) {
   value.by_name.clear();
+  const std::string* plain = nullptr;  // the number for all items, if one was given
   for (const std::string& text : texts) {
     const size_t eq = text.find('=');
     const std::string_view entry = text;
@@ -95,6 +97,12 @@ void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
                        QuoteInput(text));
     }
     if (eq == std::string::npos) {
+      // Given twice, it would silently take the last number.
+      if (plain != nullptr) {
+        throw InputError(OptionName(field) + " is given twice (" + QuoteInput(*plain) +
+                         " and " + QuoteInput(text) + "): give it once");
+      }
+      plain = &text;
       value.all = read.value;
     } else {
       value.by_name.emplace_back(text.substr(0, eq), read.value);
@@ -143,8 +151,17 @@ void FieldValidator::operator()(const Field& field, const std::vector<double>& v
 
 void FieldValidator::operator()(const Field& field, const NumberByName& value) const {
   (*this)(field, value.all);
-  for (const auto& [name, number] : value.by_name) {
+  for (auto it = value.by_name.begin(); it != value.by_name.end(); ++it) {
+    const auto& [name, number] = *it;
     if (name.empty()) throw InputError(OptionName(field) + ": an override without a name");
+    // Given twice, it would silently take the last value (as a repeated --set would).
+    const auto earlier = std::find_if(value.by_name.begin(), it,
+                                      [&](const auto& entry) { return entry.first == name; });
+    if (earlier != it) {
+      throw InputError(OptionName(field) + " " + QuoteInput(name) + " is given twice (" +
+                       FormatNumber(earlier->second) + " and " + FormatNumber(number) +
+                       "): give it once");
+    }
     if (InBounds(field.bounds, number)) continue;
     throw InputError(OptionName(field) + " " + QuoteInput(name) + " must be " +
                      RangeText(field.bounds, field.noun) + ", got " + FormatNumber(number));

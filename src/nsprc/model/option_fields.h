@@ -42,11 +42,12 @@ inline Bounds PhaseCount() { return Between(1, 1e5); }
 
 // A number for every item of a list (every state of a model, say) with overrides of single
 // items by name. As text, one entry per value: "1e-10" sets `all`, "NAME=VALUE" one item, as
-// in `--atol 1e-10 --atol Ca=1e-16`.
+// in `--atol 1e-10 --atol Ca=1e-16`; each at most once (a repeat is refused, as a repeated --set
+// is).
 struct NumberByName {
   NumberByName(double all = 0.0) : all(all) {}  // NOLINT: a plain number means all items
   double all;
-  std::vector<std::pair<std::string, double>> by_name;  // later entries win
+  std::vector<std::pair<std::string, double>> by_name;  // a name at most once
 
   // The override for `name`, or nullptr.
   const double* Find(std::string_view name) const;
@@ -76,7 +77,8 @@ std::string OptionName(const Field& field);
 std::string OptionName(std::string_view name);
 std::string CommandLineFlag(const Field& field);  // "--event-window"
 
-// Throws InputError naming the option when a value is outside its bounds or not finite.
+// Throws InputError naming the option when a value is outside its bounds or not finite, or when a
+// NumberByName overrides a name twice.
 class FieldValidator {
  public:
   void operator()(const Field& field, int value) const;
@@ -92,7 +94,7 @@ class FieldValidator {
 
 // Sets `value` from text entries (NumberByName::Texts(), or flags as typed): a plain number sets
 // `all` (which otherwise keeps its value), the NAME=VALUE entries replace the overrides. Throws
-// InputError naming the option and the entry.
+// InputError naming the option and the entry, or the plain numbers when there are two.
 void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
                       NumberByName& value);
 
