@@ -82,6 +82,14 @@ TEST_F(NetworkCliTest, ACheckStrengthMustBeAPositiveNumber) {
                  "--check-strength");
 }
 
+// Without --check no strength is run: --check-strength alone used to be silently ignored.
+TEST_F(NetworkCliTest, ACheckStrengthNeedsTheCheck) {
+  ExpectBadInput("coupling " + Quoted("pair.toml") + " --check-strength 0.5 --out " + Quoted("out"),
+                 "--check-strength has no use without --check: add --check, or leave "
+                 "--check-strength out");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out"));
+}
+
 TEST_F(NetworkCliTest, AnalysesReadANetworkAndItsDottedNames) {
   const CliRun run = RunCli("iprc " + Quoted("pair.toml") + " --set b.w=2.01 --phases 10 --out " +
                             Quoted("out"));

@@ -181,6 +181,31 @@ TEST_F(OptionFieldsTest, NumberByNameRefusesAValueGivenTwice) {
             "atol 'h' is given twice (1e-08 and 1e-07): give it once");
 }
 
+struct CheckOptions {
+  bool check = false;
+  std::vector<double> strengths = {1.0};
+  template <class Self, class Visitor>
+  static void Fields(Self& self, Visitor& visit) {
+    visit({"check", ""}, self.check);
+    visit({.name = "strengths", .doc = "", .bounds = Positive(), .needs = "check"},
+          self.strengths);
+  }
+};
+
+// An option that only has a use with another is refused without it, rather than ignored.
+TEST_F(OptionFieldsTest, AFieldGivenWithoutTheFieldItNeedsIsRefused) {
+  CheckOptions o;
+  ValidateFields(o);
+  o.strengths = {0.5};
+  EXPECT_EQ(InputErrorMessage([&] { ValidateFields(o); }),
+            "strengths has no use without check: add check, or leave strengths out");
+  o.check = true;
+  ValidateFields(o);
+  o.strengths = {1.0};  // the default: nothing given
+  o.check = false;
+  ValidateFields(o);
+}
+
 struct StrengthOptions {
   std::vector<double> strengths = {1.0, 0.5};
   template <class Self, class Visitor>

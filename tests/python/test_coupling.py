@@ -124,3 +124,8 @@ def test_the_check_runs_at_the_strengths_given(network):
     assert r.options["check_strengths"] == [0.5]
     with pytest.raises(nsprc.InputError, match="check_strengths"):
         nsprc.coupling(network, check=True, check_strengths=["half"])
+    # Without the check they would be ignored.
+    with pytest.raises(nsprc.InputError,
+                       match="check_strengths has no use without check: add check, or leave "
+                             "check_strengths out"):
+        nsprc.coupling(network, check_strengths=[0.5])

@@ -37,7 +37,8 @@ struct CouplingRunOptions {
            .bounds = Positive(),
            .flag = "--check-strength",
            .type_name = "FACTOR",
-           .noun = "multiple"},
+           .noun = "multiple",
+           .needs = "check"},
           self.check_strengths);
     visit({.name = "lag_params",
            .doc = "A parameter whose effect on each stable locked lag, d psi*/dp, to find from H "

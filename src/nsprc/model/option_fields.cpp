@@ -168,6 +168,20 @@ void FieldValidator::operator()(const Field& field, const NumberByName& value) c
   }
 }
 
+void CheckNeededFields(const std::vector<Field>& fields, const OptionList& values,
+                       const OptionList& defaults) {
+  const auto given = [&](size_t i) { return values[i].value != defaults[i].value; };
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].needs.empty() || !given(i)) continue;
+    for (size_t j = 0; j < fields.size(); ++j) {
+      if (fields[j].name != fields[i].needs || given(j)) continue;
+      throw InputError(OptionName(fields[i]) + " has no use without " + OptionName(fields[j]) +
+                       ": add " + OptionName(fields[j]) + ", or leave " + OptionName(fields[i]) +
+                       " out");
+    }
+  }
+}
+
 OptionApplier::OptionApplier(const OptionList& list, std::string source)
     : list_(list), source_(std::move(source)), used_(list.size(), false) {}
 

@@ -66,6 +66,10 @@ struct Field {
   std::string_view noun = "number";  // in messages: "must be a positive finite time"
   bool required = false;             // a list that must not be empty
   bool nonempty = false;             // a text that, given, must not be empty (--shard "")
+  // The field of the same list without which this one has no use ("check" for the strengths a
+  // check runs at): this one given (away from its default) while that one is not is refused, as
+  // it would silently be ignored.
+  std::string_view needs = {};
 };
 
 // How a front end names options in its messages: "event_window" (the library, Python) or
@@ -97,12 +101,6 @@ class FieldValidator {
 // InputError naming the option and the entry, or the plain numbers when there are two.
 void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
                       NumberByName& value);
-
-template <class Options>
-void ValidateFields(const Options& options) {
-  FieldValidator validator;
-  Options::Fields(options, validator);
-}
 
 // A field's value as data, for writing summaries and reading them back (std::monostate: an
 // optional field left unset, written as null).
@@ -144,6 +142,30 @@ OptionList CollectOptions(const Options& options) {
   OptionCollector collector;
   Options::Fields(options, collector);
   return collector.list;
+}
+
+// The fields of a list, in list order.
+struct FieldEntries {
+  template <class T>
+  void operator()(const Field& field, const T&) { fields.push_back(field); }
+  std::vector<Field> fields;
+};
+
+// Throws InputError naming both options when a field with Field::needs has a value other than
+// its default while the field it needs has its default; `values` and `defaults` are the fields'
+// values in the same order. A needed field that is not in the list is not checked here (a
+// nested list is checked again as part of the list that holds both).
+void CheckNeededFields(const std::vector<Field>& fields, const OptionList& values,
+                       const OptionList& defaults);
+
+// Every field in its bounds, and none given without the field it needs.
+template <class Options>
+void ValidateFields(const Options& options) {
+  FieldValidator validator;
+  Options::Fields(options, validator);
+  FieldEntries entries;
+  Options::Fields(options, entries);
+  CheckNeededFields(entries.fields, CollectOptions(options), CollectOptions(Options{}));
 }
 
 // Sets the fields named in `list` (fields it does not name keep their values); throws InputError
