@@ -167,6 +167,11 @@ TEST_F(SweepCliTest, BadSweepsAreNamed) {
   ExpectBadInput("sweep stuart-landau --param w=1:2:0" + out, "COUNT must be from 1");
   ExpectBadInput("sweep stuart-landau --param w=1:2:1" + out, "STOP must equal START");
   ExpectBadInput("sweep stuart-landau --param w=1:2:3 --param w=3:4:2" + out, "swept twice");
+  // The reference is the model's value without the sweep: one set for it contradicts that (it
+  // used to be taken at the value set).
+  ExpectBadInput("sweep stuart-landau --param w=1:2:3 --set w=5" + out,
+                 "'w' is both swept (--param 'w=1:2:3') and set (--set 'w=5'): give one or the "
+                 "other");
   ExpectBadInput("sweep square-walls --param a=-1:1:3" + out, "'a' must be positive, got -1");
   ExpectBadInput("sweep stuart-landau --param w=1:2:3 --threads -1" + out, "--threads");
   ExpectBadInput("sweep stuart-landau --param w=1:2:3 --phases 0" + out, "--phases");

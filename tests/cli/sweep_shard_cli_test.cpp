@@ -18,10 +18,6 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using Json = nlohmann::json;
 
-// 5 x 2 points, two without a cycle (w = b); the model's own w = b has none either, so that
-// rhythms are compared with the first ok point, which no shard but the second holds.
-constexpr const char* kGrid = "sweep stuart-landau --set w=1 --param w=1:3:5 --param b=1:1.5:2";
-const std::string kSweep = std::string(kGrid) + " --phases 8";
 
 int FileCount(const std::filesystem::path& dir) {
   int files = 0;
@@ -33,11 +29,21 @@ int FileCount(const std::filesystem::path& dir) {
 
 class SweepShardCliTest : public CliTest {
  protected:
+  SweepShardCliTest() { std::ofstream(dir_ / "w1.json") << R"({"w": 1})"; }
+  // 5 x 2 points, two without a cycle (w = b); the model's own w = b (from a parameter file: a
+  // swept parameter may not be --set) has none either, so that rhythms are compared with the
+  // first ok point, which no shard but the second holds.
+  std::string Grid() const {
+    return "sweep stuart-landau --params " + Quoted("w1.json") +
+           " --param w=1:3:5 --param b=1:1.5:2";
+  }
+  std::string Sweep() const { return Grid() + " --phases 8"; }
   CliRun Run(const std::string& arguments, const std::string& out) const {
     return RunCli(arguments + " --out " + Quoted(out));
   }
   // The whole sweep into whole/, and shard K of 3 into shard-K/.
-  void RunWholeAndShards(const std::string& sweep = kSweep) {
+  void RunWholeAndShards() { RunWholeAndShards(Sweep()); }
+  void RunWholeAndShards(const std::string& sweep) {
     const CliRun whole = Run(sweep, "whole");
     ASSERT_EQ(whole.exit_code, 0) << whole.output;
     for (const char* k : {"1", "2", "3"}) {
@@ -124,10 +130,10 @@ TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
                  "is one of the shards' folders: the merged sweep would replace it");
   EXPECT_TRUE(std::filesystem::exists(dir_ / "shard-1" / "shard.csv"));
 
-  ASSERT_EQ(Run(std::string(kGrid) + " --phases 9 --shard 2/3", "other").exit_code, 0);
+  ASSERT_EQ(Run(Grid() + " --phases 9 --shard 2/3", "other").exit_code, 0);
   ExpectMergeRefused(Folders({"shard-1", "other", "shard-3"}),
                      "are shards of different sweeps: option 'phases' is 9 in ");
-  ASSERT_EQ(Run(kSweep + " --shard 2/4", "quarter").exit_code, 0);
+  ASSERT_EQ(Run(Sweep() + " --shard 2/4", "quarter").exit_code, 0);
   ExpectMergeRefused(Folders({"shard-1", "quarter", "shard-3"}), "number of shards is 4 in ");
 
   // A shard that did not finish, and one whose iPRC file went missing.

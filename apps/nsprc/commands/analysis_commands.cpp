@@ -41,7 +41,9 @@ Command AddAnalysisCommand(CLI::App& app, const Analysis<Options, Run>& analysis
                                  ? "nsprc-out/MODEL; a shard's nsprc-out/MODEL-shard-K-of-N"
                                  : "nsprc-out/MODEL");
   return {command, [args, analysis](const Provenance& provenance) {
-            const auto model = LoadModel(args->model.Request());
+            const ModelRequest request = args->model.Request();
+            CheckModelRequest(args->options, request);
+            const auto model = LoadModel(request);
             RunPrinter printer(analysis.name, analysis.progress_unit);
             const Run run = analysis.run(
                 *model, args->options,

@@ -29,6 +29,13 @@ struct Analysis {
   bool repeatable = true;  // from its summary.json by rerun (not: a measurement of speed)
 };
 
+// Throws InputError when the options contradict what the request sets on the model (a parameter
+// both swept and set); a front end that takes a ModelRequest calls it before loading the model.
+template <class Options>
+void CheckModelRequest(const Options& options, const ModelRequest& request) {
+  if constexpr (requires { options.CheckRequest(request); }) options.CheckRequest(request);
+}
+
 template <class Visitor>
 void VisitAnalyses(Visitor&& visit) {
   visit(Analysis<SimulateRunOptions, SimulateRun>{

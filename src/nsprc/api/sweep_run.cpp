@@ -8,6 +8,7 @@
 #include "nsprc/api/report_text.h"
 #include "nsprc/api/internal/run_steps.h"
 #include "nsprc/io/sweep_output.h"
+#include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 
 namespace nsprc {
@@ -131,6 +132,18 @@ SweepOptions SweepRunOptions::ToSweepOptions(const HybridModel& model) const {
   options.iprc.accuracy = accuracy;
   options.Validate(model);
   return options;
+}
+
+void SweepRunOptions::CheckRequest(const ModelRequest& request) const {
+  for (const std::string& text : params) {
+    const std::string name = ParseSweepAxis(text).name;
+    for (const auto& [set, value] : request.settings) {
+      if (set != name) continue;
+      throw InputError(QuoteInput(name) + " is both swept (--param " + QuoteInput(text) +
+                       ") and set (--set " + QuoteInput(set + "=" + value) +
+                       "): give one or the other");
+    }
+  }
 }
 
 std::string SweepRunOptions::FolderName(const std::string& model) const {

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "nsprc/api/model_catalogue.h"
 #include "nsprc/api/run_record.h"
 #include "nsprc/prc/parameter_sweep.h"
 
@@ -41,6 +42,9 @@ struct SweepRunOptions {
   }
   // The library's options for `model`, validated: throws InputError naming the problem.
   SweepOptions ToSweepOptions(const HybridModel& model) const;
+  // Throws InputError for a swept parameter that the request also sets (--set): the sweep's
+  // reference is the model without the sweep, and a value set for it contradicts that.
+  void CheckRequest(const ModelRequest& request) const;
   // The name of the folder a front end writes to when given none: the model's, or for a shard
   // "MODEL-shard-K-of-N", so that shards run without one never replace each other's.
   std::string FolderName(const std::string& model) const;
