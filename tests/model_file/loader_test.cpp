@@ -228,6 +228,23 @@ TEST(ModelFileErrors, WallsThatAreOneConstraint) {
   EXPECT_NO_THROW(Compile(walls("1 - x", "1 - x + a*y")));
 }
 
+// The file around the equations with `from` replaced by `to`.
+std::string FileWith(const std::string& from, const std::string& to) {
+  std::string text = File("x' = y\ny' = -x");
+  return text.replace(text.find(from), from.size(), to);
+}
+
+// A default outside the parameter's own domain passed the loader and ran, while --set refused
+// the same value.
+TEST(ModelFileErrors, ADefaultOutsideItsDomain) {
+  const std::string b = "b = { value = 2, domain = \"positive\" }";
+  EXPECT_EQ(ErrorOf(FileWith(b, "b = { value = -1, domain = \"positive\" }")),
+            "m.toml:6:15: parameter 'b' must be positive (its domain), got -1");
+  EXPECT_EQ(ErrorOf(FileWith(b, "b = { value = -0.5, domain = \"nonnegative\" }")),
+            "m.toml:6:15: parameter 'b' must be non-negative (its domain), got -0.5");
+  EXPECT_NO_THROW(Compile(FileWith(b, "b = { value = 0, domain = \"nonnegative\" }")));
+}
+
 TEST(ModelFileErrors, PhaseAndFiles) {
   const std::string no_state = "format = \"nsprc-model 1\"\nname = \"m\"\n"
                                "state = [{ name = \"x\" }]\n[parameters]\na = 1\n"

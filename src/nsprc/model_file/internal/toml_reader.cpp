@@ -167,6 +167,17 @@ void TomlReader::CheckName(const toml::node& node, const std::string& name, bool
   }
 }
 
+// A default outside the domain would run, while --set refuses the same value.
+void TomlReader::CheckInDomain(const toml::node& node, const ParameterInfo& p) const {
+  const char* domain = p.domain == ParameterDomain::kPositive && !(p.value > 0) ? "positive"
+                       : p.domain == ParameterDomain::kNonNegative && !(p.value >= 0)
+                           ? "non-negative"
+                           : nullptr;
+  if (domain == nullptr) return;
+  Fail(node, "parameter " + QuoteInput(p.name) + " must be " + domain + " (its domain), got " +
+                 FormatNumber(p.value));
+}
+
 void TomlReader::ReadParameters(const toml::node& node, ModelSpec& spec) const {
   if (!node.is_table()) Fail(node, "'parameters' must be a table");
   for (const auto& [key, value] : InFileOrder(*node.as_table())) {
@@ -197,6 +208,7 @@ void TomlReader::ReadParameters(const toml::node& node, ModelSpec& spec) const {
     }
     if (p.unit.empty()) p.unit.assign(1, '1');
     if (!std::isfinite(p.value)) Fail(*value, "a parameter's value must be finite");
+    CheckInDomain(value->is_table() ? *value->as_table()->get("value") : *value, p);
     spec.parameters.push_back(std::move(p));
   }
 }

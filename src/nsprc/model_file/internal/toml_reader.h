@@ -50,6 +50,8 @@ class TomlReader {
 
   // [parameters]: NAME = number or { value, unit, domain, doc }, appended to spec.parameters in
   // file order; a name already a state is an error.
+  // Throws at `node` (the value's) when p.value lies outside p.domain.
+  void CheckInDomain(const toml::node& node, const ParameterInfo& p) const;
   void ReadParameters(const toml::node& node, ModelSpec& spec) const;
 
   // Table entries in file order (toml++ iterates tables by key).
