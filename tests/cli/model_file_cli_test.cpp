@@ -60,6 +60,23 @@ TEST_F(CliTest, CheckNamesTheErrorsPlace) {
   ExpectBadInput("cycle " + ShellQuote(file), file + ":5:24: unknown name 'omgea'");
 }
 
+// A wall or surface whose expression is not finite at the initial state (a division by zero)
+// was reported as a violation of the wall.
+TEST_F(CliTest, AWallOrSurfaceNotFiniteAtTheStartIsNamed) {
+  const std::string model = "format = \"nsprc-model 1\"\nname = \"m\"\n"
+                            "state = [{ name = \"x\", init = 1 }, { name = \"y\" }]\n";
+  std::ofstream(dir_ / "wall.toml")
+      << model << "[dynamics]\nequations = \"x' = y\\ny' = -x\"\n"
+      << "[[walls]]\nname = \"w1\"\nc = \"1 - x/0\"\n[phase]\nsurface = \"x\"\n";
+  ExpectBadInput("simulate " + Quoted("wall.toml"),
+                 "wall 'w1': c is not finite at the initial state (-inf)");
+  std::ofstream(dir_ / "surface.toml")
+      << model << "[dynamics]\nequations = \"x' = y\\ny' = -x + heav(y/0)\"\n"
+      << "[phase]\nsurface = \"x\"\n";
+  ExpectBadInput("simulate " + Quoted("surface.toml"),
+                 "surface 'y/0 = 0': g is not finite at the initial state (nan)");
+}
+
 TEST_F(CliTest, NamesAndFilesAreToldApart) {
   ExpectBadInput("check sns-hip", "check reads a model file (a path ending in .toml), got 'sns-hip'");
   ExpectBadInput("cycle sns-hip.toml",

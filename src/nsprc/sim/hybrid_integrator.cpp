@@ -142,9 +142,20 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   }
   const double contact = options_.accuracy.WallContactTolerance();
   for (int j = 0; j < model_.num_walls(); ++j) {
+    const std::string& name = model_.spec().walls[j].name;
     const double c = model_.Wall(j, discrete, x0.data());
-    if (c < -contact) {
-      throw InputError("initial state violates hard wall '" + model_.spec().walls[j].name + "'");
+    // -inf is no violation to report: the wall's expression breaks down there (a division by 0).
+    if (!std::isfinite(c)) {
+      throw InputError("wall " + QuoteInput(name) + ": c is not finite at the initial state (" +
+                       FormatNumber(c) + ")");
+    }
+    if (c < -contact) throw InputError("initial state violates hard wall " + QuoteInput(name));
+  }
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    const double g = model_.Surface(k, discrete, x0.data());
+    if (!std::isfinite(g)) {
+      throw InputError("surface " + QuoteInput(model_.spec().surfaces[k].name) +
+                       ": g is not finite at the initial state (" + FormatNumber(g) + ")");
     }
   }
   t_ = t0;
