@@ -26,7 +26,7 @@ std::string SettingText(const std::string& name, py::handle value) {
 // imaginary part numpy would drop, nor strings).
 Vector StateVector(const HybridModel& h, const py::object& x) {
   const int n = h.num_states();
-  const std::string expected = "x must be " + std::to_string(n) + " numbers, one per state";
+  const std::string expected = "x must be " + CountOf(n, "number") + ", one per state";
   py::array array;
   try {
     array = py::module_::import("numpy").attr("asarray")(x);

@@ -13,9 +13,12 @@
 #include "nsprc/api/iprc_run.h"
 #include "nsprc/api/model_catalogue.h"
 #include "nsprc/api/rerun.h"
+#include "nsprc/api/simulate_run.h"
 #include "nsprc/api/sweep_run.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "prc/closed_forms.h"
+#include "test_util.h"
 
 namespace nsprc {
 namespace {
@@ -84,6 +87,25 @@ TEST(ApiRuns, BadOptionsThrowBeforeAnythingIsWritten) {
   EXPECT_FALSE(std::filesystem::exists(dir));
   EXPECT_THROW(LoadModel({"no-such-model", "", {}}), InputError);
   EXPECT_THROW(LoadModel({"stuart-landau", "", {{"nope", "1"}}}), InputError);
+}
+
+// A dimensionless model's time unit "1" is no unit to print: "simulated to 5 1" read as 51.
+TEST(ApiRuns, ADimensionlessTimeIsPrintedWithoutAUnit) {
+  const auto model = LoadModel({"stuart-landau", "", {}});
+  SimulateRunOptions options;
+  options.t_end = 5;
+  const SimulateRun run = RunSimulate(*model, options);
+  EXPECT_THAT(run.BriefReport(), HasSubstr("simulated to 5, "));
+  EXPECT_THAT(run.Report(), HasSubstr("simulated 0 to 5 in "));
+  options.t_end = 1e9;
+  EXPECT_THAT(testing::InputErrorMessage([&] { RunSimulate(*model, options); }),
+              HasSubstr("'s run time (50000): simulate in pieces"));
+  EXPECT_EQ(WithUnit("5", "1"), "5");
+  EXPECT_EQ(WithUnit("5", "ms"), "5 ms");
+  EXPECT_EQ(AxisLabel("t", "1"), "t");
+  EXPECT_EQ(AxisLabel("t", "ms"), "t [ms]");
+  EXPECT_EQ(CountOf(1, "number"), "1 number");
+  EXPECT_EQ(CountOf(3, "number"), "3 numbers");
 }
 
 TEST(ApiRuns, TheContextSeesTheCycleFirstThenProgressToTheTotal) {

@@ -54,6 +54,8 @@ TEST(ModelFileSurfaces, ClipHasTwoKinksAndAbsOne) {
   const auto m = Compile(File("x' = y\ny' = -clip(x, -1, 1) - abs(y)"));
   EXPECT_THAT(SurfaceNames(m),
               ::testing::ElementsAre("x = 1:kink", "x = -1:kink", "y = 0:kink", "x = 0:marker"));
+  // g of the lower corner read "x - -1".
+  EXPECT_THAT(m.surface_functions, ::testing::ElementsAre("x - 1", "x + 1", "y", "x"));
 }
 
 // heav(if x > 0 then y - 1 else y + 1): the inner surface y - 1 (or y + 1) depends on the side of

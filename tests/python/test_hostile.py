@@ -227,6 +227,15 @@ def test_a_state_is_one_number_per_state(x):
     _input_error(lambda: m.jacobian(x), "x must be 2 numbers, one per state")
 
 
+def test_a_one_state_model_asks_for_1_number(tmp_path):
+    # It asked for "1 numbers".
+    path = tmp_path / "one.toml"
+    path.write_text('format = "nsprc-model 1"\nname = "one"\nstate = [{ name = "x" }]\n'
+                    '[dynamics]\nequations = "x\' = -x"\n[phase]\nsurface = "x"\n')
+    m = nsprc.load(path)
+    _input_error(lambda: m.field([1, 2]), "x must be 1 number, one per state")
+
+
 def test_a_state_may_be_any_real_sequence():
     m = nsprc.load("stuart-landau")
     assert m.field((1, 0)).tolist() == m.field(np.array([1.0, 0.0])).tolist() == \

@@ -13,10 +13,6 @@ std::string Significant(double value, int digits, bool trailing_zeros) {
   return text.str();
 }
 
-std::string WithUnit(const std::string& number, const std::string& unit) {
-  return unit == "1" ? number : number + " " + unit;
-}
-
 std::string SecondsText(double seconds) { return Significant(seconds, 3) + " s"; }
 
 std::string DurationText(double seconds) {

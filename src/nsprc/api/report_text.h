@@ -5,6 +5,7 @@
 #include <string>
 
 #include "nsprc/api/run_record.h"
+#include "nsprc/model/format.h"  // WithUnit
 #include "nsprc/orbit/limit_cycle.h"
 #include "nsprc/prc/adjoint_iprc.h"
 
@@ -13,8 +14,6 @@ namespace nsprc {
 // `value` to `digits` significant digits; with `trailing_zeros` all of them are shown (6.28318530
 // rather than 6.2831853, so that the printed precision is the one asked for).
 std::string Significant(double value, int digits, bool trailing_zeros = false);
-// "540.956032 ms", or the bare number for a dimensionless model ("1").
-std::string WithUnit(const std::string& number, const std::string& unit);
 // "0.0912 s", "31.2 s": a wall-clock time to 3 significant digits.
 std::string SecondsText(double seconds);
 // "83.8 ms" below a second, else "1.23 s".

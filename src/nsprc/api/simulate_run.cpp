@@ -30,7 +30,7 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
   if (t_end > longest) {
     throw InputError(OptionName("t_end") + " = " + FormatNumber(t_end) + " is beyond " +
                      FormatNumber(kMaxRunsPerSimulation) + " times " + model.name() +
-                     "'s run time (" + FormatNumber(longest) + " " + model.spec().time_unit +
+                     "'s run time (" + WithUnit(FormatNumber(longest), model.spec().time_unit) +
                      "): simulate in pieces, from the state where the last piece ended");
   }
   auto run = StartRecord<SimulateRun>("simulate", model, options);
@@ -55,21 +55,22 @@ SimulateRun RunSimulate(const HybridModel& model, const SimulateRunOptions& opti
 std::string SimulateRun::ResultsReport() const {
   std::ostringstream out;
   const std::string& unit = model->spec().time_unit;
-  out << model->name() << ": simulated 0 to " << result.t_end << " " << unit << " in "
+  out << model->name() << ": simulated 0 to " << result.t_end << UnitSuffix(unit) << " in "
       << result.seconds * 1e3 << " ms (" << result.counters.steps << " steps, "
       << result.counters.events << " events)\n";
   if (rhythm.last_period > 0) {
     out.precision(9);
-    out << "  period between the last two phase-reference events: " << rhythm.last_period << " "
-        << unit << "\n";
+    out << "  period between the last two phase-reference events: " << rhythm.last_period
+        << UnitSuffix(unit) << "\n";
   }
   return out.str();
 }
 
 std::string SimulateRun::BriefReport() const {
   if (!ok()) return model->name() + ": simulate: " + StatusLine(*this);
-  return model->name() + ": simulated to " + Significant(result.t_end, 6) + " " +
-         model->spec().time_unit + ", " + std::to_string(result.counters.events) + " events";
+  return model->name() + ": simulated to " +
+         WithUnit(Significant(result.t_end, 6), model->spec().time_unit) + ", " +
+         std::to_string(result.counters.events) + " events";
 }
 
 }  // namespace nsprc

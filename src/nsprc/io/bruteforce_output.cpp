@@ -32,7 +32,7 @@ PlotSpec BruteForcePlot(const ModelSpec& spec, const BruteForceOptions& options)
   plot.title = spec.title + ": brute-force iPRC at " + std::to_string(options.phases) +
                " phases, eps = " + FormatNumber(options.eps_rel) + " x mean |x_i| (" +
                (options.central ? "central" : "one-sided") + ")";
-  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.x_label = AxisLabel("t since phase zero", spec.time_unit);
   plot.panels = StatePanels(spec, "bruteforce.csv", {.per_state = "z", .points = true});
   return plot;
 }

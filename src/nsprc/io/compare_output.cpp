@@ -10,6 +10,7 @@
 #include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/simulation_output.h"
 #include "nsprc/io/internal/summary_json.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -39,7 +40,7 @@ PlotSpec ComparePlot(const ModelSpec& spec, const BruteForceOptions& options) {
   PlotSpec plot;
   plot.title = spec.title + ": iPRC, adjoint (lines) and brute force at " +
                std::to_string(options.phases) + " phases (dots)";
-  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.x_label = AxisLabel("t since phase zero", spec.time_unit);
   plot.panels = StatePanels(spec, "iprc.csv", {.per_state = "z"});
   const std::vector<PlotPanel> dots = StatePanels(spec, "bruteforce.csv", {.per_state = "z", .points = true});
   for (size_t p = 0; p < plot.panels.size(); ++p) {

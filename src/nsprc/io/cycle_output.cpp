@@ -8,6 +8,7 @@
 #include "nsprc/io/simulation_output.h"
 #include "nsprc/io/internal/state_tables.h"
 #include "nsprc/io/internal/summary_json.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -41,10 +42,10 @@ Json CycleSummary(const HybridModel& model, const CycleOptions& options, const L
 PlotSpec CyclePlot(const ModelSpec& spec, double period) {
   std::ostringstream title;
   title.precision(9);
-  title << spec.title << ": limit cycle, T = " << period << " " << spec.time_unit;
+  title << spec.title << ": limit cycle, T = " << period << UnitSuffix(spec.time_unit);
   PlotSpec plot;
   plot.title = title.str();
-  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.x_label = AxisLabel("t since phase zero", spec.time_unit);
   plot.panels = StatePanels(spec, "cycle.csv");
   return plot;
 }

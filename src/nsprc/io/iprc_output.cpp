@@ -7,6 +7,7 @@
 #include "nsprc/io/simulation_output.h"
 #include "nsprc/io/internal/state_tables.h"
 #include "nsprc/io/internal/summary_json.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -31,7 +32,7 @@ Json IprcSummary(const HybridModel& model, const CycleOptions& cycle_options,
 PlotSpec IprcPlot(const ModelSpec& spec) {
   PlotSpec plot;
   plot.title = spec.title + ": infinitesimal phase response curve (z . F = 1)";
-  plot.x_label = "t since phase zero [" + spec.time_unit + "]";
+  plot.x_label = AxisLabel("t since phase zero", spec.time_unit);
   plot.panels = StatePanels(spec, "iprc.csv", {.per_state = "z"});
   return plot;
 }

@@ -132,7 +132,8 @@ PlotSpec ShapePlot(const ModelSpec& spec, int parameter, double dT_dp, const std
   if (unit != "1") title << " " << EnhancedTextLiteral(unit);  // none for a dimensionless ratio
   PlotSpec plot;
   plot.title = title.str();
-  plot.x_label = "t since phase zero [" + spec.time_unit + "] (time rescaled to the period)";
+  plot.x_label =
+      AxisLabel("t since phase zero", spec.time_unit) + " (time rescaled to the period)";
   // gamma_1 per state in display units (theta in deg per unit of p), in the model's panels.
   plot.panels = StatePanels(spec, file, {.per_unit = spec.parameters[parameter].unit});
   return plot;

@@ -81,7 +81,7 @@ std::vector<PlotPanel> StatePanels(const ModelSpec& spec, const std::string& fil
       if (!panel.y_label.empty()) panel.y_label += ", ";
       panel.y_label += label;
     }
-    panel.y_label += " [" + unit + "]";
+    panel.y_label = AxisLabel(panel.y_label, unit);
     panels.push_back(std::move(panel));
   }
   return panels;
@@ -113,7 +113,7 @@ SimulationOutput WriteSimulationOutput(const std::filesystem::path& dir, const H
 
   PlotSpec plot;
   plot.title = spec.title;
-  plot.x_label = "t [" + spec.time_unit + "]";
+  plot.x_label = AxisLabel("t", spec.time_unit);
   plot.panels = StatePanels(spec, "trajectory.csv");
   SimulationOutput out;
   out.plot = folder.Plot(plot, "trajectory");

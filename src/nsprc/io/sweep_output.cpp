@@ -16,6 +16,7 @@
 #include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/internal/summary_json.h"
 #include "nsprc/io/sweep_table.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -98,8 +99,8 @@ PlotSpec SweepPlot(const ModelSpec& spec, const ParameterSweep& sweep) {
   plot.pad = true;
   plot.title = spec.title + ": sweep of " + EnhancedTextLiteral(x.name);
   if (any_observed) plot.title += " (simulated: a rhythm that misses the phase reference)";
-  plot.x_label = EnhancedTextLiteral(x.name) + (unit == "1" ? "" : " [" + unit + "]");
-  PlotPanel period{spec.time_unit == "1" ? "period" : "period [" + spec.time_unit + "]", {}};
+  plot.x_label = AxisLabel(EnhancedTextLiteral(x.name), unit);
+  PlotPanel period{AxisLabel("period", spec.time_unit), {}};
   // Multipliers span decades: log10, with an exact zero (a landing) drawn at -16.
   PlotPanel multiplier{"log_{10} of the largest non-trivial |{/Symbol m}|", {}};
   const std::string log_multiplier =

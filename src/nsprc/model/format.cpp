@@ -41,4 +41,21 @@ std::string QuoteInput(std::string_view text) {
   return out;
 }
 
+std::string UnitSuffix(const std::string& unit) { return unit == "1" ? "" : " " + unit; }
+
+std::string WithUnit(const std::string& number, const std::string& unit) {
+  return number + UnitSuffix(unit);
+}
+
+std::string AxisLabel(const std::string& label, const std::string& unit) {
+  return unit == "1" ? label : label + " [" + unit + "]";
+}
+
+std::string CountOf(long count, std::string_view noun) {
+  std::string out = std::to_string(count);
+  out += ' ';
+  out += noun;
+  return count == 1 ? out : out + "s";
+}
+
 }  // namespace nsprc

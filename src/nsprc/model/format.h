@@ -22,6 +22,17 @@ ReadNumberResult ReadNumber(std::string_view text);
 // "..." when longer, so that a message never echoes a whole input.
 std::string QuoteInput(std::string_view text);
 
+// A dimensionless quantity's unit "1" is never printed: "5 ms" but "5", "t [ms]" but "t".
+// " ms" to follow a number, or "" for unit "1".
+std::string UnitSuffix(const std::string& unit);
+// "540.956032 ms", or the bare number for unit "1".
+std::string WithUnit(const std::string& number, const std::string& unit);
+// A plot axis: "t since phase zero [ms]", or the bare label for unit "1".
+std::string AxisLabel(const std::string& label, const std::string& unit);
+
+// "1 number", "3 numbers": a count and its noun, plural unless the count is 1.
+std::string CountOf(long count, std::string_view noun);
+
 // A unit per another: "ms/mV", "ms/(rad/s)", "(rad/s)/A"; a dimensionless denominator ("1") drops
 // out.
 std::string PerUnit(const std::string& numerator, const std::string& denominator);

@@ -67,12 +67,15 @@ class Printer {
       case Op::kConst: return Counted(FormatNumber(n.value));
       case Op::kState: return Counted(spec_.states[n.index].name);
       case Op::kParam: return Counted(spec_.parameters[n.index].name);
+      // A negative constant added or subtracted flips the sign: "v + 1", not "v - -1".
       case Op::kAdd: {
         std::string a = child(n.a, 1);
+        if (NegativeConstant(n.b)) return two(std::move(a), " - ", Negated(n.b));
         return two(std::move(a), " + ", child(n.b, 1));
       }
       case Op::kSub: {
         std::string a = child(n.a, 1);
+        if (NegativeConstant(n.b)) return two(std::move(a), " + ", Negated(n.b));
         return two(std::move(a), " - ", child(n.b, 2));
       }
       case Op::kMul: {
@@ -133,6 +136,9 @@ class Printer {
   }
 
  private:
+  bool NegativeConstant(int id) const { return g_[id].op == Op::kConst && g_[id].value < 0; }
+  std::string Negated(int id) { return Counted(FormatNumber(-g_[id].value)); }
+
   // `text`, counted as printed.
   std::string Counted(std::string text) {
     printed_ += text.size();

@@ -594,8 +594,8 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
   SimulationResult result = integrator.TakeResult(0.0);
   if (result.ok() && !returned) {
     result.status = SimulationStatus::kTooManySteps;
-    result.message = "no return to the phase section within " + FormatNumber(max_time) + " " +
-                     model.spec().time_unit;
+    result.message = "no return to the phase section within " +
+                     WithUnit(FormatNumber(max_time), model.spec().time_unit);
   }
   return result;
 }
@@ -706,8 +706,7 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
       if (progress == HybridIntegrator::Progress::kReached) {
         cycle.counters += transient.counters();
         std::ostringstream s;
-        const std::string unit =
-            spec.time_unit == "1" ? "" : " " + spec.time_unit;  // dimensionless
+        const std::string unit = UnitSuffix(spec.time_unit);
         s << "no phase-reference event (" << PhaseReferenceName(spec) << ") for " << quiet_limit
           << unit << " after t = " << last
           << ": the model settles to a fixed point or wanders off without oscillating";

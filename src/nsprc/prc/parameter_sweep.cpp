@@ -76,7 +76,7 @@ double ObservationTime(const ModelSpec& spec) {
 std::string Duration(double t, const std::string& unit) {
   std::ostringstream s;
   s.precision(6);
-  s << t << (unit == "1" ? "" : " " + unit);
+  s << t << UnitSuffix(unit);
   return s.str();
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "nsprc/model/format.h"
+
 namespace nsprc {
 namespace {
 
@@ -29,7 +31,7 @@ size_t SmallestRotation(const std::vector<std::string>& tokens) {
 
 std::string Duration(double t, const std::string& unit) {
   std::ostringstream s;
-  s << t << (unit == "1" ? "" : " " + unit);
+  s << t << UnitSuffix(unit);
   return s.str();
 }
 

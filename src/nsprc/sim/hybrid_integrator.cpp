@@ -125,8 +125,8 @@ HybridIntegrator::~HybridIntegrator() = default;
 
 void HybridIntegrator::Start(double t0, const Vector& x0, double horizon) {
   if (x0.size() != model_.num_states()) {
-    throw InputError("initial state has " + std::to_string(x0.size()) + " values, model '" +
-                     model_.name() + "' has " + std::to_string(model_.num_states()) + " states");
+    throw InputError("initial state has " + CountOf(x0.size(), "value") + ", model " +
+                     QuoteInput(model_.name()) + " has " + CountOf(model_.num_states(), "state"));
   }
   DiscreteState d = model_.DiscreteAt(x0);
   SlideOnWallsInContact(d, x0);
@@ -138,7 +138,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
                              double horizon) {
   const int n = model_.num_states();
   if (x0.size() != n || !AllFinite(x0.data(), n)) {
-    throw InputError("initial state must have " + std::to_string(n) + " finite values");
+    throw InputError("initial state must have " + CountOf(n, "finite value"));
   }
   const double contact = options_.accuracy.WallContactTolerance();
   for (int j = 0; j < model_.num_walls(); ++j) {
@@ -791,8 +791,8 @@ bool HybridIntegrator::CheckChattering() {
   bool resets = false;
   for (size_t e = events.size() - k; e < events.size(); ++e) resets = resets || events[e].IsReset();
   std::ostringstream s;
-  s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span << " "
-    << model_.spec().time_unit << " up to " << At(t_);
+  s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span
+    << UnitSuffix(model_.spec().time_unit) << " up to " << At(t_);
   return Fail(resets ? SimulationStatus::kZeno : SimulationStatus::kChattering, s.str());
 }
 
