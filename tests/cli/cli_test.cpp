@@ -122,6 +122,15 @@ TEST_F(CliTest, LongNamesAreQuotedShort) {
   }
 }
 
+// An output path too long for the file system is named by an excerpt too (it was quoted whole).
+TEST_F(CliTest, LongOutputPathsAreQuotedShort) {
+  const std::string out = std::string(100000, 'o');
+  const CliRun run = RunCli("simulate stuart-landau --out " + Quoted(out));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output.substr(0, 400);
+  EXPECT_THAT(run.output, HasSubstr("ooo...ooo"));
+  EXPECT_LT(run.output.size(), 400u) << run.output.substr(0, 400);
+}
+
 // Inputs that used to crash, be called a bug, or be ignored: each is bad input, named.
 TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
   // Nested deeper than any parameter file needs (it would exhaust the stack of a recursive walk).

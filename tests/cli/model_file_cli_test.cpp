@@ -77,6 +77,19 @@ TEST_F(CliTest, AWallOrSurfaceNotFiniteAtTheStartIsNamed) {
                  "surface 'y/0 = 0': g is not finite at the initial state (nan)");
 }
 
+// The name is the default output folder's: 100 000 characters failed there, quoted in full.
+TEST_F(CliTest, ALongModelNameIsRefusedAtLoad) {
+  std::ofstream(dir_ / "long.toml") << "format = \"nsprc-model 1\"\nname = \""
+                                    << std::string(100000, 'a')
+                                    << "\"\nstate = [{ name = \"x\" }]\n[dynamics]\n"
+                                       "equations = \"x' = -x\"\n[phase]\nsurface = \"x\"\n";
+  const CliRun run = RunCli("cycle " + Quoted("long.toml"));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output.substr(0, 400);
+  EXPECT_THAT(run.output,
+              HasSubstr("long.toml:2:8: the name is 100000 characters long, at most 200"));
+  EXPECT_LT(run.output.size(), 400u) << run.output.substr(0, 400);
+}
+
 TEST_F(CliTest, NamesAndFilesAreToldApart) {
   ExpectBadInput("check sns-hip", "check reads a model file (a path ending in .toml), got 'sns-hip'");
   ExpectBadInput("cycle sns-hip.toml",

@@ -247,6 +247,13 @@ TEST(ModelFileErrors, ADefaultOutsideItsDomain) {
   EXPECT_NO_THROW(Compile(FileWith(b, "b = { value = 0, domain = \"nonnegative\" }")));
 }
 
+// A name of 100 000 characters was accepted and failed only at the default output folder.
+TEST(ModelFileErrors, ANameOfAtMost200Characters) {
+  EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));
+  EXPECT_EQ(ErrorOf(FileWith("\"m\"", "\"" + std::string(100000, 'm') + "\"")),
+            "m.toml:2:8: the name is 100000 characters long, at most 200");
+}
+
 TEST(ModelFileErrors, PhaseAndFiles) {
   const std::string no_state = "format = \"nsprc-model 1\"\nname = \"m\"\n"
                                "state = [{ name = \"x\" }]\n[parameters]\na = 1\n"

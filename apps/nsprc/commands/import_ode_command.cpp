@@ -5,6 +5,7 @@
 #include "command.h"
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/model_file/ode_import.h"
 
@@ -30,10 +31,11 @@ std::filesystem::path OutputFile(const ImportOdeArguments& args) {
   const std::filesystem::file_status status = std::filesystem::status(out, ec);
   if (!std::filesystem::exists(status)) return out;
   if (!std::filesystem::is_regular_file(status)) {
-    throw InputError("-o '" + args.output + "' exists and is not a regular file");
+    throw InputError("-o " + QuotePath(args.output) + " exists and is not a regular file");
   }
   if (std::filesystem::equivalent(out, args.input, ec)) {
-    throw InputError("-o '" + args.output + "' is the .ode file being imported: give another name");
+    throw InputError("-o " + QuotePath(args.output) +
+                     " is the .ode file being imported: give another name");
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include "nsprc/api/internal/recorded_model.h"
 #include "nsprc/io/run_summary.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 
@@ -31,8 +32,8 @@ std::unique_ptr<RunRecord> Rerun(const std::filesystem::path& summary, const Run
         analysis.run(*model, options, context));
   });
   if (!record) {
-    throw InputError(source + ": cannot repeat a '" + inputs.result + "' result (known: " +
-                     known + ")");
+    throw InputError(source + ": cannot repeat a " + QuoteInput(inputs.result) +
+                     " result (known: " + known + ")");
   }
   return record;
 }

@@ -10,6 +10,7 @@
 #include "nsprc/io/cycle_output.h"
 #include "nsprc/io/sensitivity_output.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -30,7 +31,7 @@ bool CommandLineNaming() { return OptionName(kParamsField) == CommandLineFlag(kP
 int ParameterIndex(const HybridModel& model, const std::string& name) {
   const ModelSpec& spec = model.spec();
   if (spec.ChoiceIndex(name) >= 0) {
-    throw InputError("'" + name + "' is a choice of " + model.name() +
+    throw InputError(QuoteInput(name) + " is a choice of " + model.name() +
                      ", not a parameter: a discrete option has no sensitivity (set it " +
                      (CommandLineNaming() ? "with --set " : "among the model's settings, ") +
                      name + "=VALUE; parameters: " + ParameterList(spec) + ")");

@@ -180,8 +180,8 @@ SweepRun MergeSweepShards(const std::vector<std::filesystem::path>& folders,
     for (const auto& dir : folders) {
       std::error_code same_ec;
       if (!ec && std::filesystem::weakly_canonical(dir, same_ec) == out && !same_ec) {
-        throw InputError("the output folder '" + context.output->dir.string() +
-                         "' is one of the shards' folders: the merged sweep would replace it; "
+        throw InputError("the output folder " + QuotePath(context.output->dir.string()) +
+                         " is one of the shards' folders: the merged sweep would replace it; "
                          "choose another --out");
       }
     }

@@ -17,6 +17,7 @@
 
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -69,12 +70,12 @@ StagedFolder::StagedFolder(std::filesystem::path target) {
   if (ec || target_.filename().empty()) target_ = std::filesystem::absolute(target);
   if (target_.filename().empty()) target_ = target_.parent_path();
   if (std::filesystem::exists(target_, ec) && !std::filesystem::is_directory(target_, ec)) {
-    throw InputError("output path '" + target.string() + "' exists and is not a folder");
+    throw InputError("output path " + QuotePath(target.string()) + " exists and is not a folder");
   }
   if (std::filesystem::is_directory(target_, ec)) {
     const std::string why = WhyNotReplaceable(target_);
     if (!why.empty()) {
-      throw InputError("output folder '" + target.string() + "' " + why +
+      throw InputError("output folder " + QuotePath(target.string()) + " " + why +
                        ": a run replaces its output folder whole, so choose a new or empty "
                        "folder");
     }
@@ -87,14 +88,14 @@ StagedFolder::StagedFolder(std::filesystem::path target) {
   const std::filesystem::path lock = target_.parent_path() / lock_name;
   lock_fd_ = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) {
-    throw InputError("cannot lock output folder '" + target.string() + "': " +
+    throw InputError("cannot lock output folder " + QuotePath(target.string()) + ": " +
                      std::strerror(errno));
   }
   if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     close(lock_fd_);
     lock_fd_ = -1;
-    throw InputError("output folder '" + target.string() +
-                     "' is in use by another nsprc run; wait for it or choose another --out");
+    throw InputError("output folder " + QuotePath(target.string()) +
+                     " is in use by another nsprc run; wait for it or choose another --out");
   }
   // With the lock held no other run writes this target: a staging folder beside it is a killed
   // run's (one that a second signal or SIGKILL ended before it could clean up).
@@ -127,8 +128,8 @@ void StagedFolder::Commit() {
   std::error_code ec;
   if (!std::filesystem::exists(target_, ec)) {
     if (rename(staging_.c_str(), target_.c_str()) != 0) {
-      throw OutputError("cannot move '" + staging_.string() + "' to '" + target_.string() +
-                        "': " + std::strerror(errno));
+      throw OutputError("cannot move " + QuotePath(staging_.string()) + " to " +
+                        QuotePath(target_.string()) + ": " + std::strerror(errno));
     }
     committed_ = true;
     return;
@@ -141,8 +142,8 @@ void StagedFolder::Commit() {
     std::filesystem::remove_all(old, ec);
     if (rename(target_.c_str(), old.c_str()) != 0 ||
         rename(staging_.c_str(), target_.c_str()) != 0) {
-      throw OutputError("cannot replace '" + target_.string() + "' by '" + staging_.string() +
-                        "': " + std::strerror(errno));
+      throw OutputError("cannot replace " + QuotePath(target_.string()) + " by " +
+                        QuotePath(staging_.string()) + ": " + std::strerror(errno));
     }
     std::filesystem::remove_all(old, ec);
     committed_ = true;

@@ -89,8 +89,8 @@ SweepShardSummary ReadSweepShardSummary(const std::filesystem::path& dir) {
   out.inputs = RunInputsFromText(text, out.where + ": its summary.json");
   const SummaryReader read(document, out.where);
   if (out.inputs.result != "sweep") {
-    throw InputError(out.where + " holds a '" + out.inputs.result +
-                     "' result, not a sweep's shard");
+    throw InputError(out.where + " holds a " + QuoteInput(out.inputs.result) +
+                     " result, not a sweep's shard");
   }
   if (!document.contains("shard")) {
     throw InputError(out.where + " holds a sweep run whole, not a shard (nsprc sweep --shard K/N)");

@@ -41,6 +41,20 @@ std::string QuoteInput(std::string_view text) {
   return out;
 }
 
+std::string QuotePath(std::string_view path) {
+  constexpr size_t kLongest = 200;
+  constexpr size_t kTail = 60;
+  std::string out(1, '\'');
+  if (path.size() <= kLongest) {
+    out += path;
+  } else {
+    out += path.substr(0, kLongest - kTail - 3);
+    out += "...";
+    out += path.substr(path.size() - kTail);
+  }
+  return out + "'";
+}
+
 std::string UnitSuffix(const std::string& unit) { return unit == "1" ? "" : " " + unit; }
 
 std::string WithUnit(const std::string& number, const std::string& unit) {

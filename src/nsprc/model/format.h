@@ -22,6 +22,10 @@ ReadNumberResult ReadNumber(std::string_view text);
 // "..." when longer, so that a message never echoes a whole input.
 std::string QuoteInput(std::string_view text);
 
+// A path for an error message: 'path', its middle cut to "..." when it is longer than 200
+// characters (the start and the file's name are what tell a path apart).
+std::string QuotePath(std::string_view path);
+
 // A dimensionless quantity's unit "1" is never printed: "5 ms" but "5", "t [ms]" but "t".
 // " ms" to follow a number, or "" for unit "1".
 std::string UnitSuffix(const std::string& unit);

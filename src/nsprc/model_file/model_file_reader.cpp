@@ -24,7 +24,7 @@ class Reader : TomlReader {
                      "choices", "dynamics", "surfaces", "walls", "resets", "phase", "plot"});
     ModelSpec& spec = parts_.spec;
     spec.name = RequiredString(root, "name", root);
-    CheckName(*root.get("name"), spec.name, /*dashes=*/true);
+    CheckModelName(*root.get("name"), spec.name);
     spec.title = OptionalString(root, "title", spec.name);
     spec.time_unit = OptionalString(root, "time_unit", "1");
     spec.default_t_end = OptionalNumber(root, "t_end", 100.0);

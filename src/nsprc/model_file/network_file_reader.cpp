@@ -27,7 +27,7 @@ class NetworkReader : TomlReader {
                      "parameters", "coupling", "phase", "plot"});
     ModelSpec& spec = parts_.spec;
     spec.name = RequiredString(root, "name", root);
-    CheckName(*root.get("name"), spec.name, /*dashes=*/true);
+    CheckModelName(*root.get("name"), spec.name);
     spec.title = OptionalString(root, "title", spec.name);
     ReadInstances(RequiredTable(root, "instances", root));
     spec.default_t_end = 0.0;

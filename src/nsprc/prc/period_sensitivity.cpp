@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "nsprc/model/errors.h"
+#include "nsprc/model/format.h"
 #include "nsprc/prc/event_jumps.h"
 #include "nsprc/prc/parameter_forcing.h"
 #include "nsprc/sim/linear_flow.h"
@@ -21,8 +22,8 @@ int ParameterIndexOrThrow(const HybridModel& model, const std::string& name) {
   if (index >= 0) return index;
   std::string known;
   for (const auto& p : model.spec().parameters) known += (known.empty() ? "" : ", ") + p.name;
-  throw InputError("model " + model.name() + " has no parameter '" + name +
-                   "' (parameters: " + known + ")");
+  throw InputError("model " + model.name() + " has no parameter " + QuoteInput(name) +
+                   " (parameters: " + known + ")");
 }
 
 PeriodSensitivities ComputePeriodSensitivities(const HybridModel& model, const LimitCycle& cycle,

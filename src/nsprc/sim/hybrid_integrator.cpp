@@ -474,27 +474,27 @@ bool HybridIntegrator::ApplyReset(Event e) {
   const std::string& guard = model_.spec().surfaces[e.index].name;
   // Before the grazing check: shrinking bounces end in impacts too slow to locate.
   if (ResetsPileUp(e.index)) {
-    return Fail(SimulationStatus::kZeno, "Zeno: the resets at guard '" + guard +
-                                             "' come at ever shorter intervals up to " + At(t_));
+    return Fail(SimulationStatus::kZeno, "Zeno: the resets at guard " + QuoteInput(guard) +
+                                             " come at ever shorter intervals up to " + At(t_));
   }
   if (IsGrazing(e.normal, e.field_before, e.before, false, options_.accuracy.GrazingMargin())) {
-    return Fail(SimulationStatus::kGrazing, "grazing guard '" + guard + "' at " + At(t_));
+    return Fail(SimulationStatus::kGrazing, "grazing guard " + QuoteInput(guard) + " at " + At(t_));
   }
   e.x_before = x_;
   e.reset_jacobian.resize(n, n);
   model_.Reset(e.index, discrete_, x_.data(), work_.data());
   if (!AllFinite(work_.data(), n)) {
-    return Fail(SimulationStatus::kBadReset,
-                "the reset at guard '" + guard + "' gave a non-finite state at " + At(t_));
+    return Fail(SimulationStatus::kBadReset, "the reset at guard " + QuoteInput(guard) +
+                                                 " gave a non-finite state at " + At(t_));
   }
   model_.ResetJacobian(e.index, discrete_, x_.data(), e.reset_jacobian.data());
   x_ = work_;
   const double contact = options_.accuracy.WallContactTolerance();
   for (int j = 0; j < model_.num_walls(); ++j) {
     if (model_.Wall(j, discrete_, x_.data()) < -contact) {
-      return Fail(SimulationStatus::kBadReset, "the reset at guard '" + guard +
-                                                   "' puts the state behind hard wall '" +
-                                                   model_.spec().walls[j].name + "' at " + At(t_));
+      return Fail(SimulationStatus::kBadReset,
+                  "the reset at guard " + QuoteInput(guard) + " puts the state behind hard wall " +
+                      QuoteInput(model_.spec().walls[j].name) + " at " + At(t_));
     }
   }
   // A state left on the guard takes the side it moves into: moving on across it (an impact that

@@ -167,6 +167,15 @@ void TomlReader::CheckName(const toml::node& node, const std::string& name, bool
   }
 }
 
+void TomlReader::CheckModelName(const toml::node& node, const std::string& name) const {
+  // It names the default output folder and prefixes messages: a file system takes 255 bytes.
+  if (name.size() > kLongestModelName) {
+    Fail(node, "the name is " + std::to_string(name.size()) + " characters long, at most " +
+                   std::to_string(kLongestModelName));
+  }
+  CheckName(node, name, /*dashes=*/true);
+}
+
 // A default outside the domain would run, while --set refuses the same value.
 void TomlReader::CheckInDomain(const toml::node& node, const ParameterInfo& p) const {
   const char* domain = p.domain == ParameterDomain::kPositive && !(p.value > 0) ? "positive"

@@ -47,6 +47,9 @@ class TomlReader {
   void CheckFormat(const toml::table& root, const char* expected) const;
   // Letters, digits and _ (and - with `dashes`), starting with a letter or _.
   void CheckName(const toml::node& node, const std::string& name, bool dashes) const;
+  // A model's or network's name: CheckName with dashes, at most kLongestModelName characters.
+  void CheckModelName(const toml::node& node, const std::string& name) const;
+  static constexpr size_t kLongestModelName = 200;
 
   // [parameters]: NAME = number or { value, unit, domain, doc }, appended to spec.parameters in
   // file order; a name already a state is an error.
