@@ -122,6 +122,15 @@ TEST_F(CliTest, LongNamesAreQuotedShort) {
   }
 }
 
+// An output path too long for the file system is named by an excerpt too (it was quoted whole).
+TEST_F(CliTest, LongOutputPathsAreQuotedShort) {
+  const std::string out = std::string(100000, 'o');
+  const CliRun run = RunCli("simulate stuart-landau --out " + Quoted(out));
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.output.substr(0, 400);
+  EXPECT_THAT(run.output, HasSubstr("ooo...ooo"));
+  EXPECT_LT(run.output.size(), 400u) << run.output.substr(0, 400);
+}
+
 // Inputs that used to crash, be called a bug, or be ignored: each is bad input, named.
 TEST_F(CliTest, HostileParameterFilesAndEmptyNames) {
   // Nested deeper than any parameter file needs (it would exhaust the stack of a recursive walk).
@@ -152,6 +161,11 @@ TEST_F(CliTest, BadTolerance) {
   ExpectBadInput("simulate square-walls --atol =1e-3", "--atol expects VALUE|STATE=VALUE");
   ExpectBadInput("simulate square-walls --atol Ca=1e-12",
                  "--atol: model 'square-walls' has no state 'Ca' (states: x, y)");
+  // Given twice, it used to take the last value silently (a repeated --set is refused).
+  ExpectBadInput("simulate square-walls --atol x=1e-8 --atol x=1e-6",
+                 "--atol 'x' is given twice (1e-08 and 1e-06): give it once");
+  ExpectBadInput("simulate square-walls --atol 1e-8 --atol 1e-6",
+                 "--atol is given twice ('1e-8' and '1e-6'): give it once");
 }
 
 // Per-state tolerances reach the run and its summary, and a list option takes one value per flag,

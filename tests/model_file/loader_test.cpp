@@ -54,6 +54,8 @@ TEST(ModelFileSurfaces, ClipHasTwoKinksAndAbsOne) {
   const auto m = Compile(File("x' = y\ny' = -clip(x, -1, 1) - abs(y)"));
   EXPECT_THAT(SurfaceNames(m),
               ::testing::ElementsAre("x = 1:kink", "x = -1:kink", "y = 0:kink", "x = 0:marker"));
+  // g of the lower corner read "x - -1".
+  EXPECT_THAT(m.surface_functions, ::testing::ElementsAre("x - 1", "x + 1", "y", "x"));
 }
 
 // heav(if x > 0 then y - 1 else y + 1): the inner surface y - 1 (or y + 1) depends on the side of
@@ -226,6 +228,30 @@ TEST(ModelFileErrors, WallsThatAreOneConstraint) {
   // Parallel with another zero set, or through one point with another normal: both may hold.
   EXPECT_NO_THROW(Compile(walls("1 - x", "3 - 2*x")));
   EXPECT_NO_THROW(Compile(walls("1 - x", "1 - x + a*y")));
+}
+
+// The file around the equations with `from` replaced by `to`.
+std::string FileWith(const std::string& from, const std::string& to) {
+  std::string text = File("x' = y\ny' = -x");
+  return text.replace(text.find(from), from.size(), to);
+}
+
+// A default outside the parameter's own domain passed the loader and ran, while --set refused
+// the same value.
+TEST(ModelFileErrors, ADefaultOutsideItsDomain) {
+  const std::string b = "b = { value = 2, domain = \"positive\" }";
+  EXPECT_EQ(ErrorOf(FileWith(b, "b = { value = -1, domain = \"positive\" }")),
+            "m.toml:6:15: parameter 'b' must be positive (its domain), got -1");
+  EXPECT_EQ(ErrorOf(FileWith(b, "b = { value = -0.5, domain = \"nonnegative\" }")),
+            "m.toml:6:15: parameter 'b' must be non-negative (its domain), got -0.5");
+  EXPECT_NO_THROW(Compile(FileWith(b, "b = { value = 0, domain = \"nonnegative\" }")));
+}
+
+// A name of 100 000 characters was accepted and failed only at the default output folder.
+TEST(ModelFileErrors, ANameOfAtMost200Characters) {
+  EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));
+  EXPECT_EQ(ErrorOf(FileWith("\"m\"", "\"" + std::string(100000, 'm') + "\"")),
+            "m.toml:2:8: the name is 100000 characters long, at most 200");
 }
 
 TEST(ModelFileErrors, PhaseAndFiles) {

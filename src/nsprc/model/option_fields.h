@@ -42,11 +42,12 @@ inline Bounds PhaseCount() { return Between(1, 1e5); }
 
 // A number for every item of a list (every state of a model, say) with overrides of single
 // items by name. As text, one entry per value: "1e-10" sets `all`, "NAME=VALUE" one item, as
-// in `--atol 1e-10 --atol Ca=1e-16`.
+// in `--atol 1e-10 --atol Ca=1e-16`; each at most once (a repeat is refused, as a repeated --set
+// is).
 struct NumberByName {
   NumberByName(double all = 0.0) : all(all) {}  // NOLINT: a plain number means all items
   double all;
-  std::vector<std::pair<std::string, double>> by_name;  // later entries win
+  std::vector<std::pair<std::string, double>> by_name;  // a name at most once
 
   // The override for `name`, or nullptr.
   const double* Find(std::string_view name) const;
@@ -65,6 +66,10 @@ struct Field {
   std::string_view noun = "number";  // in messages: "must be a positive finite time"
   bool required = false;             // a list that must not be empty
   bool nonempty = false;             // a text that, given, must not be empty (--shard "")
+  // The field of the same list without which this one has no use ("check" for the strengths a
+  // check runs at): this one given (away from its default) while that one is not is refused, as
+  // it would silently be ignored.
+  std::string_view needs = {};
 };
 
 // How a front end names options in its messages: "event_window" (the library, Python) or
@@ -76,7 +81,8 @@ std::string OptionName(const Field& field);
 std::string OptionName(std::string_view name);
 std::string CommandLineFlag(const Field& field);  // "--event-window"
 
-// Throws InputError naming the option when a value is outside its bounds or not finite.
+// Throws InputError naming the option when a value is outside its bounds or not finite, or when a
+// NumberByName overrides a name twice.
 class FieldValidator {
  public:
   void operator()(const Field& field, int value) const;
@@ -92,15 +98,9 @@ class FieldValidator {
 
 // Sets `value` from text entries (NumberByName::Texts(), or flags as typed): a plain number sets
 // `all` (which otherwise keeps its value), the NAME=VALUE entries replace the overrides. Throws
-// InputError naming the option and the entry.
+// InputError naming the option and the entry, or the plain numbers when there are two.
 void ReadNumberByName(const Field& field, const std::vector<std::string>& texts,
                       NumberByName& value);
-
-template <class Options>
-void ValidateFields(const Options& options) {
-  FieldValidator validator;
-  Options::Fields(options, validator);
-}
 
 // A field's value as data, for writing summaries and reading them back (std::monostate: an
 // optional field left unset, written as null).
@@ -142,6 +142,30 @@ OptionList CollectOptions(const Options& options) {
   OptionCollector collector;
   Options::Fields(options, collector);
   return collector.list;
+}
+
+// The fields of a list, in list order.
+struct FieldEntries {
+  template <class T>
+  void operator()(const Field& field, const T&) { fields.push_back(field); }
+  std::vector<Field> fields;
+};
+
+// Throws InputError naming both options when a field with Field::needs has a value other than
+// its default while the field it needs has its default; `values` and `defaults` are the fields'
+// values in the same order. A needed field that is not in the list is not checked here (a
+// nested list is checked again as part of the list that holds both).
+void CheckNeededFields(const std::vector<Field>& fields, const OptionList& values,
+                       const OptionList& defaults);
+
+// Every field in its bounds, and none given without the field it needs.
+template <class Options>
+void ValidateFields(const Options& options) {
+  FieldValidator validator;
+  Options::Fields(options, validator);
+  FieldEntries entries;
+  Options::Fields(options, entries);
+  CheckNeededFields(entries.fields, CollectOptions(options), CollectOptions(Options{}));
 }
 
 // Sets the fields named in `list` (fields it does not name keep their values); throws InputError

@@ -125,8 +125,8 @@ HybridIntegrator::~HybridIntegrator() = default;
 
 void HybridIntegrator::Start(double t0, const Vector& x0, double horizon) {
   if (x0.size() != model_.num_states()) {
-    throw InputError("initial state has " + std::to_string(x0.size()) + " values, model '" +
-                     model_.name() + "' has " + std::to_string(model_.num_states()) + " states");
+    throw InputError("initial state has " + CountOf(x0.size(), "value") + ", model " +
+                     QuoteInput(model_.name()) + " has " + CountOf(model_.num_states(), "state"));
   }
   DiscreteState d = model_.DiscreteAt(x0);
   SlideOnWallsInContact(d, x0);
@@ -138,13 +138,24 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
                              double horizon) {
   const int n = model_.num_states();
   if (x0.size() != n || !AllFinite(x0.data(), n)) {
-    throw InputError("initial state must have " + std::to_string(n) + " finite values");
+    throw InputError("initial state must have " + CountOf(n, "finite value"));
   }
   const double contact = options_.accuracy.WallContactTolerance();
   for (int j = 0; j < model_.num_walls(); ++j) {
+    const std::string& name = model_.spec().walls[j].name;
     const double c = model_.Wall(j, discrete, x0.data());
-    if (c < -contact) {
-      throw InputError("initial state violates hard wall '" + model_.spec().walls[j].name + "'");
+    // -inf is no violation to report: the wall's expression breaks down there (a division by 0).
+    if (!std::isfinite(c)) {
+      throw InputError("wall " + QuoteInput(name) + ": c is not finite at the initial state (" +
+                       FormatNumber(c) + ")");
+    }
+    if (c < -contact) throw InputError("initial state violates hard wall " + QuoteInput(name));
+  }
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    const double g = model_.Surface(k, discrete, x0.data());
+    if (!std::isfinite(g)) {
+      throw InputError("surface " + QuoteInput(model_.spec().surfaces[k].name) +
+                       ": g is not finite at the initial state (" + FormatNumber(g) + ")");
     }
   }
   t_ = t0;
@@ -463,27 +474,27 @@ bool HybridIntegrator::ApplyReset(Event e) {
   const std::string& guard = model_.spec().surfaces[e.index].name;
   // Before the grazing check: shrinking bounces end in impacts too slow to locate.
   if (ResetsPileUp(e.index)) {
-    return Fail(SimulationStatus::kZeno, "Zeno: the resets at guard '" + guard +
-                                             "' come at ever shorter intervals up to " + At(t_));
+    return Fail(SimulationStatus::kZeno, "Zeno: the resets at guard " + QuoteInput(guard) +
+                                             " come at ever shorter intervals up to " + At(t_));
   }
   if (IsGrazing(e.normal, e.field_before, e.before, false, options_.accuracy.GrazingMargin())) {
-    return Fail(SimulationStatus::kGrazing, "grazing guard '" + guard + "' at " + At(t_));
+    return Fail(SimulationStatus::kGrazing, "grazing guard " + QuoteInput(guard) + " at " + At(t_));
   }
   e.x_before = x_;
   e.reset_jacobian.resize(n, n);
   model_.Reset(e.index, discrete_, x_.data(), work_.data());
   if (!AllFinite(work_.data(), n)) {
-    return Fail(SimulationStatus::kBadReset,
-                "the reset at guard '" + guard + "' gave a non-finite state at " + At(t_));
+    return Fail(SimulationStatus::kBadReset, "the reset at guard " + QuoteInput(guard) +
+                                                 " gave a non-finite state at " + At(t_));
   }
   model_.ResetJacobian(e.index, discrete_, x_.data(), e.reset_jacobian.data());
   x_ = work_;
   const double contact = options_.accuracy.WallContactTolerance();
   for (int j = 0; j < model_.num_walls(); ++j) {
     if (model_.Wall(j, discrete_, x_.data()) < -contact) {
-      return Fail(SimulationStatus::kBadReset, "the reset at guard '" + guard +
-                                                   "' puts the state behind hard wall '" +
-                                                   model_.spec().walls[j].name + "' at " + At(t_));
+      return Fail(SimulationStatus::kBadReset,
+                  "the reset at guard " + QuoteInput(guard) + " puts the state behind hard wall " +
+                      QuoteInput(model_.spec().walls[j].name) + " at " + At(t_));
     }
   }
   // A state left on the guard takes the side it moves into: moving on across it (an impact that
@@ -780,8 +791,8 @@ bool HybridIntegrator::CheckChattering() {
   bool resets = false;
   for (size_t e = events.size() - k; e < events.size(); ++e) resets = resets || events[e].IsReset();
   std::ostringstream s;
-  s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span << " "
-    << model_.spec().time_unit << " up to " << At(t_);
+  s << (resets ? "Zeno: " : "chattering: ") << k << " events within " << span
+    << UnitSuffix(model_.spec().time_unit) << " up to " << At(t_);
   return Fail(resets ? SimulationStatus::kZeno : SimulationStatus::kChattering, s.str());
 }
 

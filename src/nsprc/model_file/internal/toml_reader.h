@@ -47,9 +47,14 @@ class TomlReader {
   void CheckFormat(const toml::table& root, const char* expected) const;
   // Letters, digits and _ (and - with `dashes`), starting with a letter or _.
   void CheckName(const toml::node& node, const std::string& name, bool dashes) const;
+  // A model's or network's name: CheckName with dashes, at most kLongestModelName characters.
+  void CheckModelName(const toml::node& node, const std::string& name) const;
+  static constexpr size_t kLongestModelName = 200;
 
   // [parameters]: NAME = number or { value, unit, domain, doc }, appended to spec.parameters in
   // file order; a name already a state is an error.
+  // Throws at `node` (the value's) when p.value lies outside p.domain.
+  void CheckInDomain(const toml::node& node, const ParameterInfo& p) const;
   void ReadParameters(const toml::node& node, ModelSpec& spec) const;
 
   // Table entries in file order (toml++ iterates tables by key).
