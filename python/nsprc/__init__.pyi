@@ -65,6 +65,7 @@ class Iprc:
     max_normalization_error: float
     periodicity_error: float
     eigenvector_error: float
+    warning: str
     max_sliding_constraint: float
     seconds: float
 

@@ -167,11 +167,13 @@ void BindIprc(py::module_& m) {
                    "An infinitesimal phase response curve z(t) along a cycle, by the adjoint "
                    "method: time advance per unit perturbation of each state")
       .def_property_readonly("ok", &Iprc::ok,
-                             "The sweep completed, z . F = 1 held, z came back to z0 and z0 is "
-                             "known to sqrt(rtol)")
+                             "The cycle has an iPRC, the sweep completed, z . F = 1 held and z "
+                             "came back to z0")
       .def_property_readonly("status", [](const Iprc& z) { return std::string(z.code()); },
-                             "'ok', the sweep's failure code, 'normalization_failed', "
-                             "'periodicity_failed' or 'ill_conditioned'")
+                             "'ok', the sweep's failure code, 'not_differentiable', "
+                             "'normalization_failed' or 'periodicity_failed'")
+      .def_readonly("warning", &Iprc::warning,
+                    "Why z may be less accurate than asked (a slowly contracting cycle), or ''")
       .def_readonly("message", &Iprc::message, "Why not ok ('' when ok)")
       .def_property_readonly(
           "t", [](const Iprc& z) { return Column(z.samples, [](const IprcSample& s) { return s.t; }); },
@@ -197,8 +199,8 @@ void BindIprc(py::module_& m) {
       .def_readonly("periodicity_error", &Iprc::periodicity_error,
                     "|z(0) after one backward sweep - z0| / |z0|")
       .def_readonly("eigenvector_error", &Iprc::eigenvector_error,
-                    "z0's uncertainty: the monodromy's error over 1 - |mu| of its largest "
-                    "non-trivial multiplier (large near a bifurcation)")
+                    "A bound on z0's uncertainty: the monodromy's error over 1 - |mu| of its "
+                    "largest non-trivial multiplier (reached near a bifurcation)")
       .def_readonly("max_sliding_constraint", &Iprc::max_sliding_constraint,
                     "max |z . d| / (|z| |d|) on segments sliding along a switching surface "
                     "(d = F+ - F-; 0 if none)")

@@ -70,14 +70,14 @@ TEST(NearHopfBifurcation, NewtonClosesWhatTheTransientsReturnsHide) {
   EXPECT_LT(WorstRelativeError(c, 1e-3), 3 * c.iprc.eigenvector_error);
 }
 
-// |mu| = 0.99994: z0 is uncertain by the monodromy's 1e-8 over the gap of 6e-5, and says so (it
-// was ok with z wrong by 8.5e-3, every diagnostic near 1e-8).
-TEST(NearHopfBifurcation, AnIllConditionedIprcIsNotOk) {
+// |mu| = 0.99994: z0 is uncertain by the monodromy's 1e-8 over the gap of 6e-5, and the result
+// warns (it was silent with z wrong by 8.5e-3, every diagnostic near 1e-8). A warning, not a
+// failure: the same bound is far from the error between weakly coupled identical instances.
+TEST(NearHopfBifurcation, AnIllConditionedIprcWarns) {
   const NearHopf c = Compute(1e-5);
   ASSERT_TRUE(c.cycle.ok()) << c.cycle.message;
-  EXPECT_FALSE(c.iprc.ok());
-  EXPECT_STREQ(c.iprc.code(), "ill_conditioned");
-  EXPECT_NE(c.iprc.message.find("too near a bifurcation"), std::string::npos) << c.iprc.message;
+  EXPECT_FALSE(c.iprc.conditioning_ok());
+  EXPECT_NE(c.iprc.warning.find("may be uncertain by up to"), std::string::npos) << c.iprc.warning;
   EXPECT_GT(c.iprc.eigenvector_error, c.iprc.normalization_tolerance);
   EXPECT_LT(WorstRelativeError(c, 1e-5), 3 * c.iprc.eigenvector_error);
 }

@@ -45,6 +45,7 @@ std::string IprcRun::ResultsReport() const {
       out << ", max |z . d| on sliding " << Significant(iprc.max_sliding_constraint, 2);
     }
     out << "\n";
+    if (!iprc.warning.empty()) out << "  warning: " << iprc.warning << "\n";
   }
   return out.str();
 }

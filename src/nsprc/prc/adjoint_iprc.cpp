@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
 #include "nsprc/model/active_field.h"
@@ -69,8 +70,7 @@ const char* Iprc::code() const {
   if (status != LinearFlowStatus::kOk) return ToString(status);
   if (!differentiable) return "not_differentiable";
   if (!normalization_ok()) return "normalization_failed";
-  if (!periodicity_ok()) return "periodicity_failed";
-  return conditioning_ok() ? "ok" : "ill_conditioned";
+  return periodicity_ok() ? "ok" : "periodicity_failed";
 }
 
 void Iprc::Evaluate(double t, int segment, double* z) const {
@@ -227,13 +227,15 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
                        "is not differentiable there (a perturbation that lets one come first and "
                        "one that lets the other come first shift the phase differently), so the "
                        "cycle has no iPRC; its samples are one side's";
-    } else if (!result.conditioning_ok()) {
-      result.message = "the cycle contracts by only 1 - |mu| = " + FormatNumber(gap) +
-                       " per period, so z0, the monodromy's left eigenvector, is uncertain by the "
-                       "monodromy's error over that gap, about " +
-                       FormatNumber(result.eigenvector_error) + ", beyond " +
-                       FormatNumber(result.normalization_tolerance) +
-                       ": the cycle is too near a bifurcation for this accuracy";
+    }
+    if (!result.conditioning_ok()) {
+      std::ostringstream w;
+      w.precision(2);
+      w << "the cycle contracts by only 1 - |mu| = " << gap << " per period: z0, the monodromy's "
+        << "left eigenvector, may be uncertain by up to " << result.eigenvector_error
+        << " (the monodromy's error over that gap; reached near a bifurcation, far from it "
+           "between weakly coupled identical instances): nsprc compare tells";
+      result.warning = w.str();
     }
     if (!result.periodicity_ok()) {
       result.message = "z after one backward sweep differs from z0 by " +

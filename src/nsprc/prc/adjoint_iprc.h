@@ -47,10 +47,13 @@ struct Iprc {
   double max_normalization_error = 0.0;  // max |z . F - 1| over the samples
   double periodicity_error = 0.0;        // |z(0) after one backward sweep - z0| / |z0|
   double trivial_multiplier_error = 0.0; // copied from the cycle
-  // z0's own uncertainty: the monodromy's error (its trivial multiplier's) over the gap between
-  // 1 and the largest other multiplier, as perturbation theory bounds an eigenvector. Near a Hopf
-  // bifurcation (|mu| = 0.99994) it is 1.7e-4 where every other diagnostic reads 1e-8.
+  // A bound on z0's own uncertainty: the monodromy's error (its trivial multiplier's) over the
+  // gap between 1 and the largest other multiplier, as perturbation theory bounds an eigenvector.
+  // Near a Hopf bifurcation (|mu| = 0.99994) it is reached, 1.7e-4 where every other diagnostic
+  // reads 1e-8; between weakly coupled identical instances the monodromy's error hardly reaches
+  // the slow mode and z is good to 1e-8 under a bound of 1e-4. So above sqrt(rtol) it warns.
   double eigenvector_error = 0.0;
+  std::string warning;  // why the result may be less accurate than asked, or empty
   // max |z . d| / (|z| |d|) over the samples on segments that slide along a switching surface
   // (d = F+ - F-): zero by the Filippov rule, so its size is the sweep's error (0 if none slide).
   double max_sliding_constraint = 0.0;
@@ -71,18 +74,18 @@ struct Iprc {
   bool normalization_ok() const { return max_normalization_error <= normalization_tolerance; }
   // One backward sweep brought z0 back to within the same tolerance.
   bool periodicity_ok() const { return periodicity_error <= normalization_tolerance; }
-  // z0 is known to the same tolerance.
+  // z0 is known to the same tolerance, by the bound above (else `warning` says so).
   bool conditioning_ok() const { return eigenvector_error <= normalization_tolerance; }
   // The cycle's return map is differentiable (LimitCycle::coincident_events is empty).
   bool differentiable = true;
-  // Right to the requested accuracy: the cycle has an iPRC, the sweep completed, z . F = 1 held,
-  // z came back to z0 and z0 is known well enough.
+  // Right to the requested accuracy: the cycle has an iPRC, the sweep completed, z . F = 1 held
+  // and z came back to z0.
   bool ok() const {
     return differentiable && status == LinearFlowStatus::kOk && normalization_ok() &&
-           periodicity_ok() && conditioning_ok();
+           periodicity_ok();
   }
-  // "ok", the sweep's LinearFlowStatus code, "not_differentiable", "normalization_failed",
-  // "periodicity_failed" or "ill_conditioned".
+  // "ok", the sweep's LinearFlowStatus code, "not_differentiable", "normalization_failed" or
+  // "periodicity_failed".
   const char* code() const;
 
   bool has_dense() const { return !segment_pieces.empty(); }

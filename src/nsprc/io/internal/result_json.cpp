@@ -65,6 +65,7 @@ Json IprcDiagnosticsJson(const Iprc& iprc) {
           {"periodicity_error", iprc.periodicity_error},
           {"trivial_multiplier_error", iprc.trivial_multiplier_error},
           {"eigenvector_error", iprc.eigenvector_error},
+          {"warning", iprc.warning},
           {"max_sliding_constraint", iprc.max_sliding_constraint}};
 }
 
