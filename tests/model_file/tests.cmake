@@ -8,3 +8,4 @@ nsprc_add_test(model_file_reset_file_test model_file/reset_file_test.cpp
 foreach(test model_file_equivalence_test model_file_loader_test)
   target_compile_definitions(${test} PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+nsprc_add_test(model_file_digest_test model_file/model_digest_test.cpp LIBS nsprc_model_file)

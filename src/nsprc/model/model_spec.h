@@ -18,7 +18,7 @@ struct StateInfo {
   // Absolute tolerance of the integrator for this state, in its unit (0: Accuracy::atol). For a
   // state that lives far below 1 (e.g. near 1e-8), so that its error is controlled relative to
   // its own size; distances between states (closure, transient) are measured with each state
-  // scaled by Accuracy::atol / atol.
+  // scaled by max(Accuracy::atol, Accuracy::rtol) / atol.
   double atol = 0.0;
 };
 

@@ -51,7 +51,12 @@ class Fnv1a {
 std::string DefinitionDigest(const CompiledModel& model) {
   Fnv1a h;
   const ModelSpec& s = model.spec;
-  for (const StateInfo& x : s.states) h.Text(x.name);
+  // Each state's own tolerance and the default run time change results too.
+  for (const StateInfo& x : s.states) {
+    h.Text(x.name);
+    h.Double(x.atol);
+  }
+  h.Double(s.default_t_end);
   h.Int(-1);
   for (const ParameterInfo& p : s.parameters) h.Text(p.name);
   h.Int(-2);

@@ -25,13 +25,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Distances between states are measured with state i scaled by W_i = rtol / atol_i, in units of
-// the size below which its absolute tolerance governs: the identity with the defaults (atol =
-// rtol), and a cycle of amplitude 1e-6 integrated with atol 1e-16 is of size 1, not a point.
+// Distances between states are measured with state i scaled by W_i = max(atol, rtol) / atol_i:
+// the identity with the defaults (atol = rtol) and with a larger atol, a state's own tolerance
+// declaring its scale, and a global atol below rtol the size below which it governs (a cycle of
+// amplitude 1e-6 integrated with atol 1e-16 is of size 1, not a point).
 Vector StateWeights(const HybridModel& model, const Accuracy& accuracy) {
   const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
   Vector w(model.num_states());
-  for (int i = 0; i < w.size(); ++i) w[i] = accuracy.rtol / atol[i];
+  for (int i = 0; i < w.size(); ++i) w[i] = std::max(accuracy.atol.all, accuracy.rtol) / atol[i];
   return w;
 }
 

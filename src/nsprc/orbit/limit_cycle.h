@@ -88,7 +88,7 @@ struct LimitCycle {
   double closure_residual = 0.0;          // |W (x(T) - x(0))| / max(1, |W x(0)|), W as below
   // Largest |W (x(t) - x(0))| / max(1, |W x(0)|) over the period: below
   // Accuracy::StallTolerance the returns have shrunk to a point. W scales each state by
-  // rtol / atol_i (the identity with the default tolerances).
+  // max(atol, rtol) / atol_i (the identity unless a state has its own atol or atol < rtol).
   double extent = 0.0;
   std::vector<Clearance> clearances;      // per surface and wall the cycle does not cross
   // Two events that change the flow met together by it (CoincidentEvents: instances firing in

@@ -35,7 +35,8 @@ struct FiniteDifferenceSensitivity {
 };
 
 // h = relative_step |p| (relative_step itself if p = 0). Both cycles start from the unperturbed
-// cycle's phase-zero state.
+// cycle's state in the middle of its longest segment that slides along nothing (phase zero may
+// be a tangency the moved surfaces would make a grazing start).
 FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& model,
                                                           const LimitCycle& cycle, int parameter,
                                                           const std::vector<double>& times,

@@ -726,7 +726,7 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
   stop_here();
   FindLagSensitivities(out, composite, options);
-  stop_here();
+  stop_here();  // it may have stopped one of its cycle searches
   if (progress && total > count) progress(total, total);
 }
 
@@ -753,10 +753,13 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   } catch (const Interrupted&) {
     out.interrupted = true;
     out.failed_instance.clear();
-    // A check whose network cycle the interrupt stopped measured nothing.
+    // A check whose network cycle the interrupt stopped measured nothing; an instance whose
+    // cycle it stopped failed nothing; lag sensitivities, the last stage, are kept whole or not.
     std::erase_if(out.checks, [](const LockCheck& c) {
       return c.message.find("interrupted at t =") != std::string::npos;
     });
+    if (!out.instances.empty() && !out.instances.back().cycle->ok()) out.instances.pop_back();
+    out.lag_sensitivities.clear();
   }
   return std::move(out);
 }
