@@ -1,6 +1,8 @@
 #include "nsprc/io/coupling_output.h"
 
 #include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -8,6 +10,7 @@
 #include "nsprc/io/internal/output_folder.h"
 #include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/internal/summary_json.h"
+#include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
 namespace {
@@ -52,9 +55,14 @@ std::string ChecksCsv(const NetworkCoupling& c) {
                   "status", "zero"});
   for (const LockCheck& k : c.checks) {
     for (size_t p = 0; p < c.pairs.size(); ++p) {
+      // Each pair's own error (LockCheck::error is the configuration's largest); nan where
+      // either lag is missing.
+      const double error = std::isfinite(k.predicted[p]) && std::isfinite(k.measured[p])
+                               ? LagDistance(k.predicted[p], k.measured[p])
+                               : std::nan("");
       table.AddRow(std::vector<std::string>{
           std::to_string(k.configuration + 1), FormatNumber(k.coupling_scale), PairName(c, c.pairs[p]),
-          FormatNumber(k.predicted[p]), FormatNumber(k.measured[p]), FormatNumber(k.error), k.status,
+          FormatNumber(k.predicted[p]), FormatNumber(k.measured[p]), FormatNumber(error), k.status,
           "0"});
     }
   }
