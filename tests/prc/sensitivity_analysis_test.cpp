@@ -244,6 +244,25 @@ TEST(SensitivityAnalysis, FiniteDifferencesStartAwayFromATangentPhaseZero) {
   EXPECT_LT(analysis.checks[0].relative_difference, 1e-5);
 }
 
+// A parameter at the edge of its domain (the bouncing ball's restitution e = 0, nonnegative): the
+// check's p - h is no model, so its difference is one-sided. It stopped the run with "'e' must be
+// non-negative, got -1e-04", a value the user never gave.
+TEST(SensitivityAnalysis, AParameterAtTheEdgeOfItsDomainIsDifferencedOneSided) {
+  auto model = LoadModelFile(std::string(NSPRC_SOURCE_DIR) +
+                             "/models/bouncing_ball/bouncing_ball.toml");
+  model->SetParameter("e", 0.0);
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  SensitivityRequest request;
+  request.table = {model->spec().ParameterIndex("e")};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  ASSERT_EQ(analysis.checks.size(), 1u);
+  EXPECT_TRUE(analysis.checks[0].fd.one_sided);
+  EXPECT_LT(analysis.checks[0].relative_difference, 1e-3);
+}
+
 // The two criteria a result fails by: the iSRC's forward dT/dp against the adjoint's (two zeros
 // computed as 1e-8 and 3e-8 agree; 0 against -1 does not), and the iSRC against the shapes'
 // differences (beyond a tenth of a component's largest |gamma_1|, naming the worst).

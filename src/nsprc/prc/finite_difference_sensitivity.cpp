@@ -60,8 +60,15 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   result.step = p != 0.0 ? relative_step * std::abs(p) : relative_step;
   result.times = times;
 
+  // At the edge of its domain (e = 0 of a nonnegative restitution) p - h is no model: the
+  // difference is one-sided there, from the unperturbed cycle.
+  const ParameterDomain domain = model.spec().parameters.at(parameter).domain;
+  const double below = p - result.step;
+  result.one_sided = (domain == ParameterDomain::kPositive && !(below > 0)) ||
+                     (domain == ParameterDomain::kNonNegative && !(below >= 0));
   LimitCycle sides[2];
-  for (int side = 0; side < 2; ++side) {
+  if (result.one_sided) sides[1] = cycle;
+  for (int side = 0; side < (result.one_sided ? 1 : 2); ++side) {
     const std::unique_ptr<HybridModel> perturbed = model.Clone();
     perturbed->SetParameter(name, p + (side == 0 ? result.step : -result.step));
     sides[side] =
@@ -74,7 +81,7 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
   }
   // A period's integration error in units of one step's tolerance (Accuracy::ReturnTolerance).
   constexpr double kPeriodErrorFactor = 100.0;
-  const double h2 = 2.0 * result.step;
+  const double h2 = (result.one_sided ? 1.0 : 2.0) * result.step;
   result.dT_dp = (sides[0].period - sides[1].period) / h2;
   const int n = model.num_states();
   const Accuracy& accuracy = options.simulation.accuracy;

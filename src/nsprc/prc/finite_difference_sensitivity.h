@@ -18,7 +18,10 @@ inline constexpr double kCheckStep = 1e-4;
 struct FiniteDifferenceSensitivity {
   int parameter = -1;
   double step = 0.0;          // h
-  double dT_dp = 0.0;         // (T(p + h) - T(p - h)) / 2h
+  double dT_dp = 0.0;         // (T(p + h) - T(p - h)) / 2h, or one-sided
+  // p - h is outside the parameter's domain (p at its edge): (T(p + h) - T(p)) / h, and the same
+  // for the shapes, from the unperturbed cycle.
+  bool one_sided = false;
   std::vector<double> times;  // as asked for, in [0, T]
   std::vector<Vector> gamma1;  // (gamma_+(t T+ / T) - gamma_-(t T- / T)) / 2h at those times
   // What the cycles' integration error alone makes of the differences: rtol T / h for dT/dp, and
