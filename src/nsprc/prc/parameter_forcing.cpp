@@ -94,18 +94,22 @@ void ParameterForcing::AddProjectorChange(const DiscreteState& d, const double* 
   }
 }
 
-const Matrix& ParameterForcing::SurfaceNormalChange(int surface, const DiscreteState& d,
-                                                    const double* x) {
-  if (surface_normal_change_.empty()) surface_normal_change_.resize(model_.num_surfaces());
-  Matrix& change = surface_normal_change_[surface];
+// d(grad f)/dp for the chosen parameters (n x size, not normalised) of wall j's c or surface k's
+// g, once each: the gradient of df/dp, exact from differences at unit steps since f is affine in
+// x (so it is the same anywhere).
+const Matrix& ParameterForcing::GradientChange(std::vector<Matrix>& cache, int count, int index,
+                                               ParameterGradient gradient, const DiscreteState& d,
+                                               const double* x) {
+  if (cache.empty()) cache.resize(count);
+  Matrix& change = cache[index];
   if (change.size() > 0) return change;
   change.setZero(n_, size());
   Vector at_x(m_), shifted(n_);
-  model_.SurfaceParameterGradient(surface, d, x, at_x.data());
+  (model_.*gradient)(index, d, x, at_x.data());
   for (int s = 0; s < n_; ++s) {
     shifted = Eigen::Map<const Vector>(x, n_);
     shifted[s] += 1.0;
-    model_.SurfaceParameterGradient(surface, d, shifted.data(), full_grad_.data());
+    (model_.*gradient)(index, d, shifted.data(), full_grad_.data());
     for (int c = 0; c < size(); ++c) {
       change(s, c) = full_grad_[parameters_[c]] - at_x[parameters_[c]];
     }
@@ -113,25 +117,15 @@ const Matrix& ParameterForcing::SurfaceNormalChange(int surface, const DiscreteS
   return change;
 }
 
-// d(grad c_j)/dp for the chosen parameters (n x size, not normalised), once per wall: the
-// gradient of dc_j/dp, exact from differences at unit steps since c_j is affine in x (so it is
-// the same anywhere).
 const Matrix& ParameterForcing::NormalChange(int wall, const DiscreteState& d, const double* x) {
-  if (normal_change_.empty()) normal_change_.resize(model_.num_walls());
-  Matrix& change = normal_change_[wall];
-  if (change.size() > 0) return change;
-  change.setZero(n_, size());
-  Vector at_x(m_), shifted(n_);
-  model_.WallParameterGradient(wall, d, x, at_x.data());
-  for (int s = 0; s < n_; ++s) {
-    shifted = Eigen::Map<const Vector>(x, n_);
-    shifted[s] += 1.0;
-    model_.WallParameterGradient(wall, d, shifted.data(), full_grad_.data());
-    for (int c = 0; c < size(); ++c) {
-      change(s, c) = full_grad_[parameters_[c]] - at_x[parameters_[c]];
-    }
-  }
-  return change;
+  return GradientChange(normal_change_, model_.num_walls(), wall,
+                        &HybridModel::WallParameterGradient, d, x);
+}
+
+const Matrix& ParameterForcing::SurfaceNormalChange(int surface, const DiscreteState& d,
+                                                    const double* x) {
+  return GradientChange(surface_normal_change_, model_.num_surfaces(), surface,
+                        &HybridModel::SurfaceParameterGradient, d, x);
 }
 
 Matrix ParameterForcing::EventImpulse(const Event& event) {

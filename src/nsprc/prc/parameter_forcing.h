@@ -56,6 +56,11 @@ class ParameterForcing {
   const Matrix& NormalChange(int wall, const DiscreteState& d, const double* x);
   // The same for switching surface k's gradient (a Filippov surface is affine in x).
   const Matrix& SurfaceNormalChange(int surface, const DiscreteState& d, const double* x);
+  using ParameterGradient = void (HybridModel::*)(int, const DiscreteState&, const double*,
+                                                  double*) const;
+  const Matrix& GradientChange(std::vector<Matrix>& cache, int count, int index,
+                               ParameterGradient gradient, const DiscreteState& d,
+                               const double* x);
 
   const HybridModel& model_;
   std::vector<int> parameters_;
