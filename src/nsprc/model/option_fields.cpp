@@ -152,7 +152,9 @@ void FieldValidator::operator()(const Field& field, const std::vector<double>& v
 void FieldValidator::operator()(const Field& field, const NumberByName& value) const {
   (*this)(field, value.all);
   for (auto it = value.by_name.begin(); it != value.by_name.end(); ++it) {
-    const auto& [name, number] = *it;
+    // Named, not a structured binding: a lambda may not capture one before C++20's clang 16.
+    const std::string& name = it->first;
+    const double number = it->second;
     if (name.empty()) throw InputError(OptionName(field) + ": an override without a name");
     // Given twice, it would silently take the last value (as a repeated --set would).
     const auto earlier = std::find_if(value.by_name.begin(), it,
