@@ -152,7 +152,7 @@ void FieldValidator::operator()(const Field& field, const std::vector<double>& v
 void FieldValidator::operator()(const Field& field, const NumberByName& value) const {
   (*this)(field, value.all);
   for (auto it = value.by_name.begin(); it != value.by_name.end(); ++it) {
-    // Named, not a structured binding: a lambda may not capture one before C++20's clang 16.
+    // Named, not a structured binding: clang before 16 cannot capture one in a lambda.
     const std::string& name = it->first;
     const double number = it->second;
     if (name.empty()) throw InputError(OptionName(field) + ": an override without a name");

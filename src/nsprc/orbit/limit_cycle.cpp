@@ -382,20 +382,32 @@ bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
   return true;
 }
 
-// 1 - |mu| of the largest non-trivial Floquet multiplier of `monodromy` (the one nearest 1 is the
-// trivial one): how much of its distance from the cycle one return takes off a state.
-double ContractionGap(const Matrix& monodromy) {
+using Multipliers = std::vector<std::complex<double>>;
+
+// The Floquet multipliers of `monodromy`, by decreasing modulus.
+Multipliers SortedMultipliers(const Matrix& monodromy) {
   const Eigen::VectorXcd mu = Eigen::EigenSolver<Matrix>(monodromy, false).eigenvalues();
-  if (mu.size() < 2) return 1.0;
-  int trivial = 0;
-  for (int i = 1; i < mu.size(); ++i) {
-    if (std::abs(mu[i] - 1.0) < std::abs(mu[trivial] - 1.0)) trivial = i;
+  Multipliers sorted(mu.data(), mu.data() + mu.size());
+  std::sort(sorted.begin(), sorted.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  return sorted;
+}
+
+// The trivial one, for the flow's own direction: the one nearest 1.
+Multipliers::const_iterator Trivial(const Multipliers& mu) {
+  return std::min_element(mu.begin(), mu.end(), [](auto a, auto b) {
+    return std::abs(a - 1.0) < std::abs(b - 1.0);
+  });
+}
+
+// 1 - |mu| of the largest non-trivial Floquet multiplier of `monodromy`: how much of its
+// distance from the cycle one return takes off a state.
+double ContractionGap(const Matrix& monodromy) {
+  const Multipliers mu = SortedMultipliers(monodromy);
+  const auto trivial = Trivial(mu);
+  for (auto it = mu.begin(); it != mu.end(); ++it) {
+    if (it != trivial) return std::max(1.0 - std::abs(*it), 0.0);
   }
-  double largest = 0.0;
-  for (int i = 0; i < mu.size(); ++i) {
-    if (i != trivial) largest = std::max(largest, std::abs(mu[i]));
-  }
-  return std::max(1.0 - largest, 0.0);
+  return 1.0;  // one state: nothing but the flow's direction
 }
 
 // The derivative of the return map at the last iterate (see Shoot).
@@ -810,13 +822,8 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   }
 
   // 4. The Floquet multipliers.
-  Eigen::EigenSolver<Matrix> eigen(cycle.monodromy, /*computeEigenvectors=*/false);
-  for (int i = 0; i < model.num_states(); ++i) cycle.multipliers.push_back(eigen.eigenvalues()[i]);
-  std::sort(cycle.multipliers.begin(), cycle.multipliers.end(),
-            [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-  const auto trivial =
-      std::min_element(cycle.multipliers.begin(), cycle.multipliers.end(),
-                       [](auto a, auto b) { return std::abs(a - 1.0) < std::abs(b - 1.0); });
+  cycle.multipliers = SortedMultipliers(cycle.monodromy);
+  const auto trivial = Trivial(cycle.multipliers);
   cycle.trivial_multiplier = *trivial;
   cycle.trivial_multiplier_error = std::abs(*trivial - 1.0);
   cycle.clearances = FindClearances(model, accuracy, cycle.trajectory);

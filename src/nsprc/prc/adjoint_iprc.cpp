@@ -220,13 +220,24 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
     active.Field(cycle.discrete0, cycle.x0.data(), field.data());
     add(0.0, z, -1, field);
     result.periodicity_error = (z - result.z0).norm() / result.z0.norm();
-    if (!cycle.coincident_events.empty()) {
-      result.differentiable = false;
+    result.differentiable = cycle.coincident_events.empty();
+    // One message, for the failure code() names (in its order).
+    if (!result.differentiable) {
       result.message = cycle.coincident_events +
                        " change the flow at one instant, both met by it: the phase response "
                        "is not differentiable there (a perturbation that lets one come first and "
                        "one that lets the other come first shift the phase differently), so the "
                        "cycle has no iPRC; its samples are one side's";
+    } else if (!result.normalization_ok()) {
+      result.message = "max |z . F - 1| = " + FormatNumber(result.max_normalization_error) +
+                       " exceeds the tolerance " + FormatNumber(result.normalization_tolerance) +
+                       ": the iPRC is not normalised along the cycle (z . F is conserved, so the "
+                       "cycle or its monodromy is not accurate)";
+    } else if (!result.periodicity_ok()) {
+      result.message = "z after one backward sweep differs from z0 by " +
+                       FormatNumber(result.periodicity_error) + " of |z0|, beyond " +
+                       FormatNumber(result.normalization_tolerance) +
+                       ": the cycle or its monodromy is not accurate";
     }
     if (!result.conditioning_ok()) {
       std::ostringstream w;
@@ -236,18 +247,6 @@ Iprc ComputeIprc(const HybridModel& model, const LimitCycle& cycle, const IprcOp
         << " (the monodromy's error over that gap; reached near a bifurcation, far from it "
            "between weakly coupled identical instances): nsprc compare tells";
       result.warning = w.str();
-    }
-    if (!result.periodicity_ok()) {
-      result.message = "z after one backward sweep differs from z0 by " +
-                       FormatNumber(result.periodicity_error) + " of |z0|, beyond " +
-                       FormatNumber(result.normalization_tolerance) +
-                       ": the cycle or its monodromy is not accurate";
-    }
-    if (!result.normalization_ok()) {
-      result.message = "max |z . F - 1| = " + FormatNumber(result.max_normalization_error) +
-                       " exceeds the tolerance " + FormatNumber(result.normalization_tolerance) +
-                       ": the iPRC is not normalised along the cycle (z . F is conserved, so the "
-                       "cycle or its monodromy is not accurate)";
     }
     if (record) result.segment_pieces = AscendingSegmentPieces(result.dense, recorded);
   } else {

@@ -79,12 +79,12 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
       return result;
     }
   }
-  // A period's integration error in units of one step's tolerance (Accuracy::ReturnTolerance).
-  constexpr double kPeriodErrorFactor = 100.0;
   const double h2 = (result.one_sided ? 1.0 : 2.0) * result.step;
   result.dT_dp = (sides[0].period - sides[1].period) / h2;
   const int n = model.num_states();
   const Accuracy& accuracy = options.simulation.accuracy;
+  // A period's integration error in units of one step's tolerance, as a return is allowed.
+  const double period_error_factor = accuracy.ReturnTolerance() / accuracy.rtol;
   const std::vector<double> atol = StateAbsoluteTolerances(model.spec(), accuracy);
   result.dT_dp_resolution = accuracy.rtol * cycle.period / result.step;
   result.gamma1_resolution = Vector::Zero(n);
@@ -92,7 +92,7 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
     for (int i = 0; i < n; ++i) {
       result.gamma1_resolution[i] =
           std::max(result.gamma1_resolution[i],
-                   kPeriodErrorFactor * (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
+                   period_error_factor * (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
     }
   }
   Vector plus(n), minus(n);

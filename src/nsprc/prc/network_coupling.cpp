@@ -764,7 +764,6 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   return std::move(out);
 }
 
-
 std::vector<std::vector<int>> CoupledGroups(const NetworkView& network) {
   std::vector<std::pair<int, int>> links;
   for (const CouplingTermInfo& c : network.couplings()) links.emplace_back(c.driven, c.driver);
