@@ -154,6 +154,36 @@ TEST(NetworkCoupling, OneWayDriveLocksWhereThePredictionSaysToFirstOrder) {
   EXPECT_LT(e2 / e4, 2.5);
 }
 
+// Stopped at any moment, the analysis keeps whole stages: every check kept measured its lags
+// (none was cut short by the stop), every instance kept has its cycle, and the lag
+// sensitivities, the last stage, are all there or none.
+TEST(NetworkCoupling, AnInterruptKeepsOnlyWhatWasFinished) {
+  const auto m = Pair("[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 16;
+  options.check = true;
+  options.lag_parameters = {m->spec().ParameterIndex("b.w")};
+  int polls = 1 << 30;
+  options.cycle.simulation.stop_requested = [&polls] { return --polls < 0; };
+  const NetworkCoupling whole = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_FALSE(whole.interrupted);
+  ASSERT_EQ(whole.checks.size(), 3u);
+  const int total = (1 << 30) - polls;  // every poll of the whole run, each a place to stop at
+  bool saw_checks = false;
+  for (int stop_after = 0; stop_after < total; ++stop_after) {
+    polls = stop_after;
+    const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+    ASSERT_TRUE(c.interrupted) << stop_after;
+    for (const auto& instance : c.instances) EXPECT_TRUE(instance.cycle->ok()) << stop_after;
+    for (const LockCheck& check : c.checks) {
+      EXPECT_EQ(check.status, "ok") << stop_after << ": " << check.message;
+      saw_checks = true;
+    }
+    EXPECT_TRUE(c.lag_sensitivities.empty()) << stop_after;
+  }
+  EXPECT_TRUE(saw_checks) << "no stop fell among the checks: move the stop points";
+}
+
 // The same drive with b detuned: drift = Omega_b - 1 - (k/2)(sin phi + cos phi), locked where
 // sin phi + cos phi = 2 (Omega_b - 1) / k. At w_b = 2 (Omega_b = 1), the stable lock phi = 7 pi/4
 // moves with w_b at d psi*/d w_b = 1 / (sqrt(2) pi k), and not with k (H and the drift scale

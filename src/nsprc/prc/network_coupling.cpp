@@ -517,6 +517,9 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
   const LimitCycle cycle =
       FindNetworkCycleFrom(model, StateAtPhases(run, model, PhasesFromLags(run, lags)),
                            LongestOwnPeriod(run), cycles);
+  // A cycle search the interrupt stopped measured nothing: the stage ends here.
+  const auto& stop = cycles.simulation.stop_requested;
+  if (!cycle.ok() && stop && stop()) throw Interrupted();
   status = cycle.ok() ? "ok" : std::string(ToString(cycle.status)) + ": " + cycle.message;
   if (period != nullptr) *period = cycle.period;
   std::vector<double> measured;
@@ -753,11 +756,8 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
   } catch (const Interrupted&) {
     out.interrupted = true;
     out.failed_instance.clear();
-    // A check whose network cycle the interrupt stopped measured nothing; an instance whose
-    // cycle it stopped failed nothing; lag sensitivities, the last stage, are kept whole or not.
-    std::erase_if(out.checks, [](const LockCheck& c) {
-      return c.message.find("interrupted at t =") != std::string::npos;
-    });
+    // An instance whose cycle the interrupt stopped failed nothing; lag sensitivities, the last
+    // stage, are kept whole or not (a check it stopped was never kept: MeasuredLags).
     if (!out.instances.empty() && !out.instances.back().cycle->ok()) out.instances.pop_back();
     out.lag_sensitivities.clear();
   }
