@@ -5,15 +5,20 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "models/registry.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/model_cycle.h"
 #include "prc/computed_cycle.h"
 
 namespace nsprc {
@@ -303,6 +308,204 @@ TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
                         "the state's max |gamma_1| (y, beyond 0.1)"));
   agreement.worst = agreement.components[1].relative_difference = 0.09;
   EXPECT_EQ(ShapeDisagreement("phi", agreement, spec), "");
+  // Extrapolated differences allow their truncation estimate too, and no more.
+  agreement.components[1].relative_truncation = 0.25;
+  agreement.worst = agreement.components[1].relative_difference = 0.3;
+  EXPECT_EQ(ShapeDisagreement("phi", agreement, spec), "");
+  agreement.worst = agreement.components[1].relative_difference = 0.4;
+  EXPECT_THAT(ShapeDisagreement("phi", agreement, spec),
+              HasSubstr("extrapolated differences differ by 0.4 of the state's max |gamma_1| (y, "
+                        "beyond 0.1 and the truncation estimate 0.25)"));
+}
+
+// A leaky integrate-and-fire neuron just above threshold, I = theta + 1e-3: T = ln((I - v_r) /
+// (I - theta)) is strongly curved in I, dT/dI = 1/(I - v_r) - 1/(I - theta) = -999.001. The
+// periods' central difference at h = 1e-4 I errs by h^2 T'''/6, 0.0034 of dT/dI, and the check
+// blamed the adjoint (check_failed) where it is right to 1e-9. The differences at h/2 say the
+// step's truncation explains it, and their extrapolation agrees with the adjoint to 1e-5.
+TEST(SensitivityAnalysis, AStronglyCurvedPeriodIsExtrapolatedBeforeTheAdjointIsBlamed) {
+  auto model = LoadModelFile(std::string(NSPRC_SOURCE_DIR) + "/models/lif/lif.toml");
+  const double current = 1.001;
+  model->SetParameter("I", current);
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const int i = model->spec().ParameterIndex("I");
+  const double exact = 1.0 / current - 1.0 / (current - 1.0);
+  SensitivityRequest request;
+  request.table = {i};
+  request.shapes = {i};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  ASSERT_NE(analysis.PeriodOf(i), nullptr);
+  const double adjoint = analysis.PeriodOf(i)->dT_dp;
+  EXPECT_NEAR(adjoint, exact, 1e-9 * std::abs(exact));
+  // One step alone disagrees with the adjoint beyond the tolerance: the old check's verdict.
+  const FiniteDifferenceSensitivity at_h =
+      FiniteDifferenceSensitivityOf(*model, cycle, i, {}, request.check_cycle);
+  ASSERT_TRUE(at_h.ok()) << at_h.message;
+  EXPECT_GT(std::abs(at_h.dT_dp - exact), 3e-3 * std::abs(exact));
+  EXPECT_NE(PeriodCheckDisagreement("I", adjoint, at_h), "");
+
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  const ParameterCheck* check = analysis.CheckOf(i);
+  ASSERT_NE(check, nullptr);
+  EXPECT_TRUE(check->fd.extrapolated);
+  EXPECT_NEAR(check->fd.dT_dp, exact, 1e-5 * std::abs(exact));
+  EXPECT_LT(check->relative_difference, 1e-5);
+  // 3/4 of the step's 0.0034.
+  EXPECT_NEAR(check->fd.dT_dp_truncation / std::abs(exact), 0.0025, 2e-4);
+  ASSERT_TRUE(check->has_shape);
+  EXPECT_LT(check->shape.worst, 1e-3);
+  EXPECT_GT(check->shape.components[0].max_truncation, 0.0);
+  // A wrong adjoint still fails: the truncation estimate allows some 0.0025 of it, not 0.01.
+  EXPECT_THAT(PeriodCheckDisagreement("I", adjoint * 1.01, check->fd),
+              HasSubstr("the periods' differences at h and h/2, extrapolated,"));
+  EXPECT_EQ(PeriodCheckDisagreement("I", adjoint * 1.002, check->fd), "");
+}
+
+// Two adapting integrate-and-fire neurons coupled through their potentials, b driven 0.0025
+// harder than a: they lock in lag, weakly (a Floquet multiplier 0.993, near the end of the
+// locking range), and the period is strongly curved in the neurons' parameters. The periods'
+// central difference at h = 1e-4 p erred by 1.6% for b.I, 1.9% for a.theta (check_failed); the
+// extrapolation from h and h/2 agrees with the adjoint to 2e-4, and one from steps five times
+// smaller, of tighter cycles, to 3e-6.
+constexpr const char* kAdaptingLif = R"(format = "nsprc-model 1"
+name = "adapting-lif"
+t_end = 50
+state = [{ name = "v", init = 0 }, { name = "w", init = 0 }]
+[parameters]
+I = 2.0
+tau_w = 5.0
+b = 0.2
+theta = 1.0
+[dynamics]
+equations = """
+v' = I - v - w
+w' = -w / tau_w
+"""
+[[resets]]
+name = "spike"
+guard = "v - theta"
+direction = "rising"
+set = """
+v = 0
+w = w + b
+"""
+[phase]
+reset = "spike"
+)";
+
+TEST(SensitivityAnalysis, AWeaklyLockedDetunedPairIsCheckedByExtrapolation) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("nsprc-adapting-lif-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(file) << kAdaptingLif;
+  const std::string network =
+      "format = \"nsprc-network 1\"\nname = \"adapting-lif-pair\"\n"
+      "[instances.a]\nmodel = \"" + file.string() + "\"\n"
+      "[instances.b]\nmodel = \"" + file.string() + "\"\nparameters = { I = 2.0025 }\n"
+      "[parameters]\nk = 0.05\n"
+      "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.v\"\nterm = \"k*(a.v - b.v)\"\n"
+      "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.v\"\nterm = \"k*(b.v - a.v)\"\n";
+  const auto model = ModelFromNetwork(CompileNetworkText(network, "adapting-lif-pair.toml"));
+  std::filesystem::remove(file);
+  const LimitCycle cycle = FindModelCycle(*model, CycleOptions{});
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const int b_i = model->spec().ParameterIndex("b.I");
+  const int a_theta = model->spec().ParameterIndex("a.theta");
+  SensitivityRequest request;
+  request.table = {b_i, a_theta};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  CycleOptions tight = request.check_cycle;
+  tight.simulation.accuracy.rtol = 1e-12;
+  tight.simulation.accuracy.atol = 1e-12;
+  for (int p : request.table) {
+    const std::string& name = model->spec().parameters[p].name;
+    const double adjoint = analysis.PeriodOf(p)->dT_dp;
+    const FiniteDifferenceSensitivity at_h =
+        FiniteDifferenceSensitivityOf(*model, cycle, p, {}, request.check_cycle);
+    ASSERT_TRUE(at_h.ok()) << at_h.message;
+    EXPECT_NE(PeriodCheckDisagreement(name, adjoint, at_h), "") << name;
+    const ParameterCheck* check = analysis.CheckOf(p);
+    ASSERT_NE(check, nullptr);
+    EXPECT_TRUE(check->fd.extrapolated) << name;
+    EXPECT_GT(check->fd.dT_dp_truncation, 5e-3 * std::abs(adjoint)) << name;
+    EXPECT_LT(check->relative_difference, 1e-3) << name;
+    // The reference: differences at steps 2e-5 and 1e-5 of p, extrapolated, from cycles to
+    // rtol 1e-12 (at 1e-10 their errors make some 2e-4 of it). The adjoint agrees to 3e-6.
+    const FiniteDifferenceSensitivity fine = ExtrapolatedFromHalfStep(
+        *model, cycle, FiniteDifferenceSensitivityOf(*model, cycle, p, {}, tight, 2e-5), tight);
+    ASSERT_TRUE(fine.ok()) << fine.message;
+    EXPECT_NEAR(adjoint, fine.dT_dp, 1e-5 * std::abs(adjoint)) << name;
+  }
+}
+
+// The check's criterion for dT/dp: kCheckTolerance of the differences' value plus their
+// resolution, plus their truncation estimate where extrapolated.
+TEST(SensitivityAnalysis, TheCriterionOfAWrongDerivative) {
+  FiniteDifferenceSensitivity fd;
+  fd.dT_dp = 2.0;
+  fd.dT_dp_resolution = 1e-6;
+  EXPECT_EQ(PeriodCheckDisagreement("p", 2.0019, fd), "");
+  EXPECT_THAT(PeriodCheckDisagreement("p", 2.0021, fd),
+              HasSubstr("dT/dp of 'p': the adjoint's 2.0021 and the periods' central difference "
+                        "2 differ by"));
+  EXPECT_NE(PeriodCheckDisagreement("p", -2.0, fd), "");
+  fd.extrapolated = true;
+  fd.dT_dp_truncation = 0.01;
+  EXPECT_EQ(PeriodCheckDisagreement("p", 2.0119, fd), "");
+  EXPECT_THAT(PeriodCheckDisagreement("p", 2.0121, fd), HasSubstr("truncation estimate 0.005)"));
+  // Zero against zero within the resolution; a zero adjoint against a derivative is wrong.
+  fd = FiniteDifferenceSensitivity{};
+  fd.dT_dp = 3e-7;
+  fd.dT_dp_resolution = 1e-6;
+  EXPECT_EQ(PeriodCheckDisagreement("p", 0.0, fd), "");
+  fd.dT_dp = 1.0;
+  EXPECT_NE(PeriodCheckDisagreement("p", 0.0, fd), "");
+}
+
+// Differences with errors c h^2 (central) and c h (one-sided) extrapolate to the derivative; the
+// truncation estimate is |D(h) - D(h/2)|, the noise adds up with the weights' magnitudes.
+TEST(SensitivityAnalysis, RichardsonExtrapolationCancelsTheLeadingTruncationError) {
+  const double h = 1e-2, c = 3.0, exact = -1.5;
+  const auto Differences = [&](double step, bool one_sided) {
+    FiniteDifferenceSensitivity fd;
+    fd.parameter = 2;
+    fd.step = step;
+    fd.one_sided = one_sided;
+    const double error = one_sided ? c * step : c * step * step;
+    fd.dT_dp = exact + error;
+    fd.dT_dp_resolution = 1e-8 / step;
+    fd.times = {0.5};
+    fd.gamma1 = {Vector::Constant(2, 0.25 - error)};
+    fd.gamma1_resolution = Vector::Constant(2, 1e-7 / step);
+    return fd;
+  };
+  const FiniteDifferenceSensitivity central =
+      RichardsonExtrapolation(Differences(h, false), Differences(h / 2, false));
+  EXPECT_TRUE(central.extrapolated);
+  EXPECT_DOUBLE_EQ(central.step, h);
+  EXPECT_NEAR(central.dT_dp, exact, 1e-14);
+  EXPECT_NEAR(central.dT_dp_truncation, 0.75 * c * h * h, 1e-14);
+  EXPECT_NEAR(central.dT_dp_resolution, 3e-8 / h, 1e-14);  // (4 * 2 + 1) / 3
+  ASSERT_EQ(central.gamma1.size(), 1u);
+  EXPECT_NEAR(central.gamma1[0][1], 0.25, 1e-14);
+  ASSERT_EQ(central.gamma1_truncation.size(), 1u);
+  EXPECT_NEAR(central.gamma1_truncation[0][0], 0.75 * c * h * h, 1e-14);
+  EXPECT_NEAR(central.gamma1_resolution[0], 3e-7 / h, 1e-12);
+
+  const FiniteDifferenceSensitivity one_sided =
+      RichardsonExtrapolation(Differences(h, true), Differences(h / 2, true));
+  EXPECT_NEAR(one_sided.dT_dp, exact, 1e-14);
+  EXPECT_NEAR(one_sided.dT_dp_truncation, 0.5 * c * h, 1e-14);
+  EXPECT_NEAR(one_sided.dT_dp_resolution, 5e-8 / h, 1e-14);  // 2 * 2 + 1
+  EXPECT_NEAR(one_sided.gamma1[0][0], 0.25, 1e-14);
+
+  EXPECT_THROW(RichardsonExtrapolation(Differences(h, false), Differences(h / 2, true)),
+               std::logic_error);
+  EXPECT_THROW(RichardsonExtrapolation(Differences(h, false), Differences(h / 3, false)),
+               std::logic_error);
 }
 
 // Phase zero is the liftoff from x <= R: the cycles at R - h start on the moved wall, where they

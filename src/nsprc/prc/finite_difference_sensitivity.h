@@ -14,10 +14,15 @@ inline constexpr double kCheckStep = 1e-4;
 
 // The brute-force counterpart of the static sensitivities, to check them: two more limit cycles at
 // p +- h, their periods' central difference, and the central difference of their shapes in time
-// rescaled to the unperturbed period (each from its own phase zero).
+// rescaled to the unperturbed period (each from its own phase zero). Where T(p) is strongly
+// curved the difference errs by its truncation, h^2 T'''/6: taken again at h/2 and extrapolated,
+// it says how much (ExtrapolatedFromHalfStep).
 struct FiniteDifferenceSensitivity {
   int parameter = -1;
   double step = 0.0;          // h
+  // Also differenced at h/2: dT_dp, gamma1 and their resolutions are the Richardson
+  // extrapolation's from h and h/2, and the truncation estimates are set.
+  bool extrapolated = false;
   double dT_dp = 0.0;         // (T(p + h) - T(p - h)) / 2h, or one-sided
   // p - h is outside the parameter's domain (p at its edge): (T(p + h) - T(p)) / h, and the same
   // for the shapes, from the unperturbed cycle.
@@ -31,6 +36,11 @@ struct FiniteDifferenceSensitivity {
   // reads as zero.
   double dT_dp_resolution = 0.0;
   Vector gamma1_resolution;
+  // When extrapolated: |D(h) - D(h/2)| of dT/dp, and per time and state of gamma_1 (0 and empty
+  // otherwise: not estimated). It is 3/4 of D(h)'s truncation error (one-sided: half), and bounds
+  // the extrapolation's, which is of higher order.
+  double dT_dp_truncation = 0.0;
+  std::vector<Vector> gamma1_truncation;
   CycleStatus status = CycleStatus::kOk;  // the first perturbed cycle that failed, if any
   std::string message;
 
@@ -45,5 +55,18 @@ FiniteDifferenceSensitivity FiniteDifferenceSensitivityOf(const HybridModel& mod
                                                           const std::vector<double>& times,
                                                           const CycleOptions& options = {},
                                                           double relative_step = kCheckStep);
+
+// `at_h` (ok, not yet extrapolated) differenced again at h/2, on the same side(s), and the two
+// extrapolated (RichardsonExtrapolation); a failed cycle at p +- h/2 is returned as it failed.
+FiniteDifferenceSensitivity ExtrapolatedFromHalfStep(const HybridModel& model,
+                                                     const LimitCycle& cycle,
+                                                     const FiniteDifferenceSensitivity& at_h,
+                                                     const CycleOptions& options = {});
+
+// (4 D(h/2) - D(h)) / 3 of central differences, (2 D(h/2) - D(h)) of one-sided ones, for dT/dp and
+// gamma_1 alike, with the truncation estimates |D(h) - D(h/2)|. The two must be one parameter's
+// differences at the same times, of the same kind, at steps h and h/2 (std::logic_error).
+FiniteDifferenceSensitivity RichardsonExtrapolation(const FiniteDifferenceSensitivity& at_h,
+                                                    const FiniteDifferenceSensitivity& at_half_h);
 
 }  // namespace nsprc

@@ -60,44 +60,53 @@ double RelativeDifference(double value, double reference, double resolution = 0.
   return value == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
 }
 
+// The adjoint's dT/dp and iSRC against check.fd: its relative difference and why they disagree.
+void Compare(ParameterCheck& check, const ModelSpec& spec, const LimitCycle& cycle,
+             const SensitivityAnalysis& analysis) {
+  const std::string& name = spec.parameters[check.parameter].name;
+  const PeriodSensitivity* period = analysis.PeriodOf(check.parameter);
+  check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp,
+                                                                   check.fd.dT_dp_resolution)
+                                                : std::numeric_limits<double>::quiet_NaN();
+  check.disagreement =
+      period != nullptr ? PeriodCheckDisagreement(name, period->dT_dp, check.fd) : std::string();
+  const ShapeResult* shape = analysis.ShapeOf(check.parameter);
+  if (check.has_shape) {
+    check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
+    if (check.disagreement.empty()) check.disagreement = ShapeDisagreement(name, check.shape, spec);
+  }
+}
+
 ParameterCheck Check(const HybridModel& model, const LimitCycle& cycle,
                      const SensitivityAnalysis& analysis, const SensitivityRequest& request,
                      int parameter) {
   ParameterCheck check;
   check.parameter = parameter;
   const ShapeResult* shape = analysis.ShapeOf(parameter);
-  const bool with_shape = shape != nullptr && shape->step.ok();
+  check.has_shape = shape != nullptr && shape->step.ok();
   const std::vector<double> times =
-      with_shape ? ShapeTimesAwayFromEvents(cycle, shape->response, analysis.event_window)
-                 : std::vector<double>{};
+      check.has_shape ? ShapeTimesAwayFromEvents(cycle, shape->response, analysis.event_window)
+                      : std::vector<double>{};
   const std::string& name = model.spec().parameters[parameter].name;
   check.step = RunStep(name + " finite differences", [&] {
     check.fd = FiniteDifferenceSensitivityOf(model, cycle, parameter, times, request.check_cycle,
                                              request.check_step);
+    if (!check.fd.ok()) return Outcome(check.fd);
+    Compare(check, model.spec(), cycle, analysis);
+    if (check.disagreement.empty()) return Outcome(check.fd);
+    // The difference at one step may be its own truncation error (a strongly curved T(p)), not
+    // the adjoint's: the differences at h/2 estimate it before the adjoint is blamed.
+    const FiniteDifferenceSensitivity refined =
+        ExtrapolatedFromHalfStep(model, cycle, check.fd, request.check_cycle);
+    if (!refined.ok()) {
+      check.disagreement += " (no extrapolation from h/2: " + refined.message + ")";
+      return Outcome(check.fd);
+    }
+    check.fd = refined;
+    Compare(check, model.spec(), cycle, analysis);
     return Outcome(check.fd);
   });
-  if (!check.step.ok()) return check;
-  const PeriodSensitivity* period = analysis.PeriodOf(parameter);
-  check.relative_difference = period != nullptr ? RelativeDifference(period->dT_dp, check.fd.dT_dp,
-                                                                   check.fd.dT_dp_resolution)
-                                                : std::numeric_limits<double>::quiet_NaN();
-  // Below the differences' resolution they cannot tell a derivative from zero.
-  if (period != nullptr && std::abs(period->dT_dp - check.fd.dT_dp) >
-                               kCheckTolerance * std::abs(check.fd.dT_dp) +
-                                   check.fd.dT_dp_resolution) {
-    check.disagreement = "dT/dp of '" + name + "': the adjoint's " + FormatNumber(period->dT_dp) +
-                         " and the periods' central difference " + FormatNumber(check.fd.dT_dp) +
-                         " differ by " + FormatNumber(check.relative_difference) +
-                         " of it (beyond " + FormatNumber(kCheckTolerance) +
-                         "): the adjoint's dT/dp is not right for this parameter";
-  }
-  if (with_shape) {
-    check.has_shape = true;
-    check.shape = CompareShapes(cycle, shape->response, check.fd, analysis.event_window);
-    if (check.disagreement.empty()) {
-      check.disagreement = ShapeDisagreement(name, check.shape, model.spec());
-    }
-  }
+  if (!check.step.ok()) check.has_shape = false;
   return check;
 }
 
@@ -120,16 +129,53 @@ std::string ForwardDisagreement(const std::string& parameter, const ShapeRespons
          " differ beyond what either resolves: one of them is not right for this parameter";
 }
 
+std::string PeriodCheckDisagreement(const std::string& parameter, double adjoint_dT_dp,
+                                    const FiniteDifferenceSensitivity& fd) {
+  // Below the differences' resolution they cannot tell a derivative from zero; within their
+  // truncation estimate, not a derivative from another.
+  const double difference = std::abs(adjoint_dT_dp - fd.dT_dp);
+  if (difference <= kCheckTolerance * std::abs(fd.dT_dp) + fd.dT_dp_resolution +
+                        fd.dT_dp_truncation) {
+    return "";
+  }
+  const std::string reference =
+      fd.extrapolated ? "the periods' differences at h and h/2, extrapolated,"
+                      : "the periods' central difference";
+  const double scale = std::max(std::abs(fd.dT_dp), fd.dT_dp_resolution);
+  std::string text = "dT/dp of '" + parameter + "': the adjoint's " + FormatNumber(adjoint_dT_dp) +
+                     " and " + reference + " " + FormatNumber(fd.dT_dp) + " differ by " +
+                     FormatNumber(RelativeDifference(adjoint_dT_dp, fd.dT_dp, fd.dT_dp_resolution)) +
+                     " of it (beyond " + FormatNumber(kCheckTolerance);
+  if (fd.extrapolated) {
+    text += " and the truncation estimate " + FormatNumber(fd.dT_dp_truncation / scale);
+  }
+  return text + "): the adjoint's dT/dp is not right for this parameter";
+}
+
 std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
                               const ModelSpec& spec) {
-  if (agreement.worst <= kShapeCheckTolerance) return "";
-  const int worst = agreement.worst_component;
-  return "iSRC of '" + parameter + "': it and the cycles' central difference differ by " +
-         FormatNumber(agreement.worst) + " of the state's max |gamma_1| (" +
-         (worst >= 0 && worst < static_cast<int>(spec.states.size()) ? spec.states[worst].name
-                                                                     : std::string("?")) +
-         ", beyond " +
-         FormatNumber(kShapeCheckTolerance) + "): the iSRC is not right for this parameter";
+  // The component farthest beyond what the differences' truncation estimate allows.
+  int worst = -1;
+  double excess = 0.0;
+  for (int i = 0; i < static_cast<int>(agreement.components.size()); ++i) {
+    const ShapeComponentAgreement& c = agreement.components[i];
+    if (worst < 0 || c.relative_difference - c.relative_truncation > excess) {
+      worst = i;
+      excess = c.relative_difference - c.relative_truncation;
+    }
+  }
+  if (worst < 0 || excess <= kShapeCheckTolerance) return "";
+  const ShapeComponentAgreement& c = agreement.components[worst];
+  return "iSRC of '" + parameter + "': it and the cycles' " +
+         (c.relative_truncation > 0 ? "extrapolated differences" : "central difference") +
+         " differ by " + FormatNumber(c.relative_difference) + " of the state's max |gamma_1| (" +
+         (worst < static_cast<int>(spec.states.size()) ? spec.states[worst].name
+                                                       : std::string("?")) +
+         ", beyond " + FormatNumber(kShapeCheckTolerance) +
+         (c.relative_truncation > 0
+              ? " and the truncation estimate " + FormatNumber(c.relative_truncation)
+              : std::string()) +
+         "): the iSRC is not right for this parameter";
 }
 
 const PeriodSensitivity* SensitivityAnalysis::PeriodOf(int parameter) const {

@@ -52,9 +52,10 @@ struct ParameterCheck {
   StepStatus step;                   // the perturbed cycles' status
   FiniteDifferenceSensitivity fd;    // when step.ok()
   double relative_difference = 0.0;  // |adjoint - fd| / |fd| of dT/dp (NaN without the adjoint)
-  // The two differ by more than kCheckTolerance of the differences' dT/dp plus their resolution,
-  // or the iSRC's shape by more than kShapeCheckTolerance: that result is not right (why, in the
-  // message).
+  // The two differ by more than kCheckTolerance of the differences' dT/dp plus their resolution
+  // (PeriodCheckDisagreement), or the iSRC's shape by more than kShapeCheckTolerance: that result
+  // is not right (why, in the message). Where the differences at h disagree, those at h/2 are
+  // taken and the two extrapolated (fd.extrapolated) before the adjoint is blamed.
   std::string disagreement;
   bool has_shape = false;            // an iSRC was compared
   ShapeAgreement shape;
@@ -76,8 +77,15 @@ std::string ForwardDisagreement(const std::string& parameter, const ShapeRespons
 // taken as 1 where smaller). A parameter the cycle does not depend on has a dT/dp of roundoff
 // from both sides (3e-17 against -2e-17), which no relative criterion accepts.
 double UnresolvedPeriodSensitivity(const Accuracy& accuracy, double period, double value);
+// Why the adjoint's dT/dp and the finite differences' are not one number, or "" if they agree to
+// kCheckTolerance of the differences' plus their resolution and their truncation estimate (with
+// extrapolated differences; a strongly curved T(p) makes the difference at one step err by more
+// than kCheckTolerance: LIF at I = 1.001 by 0.0034).
+std::string PeriodCheckDisagreement(const std::string& parameter, double adjoint_dT_dp,
+                                    const FiniteDifferenceSensitivity& fd);
 // Why the iSRC and the shapes' central difference are not one curve (beyond kShapeCheckTolerance
-// of a component's largest |gamma_1|, naming the worst), or "".
+// of a component's largest |gamma_1| plus its relative truncation estimate, naming the worst), or
+// "".
 std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement& agreement,
                               const ModelSpec& spec);
 

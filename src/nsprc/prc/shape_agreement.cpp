@@ -36,6 +36,10 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
   if (shape.samples.empty()) return a;
   const int n = static_cast<int>(shape.samples.front().gamma1.size());
   a.components.resize(n);
+  const bool extrapolated = !fd.gamma1_truncation.empty();
+  if (extrapolated && fd.gamma1_truncation.size() != fd.times.size()) {
+    throw std::logic_error("the finite-difference truncation estimates are not at its times");
+  }
   size_t k = 0;
   for (const ShapeSample& s : shape.samples) {
     for (int i = 0; i < n; ++i) {
@@ -54,6 +58,10 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
       // A non-finite difference is total disagreement, never agreement.
       a.components[i].max_difference =
           std::max(a.components[i].max_difference, std::isfinite(d) ? d : INFINITY);
+      if (extrapolated && std::isfinite(fd.gamma1_truncation[k][i])) {
+        a.components[i].max_truncation =
+            std::max(a.components[i].max_truncation, fd.gamma1_truncation[k][i]);
+      }
     }
     ++k;
     ++a.samples_compared;
@@ -69,6 +77,7 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
     c.relative_difference = scale > 0               ? c.max_difference / scale
                             : c.max_difference > 0 ? INFINITY
                                                    : 0.0;
+    c.relative_truncation = scale > 0 ? c.max_truncation / scale : 0.0;
     if (a.worst_component < 0 || c.relative_difference > a.worst) {
       a.worst = c.relative_difference;
       a.worst_component = i;

@@ -14,6 +14,11 @@ struct ShapeComponentAgreement {
   double max_abs_gamma1 = 0.0;       // over every iSRC sample
   double max_difference = 0.0;       // absolute, at the samples compared
   double relative_difference = 0.0;  // max_difference / max_abs_gamma1 (0 if both are 0)
+  // The differences' truncation estimate at those samples, its largest, absolute and on the same
+  // scale as relative_difference (0 unless the differences were extrapolated): the check allows
+  // that much more.
+  double max_truncation = 0.0;
+  double relative_truncation = 0.0;
 };
 
 struct ShapeAgreement {
