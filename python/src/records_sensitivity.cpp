@@ -33,6 +33,8 @@ py::list TableRows(const HybridModel& model, const SensitivityAnalysis& analysis
     const bool checked = check != nullptr && check->step.ok();
     row["fd_dT_dp"] = checked ? check->fd.dT_dp : kNaN;
     row["fd_relative_difference"] = checked ? check->relative_difference : kNaN;
+    // |D(h) - D(h/2)| where the differences at h disagreed and were extrapolated from h/2.
+    row["fd_truncation"] = checked && check->fd.extrapolated ? check->fd.dT_dp_truncation : kNaN;
     row["check_status"] = check != nullptr ? py::str(check->step.status) : py::object(py::none());
     rows.append(row);
   }
@@ -52,6 +54,8 @@ py::dict ShapeCheck(const HybridModel& model, const ShapeAgreement& a) {
     component["max_abs_gamma1"] = c.max_abs_gamma1;
     component["max_difference"] = c.max_difference;
     component["relative_difference"] = c.relative_difference;
+    component["max_truncation"] = c.max_truncation;
+    component["relative_truncation"] = c.relative_truncation;
     components[py::str(model.spec().states[k].name)] = component;
   }
   d["components"] = components;
@@ -99,7 +103,9 @@ py::class_<SensitivityRun, RunRecord> BindRecord<SensitivityRun>(py::module_& m)
           "dT/dp per parameter, one dict per row in the order of the report (by relative effect\n"
           "with all=True): parameter, value, unit, dT_dp, dT_dp_unit, integral, event_terms,\n"
           "relative_effect (p/T dT/dp), forward_dT_dp (from the iSRC), fd_dT_dp and\n"
-          "fd_relative_difference (with check=True), check_status; NaN where not computed")
+          "fd_relative_difference (with check=True), fd_truncation (where the differences at h\n"
+          "disagreed: |D(h) - D(h/2)|, fd_dT_dp then their extrapolation), check_status; NaN where\n"
+          "not computed")
       .def_property_readonly(
           "dT_dp",
           [](const SensitivityRun& r) {

@@ -1,6 +1,7 @@
 // The sensitivity command, run as a user would: square-walls against its closed-form dT/de,
 // sns-hip's table over every parameter sorted by relative effect and its finite-difference check,
-// bad input (exit 2, nothing written) and a failed cycle search (exit 1, summary.json only).
+// a strongly curved period checked at half the step, bad input (exit 2, nothing written) and a
+// failed cycle search (exit 1, summary.json only).
 
 #include <cmath>
 #include <filesystem>
@@ -21,8 +22,10 @@ using cli_test::kExitNumericalFailure;
 using cli_test::ReadCsv;
 using cli_test::ReadFile;
 using cli_test::RunCli;
+using cli_test::ShellQuote;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // sensitivity.csv has text cells (names, units): rows of cells, the header first.
 std::vector<std::vector<std::string>> ReadCells(const std::filesystem::path& path) {
@@ -159,6 +162,30 @@ TEST_F(SensitivityCliTest, SnsHipCheckAgreesWithFiniteDifferences) {
   EXPECT_LT(check.at("relative_difference").get<double>(), 1e-4);
   EXPECT_LT(check.at("shape").at("worst").get<double>(), 1e-3);
   EXPECT_GT(check.at("shape").at("samples_compared").get<int>(), 200);
+  // The step h sufficed: no cycles at h/2.
+  EXPECT_EQ(check.at("steps").size(), 1u);
+  EXPECT_FALSE(check.contains("dT_dp_truncation"));
+  EXPECT_THAT(run.output, Not(HasSubstr("extrapolated")));
+}
+
+// A LIF neuron just above threshold, T = ln(I / (I - 1)) strongly curved: the difference at h
+// alone was off by 0.0034 and the run failed the check; the report and summary.json say that the
+// differences were taken at h/2 too, and by how much h alone was off.
+TEST_F(SensitivityCliTest, AStronglyCurvedPeriodIsCheckedAtHalfTheStep) {
+  const CliRun run = RunInto(ShellQuote(std::string(NSPRC_SOURCE_DIR) + "/models/lif/lif.toml") +
+                             " --param I --set I=1.001 --check");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output,
+              HasSubstr("finite differences of I at h = 0.0001 and h/2, extrapolated: truncation "
+                        "estimate 0.0025 of dT/dp"));
+  const nlohmann::json check = Summary().at("sensitivities").at(0).at("check");
+  EXPECT_EQ(check.at("status"), "ok");
+  ASSERT_EQ(check.at("steps").size(), 2u);
+  EXPECT_DOUBLE_EQ(check.at("steps").at(1).get<double>(),
+                   0.5 * check.at("steps").at(0).get<double>());
+  EXPECT_NEAR(check.at("dT_dp_truncation").get<double>(), 2.52, 0.05);
+  EXPECT_LT(check.at("relative_difference").get<double>(), 1e-5);
+  EXPECT_TRUE(check.at("shape").at("components").at("v").contains("max_truncation"));
 }
 
 // A later run in the same folder leaves no iSRC it did not compute.

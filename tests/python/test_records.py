@@ -2,6 +2,7 @@
 report() as the command line's text, and to_pandas when pandas is there."""
 
 import math
+import pathlib
 import sys
 
 import numpy as np
@@ -98,6 +99,20 @@ def test_sensitivity():
     assert isrc["status"] == "ok" and isrc["gamma1"].shape == (len(isrc["t"]), 2)
     assert isrc["check"]["samples_compared"] > 0
     assert set(d["isrc"]) == {"w", "b"}
+    assert math.isnan(rows["w"]["fd_truncation"])  # the step h sufficed
+
+
+def test_sensitivity_check_of_a_strongly_curved_period():
+    # A LIF neuron just above threshold: the differences at h alone are off by 0.0034 of dT/dI,
+    # those at h/2 too say how much, and their extrapolation agrees with the adjoint.
+    lif = pathlib.Path(__file__).resolve().parents[2] / "models" / "lif" / "lif.toml"
+    r = nsprc.sensitivity(nsprc.load(str(lif), I=1.001), ["I"], check=True, phases=20)
+    row = r.table[0]
+    assert r.ok and row["check_status"] == "ok"
+    assert row["dT_dp"] == pytest.approx(1 / 1.001 - 1 / 0.001, rel=1e-8)
+    assert row["fd_truncation"] / abs(row["dT_dp"]) == pytest.approx(0.0025, rel=0.1)
+    assert row["fd_relative_difference"] < 1e-5
+    assert r.isrc["I"]["check"]["components"]["v"]["max_truncation"] > 0
 
 
 def test_sensitivity_table_of_every_parameter():

@@ -1,6 +1,7 @@
 #include "nsprc/api/sensitivity_run.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -131,6 +132,20 @@ void TableReport(std::ostream& out, const HybridModel& model, const SensitivityA
   out << std::right;
 }
 
+// One line per check whose differences at h disagreed and were taken again at h/2: the table's
+// difference is from their extrapolation, and the truncation estimate says how far h alone was off.
+void ExtrapolationReport(std::ostream& out, const HybridModel& model,
+                         const SensitivityAnalysis& analysis) {
+  for (const ParameterCheck& check : analysis.checks) {
+    if (!check.step.ok() || !check.fd.extrapolated) continue;
+    const FiniteDifferenceSensitivity& fd = check.fd;
+    out << "  finite differences of " << model.spec().parameters[check.parameter].name
+        << " at h = " << Significant(fd.step, 3) << " and h/2, extrapolated: truncation estimate "
+        << Significant(fd.dT_dp_truncation / std::max(std::abs(fd.dT_dp), fd.dT_dp_resolution), 2)
+        << " of dT/dp\n";
+  }
+}
+
 // One line per iSRC: its own dT/dp against the adjoint's, its diagnostics, and the check.
 void ShapesReport(std::ostream& out, const HybridModel& model,
                   const SensitivityAnalysis& analysis) {
@@ -147,9 +162,13 @@ void ShapesReport(std::ostream& out, const HybridModel& model,
     const ParameterCheck* check = analysis.CheckOf(shape.parameter);
     if (check == nullptr || !check->has_shape) continue;
     const ShapeAgreement& a = check->shape;
+    const int worst = std::max(a.worst_component, 0);
     out << "    against finite differences: max difference " << Significant(a.worst, 2)
-        << " of the state's max |gamma_1| (" << spec.states[std::max(a.worst_component, 0)].name
-        << "), at "
+        << " of the state's max |gamma_1| (" << spec.states[worst].name;
+    if (check->fd.extrapolated && worst < static_cast<int>(a.components.size())) {
+      out << ", truncation estimate " << Significant(a.components[worst].relative_truncation, 2);
+    }
+    out << "), at "
         << a.samples_compared << " samples (" << a.samples_near_events << " within "
         << WithUnit(Significant(a.event_window, 3), spec.time_unit)
         << " of an event set apart)\n";
@@ -204,6 +223,7 @@ std::string SensitivityRun::ResultsReport() const {
   if (cycle.ok()) {
     WorkReport(out, *model, request, analysis);
     if (analysis.periods_step.ok()) TableReport(out, *model, analysis);
+    ExtrapolationReport(out, *model, analysis);
     ShapesReport(out, *model, analysis);
   }
   return out.str();

@@ -61,7 +61,11 @@ Json CheckJson(const ModelSpec& spec, const ParameterCheck& check) {
   Json out = StepJson(check.step);
   if (!check.step.ok()) return out;
   out["step"] = check.fd.step;
+  // Differences at h/2 too where those at h disagreed: fd_dT_dp is then their extrapolation.
+  out["steps"] = check.fd.extrapolated ? Json::array({check.fd.step, 0.5 * check.fd.step})
+                                       : Json::array({check.fd.step});
   out["fd_dT_dp"] = check.fd.dT_dp;
+  if (check.fd.extrapolated) out["dT_dp_truncation"] = check.fd.dT_dp_truncation;
   out["relative_difference"] = check.relative_difference;
   if (check.has_shape) {
     const ShapeAgreement& a = check.shape;
@@ -71,6 +75,10 @@ Json CheckJson(const ModelSpec& spec, const ParameterCheck& check) {
       components[spec.states[k].name] = {{"max_abs_gamma1", c.max_abs_gamma1},
                                          {"max_difference", c.max_difference},
                                          {"relative_difference", c.relative_difference}};
+      if (check.fd.extrapolated) {
+        components[spec.states[k].name]["max_truncation"] = c.max_truncation;
+        components[spec.states[k].name]["relative_truncation"] = c.relative_truncation;
+      }
     }
     out["shape"] = {{"relative_to", "max |gamma_1| of the iSRC, per state"},
                     {"samples_compared", a.samples_compared},

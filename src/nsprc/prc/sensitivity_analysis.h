@@ -61,7 +61,8 @@ struct ParameterCheck {
   ShapeAgreement shape;
 };
 // The finite differences' own error is some 1e-5 of dT/dp at most (sns-hip's 22 parameters:
-// 1e-9 to 1.2e-5): a difference beyond 1e-3 is the adjoint's.
+// 1e-9 to 1.2e-5): a difference beyond 1e-3 is the adjoint's, unless T(p) is strongly curved,
+// which the differences at h/2 tell (FiniteDifferenceSensitivity::dT_dp_truncation).
 inline constexpr double kCheckTolerance = 1e-3;
 // The shapes' differences are coarser where gamma_1 is nearly zero (Stuart-Landau's w: 0.019 of
 // the resolution-floored scale, from their O(h^2) truncation): beyond a tenth it is the iSRC's.
