@@ -395,7 +395,8 @@ w = w + b
 reset = "spike"
 )";
 
-TEST(SensitivityAnalysis, AWeaklyLockedDetunedPairIsCheckedByExtrapolation) {
+// The pair, b driven 0.0025 harder, coupled diffusively through v (k = 0.05).
+std::unique_ptr<HybridModel> AdaptingLifPair() {
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
                                      ("nsprc-adapting-lif-" + std::to_string(::getpid()) + ".toml");
   std::ofstream(file) << kAdaptingLif;
@@ -406,8 +407,13 @@ TEST(SensitivityAnalysis, AWeaklyLockedDetunedPairIsCheckedByExtrapolation) {
       "[parameters]\nk = 0.05\n"
       "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.v\"\nterm = \"k*(a.v - b.v)\"\n"
       "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.v\"\nterm = \"k*(b.v - a.v)\"\n";
-  const auto model = ModelFromNetwork(CompileNetworkText(network, "adapting-lif-pair.toml"));
+  auto model = ModelFromNetwork(CompileNetworkText(network, "adapting-lif-pair.toml"));
   std::filesystem::remove(file);
+  return model;
+}
+
+TEST(SensitivityAnalysis, AWeaklyLockedDetunedPairIsCheckedByExtrapolation) {
+  const auto model = AdaptingLifPair();
   const LimitCycle cycle = FindModelCycle(*model, CycleOptions{});
   ASSERT_TRUE(cycle.ok()) << cycle.message;
   const int b_i = model->spec().ParameterIndex("b.I");
@@ -439,6 +445,32 @@ TEST(SensitivityAnalysis, AWeaklyLockedDetunedPairIsCheckedByExtrapolation) {
     ASSERT_TRUE(fine.ok()) << fine.message;
     EXPECT_NEAR(adjoint, fine.dT_dp, 1e-5 * std::abs(adjoint)) << name;
   }
+}
+
+// The same pair's shape response to b.I: b's spike moves by some 0.02 of a cycle between the
+// cycles at b.I +- h, twenty times the event window, and the differences straddle its jump
+// there (a mismatch of 51 times b.w's largest |gamma_1|). The samples over that span are set
+// apart; the rest agree.
+TEST(SensitivityAnalysis, AnEventTheParameterMovesFarIsSetApartOverItsSpan) {
+  const auto model = AdaptingLifPair();
+  const LimitCycle cycle = FindModelCycle(*model, CycleOptions{});
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  const int b_i = model->spec().ParameterIndex("b.I");
+  SensitivityRequest request;
+  request.table = {b_i};
+  request.shapes = {b_i};
+  request.check = true;
+  const SensitivityAnalysis analysis = AnalyzeSensitivity(*model, cycle, request);
+  EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
+  const ParameterCheck* check = analysis.CheckOf(b_i);
+  ASSERT_NE(check, nullptr);
+  ASSERT_TRUE(check->has_shape);
+  EXPECT_LT(check->shape.worst, 1e-3);
+  double widest = 0.0;
+  for (const auto& [low, high] : check->fd.event_spans) widest = std::max(widest, high - low);
+  EXPECT_GT(widest, 10 * check->shape.event_window);
+  // The span is set apart, not the whole period.
+  EXPECT_GT(check->shape.samples_compared, 200);
 }
 
 // The check's criterion for dT/dp: kCheckTolerance of the differences' value plus their

@@ -171,7 +171,7 @@ void ShapesReport(std::ostream& out, const HybridModel& model,
     out << "), at "
         << a.samples_compared << " samples (" << a.samples_near_events << " within "
         << WithUnit(Significant(a.event_window, 3), spec.time_unit)
-        << " of an event set apart)\n";
+        << " of an event, or of where the perturbed cycles meet it, set apart)\n";
   }
 }
 

@@ -28,6 +28,31 @@ Vector StartAwayFromEvents(const LimitCycle& cycle) {
   return x;
 }
 
+// FiniteDifferenceSensitivity::event_spans: each event's counterpart in a perturbed cycle is
+// the nearest one of the same kind on the same surface or wall.
+std::vector<std::pair<double, double>> EventSpans(const LimitCycle& cycle,
+                                                  const LimitCycle (&sides)[2]) {
+  std::vector<std::pair<double, double>> spans;
+  for (const Event& e : cycle.trajectory.events) {
+    double low = e.t, high = e.t;
+    for (const LimitCycle& side : sides) {
+      const double scale = cycle.period / side.period;
+      double nearest = e.t, distance = INFINITY;  // none found: the event itself
+      for (const Event& f : side.trajectory.events) {
+        if (f.kind != e.kind || f.index != e.index) continue;
+        if (std::abs(f.t * scale - e.t) < distance) {
+          distance = std::abs(f.t * scale - e.t);
+          nearest = f.t * scale;
+        }
+      }
+      low = std::min(low, nearest);
+      high = std::max(high, nearest);
+    }
+    spans.emplace_back(low, high);
+  }
+  return spans;
+}
+
 // The differences at one absolute step, central or one-sided as asked; `step_name` names it in
 // messages ("h", "h/2").
 FiniteDifferenceSensitivity DifferencesAtStep(const HybridModel& model, const LimitCycle& cycle,
@@ -83,6 +108,7 @@ FiniteDifferenceSensitivity DifferencesAtStep(const HybridModel& model, const Li
                    period_error_factor * (accuracy.rtol * std::abs(x[i]) + atol[i]) / result.step);
     }
   }
+  result.event_spans = EventSpans(cycle, sides);
   Vector plus(n), minus(n);
   for (double t : times) {
     sides[0].trajectory.dense.Evaluate(t * sides[0].period / cycle.period, plus.data());

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nsprc/orbit/limit_cycle.h"
@@ -41,6 +42,11 @@ struct FiniteDifferenceSensitivity {
   // the extrapolation's, which is of higher order.
   double dT_dp_truncation = 0.0;
   std::vector<Vector> gamma1_truncation;
+  // Per event of the unperturbed cycle, the span of times (rescaled to its period) between it and
+  // the same surface's or wall's nearest event in each perturbed cycle: the differences straddle
+  // that event's jump over it. A parameter that moves an event far (a weakly locked lag) makes it
+  // much wider than an event window.
+  std::vector<std::pair<double, double>> event_spans;
   CycleStatus status = CycleStatus::kOk;  // the first perturbed cycle that failed, if any
   std::string message;
 

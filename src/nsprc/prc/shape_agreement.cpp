@@ -18,6 +18,17 @@ bool NearEvent(const LimitCycle& cycle, const ShapeSample& s, double window) {
   return false;
 }
 
+// Whether t is within `window` of a span over which an event moves between the perturbed
+// cycles (around phase zero too).
+bool InEventSpan(const FiniteDifferenceSensitivity& fd, double period, double t, double window) {
+  for (const auto& [low, high] : fd.event_spans) {
+    for (const double shift : {-period, 0.0, period}) {
+      if (t > low + shift - window && t < high + shift + window) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<double> ShapeTimesAwayFromEvents(const LimitCycle& cycle, const ShapeResponse& shape,
@@ -52,6 +63,11 @@ ShapeAgreement CompareShapes(const LimitCycle& cycle, const ShapeResponse& shape
     }
     if (k >= fd.times.size() || fd.times[k] != s.t || k >= fd.gamma1.size()) {
       throw std::logic_error("the finite-difference shape is not at the iSRC's sample times");
+    }
+    if (InEventSpan(fd, cycle.period, s.t, event_window)) {
+      ++k;
+      ++a.samples_near_events;
+      continue;
     }
     for (int i = 0; i < n; ++i) {
       const double d = std::abs(s.gamma1[i] - fd.gamma1[k][i]);

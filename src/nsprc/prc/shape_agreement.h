@@ -9,7 +9,9 @@ namespace nsprc {
 
 // How well the iSRC agrees with the central difference of two simulated cycles, per state
 // component, at the iSRC's samples away from events: near an event the two perturbed cycles cross
-// it at shifted times and their difference straddles the jump.
+// it at shifted times and their difference straddles the jump. "Near" is within the event window
+// of the event, or of the span it moves over between the perturbed cycles
+// (FiniteDifferenceSensitivity::event_spans).
 struct ShapeComponentAgreement {
   double max_abs_gamma1 = 0.0;       // over every iSRC sample
   double max_difference = 0.0;       // absolute, at the samples compared
