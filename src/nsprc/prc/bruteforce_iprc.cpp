@@ -125,7 +125,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     const Vector x = CycleState(cycle.trajectory, sample.t);
     const DiscreteState& here =
         cycle.trajectory.segments[cycle.trajectory.SegmentAt(sample.t)].discrete;
-    meter.StartPhase(sample.t, x);
+    meter.StartPhase(sample.t, x, here);
     for (int i = 0; i < n && !meter.reference_failed(); ++i) {
       Vector plus = x, minus = x;
       plus[i] += result.eps[i];

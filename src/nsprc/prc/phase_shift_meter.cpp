@@ -30,13 +30,15 @@ PhaseShiftMeter::PhaseShiftMeter(const HybridModel& model, const LimitCycle& cyc
 // Both runs get the same horizon, so the same minimum step and chattering window. The unperturbed
 // one may go a period further than the perturbed ones (it needs half a period more, for the
 // events that their last ones are matched with), and always steps towards the same end.
-void PhaseShiftMeter::StartPhase(double t0, const Vector& x) {
+void PhaseShiftMeter::StartPhase(double t0, const Vector& x, const DiscreteState& discrete) {
   t0_ = t0;
+  x0_ = x;
+  discrete0_ = discrete;
   phase_time_ = 0.0;
   reference_times_.assign(once_per_period_.size(), {});
   reference_failed_ = false;
   reference_message_.clear();
-  reference_.Start(t0, x, (settle_periods_ + 1) * period_);
+  reference_.Start(t0, x, discrete, (settle_periods_ + 1) * period_);
   reference_running_ = true;
 }
 
@@ -78,7 +80,7 @@ int PhaseShiftMeter::ReferenceOccurrenceNear(int event, double t) {
 PhaseShift PhaseShiftMeter::Measure(const Vector& x_perturbed) {
   PhaseShift shift;
   ShiftSettling settling(once_per_period_.size(), decay_, tolerance_);
-  perturbed_.Start(t0_, x_perturbed, (settle_periods_ + 1) * period_);
+  perturbed_.StartOff(t0_, x_perturbed, x0_, discrete0_, (settle_periods_ + 1) * period_);
   while (!settling.settled()) {
     const auto progress = perturbed_.Advance(t0_ + settle_periods_ * period_);
     if (progress == HybridIntegrator::Progress::kFailed) {

@@ -33,9 +33,14 @@ class PhaseShiftMeter {
   PhaseShiftMeter(const HybridModel& model, const LimitCycle& cycle,
                   const SimulationOptions& simulation, int settle_periods);
 
-  // Starts the unperturbed run from the cycle's state x at time t0 (the phase).
-  void StartPhase(double t0, const Vector& x);
-  // The shift of x_perturbed, started at the phase's t0.
+  // Starts the unperturbed run from the cycle's state x at time t0 (the phase), in the discrete
+  // state the cycle has there: as the cycle goes on from that point, not as the discrete state
+  // derived from x would (at a tangency, such as phase zero at a sliding exit, the side x lies on
+  // is rounding's, and a start on the wrong side would graze the surface at once).
+  void StartPhase(double t0, const Vector& x, const DiscreteState& discrete);
+  // The shift of x_perturbed, started at the phase's t0 off the cycle's state there
+  // (HybridIntegrator::StartOff: in the cycle's discrete state on every surface and wall the
+  // perturbation did not move it across or off).
   PhaseShift Measure(const Vector& x_perturbed);
   // The unperturbed run has stopped (so does every measurement at this phase).
   bool reference_failed() const { return reference_failed_; }
@@ -63,6 +68,8 @@ class PhaseShiftMeter {
   HybridIntegrator reference_;
 
   double t0_ = 0.0;
+  Vector x0_;                // the cycle's state at the phase
+  DiscreteState discrete0_;  // and its discrete state there
   bool reference_running_ = false;
   bool reference_failed_ = false;
   std::string reference_message_;

@@ -134,6 +134,29 @@ void HybridIntegrator::Start(double t0, const Vector& x0, double horizon) {
   ResolveStartSides();
 }
 
+void HybridIntegrator::StartOff(double t0, const Vector& x0, const Vector& reference,
+                                const DiscreteState& discrete, double horizon) {
+  const int n = model_.num_states();
+  if (x0.size() != n || reference.size() != n) {
+    throw InputError("initial state must have " + CountOf(n, "value"));
+  }
+  DiscreteState d = discrete;
+  // In order: a nested surface reads the sides before it.
+  for (int k = 0; k < model_.num_surfaces(); ++k) {
+    const double g = model_.Surface(k, d, x0.data());
+    if (std::abs(g) <= std::abs(model_.Surface(k, discrete, reference.data()))) continue;
+    d.side[k] = g >= 0 ? 1 : -1;
+    if (d.filippov == k) d.filippov = -1;  // off the surface: the flow comes back to it
+  }
+  const double contact = options_.accuracy.WallContactTolerance();
+  for (int j = 0; j < model_.num_walls(); ++j) {
+    const double c = model_.Wall(j, d, x0.data());
+    if (std::abs(c) <= std::abs(model_.Wall(j, discrete, reference.data()))) continue;
+    d.sliding[j] = std::abs(c) <= contact && active_.WallPush(j, d, x0.data()) < 0;
+  }
+  Start(t0, x0, d, horizon);
+}
+
 void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& discrete,
                              double horizon) {
   const int n = model_.num_states();

@@ -29,6 +29,15 @@ class HybridIntegrator {
   void Start(double t0, const Vector& x0, double horizon);
   // Starts in a given discrete state (e.g. continuing a stored cycle).
   void Start(double t0, const Vector& x0, const DiscreteState& discrete, double horizon);
+  // Starts at x0, a state perturbed off `reference` (a state of a stored run, in discrete state
+  // `discrete` there). On every surface and wall that x0 is no further from than the reference,
+  // x0 keeps the reference's discrete state (its side, its Filippov sliding, its contact): the
+  // perturbation did not move it across or off, and at a tangency the sign of g at the reference
+  // is rounding's, which a derived side would follow into a grazing crossing at once. Elsewhere
+  // x0 takes the side its g gives and slides along the walls it touches and is pushed into, as
+  // Start(t0, x0, horizon) does.
+  void StartOff(double t0, const Vector& x0, const Vector& reference,
+                const DiscreteState& discrete, double horizon);
 
   // Integrates until t_stop, or until the next event is handled, whichever is first. The events
   // handled (possibly several at one instant) are the last new_events() of trajectory().events.
