@@ -276,7 +276,10 @@ void BindBruteForceIprc(py::module_& m) {
       .def_readonly("phases_done", &BruteForceIprc::phases_done, "Phases computed")
       .def_readonly("unsettled", &BruteForceIprc::unsettled,
                     "Samples (phase x state) whose shift had not settled (still reported)")
-      .def_readonly("failed", &BruteForceIprc::failed, "Perturbed runs that stopped")
+      .def_readonly("failed", &BruteForceIprc::failed,
+                    "Runs that stopped, perturbed or unperturbed (their samples are NaN)")
+      .def_readonly("unperturbed_failed", &BruteForceIprc::unperturbed_failed,
+                    "Of those, unperturbed runs (each makes its whole phase NaN)")
       .def_readonly("first_failure", &BruteForceIprc::first_failure,
                     "What stopped the first failed run, by phase ('' if none)")
       .def_property_readonly("counters", [](const BruteForceIprc& b) { return Counters(b.counters); },

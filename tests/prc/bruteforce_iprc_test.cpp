@@ -141,6 +141,21 @@ TEST(BruteForceIprc, ExceptionFromTheProgressCallbackCancels) {
   EXPECT_EQ(calls, 3);  // stopped: no progress after the exception
 }
 
+// An unperturbed run that stops is not called a perturbed one.
+TEST(BruteForceIprc, FailedRunsSayWhichRunsStopped) {
+  BruteForceIprc bf;
+  EXPECT_EQ(bf.FailedRuns(), "");
+  EXPECT_STREQ(bf.StatusCode(), "ok");
+  bf.failed = 1;
+  bf.unperturbed_failed = 1;
+  EXPECT_EQ(bf.FailedRuns(), "1 unperturbed run failed");
+  bf.failed = 3;
+  EXPECT_EQ(bf.FailedRuns(), "2 perturbed runs and 1 unperturbed run failed");
+  bf.unperturbed_failed = 0;
+  EXPECT_EQ(bf.FailedRuns(), "3 perturbed runs failed");
+  EXPECT_STREQ(bf.StatusCode(), "perturbed_runs_failed");
+}
+
 TEST(BruteForceIprc, BadOptionsAreRejected) {
   BruteForceOptions o;
   o.phases = 0;

@@ -116,9 +116,8 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     report.bruteforce_simulations = bruteforce.simulations;
     report.ratio = bruteforce.seconds / report.adjoint_seconds;
     if (bruteforce.failed > 0) {
-      run.status = {"perturbed_runs_failed", std::to_string(bruteforce.failed) +
-                                                 " perturbed runs failed; the first: " +
-                                                 bruteforce.first_failure};
+      run.status = {bruteforce.StatusCode(),
+                    bruteforce.FailedRuns() + "; the first: " + bruteforce.first_failure};
     }
   }
   if (stage.active()) {

@@ -27,8 +27,8 @@ RunStatus BruteForceRunStatus(const BruteForceIprc& bruteforce) {
                                          " phases (the others are nan)"};
   }
   if (bruteforce.failed == 0) return {};
-  return {bruteforce.StatusCode(), std::to_string(bruteforce.failed) +
-                                       " perturbed runs failed (nan in bruteforce.csv); the first: " +
+  return {bruteforce.StatusCode(), bruteforce.FailedRuns() +
+                                       " (nan in bruteforce.csv); the first: " +
                                        bruteforce.first_failure};
 }
 

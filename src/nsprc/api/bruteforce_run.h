@@ -31,12 +31,13 @@ struct BruteForceRun : RunRecord {
 };
 
 // Writes bruteforce.csv, summary.json and the plot (summary.json only without a cycle). The
-// status is "perturbed_runs_failed" if any perturbed run stopped (its samples are NaN).
+// status is "perturbed_runs_failed" if any run stopped, perturbed or unperturbed (its samples are
+// NaN).
 BruteForceRun RunBruteForce(const HybridModel& model, const BruteForceRunOptions& options = {},
                             const RunContext& context = {});
 
 // The parts of a brute-force report that compare shares: "name: brute-force iPRC at N phases in
-// S s (...)" and the note on unsettled samples; and the status of failed perturbed runs.
+// S s (...)" and the note on unsettled samples; and the status of failed runs.
 std::string BruteForceReport(const HybridModel& model, const BruteForceOptions& options,
                              const BruteForceIprc& bruteforce);
 RunStatus BruteForceRunStatus(const BruteForceIprc& bruteforce);

@@ -71,6 +71,20 @@ bool Admissible(const HybridModel& model, const DiscreteState& cycle, const Vect
 
 }  // namespace
 
+std::string BruteForceIprc::FailedRuns() const {
+  const auto runs = [](int count, const char* kind) {
+    return std::to_string(count) + " " + kind + (count == 1 ? " run" : " runs");
+  };
+  const int perturbed = failed - unperturbed_failed;
+  if (perturbed > 0 && unperturbed_failed > 0) {
+    return runs(perturbed, "perturbed") + " and " + runs(unperturbed_failed, "unperturbed") +
+           " failed";
+  }
+  if (perturbed > 0) return runs(perturbed, "perturbed") + " failed";
+  if (unperturbed_failed > 0) return runs(unperturbed_failed, "unperturbed") + " failed";
+  return "";
+}
+
 void BruteForceOptions::Validate() const {
   ValidateFields(*this);
   simulation.Validate();
@@ -109,6 +123,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
   // Per phase, so that the tallies and the first failure (by phase) do not depend on the order
   // in which the workers finish.
   std::vector<int> failures(options.phases, 0), unsettled(options.phases, 0);
+  std::vector<char> reference_failures(options.phases, 0);
   std::vector<double> periods(options.phases, 0.0);
   std::vector<std::string> failure(options.phases);
   auto measure = [&](int worker, int j) {
@@ -153,6 +168,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
     }
     if (meter.reference_failed()) {  // counted once, as the run it is; the phase stays NaN
       ++failures[j];
+      reference_failures[j] = 1;
       if (failure[j].empty()) failure[j] = meter.reference_message();
       sample.z = Vector::Constant(n, kNaN);
       unsettled[j] = 0;
@@ -171,6 +187,7 @@ BruteForceIprc ComputeBruteForceIprc(const HybridModel& model, const LimitCycle&
   for (int j = 0; j < options.phases; ++j) result.phases_done += done[j];
   for (int j = 0; j < options.phases; ++j) {
     result.failed += failures[j];
+    result.unperturbed_failed += reference_failures[j];
     result.unsettled += unsettled[j];
     result.periods_integrated += periods[j];
     if (result.first_failure.empty()) result.first_failure = failure[j];

@@ -72,7 +72,8 @@ struct BruteForceIprc {
   Vector eps;                             // the perturbation of each component
   int simulations = 0;
   int unsettled = 0;  // component samples whose shift had not settled (still reported)
-  int failed = 0;     // perturbed runs that stopped with a failure status (sample is NaN)
+  int failed = 0;     // runs that stopped with a failure status (their samples are NaN)
+  int unperturbed_failed = 0;  // of those, unperturbed runs (each makes its whole phase NaN)
   std::string first_failure;
   SimulationCounters counters;
   double periods_integrated = 0.0;  // model time of every run, perturbed and unperturbed, in periods
@@ -82,11 +83,14 @@ struct BruteForceIprc {
   bool interrupted = false;
   int phases_done = 0;
 
-  // "ok"; "interrupted"; or "perturbed_runs_failed" when any perturbed run stopped (see
-  // first_failure).
+  // "ok"; "interrupted"; or "perturbed_runs_failed" when any run stopped, perturbed or the
+  // unperturbed one of a phase (see first_failure and FailedRuns).
   const char* StatusCode() const {
     return interrupted ? "interrupted" : failed > 0 ? "perturbed_runs_failed" : "ok";
   }
+  // Which runs stopped: "2 perturbed runs failed", "1 unperturbed run failed", or both ("2
+  // perturbed runs and 1 unperturbed run failed"); empty if none did.
+  std::string FailedRuns() const;
 };
 
 // Called from worker threads (serialised) as phases complete.
