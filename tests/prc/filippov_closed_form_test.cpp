@@ -90,7 +90,8 @@ SlidingCycle ComputeFromText(const std::string& text) {
   return c;
 }
 
-double WorstBruteForceDifference(const SlidingCycle& c) {
+// `out`, if given, receives the brute force.
+double WorstBruteForceDifference(const SlidingCycle& c, BruteForceIprc* out = nullptr) {
   BruteForceOptions options;
   options.phases = 40;
   options.eps_rel = 1e-4;
@@ -105,6 +106,7 @@ double WorstBruteForceDifference(const SlidingCycle& c) {
   const Iprc adjoint = ComputeIprc(*c.model, c.cycle, iprc_options);
   const IprcAgreement agreement = CompareIprcs(c.cycle, adjoint, bruteforce, 1e-2 * c.cycle.period);
   EXPECT_GT(agreement.phases_compared, 30);
+  if (out) *out = bruteforce;
   return agreement.worst;
 }
 
@@ -204,15 +206,19 @@ TEST(StickSlipWithPhaseZeroWhileSticking, PeriodSensitivitiesAsFromTheSlidingExi
 // A belt surface that k tilts, y = v0 + k x: the sliding mix a = q- / (q- - q+) moves with the
 // normal, and so does the exit condition n . F- = 0. Without those terms the iSRC of k failed
 // (forward dT/dp off by 0.18, shape by 1.6); dT/dk was right, z . d being 0 while sliding.
-TEST(StickSlipOnATiltedBelt, TheIsrcOfTheTiltAgreesWithFiniteDifferences) {
+std::string StickSlipOnATiltedBeltText() {
   std::ifstream file(ModelPath("stick_slip"));
   std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   const std::string faster = "faster = y > v0";
-  ASSERT_NE(text.find(faster), std::string::npos);
+  EXPECT_NE(text.find(faster), std::string::npos);
   text.replace(text.find(faster), faster.size(), "faster = y - v0 - k*x > 0");
   const std::string mu = "mu = {";
   text.replace(text.find(mu), mu.size(), "k = 0.2\nmu = {");
-  SlidingCycle c = ComputeFromText(text);
+  return text;
+}
+
+TEST(StickSlipOnATiltedBelt, TheIsrcOfTheTiltAgreesWithFiniteDifferences) {
+  SlidingCycle c = ComputeFromText(StickSlipOnATiltedBeltText());
   ASSERT_TRUE(c.iprc.ok()) << c.iprc.message;
   SensitivityRequest request;
   request.table = {c.model->spec().ParameterIndex("k")};
@@ -223,6 +229,42 @@ TEST(StickSlipOnATiltedBelt, TheIsrcOfTheTiltAgreesWithFiniteDifferences) {
   ASSERT_EQ(analysis.shapes.size(), 1u);
   EXPECT_LT(analysis.shapes[0].forward_relative_difference, 1e-6);
   EXPECT_LT(analysis.checks.at(0).shape.worst, 1e-4);
+}
+
+// Phase zero, the exit off the tilted belt, is a tangency: n . F- = 0 there, and g at the cycle's
+// state is 0 only to rounding. The brute force's unperturbed run, started on the side that
+// rounding gave, crossed back into y < v0 + k x at once and stopped as grazing (t = 5e-16), and
+// so did the perturbed runs of a state that g and the exit do not depend on (z, below).
+TEST(StickSlipOnATiltedBelt, BruteForceFromTheSlidingExitAgreesWithTheAdjoint) {
+  std::string with_z = StickSlipOnATiltedBeltText();
+  const std::string y = "{ name = \"y\"";
+  ASSERT_NE(with_z.find(y), std::string::npos);
+  with_z.replace(with_z.find(y), y.size(), "{ name = \"z\", init = 1 },\n  " + y);
+  const std::string equations = "x' = y";
+  ASSERT_NE(with_z.find(equations), std::string::npos);
+  with_z.replace(with_z.find(equations), equations.size(), "z' = 1 - z\n" + equations);
+  for (const std::string& text : {StickSlipOnATiltedBeltText(), with_z}) {
+    const SlidingCycle c = ComputeFromText(text);
+    ASSERT_TRUE(c.cycle.ok()) << c.cycle.message;
+    ASSERT_TRUE(c.iprc.ok()) << c.iprc.message;
+    BruteForceIprc bruteforce;
+    EXPECT_LT(WorstBruteForceDifference(c, &bruteforce), 1e-3) << c.model->num_states();
+    EXPECT_STREQ(bruteforce.StatusCode(), "ok") << bruteforce.first_failure;
+    for (const BruteForceSample& sample : bruteforce.samples) {
+      EXPECT_STREQ(sample.StatusCode(), "ok") << "t = " << sample.t;
+      EXPECT_TRUE(sample.z.allFinite()) << "t = " << sample.t;
+    }
+  }
+  // At the default accuracy, the side of the belt rounding gives the cycle's state is the wrong
+  // one: perturbed in z, it grazed.
+  const std::unique_ptr<HybridModel> model = ModelFromText(with_z, "with-z.toml");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  BruteForceOptions options;
+  options.phases = 20;
+  const BruteForceIprc bruteforce = ComputeBruteForceIprc(*model, cycle, options);
+  EXPECT_STREQ(bruteforce.StatusCode(), "ok") << bruteforce.first_failure;
+  EXPECT_TRUE(bruteforce.samples.at(0).z.allFinite());
 }
 
 // ---------------------------------------------------------------------------------------------
