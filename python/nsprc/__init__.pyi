@@ -84,6 +84,7 @@ class BruteForceIprc:
     phases_done: int
     unsettled: int
     failed: int
+    unperturbed_failed: int
     first_failure: str
     counters: dict[str, int]
     seconds: float
