@@ -84,6 +84,31 @@ TEST(ModelFileSurfaces, ConditionsOnParametersAndSmoothAreNotSurfaces) {
   EXPECT_THAT(SurfaceNames(m), ::testing::ElementsAre("x = 0:marker"));
 }
 
+// and, or, not and if read their operands as truth values, as C and XPPAUT do: a comparison, or
+// a value of the parameters that is true where not 0. They did arithmetic before: not(0.5) was
+// 0.5, 2 and (x > 0) was 2, and if a then 1 else 0 was 0 for a = 0.3.
+TEST(ModelFileLogic, ParametersAreTrueWhereNotZeroAndStatesAreRefused) {
+  std::string model = File(
+      "x' = (2 and (x > 0)) + 10*(not a) + 100*(if a then 1 else 0) + 1000*(0.5 or (y > 9))\n"
+      "y' = not ((x > 0) and (y < 1))");
+  model.replace(model.find("a = 0.5"), 7, "a = 0.3");
+  const auto m = ModelFromText(model, "m.toml");
+  const double x[2] = {0.5, 2.0};
+  const DiscreteState d = m->DiscreteAt(Vector::Map(x, 2));
+  double f[2];
+  m->FreeField(d, x, f);
+  EXPECT_EQ(f[0], 1 + 0 + 100 + 1000);
+  EXPECT_EQ(f[1], 1);
+  for (const std::string e : {"not x", "x and (y > 0)", "(y > 0) or y", "sign(x) or (x > 1)"}) {
+    EXPECT_THAT(ErrorOf(File("x' = " + e + "\ny' = -x")),
+                HasSubstr("must be a comparison (such as x > 0)"))
+        << e;
+  }
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = not x")),
+            "m.toml:10:10: the operand of 'not' must be a comparison (such as x > 0) or combine "
+            "comparisons with and, or, not");
+}
+
 TEST(ModelFileSurfaces, ANamedDefinitionNamesItsSurface) {
   const auto m = Compile(File("on = y >= a\nx' = y\ny' = -x + if on then 1 else 0",
                               "[surfaces]\non = \"the switch\"\n"));

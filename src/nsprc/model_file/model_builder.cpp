@@ -32,6 +32,7 @@ constexpr int kMaxResolveDepth = 500;
 constexpr long kMaxExpandedNodes = 1'000'000;
 // A surface inside at most this many other conditions (each doubles its copies).
 constexpr int kMaxNestedConditions = 10;
+const std::string kOperandOf = "the operand of ";
 // A copy of a surface split by an outer one is named "NAME (where OUTER is above)", OUTER cut to
 // this length.
 constexpr size_t kLongestOuterName = 40;
@@ -495,15 +496,14 @@ class Builder {
       case Syntax::Kind::kCall: return ResolveCall(s, source, scope, smooth, hint);
       case Syntax::Kind::kUnary: {
         const int a = Resolve(s.args[0], source, scope, smooth, "");
-        return s.name == "-" ? graph_.Negate(a) : graph_.Binary(Op::kSub, graph_.Const(1), a);
+        if (s.name == "-") return graph_.Negate(a);
+        return Logical(graph_.Binary(Op::kSub, graph_.Const(1),
+                                     Truth(a, s.args[0], source, smooth, kOperandOf + "'not'")));
       }
       case Syntax::Kind::kIf: {
-        const int condition = Resolve(s.args[0], source, scope, smooth, "");
-        if (!smooth && graph_[condition].state_dependent) {
-          FailAt(source, s.args[0].begin,
-                 "the condition of 'if' must be a comparison (such as x > 0) or combine "
-                 "comparisons with and, or, not");
-        }
+        const int condition =
+            Truth(Resolve(s.args[0], source, scope, smooth, ""), s.args[0], source, smooth,
+                  "the condition of 'if'");
         const int then = Resolve(s.args[1], source, scope, smooth, "");
         const int otherwise = Resolve(s.args[2], source, scope, smooth, "");
         return graph_.IfValue(graph_.Binary(Op::kSub, condition, graph_.Const(0.5)), then,
@@ -540,9 +540,13 @@ class Builder {
     if (op == "*") return graph_.Binary(Op::kMul, a, b);
     if (op == "/") return graph_.Binary(Op::kDiv, a, b);
     if (op == "^") return graph_.Binary(Op::kPow, a, b);
-    if (op == "and") return graph_.Binary(Op::kMul, a, b);
-    if (op == "or") {
-      return graph_.Binary(Op::kSub, graph_.Binary(Op::kAdd, a, b), graph_.Binary(Op::kMul, a, b));
+    if (op == "and" || op == "or") {
+      const std::string what = kOperandOf + QuoteInput(op);
+      a = Truth(a, s.args[0], source, smooth, what);
+      b = Truth(b, s.args[1], source, smooth, what);
+      const int both = graph_.Binary(Op::kMul, a, b);
+      return Logical(op == "and" ? both
+                                 : graph_.Binary(Op::kSub, graph_.Binary(Op::kAdd, a, b), both));
     }
     // A comparison: true (1) on one side of the surface a - b = 0.
     const int g = graph_.Binary(Op::kSub, a, b);
@@ -805,6 +809,38 @@ class Builder {
   // `above` where g >= 0, else `below`. On the state, by a switching surface g = 0 and the
   // frozen side; a g that reads other surfaces' sides is split into one surface per branch, so
   // that each surface is a function of the state alone.
+  // Whether `node` only takes the values 0 and 1: a comparison (each side of its surface), heav,
+  // and what and, or, not make of such.
+  bool IsTruth(int node) const {
+    if (truths_.count(node) != 0) return true;
+    const Node& n = graph_[node];
+    if (n.op == Op::kConst) return n.value == 0.0 || n.value == 1.0;
+    if (n.op == Op::kSide) return IsTruth(n.a) && IsTruth(n.b);
+    if (n.op == Op::kIfValue) return IsTruth(n.b) && IsTruth(n.c);
+    return false;
+  }
+
+  int Logical(int node) {
+    truths_.insert(node);
+    return node;
+  }
+
+  // `node` as the operand of a logical operator or the condition of 'if' (`what`). A comparison
+  // is one; a value of the parameters alone is true where it is not 0, as C and XPPAUT read it
+  // (arithmetic on it, not(x) = 1 - x, gave 0.5 for not(0.5)); a value of the state is refused:
+  // it would need a surface where it is 0. In smooth(...) the smoothed steps stay arithmetic.
+  int Truth(int node, const Syntax& s, const SourceText& source, bool smooth,
+            const std::string& what) {
+    if (smooth || IsTruth(node)) return node;
+    if (graph_[node].state_dependent || graph_[node].side_dependent) {
+      FailAt(source, s.begin,
+             what + " must be a comparison (such as x > 0) or combine comparisons with and, or, "
+                    "not");
+    }
+    const int magnitude = graph_.Unary(Op::kAbsValue, node);
+    return Logical(graph_.IfValue(graph_.Negate(magnitude), graph_.Const(0), graph_.Const(1)));
+  }
+
   int Branch(int g, SurfaceKind kind, int above, int below, bool smooth, const Origin& origin,
              const SourceText& source, size_t at, int nesting = 0) {
     if (smooth || !graph_[g].state_dependent) return graph_.IfValue(g, above, below);
@@ -1180,6 +1216,7 @@ class Builder {
   long expanded_ = 0;  // Resolve steps so far
   std::vector<int> surfaces_;
   std::vector<std::string> origins_;
+  std::set<int> truths_;  // nodes made by and, or, not: 0 or 1 (see IsTruth)
   int depth_ = 0;
 };
 
