@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "cli/cli_runner.h"
@@ -36,6 +37,20 @@ TEST_F(CliTest, AnalysesReadAModelFileWithSettings) {
   const CliRun again = RunCli("rerun " + Quoted("out/summary.json") + " --out " + Quoted("again"));
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(ReadFile(dir_ / "again" / "iprc.csv"), ReadFile(dir_ / "out" / "iprc.csv"));
+}
+
+// A state's own atol from the model file is in summary.json beside the options' accuracy.
+TEST_F(CliTest, TheModelsOwnToleranceIsRecorded) {
+  std::ifstream in(std::string(NSPRC_SOURCE_DIR) + "/" + kRelay);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t state = text.find("name = \"x\"");
+  ASSERT_NE(state, std::string::npos);
+  text.insert(state, "atol = 1e-13, ");
+  std::ofstream(dir_ / "relay.toml") << text;
+  const CliRun run = RunCli("cycle " + Quoted("relay.toml") + " --out " + Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"),
+              HasSubstr("\"state_atol\": {\n    \"x\": 1e-13\n  }"));
 }
 
 TEST_F(CliTest, CheckPrintsTheSurfacesAndTheirOrigins) {

@@ -225,6 +225,14 @@ TEST(ModelFileErrors, NameTheirPlace) {
             "m.toml:9:1: 'a' is already defined (a state, parameter, definition or function)");
 }
 
+// An initial value that is no number at the default parameters names its place.
+TEST(ModelFileErrors, AnInitialValueThatIsNotFinite) {
+  std::string text = File("x' = y\ny' = -x");
+  text.replace(text.find("init = 1"), 8, "init = \"1/(a - 0.5)\"");
+  EXPECT_EQ(InputErrorMessage([&] { ModelFromText(text, "m.toml"); }),
+            "m.toml:3:32: the initial value of 'x' is not finite at the default parameters");
+}
+
 TEST(ModelFileErrors, TomlAndMetadata) {
   EXPECT_THAT(ErrorOf("format = \"nsprc-model 1\"\nname = \n"), HasSubstr("m.toml:2:"));
   EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x", "colour = 1\n")),

@@ -134,7 +134,8 @@ void SetInitialState(model_file::CompiledModel& compiled, const std::string& fil
   compiled.init.Run<double>(none, nullptr, p.data(), compiled.spec.initial_state.data());
   for (size_t i = 0; i < compiled.spec.states.size(); ++i) {
     if (!std::isfinite(compiled.spec.initial_state[i])) {
-      throw InputError(file + ": the initial value of " + QuoteInput(compiled.spec.states[i].name) +
+      const bool placed = i < compiled.init_origins.size() && !compiled.init_origins[i].empty();
+      throw InputError((placed ? compiled.init_origins[i] : file) + ": the initial value of " + QuoteInput(compiled.spec.states[i].name) +
                        " is not finite at the default parameters");
     }
   }

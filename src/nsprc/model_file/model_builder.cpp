@@ -296,6 +296,7 @@ class Builder {
     out.init = Tape::Of(graph_, init_);
     for (int g : surfaces_) out.surface_functions.push_back(GraphText(graph_, g, spec_));
     out.surface_origins = origins_;
+    out.init_origins = init_origins_;
     out.spec = spec_;
     return out;
   }
@@ -1034,6 +1035,7 @@ class Builder {
 
   int InitNode(size_t i) {
     const SourceText& source = unit().parts->init[i];
+    init_origins_.push_back(source.text.empty() ? std::string() : source.Where(0));
     if (source.text.empty()) return graph_.Const(0.0);
     const Syntax syntax = ParseExpression(source);
     const int node = Resolve(syntax, source, nullptr, false, "");
@@ -1205,6 +1207,7 @@ class Builder {
   std::vector<const SourceText*> wall_sources_;  // per wall: its c
   std::vector<std::pair<int, ResetMap>> reset_maps_;  // per reset: its guard's surface index
   std::vector<int> init_;
+  std::vector<std::string> init_origins_;  // per state: "file:line:column" of its init, or empty
   Graph graph_;
   std::vector<std::string> resolving_;
   std::vector<const Definition*> resolved_;  // in the order their nodes were found

@@ -48,6 +48,7 @@ struct ModelParts {
 struct CompiledModel {
   ModelSpec spec;
   std::vector<std::string> surface_origins;  // per surface: "file:line:column" of its first use
+  std::vector<std::string> init_origins;     // per state: "file:line:column" of its init, or empty
   std::vector<std::string> surface_functions;  // per surface: g as text
   std::vector<std::string> notes;              // for `nsprc check`: unused definitions, ...
   Tape field;

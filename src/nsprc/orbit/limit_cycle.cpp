@@ -816,7 +816,9 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
     s << "the returns to the phase section shrink to a point near x = (" << x.transpose()
       << "): over one return the state moves by at most " << cycle.extent
       << " (relative), below " << accuracy.StallTolerance()
-      << "; the transient converged to an equilibrium, and any cycle it circled is unstable";
+      << "; the transient converged to an equilibrium, and any cycle it circled is unstable (or "
+         "the cycle is too small for the tolerances: give its states an atol far below its size, "
+         "in the model file or per state in the atol option)";
     cycle.period = 0.0;  // no number that could be mistaken for a period
     return finish(CycleStatus::kConvergedToEquilibrium, s.str());
   }

@@ -28,6 +28,12 @@ nlohmann::ordered_json SummaryHeader(const HybridModel& model, const Provenance&
   nlohmann::ordered_json choices = nlohmann::ordered_json::object();
   for (const auto& c : spec.choices) choices[c.name] = model.choice(c.name);
   out["choices"] = choices;
+  // The model's own absolute tolerances, which "accuracy" (the options') does not show.
+  nlohmann::ordered_json state_atol = nlohmann::ordered_json::object();
+  for (const StateInfo& s : spec.states) {
+    if (s.atol > 0) state_atol[s.name] = s.atol;
+  }
+  if (!state_atol.empty()) out["state_atol"] = state_atol;
   out["options"] = OptionsJson(provenance.options);
   return out;
 }
