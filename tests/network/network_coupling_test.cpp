@@ -123,6 +123,20 @@ TEST(NetworkCoupling, ATermSingularOnTheCyclesIsNotResolved) {
   EXPECT_GT(term.quadrature_error, 1e-3 * largest);
 }
 
+// k a.x / (r2 - 1): on r = 1 the denominator is rounding, and the states' own errors move the
+// term by some 1e6: H is unknown, not zero (it was called zero to within that error).
+TEST(NetworkCoupling, ATermTheStatesErrorsMoveByMillionsIsNotResolved) {
+  const auto m = Pair("[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\n"
+                      "term = \"k*a.x/(a.x*a.x + a.y*a.y - 1)\"\n");
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.terms.size(), 1u);
+  EXPECT_FALSE(c.terms[0].zero_to_accuracy);
+  EXPECT_FALSE(c.terms[0].Resolved());
+  EXPECT_GT(c.terms[0].state_error, kStateErrorCeiling);
+}
+
 // One-way drive G = k x_a: drift = H(-psi) = (k/2)(-sin phi - cos phi), locked at psi = 7/8
 // (stable) and 3/8. On the network the lag differs by O(k): the check's error shrinks with it.
 TEST(NetworkCoupling, OneWayDriveLocksWhereThePredictionSaysToFirstOrder) {

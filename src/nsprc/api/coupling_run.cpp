@@ -76,12 +76,14 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   }
   for (const CouplingTermResult& term : run.coupling.terms) {
     if (!run.status.ok() || term.Resolved()) continue;
+    const bool by_states = term.state_error > term.quadrature_error;
     run.status = {"interaction_unresolved",
                   "coupling term " + QuoteInput(term.name) + ": H changes by " +
-                      Significant(term.quadrature_error, 2) +
-                      " when its quadrature steps are halved (is the term singular on the "
-                      "cycles, such as a division by a state that crosses zero?); its locks are "
-                      "meaningless"};
+                      Significant(by_states ? term.state_error : term.quadrature_error, 2) +
+                      (by_states ? " within the cycles' own errors"
+                                 : " when its quadrature steps are halved") +
+                      " (is the term singular on the cycles, such as a division by a state that "
+                      "crosses zero?); its locks are meaningless"};
   }
   // A check that found no network cycle leaves its prediction unmeasured: the others are kept.
   for (const LockCheck& check : run.coupling.checks) {

@@ -677,7 +677,7 @@ void CheckQuadrature(const InteractionQuadrature& quadrature, const std::vector<
   // Both H and its quadrature's change within the states' error: a singular term's quadrature
   // changes by more.
   if (finite && largest <= kZeroMargin * term.state_error &&
-      term.quadrature_error <= term.state_error) {
+      term.quadrature_error <= term.state_error && term.state_error <= kStateErrorCeiling) {
     term.zero_to_accuracy = true;
     std::fill(term.h.begin(), term.h.end(), 0.0);
   }
@@ -689,8 +689,9 @@ bool CouplingTermResult::Resolved() const {
   double largest = 0.0;
   for (double v : h) largest = std::max(largest, std::abs(v));
   // Within the states' own error the quadrature is as good as the cycles allow.
-  return zero_to_accuracy ||
-         !(quadrature_error > std::max(kQuadratureTolerance * largest, state_error));
+  if (zero_to_accuracy) return true;
+  if (!(state_error <= std::max(kQuadratureTolerance * largest, kStateErrorCeiling))) return false;
+  return !(quadrature_error > std::max(kQuadratureTolerance * largest, state_error));
 }
 
 namespace {

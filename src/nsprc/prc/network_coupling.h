@@ -51,11 +51,17 @@ struct CouplingTermResult {
   // is zero to the cycles' accuracy, and h is set to zeros (the term vanishes on the cycles: its
   // noise has no locks).
   bool zero_to_accuracy = false;
-  bool Resolved() const;  // quadrature_error within kQuadratureTolerance of max |H|
+  // quadrature_error within kQuadratureTolerance of max |H|, and state_error within that or
+  // kStateErrorCeiling: a term the states' own errors move by more is not known (singular on the
+  // cycles, as 1 / (r^2 - 1) is on r = 1), and no "zero" either.
+  bool Resolved() const;
 };
 inline constexpr int kQuadratureCheckLags = 4;
 inline constexpr double kQuadratureTolerance = 1e-6;
 inline constexpr double kZeroMargin = 100.0;
+// H is a rate (phase per unit time, relative to the instance's own): an uncertainty of 1e-5 of
+// the frequency is as loose as a result can be and still called known.
+inline constexpr double kStateErrorCeiling = 1e-5;
 
 // Two coupled instances: psi is the phase of `second` minus that of `first`, in cycles, and its
 // drift d psi / dt times the period of `first` (cycles per cycle), from every term between them;
