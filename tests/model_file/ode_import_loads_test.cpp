@@ -12,6 +12,7 @@
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/model_file/ode_import.h"
 #include "nsprc/orbit/limit_cycle.h"
+#include "test_util.h"
 
 namespace nsprc {
 namespace {
@@ -52,6 +53,24 @@ TEST(OdeImportLoads, FitzHughNagumoHasACycle) {
   const auto model = Converted("fhn.ode");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   EXPECT_TRUE(cycle.ok()) << cycle.message;
+}
+
+// XPPAUT's &, | and not are logical. Of parameters they read nonzero as true (not(0.5) = 0, where
+// arithmetic gave 0.5); of a state's value they would need a surface where it is 0, and are
+// refused at their statement.
+TEST(OdeImportLoads, LogicalOperatorsReadTruthValues) {
+  const std::string logic = "par a=0.5\nx1'=1\nx2'=(x1>0) & 1\nx4'=not(a)\n";
+  const auto model = ModelFromText(ImportOde(logic + "init x1=1\ndone\n", "l.ode", "l").toml,
+                                   "l.toml");
+  const Vector x = model->InitialState();
+  Vector f(x.size());
+  model->FreeField(model->DiscreteAt(x), x.data(), f.data());
+  EXPECT_EQ(f[1], 1.0);
+  EXPECT_EQ(f[2], 0.0);
+  const OdeImport import = ImportOde(logic + "x5'=a & x1\ninit x1=1\ndone\n", "l.ode", "l");
+  const std::string message =
+      testing::InputErrorMessage([&] { ModelFromText(import.toml, "l.toml"); });
+  EXPECT_EQ(AtOdeStatement(import, "l.toml", message).substr(0, 8), "l.ode:5:") << message;
 }
 
 }  // namespace

@@ -135,7 +135,8 @@ void SetInitialState(model_file::CompiledModel& compiled, const std::string& fil
   for (size_t i = 0; i < compiled.spec.states.size(); ++i) {
     if (!std::isfinite(compiled.spec.initial_state[i])) {
       const bool placed = i < compiled.init_origins.size() && !compiled.init_origins[i].empty();
-      throw InputError((placed ? compiled.init_origins[i] : file) + ": the initial value of " + QuoteInput(compiled.spec.states[i].name) +
+      throw InputError((placed ? compiled.init_origins[i] : file) + ": the initial value of " +
+                       QuoteInput(compiled.spec.states[i].name) +
                        " is not finite at the default parameters");
     }
   }
