@@ -112,6 +112,9 @@ TEST_F(CliTest, ImportOdeHelp) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, AllOf(HasSubstr("XPPAUT"), HasSubstr("FILE.ode"), HasSubstr("-o"),
                                 HasSubstr("--name"), HasSubstr("XPPAUT subset")));
+  // Of the global flags only 'global 0' is refused: the help says so.
+  EXPECT_THAT(run.output,
+              AllOf(HasSubstr("'global 0' (resets both ways"), Not(HasSubstr("global flags"))));
   EXPECT_THAT(RunCli("--help").output, HasSubstr("import-ode"));
 }
 

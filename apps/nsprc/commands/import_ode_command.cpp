@@ -93,8 +93,9 @@ Command AddImportOdeCommand(CLI::App& app) {
       "functions, aux quantities (as definitions) and '@ total' (as t_end); other '@' options are "
       "ignored. Refused, with the file, line and column: time t, tables, noise, Markov "
       "variables, delays, sums, random numbers, flr, mod, == and !=, arrays, boundary conditions, "
-      "global flags, Volterra and difference equations. XPPAUT files have no phase reference: "
-      "the importer picks the first state crossing its initial value, rising; check it. The "
+      "'global 0' (resets both ways; 'global 1' and 'global -1' become resets), Volterra and "
+      "difference equations. XPPAUT files have no phase reference: the importer picks the first "
+      "state crossing its initial value, rising; check it. The "
       "notes (what was chosen, defaulted or ignored) head the output as comments. See "
       "docs/model-files.md, section 'XPPAUT subset'. Bad input exits with status 2.");
   return {command, [args](const Provenance&) { return RunImportOde(*args); }};
