@@ -56,6 +56,9 @@ TEST_F(CliTest, ImportOdeName) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("\nname = \"my_model_v2\"\n"));
   ExpectBadInput("import-ode " + Fixture("relay.ode") + " --name 'a b'", "invalid model name");
+  // Given empty, it is refused, not read as the default.
+  ExpectBadInput("import-ode " + Fixture("relay.ode") + " --name ''",
+                 "--name needs a model name, got ''");
 }
 
 TEST_F(CliTest, ImportOdeBadInputExitsWith2) {

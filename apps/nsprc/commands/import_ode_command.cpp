@@ -17,6 +17,7 @@ struct ImportOdeArguments {
   std::string output;
   std::string name;
   CLI::Option* output_option = nullptr;
+  CLI::Option* name_option = nullptr;
 };
 
 // Where -o writes: through a symbolic link to its file, never over a folder, a device or the
@@ -43,6 +44,10 @@ std::filesystem::path OutputFile(const ImportOdeArguments& args) {
 int RunImportOde(const ImportOdeArguments& args) {
   if (args.output_option->count() > 0 && args.output.empty()) {
     throw InputError("-o needs a file name, got ''");
+  }
+  // The library reads an empty name as "the default": given, it is a mistake, not a request.
+  if (args.name_option->count() > 0 && args.name.empty()) {
+    throw InputError("--name needs a model name, got ''");
   }
   const std::filesystem::path out = args.output.empty() ? "" : OutputFile(args);
   const OdeImport result = ImportOdeFile(args.input, args.name);
@@ -83,11 +88,12 @@ Command AddImportOdeCommand(CLI::App& app) {
           ->add_option("-o,--output", args->output,
                        "Write the model file here (whole or not at all) instead of printing it")
           ->type_name("FILE.toml");
-  command
-      ->add_option("--name", args->name,
-                   "The model's name: letters, digits, - and _ (default: the file's name "
-                   "without .ode)")
-      ->type_name("NAME");
+  args->name_option =
+      command
+          ->add_option("--name", args->name,
+                       "The model's name: letters, digits, - and _ (default: the file's name "
+                       "without .ode)")
+          ->type_name("NAME");
   command->footer(
       "Converts parameters, numbers, initial values, differential equations, fixed quantities, "
       "functions, aux quantities (as definitions) and '@ total' (as t_end); other '@' options are "
