@@ -110,6 +110,23 @@ TEST_F(CliTest, ImportOdeRefusalsOfTheConvertedModelNameTheOdeLine) {
                  "kick.ode:3:15: reset 'global_1': a new value must be a smooth function");
 }
 
+// An .ode file given as the model is refused at once with how to convert it, not read as TOML or
+// looked up as a built-in model's name; the conversion it gives then loads.
+TEST_F(CliTest, AnOdeFileAsTheModelSaysHowToConvertIt) {
+  std::ofstream(dir_ / "ml1.ode") << "x'=y\ny'=-x\ninit x=1\n";
+  const std::string ode = (dir_ / "ml1.ode").string();
+  const std::string advice = "'" + ode + "' is an XPPAUT file: convert it first with nsprc " +
+                             "import-ode " + ode + " -o " + (dir_ / "ml1.toml").string();
+  ExpectBadInput("iprc " + Quoted("ml1.ode"), advice);
+  ExpectBadInput("cycle " + Quoted("ml1.ode"), advice);
+  ExpectBadInput("check " + Quoted("ml1.ode"), advice);
+  const CliRun run = RunCli("iprc " + Quoted("ml1.ode") + " --out " + Quoted("out"));
+  EXPECT_EQ(run.output, "nsprc: error: " + advice + "\n");
+  EXPECT_EQ(RunCli("import-ode " + Quoted("ml1.ode") + " -o " + Quoted("ml1.toml")).exit_code, 0);
+  const CliRun check = RunCli("check " + Quoted("ml1.toml"));
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
 TEST_F(CliTest, ImportOdeHelp) {
   const CliRun run = RunCli("import-ode --help");
   EXPECT_EQ(run.exit_code, 0) << run.output;

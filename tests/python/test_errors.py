@@ -4,6 +4,7 @@ exception from the caller's own code comes through as it was raised."""
 
 import json
 import os
+import re
 import subprocess
 import sys
 import textwrap
@@ -77,6 +78,18 @@ def test_bad_models_and_files_raise_input_error(tmp_path):
     with pytest.raises(nsprc.InputError):
         nsprc.load("stuart-landau", params=params)
     assert issubclass(nsprc.InputError, ValueError)
+
+
+def test_an_xppaut_file_says_how_to_convert_it(tmp_path, monkeypatch):
+    (tmp_path / "ml1.ode").write_text("x'=y\ny'=-x\n")
+    monkeypatch.chdir(tmp_path)
+    advice = "'ml1.ode' is an XPPAUT file: convert it first with nsprc import-ode ml1.ode -o ml1.toml"
+    with pytest.raises(nsprc.InputError, match=re.escape(advice)):
+        nsprc.load("ml1.ode")
+    with pytest.raises(nsprc.InputError, match=re.escape(advice)):
+        nsprc.iprc("ml1.ode")
+    with pytest.raises(nsprc.InputError, match="is an XPPAUT file: convert it first"):
+        nsprc.load(tmp_path / "ml1.ode")
 
 
 def test_bad_input_writes_nothing(tmp_path):

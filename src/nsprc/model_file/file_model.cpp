@@ -1,5 +1,6 @@
 #include "nsprc/model_file/file_model.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -109,6 +110,13 @@ std::string ReadModelFileText(const std::string& path) {
   if (!std::filesystem::is_regular_file(status)) {  // a pipe would block, a device never end
     throw InputError("model file " + QuoteInput(path) + " is not a regular file");
   }
+  // Read as TOML it would fail on its first line, saying nothing of what it is.
+  if (IsXppautFileName(path)) {
+    const std::string toml = std::filesystem::path(path).replace_extension(".toml").string();
+    throw InputError(QuotePath(path) +
+                     " is an XPPAUT file: convert it first with nsprc import-ode " + path + " -o " +
+                     toml);
+  }
   if (std::filesystem::file_size(path, error) > kLargestModelFile) {
     throw InputError("model file " + QuoteInput(path) + " is larger than 4 MB");
   }
@@ -119,8 +127,17 @@ std::string ReadModelFileText(const std::string& path) {
   return text.str();
 }
 
+bool IsXppautFileName(std::string_view name) {
+  if (name.size() < 4) return false;
+  const std::string_view end = name.substr(name.size() - 4);
+  return end[0] == '.' && std::tolower(static_cast<unsigned char>(end[1])) == 'o' &&
+         std::tolower(static_cast<unsigned char>(end[2])) == 'd' &&
+         std::tolower(static_cast<unsigned char>(end[3])) == 'e';
+}
+
 bool IsModelFilePath(std::string_view name) {
-  return name.ends_with(".toml") || name.find('/') != std::string_view::npos;
+  return name.ends_with(".toml") || IsXppautFileName(name) ||
+         name.find('/') != std::string_view::npos;
 }
 
 namespace {

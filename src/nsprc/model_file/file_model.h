@@ -14,8 +14,11 @@
 namespace nsprc {
 
 // Whether a model argument names a file rather than a built-in model: it ends in ".toml" or
-// contains a '/'.
+// ".ode" or contains a '/'.
 bool IsModelFilePath(std::string_view name_or_path);
+// Whether a file name ends in ".ode" (any case): an XPPAUT file, which ReadModelFileText refuses
+// with how to convert it (nsprc import-ode).
+bool IsXppautFileName(std::string_view name);
 
 // The model in `text`, read from `file` (the name used in messages). Throws InputError
 // "file:line:column: message".
@@ -37,8 +40,8 @@ std::unique_ptr<HybridModel> ModelFromNetwork(model_file::CompiledNetwork networ
 // Whether the file at `path` is a network file (its format key says so); false if unreadable.
 bool IsNetworkFile(const std::string& path);
 
-// A model file's or network file's text; a missing, unreadable or oversized file is an
-// InputError naming it.
+// A model file's or network file's text; a missing, unreadable or oversized file, or an XPPAUT
+// file, is an InputError naming it.
 // A model file's largest accepted size (4 MB): far above any real model, small enough to parse
 // at once.
 inline constexpr std::uintmax_t kLargestModelFile = 4 << 20;
