@@ -327,6 +327,17 @@ TEST(OdeImport, StatementErrors) {
       {"f()=1\n", "t.ode:1:3: expected the name of an argument, found ')'"},
       {"dx/dy=1\n", "t.ode:1:1: expected dX/dt=... or a definition NAME=..."},
       {"x'=-x\naux 1=x\n", "t.ode:2:5: expected a name after 'aux', found '1'"},
+      // XPPAUT reads 0x10 as 16: refused, not read as 0 and a parameter x10.
+      {"x'=-x\npar a=0x10\n",
+       "t.ode:2:7: hexadecimal number '0x10' is not supported: write it in decimal"},
+      {"x'=-x\npar a=-0X1f, b=2\n",
+       "t.ode:2:8: hexadecimal number '0X1f' is not supported: write it in decimal"},
+      {"x'=-x\npar a=1e\n",
+       "t.ode:2:7: '1e' is not a number (digits, then perhaps a fraction and an exponent, as "
+       "1.5e-3)"},
+      {"x'=2x\n",
+       "t.ode:1:4: '2x' is not a number (digits, then perhaps a fraction and an exponent, as "
+       "1.5e-3)"},
   };
   for (const auto& [text, message] : cases) {
     SCOPED_TRACE(text);

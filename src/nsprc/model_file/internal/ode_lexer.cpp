@@ -181,6 +181,9 @@ Token Lexer::Read(size_t i) const {
   } else if (IsDigit(c) || (c == '.' && i + 1 < s.size() && IsDigit(s[i + 1]))) {
     token.kind = TokenKind::kNumber;
     end = NumberEnd(i);
+    // XPPAUT reads values with C's atof (0x10 is 16): rather than split such a number into a
+    // number and a name, it is refused.
+    if (end < s.size() && (IsLetter(s[end]) || s[end] == '_')) FailNumber(i, end);
   } else {
     token.kind = TokenKind::kSymbol;
     const std::string_view two = std::string_view(s).substr(i, 2);
@@ -193,6 +196,19 @@ Token Lexer::Read(size_t i) const {
   token.text = s.substr(i, end - i);
   token.end = end;
   return token;
+}
+
+void Lexer::FailNumber(size_t begin, size_t end) const {
+  const std::string& s = line_.text;
+  while (end < s.size() && IsNameChar(s[end])) ++end;
+  const std::string text = s.substr(begin, end - begin);
+  if (text.size() > 1 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
+    reporter_.Fail(line_.pos[begin],
+                   "hexadecimal number " + Quote(text) + " is not supported: write it in decimal");
+  }
+  reporter_.Fail(line_.pos[begin], Quote(text) +
+                                       " is not a number (digits, then perhaps a "
+                                       "fraction and an exponent, as 1.5e-3)");
 }
 
 void Lexer::FailCharacter(size_t i) const {

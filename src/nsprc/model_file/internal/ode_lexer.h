@@ -76,6 +76,7 @@ class Lexer {
   size_t SkipBlanks(size_t i) const;
   Token Read(size_t i) const;
   size_t NumberEnd(size_t i) const;
+  [[noreturn]] void FailNumber(size_t begin, size_t end) const;  // a number run into a name
   [[noreturn]] void FailCharacter(size_t i) const;
 
   const LogicalLine& line_;
