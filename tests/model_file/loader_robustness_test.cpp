@@ -398,6 +398,22 @@ TEST(ModelFileRobustness, UnexpectedCharactersAreQuotedWhole) {
   ExpectRefused(text, "unexpected character U+0001");
 }
 
+// A name beyond ASCII (a Greek letter) is refused saying what a name may be made of, wherever it
+// is: a state's name, a parameter's (a bare TOML key, or quoted), or in the equations.
+TEST(ModelFileRobustness, NamesBeyondAsciiSayWhatANameIs) {
+  std::string text = ModelText("x' = y\ny' = -x");
+  text.replace(text.find("name = \"y\""), 10, "name = \"\u03b1\"");
+  ExpectRefused(text, ":3:45: '\u03b1' is not a name (ASCII letters, digits and _");
+  text = ModelText("x' = y\ny' = -x");
+  text.replace(text.find("a = 0.5"), 1, "\u03b2");
+  ExpectRefused(text, ":6:1: ");
+  ExpectRefused(text, "saw '\u03b2' (names are ASCII letters, digits and _)");
+  text.replace(text.find("\u03b2"), 2, "\"\u03b2\"");
+  ExpectRefused(text, ":6:7: '\u03b2' is not a name (ASCII letters, digits and _");
+  ExpectRefused(ModelText("x' = y*\u03b3\ny' = -x"),
+                ":10:8: unexpected character '\u03b3' (names are ASCII letters, digits and _)");
+}
+
 // A surface split by outer ones is named after them; names that contained their outer ones in
 // full grew with every level, to 5 KB each on this chain of ten, and comparing them to keep
 // names unique took seconds for a few thousand surfaces.

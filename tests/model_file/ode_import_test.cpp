@@ -338,6 +338,12 @@ TEST(OdeImport, StatementErrors) {
       {"x'=2x\n",
        "t.ode:1:4: '2x' is not a number (digits, then perhaps a fraction and an exponent, as "
        "1.5e-3)"},
+      {"x'=-x\npar \xce\xb1=1\n",
+       "t.ode:2:5: '\xce\xb1' is not ASCII: names are ASCII letters, digits and _"},
+      {"x'=-x\npar a\xe2\x82\x81=1\n",
+       "t.ode:2:6: '\xe2\x82\x81' is not ASCII: names are ASCII letters, digits and _"},
+      {"x'=-x\npar \xe9=1\n",
+       "t.ode:2:5: unexpected byte 0xE9 (not ASCII: names are ASCII letters, digits and _)"},
   };
   for (const auto& [text, message] : cases) {
     SCOPED_TRACE(text);

@@ -68,7 +68,12 @@ class Lexer {
         if (text_.compare(i, 2, two) == 0) symbol = two;
       }
       if (symbol.size() == 1 && std::string_view("+-*/^(),<>='&|!").find(c) == std::string::npos) {
-        FailAt(source_, i, "unexpected character " + CharacterAt(i));
+        // Beyond ASCII it is most likely part of a name (a Greek letter, a subscript).
+        FailAt(source_, i,
+               "unexpected character " + CharacterAt(i) +
+                   (static_cast<unsigned char>(c) >= 0x80
+                        ? std::string(" (names are ASCII letters, digits and _)")
+                        : std::string()));
       }
       if (symbol == "(") ++depth;
       if (symbol == ")" && depth > 0) --depth;

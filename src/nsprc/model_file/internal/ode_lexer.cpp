@@ -215,10 +215,26 @@ void Lexer::FailCharacter(size_t i) const {
   const char c = line_.text[i];
   if (c == '[') reporter_.Fail(line_.pos[i], "arrays ('x[1..n]') are not supported");
   const auto byte = static_cast<unsigned char>(c);
+  // A UTF-8 character (a lead byte and its continuation bytes), quoted whole.
+  if (byte >= 0xc2 && byte <= 0xf4) {
+    size_t j = i + 1;
+    while (j < line_.text.size() && j < i + 4 &&
+           (static_cast<unsigned char>(line_.text[j]) & 0xc0) == 0x80) {
+      ++j;
+    }
+    const size_t length = byte >= 0xf0 ? 4 : byte >= 0xe0 ? 3 : 2;
+    if (j - i == length) {
+      reporter_.Fail(line_.pos[i], Quote(std::string_view(&line_.text[i], length)) +
+                                       " is not ASCII: names are ASCII letters, digits and _");
+    }
+  }
   if (byte < 0x20 || byte >= 0x7f) {
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", byte);
-    reporter_.Fail(line_.pos[i], std::string("unexpected byte ") + hex);
+    reporter_.Fail(line_.pos[i], std::string("unexpected byte ") + hex +
+                                     (byte >= 0x80 ? " (not ASCII: names are ASCII letters, "
+                                                     "digits and _)"
+                                                   : ""));
   }
   reporter_.Fail(line_.pos[i], "unexpected " + Quote(std::string_view(&line_.text[i], 1)));
 }

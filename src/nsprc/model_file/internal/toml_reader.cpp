@@ -27,7 +27,13 @@ toml::table TomlReader::Parse() const {
   try {
     return toml::parse(text_, file_);
   } catch (const toml::parse_error& e) {
-    throw InputError(Where(e.source().begin) + ": " + ShortDescription(e.description()));
+    // A bare key beyond ASCII (a parameter named α): toml++ only says what it saw.
+    const std::string_view description = e.description();
+    const size_t saw = description.rfind("saw '");
+    const bool non_ascii = saw != std::string_view::npos && saw + 5 < description.size() &&
+                           static_cast<unsigned char>(description[saw + 5]) >= 0x80;
+    throw InputError(Where(e.source().begin) + ": " + ShortDescription(description) +
+                     (non_ascii ? " (names are ASCII letters, digits and _)" : ""));
   }
 }
 
@@ -161,7 +167,7 @@ void TomlReader::CheckName(const toml::node& node, const std::string& name, bool
     ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || (dashes && c == '-'));
   }
   if (!ok) {
-    Fail(node, QuoteInput(name) + " is not a name (letters, digits" +
+    Fail(node, QuoteInput(name) + " is not a name (ASCII letters, digits" +
                    (dashes ? std::string(", - and _") : std::string(" and _")) +
                    ", starting with a letter)");
   }
