@@ -127,6 +127,16 @@ TEST_F(CliTest, AnOdeFileAsTheModelSaysHowToConvertIt) {
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }
 
+// A flat sum of thousands of terms is not nested: it converts, and the model file loads.
+TEST_F(CliTest, ImportOdeConvertsALongFlatSum) {
+  std::string sum = "x'=-x";
+  for (int i = 0; i < 20000; ++i) sum += "+0*x";
+  std::ofstream(dir_ / "flat.ode") << sum << "\n";
+  const CliRun run = RunCli("import-ode " + Quoted("flat.ode") + " -o " + Quoted("flat.toml"));
+  EXPECT_EQ(run.exit_code, 0) << run.output.substr(0, 400);
+  EXPECT_THAT(ReadFile(dir_ / "flat.toml"), HasSubstr("x' = -x + 0*x + 0*x"));
+}
+
 TEST_F(CliTest, ImportOdeHelp) {
   const CliRun run = RunCli("import-ode --help");
   EXPECT_EQ(run.exit_code, 0) << run.output;

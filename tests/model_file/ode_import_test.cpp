@@ -389,12 +389,26 @@ TEST(OdeImport, NestingAndLengthAreBounded) {
   EXPECT_THAT(ErrorOf("x'=" + std::string(500, '(') + "x" + std::string(500, ')')),
               HasSubstr("expression nested too deeply"));
   EXPECT_THAT(ErrorOf("x'=" + std::string(500, '-') + "x"), HasSubstr("nested too deeply"));
+  // ^ is left-associative: a chain of them is operations inside one another, (2^2)^2 ...
   std::string chain = "x'=x";
-  for (int i = 0; i < 3000; ++i) chain += "+x";
-  EXPECT_THAT(ErrorOf(chain), HasSubstr("expression too long: more than 2000 operations nested"));
+  for (int i = 0; i < 3000; ++i) chain += "^2";
+  EXPECT_EQ(ErrorOf(chain),
+            "t.ode:1:4003: expression nested too deeply: more than 2000 operations inside one "
+            "another");
   chain = "x'=x";
-  for (int i = 0; i < 1000; ++i) chain += "+x";
+  for (int i = 0; i < 1000; ++i) chain += "^2";
   EXPECT_NO_THROW(ImportText(chain));
+}
+
+// A flat sum is not nested, however long: it converts to the same flat sum.
+TEST(OdeImport, ALongFlatSumIsNotNested) {
+  std::string rhs = "-x";
+  std::string expected = "-x";
+  for (int i = 0; i < 20000; ++i) {
+    rhs += i % 2 == 0 ? "+0*x" : "-a*x/b";
+    expected += i % 2 == 0 ? " + 0*x" : " - a*x/b";
+  }
+  EXPECT_EQ(Translate(rhs), expected);
 }
 
 TEST(OdeImport, ModelNameIsChecked) {

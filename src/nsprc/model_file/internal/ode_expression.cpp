@@ -8,8 +8,9 @@
 namespace nsprc::ode {
 namespace {
 
-// Recursion of the parser (parentheses, calls, prefix operators) and depth of the tree, which the
-// printer walks recursively: far beyond what models need, well within the stack.
+// Recursion of the parser (parentheses, calls, prefix operators) and of the printer (operations
+// inside one another; a chain a + b + c is printed in a loop, so it counts as one level): far
+// beyond what models need, well within the stack.
 constexpr int kMaxNesting = 200;
 constexpr int kMaxTreeDepth = 2000;
 
@@ -166,6 +167,12 @@ OperandClasses OperandsOf(const std::string& op) {
   if (IsComparison(op)) return {60, 60};
   if (op == "and") return {30, 40};
   return {20, 30};  // or
+}
+
+// Whether a binary node's left operand `left` is printed without parentheses: the chain
+// a + b + c, printed in a loop rather than recursively.
+bool ContinuesChain(const Node& node, const Node& left) {
+  return left.kind == NodeKind::kBinary && Class(left) >= OperandsOf(node.text).left;
 }
 
 class Parser {
@@ -406,11 +413,16 @@ class Parser {
                             Quote(text) + " inside '" + op + "' (add parentheses if not meant)");
   }
 
+  // node.depth: how deep the printer recurses into it.
   int Add(Node node) {
-    for (int child : node.children) node.depth = std::max(node.depth, nodes_[child].depth + 1);
+    for (size_t i = 0; i < node.children.size(); ++i) {
+      const Node& child = nodes_[node.children[i]];
+      const bool chain = i == 0 && node.kind == NodeKind::kBinary && ContinuesChain(node, child);
+      node.depth = std::max(node.depth, child.depth + (chain ? 0 : 1));
+    }
     if (node.depth > kMaxTreeDepth)
-      Fail(node.pos, "expression too long: more than " + std::to_string(kMaxTreeDepth) +
-                         " operations nested");
+      Fail(node.pos, "expression nested too deeply: more than " + std::to_string(kMaxTreeDepth) +
+                         " operations inside one another");
     nodes_.push_back(std::move(node));
     return static_cast<int>(nodes_.size()) - 1;
   }
@@ -460,9 +472,19 @@ class Parser {
     }
   }
 
+  // A chain a + b + c + ... in a loop: a flat sum of thousands of terms does not recurse.
   void PrintBinary(const Node& node, std::string& out) const {
+    std::vector<const Node*> chain = {&node};
+    while (ContinuesChain(*chain.back(), nodes_[chain.back()->children[0]])) {
+      chain.push_back(&nodes_[chain.back()->children[0]]);
+    }
+    Print(chain.back()->children[0], OperandsOf(chain.back()->text).left, out);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) PrintRightOperand(**it, out);
+  }
+
+  // The operator and right operand of a binary node.
+  void PrintRightOperand(const Node& node, std::string& out) const {
     const OperandClasses classes = OperandsOf(node.text);
-    Print(node.children[0], classes.left, out);
     const bool tight = node.text == "^" || node.text == "*" || node.text == "/";
     if (!tight) out += ' ';
     out += node.text;
