@@ -56,6 +56,9 @@ TEST_F(CliTest, ImportOdeName) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("\nname = \"my_model_v2\"\n"));
   ExpectBadInput("import-ode " + Fixture("relay.ode") + " --name 'a b'", "invalid model name");
+  // Given empty, it is refused, not read as the default.
+  ExpectBadInput("import-ode " + Fixture("relay.ode") + " --name ''",
+                 "--name needs a model name, got ''");
 }
 
 TEST_F(CliTest, ImportOdeBadInputExitsWith2) {
@@ -107,11 +110,41 @@ TEST_F(CliTest, ImportOdeRefusalsOfTheConvertedModelNameTheOdeLine) {
                  "kick.ode:3:15: reset 'global_1': a new value must be a smooth function");
 }
 
+// An .ode file given as the model is refused at once with how to convert it, not read as TOML or
+// looked up as a built-in model's name; the conversion it gives then loads.
+TEST_F(CliTest, AnOdeFileAsTheModelSaysHowToConvertIt) {
+  std::ofstream(dir_ / "ml1.ode") << "x'=y\ny'=-x\ninit x=1\n";
+  const std::string ode = (dir_ / "ml1.ode").string();
+  const std::string advice = "'" + ode + "' is an XPPAUT file: convert it first with nsprc " +
+                             "import-ode " + ode + " -o " + (dir_ / "ml1.toml").string();
+  ExpectBadInput("iprc " + Quoted("ml1.ode"), advice);
+  ExpectBadInput("cycle " + Quoted("ml1.ode"), advice);
+  ExpectBadInput("check " + Quoted("ml1.ode"), advice);
+  const CliRun run = RunCli("iprc " + Quoted("ml1.ode") + " --out " + Quoted("out"));
+  EXPECT_EQ(run.output, "nsprc: error: " + advice + "\n");
+  EXPECT_EQ(RunCli("import-ode " + Quoted("ml1.ode") + " -o " + Quoted("ml1.toml")).exit_code, 0);
+  const CliRun check = RunCli("check " + Quoted("ml1.toml"));
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+// A flat sum of thousands of terms is not nested: it converts, and the model file loads.
+TEST_F(CliTest, ImportOdeConvertsALongFlatSum) {
+  std::string sum = "x'=-x";
+  for (int i = 0; i < 20000; ++i) sum += "+0*x";
+  std::ofstream(dir_ / "flat.ode") << sum << "\n";
+  const CliRun run = RunCli("import-ode " + Quoted("flat.ode") + " -o " + Quoted("flat.toml"));
+  EXPECT_EQ(run.exit_code, 0) << run.output.substr(0, 400);
+  EXPECT_THAT(ReadFile(dir_ / "flat.toml"), HasSubstr("x' = -x + 0*x + 0*x"));
+}
+
 TEST_F(CliTest, ImportOdeHelp) {
   const CliRun run = RunCli("import-ode --help");
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, AllOf(HasSubstr("XPPAUT"), HasSubstr("FILE.ode"), HasSubstr("-o"),
                                 HasSubstr("--name"), HasSubstr("XPPAUT subset")));
+  // Of the global flags only 'global 0' is refused: the help says so.
+  EXPECT_THAT(run.output,
+              AllOf(HasSubstr("'global 0' (resets both ways"), Not(HasSubstr("global flags"))));
   EXPECT_THAT(RunCli("--help").output, HasSubstr("import-ode"));
 }
 

@@ -327,6 +327,23 @@ TEST(OdeImport, StatementErrors) {
       {"f()=1\n", "t.ode:1:3: expected the name of an argument, found ')'"},
       {"dx/dy=1\n", "t.ode:1:1: expected dX/dt=... or a definition NAME=..."},
       {"x'=-x\naux 1=x\n", "t.ode:2:5: expected a name after 'aux', found '1'"},
+      // XPPAUT reads 0x10 as 16: refused, not read as 0 and a parameter x10.
+      {"x'=-x\npar a=0x10\n",
+       "t.ode:2:7: hexadecimal number '0x10' is not supported: write it in decimal"},
+      {"x'=-x\npar a=-0X1f, b=2\n",
+       "t.ode:2:8: hexadecimal number '0X1f' is not supported: write it in decimal"},
+      {"x'=-x\npar a=1e\n",
+       "t.ode:2:7: '1e' is not a number (digits, then perhaps a fraction and an exponent, as "
+       "1.5e-3)"},
+      {"x'=2x\n",
+       "t.ode:1:4: '2x' is not a number (digits, then perhaps a fraction and an exponent, as "
+       "1.5e-3)"},
+      {"x'=-x\npar \xce\xb1=1\n",
+       "t.ode:2:5: '\xce\xb1' is not ASCII: names are ASCII letters, digits and _"},
+      {"x'=-x\npar a\xe2\x82\x81=1\n",
+       "t.ode:2:6: '\xe2\x82\x81' is not ASCII: names are ASCII letters, digits and _"},
+      {"x'=-x\npar \xe9=1\n",
+       "t.ode:2:5: unexpected byte 0xE9 (not ASCII: names are ASCII letters, digits and _)"},
   };
   for (const auto& [text, message] : cases) {
     SCOPED_TRACE(text);
@@ -372,12 +389,26 @@ TEST(OdeImport, NestingAndLengthAreBounded) {
   EXPECT_THAT(ErrorOf("x'=" + std::string(500, '(') + "x" + std::string(500, ')')),
               HasSubstr("expression nested too deeply"));
   EXPECT_THAT(ErrorOf("x'=" + std::string(500, '-') + "x"), HasSubstr("nested too deeply"));
+  // ^ is left-associative: a chain of them is operations inside one another, (2^2)^2 ...
   std::string chain = "x'=x";
-  for (int i = 0; i < 3000; ++i) chain += "+x";
-  EXPECT_THAT(ErrorOf(chain), HasSubstr("expression too long: more than 2000 operations nested"));
+  for (int i = 0; i < 3000; ++i) chain += "^2";
+  EXPECT_EQ(ErrorOf(chain),
+            "t.ode:1:4003: expression nested too deeply: more than 2000 operations inside one "
+            "another");
   chain = "x'=x";
-  for (int i = 0; i < 1000; ++i) chain += "+x";
+  for (int i = 0; i < 1000; ++i) chain += "^2";
   EXPECT_NO_THROW(ImportText(chain));
+}
+
+// A flat sum is not nested, however long: it converts to the same flat sum.
+TEST(OdeImport, ALongFlatSumIsNotNested) {
+  std::string rhs = "-x";
+  std::string expected = "-x";
+  for (int i = 0; i < 20000; ++i) {
+    rhs += i % 2 == 0 ? "+0*x" : "-a*x/b";
+    expected += i % 2 == 0 ? " + 0*x" : " - a*x/b";
+  }
+  EXPECT_EQ(Translate(rhs), expected);
 }
 
 TEST(OdeImport, ModelNameIsChecked) {

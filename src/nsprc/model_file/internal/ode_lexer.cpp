@@ -181,6 +181,9 @@ Token Lexer::Read(size_t i) const {
   } else if (IsDigit(c) || (c == '.' && i + 1 < s.size() && IsDigit(s[i + 1]))) {
     token.kind = TokenKind::kNumber;
     end = NumberEnd(i);
+    // XPPAUT reads values with C's atof (0x10 is 16): rather than split such a number into a
+    // number and a name, it is refused.
+    if (end < s.size() && (IsLetter(s[end]) || s[end] == '_')) FailNumber(i, end);
   } else {
     token.kind = TokenKind::kSymbol;
     const std::string_view two = std::string_view(s).substr(i, 2);
@@ -195,14 +198,43 @@ Token Lexer::Read(size_t i) const {
   return token;
 }
 
+void Lexer::FailNumber(size_t begin, size_t end) const {
+  const std::string& s = line_.text;
+  while (end < s.size() && IsNameChar(s[end])) ++end;
+  const std::string text = s.substr(begin, end - begin);
+  if (text.size() > 1 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
+    reporter_.Fail(line_.pos[begin],
+                   "hexadecimal number " + Quote(text) + " is not supported: write it in decimal");
+  }
+  reporter_.Fail(line_.pos[begin], Quote(text) +
+                                       " is not a number (digits, then perhaps a "
+                                       "fraction and an exponent, as 1.5e-3)");
+}
+
 void Lexer::FailCharacter(size_t i) const {
   const char c = line_.text[i];
   if (c == '[') reporter_.Fail(line_.pos[i], "arrays ('x[1..n]') are not supported");
   const auto byte = static_cast<unsigned char>(c);
+  // A UTF-8 character (a lead byte and its continuation bytes), quoted whole.
+  if (byte >= 0xc2 && byte <= 0xf4) {
+    size_t j = i + 1;
+    while (j < line_.text.size() && j < i + 4 &&
+           (static_cast<unsigned char>(line_.text[j]) & 0xc0) == 0x80) {
+      ++j;
+    }
+    const size_t length = byte >= 0xf0 ? 4 : byte >= 0xe0 ? 3 : 2;
+    if (j - i == length) {
+      reporter_.Fail(line_.pos[i], Quote(std::string_view(&line_.text[i], length)) +
+                                       " is not ASCII: names are ASCII letters, digits and _");
+    }
+  }
   if (byte < 0x20 || byte >= 0x7f) {
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", byte);
-    reporter_.Fail(line_.pos[i], std::string("unexpected byte ") + hex);
+    reporter_.Fail(line_.pos[i], std::string("unexpected byte ") + hex +
+                                     (byte >= 0x80 ? " (not ASCII: names are ASCII letters, "
+                                                     "digits and _)"
+                                                   : ""));
   }
   reporter_.Fail(line_.pos[i], "unexpected " + Quote(std::string_view(&line_.text[i], 1)));
 }
