@@ -137,6 +137,39 @@ TEST_F(InterruptTest, ABruteForceFolderIsAlwaysOneRunWhole) {
   EXPECT_GE(interrupted, 1);  // the runs take longer than most delays
 }
 
+// A coupling run interrupted at any moment, before or after its terms' H: exit 130 and the
+// folder this run's, marked interrupted, or the previous run's whole. Writing a folder before every
+// H was done used to crash (SIGSEGV).
+TEST_F(InterruptTest, ACouplingFolderIsAlwaysOneRunWhole) {
+  std::ofstream(dir_ / "pair.toml")
+      << "format = \"nsprc-network 1\"\nname = \"pair\"\n"
+         "[instances.a]\nmodel = \"stuart-landau\"\n"
+         "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+         "[parameters]\nk = 0.05\n"
+         "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k*(a.x - b.x)\"\n"
+         "[[coupling]]\nname = \"b_to_a\"\ntarget = \"a.x\"\nterm = \"k*(b.x - a.x)\"\n";
+  const auto out = dir_ / "runs" / "out";  // alone in its folder, for ExpectNoStagingLeft
+  std::filesystem::create_directories(out.parent_path());
+  ASSERT_EQ(RunCli("coupling " + Quoted("pair.toml") + " --lags 16 --out " + Quoted("runs/out"))
+                .exit_code,
+            0);
+  int interrupted = 0;
+  for (int delay : {5, 10, 20, 30, 50, 80, 120, 200, 400}) {
+    const int code = RunAndSignal(
+        {"coupling", (dir_ / "pair.toml").string(), "--check", "--out", out.string()},
+        std::chrono::milliseconds(delay), SIGINT);
+    SCOPED_TRACE("after " + std::to_string(delay) + " ms, exit " + std::to_string(code));
+    EXPECT_TRUE(code == 0 || code == 130) << code;
+    interrupted += code == 130;
+    const Json summary = Json::parse(ReadFile(out / "summary.json"));
+    const std::string status = summary.at("status");
+    EXPECT_TRUE(status == "ok" || status == "interrupted") << status;
+    if (status == "interrupted") EXPECT_EQ(code, 130);
+    ExpectNoStagingLeft(out);
+  }
+  EXPECT_GE(interrupted, 1);
+}
+
 // A simulation and a cycle search have no work items to stop between: the integrator asks every
 // thousand steps. Both used to run on to the end; the simulation now stops at once and writes
 // what it integrated, status interrupted; the search stops with nothing to write.

@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,15 +26,37 @@ std::string PairName(const NetworkCoupling& c, const PairLocking& p) {
   return c.instances[p.second].name + "-" + c.instances[p.first].name;
 }
 
-std::string CouplingCsv(const NetworkCoupling& c) {
+// A column of coupling.csv: a term's H or a pair's drift on the lags. An interrupted run leaves
+// the later terms' H (and the pairs' drifts) empty: those have no column.
+struct Column {
+  std::string name;   // H_TERM, drift_SECOND-FIRST
+  std::string title;  // in the plot's key
+  const std::vector<double>* values = nullptr;
+  bool drift = false;
+};
+
+bool Tabulated(const NetworkCoupling& c, const std::vector<double>& values) {
+  return !c.lags.empty() && values.size() == c.lags.size();
+}
+
+std::vector<Column> Columns(const NetworkCoupling& c) {
+  std::vector<Column> out;
+  for (const CouplingTermResult& t : c.terms) {
+    if (Tabulated(c, t.h)) out.push_back({"H_" + t.name, t.name, &t.h, false});
+  }
+  for (const PairLocking& p : c.pairs) {
+    if (Tabulated(c, p.drift)) out.push_back({"drift_" + PairName(c, p), PairName(c, p), &p.drift, true});
+  }
+  return out;
+}
+
+std::string CouplingCsv(const NetworkCoupling& c, const std::vector<Column>& columns) {
   std::vector<std::string> header = {"psi"};
-  for (const CouplingTermResult& t : c.terms) header.push_back("H_" + t.name);
-  for (const PairLocking& p : c.pairs) header.push_back("drift_" + PairName(c, p));
+  for (const Column& column : columns) header.push_back(column.name);
   CsvTable table(header);
   for (size_t i = 0; i < c.lags.size(); ++i) {
     std::vector<double> row = {c.lags[i]};
-    for (const CouplingTermResult& t : c.terms) row.push_back(t.h[i]);
-    for (const PairLocking& p : c.pairs) row.push_back(p.drift[i]);
+    for (const Column& column : columns) row.push_back((*column.values)[i]);
     table.AddRow(row);
   }
   return table.text();
@@ -54,7 +78,8 @@ std::string ChecksCsv(const NetworkCoupling& c) {
   CsvTable table({"configuration", "coupling_scale", "pair", "predicted", "measured", "error",
                   "status", "zero"});
   for (const LockCheck& k : c.checks) {
-    for (size_t p = 0; p < c.pairs.size(); ++p) {
+    for (size_t p = 0; p < c.pairs.size() && p < k.predicted.size() && p < k.measured.size();
+         ++p) {
       // Each pair's own error (LockCheck::error is the configuration's largest); nan where
       // either lag is missing.
       const double error = std::isfinite(k.predicted[p]) && std::isfinite(k.measured[p])
@@ -69,34 +94,56 @@ std::string ChecksCsv(const NetworkCoupling& c) {
   return table.text();
 }
 
-PlotSpec CouplingPlot(const ModelSpec& spec, const NetworkCoupling& c) {
+bool AnyFinite(const std::vector<double>& values) {
+  return std::any_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+// gnuplot stops at a plot whose every point is undefined: a column without a finite value is
+// left out (and named in the title), a panel left without lines too. Empty if nothing is drawn.
+std::optional<PlotSpec> CouplingPlot(const ModelSpec& spec, const NetworkCoupling& c,
+                                     const std::vector<Column>& columns) {
   PlotSpec plot;
   plot.title = spec.title + ": phase interaction functions and the drift of the relative phases";
   plot.x_label = "lag psi [cycles]";
   PlotPanel h{"H [1]", {}};
-  for (size_t k = 0; k < c.terms.size(); ++k) {
-    h.series.push_back({.file = "coupling.csv", .x_column = 1, .y_column = static_cast<int>(k) + 2,
-                        .title = EnhancedTextLiteral(c.terms[k].name)});
-  }
   PlotPanel drift{"drift [cycles/cycle]", {}};
-  const int first_drift = static_cast<int>(c.terms.size()) + 2;
-  for (size_t p = 0; p < c.pairs.size(); ++p) {
-    drift.series.push_back({.file = "coupling.csv", .x_column = 1,
-                            .y_column = first_drift + static_cast<int>(p),
-                            .title = EnhancedTextLiteral(PairName(c, c.pairs[p]))});
+  std::string not_finite;
+  for (size_t k = 0; k < columns.size(); ++k) {
+    const Column& column = columns[k];
+    if (!AnyFinite(*column.values)) {
+      not_finite += (not_finite.empty() ? "" : ", ") + column.name;
+      continue;
+    }
+    (column.drift ? drift : h)
+        .series.push_back({.file = "coupling.csv", .x_column = 1,
+                           .y_column = static_cast<int>(k) + 2,
+                           .title = EnhancedTextLiteral(column.title)});
   }
-  drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5, .title = "stable lag",
-                          .points = true, .line_type = -1, .point_type = 7, .point_size = 1.2,
-                          .y_expression = "($4 == 1 ? $5 : NaN)"});
-  drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5, .title = "unstable lag",
-                          .points = true, .line_type = -1, .point_type = 6, .point_size = 1.2,
-                          .y_expression = "($4 == 0 ? $5 : NaN)"});
-  if (!c.checks.empty()) {
+  if (!not_finite.empty()) {
+    plot.title += " (not drawn, not finite at any lag: " + EnhancedTextLiteral(not_finite) + ")";
+  }
+  const bool any_lock = std::any_of(c.pairs.begin(), c.pairs.end(),
+                                    [](const PairLocking& p) { return !p.locks.empty(); });
+  const bool any_measured = std::any_of(c.checks.begin(), c.checks.end(),
+                                        [](const LockCheck& k) { return AnyFinite(k.measured); });
+  if (!drift.series.empty() && any_lock) {
+    drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5, .title = "stable lag",
+                            .points = true, .line_type = -1, .point_type = 7, .point_size = 1.2,
+                            .y_expression = "($4 == 1 ? $5 : NaN)"});
+    drift.series.push_back({.file = "locks.csv", .x_column = 2, .y_column = 5,
+                            .title = "unstable lag", .points = true, .line_type = -1,
+                            .point_type = 6, .point_size = 1.2,
+                            .y_expression = "($4 == 0 ? $5 : NaN)"});
+  }
+  if (!drift.series.empty() && any_measured) {
     drift.series.push_back({.file = "checks.csv", .x_column = 5, .y_column = 8,
                             .title = "measured on the network", .points = true, .line_type = 3,
                             .point_type = 2, .point_size = 1.5});
   }
-  plot.panels = {h, drift};
+  for (PlotPanel* panel : {&h, &drift}) {
+    if (!panel->series.empty()) plot.panels.push_back(*panel);
+  }
+  if (plot.panels.empty()) return std::nullopt;
   return plot;
 }
 
@@ -136,6 +183,7 @@ Json PairsJson(const NetworkCoupling& c) {
     out.push_back({{"first", c.instances[p.first].name},
                    {"second", c.instances[p.second].name},
                    {"lag_is", "phase of second minus phase of first, in cycles"},
+                   {"tabulated", Tabulated(c, p.drift)},  // not: interrupted before its drift
                    {"locks", locks}});
   }
   return out;
@@ -165,9 +213,10 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
                                 const NetworkCoupling& coupling, const CouplingSummary& status,
                                 const Provenance& provenance) {
   OutputFolder folder(dir);
-  const bool computed = !coupling.terms.empty();
+  const std::vector<Column> columns = Columns(coupling);
+  const bool computed = !columns.empty();
   if (computed) {
-    folder.Write("coupling.csv", CouplingCsv(coupling));
+    folder.Write("coupling.csv", CouplingCsv(coupling, columns));
     folder.Write("locks.csv", LocksCsv(coupling));
     if (!coupling.checks.empty()) folder.Write("checks.csv", ChecksCsv(coupling));
     if (!coupling.lag_sensitivities.empty()) {
@@ -181,22 +230,27 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   summary["instances"] = InstancesJson(coupling);
   Json terms = Json::array();
   for (const CouplingTermResult& t : coupling.terms) {
+    // Not tabulated: an interrupted run stopped before this term's H (no column in coupling.csv).
+    const bool tabulated = Tabulated(coupling, t.h);
     terms.push_back({{"name", t.name},
                      {"driven", coupling.instances[t.driven].name},
                      {"driver", coupling.instances[t.driver].name},
-                     {"quadrature_error", NumberOrNull(t.quadrature_error)},
-                     {"state_error", NumberOrNull(t.state_error)},
+                     {"tabulated", tabulated},
+                     {"quadrature_error", tabulated ? NumberOrNull(t.quadrature_error) : Json()},
+                     {"state_error", tabulated ? NumberOrNull(t.state_error) : Json()},
                      {"zero_to_accuracy", t.zero_to_accuracy}});
   }
   summary["terms"] = terms;
   summary["lags"] = coupling.lags.size();
   summary["pairs"] = PairsJson(coupling);
   summary["pairs_are_network"] = coupling.pairs_are_network;
-  if (!coupling.pairs_are_network) {
+  if (!coupling.pairs_are_network && !status.network_locks_done) {
+    summary["network_locks"] = nullptr;  // the phase model did not run to its end: none known
+  } else if (!coupling.pairs_are_network) {
     Json locks = Json::array();
     for (const NetworkLock& l : coupling.network_locks) {
       Json phases = Json::object();
-      for (size_t i = 0; i < coupling.instances.size(); ++i) {
+      for (size_t i = 0; i < coupling.instances.size() && i < l.phases.size(); ++i) {
         phases[coupling.instances[i].name] = NumberOrNull(l.phases[i]);
       }
       locks.push_back({{"phases", phases}, {"period", l.period}, {"growth", l.growth},
@@ -218,8 +272,13 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     summary["lag_sensitivities"] = sensitivities;
   }
   CycleOutput out;
-  if (computed) {
-    out.plot = folder.Plot(CouplingPlot(network.spec(), coupling), "coupling");
+  const std::optional<PlotSpec> plot =
+      computed ? CouplingPlot(network.spec(), coupling, columns) : std::nullopt;
+  if (plot) {
+    out.plot = folder.Plot(*plot, "coupling");
+    summary["plot"] = PlotJson(out.plot, "coupling");
+  } else if (computed) {
+    out.plot = {false, "nothing to draw: no H or drift is finite at any lag"};
     summary["plot"] = PlotJson(out.plot, "coupling");
   }
   folder.WriteSummary(summary);

@@ -13,6 +13,9 @@ struct CouplingSummary {
   Accuracy accuracy;
   std::string status;
   std::string message;
+  // False when an interrupt came before the whole network's phase model ran to its end: its
+  // locks are then unknown (null), not none.
+  bool network_locks_done = true;
 };
 
 // Writes a network's coupling analysis to `dir`: coupling.csv (psi, H_TERM per coupling term,
@@ -21,6 +24,8 @@ struct CouplingSummary {
 // summary.json (status, each instance's own cycle, every term, pair and check) and the plot
 // (coupling.gp, coupling.png: H above, the drifts below with the locked lags marked, filled if
 // stable, and the lags measured on the network).
+// Any partial state of an interrupted analysis is written as far as it goes: a term or pair
+// without values on the lags has no column and is "tabulated": false in summary.json.
 CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridModel& network,
                                 const NetworkCoupling& coupling, const CouplingSummary& summary,
                                 const Provenance& provenance);
