@@ -109,6 +109,30 @@ TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_not_finite"));
 }
 
+// log(a.x) is NaN wherever a.x < 0: H is NaN at every lag, and gnuplot, which stops at a plot
+// with no defined point, used to fail; the plot leaves the column out and says so in its title.
+TEST_F(NetworkCliTest, AnHThatIsNotFiniteAtAnyLagIsLeftOutOfThePlot) {
+  std::string text = kPair;
+  text.replace(text.find("k*(a.x - b.x)"), 13, "k*log(a.x - 2)");
+  std::ofstream(dir_ / "log.toml") << text;
+  const CliRun run = RunCli("coupling " + Quoted("log.toml") + " --lags 16 --out " + Quoted("out"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("H is not finite"));
+  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("gnuplot failed")));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "gnuplot.log"));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "coupling.gp"), HasSubstr("not finite at any lag: H\\_a\\_to\\_b"));
+}
+
+// A tolerance for a state the network does not have is refused as cycle refuses it: "x" alone
+// names no state of the composite, whose states are a.x, a.y, b.x, b.y.
+TEST_F(NetworkCliTest, CouplingRefusesAnAtolForNoStateOfTheNetwork) {
+  ExpectBadInput("coupling " + Quoted("pair.toml") + " --lags 16 --atol zz=1e-9",
+                 "--atol: model 'pair' has no state 'zz'");
+  ExpectBadInput("coupling " + Quoted("pair.toml") + " --lags 16 --atol x=1e-9",
+                 "has no state 'x' (states: a.x, a.y, b.x, b.y)");
+  EXPECT_EQ(RunCli("coupling " + Quoted("pair.toml") + " --lags 16 --atol a.x=1e-9").exit_code, 0);
+}
+
 // k / a.x diverges where a.x crosses zero: H is finite on every lag but means nothing.
 TEST_F(NetworkCliTest, ACouplingTermSingularOnTheCyclesFails) {
   std::string text = kPair;
@@ -170,6 +194,9 @@ TEST_F(NetworkCliTest, ChecksThatFindNoNetworkCycleFailTheRun) {
       RunCli("coupling " + Quoted("trio.toml") + " --lags 16 --check --out " + Quoted("out"));
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("the check at coupling_scale 1"));
+  // Counted from 1, as checks.csv and summary.json count it.
+  EXPECT_THAT(run.output, HasSubstr("(configuration 1)"));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("\"configuration\": 1,"));
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("check_failed"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "checks.csv"));
 }

@@ -12,8 +12,67 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/model/network.h"
+#include "nsprc/sim/accuracy.h"
 
 namespace nsprc {
+namespace {
+
+bool Tabulated(const NetworkCoupling& c, const std::vector<double>& values) {
+  return !c.lags.empty() && values.size() == c.lags.size();
+}
+
+// An interrupted run's status message: which stages were done and which not, so that what is
+// missing is not read as a result (no locks, no checks).
+std::string InterruptedStages(const CouplingRun& run) {
+  const NetworkCoupling& c = run.coupling;
+  const int instances = static_cast<int>(run.model->network()->instances().size());
+  std::vector<std::string> done, missing;
+  auto list = [](const std::vector<std::string>& items) {
+    std::string out;
+    for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+    return out;
+  };
+  // The terms are named once every instance's cycle and iPRC are found.
+  if (c.terms.empty()) {
+    missing.push_back("the instances' own cycles and iPRCs (" +
+                      std::to_string(c.instances.size()) + " of " + std::to_string(instances) +
+                      " done)");
+  } else {
+    done.push_back("the instances' own cycles and iPRCs");
+  }
+  const int tabulated = static_cast<int>(std::count_if(c.terms.begin(), c.terms.end(), [&](const auto& t) {
+    return Tabulated(c, t.h);
+  }));
+  const int terms = static_cast<int>(run.model->network()->couplings().size());
+  if (tabulated == terms) {
+    done.push_back("H of every coupling term");
+  } else {
+    missing.push_back("H of " + std::to_string(terms - tabulated) + " of " +
+                      std::to_string(terms) + " coupling terms");
+  }
+  const bool pairs = !c.pairs.empty() && std::all_of(c.pairs.begin(), c.pairs.end(), [&](const auto& p) {
+    return Tabulated(c, p.drift);
+  });
+  (pairs ? done : missing).push_back("the pairs' drifts and locked lags");
+  if (!c.pairs_are_network) {
+    (run.network_locks_done ? done : missing).push_back("the whole network's phase model");
+  }
+  if (run.options.check) {
+    if (c.checks.empty()) {
+      missing.push_back("the check");
+    } else {
+      // A check run the interrupt stopped is not kept, and how many were due is not recorded.
+      done.push_back(CountOf(static_cast<int>(c.checks.size()), "check run"));
+      missing.push_back("any further check runs");
+    }
+  }
+  if (!run.options.lag_params.empty()) missing.push_back("the lag sensitivities");
+  if (missing.empty()) return "interrupted at its end: done: " + list(done);
+  return "interrupted: " + (done.empty() ? "" : "done: " + list(done) + "; ") +
+         "not done: " + list(missing);
+}
+
+}  // namespace
 
 CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& options,
                         const RunContext& context) {
@@ -27,6 +86,8 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
     throw InputError("network " + QuoteInput(model.name()) + " has no coupling terms");
   }
   ValidateFields(options);
+  // As every analysis of a single model: an atol for no state of it is refused, naming them.
+  StateAbsoluteTolerances(model.spec(), options.accuracy);
   if (options.check && options.check_strengths.empty()) {
     throw InputError(OptionName("check") + " needs at least one " + OptionName("check_strengths"));
   }
@@ -49,15 +110,23 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   }
   auto run = StartRecord<CouplingRun>("coupling", model, options);
   StagedOutput stage(context);
-  run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
+  // The count of the last progress call that returned, of `total`: the phase model's starts are
+  // counted before the check's one, so an interrupt tells whether the phase model ran to its end
+  // (network_locks is empty either way).
+  int reported = 0, reported_total = 0;
+  const auto progress = [&](int done, int total) {
+    if (context.progress) context.progress(done, total);
+    reported = done;  // the calls are serialised
+    reported_total = total;
+  };
+  run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, progress);
   if (run.coupling.interrupted) {
-    run.status = {"interrupted",
-                  "interrupted: " + std::to_string(run.coupling.instances.size()) +
-                      " instances' cycles, " +
-                      (run.coupling.pairs.empty() ? std::string("no locks")
-                                                  : std::string("the locks")) +
-                      " and " + std::to_string(run.coupling.checks.size()) +
-                      " checks were done; what follows is missing"};
+    const NetworkCoupling& c = run.coupling;
+    run.network_locks_done = c.pairs_are_network || !c.network_locks.empty() ||
+                             !c.checks.empty() ||
+                             (reported_total > 0 &&
+                              reported >= reported_total - (options.check ? 1 : 0));
+    run.status = {"interrupted", InterruptedStages(run)};
   } else if (!run.coupling.failed_instance.empty()) {
     const InstanceCycle& failed = run.coupling.instances.back();
     run.status = failed.cycle->ok() ? AdjointFailureStatus(*failed.iprc) : CycleFailureStatus(*failed.cycle);
@@ -88,13 +157,13 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
     if (!run.status.ok() || check.status == "ok") continue;
     run.status = {"check_failed", "the check at coupling_scale " +
                                       FormatNumber(check.coupling_scale) + " (configuration " +
-                                      std::to_string(check.configuration) + "): " + check.status +
+                                      std::to_string(check.configuration + 1) + "): " + check.status +
                                       (check.message.empty() ? "" : ": " + check.message)};
   }
   if (stage.active()) {
     run.output = stage.Commit(WriteCouplingOutput(
         stage.dir(), *run.model, run.coupling,
-        {options.accuracy, run.status.code, run.status.message},
+        {options.accuracy, run.status.code, run.status.message, run.network_locks_done},
         ProvenanceOf(*context.output, options)));
   }
   run.seconds = clock.Seconds();
@@ -115,6 +184,11 @@ std::string CouplingRun::ResultsReport() const {
         << "\n";
   }
   for (const CouplingTermResult& t : terms) {
+    if (!Tabulated(coupling, t.h)) {
+      out << "  coupling " << t.name << " (" << instances[t.driver].name << " -> "
+          << instances[t.driven].name << "): H not computed (interrupted)\n";
+      continue;
+    }
     double lo = t.h.empty() ? 0.0 : t.h[0], hi = lo;
     for (double v : t.h) {
       lo = std::min(lo, v);
@@ -131,6 +205,16 @@ std::string CouplingRun::ResultsReport() const {
   }
   for (const PairLocking& p : pairs) {
     out << "  " << instances[p.second].name << " relative to " << instances[p.first].name << ": ";
+    if (!Tabulated(coupling, p.drift)) {
+      out << "drift and locked lags not computed (interrupted)\n";
+      continue;
+    }
+    const bool finite = std::all_of(p.drift.begin(), p.drift.end(),
+                                    [](double d) { return std::isfinite(d); });
+    if (p.locks.empty() && !finite) {
+      out << "no locked lag found (the drift is not finite at every lag)\n";
+      continue;
+    }
     if (p.locks.empty()) {
       out << (ZeroDrift(p.drift) ? "no locked lag (the drift is zero at every lag, to the cycles' "
                                    "accuracy: the pair is not coupled)\n"
@@ -146,7 +230,10 @@ std::string CouplingRun::ResultsReport() const {
     }
     out << "\n";
   }
-  if (!pairs_are_network) {
+  if (!pairs_are_network && !network_locks_done) {
+    out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "
+           "network's phase model was not run to its end (interrupted): its locks are unknown\n";
+  } else if (!pairs_are_network) {
     const auto stable = std::count_if(coupling.network_locks.begin(), coupling.network_locks.end(),
                                       [](const NetworkLock& l) { return l.stable(); });
     out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "

@@ -53,6 +53,10 @@ struct CouplingRunOptions {
 struct CouplingRun : RunRecord {
   CouplingRunOptions options;
   NetworkCoupling coupling;
+  // False when the run was interrupted before the whole network's phase model (needed when the
+  // pairs are not the network) ran to its end: coupling.network_locks is then empty for want of
+  // it, not because the network has no locks.
+  bool network_locks_done = true;
 
   std::string BriefReport() const override;
 
@@ -61,7 +65,8 @@ struct CouplingRun : RunRecord {
 };
 
 // The model must be a network's composite model (a network file, docs/networks.md): anything
-// else, or a network without coupling terms, is an InputError. Writes coupling.csv (psi, H per
+// else, or a network without coupling terms, is an InputError, as is an atol for a state the
+// composite does not have (its states are named INSTANCE.STATE). Writes coupling.csv (psi, H per
 // term, drift per pair), locks.csv, checks.csv with check, summary.json and the plot.
 CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& options = {},
                         const RunContext& context = {});
