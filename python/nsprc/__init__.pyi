@@ -207,6 +207,7 @@ class CouplingRun(RunRecord):
     lag_sensitivities: list[dict[str, Any]]
     pairs_are_network: bool
     network_locks: list[dict[str, Any]]
+    network_locks_done: bool
     def to_pandas(self) -> Any: ...
 
 class BenchRun(RunRecord):

@@ -225,18 +225,21 @@ def _sweep_frame(self):
 def _install_coupling():
     run = _nsprc.CouplingRun
     run._fields = ("lags", "instances", "terms", "pairs", "checks", "lag_sensitivities",
-                   "pairs_are_network", "network_locks")
+                   "pairs_are_network", "network_locks", "network_locks_done")
     run.to_pandas = _coupling_frame
 
 
 def _coupling_frame(self):
     """One row per lag: psi, H_TERM per coupling term and drift_SECOND-FIRST per pair, as
     coupling.csv."""
+    # An interrupted run's later terms (and pairs) have no values: no column, as in the CSV.
     columns = {"psi": self.lags}
     for name, term in self.terms.items():
-        columns["H_" + name] = term["h"]
+        if len(term["h"]) == len(self.lags):
+            columns["H_" + name] = term["h"]
     for pair in self.pairs:
-        columns["drift_%s-%s" % (pair["second"], pair["first"])] = pair["drift"]
+        if len(pair["drift"]) == len(self.lags):
+            columns["drift_%s-%s" % (pair["second"], pair["first"])] = pair["drift"]
     return _pandas().DataFrame(columns)
 
 

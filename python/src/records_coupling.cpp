@@ -85,7 +85,7 @@ py::list Checks(const NetworkCoupling& c) {
   py::list out;
   for (const LockCheck& k : c.checks) {
     py::dict d;
-    d["configuration"] = k.configuration;
+    d["configuration"] = k.configuration + 1;  // 1-based, as checks.csv and summary.json
     d["coupling_scale"] = k.coupling_scale;
     d["status"] = k.status;
     d["message"] = k.message;
@@ -134,7 +134,7 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
       .def_property_readonly(
           "terms", [](const CouplingRun& r) { return Terms(r.coupling); },
           "{term: {driven, driver, h}}: h is H(psi) on the lags (dimensionless: the driven "
-          "instance's average phase advance per unit time)")
+          "instance's average phase advance per unit time; empty if an interrupt came first)")
       .def_property_readonly(
           "pairs", [](const CouplingRun& r) { return Pairs(r.coupling); },
           "One dict per coupled pair: first, second (psi is second's phase minus first's), "
@@ -142,7 +142,8 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
       .def_property_readonly(
           "checks", [](const CouplingRun& r) { return Checks(r.coupling); },
           "With check=True, one dict per configuration and strength: configuration (which "
-          "stable configuration, counting stable locks only), coupling_scale, status, message, "
+          "stable configuration, from 1, counting stable locks only, as checks.csv), "
+          "coupling_scale, status, message, "
           "period, predicted and measured (per pair, in cycles) and error (the largest "
           "|measured - predicted|)")
       .def_property_readonly(
@@ -157,11 +158,16 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "most one other, no loop of drivers round three or more)")
       .def_property_readonly(
           "network_locks", [](const CouplingRun& r) { return NetworkLocks(r.coupling); },
-          "When the pairs are not the network: its locks from the whole network's phase model, "
+          "When the pairs are not the network: its locks from the whole network's phase model "
+          "(empty also when an interrupt came before it ended: network_locks_done), "
           "stable and unstable, one dict each: phases ({instance: phase in cycles, the first "
           "coupled one's 0; NaN if uncoupled}), period (the locked network's), growth (the "
           "largest real part of the relative phases' eigenvalues per period: the slowest "
-          "relaxation's rate, negative, for a stable lock) and stable");
+          "relaxation's rate, negative, for a stable lock) and stable")
+      .def_property_readonly(
+          "network_locks_done", [](const CouplingRun& r) { return r.network_locks_done; },
+          "False when an interrupt came before the whole network's phase model ran to its end "
+          "(network_locks is then empty for want of it)");
 }
 
 }  // namespace nsprc::python

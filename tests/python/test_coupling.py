@@ -2,6 +2,7 @@
 Stuart-Landau oscillators, diffusive both ways: H = (k/2)(sin 2 pi psi - cos 2 pi psi + 1)),
 the record's arrays, to_pandas, and the error for a single model."""
 
+import json
 import math
 
 import numpy as np
@@ -136,3 +137,66 @@ def test_the_check_runs_at_the_strengths_given(network):
                        match="check_strengths has no use without check: add check, or leave "
                              "check_strengths out"):
         nsprc.coupling(network, check_strengths=[0.5])
+
+
+def test_an_atol_for_no_state_of_the_network_is_refused(network):
+    # As cycle refuses it: the network's states are a.x, a.y, b.x, b.y.
+    for name in ("zz", "x"):
+        with pytest.raises(nsprc.InputError, match="no state '%s'" % name):
+            nsprc.coupling(network, lags=16, atol={name: 1e-9})
+    assert nsprc.coupling(network, lags=16, atol={"a.x": 1e-9}).ok
+
+
+def test_the_checks_count_configurations_from_one_as_checks_csv(network, tmp_path):
+    r = nsprc.coupling(network, lags=16, check=True, check_strengths=[1.0], out=tmp_path / "o")
+    assert r.ok, r.message
+    assert [c["configuration"] for c in r.checks] == [1]
+    rows = (tmp_path / "o" / "checks.csv").read_text().splitlines()
+    assert rows[1].startswith("1,")
+
+
+# Writing the folder of a run stopped before its terms' H were done used to crash the interpreter.
+CHILD = """
+import json, sys
+import nsprc
+
+def progress(done, total):
+    raise KeyboardInterrupt
+
+try:
+    nsprc.coupling(sys.argv[1], lags=16, check=True, out=sys.argv[2], progress=progress)
+    print("finished")
+except KeyboardInterrupt as e:
+    r = e.record
+    print(r.status, len(r.terms["a_to_b"]["h"]), len(r.terms["b_to_a"]["h"]))
+"""
+
+
+def test_a_progress_callable_raising_at_once_keeps_what_was_done(network, tmp_path):
+    import subprocess
+    import sys
+
+    from conftest import python_env
+
+    out = tmp_path / "out"
+    done = subprocess.run([sys.executable, "-c", CHILD, str(network), str(out)],
+                          capture_output=True, text=True, env=python_env(), timeout=120)
+    assert done.returncode == 0, done.stderr
+    # The first term's H is done when progress is first called; the second's is not.
+    assert done.stdout.split() == ["interrupted", "16", "0"], done.stdout + done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert [t["tabulated"] for t in summary["terms"]] == [True, False]
+    assert "not done: H of 1 of 2 coupling terms" in summary["message"]
+    assert (out / "coupling.csv").read_text().splitlines()[0] == "psi,H_a_to_b"
+
+
+def test_an_interrupted_records_frame_has_the_columns_it_has_values_for(network):
+    pytest.importorskip("pandas")
+
+    def progress(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt) as raised:
+        nsprc.coupling(network, lags=16, progress=progress)
+    assert list(raised.value.record.to_pandas().columns) == ["psi", "H_a_to_b"]
