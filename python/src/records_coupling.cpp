@@ -164,6 +164,9 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "coupled one's 0; NaN if uncoupled}), period (the locked network's), growth (the "
           "largest real part of the relative phases' eigenvalues per period: the slowest "
           "relaxation's rate, negative, for a stable lock) and stable")
+      .def_readonly("warning", &CouplingRun::warning,
+                    "With check: why the predicted lags may not be the network's though every "
+                    "check ran (their errors do not shrink with the coupling strength), or ''")
       .def_property_readonly(
           "network_locks_done", [](const CouplingRun& r) { return r.network_locks_done; },
           "False when an interrupt came before the whole network's phase model ran to its end "

@@ -220,5 +220,31 @@ TEST(CouplingRun, TheCheckCountsConfigurationsFromOne) {
   std::filesystem::remove_all(dir);
 }
 
+// A one-way drive k a.x: at k = 0.05 the check's errors halve with the strength; at k = 50 the
+// cycles are distorted and they grow as it falls (0.19, 0.22, 0.26 cycles), which the run says.
+TEST(CouplingRun, ACouplingBeyondTheWeakRangeIsWarnedOf) {
+  const auto dir = TempDir("strong");
+  for (const double k : {0.05, 50.0}) {
+    const auto path = dir / "drive.toml";
+    std::ofstream(path) << "format = \"nsprc-network 1\"\nname = \"drive\"\n"
+                           "[instances.a]\nmodel = \"stuart-landau\"\n"
+                           "[instances.b]\nmodel = \"stuart-landau\"\n"
+                           "[parameters]\nk = " << k << "\n"
+                           "[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n";
+    const auto model = LoadModel({path.string(), "", {}});
+    CouplingRunOptions options;
+    options.lags = 32;
+    options.check = true;
+    const CouplingRun run = RunCoupling(*model, options);
+    ASSERT_TRUE(run.ok()) << run.status.message;
+    if (k < 1) {
+      EXPECT_EQ(run.warning, "") << k;
+    } else {
+      EXPECT_THAT(run.warning, HasSubstr("do not shrink with the coupling strength"));
+      EXPECT_THAT(run.Report(), HasSubstr("warning: the check's lag errors"));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace nsprc

@@ -72,6 +72,35 @@ std::string InterruptedStages(const CouplingRun& run) {
          "not done: " + list(missing);
 }
 
+// Weak coupling theory's error shrinks with the strength: in proportion for a lag it predicts
+// to first order, faster where the first order vanishes. A configuration whose weakest check errs
+// by more than 3/4 of its strongest is beyond that range (a strength of 50 on Stuart-Landau
+// distorts the cycles: its errors grew as the strength fell). Errors at the level of the lags'
+// own resolution say nothing either way.
+std::string StrongCouplingWarning(const NetworkCoupling& c) {
+  constexpr double kResolvedError = 1e-6;  // cycles
+  std::string out;
+  for (const LockCheck& weak : c.checks) {
+    for (const LockCheck& strong : c.checks) {
+      if (weak.configuration != strong.configuration ||
+          !(weak.coupling_scale < strong.coupling_scale) || weak.status != "ok" ||
+          strong.status != "ok" || !(strong.error > kResolvedError) ||
+          !(weak.error > 0.75 * strong.error)) {
+        continue;
+      }
+      if (!out.empty()) continue;  // the first such pair says it
+      out = "the check's lag errors do not shrink with the coupling strength (" +
+            Significant(strong.error, 3) + " cycles at coupling_scale " +
+            FormatNumber(strong.coupling_scale) + ", " + Significant(weak.error, 3) + " at " +
+            FormatNumber(weak.coupling_scale) + ", configuration " +
+            std::to_string(weak.configuration + 1) +
+            "): the coupling is beyond the weak-coupling range, and the predicted lags are not "
+            "the network's (the measured ones are)";
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& options,
@@ -154,6 +183,7 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
                       " (is the term singular on the cycles, such as a division by a state that "
                       "crosses zero?); its locks are meaningless"};
   }
+  run.warning = StrongCouplingWarning(run.coupling);
   // A check that found no network cycle leaves its prediction unmeasured: the others are kept.
   for (const LockCheck& check : run.coupling.checks) {
     if (!run.status.ok() || check.status == "ok") continue;
@@ -165,7 +195,8 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   if (stage.active()) {
     run.output = stage.Commit(WriteCouplingOutput(
         stage.dir(), *run.model, run.coupling,
-        {options.accuracy, run.status.code, run.status.message, run.network_locks_done},
+        {options.accuracy, run.status.code, run.status.message, run.network_locks_done,
+         run.warning},
         ProvenanceOf(*context.output, options)));
   }
   run.seconds = clock.Seconds();
@@ -265,6 +296,7 @@ std::string CouplingRun::ResultsReport() const {
     if (s.status != "ok") out << " (" << s.status << ")";
     out << "\n";
   }
+  if (!warning.empty()) out << "  warning: " << warning << "\n";
   for (const LockCheck& c : checks) {
     out << "  check: coupling_scale " << Significant(c.coupling_scale, 4) << ": network cycle "
         << c.status;

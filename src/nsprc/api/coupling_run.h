@@ -57,6 +57,10 @@ struct CouplingRun : RunRecord {
   // pairs are not the network) ran to its end: coupling.network_locks is then empty for want of
   // it, not because the network has no locks.
   bool network_locks_done = true;
+  // With the check: why the predicted lags may not be the network's though every check ran (its
+  // errors do not shrink with the strength: the coupling is beyond the weak-coupling range), or
+  // empty.
+  std::string warning;
 
   std::string BriefReport() const override;
 

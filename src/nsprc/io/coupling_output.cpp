@@ -259,6 +259,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     summary["network_locks"] = locks;
   }
   if (!coupling.checks.empty()) summary["checks"] = ChecksJson(coupling);
+  if (!status.warning.empty()) summary["warning"] = status.warning;
   if (!coupling.lag_sensitivities.empty()) {
     Json sensitivities = Json::array();
     for (const LagSensitivity& s : coupling.lag_sensitivities) {

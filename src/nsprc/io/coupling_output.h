@@ -16,6 +16,7 @@ struct CouplingSummary {
   // False when an interrupt came before the whole network's phase model ran to its end: its
   // locks are then unknown (null), not none.
   bool network_locks_done = true;
+  std::string warning;  // CouplingRun::warning
 };
 
 // Writes a network's coupling analysis to `dir`: coupling.csv (psi, H_TERM per coupling term,
