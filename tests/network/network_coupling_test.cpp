@@ -266,6 +266,84 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
   }
 }
 
+// The ring of three with couplings of its own strength each: b.x += kab (a.x - b.x), c.x +=
+// kbc (b.x - c.x), a.x += kca (c.x - a.x). With H0(psi) = (1/2)(sin 2 pi psi - cos 2 pi psi + 1)
+// (H over k), a lock with b at phase theta_b and c at theta_c has kab H0(-theta_b) =
+// kbc H0(theta_b - theta_c) = kca H0(theta_c), and moves with kab at -J^{-1} (H0(-theta_b), 0),
+// J the Jacobian of those two differences in (theta_b, theta_c). The pairs alone know nothing of
+// the splay state near (2/3, 1/3) (stable for couplings this close; at kbc = 0.04 it is gone):
+// each pair's own lag moved with its own drift (b on a by
+// -H0/H0' at b's own lock, c on b and c on a not at all), not as the ring's lock does.
+TEST(NetworkCoupling, RingLagSensitivityIsTheWholeNetworksAtItsLock) {
+  const double kab = 0.05, kbc = 0.048, kca = 0.049;
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"ring\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
+      "[parameters]\nkab = 0.05\nkbc = 0.048\nkca = 0.049\n"
+      "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"kab*(a.x - b.x)\"\n"
+      "[[coupling]]\nname = \"bc\"\ntarget = \"c.x\"\nterm = \"kbc*(b.x - c.x)\"\n"
+      "[[coupling]]\nname = \"ca\"\ntarget = \"a.x\"\nterm = \"kca*(c.x - a.x)\"\n";
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "ring.toml"));
+  auto h0 = [](double psi) { return ClosedFormH(1.0, 1.0, psi); };
+  auto dh0 = [](double psi) {
+    return std::numbers::pi * (std::cos(kTwoPi * psi) + std::sin(kTwoPi * psi));
+  };
+  // The splay lock by Newton's method on the closed form, and its d theta / d kab.
+  double tb = 2.0 / 3, tc = 1.0 / 3;
+  double j11 = 0, j12 = 0, j21 = 0, j22 = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double u = -tb, v = tb - tc, w = tc;
+    const double f1 = kab * h0(u) - kca * h0(w), f2 = kbc * h0(v) - kca * h0(w);
+    j11 = -kab * dh0(u);
+    j12 = -kca * dh0(w);
+    j21 = kbc * dh0(v);
+    j22 = -kbc * dh0(v) - kca * dh0(w);
+    const double det = j11 * j22 - j12 * j21;
+    tb -= (j22 * f1 - j12 * f2) / det;
+    tc -= (-j21 * f1 + j11 * f2) / det;
+  }
+  const double det = j11 * j22 - j12 * j21, g = h0(-tb);  // d F / d kab = (g, 0)
+  const double d_tb = -(j22 * g) / det, d_tc = -(-j21 * g) / det;
+  NetworkCouplingOptions options;
+  options.lags = 40;
+  options.lag_parameters = {m->spec().ParameterIndex("kab")};
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_FALSE(c.pairs_are_network);
+  // Pairs a-b, b-c, a-c: b on a, c on b, c on a.
+  const double expected_lag[3] = {tb, WrapLag(tc - tb), tc};
+  const double expected[3] = {d_tb, d_tc - d_tb, d_tc};
+  // Two stable locks, in phase and the splay state, three pairs each.
+  ASSERT_EQ(c.lag_sensitivities.size(), 6u);
+  int splay = 0, in_phase = 0;
+  for (int configuration = 0; configuration < 2; ++configuration) {
+    const LagSensitivity* at = &c.lag_sensitivities[3 * configuration];
+    for (int p = 0; p < 3; ++p) {
+      EXPECT_EQ(at[p].configuration, configuration);
+      EXPECT_EQ(at[p].pair, p);
+      EXPECT_EQ(at[p].status, "ok");
+    }
+    if (LagDistance(at[0].lag, tb) < 1e-6) {
+      ++splay;
+      for (int p = 0; p < 3; ++p) {
+        EXPECT_NEAR(at[p].lag, expected_lag[p], 1e-7) << p;
+        // H to some 1e-9 of k, its slope in the Jacobian by central differences over 1e-6.
+        EXPECT_NEAR(at[p].dlag_dp, expected[p], 1e-5 * std::abs(d_tb)) << p;
+      }
+    } else {
+      // In phase nothing moves: every H is 0 there whatever its k.
+      ++in_phase;
+      for (int p = 0; p < 3; ++p) {
+        EXPECT_NEAR(at[p].lag, 0.0, 1e-7) << p;
+        EXPECT_NEAR(at[p].dlag_dp, 0.0, 1e-6) << p;
+      }
+    }
+  }
+  EXPECT_EQ(splay, 1) << "no sensitivity at the splay lock (" << tb << ", " << tc << ")";
+  EXPECT_EQ(in_phase, 1);
+}
+
 // The ring of three beside a two-way pair d, e that no term joins to it: the relative phase of
 // the two groups is neutral (the whole network's Jacobian is singular there, and no lock was
 // found), so each group's locks are found on their own: the ring's six, then the pair's in phase

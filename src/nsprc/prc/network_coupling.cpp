@@ -277,11 +277,17 @@ std::vector<double> PairLagsOf(const NetworkCoupling& run, const std::vector<dou
   return lags;
 }
 
-// The stable locks as lags per pair. Groups of instances that no term joins lock each on its
-// own (FindNetworkLocks: the others' phases nan): each group's stable locks, each with the first
-// stable lock of every other group, so that every pair has its lag.
-std::vector<std::vector<double>> StableLockLags(const NetworkCoupling& run,
-                                                const std::vector<NetworkLock>& locks) {
+// A stable lock of the whole network: the phases of one group's stable lock, with the first
+// stable lock of every other group, and the locks they come from.
+struct StableConfiguration {
+  std::vector<double> phases;
+  std::vector<const NetworkLock*> locks;
+};
+
+// The stable locks as whole configurations. Groups of instances that no term joins lock each on
+// its own (FindNetworkLocks: the others' phases nan): each group's stable locks, each with the
+// first stable lock of every other group, so that every pair has its lag.
+std::vector<StableConfiguration> StableConfigurations(const std::vector<NetworkLock>& locks) {
   std::vector<std::vector<const NetworkLock*>> groups;  // by the instances they lock
   for (const NetworkLock& lock : locks) {
     if (!lock.stable()) continue;
@@ -298,18 +304,29 @@ std::vector<std::vector<double>> StableLockLags(const NetworkCoupling& run,
       at->push_back(&lock);
     }
   }
-  std::vector<std::vector<double>> out;
+  std::vector<StableConfiguration> out;
   for (size_t g = 0; g < groups.size(); ++g) {
     for (size_t l = g == 0 ? 0 : 1; l < groups[g].size(); ++l) {
-      std::vector<double> phases = groups[g][l]->phases;
+      StableConfiguration c{groups[g][l]->phases, {groups[g][l]}};
       for (size_t other = 0; other < groups.size(); ++other) {
         if (other == g) continue;
-        for (size_t i = 0; i < phases.size(); ++i) {
-          if (std::isnan(phases[i])) phases[i] = groups[other].front()->phases[i];
+        c.locks.push_back(groups[other].front());
+        for (size_t i = 0; i < c.phases.size(); ++i) {
+          if (std::isnan(c.phases[i])) c.phases[i] = groups[other].front()->phases[i];
         }
       }
-      out.push_back(PairLagsOf(run, phases));
+      out.push_back(std::move(c));
     }
+  }
+  return out;
+}
+
+// The stable locks as lags per pair, in the order of StableConfigurations.
+std::vector<std::vector<double>> StableLockLags(const NetworkCoupling& run,
+                                                const std::vector<NetworkLock>& locks) {
+  std::vector<std::vector<double>> out;
+  for (const StableConfiguration& c : StableConfigurations(locks)) {
+    out.push_back(PairLagsOf(run, c.phases));
   }
   return out;
 }
@@ -588,8 +605,73 @@ constexpr double kMeasuredStep = 1e-2;
 
 double StepFor(double value, double relative) { return relative * std::max(std::abs(value), 1e-3); }
 
+// Where the pairs are not the network: at each of the whole network's stable locks, from its
+// phase model, each pair's lag moving as the difference of its instances' phases.
+void FindNetworkLagSensitivities(NetworkCoupling& run, const HybridModel& model,
+                                 const NetworkCouplingOptions& options,
+                                 const std::vector<InteractionQuadrature>& terms, int parameter,
+                                 bool ok, std::vector<std::unique_ptr<Prepared>>& prepared) {
+  const std::string& name = model.spec().parameters[parameter].name;
+  const double value = model.parameters()[parameter];
+  const std::vector<StableConfiguration> configurations = StableConfigurations(run.network_locks);
+  const PhaseModel at = PhaseModelOf(run, terms);
+  std::vector<PhaseModel> shifted;
+  if (ok) {
+    for (const auto& p : prepared) {
+      // A term zero to the cycles' accuracy is zero at p +- h too (its noise has no derivative).
+      for (size_t k = 0; k < run.terms.size(); ++k) {
+        p->coupling.terms[k].zero_to_accuracy = run.terms[k].zero_to_accuracy;
+      }
+      shifted.push_back(PhaseModelOf(p->coupling, p->terms));
+    }
+  }
+  for (size_t c = 0; c < configurations.size(); ++c) {
+    const std::vector<double> lags = PairLagsOf(run, configurations[c].phases);
+    // How each instance's phase moves: from the lock of its group.
+    std::vector<double> d_phase(run.instances.size(), kNaN);
+    std::string status = ok ? "ok" : "instance_failed";
+    for (const NetworkLock* lock : configurations[c].locks) {
+      if (!ok) break;
+      const std::vector<double> d =
+          LockPhaseSensitivity(at, shifted[0], shifted[1], StepFor(value, kDriftStep), *lock);
+      if (d.empty()) status = "singular_lock";
+      for (size_t i = 0; i < d.size(); ++i) {
+        if (!std::isnan(d[i])) d_phase[i] = d[i];
+      }
+    }
+    // With the check, the network's own lags at p +- 1%, started at this lock.
+    std::vector<std::vector<double>> measured;
+    std::string measured_status = "ok";
+    if (options.check && ok) {
+      for (double sign : {+1.0, -1.0}) {
+        auto m = model.Clone();
+        m->SetParameter(name, value + sign * StepFor(value, kMeasuredStep));
+        std::string why;
+        measured.push_back(MeasuredLags(run, *m, options.cycle, lags, why));
+        if (why != "ok") measured_status = why;
+      }
+    }
+    for (size_t p = 0; p < run.pairs.size(); ++p) {
+      LagSensitivity s;
+      s.parameter = parameter;
+      s.pair = static_cast<int>(p);
+      s.configuration = static_cast<int>(c);
+      s.lag = lags[p];
+      s.dlag_dp = status == "ok" ? d_phase[run.pairs[p].second] - d_phase[run.pairs[p].first] : kNaN;
+      s.status = status;
+      if (!measured.empty()) {
+        s.measured_dlag_dp =
+            (measured[0][p] - measured[1][p]) / (2 * StepFor(value, kMeasuredStep));
+        if (measured_status != "ok" && s.status == "ok") s.status = measured_status;
+      }
+      run.lag_sensitivities.push_back(s);
+    }
+  }
+}
+
 void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
-                          const NetworkCouplingOptions& options) {
+                          const NetworkCouplingOptions& options,
+                          const std::vector<InteractionQuadrature>& terms) {
   for (int parameter : options.lag_parameters) {
     const std::string& name = model.spec().parameters[parameter].name;
     const double value = model.parameters()[parameter];
@@ -602,6 +684,11 @@ void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
       shifted.back()->SetParameter(name, value + sign * StepFor(value, kDriftStep));
       prepared.push_back(std::make_unique<Prepared>());
       ok = Prepare(*shifted.back(), options, *prepared.back()) && ok;
+    }
+    // Each pair's own lock is not the network's: the whole network's phase model decides.
+    if (!run.pairs_are_network) {
+      FindNetworkLagSensitivities(run, model, options, terms, parameter, ok, prepared);
+      continue;
     }
     // With the check, the network's own lags at p +- 1%, started at the locks.
     std::vector<std::vector<double>> measured;
@@ -728,7 +815,7 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
   stop_here();
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);
   stop_here();
-  FindLagSensitivities(out, composite, options);
+  FindLagSensitivities(out, composite, options, terms);
   stop_here();  // it may have stopped one of its cycle searches
   if (progress && total > count) progress(total, total);
 }

@@ -85,15 +85,21 @@ struct LockCheck {
 
 // How a parameter moves a stable locked lag: d psi* / dp = -(d drift / dp) / (d drift / d psi)
 // at the lock, the numerator a central difference of the drift (every cycle and iPRC it needs
-// found again at p +- a relative 1e-4). With the check, the same measured on the network: its
-// cycle's lags at p +- 1%, as a central difference.
+// found again at p +- a relative 1e-4). Where the pairs are not the network, the same for the
+// whole network's phase model at each of its stable locks (-J^{-1} d drift / dp in the relative
+// phases, LockPhaseSensitivity), each pair's the difference of its instances'. With the check,
+// the same measured on the network: its cycle's lags at p +- 1%, as a central difference.
 struct LagSensitivity {
   int parameter = -1;  // the composite's
   int pair = -1;       // into NetworkCoupling::pairs
+  // Where the pairs are not the network: which of its stable locks (LockCheck::configuration),
+  // the sensitivity that of the whole network's phase model there. -1 where the pairs are the
+  // network (the pair's own stable lag).
+  int configuration = -1;
   double lag = 0.0;    // the stable lag, in cycles
   double dlag_dp = 0.0;  // cycles per unit of the parameter (nan if the drift could not be had)
   double measured_dlag_dp = std::numeric_limits<double>::quiet_NaN();
-  std::string status = "ok";  // why not, if a cycle it needed was not found
+  std::string status = "ok";  // why not: a cycle it needed was not found (or singular_lock)
 };
 
 struct NetworkCoupling {

@@ -149,7 +149,44 @@ std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tole
                                             bool stable_only,
                                             const std::function<void(int, int)>& progress);
 
+// The model with only `terms` (numbered anew: the exact H is the whole model's term of that
+// number). `model` must outlive it.
+PhaseModel WithTerms(const PhaseModel& model, const std::vector<int>& terms) {
+  PhaseModel part = model;
+  part.terms.clear();
+  for (int k : terms) part.terms.push_back(model.terms[k]);
+  part.exact = [&model, terms](int term, double lag) { return model.exact(terms[term], lag); };
+  return part;
+}
+
 }  // namespace
+
+std::vector<double> LockPhaseSensitivity(const PhaseModel& model, const PhaseModel& plus,
+                                         const PhaseModel& minus, double step,
+                                         const NetworkLock& lock) {
+  // The lock's own group: the terms whose instances it has phases for (the whole model's
+  // Jacobian is singular along the groups' neutral relative phase).
+  std::vector<int> own;
+  for (size_t k = 0; k < model.terms.size(); ++k) {
+    if (!std::isnan(lock.phases[model.terms[k].driven])) own.push_back(static_cast<int>(k));
+  }
+  const PhaseModel group = WithTerms(model, own), group_plus = WithTerms(plus, own),
+                   group_minus = WithTerms(minus, own);
+  const RelativePhases phases(group), phases_plus(group_plus), phases_minus(group_minus);
+  const int m = phases.size();
+  std::vector<double> out(model.periods.size(), std::numeric_limits<double>::quiet_NaN());
+  if (m < 1) return {};
+  Vector psi(m);
+  for (int j = 0; j < m; ++j) psi[j] = lock.phases[phases.coupled()[j + 1]];
+  const Eigen::FullPivLU<Matrix> lu(phases.Jacobian(psi, true, 1e-6));
+  if (!lu.isInvertible()) return {};
+  const Vector d_drift = (phases_plus.Drift(psi, true) - phases_minus.Drift(psi, true)) / (2 * step);
+  const Vector d_psi = -lu.solve(d_drift);
+  out[phases.coupled()[0]] = 0.0;
+  for (int j = 0; j < m; ++j) out[phases.coupled()[j + 1]] = d_psi[j];
+  return out;
+}
+
 
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance,
                                           bool stable_only,
@@ -162,13 +199,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
   const int count = static_cast<int>(groups.size());
   std::vector<NetworkLock> locks;
   for (int g = 0; g < count; ++g) {
-    PhaseModel group = model;
-    group.terms.clear();
-    for (int k : groups[g]) group.terms.push_back(model.terms[k]);
-    // Its terms are numbered anew: the exact H is the whole model's term of that number.
-    group.exact = [&model, &groups, g](int term, double lag) {
-      return model.exact(groups[g][term], lag);
-    };
+    const PhaseModel group = WithTerms(model, groups[g]);
     const auto each = [&](int done, int of) {
       if (progress) progress((g * of + done) * total / (count * of), total);
     };

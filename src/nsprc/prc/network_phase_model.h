@@ -50,4 +50,14 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
                                           bool stable_only = false,
                                           const std::function<void(int, int)>& progress = {});
 
+
+// How a lock of `model` moves with a parameter: d phases / dp = -J^{-1} d drift / dp, J the
+// relative phases' Jacobian on the exact H at the lock, d drift / dp the central difference
+// (drift of `plus` - drift of `minus`) / (2 step) at the lock, `plus` and `minus` the model at
+// p +- step. Per instance as in lock.phases (0 for the first coupled one, nan where the lock's
+// phase is nan: another group's instances); empty if J is singular there.
+std::vector<double> LockPhaseSensitivity(const PhaseModel& model, const PhaseModel& plus,
+                                         const PhaseModel& minus, double step,
+                                         const NetworkLock& lock);
+
 }  // namespace nsprc
