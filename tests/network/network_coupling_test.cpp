@@ -202,6 +202,37 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
   EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
 }
 
+// The drive with b detuned to w_b = 2.02: a lock needs Omega_b - 1 = 0.02 within k s / sqrt 2 at
+// strength s, so there is one at s = 1 and none at 0.5 or 0.25. Those checks are skipped, not run:
+// the network, started anywhere, drifts (it was not_converged, and failed the run).
+TEST(NetworkCoupling, ACheckWhereNoLockIsPredictedIsSkipped) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"detuned\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\nparameters = { w = 2.02 }\n"
+      "[parameters]\nk = 0.05\n"
+      "[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n";
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "detuned.toml"));
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  options.check = true;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.checks.size(), 3u);
+  EXPECT_EQ(c.checks[0].status, "ok") << c.checks[0].message;
+  EXPECT_FALSE(c.checks[0].skipped());
+  EXPECT_LT(c.checks[0].error, 0.05);
+  for (int i = 1; i < 3; ++i) {
+    const LockCheck& check = c.checks[i];
+    EXPECT_EQ(check.status, kNoLockPredicted) << check.coupling_scale << ": " << check.message;
+    EXPECT_TRUE(check.skipped());
+    EXPECT_EQ(check.message, "no lock predicted at this strength");
+    ASSERT_EQ(check.predicted.size(), 1u);
+    EXPECT_TRUE(std::isnan(check.predicted[0]));
+    EXPECT_TRUE(std::isnan(check.measured[0]));
+    EXPECT_TRUE(std::isnan(check.error));
+  }
+}
+
 // A ring of three identical oscillators, each driven diffusively by the one before it, with
 // delta_i the lag of each on the one before it (summing to 0 mod 1). A lock has the same H at
 // every delta_i. H = (k/2)(sqrt 2 sin(2 pi psi - pi/4) + 1) takes each value at psi and 3/4 - psi,

@@ -573,8 +573,21 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
       check.predicted = run.pairs_are_network
                             ? PredictedPairLags(run, terms, strength, start)
                             : PredictedNetworkLags(run, terms, strength, start);
+      bool predicted = true;
       for (size_t p = 0; p < run.pairs.size(); ++p) {
         if (!std::isnan(check.predicted[p])) start[p] = check.predicted[p];
+        predicted = predicted && !(std::isnan(check.predicted[p]) && !std::isnan(configurations[c][p]));
+      }
+      // The lock is gone at this strength: a network started anywhere would measure some other
+      // state (drifting, or a lock no prediction names).
+      if (!predicted) {
+        check.status = kNoLockPredicted;
+        check.message = "no lock predicted at this strength";
+        check.period = 0.0;  // no cycle sought
+        check.measured.assign(run.pairs.size(), kNaN);
+        check.error = kNaN;
+        run.checks.push_back(std::move(check));
+        continue;
       }
       auto composite = model.Clone();
       composite->SetParameter(kCouplingScale, base * strength);
@@ -771,6 +784,8 @@ void CheckQuadrature(const InteractionQuadrature& quadrature, const std::vector<
 }
 
 }  // namespace
+
+bool LockCheck::skipped() const { return status == kNoLockPredicted; }
 
 bool CouplingTermResult::Resolved() const {
   double largest = 0.0;

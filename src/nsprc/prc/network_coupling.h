@@ -73,7 +73,10 @@ struct LockCheck {
   // order of network_locks (which lists the unstable ones too).
   int configuration = 0;
   double coupling_scale = 1.0;
-  std::string status;   // the cycle's: "ok" or why not
+  // The cycle's: "ok" or why not; kNoLockPredicted if the configuration has no stable lock at
+  // this strength (its detuning exceeds the coupling there, or the lock is a saddle-node's
+  // touching zero): nothing to compare, so the network is not run (a skip, not a failure).
+  std::string status;
   std::string message;  // the cycle's message when not ok
   double period = 0.0;
   std::vector<double> predicted;  // per pair (nan: the pair has no stable lag)
@@ -81,7 +84,9 @@ struct LockCheck {
   // Largest |measured - predicted| over the pairs, in cycles; nan if a predicted lag went
   // unmeasured or none was compared.
   double error = 0.0;
+  bool skipped() const;  // status kNoLockPredicted
 };
+inline constexpr const char* kNoLockPredicted = "no_lock_predicted";
 
 // How a parameter moves a stable locked lag: d psi* / dp = -(d drift / dp) / (d drift / d psi)
 // at the lock, the numerator a central difference of the drift (every cycle and iPRC it needs
