@@ -15,6 +15,7 @@
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/model_cycle.h"
 #include "nsprc/prc/network_coupling.h"
+#include "nsprc/prc/network_phase_model.h"
 #include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
@@ -482,6 +483,66 @@ TEST(NetworkCoupling, PerStateTolerancesReachTheInstancesAlone) {
   EXPECT_TRUE(c.instances[1].cycle->ok());
   const LimitCycle found = FindModelCycle(*m, cycle);
   EXPECT_TRUE(found.ok()) << found.message;
+}
+
+// The phase model of a ring of n detuned Stuart-Landau oscillators (Omega_i = 1 + 0.001 i, each
+// driven diffusively by the one before it, k = 0.05), its H in closed form: the pair's H over
+// Omega of the driven (its z scales as 1 / Omega, its cycle is the unit circle still).
+PhaseModel DetunedRing(int n, int table) {
+  PhaseModel model;
+  const double k = 0.05;
+  std::vector<double> omega;
+  for (int i = 0; i < n; ++i) {
+    omega.push_back(1 + 0.001 * i);
+    model.periods.push_back(kTwoPi / omega.back());
+  }
+  for (int i = 0; i < n; ++i) {
+    PhaseModel::Term term;
+    term.driven = (i + 1) % n;
+    term.driver = i;
+    for (int j = 0; j < table; ++j) {
+      term.h.push_back(ClosedFormH(k, 1.0, double(j) / table) / omega[term.driven]);
+    }
+    model.terms.push_back(term);
+  }
+  model.exact = [k, omega, n](int term, double lag) {
+    return ClosedFormH(k, 1.0, lag) / omega[(term + 1) % n];
+  };
+  return model;
+}
+
+// A ring of 30 relaxes from in phase to a stable lock at only -0.0044 per period, some 1e-2 of
+// the drift's stiffness bound: the relaxation gave up after a fixed budget, and the phase model
+// had "0 stable locks and 4 unstable". Relaxed here on its own (forward Euler, 30000 periods),
+// the in-phase start settles on a lock the search now finds.
+TEST(NetworkPhaseModel, ASlowlyRelaxingRingOfThirtyFindsItsStableLock) {
+  const int n = 30;
+  const PhaseModel model = DetunedRing(n, 100);
+  NetworkLockSearch search;
+  const std::vector<NetworkLock> locks = FindNetworkLocks(model, 1e-9, true, {}, &search);
+  EXPECT_EQ(search.starts_tried, kNetworkLockStarts);
+  EXPECT_GE(search.starts_settled, 1);
+  std::vector<double> theta(n, 0.0);
+  for (int step = 0; step < 60000; ++step) {
+    std::vector<double> rate(n);
+    for (int i = 0; i < n; ++i) {
+      const int driver = (i + n - 1) % n;
+      rate[i] = (1 + model.exact(driver, theta[driver] - theta[i])) / model.periods[i];
+    }
+    for (int i = 0; i < n; ++i) theta[i] += 0.5 * rate[i];
+  }
+  int found = 0;
+  for (const NetworkLock& lock : locks) {
+    EXPECT_TRUE(lock.stable());
+    double distance = 0.0;
+    for (int i = 1; i < n; ++i) {
+      distance = std::max(distance, LagDistance(lock.phases[i], theta[i] - theta[0]));
+    }
+    if (distance > 1e-6) continue;
+    ++found;
+    EXPECT_NEAR(lock.growth, -0.0044, 2e-4);
+  }
+  EXPECT_EQ(found, 1);
 }
 
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.

@@ -821,11 +821,14 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
   stop_here();
   if (!out.pairs_are_network) {
     // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
+    NetworkLockSearch search;
     out.network_locks = FindNetworkLocks(
         PhaseModelOf(out, terms), std::max(options.lock_tolerance, 1e-9),
         options.stable_locks_only, [&](int done, int) {
           if (progress) progress(count + done, total);
-        });
+        }, &search);
+    out.starts_tried = search.starts_tried;
+    out.starts_settled = search.starts_settled;
   }
   stop_here();
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);

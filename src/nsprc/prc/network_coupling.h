@@ -121,6 +121,10 @@ struct NetworkCoupling {
   // When the pairs are not the network (an instance with two drivers, a loop of three or more):
   // the whole network's stable locks, from its phase model (network_phase_model.h).
   std::vector<NetworkLock> network_locks;
+  // The starts they were sought from, and how many relaxed to a lock (NetworkLockSearch): a lock
+  // whose basin holds none of them is missed, so the count of locks is "from so many starts".
+  int starts_tried = 0;
+  int starts_settled = 0;
   // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
   // `instances`, whose cycle and iPRC say why; nothing after it is computed).
   std::string failed_instance;

@@ -69,16 +69,22 @@ class RelativePhases {
     }
     return j;
   }
-  // A bound on how fast the tabulated drift can change with psi (cycles per cycle per period).
+  // A bound on the tabulated drift's eigenvalues in psi (cycles per cycle per period): its
+  // Jacobian's largest absolute row sum. Each relative phase's drift moves only with the terms
+  // driving its instance and those driving the reference, so a ring of 30 is as stiff as a pair.
   double Stiffness() const {
-    double sum = 0.0;
+    std::vector<double> into(model_.periods.size(), 0.0);  // 2 max |H'| / T over the terms driving i
     for (const PhaseModel::Term& t : model_.terms) {
       const int n = static_cast<int>(t.h.size());
       double slope = 0.0;
       for (int i = 0; i < n; ++i) slope = std::max(slope, std::abs(t.h[(i + 1) % n] - t.h[i]) * n);
-      sum += 2 * slope * model_.periods[coupled_[0]] / model_.periods[t.driven];
+      into[t.driven] += 2 * slope / model_.periods[t.driven];
     }
-    return sum;
+    double largest = 0.0;
+    for (int j = 0; j < size(); ++j) {
+      largest = std::max(largest, model_.periods[coupled_[0]] * (into[coupled_[j + 1]] + into[coupled_[0]]));
+    }
+    return largest;
   }
 
  private:
@@ -87,21 +93,39 @@ class RelativePhases {
 };
 
 // Relaxes psi along the tabulated drift (classical Runge-Kutta, steps well inside its stability
-// for the drift's stiffness); false if it does not settle.
+// for the drift's stiffness) until the drift is below 1e-9 of the stiffness; false if it does not
+// settle. No fixed budget: a slow relaxation (a ring of 30 detuned oscillators relaxes at 1e-3
+// of its stiffness) goes on while each window of steps brings the drift lower. A relative phase
+// that drifts or is neutral (two undriven instances) is given up after kPatience windows that
+// bring it no lower than half the best before.
 bool Relax(const RelativePhases& phases, Vector& psi) {
   const double stiffness = phases.Stiffness();
   if (!(stiffness > 0)) return false;
   const double ds = 0.5 / stiffness;
-  // Enough for a slowest relaxation some 1e3 times below the stiffness (20 e-foldings); a
-  // relative phase that drifts or is neutral (two undriven instances) gives up here.
-  constexpr int kMaxSteps = 50000;
-  for (int i = 0; i < kMaxSteps; ++i) {
-    const Vector k1 = phases.Drift(psi, false);
-    if (k1.cwiseAbs().maxCoeff() < 1e-9 * stiffness) return true;
-    const Vector k2 = phases.Drift(psi + 0.5 * ds * k1, false);
-    const Vector k3 = phases.Drift(psi + 0.5 * ds * k2, false);
-    const Vector k4 = phases.Drift(psi + ds * k3, false);
-    psi += ds / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  constexpr int kWindow = 20000;  // 1e4 / stiffness in time: rates down to 1e-4 of it halve
+  constexpr int kMaxWindows = 25;
+  constexpr int kPatience = 2;    // passing close by a saddle, the drift rises for a while
+  double best_before = std::numeric_limits<double>::infinity();
+  int idle = 0;
+  for (int w = 0; w < kMaxWindows; ++w) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kWindow; ++i) {
+      const Vector k1 = phases.Drift(psi, false);
+      const double size = k1.cwiseAbs().maxCoeff();
+      if (!std::isfinite(size)) return false;
+      if (size < 1e-9 * stiffness) return true;
+      best = std::min(best, size);
+      const Vector k2 = phases.Drift(psi + 0.5 * ds * k1, false);
+      const Vector k3 = phases.Drift(psi + 0.5 * ds * k2, false);
+      const Vector k4 = phases.Drift(psi + ds * k3, false);
+      psi += ds / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    if (best < 0.5 * best_before) {
+      best_before = best;
+      idle = 0;
+    } else if (++idle >= kPatience) {
+      return false;
+    }
   }
   return false;
 }
@@ -147,7 +171,8 @@ std::vector<std::vector<int>> TermGroups(const PhaseModel& model) {
 
 std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tolerance,
                                             bool stable_only,
-                                            const std::function<void(int, int)>& progress);
+                                            const std::function<void(int, int)>& progress,
+                                            int* tried, int* settled);
 
 // The model with only `terms` (numbered anew: the exact H is the whole model's term of that
 // number). `model` must outlive it.
@@ -187,12 +212,16 @@ std::vector<double> LockPhaseSensitivity(const PhaseModel& model, const PhaseMod
   return out;
 }
 
-
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance,
                                           bool stable_only,
-                                          const std::function<void(int, int)>& progress) {
+                                          const std::function<void(int, int)>& progress,
+                                          NetworkLockSearch* search) {
+  int* tried = search ? &search->starts_tried : nullptr;
+  int* settled = search ? &search->starts_settled : nullptr;
   const std::vector<std::vector<int>> groups = TermGroups(model);
-  if (groups.size() < 2) return FindConnectedLocks(model, tolerance, stable_only, progress);
+  if (groups.size() < 2) {
+    return FindConnectedLocks(model, tolerance, stable_only, progress, tried, settled);
+  }
   // Separate groups keep their relative phase wherever it starts (a neutral direction, which
   // leaves the whole network's Jacobian singular): each group's locks are found on its own.
   const int total = kNetworkLockStarts * (stable_only ? 1 : 2);
@@ -203,7 +232,7 @@ std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolera
     const auto each = [&](int done, int of) {
       if (progress) progress((g * of + done) * total / (count * of), total);
     };
-    for (NetworkLock& lock : FindConnectedLocks(group, tolerance, stable_only, each)) {
+    for (NetworkLock& lock : FindConnectedLocks(group, tolerance, stable_only, each, tried, settled)) {
       locks.push_back(std::move(lock));
     }
   }
@@ -214,23 +243,25 @@ namespace {
 
 std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tolerance,
                                             bool stable_only,
-                                            const std::function<void(int, int)>& progress) {
+                                            const std::function<void(int, int)>& progress,
+                                            int* tried, int* settled) {
   const RelativePhases phases(model);
   std::vector<NetworkLock> locks;
   const int m = phases.size();
   if (m < 1) return locks;
   // The in-phase state, then quasi-random starts (mt19937_64's output is the same everywhere).
   constexpr int kStarts = kNetworkLockStarts;
-  const int total = stable_only ? kStarts : 2 * kStarts;
-  int done = 0;
-  auto step = [&] {
-    if (progress) progress(++done, total);
-  };
   std::vector<Vector> starts(kStarts, Vector::Zero(m));
   std::mt19937_64 random(1);
   for (int s = 1; s < kStarts; ++s) {
     for (int j = 0; j < m; ++j) starts[s][j] = static_cast<double>(random() >> 11) * 0x1.0p-53;
   }
+  const int count = stable_only ? kStarts : 2 * kStarts;
+  if (tried != nullptr) *tried += count;
+  int done = 0;
+  auto step = [&] {
+    if (progress) progress(++done, count);
+  };
   // A refined zero of the drift, kept once (and only if stable, with `stable_only`).
   auto add = [&](Vector psi) {
     for (int j = 0; j < m; ++j) psi[j] = WrapLag(psi[j], tolerance);
@@ -263,6 +294,7 @@ std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tole
   for (Vector psi : starts) {
     step();
     if (!Relax(phases, psi)) continue;
+    if (settled != nullptr) ++*settled;
     const bool again = std::any_of(relaxed.begin(), relaxed.end(),
                                    [&](const Vector& r) { return near(r, psi); });
     if (again) continue;

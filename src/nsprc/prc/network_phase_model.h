@@ -34,6 +34,14 @@ struct PhaseModel {
   std::function<double(int term, double lag)> exact;
 };
 
+// How many starts the search tried (each group's, summed): kNetworkLockStarts relaxations and,
+// unless stable_only, Newton's method from the same starts; and how many relaxations settled on
+// a lock. The locks found are those the starts reach: a count of locks is no more complete.
+struct NetworkLockSearch {
+  int starts_tried = 0;
+  int starts_settled = 0;
+};
+
 // The locks of the phase model, found from a fixed set of starts (the in-phase state and
 // quasi-random ones): the stable ones where the starts relax to, and (unless `stable_only`) the
 // unstable ones Newton's method reaches from them; each refined by Newton's method on the exact H
@@ -48,8 +56,8 @@ struct PhaseModel {
 inline constexpr int kNetworkLockStarts = 16;
 std::vector<NetworkLock> FindNetworkLocks(const PhaseModel& model, double tolerance = 1e-9,
                                           bool stable_only = false,
-                                          const std::function<void(int, int)>& progress = {});
-
+                                          const std::function<void(int, int)>& progress = {},
+                                          NetworkLockSearch* search = nullptr);
 
 // How a lock of `model` moves with a parameter: d phases / dp = -J^{-1} d drift / dp, J the
 // relative phases' Jacobian on the exact H at the lock, d drift / dp the central difference
