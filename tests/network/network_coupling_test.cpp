@@ -15,6 +15,7 @@
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/model_cycle.h"
 #include "nsprc/prc/network_coupling.h"
+#include "nsprc/prc/network_phase_model.h"
 #include "nsprc/prc/phase_locking.h"
 
 namespace nsprc {
@@ -216,6 +217,37 @@ TEST(NetworkCoupling, LagSensitivityMatchesTheClosedForm) {
   EXPECT_NEAR(c.lag_sensitivities[1].dlag_dp, 0.0, 1e-6);
 }
 
+// The drive with b detuned to w_b = 2.02: a lock needs Omega_b - 1 = 0.02 within k s / sqrt 2 at
+// strength s, so there is one at s = 1 and none at 0.5 or 0.25. Those checks are skipped, not run:
+// the network, started anywhere, drifts (it was not_converged, and failed the run).
+TEST(NetworkCoupling, ACheckWhereNoLockIsPredictedIsSkipped) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"detuned\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\nparameters = { w = 2.02 }\n"
+      "[parameters]\nk = 0.05\n"
+      "[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n";
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "detuned.toml"));
+  NetworkCouplingOptions options;
+  options.lags = 32;
+  options.check = true;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_EQ(c.checks.size(), 3u);
+  EXPECT_EQ(c.checks[0].status, "ok") << c.checks[0].message;
+  EXPECT_FALSE(c.checks[0].skipped());
+  EXPECT_LT(c.checks[0].error, 0.05);
+  for (int i = 1; i < 3; ++i) {
+    const LockCheck& check = c.checks[i];
+    EXPECT_EQ(check.status, kNoLockPredicted) << check.coupling_scale << ": " << check.message;
+    EXPECT_TRUE(check.skipped());
+    EXPECT_EQ(check.message, "no lock predicted at this strength");
+    ASSERT_EQ(check.predicted.size(), 1u);
+    EXPECT_TRUE(std::isnan(check.predicted[0]));
+    EXPECT_TRUE(std::isnan(check.measured[0]));
+    EXPECT_TRUE(std::isnan(check.error));
+  }
+}
+
 // A ring of three identical oscillators, each driven diffusively by the one before it, with
 // delta_i the lag of each on the one before it (summing to 0 mod 1). A lock has the same H at
 // every delta_i. H = (k/2)(sqrt 2 sin(2 pi psi - pi/4) + 1) takes each value at psi and 3/4 - psi,
@@ -278,6 +310,84 @@ TEST(NetworkCoupling, RingOfThreeLocksWhereTheWholeNetworksPhaseModelSays) {
     EXPECT_EQ(check.status, "ok") << check.message;
     EXPECT_LT(check.error, 1e-6) << check.configuration << " at " << check.coupling_scale;
   }
+}
+
+// The ring of three with couplings of its own strength each: b.x += kab (a.x - b.x), c.x +=
+// kbc (b.x - c.x), a.x += kca (c.x - a.x). With H0(psi) = (1/2)(sin 2 pi psi - cos 2 pi psi + 1)
+// (H over k), a lock with b at phase theta_b and c at theta_c has kab H0(-theta_b) =
+// kbc H0(theta_b - theta_c) = kca H0(theta_c), and moves with kab at -J^{-1} (H0(-theta_b), 0),
+// J the Jacobian of those two differences in (theta_b, theta_c). The pairs alone know nothing of
+// the splay state near (2/3, 1/3) (stable for couplings this close; at kbc = 0.04 it is gone):
+// each pair's own lag moved with its own drift (b on a by
+// -H0/H0' at b's own lock, c on b and c on a not at all), not as the ring's lock does.
+TEST(NetworkCoupling, RingLagSensitivityIsTheWholeNetworksAtItsLock) {
+  const double kab = 0.05, kbc = 0.048, kca = 0.049;
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"ring\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\ninit = { x = -0.5 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\ninit = { y = 0.5 }\n"
+      "[parameters]\nkab = 0.05\nkbc = 0.048\nkca = 0.049\n"
+      "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"kab*(a.x - b.x)\"\n"
+      "[[coupling]]\nname = \"bc\"\ntarget = \"c.x\"\nterm = \"kbc*(b.x - c.x)\"\n"
+      "[[coupling]]\nname = \"ca\"\ntarget = \"a.x\"\nterm = \"kca*(c.x - a.x)\"\n";
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "ring.toml"));
+  auto h0 = [](double psi) { return ClosedFormH(1.0, 1.0, psi); };
+  auto dh0 = [](double psi) {
+    return std::numbers::pi * (std::cos(kTwoPi * psi) + std::sin(kTwoPi * psi));
+  };
+  // The splay lock by Newton's method on the closed form, and its d theta / d kab.
+  double tb = 2.0 / 3, tc = 1.0 / 3;
+  double j11 = 0, j12 = 0, j21 = 0, j22 = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double u = -tb, v = tb - tc, w = tc;
+    const double f1 = kab * h0(u) - kca * h0(w), f2 = kbc * h0(v) - kca * h0(w);
+    j11 = -kab * dh0(u);
+    j12 = -kca * dh0(w);
+    j21 = kbc * dh0(v);
+    j22 = -kbc * dh0(v) - kca * dh0(w);
+    const double det = j11 * j22 - j12 * j21;
+    tb -= (j22 * f1 - j12 * f2) / det;
+    tc -= (-j21 * f1 + j11 * f2) / det;
+  }
+  const double det = j11 * j22 - j12 * j21, g = h0(-tb);  // d F / d kab = (g, 0)
+  const double d_tb = -(j22 * g) / det, d_tc = -(-j21 * g) / det;
+  NetworkCouplingOptions options;
+  options.lags = 40;
+  options.lag_parameters = {m->spec().ParameterIndex("kab")};
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_FALSE(c.pairs_are_network);
+  // Pairs a-b, b-c, a-c: b on a, c on b, c on a.
+  const double expected_lag[3] = {tb, WrapLag(tc - tb), tc};
+  const double expected[3] = {d_tb, d_tc - d_tb, d_tc};
+  // Two stable locks, in phase and the splay state, three pairs each.
+  ASSERT_EQ(c.lag_sensitivities.size(), 6u);
+  int splay = 0, in_phase = 0;
+  for (int configuration = 0; configuration < 2; ++configuration) {
+    const LagSensitivity* at = &c.lag_sensitivities[3 * configuration];
+    for (int p = 0; p < 3; ++p) {
+      EXPECT_EQ(at[p].configuration, configuration);
+      EXPECT_EQ(at[p].pair, p);
+      EXPECT_EQ(at[p].status, "ok");
+    }
+    if (LagDistance(at[0].lag, tb) < 1e-6) {
+      ++splay;
+      for (int p = 0; p < 3; ++p) {
+        EXPECT_NEAR(at[p].lag, expected_lag[p], 1e-7) << p;
+        // H to some 1e-9 of k, its slope in the Jacobian by central differences over 1e-6.
+        EXPECT_NEAR(at[p].dlag_dp, expected[p], 1e-5 * std::abs(d_tb)) << p;
+      }
+    } else {
+      // In phase nothing moves: every H is 0 there whatever its k.
+      ++in_phase;
+      for (int p = 0; p < 3; ++p) {
+        EXPECT_NEAR(at[p].lag, 0.0, 1e-7) << p;
+        EXPECT_NEAR(at[p].dlag_dp, 0.0, 1e-6) << p;
+      }
+    }
+  }
+  EXPECT_EQ(splay, 1) << "no sensitivity at the splay lock (" << tb << ", " << tc << ")";
+  EXPECT_EQ(in_phase, 1);
 }
 
 // The ring of three beside a two-way pair d, e that no term joins to it: the relative phase of
@@ -387,6 +497,66 @@ TEST(NetworkCoupling, PerStateTolerancesReachTheInstancesAlone) {
   EXPECT_TRUE(c.instances[1].cycle->ok());
   const LimitCycle found = FindModelCycle(*m, cycle);
   EXPECT_TRUE(found.ok()) << found.message;
+}
+
+// The phase model of a ring of n detuned Stuart-Landau oscillators (Omega_i = 1 + 0.001 i, each
+// driven diffusively by the one before it, k = 0.05), its H in closed form: the pair's H over
+// Omega of the driven (its z scales as 1 / Omega, its cycle is the unit circle still).
+PhaseModel DetunedRing(int n, int table) {
+  PhaseModel model;
+  const double k = 0.05;
+  std::vector<double> omega;
+  for (int i = 0; i < n; ++i) {
+    omega.push_back(1 + 0.001 * i);
+    model.periods.push_back(kTwoPi / omega.back());
+  }
+  for (int i = 0; i < n; ++i) {
+    PhaseModel::Term term;
+    term.driven = (i + 1) % n;
+    term.driver = i;
+    for (int j = 0; j < table; ++j) {
+      term.h.push_back(ClosedFormH(k, 1.0, double(j) / table) / omega[term.driven]);
+    }
+    model.terms.push_back(term);
+  }
+  model.exact = [k, omega, n](int term, double lag) {
+    return ClosedFormH(k, 1.0, lag) / omega[(term + 1) % n];
+  };
+  return model;
+}
+
+// A ring of 30 relaxes from in phase to a stable lock at only -0.0044 per period, some 1e-2 of
+// the drift's stiffness bound: the relaxation gave up after a fixed budget, and the phase model
+// had "0 stable locks and 4 unstable". Relaxed here on its own (forward Euler, 30000 periods),
+// the in-phase start settles on a lock the search now finds.
+TEST(NetworkPhaseModel, ASlowlyRelaxingRingOfThirtyFindsItsStableLock) {
+  const int n = 30;
+  const PhaseModel model = DetunedRing(n, 100);
+  NetworkLockSearch search;
+  const std::vector<NetworkLock> locks = FindNetworkLocks(model, 1e-9, true, {}, &search);
+  EXPECT_EQ(search.starts_tried, kNetworkLockStarts);
+  EXPECT_GE(search.starts_settled, 1);
+  std::vector<double> theta(n, 0.0);
+  for (int step = 0; step < 60000; ++step) {
+    std::vector<double> rate(n);
+    for (int i = 0; i < n; ++i) {
+      const int driver = (i + n - 1) % n;
+      rate[i] = (1 + model.exact(driver, theta[driver] - theta[i])) / model.periods[i];
+    }
+    for (int i = 0; i < n; ++i) theta[i] += 0.5 * rate[i];
+  }
+  int found = 0;
+  for (const NetworkLock& lock : locks) {
+    EXPECT_TRUE(lock.stable());
+    double distance = 0.0;
+    for (int i = 1; i < n; ++i) {
+      distance = std::max(distance, LagDistance(lock.phases[i], theta[i] - theta[0]));
+    }
+    if (distance > 1e-6) continue;
+    ++found;
+    EXPECT_NEAR(lock.growth, -0.0044, 2e-4);
+  }
+  EXPECT_EQ(found, 1);
 }
 
 // The drift -sin(2 pi (psi - 0.1)) falls through zero at 0.1 (stable) and rises at 0.6.

@@ -79,7 +79,10 @@ struct LockCheck {
   // order of network_locks (which lists the unstable ones too).
   int configuration = 0;
   double coupling_scale = 1.0;
-  std::string status;   // the cycle's: "ok" or why not
+  // The cycle's: "ok" or why not; kNoLockPredicted if the configuration has no stable lock at
+  // this strength (its detuning exceeds the coupling there, or the lock is a saddle-node's
+  // touching zero): nothing to compare, so the network is not run (a skip, not a failure).
+  std::string status;
   std::string message;  // the cycle's message when not ok
   double period = 0.0;
   std::vector<double> predicted;  // per pair (nan: the pair has no stable lag)
@@ -87,19 +90,27 @@ struct LockCheck {
   // Largest |measured - predicted| over the pairs, in cycles; nan if a predicted lag went
   // unmeasured or none was compared.
   double error = 0.0;
+  bool skipped() const;  // status kNoLockPredicted
 };
+inline constexpr const char* kNoLockPredicted = "no_lock_predicted";
 
 // How a parameter moves a stable locked lag: d psi* / dp = -(d drift / dp) / (d drift / d psi)
 // at the lock, the numerator a central difference of the drift (every cycle and iPRC it needs
-// found again at p +- a relative 1e-4). With the check, the same measured on the network: its
-// cycle's lags at p +- 1%, as a central difference.
+// found again at p +- a relative 1e-4). Where the pairs are not the network, the same for the
+// whole network's phase model at each of its stable locks (-J^{-1} d drift / dp in the relative
+// phases, LockPhaseSensitivity), each pair's the difference of its instances'. With the check,
+// the same measured on the network: its cycle's lags at p +- 1%, as a central difference.
 struct LagSensitivity {
   int parameter = -1;  // the composite's
   int pair = -1;       // into NetworkCoupling::pairs
+  // Where the pairs are not the network: which of its stable locks (LockCheck::configuration),
+  // the sensitivity that of the whole network's phase model there. -1 where the pairs are the
+  // network (the pair's own stable lag).
+  int configuration = -1;
   double lag = 0.0;    // the stable lag, in cycles
   double dlag_dp = 0.0;  // cycles per unit of the parameter (nan if the drift could not be had)
   double measured_dlag_dp = std::numeric_limits<double>::quiet_NaN();
-  std::string status = "ok";  // why not, if a cycle it needed was not found
+  std::string status = "ok";  // why not: a cycle it needed was not found (or singular_lock)
 };
 
 struct NetworkCoupling {
@@ -116,6 +127,10 @@ struct NetworkCoupling {
   // When the pairs are not the network (an instance with two drivers, a loop of three or more):
   // the whole network's stable locks, from its phase model (network_phase_model.h).
   std::vector<NetworkLock> network_locks;
+  // The starts they were sought from, and how many relaxed to a lock (NetworkLockSearch): a lock
+  // whose basin holds none of them is missed, so the count of locks is "from so many starts".
+  int starts_tried = 0;
+  int starts_settled = 0;
   // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
   // `instances`, whose cycle and iPRC say why; nothing after it is computed).
   std::string failed_instance;
