@@ -208,6 +208,7 @@ class CouplingRun(RunRecord):
     pairs_are_network: bool
     network_locks: list[dict[str, Any]]
     network_locks_done: bool
+    network_lock_starts: tuple[int, int]
     warning: str
     def to_pandas(self) -> Any: ...
 

@@ -105,6 +105,7 @@ py::list LagSensitivities(const HybridModel& model, const NetworkCoupling& c) {
     d["parameter"] = model.spec().parameters[s.parameter].name;
     d["first"] = c.instances[c.pairs[s.pair].first].name;
     d["second"] = c.instances[c.pairs[s.pair].second].name;
+    d["network_lock"] = s.configuration + 1;  // as in lag_sensitivity.csv: 0 for a pair's own
     d["lag"] = s.lag;
     d["dlag_dp"] = s.dlag_dp;
     d["measured_dlag_dp"] = s.measured_dlag_dp;
@@ -150,7 +151,8 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "lag_sensitivities",
           [](const CouplingRun& r) { return LagSensitivities(*r.model, r.coupling); },
           "With lag_params, one dict per parameter and stable lag: parameter, first, second, "
-          "lag, dlag_dp (cycles per unit of the parameter, from H), measured_dlag_dp (with "
+          "network_lock (which of network_locks' stable ones, from 1; 0 where the pairs are the "
+          "network), lag, dlag_dp (cycles per unit of the parameter, from H), measured_dlag_dp (with "
           "check=True, on the network at p +- 1%; else NaN) and status")
       .def_property_readonly(
           "pairs_are_network", [](const CouplingRun& r) { return r.coupling.pairs_are_network; },
@@ -164,6 +166,13 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "coupled one's 0; NaN if uncoupled}), period (the locked network's), growth (the "
           "largest real part of the relative phases' eigenvalues per period: the slowest "
           "relaxation's rate, negative, for a stable lock) and stable")
+      .def_property_readonly(
+          "network_lock_starts",
+          [](const CouplingRun& r) {
+            return py::make_tuple(r.coupling.starts_tried, r.coupling.starts_settled);
+          },
+          "(tried, settled): the starts the whole network's locks were sought from, and how many "
+          "relaxed to a stable lock (a lock whose basin holds none of them is missed)")
       .def_readonly("warning", &CouplingRun::warning,
                     "With check: why the predicted lags may not be the network's though every "
                     "check ran (their errors do not shrink with the coupling strength), or ''")

@@ -246,5 +246,29 @@ TEST(CouplingRun, ACouplingBeyondTheWeakRangeIsWarnedOf) {
   }
 }
 
+// A detuned pair that locks at the full strength and not at a quarter of it: that check is not
+// run, says why, and fails nothing.
+TEST(CouplingRun, ACheckWhereNoLockIsPredictedFailsNothing) {
+  const auto dir = TempDir("unlocked");
+  const auto path = dir / "detuned.toml";
+  std::ofstream(path) << "format = \"nsprc-network 1\"\nname = \"detuned\"\n"
+                         "[instances.a]\nmodel = \"stuart-landau\"\nparameters = { b = 0.5 }\n"
+                         "[instances.b]\nmodel = \"stuart-landau\"\n"
+                         "parameters = { w = 2.02, b = 0.5 }\n"
+                         "[parameters]\nk1 = 0.06\nk2 = 0.04\n"
+                         "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"k1*(a.x - b.x)\"\n"
+                         "[[coupling]]\nname = \"ba\"\ntarget = \"a.y\"\nterm = \"k2*(b.x - a.y)\"\n";
+  const auto model = LoadModel({path.string(), "", {}});
+  CouplingRunOptions options;
+  options.lags = 32;
+  options.check = true;
+  const CouplingRun run = RunCoupling(*model, options);
+  ASSERT_TRUE(run.ok()) << run.status.message;
+  ASSERT_EQ(run.coupling.checks.size(), 3u);
+  EXPECT_EQ(run.coupling.checks[0].status, "ok");
+  EXPECT_TRUE(run.coupling.checks[2].skipped());
+  EXPECT_THAT(run.Report(), HasSubstr("coupling_scale 0.25: no lock predicted at this strength"));
+}
+
 }  // namespace
 }  // namespace nsprc

@@ -74,11 +74,13 @@ std::string InterruptedStages(const CouplingRun& run) {
 
 // Weak coupling theory's error shrinks with the strength: in proportion for a lag it predicts
 // to first order, faster where the first order vanishes. A configuration whose weakest check errs
-// by more than 3/4 of its strongest is beyond that range (a strength of 50 on Stuart-Landau
-// distorts the cycles: its errors grew as the strength fell). Errors at the level of the lags'
-// own resolution say nothing either way.
+// by more than 3/4 of its strongest, and by a hundredth of a cycle, is beyond that range (a
+// strength of 50 on Stuart-Landau distorts the cycles: its errors grew as the strength fell,
+// 0.19 to 0.26 cycles). Smaller errors can grow too where a detuned lock nears the end of its
+// range at the weaker strengths (a slope that vanishes there: 1e-4 to 4e-4 on a detuned ring),
+// and say little.
 std::string StrongCouplingWarning(const NetworkCoupling& c) {
-  constexpr double kResolvedError = 1e-6;  // cycles
+  constexpr double kResolvedError = 1e-2;  // cycles
   std::string out;
   for (const LockCheck& weak : c.checks) {
     for (const LockCheck& strong : c.checks) {
@@ -94,8 +96,9 @@ std::string StrongCouplingWarning(const NetworkCoupling& c) {
             FormatNumber(strong.coupling_scale) + ", " + Significant(weak.error, 3) + " at " +
             FormatNumber(weak.coupling_scale) + ", configuration " +
             std::to_string(weak.configuration + 1) +
-            "): the coupling is beyond the weak-coupling range, and the predicted lags are not "
-            "the network's (the measured ones are)";
+            "): the predicted lags are off by more than weak coupling allows (a coupling too "
+            "strong for it, or a lock near the end of its range), and the measured ones are the "
+            "network's";
     }
   }
   return out;
@@ -186,7 +189,7 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   run.warning = StrongCouplingWarning(run.coupling);
   // A check that found no network cycle leaves its prediction unmeasured: the others are kept.
   for (const LockCheck& check : run.coupling.checks) {
-    if (!run.status.ok() || check.status == "ok") continue;
+    if (!run.status.ok() || check.status == "ok" || check.skipped()) continue;
     run.status = {"check_failed", "the check at coupling_scale " +
                                       FormatNumber(check.coupling_scale) + " (configuration " +
                                       std::to_string(check.configuration + 1) + "): " + check.status +
@@ -272,7 +275,9 @@ std::string CouplingRun::ResultsReport() const {
     out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "
            "network's phase model has "
         << stable << (stable == 1 ? " stable lock" : " stable locks") << " and "
-        << coupling.network_locks.size() - stable << " unstable\n";
+        << coupling.network_locks.size() - stable << " unstable, found from "
+        << CountOf(coupling.starts_tried, "start") << " (" << coupling.starts_settled
+        << " settled on a stable lock; one whose basin holds none is missed)\n";
     for (const NetworkLock& l : coupling.network_locks) {
       out << "  network lock (" << (l.stable() ? "stable" : "unstable") << "): phases";
       for (size_t i = 0; i < instances.size(); ++i) {
@@ -288,8 +293,14 @@ std::string CouplingRun::ResultsReport() const {
     const PairLocking& p = pairs[s.pair];
     const std::string& name = spec.parameters[s.parameter].name;
     out << "  d lag / d " << name << " (" << instances[p.second].name << " relative to "
-        << instances[p.first].name << ", at " << Significant(s.lag, 6) << "): "
-        << Significant(s.dlag_dp, 4) << " cycles per " << spec.parameters[s.parameter].unit;
+        << instances[p.first].name << ", at " << Significant(s.lag, 6)
+        << (s.configuration >= 0 ? " in network lock " + std::to_string(s.configuration + 1)
+                                 : std::string())
+        << "): "
+        << Significant(s.dlag_dp, 4) << " cycles"
+        << (UnitSuffix(spec.parameters[s.parameter].unit).empty()
+                ? std::string()
+                : " per" + UnitSuffix(spec.parameters[s.parameter].unit));
     if (!std::isnan(s.measured_dlag_dp)) {
       out << ", measured on the network " << Significant(s.measured_dlag_dp, 4);
     }
@@ -298,8 +309,12 @@ std::string CouplingRun::ResultsReport() const {
   }
   if (!warning.empty()) out << "  warning: " << warning << "\n";
   for (const LockCheck& c : checks) {
-    out << "  check: coupling_scale " << Significant(c.coupling_scale, 4) << ": network cycle "
-        << c.status;
+    out << "  check: coupling_scale " << Significant(c.coupling_scale, 4) << ": ";
+    if (c.skipped()) {
+      out << c.message << "\n";
+      continue;
+    }
+    out << "network cycle " << c.status;
     if (c.status == "ok") {
       out << ", lags";
       for (double m : c.measured) out << " " << Significant(m, 6);

@@ -148,10 +148,13 @@ std::optional<PlotSpec> CouplingPlot(const ModelSpec& spec, const NetworkCouplin
 }
 
 std::string LagSensitivityCsv(const HybridModel& model, const NetworkCoupling& c) {
-  CsvTable table({"parameter", "pair", "lag", "dlag_dp", "measured_dlag_dp", "status"});
+  // network_lock: which of the network's stable locks, from 1 (0: the pair's own lag).
+  CsvTable table(
+      {"parameter", "pair", "network_lock", "lag", "dlag_dp", "measured_dlag_dp", "status"});
   for (const LagSensitivity& s : c.lag_sensitivities) {
     table.AddRow(std::vector<std::string>{model.spec().parameters[s.parameter].name,
-                                          PairName(c, c.pairs[s.pair]), FormatNumber(s.lag),
+                                          PairName(c, c.pairs[s.pair]),
+                                          std::to_string(s.configuration + 1), FormatNumber(s.lag),
                                           FormatNumber(s.dlag_dp), FormatNumber(s.measured_dlag_dp),
                                           s.status});
   }
@@ -257,6 +260,8 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
                        {"stable", l.stable()}});
     }
     summary["network_locks"] = locks;
+    summary["network_lock_starts"] = {{"tried", coupling.starts_tried},
+                                      {"settled", coupling.starts_settled}};
   }
   if (!coupling.checks.empty()) summary["checks"] = ChecksJson(coupling);
   if (!status.warning.empty()) summary["warning"] = status.warning;
@@ -265,6 +270,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     for (const LagSensitivity& s : coupling.lag_sensitivities) {
       sensitivities.push_back({{"parameter", network.spec().parameters[s.parameter].name},
                                {"pair", PairName(coupling, coupling.pairs[s.pair])},
+                               {"network_lock", s.configuration + 1},
                                {"lag", s.lag},
                                {"dlag_dp", NumberOrNull(s.dlag_dp)},
                                {"measured_dlag_dp", NumberOrNull(s.measured_dlag_dp)},
