@@ -298,6 +298,7 @@ TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
   spec.states[0].name = "x";
   spec.states[1].name = "y";
   ShapeAgreement agreement;
+  agreement.samples_compared = 200;
   agreement.components.resize(2);
   agreement.components[0].relative_difference = 0.05;
   agreement.components[1].relative_difference = 0.3;
@@ -308,14 +309,18 @@ TEST(SensitivityAnalysis, TheCriteriaOfAWrongResult) {
                         "the state's max |gamma_1| (y, beyond 0.1)"));
   agreement.worst = agreement.components[1].relative_difference = 0.09;
   EXPECT_EQ(ShapeDisagreement("phi", agreement, spec), "");
-  // Extrapolated differences allow their truncation estimate too, and no more.
-  agreement.components[1].relative_truncation = 0.25;
-  agreement.worst = agreement.components[1].relative_difference = 0.3;
+  // Extrapolated differences allow a quarter of their truncation estimate too, and no more.
+  agreement.components[1].relative_truncation = 0.4;
+  agreement.worst = agreement.components[1].relative_difference = 0.19;
   EXPECT_EQ(ShapeDisagreement("phi", agreement, spec), "");
-  agreement.worst = agreement.components[1].relative_difference = 0.4;
+  agreement.worst = agreement.components[1].relative_difference = 0.21;
   EXPECT_THAT(ShapeDisagreement("phi", agreement, spec),
-              HasSubstr("extrapolated differences differ by 0.4 of the state's max |gamma_1| (y, "
-                        "beyond 0.1 and the truncation estimate 0.25)"));
+              HasSubstr("extrapolated differences differ by 0.21 of the state's max |gamma_1| (y, "
+                        "beyond 0.1 and 0.25 of the truncation estimate 0.4)"));
+  // Nothing compared (every sample near an event or its span) is no agreement.
+  agreement.worst = agreement.components[1].relative_difference = 0.0;
+  agreement.samples_compared = 0;
+  EXPECT_THAT(ShapeDisagreement("phi", agreement, spec), HasSubstr("cannot check it"));
 }
 
 // A leaky integrate-and-fire neuron just above threshold, I = theta + 1e-3: T = ln((I - v_r) /
@@ -357,10 +362,11 @@ TEST(SensitivityAnalysis, AStronglyCurvedPeriodIsExtrapolatedBeforeTheAdjointIsB
   ASSERT_TRUE(check->has_shape);
   EXPECT_LT(check->shape.worst, 1e-3);
   EXPECT_GT(check->shape.components[0].max_truncation, 0.0);
-  // A wrong adjoint still fails: the truncation estimate allows some 0.0025 of it, not 0.01.
-  EXPECT_THAT(PeriodCheckDisagreement("I", adjoint * 1.01, check->fd),
+  // A wrong adjoint still fails: 1e-3 and a quarter of the 0.0025 truncation estimate allow
+  // some 0.0016 of it, not the 0.0034 of the single step's own error.
+  EXPECT_THAT(PeriodCheckDisagreement("I", adjoint * 1.0034, check->fd),
               HasSubstr("the periods' differences at h and h/2, extrapolated,"));
-  EXPECT_EQ(PeriodCheckDisagreement("I", adjoint * 1.002, check->fd), "");
+  EXPECT_EQ(PeriodCheckDisagreement("I", adjoint * 1.0012, check->fd), "");
 }
 
 // Two adapting integrate-and-fire neurons coupled through their potentials, b driven 0.0025
@@ -485,9 +491,10 @@ TEST(SensitivityAnalysis, TheCriterionOfAWrongDerivative) {
                         "2 differ by"));
   EXPECT_NE(PeriodCheckDisagreement("p", -2.0, fd), "");
   fd.extrapolated = true;
-  fd.dT_dp_truncation = 0.01;
+  fd.dT_dp_truncation = 0.04;
   EXPECT_EQ(PeriodCheckDisagreement("p", 2.0119, fd), "");
-  EXPECT_THAT(PeriodCheckDisagreement("p", 2.0121, fd), HasSubstr("truncation estimate 0.005)"));
+  EXPECT_THAT(PeriodCheckDisagreement("p", 2.0121, fd),
+              HasSubstr("0.25 of the truncation estimate 0.02)"));
   // Zero against zero within the resolution; a zero adjoint against a derivative is wrong.
   fd = FiniteDifferenceSensitivity{};
   fd.dT_dp = 3e-7;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "models/registry.h"
+#include "nsprc/sim/hybrid_integrator.h"
 #include "nsprc/sim/rhythm.h"
 #include "nsprc/sim/simulate.h"
 
@@ -16,6 +17,19 @@ namespace {
 constexpr double kSquareLanding = 0.79373167047037;
 constexpr double kSquareLandingX = 0.65469560881530;
 constexpr double kSquarePeriod = 6.76618295818624;
+
+// A perturbed start keeps its reference's side of a surface where its g has that side's sign,
+// or where the reference's g has the other sign by rounding and the start is no further off. A
+// start the perturbation moved across (g from +1e-3 to -5e-4) takes the other side: keeping it
+// because it is nearer the surface than the reference would run the wrong side's field.
+TEST(PerturbedStart, KeepsTheReferencesSideOnlyWhereItIsOnIt) {
+  EXPECT_TRUE(KeepsReferenceSide(+1, 5e-4, 1e-3));
+  EXPECT_TRUE(KeepsReferenceSide(+1, 2.0, 1e-3));
+  EXPECT_FALSE(KeepsReferenceSide(+1, -5e-4, 1e-3));
+  EXPECT_FALSE(KeepsReferenceSide(-1, 5e-4, -1e-3));
+  EXPECT_TRUE(KeepsReferenceSide(+1, -1e-17, -2e-17));  // on rounding's side, no further off
+  EXPECT_FALSE(KeepsReferenceSide(+1, -3e-17, -2e-17));
+}
 
 TEST(EventLocation, StuartLandauPhaseCrossingsAreMultiplesOfThePeriod) {
   auto model = MakeBuiltinModel("stuart-landau");

@@ -10,6 +10,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/prc/parallel_for.h"
+#include "nsprc/sim/hybrid_integrator.h"
 #include "nsprc/prc/phase_shift_meter.h"
 
 namespace nsprc {
@@ -54,11 +55,10 @@ bool OnGuardSides(const HybridModel& model, const DiscreteState& cycle, const Ve
                   const Vector& x) {
   for (int k = 0; k < model.num_surfaces(); ++k) {
     if (model.spec().surfaces[k].kind != SurfaceKind::kReset) continue;
-    const double g = model.Surface(k, cycle, x.data());
-    if ((g >= 0 ? 1 : -1) == cycle.side[k]) continue;
-    const double g_base = model.Surface(k, cycle, base.data());
-    if ((g_base >= 0 ? 1 : -1) != cycle.side[k] && std::abs(g) <= std::abs(g_base)) continue;
-    return false;
+    if (!KeepsReferenceSide(cycle.side[k], model.Surface(k, cycle, x.data()),
+                            model.Surface(k, cycle, base.data()))) {
+      return false;
+    }
   }
   return true;
 }

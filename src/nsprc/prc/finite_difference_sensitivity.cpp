@@ -40,9 +40,13 @@ std::vector<std::pair<double, double>> EventSpans(const LimitCycle& cycle,
       double nearest = e.t, distance = INFINITY;  // none found: the event itself
       for (const Event& f : side.trajectory.events) {
         if (f.kind != e.kind || f.index != e.index) continue;
-        if (std::abs(f.t * scale - e.t) < distance) {
-          distance = std::abs(f.t * scale - e.t);
-          nearest = f.t * scale;
+        // Around the cycle: an event moved across phase zero is a period away in t.
+        for (const double shift : {-cycle.period, 0.0, cycle.period}) {
+          const double t = f.t * scale + shift;
+          if (std::abs(t - e.t) < distance) {
+            distance = std::abs(t - e.t);
+            nearest = t;
+          }
         }
       }
       low = std::min(low, nearest);

@@ -13,6 +13,12 @@ namespace nsprc {
 // default rtol of 1e-10, and 1e-4 keeps both terms near 1e-8.
 inline constexpr double kCheckStep = 1e-4;
 
+// How much of an extrapolation's truncation estimate |D(h) - D(h/2)| a check allows beyond its
+// own tolerance. The estimate is 3/4 of D(h)'s error and the extrapolation's own is of higher
+// order (2e-4 of dT/dp where the estimate was 1.2e-2, on a weakly locked pair): a quarter leaves
+// it room, and an adjoint as wrong as D(h) itself still fails.
+inline constexpr double kTruncationAllowance = 0.25;
+
 // The brute-force counterpart of the static sensitivities, to check them: two more limit cycles at
 // p +- h, their periods' central difference, and the central difference of their shapes in time
 // rescaled to the unperturbed period (each from its own phase zero). Where T(p) is strongly

@@ -135,7 +135,7 @@ std::string PeriodCheckDisagreement(const std::string& parameter, double adjoint
   // truncation estimate, not a derivative from another.
   const double difference = std::abs(adjoint_dT_dp - fd.dT_dp);
   if (difference <= kCheckTolerance * std::abs(fd.dT_dp) + fd.dT_dp_resolution +
-                        fd.dT_dp_truncation) {
+                        kTruncationAllowance * fd.dT_dp_truncation) {
     return "";
   }
   const std::string reference =
@@ -147,7 +147,8 @@ std::string PeriodCheckDisagreement(const std::string& parameter, double adjoint
                      FormatNumber(RelativeDifference(adjoint_dT_dp, fd.dT_dp, fd.dT_dp_resolution)) +
                      " of it (beyond " + FormatNumber(kCheckTolerance);
   if (fd.extrapolated) {
-    text += " and the truncation estimate " + FormatNumber(fd.dT_dp_truncation / scale);
+    text += " and " + FormatNumber(kTruncationAllowance) + " of the truncation estimate " +
+            FormatNumber(fd.dT_dp_truncation / scale);
   }
   return text + "): the adjoint's dT/dp is not right for this parameter";
 }
@@ -159,10 +160,16 @@ std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement
   double excess = 0.0;
   for (int i = 0; i < static_cast<int>(agreement.components.size()); ++i) {
     const ShapeComponentAgreement& c = agreement.components[i];
-    if (worst < 0 || c.relative_difference - c.relative_truncation > excess) {
+    const double beyond = c.relative_difference - kTruncationAllowance * c.relative_truncation;
+    if (worst < 0 || beyond > excess) {
       worst = i;
-      excess = c.relative_difference - c.relative_truncation;
+      excess = beyond;
     }
+  }
+  // Every sample near an event or the span it moves over: nothing was compared, nothing agreed.
+  if (worst >= 0 && agreement.samples_compared == 0) {
+    return "iSRC of '" + parameter + "': no sample lies away from the events and the spans " +
+           "they move over between the perturbed cycles, so the differences cannot check it";
   }
   if (worst < 0 || excess <= kShapeCheckTolerance) return "";
   const ShapeComponentAgreement& c = agreement.components[worst];
@@ -173,7 +180,8 @@ std::string ShapeDisagreement(const std::string& parameter, const ShapeAgreement
                                                        : std::string("?")) +
          ", beyond " + FormatNumber(kShapeCheckTolerance) +
          (c.relative_truncation > 0
-              ? " and the truncation estimate " + FormatNumber(c.relative_truncation)
+              ? " and " + FormatNumber(kTruncationAllowance) + " of the truncation estimate " +
+                    FormatNumber(c.relative_truncation)
               : std::string()) +
          "): the iSRC is not right for this parameter";
 }

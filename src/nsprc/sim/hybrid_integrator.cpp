@@ -144,7 +144,11 @@ void HybridIntegrator::StartOff(double t0, const Vector& x0, const Vector& refer
   // In order: a nested surface reads the sides before it.
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     const double g = model_.Surface(k, d, x0.data());
-    if (std::abs(g) <= std::abs(model_.Surface(k, discrete, reference.data()))) continue;
+    const double g_reference = model_.Surface(k, discrete, reference.data());
+    // Sliding, the side is the one it slides on: it ends only off the surface.
+    const bool kept = d.filippov == k ? std::abs(g) <= std::abs(g_reference)
+                                      : KeepsReferenceSide(d.side[k], g, g_reference);
+    if (kept) continue;
     d.side[k] = g >= 0 ? 1 : -1;
     if (d.filippov == k) d.filippov = -1;  // off the surface: the flow comes back to it
   }

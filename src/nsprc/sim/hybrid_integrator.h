@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -14,6 +15,14 @@ class CvodeSolver;
 // frozen; every sign change of a switching surface, wall contact or liftoff function is located,
 // resolved (sides flipped, sliding started or ended, the state projected onto a wall) and logged,
 // and the integrator restarts. Callers drive it event by event with Advance().
+// Whether a state perturbed off a reference on `side` of a surface stays on it: its g has that
+// side's sign, or the reference's g has the other sign (rounding's) and the state is no further
+// from the surface than the reference.
+inline bool KeepsReferenceSide(int side, double g, double g_reference) {
+  if ((g >= 0 ? 1 : -1) == side) return true;
+  return (g_reference >= 0 ? 1 : -1) != side && std::abs(g) <= std::abs(g_reference);
+}
+
 class HybridIntegrator {
  public:
   enum class Progress { kEvent, kReached, kFailed };
@@ -30,12 +39,12 @@ class HybridIntegrator {
   // Starts in a given discrete state (e.g. continuing a stored cycle).
   void Start(double t0, const Vector& x0, const DiscreteState& discrete, double horizon);
   // Starts at x0, a state perturbed off `reference` (a state of a stored run, in discrete state
-  // `discrete` there). On every surface and wall that x0 is no further from than the reference,
-  // x0 keeps the reference's discrete state (its side, its Filippov sliding, its contact): the
-  // perturbation did not move it across or off, and at a tangency the sign of g at the reference
-  // is rounding's, which a derived side would follow into a grazing crossing at once. Elsewhere
-  // x0 takes the side its g gives and slides along the walls it touches and is pushed into, as
-  // Start(t0, x0, horizon) does.
+  // `discrete` there). x0 keeps the reference's side of every surface where its g has that
+  // side's sign, or where the reference's own g has the other sign (rounding's, at a tangency,
+  // which a derived side would follow into a grazing crossing at once) and x0 is no further from
+  // the surface (KeepsReferenceSide); it keeps Filippov sliding and a wall's contact where it is
+  // no further from them than the reference. Elsewhere x0 takes the side its g gives and slides
+  // along the walls it touches and is pushed into, as Start(t0, x0, horizon) does.
   void StartOff(double t0, const Vector& x0, const Vector& reference,
                 const DiscreteState& discrete, double horizon);
 
