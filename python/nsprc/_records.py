@@ -45,7 +45,8 @@ def _bruteforce_dict(bf):
             "side": bf.side, "settled": bf.settled, "eps": bf.eps, "simulations": bf.simulations,
             "periods_integrated": bf.periods_integrated,
             "threads": bf.threads, "interrupted": bf.interrupted, "phases_done": bf.phases_done,
-            "unsettled": bf.unsettled, "failed": bf.failed, "first_failure": bf.first_failure,
+            "unsettled": bf.unsettled, "failed": bf.failed,
+            "unperturbed_failed": bf.unperturbed_failed, "first_failure": bf.first_failure,
             "seconds": bf.seconds}
 
 
@@ -225,7 +226,8 @@ def _sweep_frame(self):
 def _install_coupling():
     run = _nsprc.CouplingRun
     run._fields = ("lags", "instances", "terms", "pairs", "checks", "lag_sensitivities",
-                   "pairs_are_network", "network_locks", "network_locks_done")
+                   "pairs_are_network", "network_locks", "network_locks_done",
+                   "network_lock_starts", "warning")
     run.to_pandas = _coupling_frame
 
 

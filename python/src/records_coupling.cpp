@@ -31,8 +31,9 @@ py::dict Terms(const NetworkCoupling& c) {
     d["driven"] = c.instances[t.driven].name;
     d["driver"] = c.instances[t.driver].name;
     d["h"] = ToArray(t.h);
-    d["quadrature_error"] = t.quadrature_error;
-    d["state_error"] = t.state_error;
+    // A term whose H was not reached (an interrupted run) has no errors yet: NaN, not 0.
+    d["quadrature_error"] = c.Tabulated(t.h) ? t.quadrature_error : std::nan("");
+    d["state_error"] = c.Tabulated(t.h) ? t.state_error : std::nan("");
     d["zero_to_accuracy"] = t.zero_to_accuracy;
     out[py::str(t.name)] = d;
   }
@@ -105,7 +106,7 @@ py::list LagSensitivities(const HybridModel& model, const NetworkCoupling& c) {
     d["parameter"] = model.spec().parameters[s.parameter].name;
     d["first"] = c.instances[c.pairs[s.pair].first].name;
     d["second"] = c.instances[c.pairs[s.pair].second].name;
-    d["network_lock"] = s.configuration + 1;  // as in lag_sensitivity.csv: 0 for a pair's own
+    d["configuration"] = s.configuration + 1;  // as in lag_sensitivity.csv: 0 for a pair's own
     d["lag"] = s.lag;
     d["dlag_dp"] = s.dlag_dp;
     d["measured_dlag_dp"] = s.measured_dlag_dp;
@@ -151,8 +152,8 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
           "lag_sensitivities",
           [](const CouplingRun& r) { return LagSensitivities(*r.model, r.coupling); },
           "With lag_params, one dict per parameter and stable lag: parameter, first, second, "
-          "network_lock (which of network_locks' stable ones, from 1; 0 where the pairs are the "
-          "network), lag, dlag_dp (cycles per unit of the parameter, from H), measured_dlag_dp (with "
+          "configuration (the stable configuration it is at, numbered as the checks', from 1; "
+          "0 where the pairs are the network), lag, dlag_dp (cycles per unit of the parameter, from H), measured_dlag_dp (with "
           "check=True, on the network at p +- 1%; else NaN) and status")
       .def_property_readonly(
           "pairs_are_network", [](const CouplingRun& r) { return r.coupling.pairs_are_network; },

@@ -90,7 +90,7 @@ TEST(ModelFileSurfaces, ConditionsOnParametersAndSmoothAreNotSurfaces) {
 TEST(ModelFileLogic, ParametersAreTrueWhereNotZeroAndStatesAreRefused) {
   std::string model = File(
       "x' = (2 and (x > 0)) + 10*(not a) + 100*(if a then 1 else 0) + 1000*(0.5 or (y > 9))\n"
-      "y' = not ((x > 0) and (y < 1))");
+      "y' = (not ((x > 0) and (y < 1))) + 10*smooth(not a)");
   model.replace(model.find("a = 0.5"), 7, "a = 0.3");
   const auto m = ModelFromText(model, "m.toml");
   const double x[2] = {0.5, 2.0};

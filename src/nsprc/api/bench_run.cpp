@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "nsprc/api/bruteforce_run.h"
 #include "nsprc/api/model_catalogue.h"
 #include "nsprc/api/report_text.h"
 #include "nsprc/model/errors.h"
@@ -115,10 +116,8 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     report.bruteforce_threads = bruteforce.threads;
     report.bruteforce_simulations = bruteforce.simulations;
     report.ratio = bruteforce.seconds / report.adjoint_seconds;
-    if (bruteforce.failed > 0) {
-      run.status = {bruteforce.StatusCode(),
-                    bruteforce.FailedRuns() + "; the first: " + bruteforce.first_failure};
-    }
+    // An interrupted brute force's time is of part of it: no figure to compare.
+    run.status = BruteForceRunStatus(bruteforce);
   }
   if (stage.active()) {
     Provenance provenance = ProvenanceOf(*context.output, options);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <tuple>
 
@@ -16,10 +17,6 @@
 
 namespace nsprc {
 namespace {
-
-bool Tabulated(const NetworkCoupling& c, const std::vector<double>& values) {
-  return !c.lags.empty() && values.size() == c.lags.size();
-}
 
 // An interrupted run's status message: which stages were done and which not, so that what is
 // missing is not read as a result (no locks, no checks).
@@ -41,7 +38,7 @@ std::string InterruptedStages(const CouplingRun& run) {
     done.push_back("the instances' own cycles and iPRCs");
   }
   const int tabulated = static_cast<int>(std::count_if(c.terms.begin(), c.terms.end(), [&](const auto& t) {
-    return Tabulated(c, t.h);
+    return c.Tabulated(t.h);
   }));
   const int terms = static_cast<int>(run.model->network()->couplings().size());
   if (tabulated == terms) {
@@ -51,7 +48,7 @@ std::string InterruptedStages(const CouplingRun& run) {
                       std::to_string(terms) + " coupling terms");
   }
   const bool pairs = !c.pairs.empty() && std::all_of(c.pairs.begin(), c.pairs.end(), [&](const auto& p) {
-    return Tabulated(c, p.drift);
+    return c.Tabulated(p.drift);
   });
   (pairs ? done : missing).push_back("the pairs' drifts and locked lags");
   if (!c.pairs_are_network) {
@@ -74,34 +71,37 @@ std::string InterruptedStages(const CouplingRun& run) {
 
 // Weak coupling theory's error shrinks with the strength: in proportion for a lag it predicts
 // to first order, faster where the first order vanishes. A configuration whose weakest check errs
-// by more than 3/4 of its strongest, and by a hundredth of a cycle, is beyond that range (a
-// strength of 50 on Stuart-Landau distorts the cycles: its errors grew as the strength fell,
-// 0.19 to 0.26 cycles). Smaller errors can grow too where a detuned lock nears the end of its
-// range at the weaker strengths (a slope that vanishes there: 1e-4 to 4e-4 on a detuned ring),
-// and say little.
+// by more than sqrt(weakest / strongest strength) of its strongest (half, over the default
+// factor of 4), and by a hundredth of a cycle, is beyond that range (a strength of 50 on
+// Stuart-Landau distorts the cycles: its errors grew as the strength fell, 0.19 to 0.26 cycles).
+// Smaller errors can grow too where a detuned lock nears the end of its range at the weaker
+// strengths (a slope that vanishes there: 1e-4 to 4e-4 on a detuned ring), and say little.
 std::string StrongCouplingWarning(const NetworkCoupling& c) {
   constexpr double kResolvedError = 1e-2;  // cycles
-  std::string out;
-  for (const LockCheck& weak : c.checks) {
-    for (const LockCheck& strong : c.checks) {
-      if (weak.configuration != strong.configuration ||
-          !(weak.coupling_scale < strong.coupling_scale) || weak.status != "ok" ||
-          strong.status != "ok" || !(strong.error > kResolvedError) ||
-          !(weak.error > 0.75 * strong.error)) {
-        continue;
-      }
-      if (!out.empty()) continue;  // the first such pair says it
-      out = "the check's lag errors do not shrink with the coupling strength (" +
-            Significant(strong.error, 3) + " cycles at coupling_scale " +
-            FormatNumber(strong.coupling_scale) + ", " + Significant(weak.error, 3) + " at " +
-            FormatNumber(weak.coupling_scale) + ", configuration " +
-            std::to_string(weak.configuration + 1) +
-            "): the predicted lags are off by more than weak coupling allows (a coupling too "
-            "strong for it, or a lock near the end of its range), and the measured ones are the "
-            "network's";
-    }
+  std::map<int, std::pair<const LockCheck*, const LockCheck*>> ends;  // weakest, strongest
+  for (const LockCheck& check : c.checks) {
+    if (check.status != "ok" || !std::isfinite(check.error)) continue;
+    auto& [weak, strong] = ends[check.configuration];
+    if (weak == nullptr || check.coupling_scale < weak->coupling_scale) weak = &check;
+    if (strong == nullptr || check.coupling_scale > strong->coupling_scale) strong = &check;
   }
-  return out;
+  for (const auto& [configuration, pair] : ends) {
+    const LockCheck& weak = *pair.first;
+    const LockCheck& strong = *pair.second;
+    if (!(weak.coupling_scale < strong.coupling_scale) || !(strong.error > kResolvedError) ||
+        !(weak.error > std::sqrt(weak.coupling_scale / strong.coupling_scale) * strong.error)) {
+      continue;
+    }
+    return "the check's lag errors do not shrink with the coupling strength (" +
+           Significant(strong.error, 3) + " cycles at coupling_scale " +
+           FormatNumber(strong.coupling_scale) + ", " + Significant(weak.error, 3) + " at " +
+           FormatNumber(weak.coupling_scale) + ", configuration " +
+           std::to_string(configuration + 1) +
+           "): the predicted lags are off by more than weak coupling allows (a coupling too "
+           "strong for it, or a lock near the end of its range), and the measured ones are the "
+           "network's";
+  }
+  return "";
 }
 
 }  // namespace
@@ -220,7 +220,7 @@ std::string CouplingRun::ResultsReport() const {
         << "\n";
   }
   for (const CouplingTermResult& t : terms) {
-    if (!Tabulated(coupling, t.h)) {
+    if (!coupling.Tabulated(t.h)) {
       out << "  coupling " << t.name << " (" << instances[t.driver].name << " -> "
           << instances[t.driven].name << "): H not computed (interrupted)\n";
       continue;
@@ -241,7 +241,7 @@ std::string CouplingRun::ResultsReport() const {
   }
   for (const PairLocking& p : pairs) {
     out << "  " << instances[p.second].name << " relative to " << instances[p.first].name << ": ";
-    if (!Tabulated(coupling, p.drift)) {
+    if (!coupling.Tabulated(p.drift)) {
       out << "drift and locked lags not computed (interrupted)\n";
       continue;
     }
@@ -294,7 +294,7 @@ std::string CouplingRun::ResultsReport() const {
     const std::string& name = spec.parameters[s.parameter].name;
     out << "  d lag / d " << name << " (" << instances[p.second].name << " relative to "
         << instances[p.first].name << ", at " << Significant(s.lag, 6)
-        << (s.configuration >= 0 ? " in network lock " + std::to_string(s.configuration + 1)
+        << (s.configuration >= 0 ? " in configuration " + std::to_string(s.configuration + 1)
                                  : std::string())
         << "): "
         << Significant(s.dlag_dp, 4) << " cycles"
@@ -306,6 +306,9 @@ std::string CouplingRun::ResultsReport() const {
     }
     if (s.status != "ok") out << " (" << s.status << ")";
     out << "\n";
+  }
+  if (!options.lag_params.empty() && coupling.lag_sensitivities.empty() && ok()) {
+    out << "  note: no lag sensitivity: there is no stable lock for a parameter to move\n";
   }
   if (!warning.empty()) out << "  warning: " << warning << "\n";
   for (const LockCheck& c : checks) {

@@ -35,17 +35,13 @@ struct Column {
   bool drift = false;
 };
 
-bool Tabulated(const NetworkCoupling& c, const std::vector<double>& values) {
-  return !c.lags.empty() && values.size() == c.lags.size();
-}
-
 std::vector<Column> Columns(const NetworkCoupling& c) {
   std::vector<Column> out;
   for (const CouplingTermResult& t : c.terms) {
-    if (Tabulated(c, t.h)) out.push_back({"H_" + t.name, t.name, &t.h, false});
+    if (c.Tabulated(t.h)) out.push_back({"H_" + t.name, t.name, &t.h, false});
   }
   for (const PairLocking& p : c.pairs) {
-    if (Tabulated(c, p.drift)) out.push_back({"drift_" + PairName(c, p), PairName(c, p), &p.drift, true});
+    if (c.Tabulated(p.drift)) out.push_back({"drift_" + PairName(c, p), PairName(c, p), &p.drift, true});
   }
   return out;
 }
@@ -148,9 +144,9 @@ std::optional<PlotSpec> CouplingPlot(const ModelSpec& spec, const NetworkCouplin
 }
 
 std::string LagSensitivityCsv(const HybridModel& model, const NetworkCoupling& c) {
-  // network_lock: which of the network's stable locks, from 1 (0: the pair's own lag).
+  // configuration: the check's (checks.csv) it was found at, from 1 (0: the pair's own lag).
   CsvTable table(
-      {"parameter", "pair", "network_lock", "lag", "dlag_dp", "measured_dlag_dp", "status"});
+      {"parameter", "pair", "configuration", "lag", "dlag_dp", "measured_dlag_dp", "status"});
   for (const LagSensitivity& s : c.lag_sensitivities) {
     table.AddRow(std::vector<std::string>{model.spec().parameters[s.parameter].name,
                                           PairName(c, c.pairs[s.pair]),
@@ -186,7 +182,7 @@ Json PairsJson(const NetworkCoupling& c) {
     out.push_back({{"first", c.instances[p.first].name},
                    {"second", c.instances[p.second].name},
                    {"lag_is", "phase of second minus phase of first, in cycles"},
-                   {"tabulated", Tabulated(c, p.drift)},  // not: interrupted before its drift
+                   {"tabulated", c.Tabulated(p.drift)},  // not: interrupted before its drift
                    {"locks", locks}});
   }
   return out;
@@ -234,7 +230,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   Json terms = Json::array();
   for (const CouplingTermResult& t : coupling.terms) {
     // Not tabulated: an interrupted run stopped before this term's H (no column in coupling.csv).
-    const bool tabulated = Tabulated(coupling, t.h);
+    const bool tabulated = coupling.Tabulated(t.h);
     terms.push_back({{"name", t.name},
                      {"driven", coupling.instances[t.driven].name},
                      {"driver", coupling.instances[t.driver].name},
@@ -270,7 +266,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
     for (const LagSensitivity& s : coupling.lag_sensitivities) {
       sensitivities.push_back({{"parameter", network.spec().parameters[s.parameter].name},
                                {"pair", PairName(coupling, coupling.pairs[s.pair])},
-                               {"network_lock", s.configuration + 1},
+                               {"configuration", s.configuration + 1},
                                {"lag", s.lag},
                                {"dlag_dp", NumberOrNull(s.dlag_dp)},
                                {"measured_dlag_dp", NumberOrNull(s.measured_dlag_dp)},

@@ -8,6 +8,7 @@
 
 #include "nsprc/io/atomic_file.h"
 #include "nsprc/io/internal/plot_rows.h"
+#include "nsprc/model/format.h"
 
 namespace nsprc {
 namespace {
@@ -24,12 +25,6 @@ std::string Quote(const std::string& text) {
       out += c == '\n' || c == '\r' ? ' ' : c;
     }
   }
-  return out + "'";
-}
-
-std::string ShellQuote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 

@@ -41,6 +41,19 @@ std::string QuoteInput(std::string_view text) {
   return out;
 }
 
+std::string ShellQuote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string ShellWord(const std::string& text) {
+  constexpr std::string_view kPlain =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._/-+=:,";
+  if (!text.empty() && text.find_first_not_of(kPlain) == std::string::npos) return text;
+  return ShellQuote(text);
+}
+
 std::string QuotePath(std::string_view path) {
   constexpr size_t kLongest = 200;
   constexpr size_t kTail = 60;

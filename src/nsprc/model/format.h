@@ -25,6 +25,10 @@ std::string QuoteInput(std::string_view text);
 // A path for an error message: 'path', its middle cut to "..." when it is longer than 200
 // characters (the start and the file's name are what tell a path apart).
 std::string QuotePath(std::string_view path);
+// `text` as one word for a POSIX shell: in single quotes, each ' written '\''.
+std::string ShellQuote(const std::string& text);
+// The same, but bare where no character needs quoting (a command to paste, easier to read).
+std::string ShellWord(const std::string& text);
 
 // A dimensionless quantity's unit "1" is never printed: "5 ms" but "5", "t [ms]" but "t".
 // " ms" to follow a number, or "" for unit "1".

@@ -113,9 +113,8 @@ std::string ReadModelFileText(const std::string& path) {
   // Read as TOML it would fail on its first line, saying nothing of what it is.
   if (IsXppautFileName(path)) {
     const std::string toml = std::filesystem::path(path).replace_extension(".toml").string();
-    throw InputError(QuotePath(path) +
-                     " is an XPPAUT file: convert it first with nsprc import-ode " + path + " -o " +
-                     toml);
+    throw InputError(QuotePath(path) + " is an XPPAUT file: convert it first with nsprc import-ode " +
+                     ShellWord(path) + " -o " + ShellWord(toml));
   }
   if (std::filesystem::file_size(path, error) > kLargestModelFile) {
     throw InputError("model file " + QuoteInput(path) + " is larger than 4 MB");

@@ -829,11 +829,14 @@ class Builder {
   // `node` as the operand of a logical operator or the condition of 'if' (`what`). A comparison
   // is one; a value of the parameters alone is true where it is not 0, as C and XPPAUT read it
   // (arithmetic on it, not(x) = 1 - x, gave 0.5 for not(0.5)); a value of the state is refused:
-  // it would need a surface where it is 0. In smooth(...) the smoothed steps stay arithmetic.
+  // it would need a surface where it is 0. In smooth(...) a value of the state stays arithmetic
+  // (on smoothed steps, which lie between 0 and 1).
   int Truth(int node, const Syntax& s, const SourceText& source, bool smooth,
             const std::string& what) {
-    if (smooth || IsTruth(node)) return node;
-    if (graph_[node].state_dependent || graph_[node].side_dependent) {
+    if (IsTruth(node)) return node;
+    const bool of_state = graph_[node].state_dependent || graph_[node].side_dependent;
+    if (of_state && smooth) return node;
+    if (of_state) {
       FailAt(source, s.begin,
              what + " must be a comparison (such as x > 0) or combine comparisons with and, or, "
                     "not");

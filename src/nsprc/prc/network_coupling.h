@@ -137,6 +137,12 @@ struct NetworkCoupling {
   // Stopped by the cycle options' SimulationOptions::stop_requested (or an Interrupted thrown by
   // `progress`): the stages before it are complete, the rest is missing.
   bool interrupted = false;
+
+  // Whether a term's h or a pair's drift has its value at every lag: an interrupted run may have
+  // stopped before it (then it is empty).
+  bool Tabulated(const std::vector<double>& values) const {
+    return !lags.empty() && values.size() == lags.size();
+  }
 };
 
 struct NetworkCouplingOptions {

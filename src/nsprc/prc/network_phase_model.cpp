@@ -257,7 +257,7 @@ std::vector<NetworkLock> FindConnectedLocks(const PhaseModel& model, double tole
     for (int j = 0; j < m; ++j) starts[s][j] = static_cast<double>(random() >> 11) * 0x1.0p-53;
   }
   const int count = stable_only ? kStarts : 2 * kStarts;
-  if (tried != nullptr) *tried += count;
+  if (tried != nullptr) *tried += kStarts;  // relaxed, and (unstable ones) Newton from the same
   int done = 0;
   auto step = [&] {
     if (progress) progress(++done, count);

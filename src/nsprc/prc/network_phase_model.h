@@ -34,9 +34,9 @@ struct PhaseModel {
   std::function<double(int term, double lag)> exact;
 };
 
-// How many starts the search tried (each group's, summed): kNetworkLockStarts relaxations and,
-// unless stable_only, Newton's method from the same starts; and how many relaxations settled on
-// a lock. The locks found are those the starts reach: a count of locks is no more complete.
+// How many starts the search tried (each group's, summed: kNetworkLockStarts each, relaxed and,
+// unless stable_only, Newton's method from the same ones) and how many relaxations settled on a
+// lock. The locks found are those the starts reach: a count of locks is no more complete.
 struct NetworkLockSearch {
   int starts_tried = 0;
   int starts_settled = 0;
