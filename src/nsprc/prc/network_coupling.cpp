@@ -558,6 +558,34 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
   return measured;
 }
 
+// Relative steps of the parameter for d psi* / dp: the drift's central difference, and the
+// network's (whose lags are measured to about 1e-7 of a cycle, so the step must move them more).
+constexpr double kDriftStep = 1e-4;
+constexpr double kMeasuredStep = 1e-2;
+
+double StepFor(double value, double relative) { return relative * std::max(std::abs(value), 1e-3); }
+
+// The network's own lags at p +- kMeasuredStep p (parameter `name`, at `value`), started at
+// `start`, and the status code of the first that failed ("ok" if none): what
+// LagSensitivity::measured_dlag_dp differences.
+std::vector<std::vector<double>> MeasuredAtSteps(const NetworkCoupling& run,
+                                                 const HybridModel& model,
+                                                 const CycleOptions& cycles,
+                                                 const std::string& name, double value,
+                                                 const std::vector<double>& start,
+                                                 std::string& code) {
+  std::vector<std::vector<double>> measured;
+  code = "ok";
+  for (double sign : {+1.0, -1.0}) {
+    auto m = model.Clone();
+    m->SetParameter(name, value + sign * StepFor(value, kMeasuredStep));
+    std::string status;
+    measured.push_back(MeasuredLags(run, *m, cycles, start, status));
+    if (status != "ok" && code == "ok") code = status.substr(0, status.find(':'));
+  }
+  return measured;
+}
+
 void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptions& cycles,
                 const std::vector<double>& strengths,
                 const std::vector<InteractionQuadrature>& terms) {
@@ -611,12 +639,6 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
   }
 }
 
-// Relative steps of the parameter for d psi* / dp: the drift's central difference, and the
-// network's (whose lags are measured to about 1e-7 of a cycle, so the step must move them more).
-constexpr double kDriftStep = 1e-4;
-constexpr double kMeasuredStep = 1e-2;
-
-double StepFor(double value, double relative) { return relative * std::max(std::abs(value), 1e-3); }
 
 // Where the pairs are not the network: at each of the whole network's stable locks, from its
 // phase model, each pair's lag moving as the difference of its instances' phases.
@@ -656,13 +678,7 @@ void FindNetworkLagSensitivities(NetworkCoupling& run, const HybridModel& model,
     std::vector<std::vector<double>> measured;
     std::string measured_status = "ok";
     if (options.check && ok) {
-      for (double sign : {+1.0, -1.0}) {
-        auto m = model.Clone();
-        m->SetParameter(name, value + sign * StepFor(value, kMeasuredStep));
-        std::string why;
-        measured.push_back(MeasuredLags(run, *m, options.cycle, lags, why));
-        if (why != "ok") measured_status = why;
-      }
+      measured = MeasuredAtSteps(run, model, options.cycle, name, value, lags, measured_status);
     }
     for (size_t p = 0; p < run.pairs.size(); ++p) {
       LagSensitivity s;
@@ -715,13 +731,7 @@ void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
         }
         start.push_back(lag);
       }
-      for (double sign : {+1.0, -1.0}) {
-        auto m = model.Clone();
-        m->SetParameter(name, value + sign * StepFor(value, kMeasuredStep));
-        std::string status;
-        measured.push_back(MeasuredLags(run, *m, options.cycle, start, status));
-        if (status != "ok") measured_status = status;
-      }
+      measured = MeasuredAtSteps(run, model, options.cycle, name, value, start, measured_status);
     }
     for (size_t p = 0; p < run.pairs.size(); ++p) {
       const PairLocking& pair = run.pairs[p];
