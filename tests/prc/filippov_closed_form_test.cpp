@@ -260,6 +260,8 @@ TEST(StickSlipOnATiltedBelt, BruteForceFromTheSlidingExitAgreesWithTheAdjoint) {
   const std::unique_ptr<HybridModel> model = ModelFromText(with_z, "with-z.toml");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
   ASSERT_TRUE(cycle.ok()) << cycle.message;
+  // The premise: the side derived from g at the cycle's state is not the side the cycle is on.
+  ASSERT_NE(model->DiscreteAt(cycle.x0).side, cycle.discrete0.side);
   BruteForceOptions options;
   options.phases = 20;
   const BruteForceIprc bruteforce = ComputeBruteForceIprc(*model, cycle, options);

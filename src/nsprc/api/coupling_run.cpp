@@ -142,22 +142,10 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   }
   auto run = StartRecord<CouplingRun>("coupling", model, options);
   StagedOutput stage(context);
-  // The count of the last progress call that returned, of `total`: the phase model's starts are
-  // counted before the check's one, so an interrupt tells whether the phase model ran to its end
-  // (network_locks is empty either way).
-  int reported = 0, reported_total = 0;
-  const auto progress = [&](int done, int total) {
-    if (context.progress) context.progress(done, total);
-    reported = done;  // the calls are serialised
-    reported_total = total;
-  };
-  run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, progress);
+  run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
   if (run.coupling.interrupted) {
     const NetworkCoupling& c = run.coupling;
-    run.network_locks_done = c.pairs_are_network || !c.network_locks.empty() ||
-                             !c.checks.empty() ||
-                             (reported_total > 0 &&
-                              reported >= reported_total - (options.check ? 1 : 0));
+    run.network_locks_done = c.pairs_are_network || c.network_locks_done;
     run.status = {"interrupted", InterruptedStages(run)};
   } else if (!run.coupling.failed_instance.empty()) {
     const InstanceCycle& failed = run.coupling.instances.back();

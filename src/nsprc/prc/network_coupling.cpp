@@ -484,10 +484,12 @@ std::vector<double> PredictedNetworkLags(const NetworkCoupling& run,
   return best;
 }
 
-double ExactDrift(const Prepared& p, const PairLocking& pair, double psi) {
+// The pair's drift at psi with the terms of `p` (the model at p +- h); a term zero to the
+// unperturbed cycles' accuracy (in `run`) is zero there too: its noise has no derivative.
+double ExactDrift(const NetworkCoupling& run, const Prepared& p, const PairLocking& pair,
+                  double psi) {
   return Drift(p.coupling, pair,
-               [&](int k, double lag) { return p.terms[k].At(lag); },
-               psi);
+               [&](int k, double lag) { return ExactH(run, p.terms, k, 1.0, lag); }, psi);
 }
 
 // The longest period of the instances on their own: about the network's, for the search's horizon.
@@ -747,8 +749,8 @@ void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
           s.dlag_dp = kNaN;
         } else {
           const double h = StepFor(value, kDriftStep);
-          const double d_drift = (ExactDrift(*prepared[0], pair, lock.lag) -
-                                  ExactDrift(*prepared[1], pair, lock.lag)) / (2 * h);
+          const double d_drift = (ExactDrift(run, *prepared[0], pair, lock.lag) -
+                                  ExactDrift(run, *prepared[1], pair, lock.lag)) / (2 * h);
           s.dlag_dp = -d_drift / lock.slope;
         }
         // The network's lags were started at the first stable lag of each pair.
@@ -840,6 +842,7 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
         }, &search);
     out.starts_tried = search.starts_tried;
     out.starts_settled = search.starts_settled;
+    out.network_locks_done = true;
   }
   stop_here();
   if (options.check) CheckLocks(out, composite, options.cycle, options.check_strengths, terms);

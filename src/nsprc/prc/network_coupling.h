@@ -131,6 +131,8 @@ struct NetworkCoupling {
   // whose basin holds none of them is missed, so the count of locks is "from so many starts".
   int starts_tried = 0;
   int starts_settled = 0;
+  // Whether that search ran to its end (an interrupt may stop it, leaving network_locks short).
+  bool network_locks_done = false;
   // Empty unless an instance's own cycle or iPRC failed: its name (it is the last of
   // `instances`, whose cycle and iPRC say why; nothing after it is computed).
   std::string failed_instance;
