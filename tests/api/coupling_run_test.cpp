@@ -220,6 +220,15 @@ TEST(CouplingRun, TheCheckCountsConfigurationsFromOne) {
   std::filesystem::remove_all(dir);
 }
 
+// The network file at `path`, analysed on 32 lags with the check.
+CouplingRun CheckedRun(const std::filesystem::path& path) {
+  const auto model = LoadModel({path.string(), "", {}});
+  CouplingRunOptions options;
+  options.lags = 32;
+  options.check = true;
+  return RunCoupling(*model, options);
+}
+
 // A one-way drive k a.x: at k = 0.05 the check's errors halve with the strength; at k = 50 the
 // cycles are distorted and they grow as it falls (0.19, 0.22, 0.26 cycles), which the run says.
 TEST(CouplingRun, ACouplingBeyondTheWeakRangeIsWarnedOf) {
@@ -231,11 +240,7 @@ TEST(CouplingRun, ACouplingBeyondTheWeakRangeIsWarnedOf) {
                            "[instances.b]\nmodel = \"stuart-landau\"\n"
                            "[parameters]\nk = " << k << "\n"
                            "[[coupling]]\nname = \"drive\"\ntarget = \"b.x\"\nterm = \"k*a.x\"\n";
-    const auto model = LoadModel({path.string(), "", {}});
-    CouplingRunOptions options;
-    options.lags = 32;
-    options.check = true;
-    const CouplingRun run = RunCoupling(*model, options);
+    const CouplingRun run = CheckedRun(path);
     ASSERT_TRUE(run.ok()) << run.status.message;
     if (k < 1) {
       EXPECT_EQ(run.warning, "") << k;
@@ -258,11 +263,7 @@ TEST(CouplingRun, ACheckWhereNoLockIsPredictedFailsNothing) {
                          "[parameters]\nk1 = 0.06\nk2 = 0.04\n"
                          "[[coupling]]\nname = \"ab\"\ntarget = \"b.x\"\nterm = \"k1*(a.x - b.x)\"\n"
                          "[[coupling]]\nname = \"ba\"\ntarget = \"a.y\"\nterm = \"k2*(b.x - a.y)\"\n";
-  const auto model = LoadModel({path.string(), "", {}});
-  CouplingRunOptions options;
-  options.lags = 32;
-  options.check = true;
-  const CouplingRun run = RunCoupling(*model, options);
+  const CouplingRun run = CheckedRun(path);
   ASSERT_TRUE(run.ok()) << run.status.message;
   ASSERT_EQ(run.coupling.checks.size(), 3u);
   EXPECT_EQ(run.coupling.checks[0].status, "ok");
