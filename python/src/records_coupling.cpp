@@ -178,7 +178,7 @@ py::class_<CouplingRun, RunRecord> BindRecord<CouplingRun>(py::module_& m) {
                     "With check: why the predicted lags may not be the network's though every "
                     "check ran (their errors do not shrink with the coupling strength), or ''")
       .def_property_readonly(
-          "network_locks_done", [](const CouplingRun& r) { return r.network_locks_done; },
+          "network_locks_done", [](const CouplingRun& r) { return r.network_locks_done(); },
           "False when an interrupt came before the whole network's phase model ran to its end "
           "(network_locks is then empty for want of it)");
 }

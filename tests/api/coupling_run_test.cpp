@@ -87,7 +87,7 @@ void ExpectConsistent(const CouplingRun& run, const std::filesystem::path& out,
   } else {
     EXPECT_EQ(tabulated, 0);
   }
-  if (!run.network_locks_done) {
+  if (!run.network_locks_done()) {
     EXPECT_TRUE(summary["network_locks"].is_null());
     EXPECT_THAT(report, Not(HasSubstr("stable locks and")));
     EXPECT_THAT(run.status.message, HasSubstr("whole network's phase model"));
@@ -109,7 +109,7 @@ void InterruptAtEveryProgressCall(bool ring) {
     context.progress = [&](int, int) { ++calls; };
     const CouplingRun whole = RunCoupling(*model, Options(), context);
     ASSERT_TRUE(whole.ok()) << whole.status.message;
-    EXPECT_TRUE(whole.network_locks_done);
+    EXPECT_TRUE(whole.network_locks_done());
   }
   ASSERT_GT(calls, 1);
   for (int k = 1; k <= calls; ++k) {
@@ -125,7 +125,7 @@ void InterruptAtEveryProgressCall(bool ring) {
     ExpectConsistent(run, out, "progress call " + std::to_string(k) + " of " +
                                    std::to_string(calls));
     if (ring && k <= 3) {
-      EXPECT_FALSE(run.network_locks_done) << k;  // during the terms' H
+      EXPECT_FALSE(run.network_locks_done()) << k;  // during the terms' H
     }
   }
   std::filesystem::remove_all(dir);
@@ -182,7 +182,7 @@ TEST(CouplingRun, TheInterruptedStatusNamesTheStagesNotDone) {
             "interrupted: done: the instances' own cycles and iPRCs; not done: H of 2 of 3 "
             "coupling terms, the pairs' drifts and locked lags, the whole network's phase "
             "model, the check");
-  EXPECT_FALSE(run.network_locks_done);
+  EXPECT_FALSE(run.network_locks_done());
   EXPECT_THAT(run.Report(), HasSubstr("H not computed (interrupted)"));
   EXPECT_THAT(run.Report(), HasSubstr("phase model was not run to its end (interrupted)"));
   std::filesystem::remove_all(dir);

@@ -46,6 +46,14 @@ struct SlidingCycle {
 
   // z at t, off events, from the dense adjoint.
   Vector ZAt(double t) const { return iprc.Evaluate(t, cycle.trajectory.SegmentAt(t)); }
+  // dT/dp and the iSRC of one parameter, checked against finite differences.
+  SensitivityAnalysis CheckedShape(const std::string& name) const {
+    SensitivityRequest request;
+    request.table = {model->spec().ParameterIndex(name)};
+    request.shapes = request.table;
+    request.check = true;
+    return AnalyzeSensitivity(*model, cycle, request);
+  }
   double Sensitivity(const std::string& name) const {
     SensitivityOptions options;
     options.accuracy = Tight();
@@ -192,11 +200,7 @@ TEST(StickSlipWithPhaseZeroWhileSticking, PeriodSensitivitiesAsFromTheSlidingExi
   EXPECT_NEAR(c.Sensitivity("c2"), kSqrt3, 1e-8);
   // The iSRC of v0, which moves the belt phase zero slides along: its forced response starts at
   // the surface's offset (from 0, its forward dT/dp was off by 0.19 and its shape by 0.3).
-  SensitivityRequest request;
-  request.table = {c.model->spec().ParameterIndex("v0")};
-  request.shapes = request.table;
-  request.check = true;
-  const SensitivityAnalysis analysis = AnalyzeSensitivity(*c.model, c.cycle, request);
+  const SensitivityAnalysis analysis = c.CheckedShape("v0");
   EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
   ASSERT_EQ(analysis.shapes.size(), 1u);
   EXPECT_LT(analysis.shapes[0].response.periodicity_error, 1e-8);
@@ -220,11 +224,7 @@ std::string StickSlipOnATiltedBeltText() {
 TEST(StickSlipOnATiltedBelt, TheIsrcOfTheTiltAgreesWithFiniteDifferences) {
   SlidingCycle c = ComputeFromText(StickSlipOnATiltedBeltText());
   ASSERT_TRUE(c.iprc.ok()) << c.iprc.message;
-  SensitivityRequest request;
-  request.table = {c.model->spec().ParameterIndex("k")};
-  request.shapes = request.table;
-  request.check = true;
-  const SensitivityAnalysis analysis = AnalyzeSensitivity(*c.model, c.cycle, request);
+  const SensitivityAnalysis analysis = c.CheckedShape("k");
   EXPECT_TRUE(analysis.Overall().ok()) << analysis.Overall().message;
   ASSERT_EQ(analysis.shapes.size(), 1u);
   EXPECT_LT(analysis.shapes[0].forward_relative_difference, 1e-6);

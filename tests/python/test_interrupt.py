@@ -55,16 +55,22 @@ def _interrupt(kind, out, catch):
     return child.returncode, stdout, stderr, time.monotonic() - start
 
 
-def test_an_interrupted_bruteforce_raises_keyboard_interrupt_with_its_record(tmp_path):
-    out = tmp_path / "out"
-    code, stdout, stderr, seconds = _interrupt("bruteforce", out, catch=True)
+def _caught_interrupt_summary(analysis, out):
+    """Interrupted and caught: the record says so at once, and the folder is the run's summary."""
+    code, stdout, stderr, seconds = _interrupt(analysis, out, catch=True)
     assert code == 0, stderr
     assert stdout.strip() == "interrupted interrupted False", stdout + stderr
     assert seconds < PROMPT
-    # The folder is the interrupted run's, whole: every phase a row, those not done nan.
     with open(out / "summary.json") as f:
         summary = json.load(f)
     assert summary["status"] == "interrupted"
+    return summary
+
+
+def test_an_interrupted_bruteforce_raises_keyboard_interrupt_with_its_record(tmp_path):
+    out = tmp_path / "out"
+    # The folder is the interrupted run's, whole: every phase a row, those not done nan.
+    summary = _caught_interrupt_summary("bruteforce", out)
     with open(out / "bruteforce.csv") as f:
         rows = f.read().splitlines()[1:]
     assert len(rows) == 20000
@@ -75,14 +81,7 @@ def test_an_interrupted_bruteforce_raises_keyboard_interrupt_with_its_record(tmp
 
 def test_an_interrupted_coupling_analysis_keeps_what_it_did(tmp_path):
     # It used to run on to the end (the command line) or lose everything (no record).
-    out = tmp_path / "out"
-    code, stdout, stderr, seconds = _interrupt("coupling", out, catch=True)
-    assert code == 0, stderr
-    assert stdout.strip() == "interrupted interrupted False", stdout + stderr
-    assert seconds < PROMPT
-    with open(out / "summary.json") as f:
-        summary = json.load(f)
-    assert summary["status"] == "interrupted"
+    summary = _caught_interrupt_summary("coupling", tmp_path / "out")
     assert len(summary["instances"]) == 3
 
 

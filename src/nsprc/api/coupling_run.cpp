@@ -52,7 +52,7 @@ std::string InterruptedStages(const CouplingRun& run) {
   });
   (pairs ? done : missing).push_back("the pairs' drifts and locked lags");
   if (!c.pairs_are_network) {
-    (run.network_locks_done ? done : missing).push_back("the whole network's phase model");
+    (run.network_locks_done() ? done : missing).push_back("the whole network's phase model");
   }
   if (run.options.check) {
     if (c.checks.empty()) {
@@ -144,8 +144,6 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   StagedOutput stage(context);
   run.coupling = AnalyzeNetworkCoupling(*run.model, analysis, context.progress);
   if (run.coupling.interrupted) {
-    const NetworkCoupling& c = run.coupling;
-    run.network_locks_done = c.pairs_are_network || c.network_locks_done;
     run.status = {"interrupted", InterruptedStages(run)};
   } else if (!run.coupling.failed_instance.empty()) {
     const InstanceCycle& failed = run.coupling.instances.back();
@@ -186,8 +184,7 @@ CouplingRun RunCoupling(const HybridModel& model, const CouplingRunOptions& opti
   if (stage.active()) {
     run.output = stage.Commit(WriteCouplingOutput(
         stage.dir(), *run.model, run.coupling,
-        {options.accuracy, run.status.code, run.status.message, run.network_locks_done,
-         run.warning},
+        {options.accuracy, run.status.code, run.status.message, run.warning},
         ProvenanceOf(*context.output, options)));
   }
   run.seconds = clock.Seconds();
@@ -254,7 +251,7 @@ std::string CouplingRun::ResultsReport() const {
     }
     out << "\n";
   }
-  if (!pairs_are_network && !network_locks_done) {
+  if (!network_locks_done()) {
     out << "  note: each pair's lags leave out a second driver or a loop of drivers; the whole "
            "network's phase model was not run to its end (interrupted): its locks are unknown\n";
   } else if (!pairs_are_network) {

@@ -54,9 +54,11 @@ struct CouplingRun : RunRecord {
   CouplingRunOptions options;
   NetworkCoupling coupling;
   // False when the run was interrupted before the whole network's phase model (needed when the
-  // pairs are not the network) ran to its end: coupling.network_locks is then empty for want of
-  // it, not because the network has no locks.
-  bool network_locks_done = true;
+  // pairs are not the network) ran to its end: coupling.network_locks is then short for want of
+  // it, not because the network has no more locks.
+  bool network_locks_done() const {
+    return coupling.pairs_are_network || coupling.network_locks_done;
+  }
   // With the check: why the predicted lags may not be the network's though every check ran (its
   // errors do not shrink with the strength: the coupling is beyond the weak-coupling range), or
   // empty.

@@ -243,7 +243,7 @@ CycleOutput WriteCouplingOutput(const std::filesystem::path& dir, const HybridMo
   summary["lags"] = coupling.lags.size();
   summary["pairs"] = PairsJson(coupling);
   summary["pairs_are_network"] = coupling.pairs_are_network;
-  if (!coupling.pairs_are_network && !status.network_locks_done) {
+  if (!coupling.pairs_are_network && !coupling.network_locks_done) {
     summary["network_locks"] = nullptr;  // the phase model did not run to its end: none known
   } else if (!coupling.pairs_are_network) {
     Json locks = Json::array();

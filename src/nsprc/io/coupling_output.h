@@ -13,9 +13,6 @@ struct CouplingSummary {
   Accuracy accuracy;
   std::string status;
   std::string message;
-  // False when an interrupt came before the whole network's phase model ran to its end: its
-  // locks are then unknown (null), not none.
-  bool network_locks_done = true;
   std::string warning;  // CouplingRun::warning
 };
 

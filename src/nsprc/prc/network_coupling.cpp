@@ -431,18 +431,24 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
 
 // The whole network's phase model from the instances' periods and the terms' H, every H times
 // `strength`.
+// `zeros`: whose terms zero to accuracy are zero here (the unperturbed run's, for the models at
+// p +- h: a zero term's noise has no derivative); `run` itself by default.
 PhaseModel PhaseModelOf(const NetworkCoupling& run,
-                        const std::vector<InteractionQuadrature>& terms, double strength = 1.0) {
+                        const std::vector<InteractionQuadrature>& terms, double strength = 1.0,
+                        const NetworkCoupling* zeros = nullptr) {
+  const NetworkCoupling& zero_source = zeros != nullptr ? *zeros : run;
   PhaseModel model;
   for (const InstanceCycle& instance : run.instances) {
     model.periods.push_back(instance.cycle->period);
   }
-  for (const CouplingTermResult& term : run.terms) {
+  for (size_t k = 0; k < run.terms.size(); ++k) {
+    const CouplingTermResult& term = run.terms[k];
     model.terms.push_back({term.driven, term.driver, term.h});
-    for (double& h : model.terms.back().h) h *= strength;
+    const double scale = zero_source.terms[k].zero_to_accuracy ? 0.0 : strength;
+    for (double& h : model.terms.back().h) h *= scale;
   }
-  model.exact = [&run, &terms, strength](int k, double lag) {
-    return ExactH(run, terms, k, strength, lag);
+  model.exact = [&zero_source, &terms, strength](int k, double lag) {
+    return ExactH(zero_source, terms, k, strength, lag);
   };
   return model;
 }
@@ -647,20 +653,14 @@ void CheckLocks(NetworkCoupling& run, const HybridModel& model, const CycleOptio
 void FindNetworkLagSensitivities(NetworkCoupling& run, const HybridModel& model,
                                  const NetworkCouplingOptions& options,
                                  const std::vector<InteractionQuadrature>& terms, int parameter,
-                                 bool ok, std::vector<std::unique_ptr<Prepared>>& prepared) {
+                                 bool ok, const std::vector<std::unique_ptr<Prepared>>& prepared) {
   const std::string& name = model.spec().parameters[parameter].name;
   const double value = model.parameters()[parameter];
   const std::vector<StableConfiguration> configurations = StableConfigurations(run.network_locks);
   const PhaseModel at = PhaseModelOf(run, terms);
   std::vector<PhaseModel> shifted;
   if (ok) {
-    for (const auto& p : prepared) {
-      // A term zero to the cycles' accuracy is zero at p +- h too (its noise has no derivative).
-      for (size_t k = 0; k < run.terms.size(); ++k) {
-        p->coupling.terms[k].zero_to_accuracy = run.terms[k].zero_to_accuracy;
-      }
-      shifted.push_back(PhaseModelOf(p->coupling, p->terms));
-    }
+    for (const auto& p : prepared) shifted.push_back(PhaseModelOf(p->coupling, p->terms, 1.0, &run));
   }
   for (size_t c = 0; c < configurations.size(); ++c) {
     const std::vector<double> lags = PairLagsOf(run, configurations[c].phases);
