@@ -4,3 +4,5 @@ nsprc_add_test(network_coupling_test network/network_coupling_test.cpp LIBS nspr
 target_compile_definitions(network_coupling_test PRIVATE NSPRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nsprc_add_test(network_validation_test network/network_validation_test.cpp
                LIBS nsprc_prc nsprc_model_file LABEL validation)
+nsprc_add_test(network_monodromy_stream_test network/monodromy_stream_test.cpp
+               LIBS nsprc_prc nsprc_model_file)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "models/registry.h"
@@ -108,6 +109,48 @@ TEST(DenseOutput, LongRecordsKeepEveryPieceAcrossStorageBlocksAndCopies) {
       ASSERT_EQ(y[i], x[i]) << "reversed piece " << piece << ", state " << i;
     }
   }
+}
+
+// A slice of a record (what a recording hands over while it goes on): its segments, events and
+// pieces numbered from 0, evaluating as the record's own, reading the record's coefficients.
+TEST(DenseOutput, ASliceOfARecordEvaluatesAsTheRecord) {
+  auto model = MakeBuiltinModel("sns-hip");
+  const SimulationResult r = Simulate(*model, model->InitialState(), 0.0, 2000.0);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Trajectory& whole = r.trajectory;
+  ASSERT_GT(whole.segments.size(), 10u);
+  const size_t first = 3, end = whole.segments.size() - 2;
+  const Trajectory slice = whole.Slice(first, end);
+  ASSERT_EQ(slice.segments.size(), end - first);
+  EXPECT_EQ(slice.segments.front().first_piece, 0);
+  EXPECT_EQ(slice.segments.front().first_event, 0);
+  EXPECT_EQ(slice.events.size(), static_cast<size_t>(whole.segments[end].first_event -
+                                                     whole.segments[first].first_event));
+  EXPECT_EQ(slice.events.front().t, whole.events[whole.segments[first].first_event].t);
+  const int offset = whole.segments[first].first_piece;
+  EXPECT_EQ(slice.dense.num_pieces(), whole.segments[end - 1].end_piece - offset);
+  Vector a(model->num_states()), b(model->num_states());
+  for (int piece = 0; piece < slice.dense.num_pieces(); ++piece) {
+    const double t = 0.5 * (slice.dense.t_begin(piece) + slice.dense.t_end(piece));
+    EXPECT_EQ(slice.dense.t_begin(piece), whole.dense.t_begin(piece + offset));
+    slice.dense.Evaluate(piece, t, a.data());
+    whole.dense.Evaluate(piece + offset, t, b.data());
+    ASSERT_EQ(a, b) << piece;
+  }
+  // A copy of the slice owns its coefficients: it outlives the record.
+  DenseOutput copy;
+  {
+    const SimulationResult again = Simulate(*model, model->InitialState(), 0.0, 200.0);
+    copy = again.trajectory.Slice(0, again.trajectory.segments.size()).dense;
+    DenseOutput owned = copy;  // a deep copy
+    copy = std::move(owned);
+  }
+  copy.Evaluate(copy.num_pieces() / 2, copy.t_end(copy.num_pieces() / 2), a.data());
+  EXPECT_TRUE(a.allFinite());
+  // A view cannot grow.
+  DenseOutput view = whole.dense.Slice(0, 1);
+  const std::vector<double> c(model->num_states(), 0.0);
+  EXPECT_THROW(view.Append(0.0, 1.0, 0, c.data()), std::logic_error);
 }
 
 }  // namespace

@@ -39,6 +39,11 @@ void ActiveField::RefreshBasis(const DiscreteState& d, const double* x) {
   }
   sliding_rank_ = rank;
   basis_mask_ = mask;
+  basis_rows_.clear();
+  for (int i = 0; i < basis_.rows(); ++i) {
+    if ((basis_.row(i).head(rank).array() != 0).any()) basis_rows_.push_back(i);
+  }
+  basis_block_ = basis_(basis_rows_, Eigen::seqN(0, rank));
 }
 
 const Vector& ActiveField::WallNormal(int j, const DiscreteState& d, const double* x) {
@@ -177,10 +182,9 @@ void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx
   model_.FreeJacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
-  const auto b = basis_.leftCols(sliding_rank_);
   Eigen::Map<Matrix> out(dfdx, n, n);
-  work_.noalias() = b.transpose() * out;  // P J = J - B (B^T J)
-  out.noalias() -= b * work_;
+  work_.noalias() = basis_block_.transpose() * out(basis_rows_, Eigen::all);  // P J = J - B (B^T J)
+  out(basis_rows_, Eigen::all) -= basis_block_ * work_;
 }
 
 void ActiveField::AdjointJacobian(const DiscreteState& d, const double* x, double* dfdx) {
@@ -195,10 +199,9 @@ void ActiveField::AdjointJacobian(const DiscreteState& d, const double* x, doubl
   }
   Jacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
-  const auto b = basis_.leftCols(sliding_rank_);
   Eigen::Map<Matrix> out(dfdx, n, n);
-  work_.noalias() = out * b;  // (P J) P = P J - (P J B) B^T
-  out.noalias() -= work_ * b.transpose();
+  work_.noalias() = out(Eigen::all, basis_rows_) * basis_block_;  // (P J) P = P J - (P J B) B^T
+  out(Eigen::all, basis_rows_) -= work_ * basis_block_.transpose();
 }
 
 }  // namespace nsprc

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "nsprc/model/hybrid_model.h"
 
@@ -60,7 +61,8 @@ class ActiveField {
   void RefreshCache(const DiscreteState& d, const double* x);
   // An orthonormal basis B of the sliding walls' normals (P = I - B B^T), as its first
   // `sliding_rank_` columns of basis_: applied as a low-rank update, O(n) per vector and
-  // O(n^2) per matrix where P itself would cost O(n^2) and O(n^3).
+  // O(n^2) per matrix where P itself would cost O(n^2) and O(n^3); only B's nonzero rows
+  // (`basis_rows_`: a network's wall normals touch one joint) take part.
   void RefreshBasis(const DiscreteState& d, const double* x);
 
   // The Filippov field's Jacobian into dfdx, both sides' Jacobians into jacobian_minus_/plus_.
@@ -86,6 +88,8 @@ class ActiveField {
   std::uint64_t basis_mask_ = ~std::uint64_t{0};
   std::uint64_t projector_mask_ = ~std::uint64_t{0};
   int sliding_rank_ = 0;
+  std::vector<int> basis_rows_;  // the states where a column of the basis is nonzero
+  Matrix basis_block_;           // the basis at those rows
   Matrix work_;
 };
 

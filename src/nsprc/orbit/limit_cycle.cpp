@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -365,10 +366,13 @@ struct Shooting {
 // The monodromy of `trajectory` into out.monodromy, with its step propagators kept for the
 // adjoint (unless they outgrow kMaxStoredPropagatorDoubles); `coarse` for a Newton step only
 // (Monodromy), without them.
+// With `stream` (of the same coarseness), what it swept while `trajectory` was recorded.
 bool ComputeMonodromy(const HybridModel& model, const Trajectory& trajectory,
-                      const Accuracy& accuracy, Shooting& out, bool coarse = false) {
+                      const Accuracy& accuracy, Shooting& out, bool coarse = false,
+                      MonodromyStream* stream = nullptr) {
   auto propagators = coarse ? nullptr : std::make_shared<StepPropagators>();
-  MonodromyResult monodromy = Monodromy(model, trajectory, propagators.get(), coarse);
+  MonodromyResult monodromy = stream ? stream->Finish(trajectory, propagators.get())
+                                     : Monodromy(model, trajectory, propagators.get(), coarse);
   if (!monodromy.propagators_kept) propagators = nullptr;
   if (!monodromy.ok()) {
     out.message = monodromy.message;
@@ -461,7 +465,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   Shooting out;
   const int n = model.num_states();
   ActiveField active(model);
-  double previous_residual = INFINITY;
+  double previous_residual = INFINITY, residual_before = INFINITY;
   int stalls = 0;
   Eigen::FullPivLU<Matrix> newton;  // of DP - I
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
@@ -497,8 +501,19 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     // The last iterate's record goes first: the new one takes its memory (on a virtual machine
     // fresh memory costs more than the integration that fills it).
     out.one = SimulationResult();
+    // A network's monodromy is swept on the other core while the iterate is recorded: the
+    // accurate one where the last two residuals predict (quadratically) that this one closes
+    // the cycle, else the coarse one for a Newton step.
+    std::optional<MonodromyStream> stream;
+    if (SweepsInChunks(model)) {
+      const double ratio = previous_residual / residual_before;
+      const bool likely_last = !loose_iterate && std::isfinite(residual_before) &&
+                               previous_residual * ratio * ratio < accuracy.ReturnTolerance();
+      stream.emplace(model, /*coarse=*/!likely_last, /*keep_propagators=*/likely_last);
+    }
     try {
-      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these);
+      out.one = IntegrateOnePeriod(model, x, d, 3 * period_guess, these,
+                                   stream ? &*stream : nullptr);
     } catch (const InputError&) {
       if (iteration == 0) throw;
       stand_on_last_iterate();
@@ -539,7 +554,14 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     // cycle's own, from the last iterate, is accurate. A fresh one at every step: the coarse
     // monodromy costs half a period, and an approximate Jacobian (Broyden's update) took an
     // iteration more on chains of joints.
-    if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out, /*coarse=*/!stop)) {
+    // What the stream swept serves unless it is the coarse one and the cycle's is needed.
+    if (stream && stream->coarse() && stop) {
+      stream->Stop();
+      stream.reset();
+    }
+    const bool coarse = stream ? stream->coarse() : !stop;
+    if (!ComputeMonodromy(model, out.one.trajectory, accuracy, out, coarse,
+                          stream ? &*stream : nullptr)) {
       out.failure = CycleStatus::kLinearFlowFailed;
       break;
     }
@@ -554,6 +576,7 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     if (stop) break;
     const Vector r = back.x - x;  // P(x) - x
     newton.compute(ReturnMapDerivative(model.spec(), out) - Matrix::Identity(n, n));
+    residual_before = previous_residual;
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
@@ -595,15 +618,21 @@ void CycleOptions::Validate() const {
 
 SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
                                     const DiscreteState& discrete0, double max_time,
-                                    const SimulationOptions& options) {
+                                    const SimulationOptions& options, MonodromyStream* stream) {
   HybridIntegrator integrator(model, options);
-  integrator.Start(0.0, x0, discrete0, max_time);
   bool returned = false;
-  while (!returned && integrator.Advance(max_time) == HybridIntegrator::Progress::kEvent) {
-    const auto& events = integrator.trajectory().events;
-    for (size_t i = events.size() - integrator.new_events(); i < events.size(); ++i) {
-      returned |= IsPhaseReference(model.spec(), events[i]);
+  try {
+    integrator.Start(0.0, x0, discrete0, max_time);
+    while (!returned && integrator.Advance(max_time) == HybridIntegrator::Progress::kEvent) {
+      const auto& events = integrator.trajectory().events;
+      for (size_t i = events.size() - integrator.new_events(); i < events.size(); ++i) {
+        returned |= IsPhaseReference(model.spec(), events[i]);
+      }
+      if (stream && !returned) stream->Recorded(integrator.trajectory());
     }
+  } catch (...) {
+    if (stream) stream->Stop();  // it reads the recording, which goes with the integrator
+    throw;
   }
   SimulationResult result = integrator.TakeResult(0.0);
   if (result.ok() && !returned) {

@@ -132,8 +132,11 @@ LimitCycle FindLimitCycle(const HybridModel& model, const Vector& x0,
 
 // The state at phase zero, the discrete state there, and the stored cycle, integrated for one
 // period from a point on the phase section (used by FindLimitCycle, exposed for tests).
+// With `stream`, the recording is handed to it after every event (MonodromyStream::Recorded); it
+// is stopped if the integration throws.
 SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
                                     const DiscreteState& discrete0, double max_time,
-                                    const SimulationOptions& options);
+                                    const SimulationOptions& options,
+                                    MonodromyStream* stream = nullptr);
 
 }  // namespace nsprc

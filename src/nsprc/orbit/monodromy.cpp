@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -525,11 +528,212 @@ MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory
         [&] { return MagnusFlow<PaddedMatrix>(model, trajectory, kPadded); },
         PaddedMatrix::Identity().eval(), propagators, pieces_per_step);
   }
-  const bool keep = propagators != nullptr;
-  return MagnusSweep(
-      model, trajectory, [&] { return BlockMagnusFlow(model, trajectory, keep); },
-      Matrix::Identity(n, n).eval(), propagators, pieces_per_step);
+  MonodromyStream chunks(model, coarse, propagators != nullptr);
+  return chunks.Finish(trajectory, propagators);
 }
+
+bool SweepsInChunks(const HybridModel& model) { return model.num_states() > kPadded; }
+
+namespace {
+
+// A chunk's first segment is one whose first piece lies at least this many pieces after the
+// last chunk's: a network's period (sns-chain-10: 13,700 pieces) makes a dozen, enough for the
+// two threads to share them evenly, and few enough that multiplying their flows costs nothing.
+constexpr int kChunkPieces = 1024;
+
+// The segment where the chunk that begins at segment `begin` ends: the first one (before the
+// last, which a recording may still be writing) at least kChunkPieces pieces on; 0 if none is.
+size_t ChunkEnd(const Trajectory& trajectory, size_t begin) {
+  const auto& segments = trajectory.segments;
+  for (size_t s = begin + 1; s + 1 < segments.size(); ++s) {
+    if (segments[s].first_piece - segments[begin].first_piece >= kChunkPieces) return s;
+  }
+  return 0;
+}
+
+}  // namespace
+
+struct MonodromyStream::Impl {
+  struct Chunk {
+    Trajectory slice;  // its segments, events and pieces, numbered from 0
+    int first_segment = 0, first_piece = 0;  // where they are in the whole record
+    SweepPart<Matrix> part;
+  };
+
+  Impl(const HybridModel& model, bool coarse, bool keep)
+      : model(model), coarse(coarse), keep(keep) {}
+
+  // Hands over segments [next_segment, end) as a chunk (under the lock).
+  void HandOver(const Trajectory& recording, size_t end) {
+    Chunk& chunk = chunks.emplace_back();
+    chunk.slice = recording.Slice(next_segment, end);
+    chunk.first_segment = static_cast<int>(next_segment);
+    chunk.first_piece = recording.segments[next_segment].first_piece;
+    chunk.part.u = Matrix::Identity(model.num_states(), model.num_states());
+    next_segment = end;
+  }
+
+  // Sweeps chunks until none is waiting and the recording is complete (or the stream stops).
+  void Work() {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      changed.wait(lock, [&] { return stop || taken < chunks.size() || complete; });
+      if (stop || taken == chunks.size()) return;
+      Chunk& chunk = chunks[taken++];
+      const bool keep_this = keep && kept_all;
+      ++busy;
+      lock.unlock();
+      try {
+        BlockMagnusFlow flow(model, chunk.slice, keep_this);
+        Sweep(chunk.slice, flow, model.num_states(), 0, chunk.slice.segments.size(), keep_this,
+              coarse ? 3 * kPiecesPerStep : kPiecesPerStep, kMaxStoredPropagatorDoubles,
+              chunk.part);
+      } catch (...) {
+        lock.lock();
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        --busy;
+        changed.notify_all();
+        return;
+      }
+      lock.lock();
+      --busy;
+      kept_doubles += chunk.part.kept.doubles;
+      if (!keep_this || !chunk.part.kept_all || kept_doubles > kMaxStoredPropagatorDoubles) {
+        kept_all = false;
+      }
+      changed.notify_all();
+    }
+  }
+
+  void StartWorker() {
+    if (worker.joinable() || std::thread::hardware_concurrency() < 2) return;
+    try {
+      worker = std::thread([this] { Work(); });
+    } catch (const std::system_error&) {  // no thread to be had: Finish sweeps them all
+    }
+  }
+
+  void StopWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+    }
+    changed.notify_all();
+    if (worker.joinable()) worker.join();
+  }
+
+  MonodromyResult Assemble(const Trajectory& whole, StepPropagators* propagators);
+
+  const HybridModel& model;
+  const bool coarse, keep;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<Chunk> chunks;  // handed over, in order (a deque: its elements never move)
+  size_t taken = 0;          // chunks a thread took
+  int busy = 0;              // chunks being swept
+  size_t next_segment = 0;   // the first segment not handed over
+  bool complete = false;     // the last chunk handed over
+  bool stop = false;
+  std::exception_ptr failure;
+  size_t kept_doubles = 0;
+  bool kept_all = true;
+  std::thread worker;
+};
+
+MonodromyResult MonodromyStream::Impl::Assemble(const Trajectory& whole,
+                                                StepPropagators* propagators) {
+  const int n = model.num_states();
+  MonodromyResult result;
+  for (const Chunk& chunk : chunks) {
+    if (chunk.part.non_finite < 0) continue;
+    result.status = LinearFlowStatus::kNonFinite;
+    result.message = "monodromy (Magnus sweep) stopped in " +
+                     DescribeSegment(whole, chunk.first_segment + chunk.part.non_finite) +
+                     ": the variational flow is not finite (it left double range)";
+    return result;
+  }
+  // M = U_J ... U_1; the flow before the return's jumps is the last chunk's before them.
+  Matrix u = std::move(chunks.front().part.u);
+  for (size_t c = 1; c < chunks.size(); ++c) {
+    if (c + 1 == chunks.size() && chunks[c].part.before_return.size() > 0) {
+      result.before_return = chunks[c].part.before_return * u;
+    }
+    u = (chunks[c].part.u * u).eval();
+  }
+  if (chunks.size() == 1) result.before_return = std::move(chunks.front().part.before_return);
+  if (!u.allFinite()) {
+    result.status = LinearFlowStatus::kNonFinite;
+    result.message = "monodromy (Magnus sweep): the product of the period's chunks is not finite "
+                     "(the variational flow left double range)";
+    return result;
+  }
+  result.matrix = std::move(u);
+  result.propagators_kept = keep && kept_all && propagators != nullptr;
+  if (result.propagators_kept) {
+    *propagators = StepPropagators();
+    for (Chunk& chunk : chunks) {
+      propagators->Append(std::move(chunk.part.kept), chunk.first_segment, chunk.first_piece);
+    }
+    propagators->n = n;
+    propagators->model_name = model.name();
+    propagators->parameters = model.parameters();
+    propagators->choices = model.choices();
+  }
+  return result;
+}
+
+MonodromyStream::MonodromyStream(const HybridModel& model, bool coarse, bool keep_propagators)
+    : impl_(std::make_unique<Impl>(model, coarse, keep_propagators)) {}
+
+MonodromyStream::~MonodromyStream() { Stop(); }
+
+bool MonodromyStream::coarse() const { return impl_->coarse; }
+
+void MonodromyStream::Recorded(const Trajectory& so_far) {
+  Impl& m = *impl_;
+  bool handed = false;
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    if (m.stop || m.complete) return;
+    for (size_t end = ChunkEnd(so_far, m.next_segment); end > 0;
+         end = ChunkEnd(so_far, m.next_segment)) {
+      m.HandOver(so_far, end);
+      handed = true;
+    }
+  }
+  if (handed) {
+    m.StartWorker();
+    m.changed.notify_all();
+  }
+}
+
+MonodromyResult MonodromyStream::Finish(const Trajectory& whole, StepPropagators* propagators) {
+  Impl& m = *impl_;
+  if (whole.segments.empty()) throw std::logic_error("MonodromyStream::Finish: no segments");
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    if (m.stop) throw std::logic_error("MonodromyStream::Finish: stopped");
+    for (size_t end = ChunkEnd(whole, m.next_segment); end > 0;
+         end = ChunkEnd(whole, m.next_segment)) {
+      m.HandOver(whole, end);
+    }
+    m.HandOver(whole, whole.segments.size());
+    m.complete = true;
+  }
+  if (m.chunks.size() > 1) m.StartWorker();
+  m.changed.notify_all();
+  m.Work();  // this thread sweeps too
+  {
+    std::unique_lock<std::mutex> lock(m.mutex);
+    m.changed.wait(lock, [&] { return m.busy == 0; });
+  }
+  m.StopWorker();
+  if (m.failure) std::rethrow_exception(m.failure);
+  return m.Assemble(whole, propagators);
+}
+
+void MonodromyStream::Stop() { impl_->StopWorker(); }
 
 bool StepPropagators::HoldFor(const HybridModel& m, const Accuracy& a) const {
   return model_name == m.name() && parameters.size() == m.parameters().size() &&
@@ -554,13 +758,16 @@ void StepPropagators::Append(const Step& step, const std::vector<std::vector<int
   steps.push_back(added);
 }
 
-void StepPropagators::Append(StepPropagators&& later) {
+void StepPropagators::Append(StepPropagators&& later, int first_segment, int first_piece) {
   if (&later == this) throw std::logic_error("StepPropagators::Append: appended to itself");
   const int sets = static_cast<int>(group_sets.size());
   const std::uint32_t chunks = matrices.Splice(std::move(later.matrices));
   doubles += later.doubles;
   group_sets.insert(group_sets.end(), later.group_sets.begin(), later.group_sets.end());
   for (Step step : later.steps) {
+    step.segment += first_segment;
+    step.first_piece += first_piece;
+    step.end_piece += first_piece;
     if (step.groups >= 0) {
       step.groups += sets;
       step.blocks.chunk += chunks;

@@ -54,8 +54,9 @@ struct StepPropagators {
   // Appends a step whose blocks, for the groups `groups`, follow in `blocks` (ignored for the
   // identity: groups empty).
   void Append(const Step& step, const std::vector<std::vector<int>>& groups, const double* blocks);
-  // Appends the steps of `later`, swept after these.
-  void Append(StepPropagators&& later);
+  // Appends the steps of `later`, swept after these; its segments and pieces are numbered from
+  // `first_segment` and `first_piece` of the trajectory (a slice's from 0).
+  void Append(StepPropagators&& later, int first_segment = 0, int first_piece = 0);
   bool HoldFor(const HybridModel& m, const Accuracy& a) const;
 };
 
@@ -75,6 +76,38 @@ constexpr size_t kMaxStoredPropagatorDoubles = size_t{1} << 25;
 // about three times cheaper and some 1e-6 of |M| (for a Newton step, not for the cycle's M).
 MonodromyResult Monodromy(const HybridModel& model, const Trajectory& trajectory,
                           StepPropagators* propagators = nullptr, bool coarse = false);
+
+// A network's period (more states than one joint) is swept in chunks of segments, on two threads
+// when there are two, and the chunks' flows multiplied; the chunks depend on the trajectory
+// only, so neither do the numbers. While a period is recorded its completed chunks can be swept
+// already (MonodromyStream): the Magnus sweep then runs on the other core beside the integration.
+bool SweepsInChunks(const HybridModel& model);
+
+// The monodromy of a period swept chunk by chunk while it is being recorded (for a model that
+// SweepsInChunks): Recorded after every event hands the completed chunks to a thread of its own,
+// Finish sweeps what is left on both threads. The same numbers as Monodromy of the whole record.
+class MonodromyStream {
+ public:
+  MonodromyStream(const HybridModel& model, bool coarse, bool keep_propagators);
+  ~MonodromyStream();  // stops as Stop does
+  MonodromyStream(const MonodromyStream&) = delete;
+  MonodromyStream& operator=(const MonodromyStream&) = delete;
+
+  bool coarse() const;
+  // The recording so far (its last segment still open): its completed chunks are swept from now
+  // on, reading its coefficients, which must stay until Finish or Stop.
+  void Recorded(const Trajectory& so_far);
+  // The monodromy of `whole`, the complete recording (the one handed over so far, moved or not),
+  // as Monodromy computes it; with `propagators` (if the stream keeps them) its step propagators.
+  MonodromyResult Finish(const Trajectory& whole, StepPropagators* propagators = nullptr);
+  // Sweeps no more, and waits for a chunk being swept: the recording may go then.
+  void Stop();
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 // U(t1, t0) over [t0, t1] inside the dense-output pieces [first_piece, end_piece) of a segment, by
 // one sixth-order Magnus step: the flow from a point inside a step of the sweep to its end.

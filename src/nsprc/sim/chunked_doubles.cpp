@@ -5,6 +5,7 @@
 #include <cstring>
 #include <mutex>
 #include <new>
+#include <stdexcept>
 #include <utility>
 
 #if defined(__linux__)
@@ -79,6 +80,13 @@ void FreeChunk(double* p, std::size_t capacity) noexcept {
 
 }  // namespace
 
+ChunkedDoubles ChunkedDoubles::ViewOf(const ChunkedDoubles& owner) {
+  ChunkedDoubles view;
+  view.chunks_ = owner.chunks_;
+  view.owns_ = false;
+  return view;
+}
+
 ChunkedDoubles::ChunkedDoubles(const ChunkedDoubles& other) {
   chunks_.reserve(other.chunks_.size());
   try {
@@ -98,12 +106,13 @@ ChunkedDoubles& ChunkedDoubles::operator=(const ChunkedDoubles& other) {
 }
 
 ChunkedDoubles::ChunkedDoubles(ChunkedDoubles&& other) noexcept
-    : chunks_(std::exchange(other.chunks_, {})) {}
+    : chunks_(std::exchange(other.chunks_, {})), owns_(std::exchange(other.owns_, true)) {}
 
 ChunkedDoubles& ChunkedDoubles::operator=(ChunkedDoubles&& other) noexcept {
   if (this != &other) {
     Release();
     chunks_ = std::exchange(other.chunks_, {});
+    owns_ = std::exchange(other.owns_, true);
   }
   return *this;
 }
@@ -111,11 +120,14 @@ ChunkedDoubles& ChunkedDoubles::operator=(ChunkedDoubles&& other) noexcept {
 ChunkedDoubles::~ChunkedDoubles() { Release(); }
 
 void ChunkedDoubles::Release() noexcept {
-  for (const Chunk& c : chunks_) FreeChunk(c.data, c.capacity);
+  if (owns_) {
+    for (const Chunk& c : chunks_) FreeChunk(c.data, c.capacity);
+  }
   chunks_.clear();
 }
 
 ChunkedDoubles::Position ChunkedDoubles::Append(const double* data, std::size_t count) {
+  if (!owns_) throw std::logic_error("ChunkedDoubles::Append: a view is read-only");
   if (chunks_.empty() || chunks_.back().size + count > chunks_.back().capacity) {
     const std::size_t grown =
         chunks_.empty() ? kFirstChunk
@@ -133,6 +145,7 @@ ChunkedDoubles::Position ChunkedDoubles::Append(const double* data, std::size_t 
 }
 
 std::uint32_t ChunkedDoubles::Splice(ChunkedDoubles&& later) {
+  if (!owns_ || !later.owns_) throw std::logic_error("ChunkedDoubles::Splice: a view's chunks");
   const auto shift = static_cast<std::uint32_t>(chunks_.size());
   chunks_.insert(chunks_.end(), later.chunks_.begin(), later.chunks_.end());
   later.chunks_.clear();

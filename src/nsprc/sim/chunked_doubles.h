@@ -19,6 +19,9 @@ class ChunkedDoubles {
   };
 
   ChunkedDoubles() = default;
+  // A read-only view of `owner`'s doubles so far, which it does not free: `owner` must outlive it
+  // (it may grow meanwhile; its chunks never move). Its copies own theirs.
+  static ChunkedDoubles ViewOf(const ChunkedDoubles& owner);
   ChunkedDoubles(const ChunkedDoubles& other);
   ChunkedDoubles& operator=(const ChunkedDoubles& other);
   ChunkedDoubles(ChunkedDoubles&& other) noexcept;
@@ -40,6 +43,7 @@ class ChunkedDoubles {
   void Release() noexcept;
 
   std::vector<Chunk> chunks_;
+  bool owns_ = true;
 };
 
 }  // namespace nsprc

@@ -23,6 +23,16 @@ void DenseOutput::Append(double t_begin, double t_end, int order, const double* 
   }
 }
 
+DenseOutput DenseOutput::Slice(int first, int end) const {
+  DenseOutput slice(n_);
+  slice.t_begin_.assign(t_begin_.begin() + first, t_begin_.begin() + end);
+  slice.t_end_.assign(t_end_.begin() + first, t_end_.begin() + end);
+  slice.order_.assign(order_.begin() + first, order_.begin() + end);
+  slice.where_.assign(where_.begin() + first, where_.begin() + end);
+  slice.coefficients_ = ChunkedDoubles::ViewOf(coefficients_);
+  return slice;
+}
+
 void DenseOutput::Reverse() {
   std::reverse(t_begin_.begin(), t_begin_.end());
   std::reverse(t_end_.begin(), t_end_.end());

@@ -28,6 +28,9 @@ class DenseOutput {
   // Appends the piece [t_begin, t_end] with coefficients c_k (k = 0..order, each of length n),
   // x(t) = sum_k c_k (t - t_end)^k.
   void Append(double t_begin, double t_end, int order, const double* coefficients);
+  // Pieces [first, end), numbered from 0, reading this record's coefficients (a view: this record
+  // must outlive it, and may grow meanwhile).
+  DenseOutput Slice(int first, int end) const;
   // Reverses the order of the pieces, each keeping its interval and coefficients: a record
   // appended by a backward integration, in decreasing t, becomes ascending as FindPiece needs.
   void Reverse();

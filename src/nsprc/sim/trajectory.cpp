@@ -17,6 +17,22 @@ void Trajectory::StateAt(int segment, double t, double* x) const {
   dense.Evaluate(dense.FindPiece(t, s.first_piece, s.end_piece), t, x);
 }
 
+Trajectory Trajectory::Slice(size_t first, size_t end) const {
+  Trajectory slice;
+  if (first >= end) return slice;
+  const Segment& front = segments[first];
+  const size_t events_end = end < segments.size() ? segments[end].first_event : events.size();
+  slice.events.assign(events.begin() + front.first_event, events.begin() + events_end);
+  slice.segments.assign(segments.begin() + first, segments.begin() + end);
+  for (Segment& s : slice.segments) {
+    s.first_piece -= front.first_piece;
+    s.end_piece -= front.first_piece;
+    s.first_event -= front.first_event;
+  }
+  slice.dense = dense.Slice(front.first_piece, segments[end - 1].end_piece);
+  return slice;
+}
+
 size_t PhaseReferenceIndex(const ModelSpec& spec, const Trajectory& trajectory) {
   const std::vector<Event>& events = trajectory.events;
   if (events.empty()) throw std::logic_error("PhaseReferenceIndex: no events");

@@ -79,6 +79,11 @@ struct Trajectory {
   // The state at t on segment s: its interpolant, extended past the segment's ends if need be.
   void StateAt(int segment, double t, double* x) const;
 
+  // Segments [first, end) with the events that end them and their dense output, numbered from 0
+  // (no step points): a view of this record's coefficients, which must outlive it. A recording
+  // hands over its completed segments so, while it goes on.
+  Trajectory Slice(size_t first, size_t end) const;
+
   // [first, end) indices into `events` of the events that end segment s.
   std::pair<size_t, size_t> EventsEnding(size_t s) const {
     const size_t end = s + 1 < segments.size() ? segments[s + 1].first_event : events.size();
