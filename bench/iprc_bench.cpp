@@ -4,6 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "models/registry.h"
+#include "models/sns_chain/sns_chain.h"
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/model_cycle.h"
 #include "nsprc/orbit/monodromy.h"
 #include "nsprc/prc/adjoint_iprc.h"
 
@@ -43,6 +46,23 @@ void BM_SnsHipMonodromy(benchmark::State& state) {
   state.counters["pieces"] = cycle.trajectory.dense.num_pieces();
 }
 BENCHMARK(BM_SnsHipMonodromy)->Unit(benchmark::kMillisecond);
+
+// The 10-joint chain's monodromy on its stored period (70 states, 13,700 pieces): the accurate
+// sweep that keeps the step propagators, and the coarse one of a Newton step; both on the two
+// threads the chunks are shared between.
+void BM_ChainMonodromy(benchmark::State& state) {
+  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  const LimitCycle cycle = FindModelCycle(*model, {});
+  if (!cycle.ok()) state.SkipWithError(cycle.message.c_str());
+  const bool coarse = state.range(0) == 1;
+  for (auto _ : state) {
+    StepPropagators propagators;
+    const Matrix m = Monodromy(*model, cycle.trajectory, coarse ? nullptr : &propagators, coarse).matrix;
+    benchmark::DoNotOptimize(m.data());
+  }
+  state.counters["pieces"] = cycle.trajectory.dense.num_pieces();
+}
+BENCHMARK(BM_ChainMonodromy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_SnsHipAdjointSweep(benchmark::State& state) {
   const auto model = MakeBuiltinModel("sns-hip");

@@ -59,7 +59,9 @@ template <class T>
 void Tape::Run(const DiscreteState& d, const T* x, const T* p, T* out) const {
   using std::cos, std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
   thread_local std::vector<T> r;
-  r.resize(code.size());
+  // Never shrunk: a thread alternates between the field's tape and the smaller ones of the
+  // surfaces, and growing again would clear the difference at every run.
+  if (r.size() < code.size()) r.resize(code.size());
   for (size_t i = 0; i < code.size(); ++i) {
     const Instruction& in = code[i];
     switch (in.op) {
