@@ -30,6 +30,10 @@ constexpr int kPadded = 8;
 using PaddedMatrix = Eigen::Matrix<double, kPadded, kPadded>;
 constexpr int kPadded2 = 16;
 using PaddedMatrix2 = Eigen::Matrix<double, kPadded2, kPadded2>;
+// A network's groups are often smaller still (a joint's 7 states fall into groups of 3, 2 and 2
+// between events): 4 x 4 products cost an eighth of 8 x 8 ones.
+constexpr int kPaddedSmall = 4;
+using PaddedMatrixSmall = Eigen::Matrix<double, kPaddedSmall, kPaddedSmall>;
 
 // a b: for fixed sizes coefficient-based, no blocking or packing overhead at this size; for
 // dynamic sizes (networks) Eigen's blocked, vectorised product.
@@ -197,7 +201,8 @@ class MagnusFlow {
 // The states a step's Jacobians do not couple, in groups: with no entry between two groups in
 // any of the three, Omega and its exponential are block diagonal, and each block is computed on
 // its own. A network's joints are such groups wherever its pathways act only through jumps at
-// switching surfaces (sns-chain: a 7 x 7 exponential per joint instead of one of 7 N).
+// switching surfaces (sns-chain: three small exponentials per joint, of 3, 2 and 2 states,
+// instead of one of 7 N).
 class StateGroups {
  public:
   explicit StateGroups(int n) : parent_(n), group_of_(n) {}
@@ -210,16 +215,52 @@ class StateGroups {
         if (i != j && (a[0](i, j) != 0 || a[1](i, j) != 0 || a[2](i, j) != 0)) Join(i, j);
       }
     }
-    // Groups numbered by their first state, members ascending: the same order every time.
-    members_.clear();
+    // Groups numbered by their first state, members ascending: the same order every time. The
+    // member lists keep their memory from step to step.
+    size_t groups = 0;
     for (int i = 0; i < n; ++i) {
       const int root = Root(i);
       if (root == i) {
-        group_of_[i] = static_cast<int>(members_.size());
-        members_.emplace_back();
+        if (groups == members_.size()) members_.emplace_back();
+        members_[groups].clear();
+        group_of_[i] = static_cast<int>(groups++);
+      } else {
+        group_of_[i] = group_of_[root];
       }
-      members_[group_of_[root]].push_back(i);
+      members_[group_of_[i]].push_back(i);
     }
+    members_.resize(groups);
+    // The runs of states the groups span, overlapping spans merged (a joint's).
+    spans_.clear();
+    for (const std::vector<int>& g : members_) {
+      if (!spans_.empty() && g.front() <= spans_.back().second) {
+        spans_.back().second = std::max(spans_.back().second, g.back() + 1);
+      } else {
+        spans_.emplace_back(g.front(), g.back() + 1);
+      }
+    }
+  }
+
+  // Whether the groups last found still split the three Jacobians: no entry couples two of them.
+  // Outside the spans the columns are checked whole (vectorised), inside entry by entry: the
+  // common case between events, several times cheaper than Find.
+  bool StillHold(const Matrix (&a)[3]) const {
+    if (members_.empty()) return false;
+    const int n = static_cast<int>(parent_.size());
+    for (const auto& [first, end] : spans_) {
+      for (int j = first; j < end; ++j) {
+        for (const Matrix& m : a) {
+          if ((m.col(j).head(first).array() != 0).any() ||
+              (m.col(j).tail(n - end).array() != 0).any()) {
+            return false;
+          }
+          for (int i = first; i < end; ++i) {
+            if (m(i, j) != 0 && group_of_[i] != group_of_[j]) return false;
+          }
+        }
+      }
+    }
+    return true;
   }
   const std::vector<std::vector<int>>& members() const { return members_; }
 
@@ -235,6 +276,7 @@ class StateGroups {
 
   std::vector<int> parent_, group_of_;
   std::vector<std::vector<int>> members_;
+  std::vector<std::pair<int, int>> spans_;  // [first, end) of states, ascending
 };
 
 // The flow of a larger state (a network) in a dynamic matrix, one exponential per group of
@@ -247,6 +289,7 @@ class BlockMagnusFlow {
         n_(model.num_states()),
         keep_(keep),
         groups_(n_),
+        tiny_(kPaddedSmall),
         small_(kPadded),
         medium_(kPadded2),
         large_(n_) {
@@ -258,17 +301,28 @@ class BlockMagnusFlow {
     const double h = t_end - t;
     if (h == 0) return;
     for (int k = 0; k < 3; ++k) jacobians_.At(segment, first, end, t + kNodes[k] * h, a_[k].data());
-    groups_.Find(a_);
-    if (groups_.members() != pending_groups_) {
-      Flush(u);
-      pending_groups_ = groups_.members();
-      pending_.assign(pending_groups_.size(), PaddedMatrix::Identity());
+    // Found afresh at each segment's first step (its discrete state may couple other states),
+    // then kept while they hold.
+    if (&segment != segment_ || !groups_.StillHold(a_)) {
+      groups_.Find(a_);
+      segment_ = &segment;
+      if (groups_.members() != pending_groups_) {
+        Flush(u);
+        pending_groups_ = groups_.members();
+        pending_.assign(pending_groups_.size(), PaddedMatrix::Identity());
+      }
     }
     kept_.clear();
     for (size_t g = 0; g < pending_groups_.size(); ++g) {
       const std::vector<int>& members = pending_groups_[g];
       const int m = static_cast<int>(members.size());
-      if (m <= kPadded) {
+      if (m <= kPaddedSmall) {  // in the top left corner of its pending product
+        Exponential(members, h, tiny_);
+        auto pending = pending_[g].topLeftCorner<kPaddedSmall, kPaddedSmall>();
+        tiny_product_.noalias() = tiny_.propagator.lazyProduct(pending);
+        pending = tiny_product_;
+        pending_changed_ = true;
+      } else if (m <= kPadded) {
         Exponential(members, h, small_);
         product_.noalias() = small_.propagator.lazyProduct(pending_[g]);
         pending_[g] = product_;
@@ -307,7 +361,9 @@ class BlockMagnusFlow {
     const int dim = M::RowsAtCompileTime == Eigen::Dynamic ? m : M::RowsAtCompileTime;
     for (int k = 0; k < 3; ++k) {
       work.a[k].setZero(dim, dim);
-      work.a[k].topLeftCorner(m, m) = a_[k](members, members);
+      for (int c = 0; c < m; ++c) {
+        for (int r = 0; r < m; ++r) work.a[k](r, c) = a_[k](members[r], members[c]);
+      }
     }
     work.Compute(h);
     if (keep_) {
@@ -329,6 +385,8 @@ class BlockMagnusFlow {
   const bool keep_;
   Matrix a_[3];
   StateGroups groups_;
+  const Segment* segment_ = nullptr;  // the segment the groups were found in
+  MagnusWork<PaddedMatrixSmall> tiny_;
   MagnusWork<PaddedMatrix> small_;
   MagnusWork<PaddedMatrix2> medium_;
   MagnusWork<Matrix> large_;
@@ -339,6 +397,7 @@ class BlockMagnusFlow {
   std::vector<std::vector<int>> pending_groups_;
   std::vector<PaddedMatrix> pending_;
   PaddedMatrix product_;
+  PaddedMatrixSmall tiny_product_;
   bool pending_changed_ = false;
 };
 
