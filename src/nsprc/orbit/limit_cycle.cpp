@@ -621,6 +621,7 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
                                     const SimulationOptions& options, MonodromyStream* stream) {
   HybridIntegrator integrator(model, options);
   bool returned = false;
+  SimulationResult result;
   try {
     integrator.Start(0.0, x0, discrete0, max_time);
     while (!returned && integrator.Advance(max_time) == HybridIntegrator::Progress::kEvent) {
@@ -630,15 +631,15 @@ SimulationResult IntegrateOnePeriod(const HybridModel& model, const Vector& x0,
       }
       if (stream && !returned) stream->Recorded(integrator.trajectory());
     }
+    result = integrator.TakeResult(0.0);
+    if (result.ok() && !returned) {
+      result.status = SimulationStatus::kTooManySteps;
+      result.message = "no return to the phase section within " +
+                       WithUnit(FormatNumber(max_time), model.spec().time_unit);
+    }
   } catch (...) {
     if (stream) stream->Stop();  // it reads the recording, which goes with the integrator
     throw;
-  }
-  SimulationResult result = integrator.TakeResult(0.0);
-  if (result.ok() && !returned) {
-    result.status = SimulationStatus::kTooManySteps;
-    result.message = "no return to the phase section within " +
-                     WithUnit(FormatNumber(max_time), model.spec().time_unit);
   }
   return result;
 }

@@ -230,35 +230,19 @@ class StateGroups {
       members_[group_of_[i]].push_back(i);
     }
     members_.resize(groups);
-    // The runs of states the groups span, overlapping spans merged (a joint's).
-    spans_.clear();
-    for (const std::vector<int>& g : members_) {
-      if (!spans_.empty() && g.front() <= spans_.back().second) {
-        spans_.back().second = std::max(spans_.back().second, g.back() + 1);
-      } else {
-        spans_.emplace_back(g.front(), g.back() + 1);
-      }
+    outside_.resize(n, n);
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) outside_(i, j) = group_of_[i] == group_of_[j] ? 0.0 : 1.0;
     }
   }
 
-  // Whether the groups last found still split the three Jacobians: no entry couples two of them.
-  // Outside the spans the columns are checked whole (vectorised), inside entry by entry: the
-  // common case between events, several times cheaper than Find.
+  // Whether the groups last found still split the three Jacobians: no entry couples two of them
+  // (a non-finite one counts as coupling). One vectorised pass over each, where Find joins entry
+  // by entry: the common case between events.
   bool StillHold(const Matrix (&a)[3]) const {
     if (members_.empty()) return false;
-    const int n = static_cast<int>(parent_.size());
-    for (const auto& [first, end] : spans_) {
-      for (int j = first; j < end; ++j) {
-        for (const Matrix& m : a) {
-          if ((m.col(j).head(first).array() != 0).any() ||
-              (m.col(j).tail(n - end).array() != 0).any()) {
-            return false;
-          }
-          for (int i = first; i < end; ++i) {
-            if (m(i, j) != 0 && group_of_[i] != group_of_[j]) return false;
-          }
-        }
-      }
+    for (const Matrix& m : a) {
+      if ((m.array() * outside_ != 0).any()) return false;
     }
     return true;
   }
@@ -276,7 +260,7 @@ class StateGroups {
 
   std::vector<int> parent_, group_of_;
   std::vector<std::vector<int>> members_;
-  std::vector<std::pair<int, int>> spans_;  // [first, end) of states, ascending
+  Eigen::ArrayXXd outside_;  // 1 where an entry would couple two groups, else 0
 };
 
 // The flow of a larger state (a network) in a dynamic matrix, one exponential per group of
@@ -347,6 +331,8 @@ class BlockMagnusFlow {
     }
     pending_changed_ = false;
   }
+  // The next step finds its groups afresh.
+  void Regroup() { segment_ = nullptr; }
   // Appends the last step's propagator, block by block, to `out`.
   void Keep(bool empty, StepPropagators::Step step, StepPropagators& out) const {
     out.Append(step, empty ? kIdentity : pending_groups_, kept_.data());
@@ -436,7 +422,7 @@ void ApplyJump(const Matrix& s, M& u, int n) {
 template <class M>
 struct SweepPart {
   M u;
-  Matrix before_return;  // set if the part holds the return's events
+  Matrix before_return;  // at the part's last events (the return's, in the last part)
   StepPropagators kept;  // with `keep`, until they outgrow their share of the budget
   bool kept_all = true;
   int non_finite = -1;  // the segment where u stopped being finite
@@ -617,6 +603,7 @@ struct MonodromyStream::Impl {
     Trajectory slice;  // its segments, events and pieces, numbered from 0
     int first_segment = 0, first_piece = 0;  // where they are in the whole record
     SweepPart<Matrix> part;
+    bool done = false;
   };
 
   Impl(const HybridModel& model, bool coarse, bool keep)
@@ -640,26 +627,29 @@ struct MonodromyStream::Impl {
       if (stop || taken == chunks.size()) return;
       Chunk& chunk = chunks[taken++];
       const bool keep_this = keep && kept_all;
-      ++busy;
+      const size_t budget = kMaxStoredPropagatorDoubles - std::min(kept_doubles, kMaxStoredPropagatorDoubles);
       lock.unlock();
       try {
         BlockMagnusFlow flow(model, chunk.slice, keep_this);
         Sweep(chunk.slice, flow, model.num_states(), 0, chunk.slice.segments.size(), keep_this,
-              coarse ? 3 * kPiecesPerStep : kPiecesPerStep, kMaxStoredPropagatorDoubles,
-              chunk.part);
+              coarse ? 3 * kPiecesPerStep : kPiecesPerStep, budget, chunk.part);
       } catch (...) {
         lock.lock();
         if (!failure) failure = std::current_exception();
         stop = true;
-        --busy;
         changed.notify_all();
         return;
       }
       lock.lock();
-      --busy;
+      chunk.done = true;
       kept_doubles += chunk.part.kept.doubles;
-      if (!keep_this || !chunk.part.kept_all || kept_doubles > kMaxStoredPropagatorDoubles) {
+      if (kept_all && (!keep_this || !chunk.part.kept_all || kept_doubles > kMaxStoredPropagatorDoubles)) {
         kept_all = false;
+        for (Chunk& c : chunks) {  // what the others kept goes too (those being swept: when done)
+          if (c.done) c.part.kept = StepPropagators();
+        }
+      } else if (!kept_all) {
+        chunk.part.kept = StepPropagators();
       }
       changed.notify_all();
     }
@@ -690,7 +680,6 @@ struct MonodromyStream::Impl {
   std::condition_variable changed;
   std::deque<Chunk> chunks;  // handed over, in order (a deque: its elements never move)
   size_t taken = 0;          // chunks a thread took
-  int busy = 0;              // chunks being swept
   size_t next_segment = 0;   // the first segment not handed over
   bool complete = false;     // the last chunk handed over
   bool stop = false;
@@ -770,24 +759,26 @@ void MonodromyStream::Recorded(const Trajectory& so_far) {
 MonodromyResult MonodromyStream::Finish(const Trajectory& whole, StepPropagators* propagators) {
   Impl& m = *impl_;
   if (whole.segments.empty()) throw std::logic_error("MonodromyStream::Finish: no segments");
+  bool failed = false;  // a chunk's sweep threw while the recording went on
   {
     std::lock_guard<std::mutex> lock(m.mutex);
-    if (m.stop) throw std::logic_error("MonodromyStream::Finish: stopped");
-    for (size_t end = ChunkEnd(whole, m.next_segment); end > 0;
-         end = ChunkEnd(whole, m.next_segment)) {
-      m.HandOver(whole, end);
+    failed = m.failure != nullptr;
+    if (m.stop && !failed) throw std::logic_error("MonodromyStream::Finish: stopped");
+    if (!failed) {
+      for (size_t end = ChunkEnd(whole, m.next_segment); end > 0;
+           end = ChunkEnd(whole, m.next_segment)) {
+        m.HandOver(whole, end);
+      }
+      m.HandOver(whole, whole.segments.size());
+      m.complete = true;
     }
-    m.HandOver(whole, whole.segments.size());
-    m.complete = true;
   }
-  if (m.chunks.size() > 1) m.StartWorker();
-  m.changed.notify_all();
-  m.Work();  // this thread sweeps too
-  {
-    std::unique_lock<std::mutex> lock(m.mutex);
-    m.changed.wait(lock, [&] { return m.busy == 0; });
+  if (!failed) {
+    if (m.chunks.size() > 1) m.StartWorker();
+    m.changed.notify_all();
+    m.Work();  // this thread sweeps too, until every chunk is taken
   }
-  m.StopWorker();
+  m.StopWorker();  // the worker ends with the chunk it took
   if (m.failure) std::rethrow_exception(m.failure);
   return m.Assemble(whole, propagators);
 }
@@ -882,6 +873,7 @@ struct BlockPropagator final : MagnusPropagator::Impl {
       : trajectory_(trajectory), flow_(model, trajectory, /*keep=*/false), n_(model.num_states()) {}
   void Compute(int segment, int first, int end, double t0, double t1, Matrix& u) override {
     u.setIdentity(n_, n_);
+    flow_.Regroup();  // each propagator from its own Jacobians alone, whatever came before
     flow_.Step(trajectory_.segments[segment], first, end, t0, t1, u);
     flow_.Flush(u);
   }
