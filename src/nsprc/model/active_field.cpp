@@ -150,8 +150,15 @@ Vector ActiveField::FilippovAdjointColumn(const DiscreteState& d, const double* 
   return AdjointColumnOf(work_);
 }
 
+void ActiveField::ProjectOntoWalls(const DiscreteState& d, const double* x, Vector& v) {
+  if (!d.AnySliding()) return;
+  RefreshBasis(d, x);
+  const Vector along = basis_block_.transpose() * v(basis_rows_);
+  v(basis_rows_) -= basis_block_ * along;
+}
+
 void ActiveField::ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z) {
-  if (d.AnySliding()) z = Projector(d, x) * z;
+  ProjectOntoWalls(d, x, z);
   if (d.SlidingOnSurface()) {
     const FilippovSides& s = Filippov(d, x);
     const Vector jump = s.Jump();

@@ -38,6 +38,9 @@ class ActiveField {
   const Vector& WallNormal(int j, const DiscreteState& d, const double* x);
   // Projector P onto the tangent space of every sliding wall (identity if none).
   const Matrix& Projector(const DiscreteState& d, const double* x);
+  // v <- P v, as a low-rank update on the rows the walls' normals touch (P is symmetric: the
+  // adjoint's projection too).
+  void ProjectOntoWalls(const DiscreteState& d, const double* x, Vector& v);
   // z -> the adjoint's projection in `d` where the sliding ends: P z for walls,
   // P_d^T z = z - n (d . z) / (n . d) for a switching surface; z unchanged if not sliding.
   void ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z);

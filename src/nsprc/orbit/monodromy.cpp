@@ -839,6 +839,12 @@ void StepPropagators::ApplyTransposed(size_t step, const Vector& z, Vector& out)
     const Eigen::Map<const Matrix> u(block, m, m);
     if (members.back() - members.front() + 1 == m) {  // consecutive states (a joint's)
       out.segment(members.front(), m).noalias() = u.transpose() * z.segment(members.front(), m);
+    } else if (m <= kPadded2) {  // gathered on the stack: no allocation per group and step
+      double gathered[kPadded2], product[kPadded2];
+      for (int i = 0; i < m; ++i) gathered[i] = z[members[i]];
+      Eigen::Map<Vector>(product, m).noalias() =
+          u.transpose() * Eigen::Map<const Vector>(gathered, m);
+      for (int i = 0; i < m; ++i) out[members[i]] = product[i];
     } else {
       out(members) = (u.transpose() * z(members)).eval();
     }

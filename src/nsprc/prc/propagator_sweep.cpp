@@ -24,11 +24,9 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
     dense.Evaluate(piece, t, x_.data());
     active_.ProjectAdjoint(seg.discrete, x_.data(), v);
   };
-  if (sliding) {
-    // Walls are affine: P is the same anywhere on the segment.
-    dense.Evaluate(seg.first_piece, seg.t_begin, x_.data());
-    projector_ = active_.Projector(seg.discrete, x_.data());
-  }
+  // Walls are affine: P is the same anywhere on the segment (a low-rank update).
+  if (sliding) dense.Evaluate(seg.first_piece, seg.t_begin, x_.data());
+  auto project_on_walls = [&](Vector& v) { active_.ProjectOntoWalls(seg.discrete, x_.data(), v); };
   size_t next_time = 0;
   bool first_step = true;
   while (next_step_ > 0 && propagators_.steps[next_step_ - 1].segment == segment) {
@@ -43,7 +41,7 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
     for (; next_time < times.size() && times[next_time] > t_begin; ++next_time) {
       inside_.Compute(segment, step.first_piece, step.end_piece, times[next_time], t_end, u_);
       w_.noalias() = u_.transpose() * z;
-      if (sliding) w_ = projector_ * w_;
+      if (sliding) project_on_walls(w_);
       if (on_surface) {
         project_on_surface(dense.FindPiece(times[next_time], step.first_piece, step.end_piece),
                            times[next_time], w_);
@@ -51,11 +49,8 @@ void PropagatorSweep::Sweep(int segment, Vector& z, const std::vector<double>& t
       observer(times[next_time], w_);
     }
     propagators_.ApplyTransposed(next_step_ - 1, z, w_);
-    if (sliding) {
-      z.noalias() = projector_ * w_;
-    } else {
-      z = w_;
-    }
+    z.swap(w_);
+    if (sliding) project_on_walls(z);
     if (on_surface) project_on_surface(step.first_piece, t_begin, z);
     if (at_steps) at_steps(t_begin, z);
     --next_step_;

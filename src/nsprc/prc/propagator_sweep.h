@@ -33,7 +33,7 @@ class PropagatorSweep {
   ActiveField active_;
   MagnusPropagator inside_;
   size_t next_step_;  // one past the latest step not yet swept
-  Matrix projector_, u_;
+  Matrix u_;
   Vector x_, w_;
 };
 
