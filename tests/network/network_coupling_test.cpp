@@ -54,6 +54,40 @@ double ClosedFormH(double k, double c, double psi) {
   return 0.5 * k * (std::sin(phi) - std::cos(phi) + c);
 }
 
+// A pathway repeated along a chain of twins is one function of the same cycles: its H is
+// computed once (NetworkView::TermKey). A term that differs only in a parameter's value is
+// another function, and gets its own H (shared, it would carry the first one's k).
+TEST(NetworkCoupling, RepeatedPathwaysShareTheirInteractionFunctionOnly) {
+  for (const double k2 : {0.05, 0.1}) {
+    const std::string text =
+        "format = \"nsprc-network 1\"\nname = \"twins\"\n"
+        "[instances.a]\nmodel = \"stuart-landau\"\n[instances.b]\nmodel = \"stuart-landau\"\n"
+        "[instances.c]\nmodel = \"stuart-landau\"\n"
+        "[parameters]\nk1 = 0.05\nk2 = " + std::to_string(k2) + "\n"
+        "[[coupling]]\nname = \"a_to_b\"\ntarget = \"b.x\"\nterm = \"k1*(a.x - b.x)\"\n"
+        "[[coupling]]\nname = \"b_to_c\"\ntarget = \"c.x\"\nterm = \"k2*(b.x - c.x)\"\n";
+    const auto m = ModelFromNetwork(CompileNetworkText(text, "twins.toml"));
+    const NetworkView& view = *m->network();
+    EXPECT_EQ(view.TermKey(0, *m) == view.TermKey(1, *m), k2 == 0.05) << k2;
+    EXPECT_FALSE(view.TermKey(0, *m).empty());
+    NetworkCouplingOptions options;
+    options.lags = 20;
+    const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+    ASSERT_TRUE(c.failed_instance.empty());
+    ASSERT_EQ(c.terms.size(), 2u);
+    for (size_t i = 0; i < c.lags.size(); ++i) {
+      EXPECT_NEAR(c.terms[0].h[i], ClosedFormH(0.05, 1.0, c.lags[i]), 1e-8) << i;
+      EXPECT_NEAR(c.terms[1].h[i], ClosedFormH(k2, 1.0, c.lags[i]), 1e-8) << k2 << " " << i;
+    }
+    // The pairs' locks follow their own terms: the same lag, one-way drives of any strength.
+    ASSERT_EQ(c.pairs.size(), 2u);
+    ASSERT_FALSE(c.pairs[0].locks.empty());
+    ASSERT_EQ(c.pairs[0].locks.size(), c.pairs[1].locks.size());
+    EXPECT_NEAR(c.pairs[0].locks[0].lag, c.pairs[1].locks[0].lag, 1e-8);
+    EXPECT_EQ(c.pairs[0].drift == c.pairs[1].drift, k2 == 0.05) << k2;
+  }
+}
+
 TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {
   const auto m = Pair(
       Diffusive("a", "b") + Diffusive("b", "a"));

@@ -48,6 +48,10 @@ class NetworkView {
   // Coupling term k's value at the composite state x, with the composite's parameters p and the
   // sides of its surfaces from d.
   virtual double Coupling(int k, const DiscreteState& d, const double* x, const double* p) const = 0;
+  // What term k computes, at `composite`'s parameter values and choices: a text two terms share
+  // only when they are the same function of their driven and driving instances' states (their
+  // interaction functions are then one, given the same instance cycles); "" if not known.
+  virtual std::string TermKey(int /*k*/, const HybridModel& /*composite*/) const { return ""; }
 };
 
 }  // namespace nsprc

@@ -1,5 +1,6 @@
 #include "nsprc/model_file/file_model.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -84,6 +85,55 @@ class FileNetworkView final : public NetworkView {
     double g = 0.0;
     network_->couplings[k].term.Run(d, x, p, &g);
     return g;
+  }
+
+  // The term's program and its surfaces' programs with every state read as the driven's or the
+  // driver's own, every parameter as its value, every choice as the one made, every side as the
+  // term's surface it reads: two terms of one pathway repeated along a chain give one text.
+  std::string TermKey(int k, const HybridModel& composite) const override {
+    const model_file::CouplingLayout& term = network_->couplings[k];
+    const CouplingTermInfo& info = term.info;
+    const NetworkInstance& driven = network_->instances[info.driven];
+    const NetworkInstance& driver = network_->instances[info.driver];
+    std::ostringstream key;
+    key.precision(17);
+    auto state = [&](int i) {
+      if (i >= driven.first_state && i < driven.first_state + driven.num_states) {
+        return "d" + std::to_string(i - driven.first_state);
+      }
+      if (i >= driver.first_state && i < driver.first_state + driver.num_states) {
+        return "D" + std::to_string(i - driver.first_state);
+      }
+      return "x" + std::to_string(i);  // another instance's: shared with no other term
+    };
+    auto surface = [&](int s) {
+      const auto at = std::find(info.surfaces.begin(), info.surfaces.end(), s);
+      return at != info.surfaces.end() ? "s" + std::to_string(at - info.surfaces.begin())
+                                       : "S" + std::to_string(s);
+    };
+    auto program = [&](const model_file::Tape& tape) {
+      for (const model_file::Instruction& in : tape.code) {
+        key << static_cast<int>(in.op) << ',' << in.a << ',' << in.b << ',' << in.c << ',';
+        switch (in.op) {
+          case model_file::Op::kConst: key << in.value; break;
+          case model_file::Op::kPowConst: key << in.value; break;
+          case model_file::Op::kState: key << state(in.index); break;
+          case model_file::Op::kParam: key << composite.parameters()[in.index]; break;
+          case model_file::Op::kSide: key << surface(in.index) << in.value; break;
+          case model_file::Op::kChoice:
+            key << tape.choice_registers[in.first_choice + composite.choices()[in.index]];
+            break;
+          default: break;
+        }
+        key << ';';
+      }
+      for (int out : tape.outputs) key << "o" << out;
+      key << '|';
+    };
+    key << "t" << info.target_state - driven.first_state << '|';
+    program(term.term);
+    for (int s : info.surfaces) program(network_->composite.surfaces[s]);
+    return key.str();
   }
 
  private:

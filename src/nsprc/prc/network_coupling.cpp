@@ -229,8 +229,10 @@ std::pair<std::vector<double>, std::vector<LockedLag>> DriftAndLocks(
 }
 
 // The pairs in the order of their first term, each refined on its own worker (`threads`, 0: all).
+// `same_as`: per term, the first term with the same H (Prepared::same_as). A pair whose terms and
+// instances are an earlier pair's (a chain's joints) has its drift and locks.
 void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& terms,
-               double tolerance, bool stable_only, int threads) {
+               const std::vector<int>& same_as, double tolerance, bool stable_only, int threads) {
   std::set<std::pair<int, int>> seen;
   for (const CouplingTermResult& term : run.terms) {
     const auto key = std::minmax(term.driven, term.driver);
@@ -240,10 +242,38 @@ void FindPairs(NetworkCoupling& run, const std::vector<InteractionQuadrature>& t
     pair.second = key.second;
     run.pairs.push_back(std::move(pair));
   }
-  ParallelFor(static_cast<int>(run.pairs.size()), threads, [&](int, int p) {
-    PairLocking& pair = run.pairs[p];
+  // What a pair's drift depends on: both instances' cycles and network periods, and its terms
+  // each way (as their first twins, with their zero flags) in the order Drift sums them.
+  using PairKey = std::tuple<const LimitCycle*, const LimitCycle*, double, double,
+                             std::vector<std::pair<int, bool>>, std::vector<std::pair<int, bool>>>;
+  std::vector<int> twin(run.pairs.size());
+  std::map<PairKey, int> first_with;
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    const PairLocking& pair = run.pairs[p];
+    const InstanceCycle& a = run.instances[pair.first];
+    const InstanceCycle& b = run.instances[pair.second];
+    PairKey key{a.cycle.get(), b.cycle.get(), a.network_period, b.network_period, {}, {}};
+    for (size_t k = 0; k < run.terms.size(); ++k) {
+      const CouplingTermResult& term = run.terms[k];
+      const std::pair<int, bool> entry{same_as[k], term.zero_to_accuracy};
+      if (term.driven == pair.first && term.driver == pair.second) std::get<4>(key).push_back(entry);
+      if (term.driven == pair.second && term.driver == pair.first) std::get<5>(key).push_back(entry);
+    }
+    twin[p] = first_with.emplace(std::move(key), static_cast<int>(p)).first->second;
+  }
+  std::vector<int> own;
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    if (twin[p] == static_cast<int>(p)) own.push_back(static_cast<int>(p));
+  }
+  ParallelFor(static_cast<int>(own.size()), threads, [&](int, int i) {
+    PairLocking& pair = run.pairs[own[i]];
     std::tie(pair.drift, pair.locks) = DriftAndLocks(run, pair, terms, 1.0, tolerance, stable_only);
   });
+  for (size_t p = 0; p < run.pairs.size(); ++p) {
+    if (twin[p] == static_cast<int>(p)) continue;
+    run.pairs[p].drift = run.pairs[twin[p]].drift;
+    run.pairs[p].locks = run.pairs[twin[p]].locks;
+  }
 }
 
 // Instance phases from the lags of the pairs (nan: that pair is left out), spreading from the
@@ -402,6 +432,9 @@ struct Prepared {
   std::vector<CoupledPair> coupled;
   std::vector<CouplingFunction> functions;
   std::vector<InteractionQuadrature> terms;  // of coupled[k] and functions[k]
+  // Per term, the first term with the same H: the same function (NetworkView::TermKey) of the
+  // same instance cycles, as a pathway repeated along a chain is; itself if none.
+  std::vector<int> same_as;
 };
 
 // False (with prepared.coupling.failed_instance set) if an instance's cycle or iPRC failed.
@@ -421,9 +454,17 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
     c.terms.push_back({info.name, info.driven, info.driver, {}});
   }
   // After the two vectors above are complete: each quadrature points into them.
+  std::map<std::tuple<const LimitCycle*, const Iprc*, const LimitCycle*, std::string>, int> first;
   for (size_t k = 0; k < prepared.coupled.size(); ++k) {
     prepared.terms.emplace_back(prepared.coupled[k], prepared.functions[k],
                                 options.coarse_quadrature ? kStartQuadratureSteps : 1);
+    const CoupledPair& pair = prepared.coupled[k];
+    std::string key = network.TermKey(static_cast<int>(k), composite);
+    const int index = static_cast<int>(k);
+    prepared.same_as.push_back(
+        key.empty() ? index
+                    : first.emplace(std::make_tuple(pair.driven, pair.iprc, pair.driver, std::move(key)),
+                                    index).first->second);
   }
   SetNetworkPeriods(c);
   return true;
@@ -821,8 +862,11 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
   const int phase_model =
       out.pairs_are_network ? 0 : kNetworkLockStarts * (options.stable_locks_only ? 1 : 2);
   const int total = count + phase_model + (options.check ? 1 : 0);
+  std::vector<std::vector<double>> tables(count);  // before the checks zero any
   for (int k = 0; k < count; ++k) {
-    out.terms[k].h = InteractionFunction(terms[k], out.lags, options.threads);
+    const int twin = prepared.same_as[k];
+    tables[k] = twin == k ? InteractionFunction(terms[k], out.lags, options.threads) : tables[twin];
+    out.terms[k].h = tables[k];
     if (!options.coarse_quadrature) {
       CheckQuadrature(terms[k], out.lags, options.cycle.simulation.accuracy, out.instances,
                       options.threads, out.terms[k]);
@@ -830,7 +874,8 @@ void AnalyzePrepared(const HybridModel& composite, const NetworkCouplingOptions&
     if (progress) progress(k + 1, total);
     stop_here();
   }
-  FindPairs(out, terms, options.lock_tolerance, options.stable_locks_only, options.threads);
+  FindPairs(out, terms, prepared.same_as, options.lock_tolerance, options.stable_locks_only,
+            options.threads);
   stop_here();
   if (!out.pairs_are_network) {
     // Newton on H with central differences: below 1e-9 the quadrature's own error decides.
