@@ -2,7 +2,12 @@
 
 // Shared helpers for the test suite.
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <ostream>
 
@@ -34,6 +39,21 @@ std::string InputErrorMessage(Action action) {
   }
   ADD_FAILURE() << "expected InputError, nothing was thrown";
   return "";
+}
+
+// The whole file at `path` ("" if it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A path in the test's temporary folder, "PREFIX_NAME_PID", with nothing left there from an
+// earlier run.
+inline std::filesystem::path FreshTempPath(const std::string& prefix, const std::string& name) {
+  const auto path = std::filesystem::path(::testing::TempDir()) /
+                    (prefix + "_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(path);
+  return path;
 }
 
 }  // namespace nsprc::testing

@@ -24,19 +24,12 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+using testing::ReadFile;
+
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("nsprc_coupling_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const auto dir = testing::FreshTempPath("nsprc_coupling", name);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::string Diffusive(const std::string& driver, const std::string& driven) {

@@ -27,10 +27,7 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("nsprc_api_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
+  return testing::FreshTempPath("nsprc_api", name);
 }
 
 TEST(ApiRuns, IprcRecordCarriesTheClosedFormWithItsDiagnostics) {

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "test_util.h"
+
 namespace nsprc::cli_test {
 
 inline constexpr int kExitNumericalFailure = 1;
@@ -49,10 +51,7 @@ inline CliRun RunCli(const std::string& arguments) {
   return run;
 }
 
-inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using nsprc::testing::ReadFile;
 
 // A test with its own temporary folder, removed afterwards.
 class CliTest : public ::testing::Test {

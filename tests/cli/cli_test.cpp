@@ -201,7 +201,7 @@ TEST_F(CliTest, SimulateWritesItsFiles) {
   EXPECT_EQ(summary.at("accuracy").at("rtol").get<double>(), 1e-10);  // the default, verbatim
   EXPECT_EQ(summary.at("t_end").get<double>(), 7.0);
   EXPECT_GT(summary.at("counts").at("steps").get<long>(), 0);
-  EXPECT_THAT(summary.at("provenance").at("version").get<std::string>(), Not(testing::IsEmpty()));
+  EXPECT_THAT(summary.at("provenance").at("version").get<std::string>(), Not(::testing::IsEmpty()));
   EXPECT_THAT(summary.at("provenance").at("command").get<std::string>(),
               HasSubstr("simulate square-walls --t-end 7"));
 }

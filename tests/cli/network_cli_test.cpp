@@ -98,12 +98,19 @@ TEST_F(NetworkCliTest, AnalysesReadANetworkAndItsDottedNames) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,a.x,a.y,b.x,b.y");
 }
 
+// `nsprc coupling` on the pair with a_to_b's term k*(a.x - b.x) replaced by `term`, written to
+// `file`, at 16 lags.
+CliRun CouplingWithTerm(const std::string& term, const std::filesystem::path& file) {
+  std::string text = kPair;
+  text.replace(text.find("k*(a.x - b.x)"), 13, term);
+  std::ofstream(file) << text;
+  return RunCli("coupling " + ShellQuote(file.string()) + " --lags 16 --out " +
+                ShellQuote((file.parent_path() / "out").string()));
+}
+
 // sqrt(a.x) of a state that goes negative: H is NaN, and the run says so instead of "ok".
 TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
-  std::string text = kPair;
-  text.replace(text.find("k*(a.x - b.x)"), 13, "k*sqrt(a.x)");
-  std::ofstream(dir_ / "root.toml") << text;
-  const CliRun run = RunCli("coupling " + Quoted("root.toml") + " --lags 16 --out " + Quoted("out"));
+  const CliRun run = CouplingWithTerm("k*sqrt(a.x)", dir_ / "root.toml");
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("coupling term 'a_to_b': H is not finite"));
   EXPECT_THAT(ReadFile(dir_ / "out" / "summary.json"), HasSubstr("interaction_not_finite"));
@@ -112,10 +119,7 @@ TEST_F(NetworkCliTest, ACouplingTermThatIsNotFiniteAlongTheCyclesFails) {
 // log(a.x) is NaN wherever a.x < 0: H is NaN at every lag, and gnuplot, which stops at a plot
 // with no defined point, used to fail; the plot leaves the column out and says so in its title.
 TEST_F(NetworkCliTest, AnHThatIsNotFiniteAtAnyLagIsLeftOutOfThePlot) {
-  std::string text = kPair;
-  text.replace(text.find("k*(a.x - b.x)"), 13, "k*log(a.x - 2)");
-  std::ofstream(dir_ / "log.toml") << text;
-  const CliRun run = RunCli("coupling " + Quoted("log.toml") + " --lags 16 --out " + Quoted("out"));
+  const CliRun run = CouplingWithTerm("k*log(a.x - 2)", dir_ / "log.toml");
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("H is not finite"));
   EXPECT_THAT(run.output, ::testing::Not(HasSubstr("gnuplot failed")));

@@ -82,7 +82,7 @@ TEST_F(SweepCliTest, StuartLandauTableFilesAndPlot) {
   EXPECT_THAT(run.output, Not(HasSubstr("\033[K")));  // no progress bar off a terminal
 
   EXPECT_THAT(ReadFile(Out("sweep.csv")),
-              testing::StartsWith("index,w,status,message,period,max_nontrivial_multiplier,"
+              ::testing::StartsWith("index,w,status,message,period,max_nontrivial_multiplier,"
                                   "trivial_multiplier_error,max_normalization_error,rhythm,"
                                   "same_rhythm,rhythm_period,events,iprc_file\n"));
   const std::vector<Row> rows = ReadTable(Out("sweep.csv"));
@@ -108,7 +108,7 @@ TEST_F(SweepCliTest, StuartLandauTableFilesAndPlot) {
     EXPECT_EQ(row.at("same_rhythm"), "yes");
     const std::string file = "iprc/point_000" + row.at("index") + ".csv";
     EXPECT_EQ(row.at("iprc_file"), file);
-    EXPECT_THAT(ReadFile(Out(file)), testing::StartsWith("t,x,y\n"));
+    EXPECT_THAT(ReadFile(Out(file)), ::testing::StartsWith("t,x,y\n"));
   }
 
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(Out("summary.json")));

@@ -150,11 +150,11 @@ Vector ActiveField::FilippovAdjointColumn(const DiscreteState& d, const double* 
   return AdjointColumnOf(work_);
 }
 
-void ActiveField::ProjectOntoWalls(const DiscreteState& d, const double* x, Vector& v) {
+void ActiveField::ProjectOntoWalls(const DiscreteState& d, const double* x, Eigen::Ref<Vector> v) {
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
-  const Vector along = basis_block_.transpose() * v(basis_rows_);
-  v(basis_rows_) -= basis_block_ * along;
+  along_.noalias() = basis_block_.transpose() * v(basis_rows_);
+  v(basis_rows_) -= basis_block_ * along_;
 }
 
 void ActiveField::ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z) {
@@ -173,11 +173,7 @@ void ActiveField::Field(const DiscreteState& d, const double* x, double* f) {
     return;
   }
   model_.FreeField(d, x, f);
-  if (!d.AnySliding()) return;
-  RefreshBasis(d, x);
-  const auto b = basis_.leftCols(sliding_rank_);
-  Eigen::Map<Vector> out(f, model_.num_states());
-  out -= b * (b.transpose() * out);
+  ProjectOntoWalls(d, x, Eigen::Map<Vector>(f, model_.num_states()));
 }
 
 void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx) {

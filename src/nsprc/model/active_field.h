@@ -40,7 +40,7 @@ class ActiveField {
   const Matrix& Projector(const DiscreteState& d, const double* x);
   // v <- P v, as a low-rank update on the rows the walls' normals touch (P is symmetric: the
   // adjoint's projection too).
-  void ProjectOntoWalls(const DiscreteState& d, const double* x, Vector& v);
+  void ProjectOntoWalls(const DiscreteState& d, const double* x, Eigen::Ref<Vector> v);
   // z -> the adjoint's projection in `d` where the sliding ends: P z for walls,
   // P_d^T z = z - n (d . z) / (n . d) for a switching surface; z unchanged if not sliding.
   void ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z);
@@ -93,6 +93,7 @@ class ActiveField {
   int sliding_rank_ = 0;
   std::vector<int> basis_rows_;  // the states where a column of the basis is nonzero
   Matrix basis_block_;           // the basis at those rows
+  Vector along_;                 // B^T v, for ProjectOntoWalls
   Matrix work_;
 };
 

@@ -609,6 +609,18 @@ struct MonodromyStream::Impl {
   Impl(const HybridModel& model, bool coarse, bool keep)
       : model(model), coarse(coarse), keep(keep) {}
 
+  // Hands over every complete chunk of `recording` not handed over yet (under the lock); true if
+  // any.
+  bool HandOverChunks(const Trajectory& recording) {
+    bool handed = false;
+    for (size_t end = ChunkEnd(recording, next_segment); end > 0;
+         end = ChunkEnd(recording, next_segment)) {
+      HandOver(recording, end);
+      handed = true;
+    }
+    return handed;
+  }
+
   // Hands over segments [next_segment, end) as a chunk (under the lock).
   void HandOver(const Trajectory& recording, size_t end) {
     Chunk& chunk = chunks.emplace_back();
@@ -744,11 +756,7 @@ void MonodromyStream::Recorded(const Trajectory& so_far) {
   {
     std::lock_guard<std::mutex> lock(m.mutex);
     if (m.stop || m.complete) return;
-    for (size_t end = ChunkEnd(so_far, m.next_segment); end > 0;
-         end = ChunkEnd(so_far, m.next_segment)) {
-      m.HandOver(so_far, end);
-      handed = true;
-    }
+    handed = m.HandOverChunks(so_far);
   }
   if (handed) {
     m.StartWorker();
@@ -765,10 +773,7 @@ MonodromyResult MonodromyStream::Finish(const Trajectory& whole, StepPropagators
     failed = m.failure != nullptr;
     if (m.stop && !failed) throw std::logic_error("MonodromyStream::Finish: stopped");
     if (!failed) {
-      for (size_t end = ChunkEnd(whole, m.next_segment); end > 0;
-           end = ChunkEnd(whole, m.next_segment)) {
-        m.HandOver(whole, end);
-      }
+      m.HandOverChunks(whole);
       m.HandOver(whole, whole.segments.size());
       m.complete = true;
     }
