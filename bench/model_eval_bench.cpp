@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "models/registry.h"
+#include "models/sns_chain/sns_chain.h"
 #include "nsprc/model_file/file_model.h"
 
 namespace nsprc {
@@ -44,6 +45,46 @@ void BM_SnsHipJacobian(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SnsHipJacobian)->ArgName("file")->Arg(0)->Arg(1);
+
+// The 10-joint chain's composite field (70 states) and its compressed Jacobian, at its initial
+// state: what one step of the network's integration evaluates.
+void BM_ChainField(benchmark::State& state) {
+  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  const Vector x = model->InitialState();
+  const DiscreteState d = model->DiscreteAt(x);
+  Vector f(x.size());
+  for (auto _ : state) {
+    model->FreeField(d, x.data(), f.data());
+    benchmark::DoNotOptimize(f.data());
+  }
+}
+BENCHMARK(BM_ChainField);
+
+void BM_ChainJacobian(benchmark::State& state) {
+  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  const Vector x = model->InitialState();
+  const DiscreteState d = model->DiscreteAt(x);
+  Matrix j(x.size(), x.size());
+  for (auto _ : state) {
+    model->FreeJacobian(d, x.data(), j.data());
+    benchmark::DoNotOptimize(j.data());
+  }
+}
+BENCHMARK(BM_ChainJacobian);
+
+// All the chain's surfaces at one state: what a step's root check evaluates.
+void BM_ChainSurfaces(benchmark::State& state) {
+  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  const Vector x = model->InitialState();
+  const DiscreteState d = model->DiscreteAt(x);
+  Vector g(model->num_surfaces());
+  for (auto _ : state) {
+    for (int k = 0; k < model->num_surfaces(); ++k) g[k] = model->Surface(k, d, x.data());
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.counters["surfaces"] = model->num_surfaces();
+}
+BENCHMARK(BM_ChainSurfaces);
 
 }  // namespace
 }  // namespace nsprc

@@ -3,6 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include "models/registry.h"
+#include "models/sns_chain/sns_chain.h"
+#include "nsprc/model_file/file_model.h"
+#include "nsprc/prc/model_cycle.h"
 #include "nsprc/sim/rhythm.h"
 #include "nsprc/sim/simulate.h"
 
@@ -28,14 +31,12 @@ const OnCycle& SnsHipOnCycle(const HybridModel& model) {
   return on_cycle;
 }
 
-void BM_SnsHipOnePeriod(benchmark::State& state) {
-  const auto model = MakeBuiltinModel("sns-hip");
-  const OnCycle& c = SnsHipOnCycle(*model);
+void OnePeriod(benchmark::State& state, const HybridModel& model, const OnCycle& c) {
   SimulationOptions options;
   options.recording = state.range(0) ? Recording::kFull : Recording::kEvents;
   SimulationCounters counters;
   for (auto _ : state) {
-    const SimulationResult r = Simulate(*model, c.x0, 0.0, c.period, options);
+    const SimulationResult r = Simulate(model, c.x0, 0.0, c.period, options);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     counters = r.counters;
     benchmark::DoNotOptimize(r.final_state.data());
@@ -46,7 +47,21 @@ void BM_SnsHipOnePeriod(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(counters.events);
   state.SetLabel(state.range(0) ? "dense output recorded" : "events only");
 }
+
+void BM_SnsHipOnePeriod(benchmark::State& state) {
+  const auto model = MakeBuiltinModel("sns-hip");
+  OnePeriod(state, *model, SnsHipOnCycle(*model));
+}
 BENCHMARK(BM_SnsHipOnePeriod)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// The 10-joint chain (70 states): its steps are shared by ten joints and cut at all their events.
+void BM_ChainOnePeriod(benchmark::State& state) {
+  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  const LimitCycle cycle = FindModelCycle(*model, {});
+  if (!cycle.ok()) state.SkipWithError(cycle.message.c_str());
+  OnePeriod(state, *model, OnCycle{cycle.x0, cycle.period});
+}
+BENCHMARK(BM_ChainOnePeriod)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace nsprc

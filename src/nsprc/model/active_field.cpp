@@ -9,7 +9,8 @@ ActiveField::ActiveField(const HybridModel& model)
       jacobian_(model.num_states(), model.num_states()),
       basis_(model.num_states(), model.num_walls()),
       projector_(model.num_states(), model.num_states()),
-      normals_(model.num_states(), model.num_walls()) {}
+      normals_(model.num_states(), model.num_walls()),
+      normal_rows_(model.num_walls()) {}
 
 void ActiveField::RefreshCache(const DiscreteState& d, const double* x) {
   if (cached_version_ == model_.parameter_version()) return;
@@ -18,6 +19,10 @@ void ActiveField::RefreshCache(const DiscreteState& d, const double* x) {
     model_.WallGradient(j, d, x, grad.data());
     const double norm = grad.norm();
     normals_.col(j) = norm > 0 ? Vector(grad / norm) : grad;
+    normal_rows_[j].clear();
+    for (int i = 0; i < grad.size(); ++i) {
+      if (normals_(i, j) != 0) normal_rows_[j].push_back(i);
+    }
   }
   cached_version_ = model_.parameter_version();
   basis_mask_ = projector_mask_ = ~std::uint64_t{0};
@@ -54,16 +59,17 @@ const Vector& ActiveField::WallNormal(int j, const DiscreteState& d, const doubl
 
 double ActiveField::WallPush(int j, const DiscreteState& d, const double* x) {
   RefreshCache(d, x);
-  model_.FreeField(d, x, free_.data());
-  return normals_.col(j).dot(free_);
+  const std::vector<int>& rows = normal_rows_[j];
+  free_rows_.resize(rows.size());
+  model_.FreeFieldRows(d, x, rows, free_rows_.data());
+  double push = 0.0;
+  for (size_t i = 0; i < rows.size(); ++i) push += normals_(rows[i], j) * free_rows_[i];
+  return push;
 }
 
 void ActiveField::SlidingWallPushes(const DiscreteState& d, const double* x, double* push) {
-  if (!d.AnySliding()) return;
-  RefreshCache(d, x);
-  model_.FreeField(d, x, free_.data());
   for (int j = 0; j < model_.num_walls(); ++j) {
-    if (d.Sliding(j)) push[j] = normals_.col(j).dot(free_);
+    if (d.Sliding(j)) push[j] = WallPush(j, d, x);
   }
 }
 

@@ -31,8 +31,8 @@ class ActiveField {
 
   // n . F_free for wall j with its unit inward normal n: negative pushes into the wall.
   double WallPush(int j, const DiscreteState& d, const double* x);
-  // The push of every wall the state slides along into push[j] (the others are left alone):
-  // one evaluation of the free field for all of them.
+  // The push of every wall the state slides along into push[j] (the others are left alone).
+  // Each reads the free field's entries where its normal is nonzero only (FreeFieldRows).
   void SlidingWallPushes(const DiscreteState& d, const double* x, double* push);
   // Unit inward normal of wall j at x.
   const Vector& WallNormal(int j, const DiscreteState& d, const double* x);
@@ -87,6 +87,8 @@ class ActiveField {
   // Cache: unit normals (one column per wall), valid for `cached_version_` of the parameters,
   // and the projector for the sliding set `projector_mask_`.
   Matrix normals_;
+  std::vector<std::vector<int>> normal_rows_;  // per wall: where its normal is nonzero
+  std::vector<double> free_rows_;              // the free field there
   std::uint64_t cached_version_ = 0;
   std::uint64_t basis_mask_ = ~std::uint64_t{0};
   std::uint64_t projector_mask_ = ~std::uint64_t{0};

@@ -31,6 +31,10 @@ using AutoDiff = Eigen::AutoDiffScalar<AutoDiffDerivatives>;
 // and, if it declares reset guards (SurfaceKind::kReset), the reset map x+ = R_k(x-):
 //   template <class T> void Reset(int k, const DiscreteState&, const T* x, const T* p, T* x_after) const;
 // written once for any scalar T (use `using std::exp;` etc. so that AutoDiff overloads are found).
+// Equations that evaluate all surfaces, or single entries of the field, cheaper than one by one
+// or all at once may provide (values as Surface and Field give them)
+//   void Surfaces(const DiscreteState&, const double* x, const double* p, double* g) const;
+//   double FieldRow(int i, const DiscreteState&, const double* x, const double* p) const;
 // Equations that index x, p, surfaces, walls or choices by enums declare how many each enum has,
 //   static constexpr int kNumStates, kNumParameters, kNumSurfaces, kNumWalls, kNumChoices;
 // (any of them), and the constructor checks each against the spec: an enum that no longer
@@ -105,6 +109,23 @@ class AutoDiffModel final : public HybridModel {
 
   double Surface(int k, const DiscreteState& d, const double* x) const override {
     return SurfaceOf(k, d, x, parameters().data());
+  }
+  void Surfaces(const DiscreteState& d, const double* x, double* g) const override {
+    if constexpr (requires { equations_.Surfaces(d, x, x, g); }) {
+      equations_.Surfaces(d, x, parameters().data(), g);
+    } else {
+      HybridModel::Surfaces(d, x, g);
+    }
+  }
+  void FreeFieldRows(const DiscreteState& d, const double* x, const std::vector<int>& rows,
+                     double* values) const override {
+    if constexpr (requires { equations_.FieldRow(0, d, x, x); }) {
+      for (size_t i = 0; i < rows.size(); ++i) {
+        values[i] = equations_.FieldRow(rows[i], d, x, parameters().data());
+      }
+    } else {
+      HybridModel::FreeFieldRows(d, x, rows, values);
+    }
   }
   void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const override {
     Differentiate(1, num_states(), [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {

@@ -111,6 +111,18 @@ namespace {
 }
 }  // namespace
 
+void HybridModel::Surfaces(const DiscreteState& d, const double* x, double* g) const {
+  for (int k = 0; k < num_surfaces(); ++k) g[k] = Surface(k, d, x);
+}
+
+void HybridModel::FreeFieldRows(const DiscreteState& d, const double* x, const std::vector<int>& rows,
+                                double* values) const {
+  thread_local Vector f;
+  f.resize(num_states());
+  FreeField(d, x, f.data());
+  for (size_t i = 0; i < rows.size(); ++i) values[i] = f[rows[i]];
+}
+
 void HybridModel::Reset(int k, const DiscreteState&, const double*, double*) const {
   NoReset(*this, k);
 }

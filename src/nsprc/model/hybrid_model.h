@@ -55,6 +55,13 @@ class HybridModel {
   virtual void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const = 0;
   virtual void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const = 0;
   virtual double Surface(int k, const DiscreteState& d, const double* x) const = 0;
+  // Every surface's g into g (length num_surfaces()), each as Surface gives it: what a step's
+  // root check needs, in one pass for models that share work between their surfaces.
+  virtual void Surfaces(const DiscreteState& d, const double* x, double* g) const;
+  // Some entries of the free field, values[i] = f[rows[i]], each as FreeField gives it: a
+  // wall's push reads one joint's rows of a network's field.
+  virtual void FreeFieldRows(const DiscreteState& d, const double* x, const std::vector<int>& rows,
+                             double* values) const;
   virtual void SurfaceGradient(int k, const DiscreteState& d, const double* x, double* grad) const = 0;
   virtual double Wall(int j, const DiscreteState& d, const double* x) const = 0;
   virtual void WallGradient(int j, const DiscreteState& d, const double* x, double* grad) const = 0;

@@ -38,6 +38,14 @@ struct FileEquations {
     model->surfaces[k].Run(d, x, p, &g);
     return g;
   }
+  void Surfaces(const DiscreteState& d, const double* x, const double* p, double* g) const {
+    model->all_surfaces.Run(d, x, p, g);
+  }
+  double FieldRow(int i, const DiscreteState& d, const double* x, const double* p) const {
+    double f;
+    model->field_rows[i].Run(d, x, p, &f);
+    return f;
+  }
   template <class T>
   T Wall(int j, const DiscreteState& d, const T* x, const T* p) const {
     T c;

@@ -285,7 +285,9 @@ class Builder {
                  " cannot be slid along (it must be a jump surface, affine in the states)");
     }
     out.field = Tape::Of(graph_, field);
+    for (int f : field) out.field_rows.push_back(Tape::Of(graph_, {f}));
     for (int g : surfaces_) out.surfaces.push_back(Tape::Of(graph_, {g}));
+    out.all_surfaces = Tape::Of(graph_, surfaces_);
     for (int c : walls_) out.walls.push_back(Tape::Of(graph_, {c}));
     out.resets.resize(surfaces_.size());
     out.reset_maps.resize(surfaces_.size());

@@ -53,6 +53,10 @@ struct CompiledModel {
   std::vector<std::string> notes;              // for `nsprc check`: unused definitions, ...
   Tape field;
   std::vector<Tape> surfaces;
+  // The same programs in other cuts: every surface in one (a step's root check), and each
+  // entry of the field on its own (a wall's push reads a few).
+  Tape all_surfaces;
+  std::vector<Tape> field_rows;
   std::vector<Tape> walls;
   // Per surface: a reset guard's map (n outputs, the new state); empty for the other surfaces.
   std::vector<Tape> resets;

@@ -68,9 +68,20 @@ class HybridIntegrator::System final : public OdeSystem {
   }
   long non_finite_fields = 0;  // field evaluations CVODES was refused
 
+  // The surfaces at x in the current discrete state if the last root check evaluated them there
+  // (CVODES checks the roots at the end of each step, where the sides are checked next), or null.
+  const double* SurfacesAt(const double* x) const {
+    const int n = model_.num_states();
+    if (last_x_.size() != static_cast<size_t>(n) || !(last_discrete_ == discrete_)) return nullptr;
+    return std::equal(x, x + n, last_x_.begin()) ? last_g_.data() : nullptr;
+  }
+
   int Roots(double, const double* x, double* g) override {
-    const int ns = model_.num_surfaces();
-    for (int k = 0; k < ns; ++k) g[k] = model_.Surface(k, discrete_, x);
+    const int n = model_.num_states(), ns = model_.num_surfaces();
+    model_.Surfaces(discrete_, x, g);
+    last_x_.assign(x, x + n);
+    last_g_.assign(g, g + ns);
+    last_discrete_ = discrete_;
     for (size_t k = 0; k < exit_slot_.size(); ++k) {
       if (exit_slot_[k] >= 0) g[exit_slot_[k]] = 1.0;
     }
@@ -94,6 +105,8 @@ class HybridIntegrator::System final : public OdeSystem {
   const DiscreteState& discrete_;
   const std::vector<int>& exit_slot_;
   Matrix jacobian_;
+  std::vector<double> last_x_, last_g_;
+  DiscreteState last_discrete_;
 };
 
 HybridIntegrator::HybridIntegrator(const HybridModel& model, const SimulationOptions& options)
@@ -697,9 +710,11 @@ bool HybridIntegrator::HandleRoots() {
 bool HybridIntegrator::CheckSides() {
   const int first_new = static_cast<int>(trajectory_.events.size());
   bool loaded = false;
+  // Valid until an event changes the discrete state or the state.
+  const double* evaluated = system_->SurfacesAt(x_.data());
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     if (discrete_.filippov == k) continue;
-    const double g = model_.Surface(k, discrete_, x_.data());
+    const double g = evaluated ? evaluated[k] : model_.Surface(k, discrete_, x_.data());
     const int sign = g > 0 ? 1 : (g < 0 ? -1 : discrete_.side[k]);
     if (sign == discrete_.side[k]) continue;
     // Just after sliding along it ended, or on a reset's guard (a start just after an impact),
@@ -713,6 +728,7 @@ bool HybridIntegrator::CheckSides() {
     }
     if (!loaded) LoadVariational();
     loaded = true;
+    evaluated = nullptr;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
   }
   if (new_events_ > 0 && !EndSlidingTheJumpsEnd(first_new)) return false;
