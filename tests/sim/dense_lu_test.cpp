@@ -31,16 +31,25 @@ std::vector<double> SolveWith(SUNLinearSolver solver, SUNContext context, int n,
   return out;
 }
 
-// Blocks of `block` states on the diagonal, and (if `coupled`) one entry from each block into
-// the next, as a pathway between joints; zero elsewhere.
-std::vector<double> NetworkLikeMatrix(int n, int block, bool coupled, std::mt19937_64& random) {
+enum class Pathways { kNone, kForward, kBothWays };
+
+// Blocks of `block` states on the diagonal, and one entry from each block into the next (and,
+// both ways, back into the one before), as pathways between joints; zero elsewhere. Both ways,
+// every block's first diagonal entry is zero and some entries are -0: the pivots swap rows.
+std::vector<double> NetworkLikeMatrix(int n, int block, Pathways pathways, std::mt19937_64& random) {
   std::uniform_real_distribution<double> value(-1.0, 1.0);
   std::vector<double> a(static_cast<size_t>(n) * n, 0.0);
+  const bool both = pathways == Pathways::kBothWays;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       const bool same_block = i / block == j / block;
-      const bool pathway = coupled && i / block == j / block + 1 && i % block == 0 && j % block == 2;
-      if (same_block || pathway || block >= n) a[i + static_cast<size_t>(n) * j] = value(random);
+      const bool forward = pathways != Pathways::kNone && i / block == j / block + 1 &&
+                           i % block == 0 && j % block == 2;
+      const bool back = both && i / block + 1 == j / block && i % block == 3 && j % block == 1;
+      double& entry = a[i + static_cast<size_t>(n) * j];
+      if (same_block || forward || back || block >= n) entry = value(random);
+      if (both && same_block && i == j && i % block == 0) entry = 0.0;
+      if (both && same_block && (i + 2 * j) % 11 == 0) entry = -0.0;
     }
   }
   return a;
@@ -50,10 +59,11 @@ TEST(DenseLu, SolvesAsSundialsDenseSolverToTheLastBit) {
   SUNContext context = nullptr;
   ASSERT_EQ(SUNContext_Create(nullptr, &context), 0);
   std::mt19937_64 random(7);
-  for (const auto& [n, block, coupled] :
-       std::vector<std::tuple<int, int, bool>>{{56, 7, false}, {56, 7, true}, {21, 7, true},
-                                               {9, 9, false}, {1, 1, false}}) {
-    const std::vector<double> a = NetworkLikeMatrix(n, block, coupled, random);
+  for (const auto& [n, block, pathways] : std::vector<std::tuple<int, int, Pathways>>{
+           {56, 7, Pathways::kNone}, {56, 7, Pathways::kForward}, {21, 7, Pathways::kForward},
+           {70, 7, Pathways::kBothWays}, {14, 7, Pathways::kBothWays}, {9, 9, Pathways::kNone},
+           {1, 1, Pathways::kNone}}) {
+    const std::vector<double> a = NetworkLikeMatrix(n, block, pathways, random);
     std::vector<double> b(n);
     for (double& v : b) v = std::uniform_real_distribution<double>(-1.0, 1.0)(random);
     N_Vector y = N_VNew_Serial(n, context);

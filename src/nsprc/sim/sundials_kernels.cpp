@@ -1,6 +1,8 @@
 #include "nsprc/sim/internal/sundials_kernels.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -157,56 +159,94 @@ void UseForMatrix(SUNMatrix a) {
 
 // The dense LU CVODES solves its Newton systems with. A network's Jacobian is nearly block
 // diagonal, and so are its factors (partial pivoting never picks a zero): each column's nonzero
-// range is kept, so a solve costs the blocks' size, not n^2. Skipping exact zeros leaves every
-// sum as SUNDlsMat_denseGETRF/GETRS form it.
+// range is kept, so a factorisation and a solve cost the blocks' size, not n^3 and n^2. Skipping
+// exact zeros leaves every sum as SUNDlsMat_denseGETRF/GETRS form it.
 struct DenseLu {
-  explicit DenseLu(sunindextype n) : n(n), pivots(n), lower_end(n), upper_begin(n) {}
+  explicit DenseLu(sunindextype n)
+      : n(n), pivots(n), lower_end(n), upper_begin(n), first(n), end(n) {}
   sunindextype n;
   std::vector<sunindextype> pivots;
   std::vector<sunindextype> lower_end;    // column k of L is zero from this row on
   std::vector<sunindextype> upper_begin;  // column k of U is zero above this row
+  // While factoring: column j is zero outside rows [first[j], end[j]) (empty: first >= end).
+  std::vector<sunindextype> first, end;
   sunindextype last_flag = 0;
 };
 
 DenseLu& Lu(SUNLinearSolver s) { return *static_cast<DenseLu*>(s->content); }
 
+namespace {
+// Whether column[i, i + kZeroRun) is all zero (+0 or -0): the bits but the signs, or-ed eight at
+// a time in vector registers.
+constexpr sunindextype kZeroRun = 8;
+inline bool ZeroRun(const realtype* column, sunindextype i) {
+  std::uint64_t bits = 0;
+  for (sunindextype t = 0; t < kZeroRun; ++t) {
+    std::uint64_t b;
+    std::memcpy(&b, column + i + t, sizeof b);
+    bits |= b << 1;
+  }
+  return bits == 0;
+}
+}  // namespace
+
 // One past the last nonzero of column[begin, end), or begin if there is none.
 sunindextype EndOfNonzeros(const realtype* column, sunindextype begin, sunindextype end) {
+  while (end - begin >= kZeroRun && ZeroRun(column, end - kZeroRun)) end -= kZeroRun;
   while (end > begin && column[end - 1] == 0) --end;
   return end;
 }
 
+// The first nonzero of column[begin, end), or end if there is none.
+sunindextype FirstNonzero(const realtype* column, sunindextype begin, sunindextype end) {
+  while (end - begin >= kZeroRun && ZeroRun(column, begin)) begin += kZeroRun;
+  while (begin < end && column[begin] == 0) ++begin;
+  return begin;
+}
+
 // In-place LU factorisation with partial pivoting of the n x n matrix with columns a, step for
-// step as SUNDlsMat_denseGETRF: 0, or k + 1 if column k has no nonzero pivot.
+// step as SUNDlsMat_denseGETRF: 0, or k + 1 if column k has no nonzero pivot. Rows outside a
+// column's range hold zeros, which the pivot search never picks, a swap of two of them leaves
+// unchanged and an elimination step skips; the ranges grow with the swaps and the fill.
 sunindextype Factor(realtype** a, DenseLu& lu) {
   const sunindextype n = lu.n;
+  for (sunindextype j = 0; j < n; ++j) {
+    lu.first[j] = FirstNonzero(a[j], 0, n);
+    lu.end[j] = EndOfNonzeros(a[j], lu.first[j], n);
+  }
   for (sunindextype k = 0; k < n; ++k) {
     realtype* column_k = a[k];
+    const sunindextype rows_end = std::max(lu.end[k], k + 1);
     sunindextype l = k;
-    for (sunindextype i = k + 1; i < n; ++i) {
+    for (sunindextype i = k + 1; i < rows_end; ++i) {
       if (std::abs(column_k[i]) > std::abs(column_k[l])) l = i;
     }
     lu.pivots[k] = l;
     if (column_k[l] == 0) return k + 1;
     if (l != k) {
-      for (sunindextype j = 0; j < n; ++j) std::swap(a[j][l], a[j][k]);
+      for (sunindextype j = 0; j < n; ++j) {
+        if (lu.first[j] > l || lu.end[j] <= k) continue;  // zero in rows k to l
+        std::swap(a[j][l], a[j][k]);
+        lu.first[j] = std::min(lu.first[j], k);
+        lu.end[j] = std::max(lu.end[j], l + 1);
+      }
     }
     const realtype multiplier = 1.0 / column_k[k];
-    const sunindextype end = EndOfNonzeros(column_k, k + 1, n);
+    const sunindextype end = EndOfNonzeros(column_k, k + 1, std::max(lu.end[k], k + 1));
     for (sunindextype i = k + 1; i < end; ++i) column_k[i] *= multiplier;
     for (sunindextype j = k + 1; j < n; ++j) {
+      if (lu.first[j] > k || lu.end[j] <= k) continue;  // a_kj = 0
       realtype* column_j = a[j];
       const realtype a_kj = column_j[k];
       if (a_kj == 0) continue;
       for (sunindextype i = k + 1; i < end; ++i) column_j[i] -= a_kj * column_k[i];
+      lu.end[j] = std::max(lu.end[j], end);
     }
   }
   // Later row swaps move the entries of earlier columns of L: the ranges are read at the end.
   for (sunindextype k = 0; k < n; ++k) {
-    lu.lower_end[k] = EndOfNonzeros(a[k], k + 1, n);
-    sunindextype begin = 0;
-    while (begin < k && a[k][begin] == 0) ++begin;
-    lu.upper_begin[k] = begin;
+    lu.lower_end[k] = EndOfNonzeros(a[k], k + 1, std::max(lu.end[k], k + 1));
+    lu.upper_begin[k] = FirstNonzero(a[k], std::min(lu.first[k], k), k);
   }
   return 0;
 }
