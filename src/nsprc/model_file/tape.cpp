@@ -1,5 +1,6 @@
 #include "nsprc/model_file/tape.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <unordered_map>
 
@@ -22,7 +23,55 @@ Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
     tape.code.push_back(in);
   }
   for (int id : outputs) tape.outputs.push_back(register_of.at(id));
+  tape.Compact();
   return tape;
+}
+
+void Tape::Compact() {
+  // Depth: loads 0, an operation one more than its deepest operand.
+  std::vector<int> depth(code.size(), 0);
+  for (size_t i = 0; i < code.size(); ++i) {
+    const Instruction& in = code[i];
+    int& d = depth[i];
+    for (int operand : {in.a, in.b, in.c}) {
+      if (operand >= 0) d = std::max(d, depth[operand] + 1);
+    }
+    for (int v = 0; v < in.choice_count; ++v) {
+      d = std::max(d, depth[choice_registers[in.first_choice + v]] + 1);
+    }
+  }
+  for (size_t i = 0; i < code.size(); ++i) {
+    const Instruction& in = code[i];
+    const int dst = static_cast<int>(i);
+    switch (in.op) {
+      case Op::kConst: constants.emplace_back(dst, in.value); break;
+      case Op::kState: state_loads.push_back({dst, in.index}); break;
+      case Op::kParam: parameter_loads.push_back({dst, in.index}); break;
+      case Op::kPowConst:
+        operations.push_back({in.op, dst, in.a, -1, -1, static_cast<int>(exponents.size())});
+        exponents.push_back(in.value);
+        break;
+      case Op::kSide:
+        operations.push_back({in.op, dst, in.a, in.b, in.value > 0 ? 1 : -1, in.index});
+        break;
+      case Op::kChoice:
+        operations.push_back({in.op, dst, -1, -1, in.first_choice, in.index});
+        break;
+      default: operations.push_back({in.op, dst, in.a, in.b, in.c, in.index}); break;
+    }
+  }
+  std::stable_sort(operations.begin(), operations.end(), [&](const Operation& u, const Operation& v) {
+    if (depth[u.dst] != depth[v.dst]) return depth[u.dst] < depth[v.dst];
+    return u.op < v.op;
+  });
+  for (size_t k = 0; k < operations.size(); ++k) {
+    const int at = static_cast<int>(k);
+    if (groups.empty() || groups.back().op != operations[k].op ||
+        depth[operations[groups.back().begin].dst] != depth[operations[k].dst]) {
+      groups.push_back({operations[k].op, at, at});
+    }
+    groups.back().end = at + 1;
+  }
 }
 
 std::vector<std::vector<int>> Tape::OutputStates(int num_states) const {

@@ -3,6 +3,12 @@
 // A flat program over registers that evaluates some outputs of a Graph, templated on the scalar
 // so that the same program gives values (double) and exact derivatives (AutoDiff). Every node the
 // outputs need is evaluated once, in id order (arguments before their users).
+//
+// Run executes a compact form of the same program: the loads of states, parameters and constants
+// first, then the operations, each 24 bytes, ordered by their depth in the graph and grouped by
+// kind within a depth. A group runs as one loop: an interpreter's cost is mostly its dispatch, and
+// a network's joints repeat the same operations at the same depths (the 10-joint chain's field:
+// 983 operations in 33 groups). Every register gets the value it gets in `code` order.
 
 #include <cmath>
 #include <type_traits>
@@ -22,16 +28,42 @@ struct Instruction {
   int choice_count = 0;  // kChoice: how many
 };
 
+// One operation of Tape::Run's form: register dst = op(a, b, c). kPowConst's exponent is
+// Tape::exponents[aux]; kSide reads side aux with sign c, kChoice choice aux from registers c on.
+struct Operation {
+  Op op;
+  int dst, a, b, c, aux;
+};
+
+struct Load {
+  int dst, index;  // register dst = x[index] or p[index]
+};
+
+// Operations [begin, end) of Tape::operations, all `op`.
+struct OperationGroup {
+  Op op;
+  int begin, end;
+};
+
 struct Tape {
   std::vector<Instruction> code;  // register i is code[i]'s result
   std::vector<int> choice_registers;
   std::vector<int> outputs;  // registers
+
+  // What Run executes (from `code`, by Of).
+  std::vector<Load> state_loads, parameter_loads;
+  std::vector<std::pair<int, double>> constants;  // register, value
+  std::vector<Operation> operations;  // by depth, then by op: none reads a later one's register
+  std::vector<OperationGroup> groups;
+  std::vector<double> exponents;
 
   // The program for `outputs` (node ids of `graph`).
   static Tape Of(const Graph& graph, const std::vector<int>& outputs);
 
   template <class T>
   void Run(const DiscreteState& d, const T* x, const T* p, T* out) const;
+  // Fills Run's form from `code`.
+  void Compact();
 
   // For each output, the states it can depend on, over every side, choice and branch (sorted).
   std::vector<std::vector<int>> OutputStates(int num_states) const;
@@ -58,78 +90,107 @@ double ValueOf(const T& x) {
 template <class T>
 void Tape::Run(const DiscreteState& d, const T* x, const T* p, T* out) const {
   using std::cos, std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
-  thread_local std::vector<T> r;
+  thread_local std::vector<T> registers;
   // Never shrunk: a thread alternates between the field's tape and the smaller ones of the
   // surfaces, and growing again would clear the difference at every run.
-  if (r.size() < code.size()) r.resize(code.size());
-  for (size_t i = 0; i < code.size(); ++i) {
-    const Instruction& in = code[i];
-    switch (in.op) {
-      case Op::kConst: r[i] = T(in.value); break;
-      case Op::kState: r[i] = x[in.index]; break;
-      case Op::kParam: r[i] = p[in.index]; break;
-      case Op::kAdd: r[i] = r[in.a] + r[in.b]; break;
-      case Op::kSub: r[i] = r[in.a] - r[in.b]; break;
-      case Op::kMul: r[i] = r[in.a] * r[in.b]; break;
-      case Op::kDiv: r[i] = r[in.a] / r[in.b]; break;
-      case Op::kNeg: r[i] = -r[in.a]; break;
+  if (registers.size() < code.size()) registers.resize(code.size());
+  T* r = registers.data();
+  for (const auto& [dst, value] : constants) r[dst] = T(value);
+  for (const Load& load : state_loads) r[load.dst] = x[load.index];
+  for (const Load& load : parameter_loads) r[load.dst] = p[load.index];
+  for (const OperationGroup& group : groups) {
+    const Operation* const begin = operations.data() + group.begin;
+    const Operation* const end = operations.data() + group.end;
+    auto each = [&](auto&& operation) {
+      for (const Operation* in = begin; in != end; ++in) operation(*in);
+    };
+    switch (group.op) {
+      case Op::kConst:
+      case Op::kState:
+      case Op::kParam: break;  // loaded above
+      case Op::kAdd: each([&](const Operation& in) { r[in.dst] = r[in.a] + r[in.b]; }); break;
+      case Op::kSub: each([&](const Operation& in) { r[in.dst] = r[in.a] - r[in.b]; }); break;
+      case Op::kMul: each([&](const Operation& in) { r[in.dst] = r[in.a] * r[in.b]; }); break;
+      case Op::kDiv: each([&](const Operation& in) { r[in.dst] = r[in.a] / r[in.b]; }); break;
+      case Op::kNeg: each([&](const Operation& in) { r[in.dst] = -r[in.a]; }); break;
       case Op::kPowConst:
-        r[i] = in.value == 2.0 ? T(r[in.a] * r[in.a]) : T(pow(r[in.a], in.value));
+        each([&](const Operation& in) {
+          const double exponent = exponents[in.aux];
+          r[in.dst] = exponent == 2.0 ? T(r[in.a] * r[in.a]) : T(pow(r[in.a], exponent));
+        });
         break;
-      case Op::kPow: {
-        // log a held in a T: Eigen's AutoDiff sizes a constant's empty derivatives to the other
-        // operand's only when both are plain vectors, not unevaluated expressions (2^x).
-        const T log_a = log(r[in.a]);
-        r[i] = exp(r[in.b] * log_a);
+      case Op::kPow:
+        each([&](const Operation& in) {
+          // log a held in a T: Eigen's AutoDiff sizes a constant's empty derivatives to the
+          // other operand's only when both are plain vectors, not unevaluated expressions (2^x).
+          const T log_a = log(r[in.a]);
+          r[in.dst] = exp(r[in.b] * log_a);
+        });
         break;
-      }
-      case Op::kExp: r[i] = exp(r[in.a]); break;
-      case Op::kLog: r[i] = log(r[in.a]); break;
-      case Op::kLog10: r[i] = log(r[in.a]) / std::log(10.0); break;
-      case Op::kSqrt: r[i] = sqrt(r[in.a]); break;
-      case Op::kSin: r[i] = sin(r[in.a]); break;
-      case Op::kCos: r[i] = cos(r[in.a]); break;
-      case Op::kTan: r[i] = tan(r[in.a]); break;
-      case Op::kAsin: {
-        const double v = ValueOf(r[in.a]);
-        r[i] = Chain(r[in.a], std::asin(v), 1.0 / std::sqrt(1.0 - v * v));
+      case Op::kExp: each([&](const Operation& in) { r[in.dst] = exp(r[in.a]); }); break;
+      case Op::kLog: each([&](const Operation& in) { r[in.dst] = log(r[in.a]); }); break;
+      case Op::kLog10:
+        each([&](const Operation& in) { r[in.dst] = log(r[in.a]) / std::log(10.0); });
         break;
-      }
-      case Op::kAcos: {
-        const double v = ValueOf(r[in.a]);
-        r[i] = Chain(r[in.a], std::acos(v), -1.0 / std::sqrt(1.0 - v * v));
+      case Op::kSqrt: each([&](const Operation& in) { r[in.dst] = sqrt(r[in.a]); }); break;
+      case Op::kSin: each([&](const Operation& in) { r[in.dst] = sin(r[in.a]); }); break;
+      case Op::kCos: each([&](const Operation& in) { r[in.dst] = cos(r[in.a]); }); break;
+      case Op::kTan: each([&](const Operation& in) { r[in.dst] = tan(r[in.a]); }); break;
+      case Op::kAsin:
+        each([&](const Operation& in) {
+          const double v = ValueOf(r[in.a]);
+          r[in.dst] = Chain(r[in.a], std::asin(v), 1.0 / std::sqrt(1.0 - v * v));
+        });
         break;
-      }
-      case Op::kAtan: {
-        const double v = ValueOf(r[in.a]);
-        r[i] = Chain(r[in.a], std::atan(v), 1.0 / (1.0 + v * v));
+      case Op::kAcos:
+        each([&](const Operation& in) {
+          const double v = ValueOf(r[in.a]);
+          r[in.dst] = Chain(r[in.a], std::acos(v), -1.0 / std::sqrt(1.0 - v * v));
+        });
         break;
-      }
-      case Op::kAtan2: {
-        // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
-        const double y = ValueOf(r[in.a]), x = ValueOf(r[in.b]), r2 = x * x + y * y;
-        r[i] = Chain(r[in.a], std::atan2(y, x), x / r2) + Chain(r[in.b], 0.0, -y / r2);
+      case Op::kAtan:
+        each([&](const Operation& in) {
+          const double v = ValueOf(r[in.a]);
+          r[in.dst] = Chain(r[in.a], std::atan(v), 1.0 / (1.0 + v * v));
+        });
         break;
-      }
-      case Op::kSinh: {
-        const double v = ValueOf(r[in.a]);
-        r[i] = Chain(r[in.a], std::sinh(v), std::cosh(v));
+      case Op::kAtan2:
+        each([&](const Operation& in) {
+          // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+          const double y = ValueOf(r[in.a]), x = ValueOf(r[in.b]), r2 = x * x + y * y;
+          r[in.dst] = Chain(r[in.a], std::atan2(y, x), x / r2) + Chain(r[in.b], 0.0, -y / r2);
+        });
         break;
-      }
-      case Op::kCosh: {
-        const double v = ValueOf(r[in.a]);
-        r[i] = Chain(r[in.a], std::cosh(v), std::sinh(v));
+      case Op::kSinh:
+        each([&](const Operation& in) {
+          const double v = ValueOf(r[in.a]);
+          r[in.dst] = Chain(r[in.a], std::sinh(v), std::cosh(v));
+        });
         break;
-      }
-      case Op::kTanh: {
-        const double th = std::tanh(ValueOf(r[in.a]));
-        r[i] = Chain(r[in.a], th, 1.0 - th * th);
+      case Op::kCosh:
+        each([&](const Operation& in) {
+          const double v = ValueOf(r[in.a]);
+          r[in.dst] = Chain(r[in.a], std::cosh(v), std::sinh(v));
+        });
         break;
-      }
-      case Op::kSide: r[i] = d.side[in.index] * in.value > 0 ? r[in.a] : r[in.b]; break;
-      case Op::kIfValue: r[i] = r[in.a] >= 0.0 ? r[in.b] : r[in.c]; break;
-      case Op::kAbsValue: r[i] = r[in.a] >= 0.0 ? r[in.a] : T(-r[in.a]); break;
-      case Op::kChoice: r[i] = r[choice_registers[in.first_choice + d.choice[in.index]]]; break;
+      case Op::kTanh:
+        each([&](const Operation& in) {
+          const double th = std::tanh(ValueOf(r[in.a]));
+          r[in.dst] = Chain(r[in.a], th, 1.0 - th * th);
+        });
+        break;
+      case Op::kSide:
+        each([&](const Operation& in) { r[in.dst] = d.side[in.aux] * in.c > 0 ? r[in.a] : r[in.b]; });
+        break;
+      case Op::kIfValue:
+        each([&](const Operation& in) { r[in.dst] = r[in.a] >= 0.0 ? r[in.b] : r[in.c]; });
+        break;
+      case Op::kAbsValue:
+        each([&](const Operation& in) { r[in.dst] = r[in.a] >= 0.0 ? r[in.a] : T(-r[in.a]); });
+        break;
+      case Op::kChoice:
+        each([&](const Operation& in) { r[in.dst] = r[choice_registers[in.c + d.choice[in.aux]]]; });
+        break;
     }
   }
   for (size_t k = 0; k < outputs.size(); ++k) out[k] = r[outputs[k]];
