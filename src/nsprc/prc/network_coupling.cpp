@@ -960,6 +960,7 @@ PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOpti
   NetworkCouplingOptions coupling;
   coupling.cycle = options;
   coupling.iprc.accuracy = options.simulation.accuracy;  // the cycle's: its propagators serve
+  coupling.iprc.phases = kStartIprcPhases;
   coupling.lags = kStartLags;
   coupling.lock_tolerance = kStartLockTolerance;
   coupling.stable_locks_only = true;

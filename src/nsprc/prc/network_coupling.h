@@ -208,6 +208,10 @@ inline constexpr double kStartLockTolerance = 1e-4;
 // more accurate than 1e-4 still: its quadrature over runs of 8 of the driven's integration steps
 // (8 times cheaper), and z from the cycle's step propagators (the adjoint integrated no more).
 inline constexpr int kStartQuadratureSteps = 8;
+// The start's H reads each instance's z from its dense record; its iPRC samples only check the
+// normalisation, which a few phases (and both sides of every event) do: each phase inside a step
+// costs a propagator of its own (250, the default, were a fifth of the 10-joint chain's start).
+inline constexpr int kStartIprcPhases = 8;
 PredictedStart PredictNetworkStart(const HybridModel& composite, const CycleOptions& options);
 
 }  // namespace nsprc
