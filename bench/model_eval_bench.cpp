@@ -72,19 +72,25 @@ void BM_ChainJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_ChainJacobian);
 
-// All the chain's surfaces at one state: what a step's root check evaluates.
+// All the chain's surfaces at one state, as a step's root check evaluates them (in one program)
+// and one by one.
 void BM_ChainSurfaces(benchmark::State& state) {
   const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
   const Vector x = model->InitialState();
   const DiscreteState d = model->DiscreteAt(x);
   Vector g(model->num_surfaces());
+  const bool together = state.range(0) == 1;
   for (auto _ : state) {
-    for (int k = 0; k < model->num_surfaces(); ++k) g[k] = model->Surface(k, d, x.data());
+    if (together) {
+      model->Surfaces(d, x.data(), g.data());
+    } else {
+      for (int k = 0; k < model->num_surfaces(); ++k) g[k] = model->Surface(k, d, x.data());
+    }
     benchmark::DoNotOptimize(g.data());
   }
   state.counters["surfaces"] = model->num_surfaces();
 }
-BENCHMARK(BM_ChainSurfaces);
+BENCHMARK(BM_ChainSurfaces)->ArgName("together")->Arg(1)->Arg(0);
 
 }  // namespace
 }  // namespace nsprc
