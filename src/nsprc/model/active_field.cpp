@@ -1,5 +1,7 @@
 #include "nsprc/model/active_field.h"
 
+#include <algorithm>
+
 namespace nsprc {
 
 ActiveField::ActiveField(const HybridModel& model)
@@ -25,7 +27,7 @@ void ActiveField::RefreshCache(const DiscreteState& d, const double* x) {
     }
   }
   cached_version_ = model_.parameter_version();
-  basis_mask_ = projector_mask_ = ~std::uint64_t{0};
+  basis_mask_ = projector_mask_ = structure_mask_ = ~std::uint64_t{0};
 }
 
 void ActiveField::RefreshBasis(const DiscreteState& d, const double* x) {
@@ -194,6 +196,29 @@ void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx
   Eigen::Map<Matrix> out(dfdx, n, n);
   work_.noalias() = basis_block_.transpose() * out(basis_rows_, Eigen::all);  // P J = J - B (B^T J)
   out(basis_rows_, Eigen::all) -= basis_block_ * work_;
+}
+
+const std::vector<std::vector<int>>* ActiveField::JacobianStructure(const DiscreteState& d,
+                                                                   const double* x) {
+  const std::vector<std::vector<int>>* free = model_.FreeJacobianStructure();
+  if (free == nullptr || d.SlidingOnSurface()) return nullptr;
+  if (!d.AnySliding()) return free;
+  RefreshBasis(d, x);
+  if (structure_mask_ != basis_mask_) {
+    // P J = J - B (B^T J): a column with an entry in a row of B gets every row of B.
+    sliding_structure_ = *free;
+    for (std::vector<int>& rows : sliding_structure_) {
+      const bool touched = std::any_of(rows.begin(), rows.end(), [&](int r) {
+        return std::binary_search(basis_rows_.begin(), basis_rows_.end(), r);
+      });
+      if (!touched) continue;
+      rows.insert(rows.end(), basis_rows_.begin(), basis_rows_.end());
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    }
+    structure_mask_ = basis_mask_;
+  }
+  return &sliding_structure_;
 }
 
 void ActiveField::AdjointJacobian(const DiscreteState& d, const double* x, double* dfdx) {

@@ -26,6 +26,10 @@ class ActiveField {
 
   void Field(const DiscreteState& d, const double* x, double* f);
   void Jacobian(const DiscreteState& d, const double* x, double* dfdx);  // n x n column-major
+  // Per column, the rows where Jacobian(d, ...) can be anything but 0 (the free Jacobian's
+  // structure, with the sliding walls' rows mixed), or null if not known (the model's structure
+  // is not, or the state slides along a switching surface).
+  const std::vector<std::vector<int>>* JacobianStructure(const DiscreteState& d, const double* x);
   // Jacobian for the adjoint while sliding, P DF_free P, which keeps the normal part of z zero.
   void AdjointJacobian(const DiscreteState& d, const double* x, double* dfdx);
 
@@ -94,6 +98,8 @@ class ActiveField {
   std::uint64_t projector_mask_ = ~std::uint64_t{0};
   int sliding_rank_ = 0;
   std::vector<int> basis_rows_;  // the states where a column of the basis is nonzero
+  std::vector<std::vector<int>> sliding_structure_;  // JacobianStructure for basis_mask_
+  std::uint64_t structure_mask_ = ~std::uint64_t{0};
   Matrix basis_block_;           // the basis at those rows
   Vector along_;                 // B^T v, for ProjectOntoWalls
   Matrix work_;

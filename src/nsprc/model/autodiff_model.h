@@ -100,6 +100,18 @@ class AutoDiffModel final : public HybridModel {
     Differentiate(n, n, field, x, /*wrt_state=*/true, dfdx);
   }
 
+  // The colouring's structure where FreeJacobian compresses by it (it writes those entries only).
+  const std::vector<std::vector<int>>* FreeJacobianStructure() const override {
+    if constexpr (requires { equations_.FieldColoring(); }) {
+      const JacobianColoring* coloring = equations_.FieldColoring();
+      const bool fixed = kFixedDirections > 0 && num_states() == kFixedDirections;
+      if (!fixed && coloring != nullptr && coloring->colors < num_states()) {
+        return &coloring->column_rows;
+      }
+    }
+    return nullptr;
+  }
+
   void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const override {
     Differentiate(num_states(), num_parameters(),
                   [&](const AutoDiff* xa, const AutoDiff* pa, AutoDiff* out) {

@@ -53,6 +53,10 @@ class HybridModel {
   // --- numeric interface (x, f of length n; matrices column-major, n x n or n x m) ---
   virtual void FreeField(const DiscreteState& d, const double* x, double* f) const = 0;
   virtual void FreeJacobian(const DiscreteState& d, const double* x, double* dfdx) const = 0;
+  // Per column, the rows where FreeJacobian can write anything but 0 (in every discrete state);
+  // every other entry it sets to exactly 0. Null if the model does not know (then any may be
+  // nonzero).
+  virtual const std::vector<std::vector<int>>* FreeJacobianStructure() const { return nullptr; }
   virtual void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const = 0;
   virtual double Surface(int k, const DiscreteState& d, const double* x) const = 0;
   // Every surface's g into g (length num_surfaces()), each as Surface gives it: what a step's

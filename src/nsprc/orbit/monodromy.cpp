@@ -144,6 +144,10 @@ class StepJacobians {
     dense.Evaluate(dense.FindPiece(t, first, end), t, x_.data());
     active_.Jacobian(segment.discrete, x_.data(), a);
   }
+  // Where the segment's Jacobians can be nonzero (ActiveField::JacobianStructure), after At.
+  const std::vector<std::vector<int>>* Structure(const Segment& segment) {
+    return active_.JacobianStructure(segment.discrete, x_.data());
+  }
 
  private:
   const Trajectory& trajectory_;
@@ -207,7 +211,8 @@ class StateGroups {
  public:
   explicit StateGroups(int n) : parent_(n), group_of_(n) {}
 
-  void Find(const Matrix (&a)[3]) {
+  // `structure`: where the Jacobians can be nonzero (null: anywhere).
+  void Find(const Matrix (&a)[3], const std::vector<std::vector<int>>* structure) {
     const int n = static_cast<int>(parent_.size());
     for (int i = 0; i < n; ++i) parent_[i] = i;
     for (int j = 0; j < n; ++j) {
@@ -230,19 +235,37 @@ class StateGroups {
       members_[group_of_[i]].push_back(i);
     }
     members_.resize(groups);
-    outside_.resize(n, n);
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) outside_(i, j) = group_of_[i] == group_of_[j] ? 0.0 : 1.0;
+    couplers_.clear();
+    if (structure != nullptr) {
+      for (int j = 0; j < n; ++j) {
+        for (int i : (*structure)[j]) {
+          if (group_of_[i] != group_of_[j]) couplers_.push_back(i + static_cast<Eigen::Index>(n) * j);
+        }
+      }
+    } else {
+      outside_.resize(n, n);
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) outside_(i, j) = group_of_[i] == group_of_[j] ? 0.0 : 1.0;
+      }
     }
+    structured_ = structure != nullptr;
   }
 
   // Whether the groups last found still split the three Jacobians: no entry couples two of them
-  // (a non-finite one counts as coupling). One vectorised pass over each, where Find joins entry
-  // by entry: the common case between events.
+  // (a non-finite one counts as coupling). With the Jacobians' structure, only its entries
+  // between groups are read (some hundreds of a network's n^2); else one vectorised pass over
+  // each matrix, where Find joins entry by entry: the common case between events.
   bool StillHold(const Matrix (&a)[3]) const {
     if (members_.empty()) return false;
     for (const Matrix& m : a) {
-      if ((m.array() * outside_ != 0).any()) return false;
+      if (structured_) {
+        const double* entries = m.data();
+        for (Eigen::Index at : couplers_) {
+          if (entries[at] != 0) return false;
+        }
+      } else if ((m.array() * outside_ != 0).any()) {
+        return false;
+      }
     }
     return true;
   }
@@ -260,7 +283,9 @@ class StateGroups {
 
   std::vector<int> parent_, group_of_;
   std::vector<std::vector<int>> members_;
-  Eigen::ArrayXXd outside_;  // 1 where an entry would couple two groups, else 0
+  Eigen::ArrayXXd outside_;  // without a structure: 1 where an entry would couple two groups
+  std::vector<Eigen::Index> couplers_;  // with one: its entries between groups (column-major)
+  bool structured_ = false;
 };
 
 // The flow of a larger state (a network) in a dynamic matrix, one exponential per group of
@@ -288,7 +313,7 @@ class BlockMagnusFlow {
     // Found afresh at each segment's first step (its discrete state may couple other states),
     // then kept while they hold.
     if (&segment != segment_ || !groups_.StillHold(a_)) {
-      groups_.Find(a_);
+      groups_.Find(a_, jacobians_.Structure(segment));
       segment_ = &segment;
       if (groups_.members() != pending_groups_) {
         Flush(u);
