@@ -46,49 +46,50 @@ void BM_SnsHipJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_SnsHipJacobian)->ArgName("file")->Arg(0)->Arg(1);
 
-// The 10-joint chain's composite field (70 states) and its compressed Jacobian, at its initial
-// state: what one step of the network's integration evaluates.
+// The 10-joint chain (70 states) at its initial state, where its composite field, compressed
+// Jacobian and surfaces are evaluated: what one step of the network's integration evaluates.
+struct ChainAtItsStart {
+  std::unique_ptr<HybridModel> model =
+      ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
+  Vector x = model->InitialState();
+  DiscreteState d = model->DiscreteAt(x);
+};
+
 void BM_ChainField(benchmark::State& state) {
-  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
-  const Vector x = model->InitialState();
-  const DiscreteState d = model->DiscreteAt(x);
-  Vector f(x.size());
+  const ChainAtItsStart c;
+  Vector f(c.x.size());
   for (auto _ : state) {
-    model->FreeField(d, x.data(), f.data());
+    c.model->FreeField(c.d, c.x.data(), f.data());
     benchmark::DoNotOptimize(f.data());
   }
 }
 BENCHMARK(BM_ChainField);
 
 void BM_ChainJacobian(benchmark::State& state) {
-  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
-  const Vector x = model->InitialState();
-  const DiscreteState d = model->DiscreteAt(x);
-  Matrix j(x.size(), x.size());
+  const ChainAtItsStart c;
+  Matrix j(c.x.size(), c.x.size());
   for (auto _ : state) {
-    model->FreeJacobian(d, x.data(), j.data());
+    c.model->FreeJacobian(c.d, c.x.data(), j.data());
     benchmark::DoNotOptimize(j.data());
   }
 }
 BENCHMARK(BM_ChainJacobian);
 
-// All the chain's surfaces at one state, as a step's root check evaluates them (in one program)
-// and one by one.
+// All the surfaces, as a step's root check evaluates them (in one program) and one by one.
 void BM_ChainSurfaces(benchmark::State& state) {
-  const auto model = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(10), "sns-chain"));
-  const Vector x = model->InitialState();
-  const DiscreteState d = model->DiscreteAt(x);
-  Vector g(model->num_surfaces());
+  const ChainAtItsStart c;
+  const HybridModel& model = *c.model;
+  Vector g(model.num_surfaces());
   const bool together = state.range(0) == 1;
   for (auto _ : state) {
     if (together) {
-      model->Surfaces(d, x.data(), g.data());
+      model.Surfaces(c.d, c.x.data(), g.data());
     } else {
-      for (int k = 0; k < model->num_surfaces(); ++k) g[k] = model->Surface(k, d, x.data());
+      for (int k = 0; k < model.num_surfaces(); ++k) g[k] = model.Surface(k, c.d, c.x.data());
     }
     benchmark::DoNotOptimize(g.data());
   }
-  state.counters["surfaces"] = model->num_surfaces();
+  state.counters["surfaces"] = model.num_surfaces();
 }
 BENCHMARK(BM_ChainSurfaces)->ArgName("together")->Arg(1)->Arg(0);
 
