@@ -6,6 +6,8 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 
+#include <bit>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -72,8 +74,9 @@ TEST(DenseLu, SolvesAsSundialsDenseSolverToTheLastBit) {
     SUNLinearSolver ours = sundials_kernels::NewDenseSolver(n, context);
     const std::vector<double> expected = SolveWith(reference, context, n, a, b);
     const std::vector<double> got = SolveWith(ours, context, n, a, b);
-    for (int i = 0; i < n; ++i) {
-      EXPECT_EQ(got[i], expected[i]) << "n = " << n << ", entry " << i;
+    for (int i = 0; i < n; ++i) {  // the bits: -0 is not +0
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
+          << "n = " << n << ", entry " << i << ": " << got[i] << " against " << expected[i];
     }
     SUNLinSolFree(reference);
     SUNLinSolFree(ours);

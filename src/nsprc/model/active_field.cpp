@@ -64,9 +64,10 @@ double ActiveField::WallPush(int j, const DiscreteState& d, const double* x) {
   const std::vector<int>& rows = normal_rows_[j];
   free_rows_.resize(rows.size());
   model_.FreeFieldRows(d, x, rows, free_rows_.data());
-  double push = 0.0;
-  for (size_t i = 0; i < rows.size(); ++i) push += normals_(rows[i], j) * free_rows_[i];
-  return push;
+  // The rows in place, zeros elsewhere: the dot product sums in the order it always has.
+  free_.setZero();
+  for (size_t i = 0; i < rows.size(); ++i) free_[rows[i]] = free_rows_[i];
+  return normals_.col(j).dot(free_);
 }
 
 void ActiveField::SlidingWallPushes(const DiscreteState& d, const double* x, double* push) {

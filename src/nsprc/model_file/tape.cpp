@@ -28,6 +28,12 @@ Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
 }
 
 void Tape::Compact() {
+  state_loads.clear();
+  parameter_loads.clear();
+  constants.clear();
+  operations.clear();
+  groups.clear();
+  exponents.clear();
   // Depth: loads 0, an operation one more than its deepest operand.
   std::vector<int> depth(code.size(), 0);
   for (size_t i = 0; i < code.size(); ++i) {

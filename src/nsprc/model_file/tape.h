@@ -62,7 +62,7 @@ struct Tape {
 
   template <class T>
   void Run(const DiscreteState& d, const T* x, const T* p, T* out) const;
-  // Fills Run's form from `code`.
+  // Fills Run's form from `code` afresh (Of calls it; again after editing `code`).
   void Compact();
 
   // For each output, the states it can depend on, over every side, choice and branch (sorted).

@@ -710,7 +710,7 @@ bool HybridIntegrator::HandleRoots() {
 bool HybridIntegrator::CheckSides() {
   const int first_new = static_cast<int>(trajectory_.events.size());
   bool loaded = false;
-  // Valid until an event changes the discrete state or the state.
+  // The root check's values while they are the state's and the discrete state's.
   const double* evaluated = system_->SurfacesAt(x_.data());
   for (int k = 0; k < model_.num_surfaces(); ++k) {
     if (discrete_.filippov == k) continue;
@@ -728,8 +728,8 @@ bool HybridIntegrator::CheckSides() {
     }
     if (!loaded) LoadVariational();
     loaded = true;
-    evaluated = nullptr;
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
+    evaluated = system_->SurfacesAt(x_.data());  // null: the event changed the discrete state
   }
   if (new_events_ > 0 && !EndSlidingTheJumpsEnd(first_new)) return false;
   JumpVariational(first_new);

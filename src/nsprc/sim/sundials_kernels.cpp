@@ -207,7 +207,8 @@ sunindextype FirstNonzero(const realtype* column, sunindextype begin, sunindexty
 // In-place LU factorisation with partial pivoting of the n x n matrix with columns a, step for
 // step as SUNDlsMat_denseGETRF: 0, or k + 1 if column k has no nonzero pivot. Rows outside a
 // column's range hold zeros, which the pivot search never picks, a swap of two of them leaves
-// unchanged and an elimination step skips; the ranges grow with the swaps and the fill.
+// unchanged and an elimination step skips; the ranges grow with the swaps and the fill. (With an
+// inf or NaN entry, which the Jacobian callback refuses, a skipped 0 * inf would differ.)
 sunindextype Factor(realtype** a, DenseLu& lu) {
   const sunindextype n = lu.n;
   for (sunindextype j = 0; j < n; ++j) {
