@@ -84,32 +84,23 @@ class AutoDiffModel final : public HybridModel {
         return;
       }
     }
-    if constexpr (requires { equations_.FieldColoring(); }) {
-      const JacobianColoring* coloring = equations_.FieldColoring();
-      if (coloring != nullptr && coloring->colors < n) {
-        if (coloring->colors <= 4) {
-          DifferentiateColoredFixed<4>(*coloring, field, x, dfdx);
-        } else if (coloring->colors <= 8) {
-          DifferentiateColoredFixed<8>(*coloring, field, x, dfdx);
-        } else {
-          DifferentiateColored(*coloring, field, x, dfdx);
-        }
-        return;
+    if (const JacobianColoring* coloring = CompressingColoring()) {
+      if (coloring->colors <= 4) {
+        DifferentiateColoredFixed<4>(*coloring, field, x, dfdx);
+      } else if (coloring->colors <= 8) {
+        DifferentiateColoredFixed<8>(*coloring, field, x, dfdx);
+      } else {
+        DifferentiateColored(*coloring, field, x, dfdx);
       }
+      return;
     }
     Differentiate(n, n, field, x, /*wrt_state=*/true, dfdx);
   }
 
   // The colouring's structure where FreeJacobian compresses by it (it writes those entries only).
   const std::vector<std::vector<int>>* FreeJacobianStructure() const override {
-    if constexpr (requires { equations_.FieldColoring(); }) {
-      const JacobianColoring* coloring = equations_.FieldColoring();
-      const bool fixed = kFixedDirections > 0 && num_states() == kFixedDirections;
-      if (!fixed && coloring != nullptr && coloring->colors < num_states()) {
-        return &coloring->column_rows;
-      }
-    }
-    return nullptr;
+    const JacobianColoring* coloring = CompressingColoring();
+    return coloring ? &coloring->column_rows : nullptr;
   }
 
   void FreeParameterJacobian(const DiscreteState& d, const double* x, double* dfdp) const override {
@@ -188,6 +179,19 @@ class AutoDiffModel final : public HybridModel {
   const Equations& equations() const { return equations_; }
 
  private:
+  // The colouring FreeJacobian compresses by (fewer colours than states, and no fixed-size path
+  // for all of them), or null.
+  const JacobianColoring* CompressingColoring() const {
+    if constexpr (kFixedDirections > 0) {
+      if (num_states() == kFixedDirections) return nullptr;
+    }
+    if constexpr (requires { equations_.FieldColoring(); }) {
+      const JacobianColoring* coloring = equations_.FieldColoring();
+      if (coloring != nullptr && coloring->colors < num_states()) return coloring;
+    }
+    return nullptr;
+  }
+
   static constexpr bool kHasReset = requires(const Equations& e, const DiscreteState& d,
                                              const double* x, double* out) {
     e.Reset(0, d, x, x, out);

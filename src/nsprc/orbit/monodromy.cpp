@@ -236,35 +236,28 @@ class StateGroups {
     }
     members_.resize(groups);
     couplers_.clear();
-    if (structure != nullptr) {
-      for (int j = 0; j < n; ++j) {
-        for (int i : (*structure)[j]) {
-          if (group_of_[i] != group_of_[j]) couplers_.push_back(i + static_cast<Eigen::Index>(n) * j);
-        }
-      }
-    } else {
-      outside_.resize(n, n);
-      for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) outside_(i, j) = group_of_[i] == group_of_[j] ? 0.0 : 1.0;
+    auto add_coupler = [&](int i, int j) {
+      if (group_of_[i] != group_of_[j]) couplers_.push_back(i + static_cast<Eigen::Index>(n) * j);
+    };
+    for (int j = 0; j < n; ++j) {
+      if (structure != nullptr) {
+        for (int i : (*structure)[j]) add_coupler(i, j);
+      } else {
+        for (int i = 0; i < n; ++i) add_coupler(i, j);
       }
     }
-    structured_ = structure != nullptr;
   }
 
   // Whether the groups last found still split the three Jacobians: no entry couples two of them
-  // (a non-finite one counts as coupling). With the Jacobians' structure, only its entries
-  // between groups are read (some hundreds of a network's n^2); else one vectorised pass over
-  // each matrix, where Find joins entry by entry: the common case between events.
+  // (a non-finite one counts as coupling). Only the entries between groups that the Jacobians'
+  // structure allows are read (some hundreds of a network's n^2), where Find joins entry by
+  // entry: the common case between events.
   bool StillHold(const Matrix (&a)[3]) const {
     if (members_.empty()) return false;
     for (const Matrix& m : a) {
-      if (structured_) {
-        const double* entries = m.data();
-        for (Eigen::Index at : couplers_) {
-          if (entries[at] != 0) return false;
-        }
-      } else if ((m.array() * outside_ != 0).any()) {
-        return false;
+      const double* entries = m.data();
+      for (Eigen::Index at : couplers_) {
+        if (entries[at] != 0) return false;
       }
     }
     return true;
@@ -283,9 +276,8 @@ class StateGroups {
 
   std::vector<int> parent_, group_of_;
   std::vector<std::vector<int>> members_;
-  Eigen::ArrayXXd outside_;  // without a structure: 1 where an entry would couple two groups
-  std::vector<Eigen::Index> couplers_;  // with one: its entries between groups (column-major)
-  bool structured_ = false;
+  // The entries between two groups the structure allows (all without one), column-major.
+  std::vector<Eigen::Index> couplers_;
 };
 
 // The flow of a larger state (a network) in a dynamic matrix, one exponential per group of

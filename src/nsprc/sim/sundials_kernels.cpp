@@ -233,7 +233,7 @@ sunindextype Factor(realtype** a, DenseLu& lu) {
       }
     }
     const realtype multiplier = 1.0 / column_k[k];
-    const sunindextype end = EndOfNonzeros(column_k, k + 1, std::max(lu.end[k], k + 1));
+    const sunindextype end = EndOfNonzeros(column_k, k + 1, rows_end);  // the swap stays inside
     for (sunindextype i = k + 1; i < end; ++i) column_k[i] *= multiplier;
     for (sunindextype j = k + 1; j < n; ++j) {
       if (lu.first[j] > k || lu.end[j] <= k) continue;  // a_kj = 0
