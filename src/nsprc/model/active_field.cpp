@@ -162,8 +162,27 @@ Vector ActiveField::FilippovAdjointColumn(const DiscreteState& d, const double* 
 void ActiveField::ProjectOntoWalls(const DiscreteState& d, const double* x, Eigen::Ref<Vector> v) {
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
-  along_.noalias() = basis_block_.transpose() * v(basis_rows_);
-  v(basis_rows_) -= basis_block_ * along_;
+  ProjectEntries(v.data(), 1);
+}
+
+void ActiveField::ProjectEntries(double* v, size_t stride) {
+  const int k = static_cast<int>(basis_rows_.size()), m = sliding_rank_;
+  auto entry = [&](int t) -> double& { return v[stride * basis_rows_[t]]; };
+  // A network's Jacobian columns are mostly zero on the sliding joints' rows: nothing to remove.
+  bool touched = false;
+  for (int t = 0; t < k && !touched; ++t) touched = entry(t) != 0;
+  if (!touched) return;
+  along_.resize(m);
+  for (int c = 0; c < m; ++c) {
+    double sum = 0;
+    for (int t = 0; t < k; ++t) sum += basis_block_(t, c) * entry(t);
+    along_[c] = sum;
+  }
+  for (int t = 0; t < k; ++t) {
+    double sum = 0;
+    for (int c = 0; c < m; ++c) sum += basis_block_(t, c) * along_[c];
+    entry(t) -= sum;
+  }
 }
 
 void ActiveField::ProjectAdjoint(const DiscreteState& d, const double* x, Vector& z) {
@@ -194,9 +213,8 @@ void ActiveField::Jacobian(const DiscreteState& d, const double* x, double* dfdx
   model_.FreeJacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
   RefreshBasis(d, x);
-  Eigen::Map<Matrix> out(dfdx, n, n);
-  work_.noalias() = basis_block_.transpose() * out(basis_rows_, Eigen::all);  // P J = J - B (B^T J)
-  out(basis_rows_, Eigen::all) -= basis_block_ * work_;
+  // P J = J - B (B^T J), column by column.
+  for (int j = 0; j < n; ++j) ProjectEntries(dfdx + static_cast<size_t>(n) * j, 1);
 }
 
 const std::vector<std::vector<int>>* ActiveField::JacobianStructure(const DiscreteState& d,
@@ -234,9 +252,8 @@ void ActiveField::AdjointJacobian(const DiscreteState& d, const double* x, doubl
   }
   Jacobian(d, x, dfdx);
   if (!d.AnySliding()) return;
-  Eigen::Map<Matrix> out(dfdx, n, n);
-  work_.noalias() = out(Eigen::all, basis_rows_) * basis_block_;  // (P J) P = P J - (P J B) B^T
-  out(Eigen::all, basis_rows_) -= work_ * basis_block_.transpose();
+  // (P J) P = P J - (P J B) B^T, row by row.
+  for (int i = 0; i < n; ++i) ProjectEntries(dfdx + i, n);
 }
 
 }  // namespace nsprc

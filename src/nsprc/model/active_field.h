@@ -71,6 +71,9 @@ class ActiveField {
   // O(n^2) per matrix where P itself would cost O(n^2) and O(n^3); only B's nonzero rows
   // (`basis_rows_`: a network's wall normals touch one joint) take part.
   void RefreshBasis(const DiscreteState& d, const double* x);
+  // v <- P v on the entries v[stride * r] (r a state), after RefreshBasis: by hand over B's rows,
+  // with no temporaries (it runs in every field and Jacobian while a wall slides).
+  void ProjectEntries(double* v, size_t stride);
 
   // The Filippov field's Jacobian into dfdx, both sides' Jacobians into jacobian_minus_/plus_.
   void FilippovJacobian(const DiscreteState& d, const double* x, double* dfdx);
@@ -101,7 +104,7 @@ class ActiveField {
   std::vector<std::vector<int>> sliding_structure_;  // JacobianStructure for basis_mask_
   std::uint64_t structure_mask_ = ~std::uint64_t{0};
   Matrix basis_block_;           // the basis at those rows
-  Vector along_;                 // B^T v, for ProjectOntoWalls
+  Vector along_;                 // B^T v, for ProjectEntries
   Matrix work_;
 };
 
