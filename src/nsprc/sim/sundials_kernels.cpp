@@ -77,9 +77,27 @@ realtype WrmsNorm(N_Vector x, N_Vector w) {
   return mean <= 0 ? 0.0 : std::sqrt(mean);
 }
 
+// The same without the terms whose coefficient is zero: CVodeGetDky at a step's end weights all
+// of the Nordsieck array but one column by zero (a recorded step asks for q + 1 derivatives). A
+// zero term changes no finite sum, except that of zeros by its sign.
+static int SparseLinearCombination(int nvec, realtype* c, N_Vector* x, N_Vector z) {
+  int first = 0;
+  while (first < nvec - 1 && c[first] == 0) ++first;
+  Scale(c[first], x[first], z);  // z may be X[0]: its term is this one or a zero one
+  realtype* zd = Data(z);
+  const sunindextype n = Size(z);
+  for (int i = first + 1; i < nvec; ++i) {
+    if (c[i] == 0) continue;
+    const realtype* xd = Data(x[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] += c[i] * xd[j];
+  }
+  return 0;
+}
+
 // z = sum c_i X_i, summed from i = 0 (z may be X[0]).
 int LinearCombination(int nvec, realtype* c, N_Vector* x, N_Vector z) {
   if (nvec < 1) return -1;
+  if (std::find(c, c + nvec, 0.0) != c + nvec) return SparseLinearCombination(nvec, c, x, z);
   if (nvec == 1) return Scale(c[0], x[0], z), 0;
   if (nvec == 2) return LinearSum(c[0], x[0], c[1], x[1], z), 0;
   realtype* zd = Data(z);
