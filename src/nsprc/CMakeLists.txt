@@ -67,6 +67,7 @@ target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shar
 add_library(nsprc_orbit
   orbit/coincident_events.cpp
   orbit/limit_cycle.cpp
+  orbit/midpoint_newton.cpp
   orbit/monodromy.cpp)
 target_link_libraries(nsprc_orbit PUBLIC nsprc_sim Threads::Threads)
 

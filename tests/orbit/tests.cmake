@@ -1,2 +1,3 @@
 nsprc_add_test(orbit_limit_cycle_test orbit/limit_cycle_test.cpp LIBS nsprc_orbit nsprc_model_file)
 nsprc_add_test(orbit_cycle_status_test orbit/cycle_status_test.cpp LIBS nsprc_orbit)
+nsprc_add_test(orbit_midpoint_newton_test orbit/midpoint_newton_test.cpp LIBS nsprc_orbit)

@@ -17,6 +17,7 @@
 #include "nsprc/model/active_field.h"
 #include "nsprc/model/errors.h"
 #include "nsprc/orbit/coincident_events.h"
+#include "nsprc/orbit/midpoint_newton.h"
 #include "nsprc/orbit/monodromy.h"
 #include "nsprc/sim/hybrid_integrator.h"
 #include "nsprc/sim/saltation.h"
@@ -450,24 +451,28 @@ Matrix ReturnMapDerivative(const ModelSpec& spec, const Shooting& out) {
 //
 // `rough_start`: x is a coarse return (a network's predicted start), likely some
 // kRoughStartResidual or more from the cycle, so the first iterate is integrated at kLooseRtol
-// only (if it is closer, it is integrated again accurately). At 1e-8 the step from it fell short
-// of the tolerance where an accurate iterate's closed it (sns-chain-4: an iteration more).
-constexpr double kLooseRtol = 1e-9;
-// Ten times the loose integration's error over a period (about 10 kLooseRtol on the chains): the
-// Newton step from the loose iterate lands within that error, about as close as from an
-// accurate one (some C r^2, with C of a few hundred on the chains).
-constexpr double kRoughStartResidual = 100 * kLooseRtol;
+// only (if it is closer, it is integrated again accurately). Its step lands within the loose
+// integration's error (about 10 kLooseRtol on the chains) of where an accurate iterate's would,
+// some C r^2 from the cycle (C of several hundred on the chains: 3.5e-6 from the 10-joint
+// chain's start at 6.8e-5); the next step, from the midpoint (MidpointNewtonStep), closes the
+// cycle from there. With the plain Newton step the loose iterate had to be integrated at 1e-9:
+// at 1e-8 sns-chain-4 and at 1e-7 the 10-joint chain needed an iteration more.
+constexpr double kLooseRtol = 1e-7;
+// The loose integration's error over a period: a start closer than that would be moved away by
+// the loose step. From a start farther, the loose step leaves the next two iterates as much to
+// do as an accurate one would (the first of them from closer than its own step lands, unless
+// the start is well within the tolerance's square root).
+constexpr double kRoughStartResidual = 10 * kLooseRtol;
 
 Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double period_guess,
                const CycleOptions& options, const Vector& weights, bool rough_start,
                SimulationCounters& counters) {
   const Accuracy& accuracy = options.simulation.accuracy;
   Shooting out;
-  const int n = model.num_states();
   ActiveField active(model);
   double previous_residual = INFINITY, residual_before = INFINITY;
   int stalls = 0;
-  Eigen::FullPivLU<Matrix> newton;  // of DP - I
+  Matrix previous_dp;  // DP at previous_x, once there is one
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
   // cheaper than integrating the variational equation alongside.
   SimulationOptions recorded = options.simulation;
@@ -575,12 +580,14 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     }
     if (stop) break;
     const Vector r = back.x - x;  // P(x) - x
-    newton.compute(ReturnMapDerivative(model.spec(), out) - Matrix::Identity(n, n));
+    Matrix dp = ReturnMapDerivative(model.spec(), out);
+    const Vector step = MidpointNewtonStep(dp, previous_dp, x - previous_x, weights, r);
+    previous_dp = std::move(dp);
     residual_before = previous_residual;
     previous_residual = out.residual;
     previous_x = x;
     previous_d = d;
-    x -= newton.solve(r);
+    x -= step;
     ProjectOntoSlidingWalls(model, d, x);
     // After a reset the state lies on the reset's image of the guard, not on the guard: the
     // return map itself keeps the iterates there.
