@@ -64,11 +64,12 @@ TEST(MidpointNewtonStep, IsThePlainStepWithoutAPreviousDerivativeOrALine) {
 }
 
 TEST(MidpointNewtonStep, IsThePlainStepWhereTheMidpointLiesBeyondTheLine) {
-  // The last step was a millionth of this one: the line says nothing about where this one goes.
+  // The derivatives differ over a millionth of this step (by as much as the map allows over all
+  // of it, or more): extrapolated to this step's midpoint they would say anything.
   const Vector x{{1e-3, 1e-5}};
   const Vector line = 1e-6 * PlainStep(x);
-  EXPECT_EQ(MidpointNewtonStep(ReturnDerivative(x), ReturnDerivative(x - line), line,
-                               Vector::Ones(2), Residual(x)),
+  const Matrix previous = ReturnDerivative(x) - Matrix{{0.01, 0.0}, {0.0, 0.0}};
+  EXPECT_EQ(MidpointNewtonStep(ReturnDerivative(x), previous, line, Vector::Ones(2), Residual(x)),
             PlainStep(x));
 }
 
