@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "models/sns_chain/sns_chain.h"
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/prc/model_cycle.h"
@@ -86,6 +87,30 @@ TEST(NetworkCoupling, RepeatedPathwaysShareTheirInteractionFunctionOnly) {
     EXPECT_NEAR(c.pairs[0].locks[0].lag, c.pairs[1].locks[0].lag, 1e-8);
     EXPECT_EQ(c.pairs[0].drift == c.pairs[1].drift, k2 == 0.05) << k2;
   }
+}
+
+// Along sns-chain every pathway after the first meets its constants already in the network's
+// graph, numbered before its states: its key is the same all the same (TermKey reads each
+// program depth first from its outputs). The joints share one cycle, and the driven ones one iPRC
+// (the first joint drives only).
+TEST(NetworkCoupling, AChainsJointsShareOneCycleOneIprcAndOneH) {
+  const auto m = ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(4), "sns-chain"));
+  const NetworkView& view = *m->network();
+  ASSERT_EQ(view.couplings().size(), 3u);
+  EXPECT_FALSE(view.TermKey(0, *m).empty());
+  EXPECT_EQ(view.TermKey(1, *m), view.TermKey(0, *m));
+  EXPECT_EQ(view.TermKey(2, *m), view.TermKey(0, *m));
+  NetworkCouplingOptions options;  // as the network's start asks
+  options.iprc.phases = kStartIprcPhases;
+  options.lags = kStartLags;
+  options.coarse_quadrature = true;
+  options.stable_locks_only = true;
+  const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(c.failed_instance.empty());
+  ASSERT_EQ(c.instances.size(), 4u);
+  for (size_t i = 1; i < 4; ++i) EXPECT_EQ(c.instances[i].cycle, c.instances[0].cycle) << i;
+  EXPECT_FALSE(c.instances[0].driven);
+  for (size_t i = 2; i < 4; ++i) EXPECT_EQ(c.instances[i].iprc, c.instances[1].iprc) << i;
 }
 
 TEST(NetworkCoupling, DiffusiveCouplingOfTwoIdenticalOscillators) {

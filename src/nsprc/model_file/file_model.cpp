@@ -119,23 +119,50 @@ class FileNetworkView final : public NetworkView {
       return at != info.surfaces.end() ? "s" + std::to_string(at - info.surfaces.begin())
                                        : "S" + std::to_string(s);
     };
+    // Each program in a canonical order, depth first from its outputs, operands before their
+    // users and numbered as they are first met: the same expressions give the same key however
+    // the shared graph numbered their nodes (a chain's terms meet its constants in other orders).
     auto program = [&](const model_file::Tape& tape) {
-      for (const model_file::Instruction& in : tape.code) {
-        key << static_cast<int>(in.op) << ',' << in.a << ',' << in.b << ',' << in.c << ',';
-        switch (in.op) {
-          case model_file::Op::kConst: key << in.value; break;
-          case model_file::Op::kPowConst: key << in.value; break;
-          case model_file::Op::kState: key << state(in.index); break;
-          case model_file::Op::kParam: key << composite.parameters()[in.index]; break;
-          case model_file::Op::kSide: key << surface(in.index) << in.value; break;
-          case model_file::Op::kChoice:
-            key << tape.choice_registers[in.first_choice + composite.choices()[in.index]];
-            break;
-          default: break;
+      std::vector<int> canonical(tape.code.size(), -1);
+      int next = 0;
+      std::vector<std::pair<int, bool>> stack;  // register, operands done
+      auto visit = [&](int root) {
+        stack.emplace_back(root, false);
+        while (!stack.empty()) {
+          auto [r, done] = stack.back();
+          stack.pop_back();
+          if (r < 0 || canonical[r] >= 0) continue;
+          const model_file::Instruction& in = tape.code[r];
+          if (!done) {
+            stack.emplace_back(r, true);
+            for (int v = in.choice_count - 1; v >= 0; --v) {
+              stack.emplace_back(tape.choice_registers[in.first_choice + v], false);
+            }
+            for (int operand : {in.c, in.b, in.a}) stack.emplace_back(operand, false);
+            continue;
+          }
+          canonical[r] = next++;
+          auto id = [&](int operand) { return operand < 0 ? -1 : canonical[operand]; };
+          key << static_cast<int>(in.op) << ',' << id(in.a) << ',' << id(in.b) << ',' << id(in.c)
+              << ',';
+          switch (in.op) {
+            case model_file::Op::kConst: key << in.value; break;
+            case model_file::Op::kPowConst: key << in.value; break;
+            case model_file::Op::kState: key << state(in.index); break;
+            case model_file::Op::kParam: key << composite.parameters()[in.index]; break;
+            case model_file::Op::kSide: key << surface(in.index) << in.value; break;
+            case model_file::Op::kChoice:
+              key << id(tape.choice_registers[in.first_choice + composite.choices()[in.index]]);
+              break;
+            default: break;
+          }
+          key << ';';
         }
-        key << ';';
+      };
+      for (int out : tape.outputs) {
+        visit(out);
+        key << "o" << canonical[out];
       }
-      for (int out : tape.outputs) key << "o" << out;
       key << '|';
     };
     key << "t" << info.target_state - driven.first_state << '|';

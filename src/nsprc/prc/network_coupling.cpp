@@ -76,14 +76,15 @@ Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
 }
 
 // An earlier instance of the same model with the same parameter values, choices, initial state
-// and tolerances, whose cycle (and iPRC, if it has one) instance i can take, as every joint of
-// sns-chain-N after the first can (nullptr if none).
+// and tolerances, whose cycle (`with_iprc`: whose cycle and iPRC: one that is driven) instance i
+// can take, as every joint of sns-chain-N after the first can (nullptr if none).
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          const Accuracy& accuracy, size_t i) {
+                          const Accuracy& accuracy, size_t i, bool with_iprc) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
+    if (with_iprc && !done[j].driven) continue;
     if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
         same(other.parameters(), alone.parameters()) &&
         other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState()) &&
@@ -126,7 +127,8 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     run.instances.push_back(std::move(instance));
     InstanceCycle& added = run.instances.back();
     if (!used) continue;
-    const InstanceCycle* twin = Twin(run.instances, network, cycles.simulation.accuracy, i);
+    const InstanceCycle* twin =
+        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/false);
     CycleOptions own_cycles = cycles;
     own_cycles.simulation.accuracy = AccuracyForInstance(cycles.simulation.accuracy, added.name);
     IprcOptions own_iprc = iprc;
@@ -139,10 +141,12 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
       return false;
     }
     if (!added.driven) continue;
-    added.iprc = twin && twin->driven
-                     ? twin->iprc
-                     : std::make_shared<const Iprc>(
-                           ComputeIprc(*added.model, *added.cycle, own_iprc));
+    // The first twin may drive only (a chain's first joint): a later one has the iPRC.
+    const InstanceCycle* driven_twin =
+        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/true);
+    added.iprc = driven_twin ? driven_twin->iprc
+                             : std::make_shared<const Iprc>(
+                                   ComputeIprc(*added.model, *added.cycle, own_iprc));
     if (!added.iprc->ok()) {
       run.failed_instance = added.name;
       return false;
