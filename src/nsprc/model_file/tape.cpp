@@ -6,6 +6,28 @@
 
 namespace nsprc::model_file {
 
+namespace {
+
+// Runs of operations (sorted by depth, kind and passive operand) of one depth, kind and passive
+// operand: a group each.
+template <class PassiveOf>
+std::vector<OperationGroup> Grouped(const std::vector<Operation>& sorted,
+                                    const std::vector<int>& depth, PassiveOf&& passive_of) {
+  std::vector<OperationGroup> groups;
+  for (size_t k = 0; k < sorted.size(); ++k) {
+    const int at = static_cast<int>(k);
+    const Operation& in = sorted[k];
+    if (groups.empty() || groups.back().op != in.op || groups.back().passive != passive_of(in) ||
+        depth[sorted[groups.back().begin].dst] != depth[in.dst]) {
+      groups.push_back({in.op, at, at, passive_of(in)});
+    }
+    groups.back().end = at + 1;
+  }
+  return groups;
+}
+
+}  // namespace
+
 Tape Tape::Of(const Graph& graph, const std::vector<int>& outputs) {
   std::unordered_map<int, int> register_of;  // node -> register: its place in evaluation order
   const std::vector<int> reached = graph.Reached(outputs, /*side_dependent_only=*/false);
@@ -70,14 +92,68 @@ void Tape::Compact() {
     if (depth[u.dst] != depth[v.dst]) return depth[u.dst] < depth[v.dst];
     return u.op < v.op;
   });
-  for (size_t k = 0; k < operations.size(); ++k) {
-    const int at = static_cast<int>(k);
-    if (groups.empty() || groups.back().op != operations[k].op ||
-        depth[operations[groups.back().begin].dst] != depth[operations[k].dst]) {
-      groups.push_back({operations[k].op, at, at});
+  groups = Grouped(operations, depth, [](const Operation&) { return Passive::kNone; });
+  SplitForStateDirections(depth);
+}
+
+void Tape::SplitForStateDirections(const std::vector<int>& depth) {
+  // A register is passive when it depends on no state: on constants and parameters only.
+  passive.assign(code.size(), 1);
+  for (size_t i = 0; i < code.size(); ++i) {
+    const Instruction& in = code[i];
+    if (in.op == Op::kState) passive[i] = 0;
+    for (int operand : {in.a, in.b, in.c}) {
+      if (operand >= 0 && !passive[operand]) passive[i] = 0;
     }
-    groups.back().end = at + 1;
+    for (int v = 0; v < in.choice_count; ++v) {
+      if (!passive[choice_registers[in.first_choice + v]]) passive[i] = 0;
+    }
   }
+  auto arithmetic = [](Op op) {
+    return op == Op::kAdd || op == Op::kSub || op == Op::kMul || op == Op::kDiv;
+  };
+  auto passive_of = [&](const Operation& in) {
+    if (!arithmetic(in.op)) return Passive::kNone;
+    if (passive[in.a]) return Passive::kA;
+    if (passive[in.b]) return Passive::kB;
+    return Passive::kNone;
+  };
+  passive_operations.clear();
+  active_operations.clear();
+  std::vector<char> is_lifted(code.size(), 0);
+  auto lift = [&](int r) {
+    if (r >= 0 && passive[r]) is_lifted[r] = 1;
+  };
+  for (const Operation& in : operations) {  // already by depth, then kind
+    if (passive[in.dst]) {
+      passive_operations.push_back(in);
+      continue;
+    }
+    active_operations.push_back(in);
+    if (passive_of(in) != Passive::kNone) continue;  // reads the value
+    lift(in.a);
+    lift(in.b);
+    if (in.op == Op::kIfValue) lift(in.c);
+    if (in.op == Op::kChoice) {
+      for (int v = 0; v < code[in.dst].choice_count; ++v) {
+        lift(choice_registers[in.c + v]);
+      }
+    }
+  }
+  // Within a depth and kind, the operations of one passive operand together.
+  std::stable_sort(active_operations.begin(), active_operations.end(),
+                   [&](const Operation& u, const Operation& v) {
+                     if (depth[u.dst] != depth[v.dst]) return depth[u.dst] < depth[v.dst];
+                     if (u.op != v.op) return u.op < v.op;
+                     return passive_of(u) < passive_of(v);
+                   });
+  lifted.clear();
+  for (size_t i = 0; i < code.size(); ++i) {
+    if (is_lifted[i]) lifted.push_back(static_cast<int>(i));
+  }
+  passive_groups =
+      Grouped(passive_operations, depth, [](const Operation&) { return Passive::kNone; });
+  active_groups = Grouped(active_operations, depth, passive_of);
 }
 
 std::vector<std::vector<int>> Tape::OutputStates(int num_states) const {

@@ -9,10 +9,19 @@
 // kind within a depth. A group runs as one loop: an interpreter's cost is mostly its dispatch, and
 // a network's joints repeat the same operations at the same depths (the 10-joint chain's field:
 // 983 operations in 33 groups). Every register gets the value it gets in `code` order.
+//
+// With derivative vectors of a fixed size (a state Jacobian's directions, as AutoDiffModel seeds
+// them: the parameters carry none) Run splits the program: the operations on no state (a
+// parameter's function, an eighth of sns-chain's field) run on values alone, and an addition,
+// subtraction, product or quotient with one such operand (half of them) scales or shifts the
+// other's derivatives only. The numbers are those of the whole program, but the sign of a zero
+// derivative and a NaN from a zero derivative times an infinite value.
 
 #include <cmath>
 #include <type_traits>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "nsprc/model/discrete_state.h"
 #include "nsprc/model_file/expression_graph.h"
@@ -35,14 +44,19 @@ struct Operation {
   int dst, a, b, c, aux;
 };
 
+// Which operand of an arithmetic operation on a state depends on no state (see Tape).
+enum class Passive : uint8_t { kNone, kA, kB };
+
 struct Load {
   int dst, index;  // register dst = x[index] or p[index]
 };
 
-// Operations [begin, end) of Tape::operations, all `op`.
+// Operations [begin, end) of Tape::operations, all `op`; in Tape::active_operations also all
+// with the same operand on no state (`passive`).
 struct OperationGroup {
   Op op;
   int begin, end;
+  Passive passive = Passive::kNone;
 };
 
 struct Tape {
@@ -56,6 +70,13 @@ struct Tape {
   std::vector<Operation> operations;  // by depth, then by op: none reads a later one's register
   std::vector<OperationGroup> groups;
   std::vector<double> exponents;
+  // The split form for state directions: the operations on no state, on values; those on a
+  // state, grouped also by their passive operand; the registers on no state they read whole
+  // (a select's branch, a power's exponent) and the outputs on no state.
+  std::vector<Operation> passive_operations, active_operations;
+  std::vector<OperationGroup> passive_groups, active_groups;
+  std::vector<int> lifted;
+  std::vector<char> passive;  // per register
 
   // The program for `outputs` (node ids of `graph`).
   static Tape Of(const Graph& graph, const std::vector<int>& outputs);
@@ -67,6 +88,16 @@ struct Tape {
 
   // For each output, the states it can depend on, over every side, choice and branch (sorted).
   std::vector<std::vector<int>> OutputStates(int num_states) const;
+
+ private:
+  // Fills the split form from the compact one (Compact calls it).
+  void SplitForStateDirections(const std::vector<int>& depth);
+  // The groups' operations on registers r; `values`: those of the registers on no state, read by
+  // the groups of one passive operand (with T a derivative type).
+  template <class T>
+  void RunGroups(const std::vector<OperationGroup>& run_groups,
+                 const std::vector<Operation>& run_operations, const DiscreteState& d, T* r,
+                 const double* values) const;
 };
 
 // f(x) with derivative f'(x) = slope, for the functions the AutoDiff scalar lacks.
@@ -87,27 +118,94 @@ double ValueOf(const T& x) {
   }
 }
 
+// Whether T carries a fixed number of derivative directions (AutoDiffModel's state Jacobians).
+template <class T>
+constexpr bool kStateDirections = [] {
+  if constexpr (std::is_same_v<T, double>) {
+    return false;
+  } else {
+    return T::DerType::SizeAtCompileTime != Eigen::Dynamic;
+  }
+}();
+
 template <class T>
 void Tape::Run(const DiscreteState& d, const T* x, const T* p, T* out) const {
-  using std::cos, std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
   thread_local std::vector<T> registers;
   // Never shrunk: a thread alternates between the field's tape and the smaller ones of the
   // surfaces, and growing again would clear the difference at every run.
   if (registers.size() < code.size()) registers.resize(code.size());
   T* r = registers.data();
-  for (const auto& [dst, value] : constants) r[dst] = T(value);
-  for (const Load& load : state_loads) r[load.dst] = x[load.index];
-  for (const Load& load : parameter_loads) r[load.dst] = p[load.index];
-  for (const OperationGroup& group : groups) {
-    const Operation* const begin = operations.data() + group.begin;
-    const Operation* const end = operations.data() + group.end;
+  if constexpr (kStateDirections<T>) {
+    thread_local std::vector<double> values;
+    if (values.size() < code.size()) values.resize(code.size());
+    double* v = values.data();
+    for (const auto& [dst, value] : constants) v[dst] = value;
+    for (const Load& load : parameter_loads) v[load.dst] = p[load.index].value();
+    for (const Load& load : state_loads) r[load.dst] = x[load.index];
+    RunGroups(passive_groups, passive_operations, d, v, nullptr);
+    for (int k : lifted) r[k] = T(v[k]);
+    RunGroups(active_groups, active_operations, d, r, v);
+    for (size_t k = 0; k < outputs.size(); ++k) {
+      out[k] = passive[outputs[k]] ? T(v[outputs[k]]) : r[outputs[k]];
+    }
+  } else {
+    for (const auto& [dst, value] : constants) r[dst] = T(value);
+    for (const Load& load : state_loads) r[load.dst] = x[load.index];
+    for (const Load& load : parameter_loads) r[load.dst] = p[load.index];
+    RunGroups(groups, operations, d, r, nullptr);
+    for (size_t k = 0; k < outputs.size(); ++k) out[k] = r[outputs[k]];
+  }
+}
+
+template <class T>
+void Tape::RunGroups(const std::vector<OperationGroup>& run_groups,
+                     const std::vector<Operation>& run_operations, const DiscreteState& d, T* r,
+                     const double* values) const {
+  using std::cos, std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
+  for (const OperationGroup& group : run_groups) {
+    const Operation* const begin = run_operations.data() + group.begin;
+    const Operation* const end = run_operations.data() + group.end;
     auto each = [&](auto&& operation) {
       for (const Operation* in = begin; in != end; ++in) operation(*in);
     };
+    if constexpr (!std::is_same_v<T, double>) {
+      // One operand on no state, read from the values: as the whole program's T, without the
+      // terms of its zero derivatives (Eigen's quotient of two is (a' b - b' a) / b^2).
+      if (group.passive == Passive::kB) {
+        switch (group.op) {
+          case Op::kAdd: each([&](const Operation& in) { r[in.dst] = r[in.a] + values[in.b]; }); break;
+          case Op::kSub: each([&](const Operation& in) { r[in.dst] = r[in.a] - values[in.b]; }); break;
+          case Op::kMul: each([&](const Operation& in) { r[in.dst] = r[in.a] * values[in.b]; }); break;
+          case Op::kDiv:
+            each([&](const Operation& in) {
+              const double b = values[in.b];
+              r[in.dst] = T(r[in.a].value() / b, (r[in.a].derivatives() * b) * (1.0 / (b * b)));
+            });
+            break;
+          default: break;
+        }
+        continue;
+      }
+      if (group.passive == Passive::kA) {
+        switch (group.op) {
+          case Op::kAdd: each([&](const Operation& in) { r[in.dst] = values[in.a] + r[in.b]; }); break;
+          case Op::kSub: each([&](const Operation& in) { r[in.dst] = values[in.a] - r[in.b]; }); break;
+          case Op::kMul: each([&](const Operation& in) { r[in.dst] = values[in.a] * r[in.b]; }); break;
+          case Op::kDiv:
+            each([&](const Operation& in) {
+              const double a = values[in.a], b = r[in.b].value();
+              r[in.dst] = T(a / b, (-(r[in.b].derivatives() * a)) * (1.0 / (b * b)));
+            });
+            break;
+          default: break;
+        }
+        continue;
+      }
+    }
     switch (group.op) {
       case Op::kConst:
       case Op::kState:
-      case Op::kParam: break;  // loaded above
+      case Op::kParam: break;  // loaded by Run
       case Op::kAdd: each([&](const Operation& in) { r[in.dst] = r[in.a] + r[in.b]; }); break;
       case Op::kSub: each([&](const Operation& in) { r[in.dst] = r[in.a] - r[in.b]; }); break;
       case Op::kMul: each([&](const Operation& in) { r[in.dst] = r[in.a] * r[in.b]; }); break;
@@ -193,7 +291,6 @@ void Tape::Run(const DiscreteState& d, const T* x, const T* p, T* out) const {
         break;
     }
   }
-  for (size_t k = 0; k < outputs.size(); ++k) out[k] = r[outputs[k]];
 }
 
 }  // namespace nsprc::model_file
