@@ -161,7 +161,7 @@ class FileNetworkView final : public NetworkView {
       };
       for (int out : tape.outputs) {
         visit(out);
-        key << "o" << canonical[out];
+        key << "o" << canonical[out] << ';';
       }
       key << '|';
     };

@@ -17,9 +17,13 @@ Vector MidpointNewtonStep(const Matrix& dp, const Matrix& previous_dp, const Vec
   const double length2 = w_line.squaredNorm();
   if (previous_dp.rows() != n || !(length2 > 0)) return plain;
   const Matrix change = dp - previous_dp;
-  // Each solve shrinks the step's change by about the step's size relative to the line's.
+  // Each solve shrinks the step's change by about the plain step's quadratic error relative to
+  // the step (some 1e-3 on the chains).
   constexpr int kMaxSolves = 6;
   constexpr double kSettled = 1e-12;
+  // A step that still moved by this much (relative) in its last solve is as good as settled:
+  // the correction itself is some 1e-3 of the step.
+  constexpr double kClose = 1e-6;
   Vector step = plain;
   double last_moved = INFINITY;
   Eigen::FullPivLU<Matrix> midpoint;
@@ -30,12 +34,13 @@ Vector MidpointNewtonStep(const Matrix& dp, const Matrix& previous_dp, const Vec
     const Vector next = midpoint.solve(r);
     const double moved =
         weights.cwiseProduct(next - step).norm() / weights.cwiseProduct(next).norm();
+    // Not contracting: at roundoff, or the line does not describe DP.
+    if (!(moved < last_moved)) return last_moved < kClose ? step : plain;
     step = next;
-    if (moved < kSettled) return step;
-    if (!(moved < last_moved)) return plain;  // not settling: the line does not describe DP
     last_moved = moved;
+    if (moved < kSettled) break;
   }
-  return plain;
+  return last_moved < kClose ? step : plain;
 }
 
 }  // namespace nsprc

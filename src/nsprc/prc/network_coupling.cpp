@@ -77,14 +77,20 @@ Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
 
 // An earlier instance of the same model with the same parameter values, choices, initial state
 // and tolerances, whose cycle (`with_iprc`: whose cycle and iPRC: one that is driven) instance i
-// can take, as every joint of sns-chain-N after the first can (nullptr if none).
+// can take, as every joint of sns-chain-N after the first can (nullptr if none). `iprc_accuracy`
+// (with_iprc only): the iPRCs' own, whose per-instance tolerances must agree too.
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          const Accuracy& accuracy, size_t i, bool with_iprc) {
+                          const Accuracy& accuracy, size_t i, bool with_iprc,
+                          const Accuracy& iprc_accuracy = {}) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
-    if (with_iprc && !done[j].driven) continue;
+    if (with_iprc && (!done[j].driven ||
+                      AccuracyForInstance(iprc_accuracy, done[j].name).atol.by_name !=
+                          AccuracyForInstance(iprc_accuracy, done[i].name).atol.by_name)) {
+      continue;
+    }
     if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
         same(other.parameters(), alone.parameters()) &&
         other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState()) &&
@@ -143,7 +149,8 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     if (!added.driven) continue;
     // The first twin may drive only (a chain's first joint): a later one has the iPRC.
     const InstanceCycle* driven_twin =
-        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/true);
+        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/true,
+             iprc.accuracy);
     added.iprc = driven_twin ? driven_twin->iprc
                              : std::make_shared<const Iprc>(
                                    ComputeIprc(*added.model, *added.cycle, own_iprc));
