@@ -124,11 +124,13 @@ void Tape::SplitForStateDirections(const std::vector<int>& depth) {
   auto lift = [&](int r) {
     if (r >= 0 && passive[r]) is_lifted[r] = 1;
   };
-  for (const Operation& in : operations) {  // already by depth, then kind
+  for (Operation in : operations) {  // already by depth, then kind
     if (passive[in.dst]) {
       passive_operations.push_back(in);
       continue;
     }
+    // A sum or product with its passive operand first takes it second (the same rounding).
+    if ((in.op == Op::kAdd || in.op == Op::kMul) && passive[in.a]) std::swap(in.a, in.b);
     active_operations.push_back(in);
     if (passive_of(in) != Passive::kNone) continue;  // reads the value
     lift(in.a);

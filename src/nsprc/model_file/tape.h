@@ -44,7 +44,8 @@ struct Operation {
   int dst, a, b, c, aux;
 };
 
-// Which operand of an arithmetic operation on a state depends on no state (see Tape).
+// Which operand of an arithmetic operation on a state depends on no state (see Tape); a sum's or
+// product's is always the second.
 enum class Passive : uint8_t { kNone, kA, kB };
 
 struct Load {
@@ -186,11 +187,9 @@ void Tape::RunGroups(const std::vector<OperationGroup>& run_groups,
         }
         continue;
       }
-      if (group.passive == Passive::kA) {
+      if (group.passive == Passive::kA) {  // a difference or quotient (sums, products: kB)
         switch (group.op) {
-          case Op::kAdd: each([&](const Operation& in) { r[in.dst] = values[in.a] + r[in.b]; }); break;
           case Op::kSub: each([&](const Operation& in) { r[in.dst] = values[in.a] - r[in.b]; }); break;
-          case Op::kMul: each([&](const Operation& in) { r[in.dst] = values[in.a] * r[in.b]; }); break;
           case Op::kDiv:
             each([&](const Operation& in) {
               const double a = values[in.a], b = r[in.b].value();

@@ -77,18 +77,19 @@ Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
 
 // An earlier instance of the same model with the same parameter values, choices, initial state
 // and tolerances, whose cycle (`with_iprc`: whose cycle and iPRC: one that is driven) instance i
-// can take, as every joint of sns-chain-N after the first can (nullptr if none). `iprc_accuracy`
-// (with_iprc only): the iPRCs' own, whose per-instance tolerances must agree too.
+// can take, as every joint of sns-chain-N after the first can (nullptr if none). With
+// `iprc_accuracy`, one that is driven, whose iPRC it can take too: the iPRCs' per-instance
+// tolerances agree.
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          const Accuracy& accuracy, size_t i, bool with_iprc,
-                          const Accuracy& iprc_accuracy = {}) {
+                          const Accuracy& accuracy, size_t i,
+                          const Accuracy* iprc_accuracy = nullptr) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
   const HybridModel& alone = *done[i].model;
   for (size_t j = 0; j < i; ++j) {
     const HybridModel& other = *done[j].model;
-    if (with_iprc && (!done[j].driven ||
-                      AccuracyForInstance(iprc_accuracy, done[j].name).atol.by_name !=
-                          AccuracyForInstance(iprc_accuracy, done[i].name).atol.by_name)) {
+    if (iprc_accuracy != nullptr &&
+        (!done[j].driven || AccuracyForInstance(*iprc_accuracy, done[j].name).atol.by_name !=
+                                AccuracyForInstance(*iprc_accuracy, done[i].name).atol.by_name)) {
       continue;
     }
     if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
@@ -133,8 +134,7 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     run.instances.push_back(std::move(instance));
     InstanceCycle& added = run.instances.back();
     if (!used) continue;
-    const InstanceCycle* twin =
-        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/false);
+    const InstanceCycle* twin = Twin(run.instances, network, cycles.simulation.accuracy, i);
     CycleOptions own_cycles = cycles;
     own_cycles.simulation.accuracy = AccuracyForInstance(cycles.simulation.accuracy, added.name);
     IprcOptions own_iprc = iprc;
@@ -149,8 +149,7 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
     if (!added.driven) continue;
     // The first twin may drive only (a chain's first joint): a later one has the iPRC.
     const InstanceCycle* driven_twin =
-        Twin(run.instances, network, cycles.simulation.accuracy, i, /*with_iprc=*/true,
-             iprc.accuracy);
+        Twin(run.instances, network, cycles.simulation.accuracy, i, &iprc.accuracy);
     added.iprc = driven_twin ? driven_twin->iprc
                              : std::make_shared<const Iprc>(
                                    ComputeIprc(*added.model, *added.cycle, own_iprc));
