@@ -238,6 +238,12 @@ SimulationCounters CvodeSolver::counters() const {
   return c;
 }
 
+long CvodeSolver::steps() const {
+  long current = 0;
+  if (impl_->initialised) CVodeGetNumSteps(impl_->memory, &current);
+  return impl_->finished.steps + current;
+}
+
 std::string CvodeSolver::Describe(int flag) const {
   char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODES
   std::string text = name ? name : "unknown flag";

@@ -202,7 +202,7 @@ void HybridIntegrator::Start(double t0, const Vector& x0, const DiscreteState& d
   x_ = x0;
   discrete_ = discrete;
   horizon_ = horizon > 0 ? horizon : 1.0;
-  steps_at_start_ = solver_->counters().steps;
+  steps_at_start_ = solver_->steps();
   min_step_ = options_.accuracy.MinStep(horizon_);
   short_steps_ = 0;
   non_finite_before_short_ = system_ ? system_->non_finite_fields : 0;
@@ -342,7 +342,7 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       }
       return Progress::kFailed;
     }
-    const long steps = solver_->counters().steps - steps_at_start_;
+    const long steps = solver_->steps() - steps_at_start_;
     if (options_.stop_requested && steps % kStepsBetweenStopChecks == 0 &&
         options_.stop_requested()) {
       Fail(SimulationStatus::kInterrupted, "interrupted at " + At(t_));

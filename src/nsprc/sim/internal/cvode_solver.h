@@ -68,6 +68,8 @@ class CvodeSolver {
 
   // Counters since construction (accumulated across restarts); events are not the solver's.
   SimulationCounters counters() const;
+  // Its steps alone, as cheap as a step's bookkeeping must be.
+  long steps() const;
   // The flag's name and CVODES' last error message.
   std::string Describe(int flag) const;
   static bool IsStepSizeFailure(int flag);
