@@ -72,8 +72,9 @@ struct Tape {
   std::vector<OperationGroup> groups;
   std::vector<double> exponents;
   // The split form for state directions: the operations on no state, on values; those on a
-  // state, grouped also by their passive operand; the registers on no state they read whole
-  // (a select's branch, a power's exponent) and the outputs on no state.
+  // state, grouped also by their passive operand; the registers on no state those read whole (a
+  // select's branch, a power's exponent), lifted to T; and which registers are on no state (an
+  // output among them is read from the values).
   std::vector<Operation> passive_operations, active_operations;
   std::vector<OperationGroup> passive_groups, active_groups;
   std::vector<int> lifted;

@@ -76,10 +76,9 @@ Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
 }
 
 // An earlier instance of the same model with the same parameter values, choices, initial state
-// and tolerances, whose cycle (`with_iprc`: whose cycle and iPRC: one that is driven) instance i
-// can take, as every joint of sns-chain-N after the first can (nullptr if none). With
-// `iprc_accuracy`, one that is driven, whose iPRC it can take too: the iPRCs' per-instance
-// tolerances agree.
+// and tolerances, whose cycle instance i can take, as every joint of sns-chain-N after the first
+// can (nullptr if none). With `iprc_accuracy`, one that is driven and whose iPRC it can take too:
+// the iPRCs' per-instance tolerances agree.
 const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
                           const Accuracy& accuracy, size_t i,
                           const Accuracy* iprc_accuracy = nullptr) {
