@@ -19,6 +19,7 @@ py::class_<BenchRun, RunRecord> BindRecord<BenchRun>(py::module_& m) {
             d["one_period_events_seconds"] = b.one_period_events_seconds;
             d["one_period_dense_seconds"] = b.one_period_dense_seconds;
             d["adjoint_seconds"] = b.adjoint_seconds;
+            d["adjoint_periods_by_round"] = b.adjoint_periods_by_round;
             d["bruteforce_seconds"] = b.bruteforce_seconds;
             d["bruteforce_threads"] = b.bruteforce_threads;
             d["bruteforce_simulations"] = b.bruteforce_simulations;
@@ -30,9 +31,10 @@ py::class_<BenchRun, RunRecord> BindRecord<BenchRun>(py::module_& m) {
             }
             return d;
           },
-          "Medians of `runs` repetitions, seconds: one period (events only, dense output), the\n"
+          "Medians of `runs` rounds, seconds: one period (events only, dense output), the\n"
           "analytical iPRC end to end (adjoint_seconds: cycle from the initial state + adjoint),\n"
-          "one brute-force run, their ratio; and the model file's, with file=");
+          "one brute-force run, their ratio; and the model file's, with file=. Each round times\n"
+          "one period and then the iPRC; adjoint_periods_by_round: their ratio in each round");
 }
 
 }  // namespace nsprc::python

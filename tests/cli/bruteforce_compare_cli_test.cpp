@@ -162,6 +162,11 @@ TEST_F(BruteForceCompareCliTest, BenchWritesItsTimings) {
   EXPECT_LE(bench.at("adjoint").at("cycle_seconds").get<double>(),
             bench.at("adjoint").at("seconds").get<double>());
   EXPECT_THAT(run.output, HasSubstr(" periods"));
+  // Each round times one period and then the iPRC: its ratio, for every one of the five rounds.
+  const auto& by_round = bench.at("adjoint").at("periods_by_round");
+  ASSERT_EQ(by_round.size(), 5u);
+  for (const auto& ratio : by_round) EXPECT_GT(ratio.get<double>(), 0.0);
+  EXPECT_THAT(run.output, HasSubstr(" periods (rounds: "));
 }
 
 // A bench without the brute force, one run per median: for large models. A second bench into

@@ -167,6 +167,7 @@ def test_bench():
     timings = r.timings
     assert timings["period"] == pytest.approx(2 * math.pi, rel=1e-8)
     assert 0 < timings["adjoint_seconds"] and timings["runs"] == 5
+    assert len(timings["adjoint_periods_by_round"]) == 5
     assert timings["ratio"] == pytest.approx(timings["bruteforce_seconds"]
                                              / timings["adjoint_seconds"])
     assert d["timings"] == timings

@@ -24,15 +24,37 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// The median of `runs` (five by default) shrugs off one run disturbed by the machine.
-double MedianSeconds(int runs, const std::function<void()>& work) {
-  std::vector<double> seconds;
+// Times `work` once.
+double Seconds(const std::function<void()>& work) {
+  const Stopwatch clock;
+  work();
+  return clock.Seconds();
+}
+
+// `runs` rounds, each of which times every piece of `work` once, one after the other: a machine
+// that slows down for a while slows a whole round, so a round's ratios between its pieces hold
+// better than those of pieces timed in separate batches. seconds[k][i]: piece k in round i.
+std::vector<std::vector<double>> SecondsInRounds(int runs,
+                                                 const std::vector<std::function<void()>>& work) {
+  std::vector<std::vector<double>> seconds(work.size());
   for (int i = 0; i < runs; ++i) {
-    const Stopwatch clock;
-    work();
-    seconds.push_back(clock.Seconds());
+    for (size_t k = 0; k < work.size(); ++k) seconds[k].push_back(Seconds(work[k]));
   }
-  return Median(std::move(seconds));
+  return seconds;
+}
+
+// Round by round, a / b.
+std::vector<double> Ratios(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> ratios;
+  for (size_t i = 0; i < a.size(); ++i) ratios.push_back(a[i] / b[i]);
+  return ratios;
+}
+
+// " (rounds: 4.1 to 4.6)": the least and the most of a round's ratios, where there are several.
+std::string SpreadText(const std::vector<double>& by_round) {
+  if (by_round.size() < 2) return "";
+  const auto [low, high] = std::minmax_element(by_round.begin(), by_round.end());
+  return " (rounds: " + Significant(*low, 3) + " to " + Significant(*high, 3) + ")";
 }
 
 std::string Milliseconds(double seconds) { return Significant(seconds * 1e3, 3) + " ms"; }
@@ -70,10 +92,6 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     return run;
   }
   report.one_period_counters = period.counters;
-  report.one_period_events_seconds =
-      MedianSeconds(options.runs, [&] { OnePeriod(model, run.cycle, Recording::kEvents); });
-  report.one_period_dense_seconds =
-      MedianSeconds(options.runs, [&] { OnePeriod(model, run.cycle, Recording::kFull); });
 
   IprcOptions iprc_options;
   iprc_options.phases = options.phases;
@@ -84,17 +102,22 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     return run;
   }
   // The cycle found above, found again: the same deterministic work each time.
-  const auto end_to_end = [&](const HybridModel& m, double* cycle_seconds) {
-    std::vector<double> cycle_times;
-    const double total = MedianSeconds(options.runs, [&] {
-      const LimitCycle found = FindModelCycle(m, {});
-      cycle_times.push_back(found.seconds);
-      ComputeIprc(m, found, iprc_options);
-    });
-    if (cycle_seconds != nullptr) *cycle_seconds = Median(std::move(cycle_times));
-    return total;
+  std::vector<double> cycle_times;
+  const auto end_to_end = [&](const HybridModel& m, std::vector<double>* cycle_seconds) {
+    const LimitCycle found = FindModelCycle(m, {});
+    if (cycle_seconds != nullptr) cycle_seconds->push_back(found.seconds);
+    ComputeIprc(m, found, iprc_options);
   };
-  report.adjoint_seconds = end_to_end(model, &report.cycle_seconds);
+  // The median (of five rounds by default) shrugs off one round disturbed by the machine.
+  const auto rounds = SecondsInRounds(
+      options.runs, {[&] { OnePeriod(model, run.cycle, Recording::kEvents); },
+                     [&] { OnePeriod(model, run.cycle, Recording::kFull); },
+                     [&] { end_to_end(model, &cycle_times); }});
+  report.one_period_events_seconds = Median(rounds[0]);
+  report.one_period_dense_seconds = Median(rounds[1]);
+  report.adjoint_seconds = Median(rounds[2]);
+  report.cycle_seconds = Median(std::move(cycle_times));
+  report.adjoint_periods_by_round = Ratios(rounds[2], rounds[0]);
   if (!options.file.empty()) {
     const auto file = MakeModel(options.file);
     if (file->num_states() != model.num_states() || file->num_parameters() != model.num_parameters()) {
@@ -104,9 +127,11 @@ BenchRun RunBench(const HybridModel& model, const BenchRunOptions& options,
     const LimitCycle cycle = FindModelCycle(*file, {});
     if (!cycle.ok()) throw InputError(OptionName("file") + ": no usable cycle: " + cycle.message);
     report.file = options.file;
-    report.file_one_period_events_seconds =
-        MedianSeconds(options.runs, [&] { OnePeriod(*file, cycle, Recording::kEvents); });
-    report.file_adjoint_seconds = end_to_end(*file, nullptr);
+    const auto file_rounds = SecondsInRounds(
+        options.runs, {[&] { OnePeriod(*file, cycle, Recording::kEvents); },
+                       [&] { end_to_end(*file, nullptr); }});
+    report.file_one_period_events_seconds = Median(file_rounds[0]);
+    report.file_adjoint_seconds = Median(file_rounds[1]);
   }
 
   if (!options.skip_bruteforce) {
@@ -150,7 +175,7 @@ std::string BenchRun::ResultsReport() const {
     if (r.adjoint_seconds > 0) {
       out << "  analytical iPRC end to end (" << options.phases << " phases), median of "
           << r.runs << ": " << Milliseconds(r.adjoint_seconds) << periods(r.adjoint_seconds)
-          << "\n    of which the cycle " << Milliseconds(r.cycle_seconds)
+          << SpreadText(r.adjoint_periods_by_round) << "\n    of which the cycle " << Milliseconds(r.cycle_seconds)
           << periods(r.cycle_seconds) << ", the adjoint "
           << Milliseconds(r.adjoint_seconds - r.cycle_seconds)
           << periods(r.adjoint_seconds - r.cycle_seconds) << "\n";

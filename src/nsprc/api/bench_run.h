@@ -10,7 +10,7 @@ namespace nsprc {
 struct BenchRunOptions {
   int phases = 250;  // of both iPRCs
   std::string file;  // the same model as a model file, timed side by side (empty: none)
-  int runs = 5;      // behind each median
+  int runs = 5;      // rounds behind each median, each timing every figure once
   bool skip_bruteforce = false;
 
   template <class Self, class Visitor>
@@ -21,7 +21,9 @@ struct BenchRunOptions {
                   "for it too, side by side, with their ratios to the model's",
            .type_name = "FILE"},
           self.file);
-    visit({"runs", "Runs behind each median, 1 to 100 (1: a quicker run of a large model)",
+    visit({"runs",
+           "Rounds behind each median, each timing one period and then the iPRC, 1 to 100 (1: a "
+           "quicker run of a large model)",
            Between(1, 100)},
           self.runs);
     visit({.name = "skip_bruteforce",

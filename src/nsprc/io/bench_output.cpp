@@ -25,7 +25,8 @@ std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const Hyb
                       {"seconds", report.adjoint_seconds},
                       {"periods", report.adjoint_seconds / period_seconds},
                       {"cycle_seconds", report.cycle_seconds},
-                      {"cycle_periods", report.cycle_seconds / period_seconds}};
+                      {"cycle_periods", report.cycle_seconds / period_seconds},
+                      {"periods_by_round", report.adjoint_periods_by_round}};
   if (report.bruteforce_seconds > 0) {
     bench["bruteforce"] = {{"options", BruteForceOptionsJson(report.bruteforce_options)},
                            {"threads", report.bruteforce_threads},

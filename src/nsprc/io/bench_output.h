@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "nsprc/io/provenance.h"
 #include "nsprc/prc/bruteforce_iprc.h"
@@ -19,6 +21,8 @@ struct BenchReport {
   // The analytical iPRC end to end (cycle from the default initial state + adjoint), median.
   double adjoint_seconds = 0.0;
   double cycle_seconds = 0.0;  // its cycle search, median
+  // Round by round (each round times one period and then the iPRC), the iPRC in periods.
+  std::vector<double> adjoint_periods_by_round;
   // One brute-force run on that cycle (none: seconds 0).
   BruteForceOptions bruteforce_options;
   double bruteforce_seconds = 0.0;
