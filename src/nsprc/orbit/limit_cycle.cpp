@@ -471,6 +471,8 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
   Shooting out;
   ActiveField active(model);
   double previous_residual = INFINITY, residual_before = INFINITY;
+  // The weighted lengths of the last Newton step and of the one before it.
+  double last_step = INFINITY, step_before = INFINITY;
   int stalls = 0;
   Matrix previous_dp;  // DP at previous_x, once there is one
   // The monodromy comes from the recorded period afterwards (a Magnus sweep), several times
@@ -507,13 +509,18 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     // fresh memory costs more than the integration that fills it).
     out.one = SimulationResult();
     // A network's monodromy is swept on the other core while the iterate is recorded: the
-    // accurate one where the last two residuals predict (quadratically) that this one closes
-    // the cycle, else the coarse one for a Newton step.
+    // accurate one where Newton's quadratic convergence predicts that this one closes the cycle,
+    // else the coarse one for a Newton step. The distance to the cycle shrinks by a factor that
+    // squares at every step, read off the last two residuals or the last two steps; where either
+    // predicts a closing residual, it is taken to. Each alone missed one of the chains: the
+    // residuals 4.1e-8 at N = 8 (it closed at 3.8e-10), the steps 1.1e-8 at N = 4 (4.8e-10).
     std::optional<MonodromyStream> stream;
     if (SweepsInChunks(model)) {
-      const double ratio = previous_residual / residual_before;
+      const double by_residuals =
+          previous_residual * std::pow(previous_residual / residual_before, 2);
+      const double by_steps = previous_residual * std::pow(last_step / step_before, 2);
       const bool likely_last = !loose_iterate && std::isfinite(residual_before) &&
-                               previous_residual * ratio * ratio < accuracy.ReturnTolerance();
+                               std::min(by_residuals, by_steps) < accuracy.ReturnTolerance();
       stream.emplace(model, /*coarse=*/!likely_last, /*keep_propagators=*/likely_last);
     }
     try {
@@ -585,6 +592,8 @@ Shooting Shoot(const HybridModel& model, Vector x, DiscreteState d, double perio
     previous_dp = std::move(dp);
     residual_before = previous_residual;
     previous_residual = out.residual;
+    step_before = last_step;
+    last_step = weights.cwiseProduct(step).norm();
     previous_x = x;
     previous_d = d;
     x -= step;
