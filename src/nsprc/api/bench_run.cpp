@@ -175,8 +175,8 @@ std::string BenchRun::ResultsReport() const {
     if (r.adjoint_seconds > 0) {
       out << "  analytical iPRC end to end (" << options.phases << " phases), median of "
           << r.runs << ": " << Milliseconds(r.adjoint_seconds) << periods(r.adjoint_seconds)
-          << SpreadText(r.adjoint_periods_by_round) << "\n    of which the cycle " << Milliseconds(r.cycle_seconds)
-          << periods(r.cycle_seconds) << ", the adjoint "
+          << SpreadText(r.adjoint_periods_by_round) << "\n    of which the cycle "
+          << Milliseconds(r.cycle_seconds) << periods(r.cycle_seconds) << ", the adjoint "
           << Milliseconds(r.adjoint_seconds - r.cycle_seconds)
           << periods(r.adjoint_seconds - r.cycle_seconds) << "\n";
     }
