@@ -515,6 +515,55 @@ TEST(NetworkCoupling, TwoUndrivenDriversLeaveTheNetworkWithoutALock) {
   EXPECT_TRUE(start.ok()) << start.reason;
 }
 
+// Three instances that are no one's twins (their initial states differ) find their cycles and
+// iPRCs side by side: the same numbers as one after the other, bit for bit.
+TEST(NetworkCoupling, InstancesFoundSideBySideGiveWhatOneThreadGives) {
+  const auto m = Trio(Diffusive("a", "b") + Diffusive("b", "c") + Diffusive("c", "a"));
+  NetworkCouplingOptions options;
+  options.lags = 16;
+  options.threads = 1;
+  const NetworkCoupling alone = AnalyzeNetworkCoupling(*m, options);
+  options.threads = 2;
+  const NetworkCoupling side_by_side = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_TRUE(alone.failed_instance.empty() && side_by_side.failed_instance.empty());
+  ASSERT_EQ(alone.instances.size(), 3u);
+  EXPECT_NE(alone.instances[1].cycle, alone.instances[0].cycle);  // each its own
+  EXPECT_NE(alone.instances[2].cycle, alone.instances[0].cycle);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(alone.instances[i].cycle->period, side_by_side.instances[i].cycle->period) << i;
+    EXPECT_EQ(alone.instances[i].cycle->x0, side_by_side.instances[i].cycle->x0) << i;
+    EXPECT_EQ(alone.instances[i].iprc->z0, side_by_side.instances[i].iprc->z0) << i;
+  }
+  ASSERT_EQ(alone.terms.size(), side_by_side.terms.size());
+  for (size_t k = 0; k < alone.terms.size(); ++k) {
+    EXPECT_EQ(alone.terms[k].h, side_by_side.terms[k].h) << alone.terms[k].name;
+  }
+  ASSERT_EQ(alone.network_locks.size(), side_by_side.network_locks.size());
+  for (size_t l = 0; l < alone.network_locks.size(); ++l) {
+    EXPECT_EQ(alone.network_locks[l].phases, side_by_side.network_locks[l].phases) << l;
+  }
+}
+
+// Where two instances have no cycle (w = b: every state on the unit circle is a fixed point),
+// the first of them is named, whichever thread finished first.
+TEST(NetworkCoupling, TheFirstInstanceWithoutACycleIsNamedWhateverTheThreads) {
+  const std::string text =
+      "format = \"nsprc-network 1\"\nname = \"trio\"\n"
+      "[instances.a]\nmodel = \"stuart-landau\"\n"
+      "[instances.b]\nmodel = \"stuart-landau\"\nparameters = { w = 1.0 }\n"
+      "[instances.c]\nmodel = \"stuart-landau\"\nparameters = { w = 1.0 }\ninit = { y = 0.5 }\n"
+      "[parameters]\nk = 0.05\n" +
+      Diffusive("a", "b") + Diffusive("b", "c");
+  const auto m = ModelFromNetwork(CompileNetworkText(text, "trio.toml"));
+  for (int threads : {1, 2}) {
+    NetworkCouplingOptions options;
+    options.lags = 8;
+    options.threads = threads;
+    const NetworkCoupling c = AnalyzeNetworkCoupling(*m, options);
+    EXPECT_EQ(c.failed_instance, "b") << threads << " threads";
+  }
+}
+
 // An instance that no term reads or drives: no cycle of its own is sought for it (it is no
 // other instance's twin), the start leaves it at its initial state, and the network's search
 // fails with a message that names the separate groups (their relative phase is neutral).

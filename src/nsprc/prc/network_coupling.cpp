@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -75,31 +77,33 @@ Accuracy AccuracyForInstance(Accuracy accuracy, const std::string& name) {
   return accuracy;
 }
 
-// An earlier instance of the same model with the same parameter values, choices, initial state
-// and tolerances, whose cycle instance i can take, as every joint of sns-chain-N after the first
-// can (nullptr if none). With `iprc_accuracy`, one that is driven and whose iPRC it can take too:
-// the iPRCs' per-instance tolerances agree.
-const InstanceCycle* Twin(const std::vector<InstanceCycle>& done, const NetworkView& network,
-                          const Accuracy& accuracy, size_t i,
-                          const Accuracy* iprc_accuracy = nullptr) {
+// An earlier sought instance of the same model with the same parameter values, choices, initial
+// state and tolerances, whose cycle instance i can take, as every joint of sns-chain-N after the
+// first can (-1 if none). With `iprc_accuracy`, one that is driven and whose iPRC it can take
+// too: the iPRCs' per-instance tolerances agree.
+int TwinOf(const std::vector<InstanceCycle>& instances, const std::vector<bool>& sought,
+           const NetworkView& network, const Accuracy& accuracy, size_t i,
+           const Accuracy* iprc_accuracy = nullptr) {
   auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };
-  const HybridModel& alone = *done[i].model;
+  const HybridModel& alone = *instances[i].model;
   for (size_t j = 0; j < i; ++j) {
-    const HybridModel& other = *done[j].model;
+    const HybridModel& other = *instances[j].model;
+    if (!sought[j]) continue;
     if (iprc_accuracy != nullptr &&
-        (!done[j].driven || AccuracyForInstance(*iprc_accuracy, done[j].name).atol.by_name !=
-                                AccuracyForInstance(*iprc_accuracy, done[i].name).atol.by_name)) {
+        (!instances[j].driven ||
+         AccuracyForInstance(*iprc_accuracy, instances[j].name).atol.by_name !=
+             AccuracyForInstance(*iprc_accuracy, instances[i].name).atol.by_name)) {
       continue;
     }
-    if (network.instances()[j].model == network.instances()[i].model && done[j].cycle->ok() &&
+    if (network.instances()[j].model == network.instances()[i].model &&
         same(other.parameters(), alone.parameters()) &&
         other.choices() == alone.choices() && same(other.InitialState(), alone.InitialState()) &&
-        AccuracyForInstance(accuracy, done[j].name).atol.by_name ==
-            AccuracyForInstance(accuracy, done[i].name).atol.by_name) {
-      return &done[j];
+        AccuracyForInstance(accuracy, instances[j].name).atol.by_name ==
+            AccuracyForInstance(accuracy, instances[i].name).atol.by_name) {
+      return static_cast<int>(j);
     }
   }
-  return nullptr;
+  return -1;
 }
 
 }  // namespace
@@ -120,40 +124,89 @@ namespace {
 // one fails.
 bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
                         const NetworkView& network, const CycleOptions& cycles,
-                        const IprcOptions& iprc) {
-  for (size_t i = 0; i < network.instances().size(); ++i) {
+                        const IprcOptions& iprc, int threads) {
+  const int n = static_cast<int>(network.instances().size());
+  std::vector<bool> sought(n, false);  // read or driven by a coupling term
+  for (int i = 0; i < n; ++i) {
     InstanceCycle instance;
     instance.name = network.instances()[i].name;
-    instance.model = network.Alone(static_cast<int>(i), composite);
-    bool used = false;
+    instance.model = network.Alone(i, composite);
     for (const CouplingTermInfo& c : network.couplings()) {
-      used = used || c.driven == static_cast<int>(i) || c.driver == static_cast<int>(i);
-      instance.driven = instance.driven || c.driven == static_cast<int>(i);
+      sought[i] = sought[i] || c.driven == i || c.driver == i;
+      instance.driven = instance.driven || c.driven == i;
     }
     run.instances.push_back(std::move(instance));
-    InstanceCycle& added = run.instances.back();
-    if (!used) continue;
-    const InstanceCycle* twin = Twin(run.instances, network, cycles.simulation.accuracy, i);
-    CycleOptions own_cycles = cycles;
-    own_cycles.simulation.accuracy = AccuracyForInstance(cycles.simulation.accuracy, added.name);
-    IprcOptions own_iprc = iprc;
-    own_iprc.accuracy = AccuracyForInstance(iprc.accuracy, added.name);
-    added.cycle = twin ? twin->cycle
-                       : std::make_shared<const LimitCycle>(FindLimitCycle(
-                             *added.model, added.model->InitialState(), own_cycles));
-    if (!added.cycle->ok()) {
-      run.failed_instance = added.name;
+  }
+  // Twins share one cycle, found by the first of them, and one iPRC, by the first driven one (a
+  // chain's first joint may drive only).
+  std::vector<int> cycle_from(n, -1), iprc_from(n, -1);
+  std::vector<int> cycle_owners, iprc_owners;
+  for (int i = 0; i < n; ++i) {
+    if (!sought[i]) continue;
+    const int twin = TwinOf(run.instances, sought, network, cycles.simulation.accuracy, i);
+    cycle_from[i] = twin >= 0 ? twin : i;
+    if (twin < 0) cycle_owners.push_back(i);
+    if (!run.instances[i].driven) continue;
+    const int driven_twin =
+        TwinOf(run.instances, sought, network, cycles.simulation.accuracy, i, &iprc.accuracy);
+    iprc_from[i] = driven_twin >= 0 ? driven_twin : i;
+    if (driven_twin < 0) iprc_owners.push_back(i);
+  }
+  // Different instances' cycles are found side by side (a leg's hip, knee and ankle), then their
+  // iPRCs; what fails or throws is reported as if they had been found one after the other.
+  std::vector<std::shared_ptr<const LimitCycle>> cycle(n);
+  std::vector<std::shared_ptr<const Iprc>> own_iprc(n);
+  std::vector<std::exception_ptr> cycle_error(n), iprc_error(n);
+  ParallelFor(static_cast<int>(cycle_owners.size()), threads, [&](int, int k) {
+    const int i = cycle_owners[k];
+    const HybridModel& alone = *run.instances[i].model;
+    CycleOptions own = cycles;
+    own.simulation.accuracy =
+        AccuracyForInstance(cycles.simulation.accuracy, run.instances[i].name);
+    try {
+      cycle[i] =
+          std::make_shared<const LimitCycle>(FindLimitCycle(alone, alone.InitialState(), own));
+    } catch (...) {
+      cycle_error[i] = std::current_exception();
+    }
+  });
+  // The first instance whose cycle failed: no iPRC after it is needed.
+  int first_failed = n;
+  for (int i : cycle_owners) {
+    if (cycle_error[i] || !cycle[i]->ok()) {
+      first_failed = i;
+      break;
+    }
+  }
+  std::vector<int> needed;
+  for (int i : iprc_owners) {
+    if (i < first_failed) needed.push_back(i);
+  }
+  ParallelFor(static_cast<int>(needed.size()), threads, [&](int, int k) {
+    const int i = needed[k];
+    IprcOptions own = iprc;
+    own.accuracy = AccuracyForInstance(iprc.accuracy, run.instances[i].name);
+    try {
+      own_iprc[i] = std::make_shared<const Iprc>(
+          ComputeIprc(*run.instances[i].model, *cycle[cycle_from[i]], own));
+    } catch (...) {
+      iprc_error[i] = std::current_exception();
+    }
+  });
+  for (int i = 0; i < n; ++i) {
+    if (!sought[i]) continue;
+    InstanceCycle& instance = run.instances[i];
+    if (cycle_error[i]) std::rethrow_exception(cycle_error[i]);
+    instance.cycle = cycle[cycle_from[i]];
+    if (!instance.cycle->ok()) {
+      run.failed_instance = instance.name;
       return false;
     }
-    if (!added.driven) continue;
-    // The first twin may drive only (a chain's first joint): a later one has the iPRC.
-    const InstanceCycle* driven_twin =
-        Twin(run.instances, network, cycles.simulation.accuracy, i, &iprc.accuracy);
-    added.iprc = driven_twin ? driven_twin->iprc
-                             : std::make_shared<const Iprc>(
-                                   ComputeIprc(*added.model, *added.cycle, own_iprc));
-    if (!added.iprc->ok()) {
-      run.failed_instance = added.name;
+    if (!instance.driven) continue;
+    if (iprc_error[i]) std::rethrow_exception(iprc_error[i]);
+    instance.iprc = own_iprc[iprc_from[i]];
+    if (!instance.iprc->ok()) {
+      run.failed_instance = instance.name;
       return false;
     }
   }
@@ -454,7 +507,9 @@ bool Prepare(const HybridModel& composite, const NetworkCouplingOptions& options
   iprc.record_dense = true;
   iprc.coarse_dense = options.coarse_quadrature;
   NetworkCoupling& c = prepared.coupling;
-  if (!FindInstanceCycles(c, composite, network, options.cycle, iprc)) return false;
+  if (!FindInstanceCycles(c, composite, network, options.cycle, iprc, options.threads)) {
+    return false;
+  }
   for (int k = 0; k < static_cast<int>(network.couplings().size()); ++k) {
     const CouplingTermInfo& info = network.couplings()[k];
     prepared.coupled.push_back({c.instances[info.driven].cycle.get(), c.instances[info.driven].iprc.get(),
