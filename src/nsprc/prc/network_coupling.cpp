@@ -157,18 +157,24 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
   std::vector<std::shared_ptr<const LimitCycle>> cycle(n);
   std::vector<std::shared_ptr<const Iprc>> own_iprc(n);
   std::vector<std::exception_ptr> cycle_error(n), iprc_error(n);
-  ParallelFor(static_cast<int>(cycle_owners.size()), threads, [&](int, int k) {
-    const int i = cycle_owners[k];
+  // body(i) for each of `indices` on the cores, what it throws kept in errors[i].
+  const auto side_by_side = [&](const std::vector<int>& indices,
+                                std::vector<std::exception_ptr>& errors, const auto& body) {
+    ParallelFor(static_cast<int>(indices.size()), threads, [&](int, int k) {
+      try {
+        body(indices[k]);
+      } catch (...) {
+        errors[indices[k]] = std::current_exception();
+      }
+    });
+  };
+  side_by_side(cycle_owners, cycle_error, [&](int i) {
     const HybridModel& alone = *run.instances[i].model;
     CycleOptions own = cycles;
     own.simulation.accuracy =
         AccuracyForInstance(cycles.simulation.accuracy, run.instances[i].name);
-    try {
-      cycle[i] =
-          std::make_shared<const LimitCycle>(FindLimitCycle(alone, alone.InitialState(), own));
-    } catch (...) {
-      cycle_error[i] = std::current_exception();
-    }
+    cycle[i] =
+        std::make_shared<const LimitCycle>(FindLimitCycle(alone, alone.InitialState(), own));
   });
   // The first instance whose cycle failed: no iPRC after it is needed.
   int first_failed = n;
@@ -182,16 +188,11 @@ bool FindInstanceCycles(NetworkCoupling& run, const HybridModel& composite,
   for (int i : iprc_owners) {
     if (i < first_failed) needed.push_back(i);
   }
-  ParallelFor(static_cast<int>(needed.size()), threads, [&](int, int k) {
-    const int i = needed[k];
+  side_by_side(needed, iprc_error, [&](int i) {
     IprcOptions own = iprc;
     own.accuracy = AccuracyForInstance(iprc.accuracy, run.instances[i].name);
-    try {
-      own_iprc[i] = std::make_shared<const Iprc>(
-          ComputeIprc(*run.instances[i].model, *cycle[cycle_from[i]], own));
-    } catch (...) {
-      iprc_error[i] = std::current_exception();
-    }
+    own_iprc[i] = std::make_shared<const Iprc>(
+        ComputeIprc(*run.instances[i].model, *cycle[cycle_from[i]], own));
   });
   for (int i = 0; i < n; ++i) {
     if (!sought[i]) continue;
