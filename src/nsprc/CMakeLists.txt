@@ -66,9 +66,12 @@ target_link_libraries(nsprc_sim PUBLIC nsprc_model PRIVATE SUNDIALS::cvodes_shar
 
 add_library(nsprc_orbit
   orbit/coincident_events.cpp
+  orbit/cycle_clearances.cpp
+  orbit/cycle_measures.cpp
   orbit/limit_cycle.cpp
   orbit/midpoint_newton.cpp
-  orbit/monodromy.cpp)
+  orbit/monodromy.cpp
+  orbit/newton_shooting.cpp)
 target_link_libraries(nsprc_orbit PUBLIC nsprc_sim Threads::Threads)
 
 add_library(nsprc_prc
