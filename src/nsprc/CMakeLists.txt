@@ -85,7 +85,11 @@ add_library(nsprc_prc
   prc/model_cycle.cpp
   prc/connected_groups.cpp
   prc/network_coupling.cpp
+  prc/network_instances.cpp
+  prc/network_lock_checks.cpp
+  prc/network_locks.cpp
   prc/network_phase_model.cpp
+  prc/network_start.cpp
   prc/once_per_period_events.cpp
   prc/parallel_for.cpp
   prc/parameter_forcing.cpp
