@@ -231,15 +231,8 @@ void FindLagSensitivities(NetworkCoupling& run, const HybridModel& model,
     std::vector<std::vector<double>> measured;
     std::string measured_status = "ok";
     if (options.check && ok) {
-      std::vector<double> start;
-      for (const PairLocking& pair : run.pairs) {
-        double lag = kNaN;
-        for (const LockedLag& l : pair.locks) {
-          if (l.stable() && std::isnan(lag)) lag = l.lag;
-        }
-        start.push_back(lag);
-      }
-      measured = MeasuredAtSteps(run, model, options.cycle, name, value, start, measured_status);
+      measured = MeasuredAtSteps(run, model, options.cycle, name, value, FirstStableLags(run),
+                                 measured_status);
     }
     for (size_t p = 0; p < run.pairs.size(); ++p) {
       const PairLocking& pair = run.pairs[p];

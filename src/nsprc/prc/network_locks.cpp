@@ -199,6 +199,18 @@ std::vector<StableConfiguration> StableConfigurations(const std::vector<NetworkL
   return out;
 }
 
+std::vector<double> FirstStableLags(const NetworkCoupling& run) {
+  std::vector<double> lags;
+  for (const PairLocking& pair : run.pairs) {
+    double first_stable = kNaN;
+    for (const LockedLag& lock : pair.locks) {
+      if (lock.stable() && std::isnan(first_stable)) first_stable = lock.lag;
+    }
+    lags.push_back(first_stable);
+  }
+  return lags;
+}
+
 std::vector<std::vector<double>> Configurations(const NetworkCoupling& run,
                                                 bool pairs_only) {
   std::vector<std::vector<double>> out;
@@ -209,15 +221,7 @@ std::vector<std::vector<double>> Configurations(const NetworkCoupling& run,
     }
     return out;
   }
-  std::vector<double> lags;
-  for (const PairLocking& pair : run.pairs) {
-    double first_stable = kNaN;
-    for (const LockedLag& lock : pair.locks) {
-      if (lock.stable() && std::isnan(first_stable)) first_stable = lock.lag;
-    }
-    lags.push_back(first_stable);
-  }
-  out.push_back(lags);
+  out.push_back(FirstStableLags(run));
   return out;
 }
 

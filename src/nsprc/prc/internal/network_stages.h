@@ -68,6 +68,9 @@ struct StableConfiguration {
 // first stable lock of every other group, so that every pair has its lag.
 std::vector<StableConfiguration> StableConfigurations(const std::vector<NetworkLock>& locks);
 
+// Each pair's first stable lag (nan where it has none).
+std::vector<double> FirstStableLags(const NetworkCoupling& run);
+
 // The predicted configurations, as a lag per pair: each stable lag of a single pair, or the
 // first stable lag of each pair; when the pairs are not the network (unless `pairs_only`), each
 // of the whole network's stable locks.
