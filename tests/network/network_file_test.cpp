@@ -10,6 +10,7 @@
 
 #include "nsprc/model/network.h"
 #include "nsprc/model_file/file_model.h"
+#include "nsprc/sim/simulate.h"
 #include "test_util.h"
 
 namespace nsprc {
@@ -194,6 +195,34 @@ TEST(NetworkFile, AModelFileIsNotANetworkAndBackAgain) {
                           "m.toml")
                 ->network(),
             nullptr);
+}
+
+// More than 64 walls (a chain of 33 joints has 66): the last instance, started elsewhere than
+// the others, lands on, slides along and lifts off its walls as it does alone.
+TEST(NetworkFile, InstancesBeyondTheSixtyFourthWallSlideAsTheyDoAlone) {
+  constexpr int kInstances = 17;  // 4 walls each: 68
+  std::string text = "format = \"nsprc-network 1\"\nname = \"walls\"\n";
+  for (int i = 1; i <= kInstances; ++i) {
+    text += "[instances.s" + std::to_string(i) + "]\nmodel = \"square-walls\"\n";
+  }
+  text += "init = { x = 0.3, y = -0.2 }\n";  // the last one's
+  const auto network = Load(text);
+  ASSERT_EQ(network->num_walls(), 4 * kInstances);
+  const auto alone = network->network()->Alone(kInstances - 1, *network);
+  const double t_end = 3 * alone->spec().default_t_end;
+  const SimulationResult together = Simulate(*network, network->InitialState(), 0.0, t_end);
+  const SimulationResult own = Simulate(*alone, alone->InitialState(), 0.0, t_end);
+  ASSERT_TRUE(together.ok()) << together.message;
+  ASSERT_TRUE(own.ok()) << own.message;
+  int slid = 0;
+  for (const Segment& s : together.trajectory.segments) {
+    for (int j = 4 * (kInstances - 1); j < 4 * kInstances; ++j) slid += s.discrete.Sliding(j);
+  }
+  EXPECT_GE(slid, 4);  // each of its walls, at least once
+  const Vector last = together.final_state.tail(2);
+  // The composite's steps are not the instance's: over three runs the first instance, whose
+  // walls are the first four, differs from its own run by 1.1e-7 too.
+  EXPECT_LT((last - own.final_state).norm(), 1e-6);
 }
 
 }  // namespace

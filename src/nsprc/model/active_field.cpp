@@ -27,14 +27,12 @@ void ActiveField::RefreshCache(const DiscreteState& d, const double* x) {
     }
   }
   cached_version_ = model_.parameter_version();
-  basis_mask_ = projector_mask_ = structure_mask_ = ~std::uint64_t{0};
+  basis_valid_ = false;
 }
 
 void ActiveField::RefreshBasis(const DiscreteState& d, const double* x) {
   RefreshCache(d, x);
-  std::uint64_t mask = 0;
-  for (int j = 0; j < model_.num_walls(); ++j) mask |= std::uint64_t{d.Sliding(j)} << j;
-  if (mask == basis_mask_) return;
+  if (basis_valid_ && d.sliding == basis_walls_) return;
   // Gram-Schmidt over the active normals; a normal dependent on earlier ones adds nothing.
   int rank = 0;
   for (int j = 0; j < model_.num_walls(); ++j) {
@@ -45,7 +43,9 @@ void ActiveField::RefreshBasis(const DiscreteState& d, const double* x) {
     if (norm > 1e-12) basis_.col(rank++) = v / norm;
   }
   sliding_rank_ = rank;
-  basis_mask_ = mask;
+  basis_walls_ = d.sliding;
+  basis_valid_ = true;
+  ++basis_generation_;
   basis_rows_.clear();
   for (int i = 0; i < basis_.rows(); ++i) {
     if ((basis_.row(i).head(rank).array() != 0).any()) basis_rows_.push_back(i);
@@ -78,12 +78,12 @@ void ActiveField::SlidingWallPushes(const DiscreteState& d, const double* x, dou
 
 const Matrix& ActiveField::Projector(const DiscreteState& d, const double* x) {
   RefreshBasis(d, x);
-  if (basis_mask_ == projector_mask_) return projector_;
+  if (projector_generation_ == basis_generation_) return projector_;
   const int n = model_.num_states();
   const auto b = basis_.leftCols(sliding_rank_);
   projector_.setIdentity(n, n);
   projector_.noalias() -= b * b.transpose();
-  projector_mask_ = basis_mask_;
+  projector_generation_ = basis_generation_;
   return projector_;
 }
 
@@ -223,7 +223,7 @@ const std::vector<std::vector<int>>* ActiveField::JacobianStructure(const Discre
   if (free == nullptr || d.SlidingOnSurface()) return nullptr;
   if (!d.AnySliding()) return free;
   RefreshBasis(d, x);
-  if (structure_mask_ != basis_mask_) {
+  if (structure_generation_ != basis_generation_) {
     // P J = J - B (B^T J): a column with an entry in a row of B gets every row of B.
     sliding_structure_ = *free;
     for (std::vector<int>& rows : sliding_structure_) {
@@ -235,7 +235,7 @@ const std::vector<std::vector<int>>* ActiveField::JacobianStructure(const Discre
       std::sort(rows.begin(), rows.end());
       rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
     }
-    structure_mask_ = basis_mask_;
+    structure_generation_ = basis_generation_;
   }
   return &sliding_structure_;
 }

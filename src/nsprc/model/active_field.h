@@ -91,18 +91,21 @@ class ActiveField {
   Matrix jacobian_minus_, jacobian_plus_, dp_minus_, dp_plus_;
   Vector free_, normal_;
   Matrix jacobian_, basis_, projector_;
-  // Cache: unit normals (one column per wall), valid for `cached_version_` of the parameters,
-  // and the projector for the sliding set `projector_mask_`.
+  // Cache: unit normals (one column per wall), valid for `cached_version_` of the parameters;
+  // the basis for the sliding set `basis_walls_`, and the projector and sliding structure for
+  // the basis they were made from (its generation).
   Matrix normals_;
   std::vector<std::vector<int>> normal_rows_;  // per wall: where its normal is nonzero
   std::vector<double> free_rows_;              // the free field there
   std::uint64_t cached_version_ = 0;
-  std::uint64_t basis_mask_ = ~std::uint64_t{0};
-  std::uint64_t projector_mask_ = ~std::uint64_t{0};
+  std::vector<uint8_t> basis_walls_;
+  bool basis_valid_ = false;
+  std::uint64_t basis_generation_ = 0;
+  std::uint64_t projector_generation_ = ~std::uint64_t{0};
   int sliding_rank_ = 0;
   std::vector<int> basis_rows_;  // the states where a column of the basis is nonzero
-  std::vector<std::vector<int>> sliding_structure_;  // JacobianStructure for basis_mask_
-  std::uint64_t structure_mask_ = ~std::uint64_t{0};
+  std::vector<std::vector<int>> sliding_structure_;  // JacobianStructure for the basis
+  std::uint64_t structure_generation_ = ~std::uint64_t{0};
   Matrix basis_block_;           // the basis at those rows
   Vector along_;                 // B^T v, for ProjectEntries
   Matrix work_;

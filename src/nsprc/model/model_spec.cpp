@@ -42,7 +42,6 @@ void ModelSpec::Validate() const {
   }
   const int n_surfaces = static_cast<int>(surfaces.size());
   const int n_walls = static_cast<int>(walls.size());
-  if (n_walls > 64) fail("at most 64 hard walls");  // sliding sets are 64-bit masks
   if (phase_reference.liftoff_wall >= 0) {
     if (phase_reference.liftoff_wall >= n_walls) fail("phase_reference names an unknown wall");
   } else if (phase_reference.surface < 0 || phase_reference.surface >= n_surfaces) {
