@@ -146,6 +146,24 @@ TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
   std::filesystem::remove(dir_ / "shard-2" / "iprc" / "point_0004.csv");
   ExpectMergeRefused(Folders({"shard-1", "shard-2", "shard-3"}),
                      "(shard 2/3): point 4 is ok but its iprc/point_0004.csv is missing");
+
+  // An iPRC file cut short (a copy interrupted), and a point moved off the grid (an edited table).
+  std::filesystem::copy(dir_ / "shard-1", dir_ / "cut", std::filesystem::copy_options::recursive);
+  const std::filesystem::path iprc = dir_ / "cut" / "iprc" / "point_0006.csv";
+  const std::string whole = ReadFile(iprc);
+  std::ofstream(iprc) << whole.substr(0, whole.size() / 2);  // within a line
+  ExpectMergeRefused(Folders({"cut", "shard-2", "shard-3"}), "its iprc/point_0006.csv, line ");
+  std::ofstream(iprc) << whole.substr(0, whole.rfind('\n', whole.size() / 2) + 1);  // at one
+  ExpectMergeRefused(Folders({"cut", "shard-2", "shard-3"}),
+                     "its iprc/point_0006.csv: its samples end at t = ");
+  std::filesystem::copy(dir_ / "shard-1", dir_ / "moved", std::filesystem::copy_options::recursive);
+  std::string table = ReadFile(dir_ / "moved" / "sweep.csv");
+  const std::string on_grid = "\n6,2.5,1,ok,";
+  ASSERT_NE(table.find(on_grid), std::string::npos) << table;
+  table.replace(table.find(on_grid), on_grid.size(), "\n6,2.5,1.25,ok,");
+  std::ofstream(dir_ / "moved" / "sweep.csv") << table;
+  ExpectMergeRefused(Folders({"moved", "shard-2", "shard-3"}),
+                     "sweep.csv, line 4, column b: '1.25' is not the grid's b at point 6 (1)");
 }
 
 // Shards are told apart by what their model file computes, not by its path: the same file at two

@@ -139,9 +139,10 @@ std::vector<const SweepShardSummary*> ByIndex(const std::vector<SweepShardSummar
   return by_index;
 }
 
-// A shard's points must be exactly those the assignment gives it, each ok one with its iPRC file.
+// A shard's points must be exactly those the assignment gives it, each ok one with its whole iPRC
+// file.
 void CheckPoints(const SweepShardSummary& s, const std::vector<SweepPoint>& points,
-                 int grid_points) {
+                 int grid_points, const ModelSpec& spec) {
   const std::vector<int> expected = s.shard.Points(grid_points);
   std::vector<int> found;
   for (const SweepPoint& p : points) found.push_back(p.index);
@@ -155,14 +156,7 @@ void CheckPoints(const SweepShardSummary& s, const std::vector<SweepPoint>& poin
     throw InputError(where + ": its sweep.csv lacks point " + std::to_string(expected[k]) +
                      " of the shard");
   }
-  for (const SweepPoint& p : points) {
-    const std::string file = SweepIprcFile(p.index, grid_points);
-    std::error_code ec;
-    if (p.ok() && !std::filesystem::is_regular_file(s.dir / file, ec)) {
-      throw InputError(where + ": point " + std::to_string(p.index) + " is ok but its " + file +
-                       " is missing");
-    }
-  }
+  CheckShardIprcFiles(s, points, grid_points, spec);
 }
 
 }  // namespace
@@ -213,7 +207,7 @@ SweepRun MergeSweepShards(const std::vector<std::filesystem::path>& folders,
   sweep.threads = 1;
   for (const SweepShardSummary& s : shards) {
     std::vector<SweepPoint> points = ReadSweepShardPoints(s, sweep.axes, model->num_states());
-    CheckPoints(s, points, grid_points);
+    CheckPoints(s, points, grid_points, model->spec());
     for (SweepPoint& p : points) sweep.points[p.index] = std::move(p);
     sweep.seconds += s.seconds;
     sweep.threads = std::max(sweep.threads, s.threads);

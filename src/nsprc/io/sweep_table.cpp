@@ -230,10 +230,19 @@ std::vector<SweepPoint> ReadSweepTables(const std::string& sweep_csv,
                      " points, sweep.csv " + std::to_string(sweep_rows.size() - 1));
   }
 
+  std::vector<std::vector<double>> axis_values;
+  for (const SweepAxis& axis : axes) axis_values.push_back(axis.Values());
   std::vector<SweepPoint> points;
   for (size_t r = 1; r < sweep_rows.size(); ++r) {
     const RowReader row(sweep_table, sweep_header, sweep_rows[r], r + 1);
     SweepPoint point = ReadSweepRow(row, static_cast<int>(axes.size()), grid_points);
+    const std::vector<double> grid = GridPointValues(axis_values, point.index);
+    for (size_t a = 0; a < axes.size(); ++a) {
+      if (point.values[a] != grid[a]) {
+        row.Bad(1 + a, "is not the grid's " + axes[a].name + " at point " +
+                           std::to_string(point.index) + " (" + FormatNumber(grid[a]) + ")");
+      }
+    }
     if (!points.empty() && point.index <= points.back().index) {
       row.Bad(0, "is not after the row before's index (the rows are in grid order)");
     }
@@ -243,6 +252,27 @@ std::vector<SweepPoint> ReadSweepTables(const std::string& sweep_csv,
     points.push_back(std::move(point));
   }
   return points;
+}
+
+void CheckSweepIprcFile(const std::string& text, const std::string& where, const ModelSpec& spec,
+                        const SweepPoint& point) {
+  std::vector<std::string> header = {"t"};
+  for (const StateInfo& state : spec.states) header.push_back(state.name);
+  const CsvRows rows = ParseTable(text, where, header, "t and the model's states");
+  double last = 0.0;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const RowReader row(where, header, rows[r], r + 1);
+    for (size_t k = 0; k < header.size(); ++k) row.Finite(k);
+    const double t = row.Number(0);
+    if (t < last) row.Bad(0, "is before the line before's t (the samples are in order of t)");
+    last = t;
+  }
+  // The samples end at the event that closes the period: a file cut short ends before it.
+  if (rows.size() < 2 || last != point.period) {
+    throw InputError(where + ": its samples end at t = " + FormatNumber(last) +
+                     ", not at the period " + FormatNumber(point.period) +
+                     " (the file is cut short, or another point's)");
+  }
 }
 
 }  // namespace nsprc

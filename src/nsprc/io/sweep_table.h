@@ -41,4 +41,10 @@ std::vector<SweepPoint> ReadSweepTables(const std::string& sweep_csv,
                                         const std::vector<SweepAxis>& axes, int num_states,
                                         const std::string& where);
 
+// Whether `text` is an ok point's iPRC file as the sweep wrote it: the header t and the model's
+// states, finite numbers in order of t, ending at the point's period. Throws InputError naming
+// `where` (the file) and the line.
+void CheckSweepIprcFile(const std::string& text, const std::string& where, const ModelSpec& spec,
+                        const SweepPoint& point);
+
 }  // namespace nsprc

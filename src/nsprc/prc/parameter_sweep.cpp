@@ -58,16 +58,6 @@ std::string KnownParameters(const ModelSpec& spec) {
   return names;
 }
 
-// The grid point's value of each axis; the last axis varies fastest.
-std::vector<double> PointValues(const std::vector<std::vector<double>>& axis_values, int index) {
-  std::vector<double> values(axis_values.size());
-  for (size_t a = axis_values.size(); a-- > 0;) {
-    const int count = static_cast<int>(axis_values[a].size());
-    values[a] = axis_values[a][index % count];
-    index /= count;
-  }
-  return values;
-}
 
 double ObservationTime(const ModelSpec& spec) {
   return spec.default_t_end > 0 ? spec.default_t_end : 100.0;  // as the cycle search's scale
@@ -175,6 +165,17 @@ std::vector<double> SweepAxis::Values() const {
     values[i] = i == 0           ? start
                 : i == count - 1 ? stop
                                  : RoundTo15Digits(start + (stop - start) * i / (count - 1));
+  }
+  return values;
+}
+
+std::vector<double> GridPointValues(const std::vector<std::vector<double>>& axis_values,
+                                    int index) {
+  std::vector<double> values(axis_values.size());
+  for (size_t a = axis_values.size(); a-- > 0;) {
+    const int count = static_cast<int>(axis_values[a].size());
+    values[a] = axis_values[a][index % count];
+    index /= count;
   }
   return values;
 }
@@ -442,7 +443,7 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   sweep.points.resize(total);
   for (int j = 0; j < total; ++j) {  // as a point not reached reads, if interrupted
     sweep.points[j].index = indices[j];
-    sweep.points[j].values = PointValues(axis_values, indices[j]);
+    sweep.points[j].values = GridPointValues(axis_values, indices[j]);
     sweep.points[j].status = SweepStatus::kInterrupted;
     sweep.points[j].message = "not computed: the sweep was interrupted";
   }
@@ -455,7 +456,7 @@ ParameterSweep RunParameterSweep(const HybridModel& model, const SweepOptions& o
   auto compute = [&](int worker, int j) {
     if (!locals[worker]) locals[worker] = model.Clone();
     SweepPoint point = ComputePoint(*locals[worker], options, indices[j],
-                                    PointValues(axis_values, indices[j]));
+                                    GridPointValues(axis_values, indices[j]));
     point.same_rhythm = Match(point, reference_rhythm);
     sweep.points[j] = std::move(point);
     if (!callback) return;

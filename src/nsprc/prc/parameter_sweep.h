@@ -34,6 +34,11 @@ struct SweepAxis {
   std::string Text() const;
 };
 
+// The swept parameters' values at grid point `index`, given each axis' Values(): the last axis
+// varies fastest.
+std::vector<double> GridPointValues(const std::vector<std::vector<double>>& axis_values,
+                                    int index);
+
 // Parses NAME=START:STOP:COUNT or NAME=V1,V2,... (one value or more). COUNT = 1 means START
 // alone, and then STOP must equal START; COUNT > 1 needs STOP != START (either may be the
 // larger). Throws InputError naming the text.
