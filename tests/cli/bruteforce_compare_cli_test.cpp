@@ -105,6 +105,20 @@ TEST_F(BruteForceCompareCliTest, CompareOfSquareWalls) {
               AllOf(HasSubstr("'iprc.csv'"), HasSubstr("'bruteforce.csv'")));
 }
 
+// An event window that covers every phase leaves nothing compared away from events: no
+// difference there (n/a, null), not a difference of 0.
+TEST_F(BruteForceCompareCliTest, AWindowOverEveryPhaseComparesNothingAwayFromEvents) {
+  const CliRun run = RunInto("compare square-walls --phases 5 --event-window 100");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, AllOf(HasSubstr("at 0 of 5 phases"), HasSubstr("n/a"),
+                                Not(HasSubstr(" 0 %"))));
+  const nlohmann::json summary = Summary();
+  const nlohmann::json& agreement = summary.at("agreement");
+  EXPECT_TRUE(agreement.at("worst").is_null());
+  EXPECT_TRUE(agreement.at("components").at("x").at("max_difference").is_null());
+  EXPECT_GT(agreement.at("components").at("x").at("max_difference_all").get<double>(), 0.0);
+}
+
 // Each phase is computed on its own, so the split over threads cannot change a digit.
 TEST_F(BruteForceCompareCliTest, ResultIsTheSameOnOneOrTwoThreads) {
   const std::string command = "bruteforce square-walls --phases 12";

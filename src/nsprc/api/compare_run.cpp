@@ -17,7 +17,10 @@ namespace {
 // The window scales with the rhythm: 0.1% of the period (0.54 ms for sns-hip).
 constexpr double kDefaultEventWindow = 1e-3;
 
-std::string Percent(double fraction) { return Significant(100 * fraction, 2) + " %"; }
+// "n/a" where nothing was compared.
+std::string Percent(double fraction) {
+  return std::isnan(fraction) ? "n/a" : Significant(100 * fraction, 2) + " %";
+}
 
 std::string AgreementReport(const ModelSpec& spec, const IprcAgreement& agreement) {
   std::ostringstream out;
@@ -110,8 +113,15 @@ std::string CompareRun::ResultsReport() const {
 
 std::string CompareRun::BriefReport() const {
   if (!ok()) return model->name() + ": compare: " + StatusLine(*this);
+  const std::string slower = ", brute force " + Significant(times.speedup, 3) + "x slower";
+  if (agreement.phases_compared == 0) {
+    double all = 0.0;
+    for (const ComponentAgreement& c : agreement.components) all = std::max(all, c.max_difference_all);
+    return model->name() + ": compare ok, every phase near an event (worst difference at all " +
+           "phases " + Percent(all) + " of max |z|)" + slower;
+  }
   return model->name() + ": compare ok, worst difference " + Percent(agreement.worst) +
-         " of max |z| away from events, brute force " + Significant(times.speedup, 3) + "x slower";
+         " of max |z| away from events" + slower;
 }
 
 }  // namespace nsprc

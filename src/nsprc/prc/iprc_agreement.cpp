@@ -1,9 +1,13 @@
 #include "nsprc/prc/iprc_agreement.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace nsprc {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 std::vector<const IprcSample*> AdjointAtPhases(const Iprc& adjoint,
                                                const BruteForceIprc& bruteforce) {
@@ -54,9 +58,15 @@ IprcAgreement CompareIprcs(const LimitCycle& cycle, const Iprc& adjoint,
       sum_squares[i] += d * d;
     }
   }
+  // With no phase away from the events nothing was compared there: not a difference of 0.
+  if (a.phases_compared == 0) {
+    for (ComponentAgreement& c : a.components) c.max_difference = c.rms_difference = kNaN;
+    a.worst = kNaN;
+    return a;
+  }
   for (int i = 0; i < n; ++i) {
     ComponentAgreement& c = a.components[i];
-    c.rms_difference = a.phases_compared ? std::sqrt(sum_squares[i] / a.phases_compared) : 0.0;
+    c.rms_difference = std::sqrt(sum_squares[i] / a.phases_compared);
     a.worst = std::max(a.worst, c.max_difference);
   }
   return a;

@@ -13,8 +13,9 @@ namespace nsprc {
 // perturbation straddles the discontinuity and the brute force cannot match an infinitesimal one.
 struct ComponentAgreement {
   double max_abs_z = 0.0;
-  double max_difference = 0.0;  // relative, at phases away from events
-  double rms_difference = 0.0;  // relative, at phases away from events
+  // Relative, at phases away from events (NaN if every phase is near one).
+  double max_difference = 0.0;
+  double rms_difference = 0.0;
   double max_difference_all = 0.0;  // relative, at every phase
 };
 
@@ -23,7 +24,7 @@ struct IprcAgreement {
   double event_window = 0.0;
   int phases_compared = 0;      // away from events
   int phases_near_events = 0;
-  double worst = 0.0;           // max over components of max_difference
+  double worst = 0.0;           // max over components of max_difference (NaN: none compared)
 };
 
 // Wall-clock time of each method. The adjoint's includes finding the cycle, which the brute
