@@ -48,6 +48,7 @@ class Cycle:
     t: Array
     x: Array
     trivial_multiplier_error: float
+    swept_trivial_multiplier_error: float
     closure_residual: float
     newton_iterations: int
     transient_periods: int

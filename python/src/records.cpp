@@ -147,6 +147,10 @@ void BindCycle(py::module_& m) {
           "States of the recorded period, one row per time (N x n)")
       .def_readonly("trivial_multiplier_error", &LimitCycle::trivial_multiplier_error,
                     "|trivial multiplier - 1|")
+      .def_readonly("swept_trivial_multiplier_error",
+                    &LimitCycle::swept_trivial_multiplier_error,
+                    "Where the monodromy was integrated by CVODES (the Magnus sweep along the "
+                    "integrator's steps was off), that sweep's |trivial multiplier - 1|; else nan")
       .def_readonly("closure_residual", &LimitCycle::closure_residual,
                     "|x(T) - x(0)|, relative, after Newton shooting")
       .def_readonly("newton_iterations", &LimitCycle::newton_iterations,

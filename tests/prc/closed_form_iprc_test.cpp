@@ -38,6 +38,32 @@ TEST(ClosedFormIprc, StuartLandauMatchesAtEveryOutputPhase) {
   }
 }
 
+// Strong shear, slow phase (w - b = 0.1, T = 63): the integrator's steps, long for the state,
+// are too long for the linear flow's Magnus sweep (its trivial multiplier off by 1e-4, the cycle
+// refused as not periodic); the monodromy is then integrated, and the adjoint with it.
+TEST(ClosedFormIprc, StuartLandauWithStrongShearMatchesToo) {
+  auto model = MakeBuiltinModel("stuart-landau");
+  model->SetParameter("b", 1.9);
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_TRUE(cycle.ok()) << cycle.message;
+  EXPECT_GT(cycle.swept_trivial_multiplier_error, 1e-6);
+  EXPECT_EQ(cycle.propagators, nullptr);
+  EXPECT_LT(cycle.trivial_multiplier_error, 1e-7);
+  EXPECT_NEAR(std::abs(cycle.multipliers[1]), 0.0, 1e-12);  // exp(-2 T)
+  IprcOptions options;
+  options.phases = 50;
+  const Iprc iprc = ComputeIprc(*model, cycle, options);
+  ASSERT_TRUE(iprc.ok()) << iprc.message;
+  for (const IprcSample& s : iprc.samples) {
+    const Vector exact = StuartLandauIprc(2.0, 1.9, s.t);
+    EXPECT_LT((s.z - exact).norm(), 1e-7 * exact.norm()) << "t = " << s.t;
+  }
+  // At the default shear the sweep's own monodromy stands, propagators and all.
+  const Computed c = ComputeCycle("stuart-landau", 0);
+  EXPECT_TRUE(std::isnan(c.cycle.swept_trivial_multiplier_error));
+  EXPECT_NE(c.cycle.propagators, nullptr);
+}
+
 // --- Square with hard walls (Wang et al. section 4), phase zero at liftoff from x = 1. ---
 
 TEST(ClosedFormIprc, SquareWallsClosedFormReproducesTheSpecificationSamples) {

@@ -35,6 +35,11 @@ std::string CycleReport(const HybridModel& model, const LimitCycle& cycle) {
   out << "\n  diagnostics: trivial multiplier error "
       << Significant(cycle.trivial_multiplier_error, 2) << ", closure residual "
       << Significant(cycle.closure_residual, 2) << "\n";
+  if (!std::isnan(cycle.swept_trivial_multiplier_error)) {
+    out << "  note: the monodromy was integrated by CVODES: along the integrator's steps (the "
+           "Magnus sweep) its trivial multiplier was off by "
+        << Significant(cycle.swept_trivial_multiplier_error, 2) << "\n";
+  }
   if (!cycle.coincident_events.empty()) {
     out << "  note: " << cycle.coincident_events
         << " change the flow at one instant: the return map is not differentiable there, so the "

@@ -1,5 +1,6 @@
 #include "nsprc/io/cycle_output.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -30,6 +31,13 @@ Json CycleSummary(const HybridModel& model, const CycleOptions& options, const L
   summary["diagnostics"] = {{"trivial_multiplier_error", cycle.trivial_multiplier_error},
                             {"closure_residual", cycle.closure_residual},
                             {"newton_iterations", cycle.newton_iterations}};
+  // How the monodromy was found: swept along the integrator's steps, or integrated (see
+  // LimitCycle::swept_trivial_multiplier_error).
+  summary["diagnostics"]["monodromy"] =
+      std::isnan(cycle.swept_trivial_multiplier_error) ? "magnus_sweep" : "integrated";
+  if (!std::isnan(cycle.swept_trivial_multiplier_error)) {
+    summary["diagnostics"]["swept_trivial_multiplier_error"] = cycle.swept_trivial_multiplier_error;
+  }
   summary["transient"] = {{"time", cycle.transient_time}, {"periods", cycle.transient_periods}};
   if (!cycle.start.empty()) summary["transient"]["start"] = cycle.start;
   summary["clearances"] = ClearancesJson(spec, cycle);

@@ -343,11 +343,31 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
     return finish(CycleStatus::kConvergedToEquilibrium, s.str());
   }
 
-  // 4. The Floquet multipliers.
-  cycle.multipliers = SortedMultipliers(cycle.monodromy);
-  const auto trivial = Trivial(cycle.multipliers);
-  cycle.trivial_multiplier = *trivial;
-  cycle.trivial_multiplier_error = std::abs(*trivial - 1.0);
+  // 4. The Floquet multipliers. The Magnus sweep steps along the integrator's steps, which
+  // resolve the state; where the state moves slowly round a cycle that contracts fast and with
+  // shear, they can be too long for the linear flow (Stuart-Landau with w - b = 0.1: its trivial
+  // multiplier off by 1e-4, with the cycle closed to 1e-12). Off by more than a tenth of the
+  // tolerance, the monodromy is integrated by CVODES to the accuracy as well, and taken if its
+  // trivial multiplier is ten times closer to 1; the adjoint then integrates too (no propagators).
+  const auto set_multipliers = [&] {
+    cycle.multipliers = SortedMultipliers(cycle.monodromy);
+    cycle.trivial_multiplier = *Trivial(cycle.multipliers);
+    cycle.trivial_multiplier_error = std::abs(cycle.trivial_multiplier - 1.0);
+  };
+  set_multipliers();
+  if (cycle.trivial_multiplier_error > 0.1 * accuracy.InvariantTolerance()) {
+    MonodromyResult integrated = MonodromyByLinearFlow(model, cycle.trajectory, accuracy);
+    if (integrated.ok() &&
+        std::abs(*Trivial(SortedMultipliers(integrated.matrix)) - 1.0) <
+            0.1 * cycle.trivial_multiplier_error) {
+      cycle.swept_trivial_multiplier_error = cycle.trivial_multiplier_error;
+      cycle.monodromy = std::move(integrated.matrix);
+      cycle.propagators = nullptr;
+      set_multipliers();
+    }
+  }
+  const auto trivial = std::find(cycle.multipliers.begin(), cycle.multipliers.end(),
+                                 cycle.trivial_multiplier);
   cycle.clearances = FindClearances(model, accuracy, cycle.trajectory);
   cycle.coincident_events = CoincidentEvents(model, accuracy, cycle.trajectory);
 

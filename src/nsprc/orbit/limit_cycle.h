@@ -1,6 +1,7 @@
 #pragma once
 
 #include <complex>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,6 +86,9 @@ struct LimitCycle {
   std::complex<double> trivial_multiplier;        // the one for the flow direction (ideally 1)
   // Diagnostics.
   double trivial_multiplier_error = 0.0;  // |trivial multiplier - 1|
+  // The Magnus sweep's |trivial multiplier - 1| where the monodromy was integrated by CVODES
+  // instead (its steps too long for the linear flow), else NaN; then `propagators` is null.
+  double swept_trivial_multiplier_error = std::numeric_limits<double>::quiet_NaN();
   double closure_residual = 0.0;          // |W (x(T) - x(0))| / max(1, |W x(0)|), W as below
   // Largest |W (x(t) - x(0))| / max(1, |W x(0)|) over the period: below
   // Accuracy::StallTolerance the returns have shrunk to a point. W scales each state by
