@@ -280,6 +280,27 @@ TEST(ModelFileErrors, ADefaultOutsideItsDomain) {
   EXPECT_NO_THROW(Compile(FileWith(b, "b = { value = 0, domain = \"nonnegative\" }")));
 }
 
+// A state, parameter or choice named as what the equations read as themselves was accepted:
+// sin(t) read a parameter t, 2*pi*y a parameter pi = 3, and a state 'and' failed at its first
+// use with "expected a value, found 'and'".
+TEST(ModelFileErrors, ReservedNamesAreRefusedWhereDeclared) {
+  EXPECT_EQ(ErrorOf(FileWith("a = 0.5", "t = 0.5")),
+            "m.toml:5:1: 't' is the time, and models are autonomous");
+  EXPECT_EQ(ErrorOf(FileWith("a = 0.5", "pi = 3")), "m.toml:5:1: 'pi' is predefined");
+  EXPECT_EQ(ErrorOf(FileWith("a = 0.5", "exp = 1")), "m.toml:5:1: 'exp' is a built-in function");
+  EXPECT_EQ(ErrorOf(FileWith("a = 0.5", "then = 1")), "m.toml:5:1: 'then' is a keyword");
+  EXPECT_EQ(ErrorOf(FileWith("name = \"y\"", "name = \"and\"")), "m.toml:3:45: 'and' is a keyword");
+  EXPECT_EQ(ErrorOf(FileWith("name = \"y\"", "name = \"t\"")),
+            "m.toml:3:45: 't' is the time, and models are autonomous");
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x", "[choices.sign]\nvalues = [\"u\", \"v\"]\n"
+                                            "equations.u = \"c = 1\"\nequations.v = \"c = 2\"\n")),
+            "m.toml:12:10: 'sign' is a built-in function");
+  // Definitions, as before, with the same reasons.
+  EXPECT_EQ(ErrorOf(File("pi = 3\nx' = y\ny' = -x")), "m.toml:9:1: 'pi' is predefined");
+  EXPECT_EQ(ErrorOf(File("t = 3\nx' = y\ny' = -x")),
+            "m.toml:9:1: 't' is the time, and models are autonomous");
+}
+
 // A name of 100 000 characters was accepted and failed only at the default output folder.
 TEST(ModelFileErrors, ANameOfAtMost200Characters) {
   EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));

@@ -302,6 +302,9 @@ TEST(OdeImport, StatementErrors) {
       {"par exp=1\n", "t.ode:1:5: 'exp' is reserved (a function or keyword of XPPAUT or nsprc)"},
       {"par smooth=1\n",
        "t.ode:1:5: 'smooth' is reserved (a function or keyword of XPPAUT or nsprc)"},
+      // The model file's reader refuses the same names: noevent was written as a parameter.
+      {"par noevent=1\n",
+       "t.ode:1:5: 'noevent' is reserved (a function or keyword of XPPAUT or nsprc)"},
       {"_a=1\n", "t.ode:1:1: '_a' is not a valid name: names start with a letter"},
       {"#include lib.inc\nx'=-x\n",
        "t.ode:1:1: include files ('#include') are not supported: paste the file in place"},

@@ -184,6 +184,8 @@ TEST(NetworkFile, MistakesNameTheirPlace) {
               HasSubstr("net.toml:11:1: 'coupling_scale' is already defined"));
   EXPECT_THAT(ErrorOf(Network("", "definitions = \"coupling_scale = 2\"\n")),
               HasSubstr("net.toml:3:16: 'coupling_scale' is already defined"));
+  // As in a model file: a name the equations read as itself.
+  EXPECT_EQ(ErrorOf(Network("pi = 3\n")), "net.toml:11:1: 'pi' is predefined");
 }
 
 TEST(NetworkFile, AModelFileIsNotANetworkAndBackAgain) {

@@ -71,6 +71,9 @@ const BuiltinFunction* FindBuiltin(const std::string& name) {
   return nullptr;
 }
 
+// The words of the equation language (equation_parser.cpp), which no name can be.
+constexpr const char* kKeywords[] = {"if", "then", "else", "and", "or", "not"};
+
 int EditDistance(const std::string& a, const std::string& b) {
   std::vector<int> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
@@ -416,13 +419,7 @@ class Builder {
 
   void CheckNewName(const std::string& name, const std::set<std::string>& reserved,
                     const SourceText& source, size_t at) {
-    if (name == "t") {
-      FailAt(source, at, "'t' is time, which models do not use (they are autonomous)");
-    }
-    if (name == "pi" || FindBuiltin(name) != nullptr || name == "if" || name == "then" ||
-        name == "else" || name == "and" || name == "or" || name == "not") {
-      FailAt(source, at, QuoteInput(name) + " is a built-in name");
-    }
+    if (const std::string why = WhyReserved(name); !why.empty()) FailAt(source, at, why);
     if (name.find('.') != std::string::npos) {
       FailAt(source, at, QuoteInput(name) + ": a name with a dot reads an instance of a network "
                                             "(INSTANCE.NAME) and cannot be defined");
@@ -1238,6 +1235,16 @@ CompiledModel BuildModel(ModelParts parts) {
 
 std::string DidYouMean(const std::string& name, const std::vector<std::string>& known) {
   return Suggest(name, known);
+}
+
+std::string WhyReserved(const std::string& name) {
+  if (name == "t") return "'t' is the time, and models are autonomous";
+  if (name == "pi") return "'pi' is predefined";
+  if (FindBuiltin(name) != nullptr) return QuoteInput(name) + " is a built-in function";
+  for (const char* keyword : kKeywords) {
+    if (name == keyword) return QuoteInput(name) + " is a keyword";
+  }
+  return "";
 }
 
 namespace {

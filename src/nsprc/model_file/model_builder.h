@@ -70,6 +70,11 @@ CompiledModel BuildModel(ModelParts parts);
 // " (did you mean 'x' or 'y'?)" for a misspelt name, or "".
 std::string DidYouMean(const std::string& name, const std::vector<std::string>& known);
 
+// Why `name` cannot be declared (a state, parameter, choice, definition or function): the
+// equations read t, pi, the built-in functions and the keywords as themselves, so a name of
+// theirs would change what they mean. Empty if it can.
+std::string WhyReserved(const std::string& name);
+
 // --- networks (docs/networks.md) ---
 
 // A model inside a network: its parts, read from its own file with the network's settings

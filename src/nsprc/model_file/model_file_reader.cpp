@@ -59,6 +59,7 @@ class Reader : TomlReader {
       StateInfo s;
       s.name = RequiredString(*t, "name", entry);
       CheckName(*t->get("name"), s.name, false);
+      if (const std::string why = WhyReserved(s.name); !why.empty()) Fail(*t->get("name"), why);
       if (parts_.spec.StateIndex(s.name) >= 0) Fail(*t->get("name"), "state " + QuoteInput(s.name) + " is declared twice");
       s.unit = OptionalString(*t, "unit", "1");
       s.description = OptionalString(*t, "doc", "");
@@ -85,6 +86,7 @@ class Reader : TomlReader {
       ChoiceInfo c;
       c.name = std::string(key->str());
       CheckName(*value, c.name, false);
+      if (const std::string why = WhyReserved(c.name); !why.empty()) FailAtKey(*key, why);
       // A model's states, parameters and choices share one namespace (--set NAME=VALUE).
       if (parts_.spec.StateIndex(c.name) >= 0 || parts_.spec.ParameterIndex(c.name) >= 0) {
         FailAtKey(*key, "choice " + QuoteInput(c.name) + " has the name of a state or parameter");

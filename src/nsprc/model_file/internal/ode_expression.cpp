@@ -5,6 +5,8 @@
 #include <charconv>
 #include <system_error>
 
+#include "nsprc/model_file/model_builder.h"
+
 namespace nsprc::ode {
 namespace {
 
@@ -62,10 +64,6 @@ constexpr std::array kUnsupported = {
     Unsupported{"lgamma", "'lgamma' has no nsprc equivalent"},
     Unsupported{"hom_bcs", "'hom_bcs' has no nsprc equivalent"},
 };
-
-// Names with a meaning in nsprc's language that XPPAUT's does not reserve.
-constexpr std::array<std::string_view, 10> kNsprcWords = {"if",  "then", "else", "and",  "or",
-                                                          "not", "pi",   "pow",  "clip", "smooth"};
 
 const Builtin* FindBuiltin(std::string_view lower) {
   for (const auto& b : kBuiltins) {
@@ -519,10 +517,10 @@ Expression TranslateExpression(Lexer& lexer, const Scope& scope, const Reporter&
 
 bool IsReservedName(std::string_view name) {
   const std::string lower = ToLower(name);
-  if (lower == "t" || FindBuiltin(lower) != nullptr || FindUnsupported(lower) != nullptr)
-    return true;
+  if (FindBuiltin(lower) != nullptr || FindUnsupported(lower) != nullptr) return true;
   if (IsPositionalArgument(lower)) return true;
-  return std::find(kNsprcWords.begin(), kNsprcWords.end(), lower) != kNsprcWords.end();
+  // The model file's reader refuses the same names (t among them).
+  return !model_file::WhyReserved(lower).empty();
 }
 
 std::string NormalizeNumber(std::string_view text) {

@@ -5,6 +5,7 @@
 
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
+#include "nsprc/model_file/model_builder.h"
 
 namespace nsprc::model_file {
 namespace {
@@ -200,6 +201,7 @@ void TomlReader::ReadParameters(const toml::node& node, ModelSpec& spec) const {
     p.name = std::string(key->str());
     if (spec.StateIndex(p.name) >= 0) FailAtKey(*key, QuoteInput(p.name) + " is already a state");
     CheckName(*value, p.name, false);
+    if (const std::string why = WhyReserved(p.name); !why.empty()) FailAtKey(*key, why);
     if (value->is_number()) {
       p.value = value->value<double>().value_or(0.0);
     } else if (const toml::table* t = value->as_table()) {
