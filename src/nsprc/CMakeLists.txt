@@ -164,5 +164,5 @@ add_library(nsprc_ode_import STATIC
   model_file/internal/ode_expression.cpp
   model_file/internal/ode_lexer.cpp
   model_file/internal/toml_text.cpp)
-# The model file's reserved names, so that it writes no file the reader refuses.
+# The model file's reserved names and limits, so that it writes no file the reader refuses.
 target_link_libraries(nsprc_ode_import PUBLIC nsprc_model PRIVATE nsprc_model_file)

@@ -301,6 +301,24 @@ TEST(ModelFileErrors, ReservedNamesAreRefusedWhereDeclared) {
             "m.toml:9:1: 't' is the time, and models are autonomous");
 }
 
+// t_end = 1e15, 1e308 or 1e-300 passed the loader, and the cycle search failed with
+// step_too_small, a non-finite field or CV_ILL_INPUT.
+TEST(ModelFileErrors, ARunLengthWithinTheFilesBounds) {
+  const auto with_t_end = [](const std::string& t_end) {
+    return FileWith("name = \"m\"\n", "name = \"m\"\nt_end = " + t_end + "\n");
+  };
+  EXPECT_EQ(ErrorOf(with_t_end("1e15")),
+            "m.toml:3:9: t_end = 1e+15 is beyond 1e+12, the longest run a model file takes: "
+            "measure time in a longer unit");
+  EXPECT_THAT(ErrorOf(with_t_end("1e308")), HasSubstr("m.toml:3:9: t_end = 1e+308 is beyond"));
+  EXPECT_EQ(ErrorOf(with_t_end("1e-300")),
+            "m.toml:3:9: t_end = 1e-300 is below 1e-12, the shortest run a model file takes: "
+            "measure time in a shorter unit");
+  EXPECT_EQ(ErrorOf(with_t_end("0")), "m.toml:3:9: t_end must be a positive number");
+  EXPECT_EQ(Compile(with_t_end("1e12")).spec.default_t_end, 1e12);
+  EXPECT_EQ(Compile(with_t_end("1e-12")).spec.default_t_end, 1e-12);
+}
+
 // A name of 100 000 characters was accepted and failed only at the default output folder.
 TEST(ModelFileErrors, ANameOfAtMost200Characters) {
   EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));

@@ -316,6 +316,10 @@ TEST(OdeImport, StatementErrors) {
       {"%[1..3]\nx[j]'=-x[j]\n%\n", "t.ode:1:1: array blocks ('%[1..n]') are not supported"},
       {"par a[1..2]=1\n", "t.ode:1:6: arrays ('x[1..n]') are not supported"},
       {"x'=-x\n@ total=-1\n", "t.ode:2:9: total must be a positive number, found '-1'"},
+      // A t_end the model file's reader refuses.
+      {"x'=-x\n@ total=1e308\n",
+       "t.ode:2:9: total = 1e308 is beyond 1e+12, the longest run a model file takes: measure "
+       "time in a longer unit"},
       {"x'=-x\n@ total\n", "t.ode:2:8: expected '=' after option 'total'"},
       {"par a=b\n", "t.ode:1:7: expected a number, found 'b'"},
       {"x'=-x\ninit x\n",

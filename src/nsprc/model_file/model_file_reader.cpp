@@ -27,8 +27,7 @@ class Reader : TomlReader {
     CheckModelName(*root.get("name"), spec.name);
     spec.title = OptionalString(root, "title", spec.name);
     spec.time_unit = OptionalString(root, "time_unit", "1");
-    spec.default_t_end = OptionalNumber(root, "t_end", 100.0);
-    if (!(spec.default_t_end > 0)) Fail(*root.get("t_end"), "t_end must be a positive number");
+    spec.default_t_end = TEnd(root, 100.0);
     ReadStates(root);
     if (const toml::node* parameters = root.get("parameters")) ReadParameters(*parameters, spec);
     ReadChoices(root);
@@ -266,6 +265,18 @@ class Reader : TomlReader {
 
 ModelParts ReadModelParts(std::string_view text, const std::string& file) {
   return Reader(text, file).Read();
+}
+
+std::string RunLengthProblem(double t_end) {
+  if (t_end > kLongestTEnd) {
+    return "beyond " + FormatNumber(kLongestTEnd) +
+           ", the longest run a model file takes: measure time in a longer unit";
+  }
+  if (t_end < kShortestTEnd) {
+    return "below " + FormatNumber(kShortestTEnd) +
+           ", the shortest run a model file takes: measure time in a shorter unit";
+  }
+  return "";
 }
 
 }  // namespace nsprc::model_file

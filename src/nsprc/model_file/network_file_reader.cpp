@@ -34,8 +34,7 @@ class NetworkReader : TomlReader {
     for (const InstanceParts& i : parts_.instances) {
       spec.default_t_end = std::max(spec.default_t_end, i.parts.spec.default_t_end);
     }
-    spec.default_t_end = OptionalNumber(root, "t_end", spec.default_t_end);
-    if (!(spec.default_t_end > 0)) Fail(*root.get("t_end"), "t_end must be a positive number");
+    spec.default_t_end = TEnd(root, spec.default_t_end);
     if (const toml::node* parameters = root.get("parameters")) {
       ReadParameters(*parameters, spec);
       CheckReservedParameter(*parameters->as_table());

@@ -18,6 +18,7 @@
 #include "nsprc/model_file/internal/ode_expression.h"
 #include "nsprc/model_file/internal/ode_lexer.h"
 #include "nsprc/model_file/internal/toml_text.h"
+#include "nsprc/model_file/model_file_reader.h"
 
 namespace nsprc {
 namespace {
@@ -588,6 +589,9 @@ class Importer {
     if (!ParseNumber(value, &total) || total <= 0) {
       Fail(pos, "total must be a positive number, found " + Quote(value));
     }
+    // It becomes t_end: a file the reader would refuse is not written.
+    const std::string problem = model_file::RunLengthProblem(total);
+    if (!problem.empty()) Fail(pos, "total = " + value + " is " + problem);
     t_end_ = total;
     has_total_ = true;
   }

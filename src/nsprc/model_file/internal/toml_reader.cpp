@@ -6,6 +6,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/model_file/model_builder.h"
+#include "nsprc/model_file/model_file_reader.h"
 
 namespace nsprc::model_file {
 namespace {
@@ -137,6 +138,14 @@ double TomlReader::OptionalNumber(const toml::table& t, const char* key, double 
   const double v = node->value<double>().value_or(fallback);
   if (!std::isfinite(v)) Fail(*node, std::string("'") + key + "' must be finite");
   return v;
+}
+
+double TomlReader::TEnd(const toml::table& root, double fallback) const {
+  const double t_end = OptionalNumber(root, "t_end", fallback);
+  if (!(t_end > 0)) Fail(*root.get("t_end"), "t_end must be a positive number");
+  const std::string problem = RunLengthProblem(t_end);
+  if (!problem.empty()) Fail(*root.get("t_end"), "t_end = " + FormatNumber(t_end) + " is " + problem);
+  return t_end;
 }
 
 const toml::table& TomlReader::RequiredTable(const toml::table& t, const char* key,

@@ -39,6 +39,8 @@ class TomlReader {
   std::string RequiredString(const toml::table& t, const char* key, const toml::node& where) const;
   std::string OptionalString(const toml::table& t, const char* key, std::string fallback) const;
   double OptionalNumber(const toml::table& t, const char* key, double fallback) const;
+  // The `t_end` key: a positive run length within kShortestTEnd to kLongestTEnd.
+  double TEnd(const toml::table& root, double fallback) const;
   const toml::table& RequiredTable(const toml::table& t, const char* key, const toml::node& where) const;
   // `node` as a table, or nullptr if absent; any other type is an error saying what it must be.
   const toml::table* OptionalTable(const toml::table& t, const char* key, const char* what) const;
