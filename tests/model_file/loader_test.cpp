@@ -319,6 +319,13 @@ TEST(ModelFileErrors, ARunLengthWithinTheFilesBounds) {
   EXPECT_EQ(Compile(with_t_end("1e-12")).spec.default_t_end, 1e-12);
 }
 
+// display_scale = 0 passed the loader, and the iPRC's plot in display units (which divides by it)
+// failed in gnuplot.
+TEST(ModelFileErrors, ADisplayScaleOfZero) {
+  EXPECT_EQ(ErrorOf(FileWith("name = \"y\"", "name = \"y\", display_scale = 0")),
+            "m.toml:3:66: display_scale must not be 0");
+}
+
 // A name of 100 000 characters was accepted and failed only at the default output folder.
 TEST(ModelFileErrors, ANameOfAtMost200Characters) {
   EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));

@@ -64,6 +64,8 @@ class Reader : TomlReader {
       s.description = OptionalString(*t, "doc", "");
       s.display_unit = OptionalString(*t, "display_unit", "");
       s.display_scale = OptionalNumber(*t, "display_scale", 1.0);
+      // A plot of time per state unit (the iPRC's) divides by it.
+      if (s.display_scale == 0) Fail(*t->get("display_scale"), "display_scale must not be 0");
       s.atol = OptionalNumber(*t, "atol", 0.0);
       if (const toml::node* atol = t->get("atol"); atol != nullptr && !(s.atol > 0 && s.atol < 1)) {
         Fail(*atol, "atol must be in (0, 1)");
