@@ -92,6 +92,17 @@ TEST_F(CliTest, AWallOrSurfaceNotFiniteAtTheStartIsNamed) {
                  "surface 'y/0 = 0': g is not finite at the initial state (nan)");
 }
 
+// Finite at the default parameters and not with --set p=0: the integrator said "initial state
+// must have 2 finite values", naming neither the state nor its place.
+TEST_F(CliTest, AnInitialValueNotFiniteWithASettingIsNamed) {
+  std::ofstream(dir_ / "initp.toml")
+      << "format = \"nsprc-model 1\"\nname = \"initp\"\n"
+         "state = [{ name = \"x\", init = \"1/p\" }, { name = \"y\" }]\n[parameters]\np = 1\n"
+         "[dynamics]\nequations = \"x' = y\\ny' = -x\"\n[phase]\nsurface = \"x\"\n";
+  ExpectBadInput("iprc " + Quoted("initp.toml") + " --set p=0",
+                 "initp.toml:3:32: the initial value of 'x' is not finite with p = 0");
+}
+
 // The name is the default output folder's: 100 000 characters failed there, quoted in full.
 TEST_F(CliTest, ALongModelNameIsRefusedAtLoad) {
   std::ofstream(dir_ / "long.toml") << "format = \"nsprc-model 1\"\nname = \""

@@ -233,6 +233,20 @@ TEST(ModelFileErrors, AnInitialValueThatIsNotFinite) {
             "m.toml:3:32: the initial value of 'x' is not finite at the default parameters");
 }
 
+// Finite at the defaults and not with a parameter set (--set, --params, nsprc.load(..., a=0.5)):
+// the integrator said "initial state must have 2 finite values", naming neither.
+TEST(ModelFileErrors, AnInitialValueThatIsNotFiniteWithTheParametersSet) {
+  std::string text = File("x' = y\ny' = -x");
+  text.replace(text.find("init = 1"), 8, "init = \"1/(a - 0.5)\"");
+  text.replace(text.find("a = 0.5"), 7, "a = 1");
+  const auto model = ModelFromText(text, "m.toml");
+  EXPECT_EQ(model->InitialState()[0], 2.0);
+  model->SetParameter("a", 0.5);
+  model->SetParameter("b", 3.0);  // not read by the initial state: not named
+  EXPECT_EQ(InputErrorMessage([&] { model->InitialState(); }),
+            "m.toml:3:32: the initial value of 'x' is not finite with a = 0.5");
+}
+
 TEST(ModelFileErrors, TomlAndMetadata) {
   EXPECT_THAT(ErrorOf("format = \"nsprc-model 1\"\nname = \n"), HasSubstr("m.toml:2:"));
   EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x", "colour = 1\n")),

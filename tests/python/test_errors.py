@@ -80,6 +80,19 @@ def test_bad_models_and_files_raise_input_error(tmp_path):
     assert issubclass(nsprc.InputError, ValueError)
 
 
+def test_an_initial_value_not_finite_with_a_setting_names_its_place(tmp_path):
+    # Finite at the default p = 1, infinite with p = 0: the error named neither the state nor
+    # its place ("initial state must have 2 finite values").
+    model = tmp_path / "initp.toml"
+    model.write_text('format = "nsprc-model 1"\nname = "initp"\n'
+                     'state = [{ name = "x", init = "1/p" }, { name = "y" }]\n'
+                     '[parameters]\np = 1\n[dynamics]\nequations = "x\' = y\\ny\' = -x"\n'
+                     '[phase]\nsurface = "x"\n')
+    problem = "initp.toml:3:32: the initial value of 'x' is not finite with p = 0"
+    with pytest.raises(nsprc.InputError, match=re.escape(problem)):
+        nsprc.iprc(nsprc.load(model, p=0))
+
+
 def test_an_xppaut_file_says_how_to_convert_it(tmp_path, monkeypatch):
     (tmp_path / "ml1.ode").write_text("x'=y\ny'=-x\n")
     monkeypatch.chdir(tmp_path)

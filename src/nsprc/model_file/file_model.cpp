@@ -19,6 +19,28 @@
 namespace nsprc {
 namespace {
 
+// An InputError at the initial value of the first state of x0 that is not finite, saying at
+// which parameters: those its program reads that differ from the file's (--set, --params), or
+// the defaults. A state without an initial value starts at 0, so the one found has a place.
+void CheckInitialState(const model_file::CompiledModel& model, const double* p, const double* x0) {
+  const std::vector<ParameterInfo>& parameters = model.spec.parameters;
+  for (size_t i = 0; i < model.spec.states.size(); ++i) {
+    if (std::isfinite(x0[i])) continue;
+    std::vector<std::string> changed;
+    for (const model_file::Load& load : model.init.parameter_loads) {
+      const ParameterInfo& parameter = parameters[load.index];
+      if (p[load.index] == parameter.value) continue;
+      changed.push_back(parameter.name + " = " + FormatNumber(p[load.index]));
+    }
+    // Programs load each parameter once; a network's may read many.
+    constexpr size_t kListed = 3;
+    std::string at = changed.empty() ? "at the default parameters" : "with ";
+    for (size_t k = 0; k < changed.size() && k < kListed; ++k) at += (k > 0 ? ", " : "") + changed[k];
+    if (changed.size() > kListed) at += " and " + std::to_string(changed.size() - kListed) + " more";
+    throw InputError(model.init_origins[i] + ": the initial value of " +
+                     QuoteInput(model.spec.states[i].name) + " is not finite " + at);
+  }
+}
 
 // The equations of a compiled model file, for AutoDiffModel.
 struct FileEquations {
@@ -56,9 +78,11 @@ struct FileEquations {
   void Reset(int k, const DiscreteState& d, const T* x, const T* p, T* x_after) const {
     model->resets[k].Run(d, x, p, x_after);
   }
+  // The parameters set may leave it undefined (init = "1/p" with p = 0).
   void InitialState(const double* p, double* x0) const {
     DiscreteState none;
     model->init.Run<double>(none, nullptr, p, x0);
+    CheckInitialState(*model, p, x0);
   }
 };
 
@@ -227,20 +251,13 @@ bool IsModelFilePath(std::string_view name) {
 namespace {
 
 // The spec's initial state at the default parameters (the model recomputes it when they change).
-void SetInitialState(model_file::CompiledModel& compiled, const std::string& file) {
+void SetInitialState(model_file::CompiledModel& compiled) {
   Vector p(compiled.spec.parameters.size());
   for (size_t i = 0; i < compiled.spec.parameters.size(); ++i) p[i] = compiled.spec.parameters[i].value;
   compiled.spec.initial_state.assign(compiled.spec.states.size(), 0.0);
   DiscreteState none;
   compiled.init.Run<double>(none, nullptr, p.data(), compiled.spec.initial_state.data());
-  for (size_t i = 0; i < compiled.spec.states.size(); ++i) {
-    if (!std::isfinite(compiled.spec.initial_state[i])) {
-      const bool placed = i < compiled.init_origins.size() && !compiled.init_origins[i].empty();
-      throw InputError((placed ? compiled.init_origins[i] : file) + ": the initial value of " +
-                       QuoteInput(compiled.spec.states[i].name) +
-                       " is not finite at the default parameters");
-    }
-  }
+  CheckInitialState(compiled, p.data(), compiled.spec.initial_state.data());
 }
 
 // An instance's model: a built-in one's file, or a model file relative to the network's folder.
@@ -267,15 +284,15 @@ model_file::ModelParts InstanceModelParts(const std::string& model, const std::s
 
 model_file::CompiledModel CompileModelText(std::string_view text, const std::string& file) {
   model_file::CompiledModel compiled = model_file::BuildModel(model_file::ReadModelParts(text, file));
-  SetInitialState(compiled, file);
+  SetInitialState(compiled);
   return compiled;
 }
 
 model_file::CompiledNetwork CompileNetworkText(std::string_view text, const std::string& file) {
   model_file::CompiledNetwork network = model_file::BuildNetwork(
       model_file::ReadNetworkParts(text, file, &InstanceModelParts));
-  SetInitialState(network.composite, file);
-  for (model_file::CompiledModel& alone : network.alone) SetInitialState(alone, file);
+  SetInitialState(network.composite);
+  for (model_file::CompiledModel& alone : network.alone) SetInitialState(alone);
   return network;
 }
 
