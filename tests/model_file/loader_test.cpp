@@ -340,6 +340,15 @@ TEST(ModelFileErrors, ADisplayScaleOfZero) {
             "m.toml:3:66: display_scale must not be 0");
 }
 
+// TOML's nan and inf were written as text and read back as names: "unknown name 'nan' (did you
+// mean 'tan'?)".
+TEST(ModelFileErrors, AnInitialNumberThatIsNotFinite) {
+  EXPECT_EQ(ErrorOf(FileWith("init = 1", "init = nan")),
+            "m.toml:3:31: the initial value of 'x' is not finite");
+  EXPECT_EQ(ErrorOf(FileWith("init = 1", "init = -inf")),
+            "m.toml:3:31: the initial value of 'x' is not finite");
+}
+
 // A name of 100 000 characters was accepted and failed only at the default output folder.
 TEST(ModelFileErrors, ANameOfAtMost200Characters) {
   EXPECT_NO_THROW(Compile(FileWith("\"m\"", "\"" + std::string(200, 'm') + "\"")));

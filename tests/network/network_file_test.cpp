@@ -184,10 +184,14 @@ TEST(NetworkFile, MistakesNameTheirPlace) {
               HasSubstr("net.toml:11:1: 'coupling_scale' is already defined"));
   EXPECT_THAT(ErrorOf(Network("", "definitions = \"coupling_scale = 2\"\n")),
               HasSubstr("net.toml:3:16: 'coupling_scale' is already defined"));
-  // As in a model file: a name the equations read as itself, a run length beyond the bounds.
+  // As in a model file: a name the equations read as itself, a run length beyond the bounds, a
+  // number that is not finite.
   EXPECT_EQ(ErrorOf(Network("pi = 3\n")), "net.toml:11:1: 'pi' is predefined");
   EXPECT_THAT(ErrorOf(Network("", "t_end = 1e308\n")),
               HasSubstr("net.toml:3:9: t_end = 1e+308 is beyond 1e+12"));
+  std::string nan_init = Network("");
+  nan_init.replace(nan_init.find("x = 0.8"), 7, "x = nan");
+  EXPECT_EQ(ErrorOf(nan_init), "net.toml:8:14: the initial value of 'x' is not finite");
 }
 
 TEST(NetworkFile, AModelFileIsNotANetworkAndBackAgain) {

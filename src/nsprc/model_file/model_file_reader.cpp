@@ -71,7 +71,9 @@ class Reader : TomlReader {
         Fail(*atol, "atol must be in (0, 1)");
       }
       const toml::node* init = t->get("init");
-      parts_.init.push_back(init == nullptr ? SourceText{} : NumberOrExpression(*init));
+      parts_.init.push_back(init == nullptr ? SourceText{}
+                                            : NumberOrExpression(*init, "the initial value of " +
+                                                                            QuoteInput(s.name)));
       parts_.spec.states.push_back(std::move(s));
     }
   }

@@ -154,7 +154,7 @@ class NetworkReader : TomlReader {
         FailAtKey(*key, QuoteInput(name) + " is not a state of " + QuoteInput(instance.model) +
                             DidYouMean(name, names));
       }
-      instance.parts.init[i] = NumberOrExpression(*value);
+      instance.parts.init[i] = NumberOrExpression(*value, "the initial value of " + QuoteInput(name));
     }
   }
 

@@ -78,10 +78,13 @@ SourceText TomlReader::Source(const toml::node& node) const {
   return s;
 }
 
-SourceText TomlReader::NumberOrExpression(const toml::node& node) const {
+SourceText TomlReader::NumberOrExpression(const toml::node& node, const std::string& what) const {
   if (node.is_number()) {
+    const double value = node.value<double>().value_or(0.0);
+    // As text, nan would read as an unknown name.
+    if (!std::isfinite(value)) Fail(node, what + " is not finite");
     SourceText s = PlaceOf(node.source().begin);
-    s.text = FormatNumber(node.value<double>().value_or(0.0));
+    s.text = FormatNumber(value);
     return s;
   }
   if (!node.is_string()) Fail(node, "expected a number or an expression in a string");

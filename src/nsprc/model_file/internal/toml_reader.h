@@ -29,8 +29,9 @@ class TomlReader {
   // A string value as a source text: where its first character sits in the file, past the
   // quotes (and the line break that may follow opening triple quotes).
   SourceText Source(const toml::node& node) const;
-  // A number or a string expression, as source text ("init = 0.5" reads as the text "0.5").
-  SourceText NumberOrExpression(const toml::node& node) const;
+  // A number or a string expression, as source text ("init = 0.5" reads as the text "0.5");
+  // `what` names it where a number is not finite (TOML's nan and inf).
+  SourceText NumberOrExpression(const toml::node& node, const std::string& what) const;
   // An empty source text placed at a key or node, for errors about what it names.
   SourceText PlaceOf(const toml::source_position& p) const;
 
