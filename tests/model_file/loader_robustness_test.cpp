@@ -372,21 +372,23 @@ TEST(ModelFileRobustness, ChoiceValueListedTwiceIsRefused) {
                 "value 'p' is listed twice");
 }
 
-// More than 64 walls passed the reader and then failed the model's consistency check with a
-// std::logic_error (a sliding set is a 64-bit mask).
-TEST(ModelFileRobustness, MoreThan64WallsAreRefused) {
-  std::string walls = "walls = [";
-  for (int j = 0; j < 65; ++j) {
-    walls += j == 0 ? "{ name = \"w" : ", { name = \"w";
-    walls += std::to_string(j);
-    walls += "\", c = \"";
-    walls += std::to_string(j + 2);
-    walls += " - x\" }";
-  }
-  walls += "]\n";
-  ExpectRefused(ModelText("x' = y\ny' = -x", walls), "at most 64 walls");
-  walls.erase(walls.rfind(", {"), walls.rfind('}') - walls.rfind(", {") + 1);  // 64 walls
-  ExpectLoads(ModelText("x' = y\ny' = -x", walls));
+// A file's walls are bounded as its surfaces are. (More than 64 once failed the model's
+// consistency check with a std::logic_error: a sliding set was a 64-bit mask.)
+TEST(ModelFileRobustness, MoreThanAThousandWallsAreRefused) {
+  const auto walls = [](int count) {
+    std::string text = "walls = [";
+    for (int j = 0; j < count; ++j) {
+      text += j == 0 ? "{ name = \"w" : ", { name = \"w";
+      text += std::to_string(j);
+      text += "\", c = \"";
+      text += std::to_string(j + 2);
+      text += " - x\" }";
+    }
+    return text + "]\n";
+  };
+  ExpectRefused(ModelText("x' = y\ny' = -x", walls(1001)), "at most 1000 walls");
+  ExpectLoads(ModelText("x' = y\ny' = -x", walls(1000)));
+  ExpectLoads(ModelText("x' = y\ny' = -x", walls(65)));
 }
 
 // An unexpected character beyond ASCII was quoted by its first byte alone, which is not text.

@@ -11,7 +11,8 @@
 namespace nsprc::model_file {
 namespace {
 
-constexpr size_t kMaxWalls = 64;
+// Beyond the limits the fuzzed reader holds a file to (as kMaxSurfaces): no model needs more.
+constexpr size_t kMaxWalls = 1000;
 
 class Reader : TomlReader {
  public:
@@ -146,8 +147,9 @@ class Reader : TomlReader {
     const toml::array* walls = node->as_array();
     if (walls == nullptr) Fail(*node, "'walls' must be an array: [{ name = ..., c = ... }]");
     for (const toml::node& entry : *walls) {
-      // A state slides on a set of walls kept as the bits of a 64-bit mask.
-      if (parts_.spec.walls.size() == kMaxWalls) Fail(entry, "a model has at most 64 walls");
+      if (parts_.spec.walls.size() == kMaxWalls) {
+        Fail(entry, "a model has at most " + std::to_string(kMaxWalls) + " walls");
+      }
       const toml::table* t = entry.as_table();
       if (t == nullptr) Fail(entry, "each wall is a table { name = \"I <= I_max\", c = \"I_max - I\" }");
       CheckKeys(*t, {"name", "c", "doc"});
