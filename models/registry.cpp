@@ -26,7 +26,8 @@ std::unique_ptr<HybridModel> MakeBuiltinModel(std::string_view name) {
   }
   // A model's text given where its name or file goes (a Python user's likeliest slip).
   const bool text = name.find('\n') != std::string_view::npos || name.find('=') != std::string_view::npos;
-  throw InputError("unknown model " + QuoteInput(name) + " (known: " + known + ", or a model file" +
+  throw InputError("unknown model " + QuoteInput(name) + " (known: " + known +
+                   ", sns-chain-N, or a model file" +
                    (text ? "; that looks like a model's text: save it as a .toml file and give its name)"
                          : ")"));
 }

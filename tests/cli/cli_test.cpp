@@ -60,6 +60,10 @@ TEST_F(CliTest, MissingSubcommandOrModel) {
 TEST_F(CliTest, UnknownModel) {
   ExpectBadInput("simulate nope", "unknown model 'nope'");
   ExpectBadInput("params nope", "unknown model 'nope'");
+  ExpectBadInput("params nope", "sns-chain-N, or a model file");
+  // The chain's range, not the list of compiled models.
+  ExpectBadInput("params sns-chain-65", "sns-chain-N takes N from 1 to 64");
+  ExpectBadInput("params sns-chain-0", "sns-chain-N takes N from 1 to 64");
 }
 
 TEST_F(CliTest, UnknownParameter) {

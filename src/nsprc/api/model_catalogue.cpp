@@ -39,6 +39,10 @@ std::unique_ptr<HybridModel> MakeModel(std::string_view name_or_path) {
   if (const std::optional<int> joints = SnsChainJoints(name)) {
     return ModelFromNetwork(CompileNetworkText(SnsChainNetworkText(*joints), name));
   }
+  if (name.starts_with("sns-chain-")) {
+    throw InputError("unknown model " + QuoteInput(name) + ": sns-chain-N takes N from 1 to " +
+                     std::to_string(kLargestSnsChain));
+  }
   try {
     return MakeBuiltinModel(name);
   } catch (const InputError& e) {
