@@ -258,6 +258,8 @@ TEST(ModelFileErrors, TomlAndMetadata) {
   EXPECT_EQ(ErrorOf(wall_file), "m.toml:14:6: wall 'w': c is not affine in the states: 'x*y'");
   EXPECT_THAT(ErrorOf(File("x' = y\ny' = -x", "[phase2]\n")),
               HasSubstr("m.toml:12:2: unknown key 'phase2' (known here: format, name,"));
+  EXPECT_EQ(ErrorOf(File("x' = y\ny' = -x", "[plot]\npanels = [[\"x\", \"yy\"]]\n")),
+            "m.toml:13:17: 'yy' is not a state (did you mean 'y'?)");
 }
 
 // Two walls that are one constraint (c of one a positive or negative multiple of the other's)

@@ -161,6 +161,8 @@ TEST(NetworkFile, MistakesNameTheirPlace) {
               AllOf(HasSubstr("unknown function 'a.w'"), Not(HasSubstr("did you mean"))));
   EXPECT_THAT(ErrorOf(Network("[[coupling]]\nname = \"c\"\ntarget = \"b.x\"\nterm = \"x\"\n")),
               HasSubstr("unknown name 'x'"));
+  EXPECT_THAT(ErrorOf(Network("", "[plot]\npanels = [[\"a.x\", \"a.zz\"]]\n")),
+              HasSubstr("'a.zz' is not a state (INSTANCE.STATE)"));
   EXPECT_THAT(ErrorOf(Network("", "definitions = \"a.x' = 1\"\n")),
               HasSubstr("a network's definitions cannot have equations"));
   EXPECT_THAT(ErrorOf(Network("", "definitions = \"p.q = 1\"\n")),

@@ -7,6 +7,7 @@
 #include "nsprc/model/errors.h"
 #include "nsprc/model/format.h"
 #include "nsprc/model_file/internal/toml_reader.h"
+#include "nsprc/model_file/model_builder.h"
 
 namespace nsprc::model_file {
 namespace {
@@ -255,10 +256,14 @@ class Reader : TomlReader {
       if (names == nullptr || names->empty()) Fail(panel, "each panel is a non-empty array of state names");
       std::vector<std::string> states;
       for (const toml::node& n : *names) {
-        if (!n.is_string() || parts_.spec.StateIndex(n.as_string()->get()) < 0) {
-          Fail(n, "a panel lists states by name");
+        if (!n.is_string()) Fail(n, "a panel lists states by name");
+        const std::string& name = n.as_string()->get();
+        if (parts_.spec.StateIndex(name) < 0) {
+          std::vector<std::string> known;
+          for (const StateInfo& state : parts_.spec.states) known.push_back(state.name);
+          Fail(n, QuoteInput(name) + " is not a state" + DidYouMean(name, known));
         }
-        states.push_back(n.as_string()->get());
+        states.push_back(name);
       }
       parts_.spec.plot_panels.push_back(std::move(states));
     }

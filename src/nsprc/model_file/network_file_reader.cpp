@@ -214,10 +214,16 @@ class NetworkReader : TomlReader {
       if (names == nullptr || names->empty()) Fail(panel, "each panel is a non-empty array of state names");
       std::vector<std::string> states;
       for (const toml::node& n : *names) {
-        if (!n.is_string() || !IsState(n.as_string()->get())) {
-          Fail(n, "a panel lists states by name: INSTANCE.STATE");
+        if (!n.is_string()) Fail(n, "a panel lists states by name: INSTANCE.STATE");
+        const std::string& name = n.as_string()->get();
+        if (!IsState(name)) {
+          std::vector<std::string> known;
+          for (const InstanceParts& i : parts_.instances) {
+            for (const StateInfo& state : i.parts.spec.states) known.push_back(i.name + "." + state.name);
+          }
+          Fail(n, QuoteInput(name) + " is not a state (INSTANCE.STATE)" + DidYouMean(name, known));
         }
-        states.push_back(n.as_string()->get());
+        states.push_back(name);
       }
       parts_.spec.plot_panels.push_back(std::move(states));
     }
