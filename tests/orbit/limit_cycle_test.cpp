@@ -15,6 +15,7 @@
 #include "nsprc/model/active_field.h"
 #include "nsprc/model_file/file_model.h"
 #include "nsprc/model/autodiff_model.h"
+#include "nsprc/orbit/cycle_measures.h"
 #include "nsprc/orbit/monodromy.h"
 #include "sim/test_models.h"
 
@@ -82,6 +83,19 @@ void ExpectDrivenChainMultipliers() {
     EXPECT_NEAR(std::abs(cycle.multipliers[i]), expected[i], i == 0 ? 1e-7 : 1e-8)
         << "multiplier " << i;
   }
+}
+
+// States beyond 1e154 overflow a plain sum of squares (a transient from 1e300 reported that its
+// returns "still differ by -nan").
+TEST(LimitCycle, RelativeDistanceOfHugeStatesIsFinite) {
+  const Vector w = Vector::Ones(2);
+  Vector a(2), b(2);
+  a << 1.5e300, 1e300;
+  b << 1e300, 1e300;
+  EXPECT_NEAR(RelativeDistance(a, b, w), 0.5e300 / (std::sqrt(2.0) * 1e300), 1e-15);
+  a << 1.5, 1.0;
+  b << 1.0, 1.0;
+  EXPECT_EQ(RelativeDistance(a, b, w), 0.5 / std::sqrt(2.0));
 }
 
 TEST(LimitCycle, StuartLandauHasItsExactPeriodAndMultipliers) {

@@ -14,7 +14,11 @@ Vector StateWeights(const HybridModel& model, const Accuracy& accuracy) {
 }
 
 double RelativeDistance(const Vector& a, const Vector& b, const Vector& w) {
-  return (w.cwiseProduct(a - b)).norm() / std::max(1.0, w.cwiseProduct(b).norm());
+  const Vector d = w.cwiseProduct(a - b), scale = w.cwiseProduct(b);
+  const double distance = d.norm(), size = scale.norm();
+  if (std::isfinite(distance) && std::isfinite(size)) return distance / std::max(1.0, size);
+  // States beyond 1e154 overflow the sum of squares: the same ratio, scaled first.
+  return d.stableNorm() / std::max(1.0, scale.stableNorm());
 }
 
 double Extent(const Trajectory& trajectory, const Vector& x0, const Vector& w) {

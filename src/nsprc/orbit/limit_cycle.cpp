@@ -287,12 +287,12 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
         settled = enough && (close || slow || fast || near || (!coarse && handed_over_early));
         if (!settled && static_cast<int>(k) > options.max_transient_periods) {
           cycle.counters += transient.counters();
-          return finish(CycleStatus::kNotConverged,
-                        "the transient did not settle within " +
-                            std::to_string(options.max_transient_periods) +
-                            " periods (returns to the section still differ by " +
-                            std::to_string(RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights)) +
-                            ")");
+          std::ostringstream s;
+          s << "the transient did not settle within " << options.max_transient_periods
+            << " periods (returns to the section still differ by "
+            << RelativeDistance(returns[k - 1].x, returns[k - 2].x, weights)
+            << ", relative to the state)";
+          return finish(CycleStatus::kNotConverged, s.str());
         }
       }
     }
