@@ -79,6 +79,7 @@ py::dict Shapes(const HybridModel& model, const SensitivityAnalysis& analysis) {
     d["event"] = Column(r.samples, [](const ShapeSample& s) { return s.event; });
     d["dT_dp"] = shape.step.ok() ? r.dT_dp : kNaN;
     d["forward_relative_difference"] = shape.forward_relative_difference;
+    d["forward_resolution"] = shape.forward_resolution;
     d["periodicity_error"] = shape.step.ok() ? r.periodicity_error : kNaN;
     d["phase_condition_error"] = shape.step.ok() ? r.phase_condition_error : kNaN;
     const ParameterCheck* check = analysis.CheckOf(shape.parameter);
@@ -120,7 +121,9 @@ py::class_<SensitivityRun, RunRecord> BindRecord<SensitivityRun>(py::module_& m)
           "isrc", [](const SensitivityRun& r) { return Shapes(*r.model, r.analysis); },
           "{parameter: iSRC}: status, message, t, gamma1 (one row per sample, one column per\n"
           "state: the cycle's change per unit of the parameter), event, dT_dp (forward),\n"
-          "forward_relative_difference, periodicity_error, phase_condition_error, and check\n"
+          "forward_relative_difference, forward_resolution (what forward and adjoint dT/dp may\n"
+          "differ by: near zero it says more than the relative difference), periodicity_error,\n"
+          "phase_condition_error, and check\n"
           "(with check=True: worst, per-state relative differences; else None)");
 }
 

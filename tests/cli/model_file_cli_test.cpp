@@ -39,6 +39,17 @@ TEST_F(CliTest, AnalysesReadAModelFileWithSettings) {
   EXPECT_EQ(ReadFile(dir_ / "again" / "iprc.csv"), ReadFile(dir_ / "out" / "iprc.csv"));
 }
 
+// The relay's period hardly depends on b (dT/dp 5e-9, p/T dT/dp 1e-9): the iSRC's forward dot
+// product of far larger terms resolves it only to some 1e-5, so the report gives both numbers
+// and that resolution, not "within 0.63 of the adjoint's".
+TEST_F(CliTest, ADerivativeNearZeroIsComparedWithinItsResolution) {
+  const CliRun run = RunCli("sensitivity " + SourceFile(kRelay) + " --param b");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("iSRC of b: forward dT/dp "));
+  EXPECT_THAT(run.output, HasSubstr("(within the resolution "));
+  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("forward dT/dp within")));
+}
+
 // A state's own atol from the model file is in summary.json beside the options' accuracy.
 TEST_F(CliTest, TheModelsOwnToleranceIsRecorded) {
   std::ifstream in(std::string(NSPRC_SOURCE_DIR) + "/" + kRelay);

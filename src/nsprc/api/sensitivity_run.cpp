@@ -154,9 +154,16 @@ void ShapesReport(std::ostream& out, const HybridModel& model,
     if (!shape.step.ok()) continue;
     const ShapeResponse& r = shape.response;
     out << "  iSRC of " << spec.parameters[shape.parameter].name << ": ";
-    if (analysis.PeriodOf(shape.parameter) != nullptr) {
-      out << "forward dT/dp within " << Significant(shape.forward_relative_difference, 2)
-          << " of the adjoint's, ";
+    if (const PeriodSensitivity* period = analysis.PeriodOf(shape.parameter)) {
+      // Near zero a relative difference says little: what they may differ by does.
+      if (shape.forward_resolution > kCheckTolerance * std::abs(period->dT_dp) * 10) {
+        out << "forward dT/dp " << Significant(r.dT_dp, 2) << ", the adjoint's "
+            << Significant(period->dT_dp, 2) << " (within the resolution "
+            << Significant(shape.forward_resolution, 2) << "), ";
+      } else {
+        out << "forward dT/dp within " << Significant(shape.forward_relative_difference, 2)
+            << " of the adjoint's, ";
+      }
     }
     out << "periodicity error " << Significant(r.periodicity_error, 2) << "\n";
     const ParameterCheck* check = analysis.CheckOf(shape.parameter);

@@ -49,7 +49,10 @@ Json ShapeJson(const ModelSpec& spec, const ShapeResult& shape, const PeriodSens
   out["samples"] = r.samples.size();
   out["gamma1_at_phase_zero"] = StateObject(spec, r.samples.front().gamma1);
   out["forward_dT_dp"] = r.dT_dp;
-  if (period != nullptr) out["forward_relative_difference"] = shape.forward_relative_difference;
+  if (period != nullptr) {
+    out["forward_relative_difference"] = shape.forward_relative_difference;
+    out["forward_resolution"] = shape.forward_resolution;
+  }
   out["diagnostics"] = {{"periodicity_error", r.periodicity_error},
                         {"phase_condition_error", r.phase_condition_error}};
   out["counts"] = CountsJson(r.counters);

@@ -116,14 +116,17 @@ double UnresolvedPeriodSensitivity(const Accuracy& accuracy, double period, doub
   return accuracy.rtol * period / std::max(std::abs(value), 1.0);
 }
 
+double ForwardResolution(const ShapeResponse& shape, double adjoint_dT_dp, const Accuracy& accuracy,
+                         double unresolved) {
+  return kCheckTolerance * std::abs(adjoint_dT_dp) +
+         accuracy.InvariantTolerance() * shape.dT_dp_scale + unresolved;
+}
+
 std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
                                 double adjoint_dT_dp, const Accuracy& accuracy,
                                 double unresolved) {
   const double difference = std::abs(shape.dT_dp - adjoint_dT_dp);
-  if (difference <= kCheckTolerance * std::abs(adjoint_dT_dp) +
-                        accuracy.InvariantTolerance() * shape.dT_dp_scale + unresolved) {
-    return "";
-  }
+  if (difference <= ForwardResolution(shape, adjoint_dT_dp, accuracy, unresolved)) return "";
   return "iSRC of '" + parameter + "': its forward dT/dp " + FormatNumber(shape.dT_dp) +
          " and the adjoint's " + FormatNumber(adjoint_dT_dp) +
          " differ beyond what either resolves: one of them is not right for this parameter";
@@ -266,10 +269,12 @@ SensitivityAnalysis AnalyzeSensitivity(const HybridModel& model, const LimitCycl
     });
     if (const PeriodSensitivity* period = analysis.PeriodOf(p); shape.step.ok() && period) {
       shape.forward_relative_difference = RelativeDifference(shape.response.dT_dp, period->dT_dp);
-      shape.disagreement = ForwardDisagreement(
-          model.spec().parameters[p].name, shape.response, period->dT_dp, request.options.accuracy,
-          UnresolvedPeriodSensitivity(request.options.accuracy, cycle.period,
-                                      model.parameters()[p]));
+      const double unresolved = UnresolvedPeriodSensitivity(request.options.accuracy, cycle.period,
+                                                            model.parameters()[p]);
+      shape.forward_resolution = ForwardResolution(shape.response, period->dT_dp,
+                                                   request.options.accuracy, unresolved);
+      shape.disagreement = ForwardDisagreement(model.spec().parameters[p].name, shape.response,
+                                               period->dT_dp, request.options.accuracy, unresolved);
     }
     analysis.shapes.push_back(std::move(shape));
   }

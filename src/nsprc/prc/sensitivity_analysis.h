@@ -43,6 +43,10 @@ struct ShapeResult {
   ShapeResponse response;  // when step.ok()
   // |forward dT/dp - adjoint dT/dp| / |adjoint dT/dp| (NaN without both)
   double forward_relative_difference = std::numeric_limits<double>::quiet_NaN();
+  // What the two can differ by and still agree (ForwardDisagreement): where that is more than
+  // kCheckTolerance of dT/dp (a dT/dp near zero, its forward dot product of larger terms), the
+  // relative difference says little. NaN without both.
+  double forward_resolution = std::numeric_limits<double>::quiet_NaN();
   // The two differ beyond what either resolves (ForwardDisagreement): the message, else empty.
   std::string disagreement;
 };
@@ -68,9 +72,12 @@ inline constexpr double kCheckTolerance = 1e-3;
 // the resolution-floored scale, from their O(h^2) truncation): beyond a tenth it is the iSRC's.
 inline constexpr double kShapeCheckTolerance = 0.1;
 
-// Why the iSRC's forward dT/dp (-z0 . u(T)) and the adjoint's are not one number, or "" if they
-// agree to kCheckTolerance of the adjoint's plus sqrt(rtol) of the forward dot product's terms
-// (two zeros computed as 1e-8 and 3e-8 agree) plus `unresolved` (UnresolvedPeriodSensitivity).
+// What the iSRC's forward dT/dp (-z0 . u(T)) and the adjoint's may differ by: kCheckTolerance of
+// the adjoint's plus sqrt(rtol) of the forward dot product's terms (two zeros computed as 1e-8
+// and 3e-8 agree) plus `unresolved` (UnresolvedPeriodSensitivity).
+double ForwardResolution(const ShapeResponse& shape, double adjoint_dT_dp, const Accuracy& accuracy,
+                         double unresolved = 0.0);
+// Why the two are not one number (they differ by more than ForwardResolution), or "".
 std::string ForwardDisagreement(const std::string& parameter, const ShapeResponse& shape,
                                 double adjoint_dT_dp, const Accuracy& accuracy,
                                 double unresolved = 0.0);
