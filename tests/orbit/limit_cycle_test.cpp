@@ -128,6 +128,32 @@ TEST(LimitCycle, SquareWallsPeriodAndSuperstableMultiplier) {
   EXPECT_EQ(cycle.trajectory.events.back().t, cycle.period);
 }
 
+// With a slow expansion (a = 1e-5) the orbit is nearly the inscribed circle and meets each wall
+// almost tangentially: within one step the state went 1.6e-5 beyond a wall and back, CVODES saw
+// no landing, and the cycle found (ok) was three turns long. Exact: from the liftoff (1, a/w) the
+// free flow e^(a t) R(w t) lands on y = 1 at t1, and the slide x' = a x - w from x_L lifts off at
+// x = -a/w; each quarter takes t1 plus that slide.
+TEST(LimitCycle, SquareWallsLandsOnEveryWallWhenItNearlyGrazes) {
+  auto model = MakeBuiltinModel("square-walls");
+  const double a = 1e-5, w = 1.0;
+  model->SetParameter("a", a);
+  // y(t) = e^(a t) (sin w t + (a / w) cos w t) reaches 1 first between t = 1 and pi / 2, where its
+  // slope is nearly 0: by bisection.
+  double below = 1.0, above = std::numbers::pi / 2;
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.5 * (below + above);
+    (std::exp(a * t) * (std::sin(w * t) + a / w * std::cos(w * t)) < 1 ? below : above) = t;
+  }
+  const double t1 = 0.5 * (below + above);
+  const double x_landing = std::exp(a * t1) * (std::cos(w * t1) - a / w * std::sin(w * t1));
+  const double slide = std::log((w / a + a / w) / (w / a - x_landing)) / a;
+  const double period = 4 * (t1 + slide);
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_EQ(cycle.status, CycleStatus::kOk) << cycle.message;
+  EXPECT_NEAR(cycle.period, period, 1e-7 * period);
+  EXPECT_EQ(cycle.trajectory.events.size(), 8u);  // a landing and a liftoff on each wall
+}
+
 TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
   auto model = MakeBuiltinModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());

@@ -325,7 +325,25 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
       Fail(SimulationStatus::kNonFinite, "the state became non-finite at " + At(t_));
       return Progress::kFailed;
     }
+    // The step went beyond a wall and back: it ends where the state reached the wall.
+    const MissedLanding missed = step.outcome == CvodeSolver::Outcome::kRoot
+                                     ? MissedLanding()
+                                     : FindMissedLanding(t_previous);
+    if (missed.wall >= 0) {
+      t_ = missed.t;
+      solver_->Derivative(t_, 0, x_.data());
+    }
     RecordStep(t_previous);
+    if (missed.wall >= 0) {
+      LoadVariational();
+      const int first_new = static_cast<int>(trajectory_.events.size());
+      if (!ApplyEvent(EventKind::kLanding, missed.wall, -1) || !EndSlidingTheJumpsEnd(first_new)) {
+        return Progress::kFailed;
+      }
+      JumpVariational(first_new);
+      Restart();
+      return Progress::kEvent;
+    }
     if (t_ - t_previous >= min_step_) {
       short_steps_ = 0;
       non_finite_before_short_ = system_->non_finite_fields;
@@ -703,6 +721,48 @@ bool HybridIntegrator::HandleRoots() {
   JumpVariational(first_new);
   if (new_events_ > 0) Restart();
   return true;
+}
+
+// A near-tangent approach can take the state beyond a wall and back within one step, and CVODES,
+// which compares c at the step's ends, sees no landing (square-walls with a = 1e-5 went 1.6e-5
+// beyond a wall and came back: three landings in four missed, and a cycle of three turns taken
+// for one). c falling at the step's start and rising at its end brackets a minimum; where c is
+// below the contact tolerance there, the state landed at the first zero before it. Found on the
+// step's interpolant by bisection (each halving one CVodeGetDky), only where the slopes say so.
+HybridIntegrator::MissedLanding HybridIntegrator::FindMissedLanding(double t_previous) {
+  MissedLanding first;
+  const int walls = model_.num_walls();
+  if (walls == 0 || !(t_ > t_previous)) return first;
+  const int n = model_.num_states();
+  work_.resize(n);
+  work2_.resize(n);
+  solver_->Derivative(t_previous, 1, work_.data());
+  solver_->Derivative(t_, 1, work2_.data());
+  Vector x(n), rate(n);
+  constexpr int kHalvings = 60;  // from a step to below an ulp of t
+  for (int j = 0; j < walls; ++j) {
+    if (discrete_.Sliding(j)) continue;
+    const Vector& normal = active_.WallNormal(j, discrete_, x_.data());
+    if (!(normal.dot(work_) < 0 && normal.dot(work2_) > 0)) continue;
+    double a = t_previous, b = t_;  // c' < 0 at a, > 0 at b
+    for (int i = 0; i < kHalvings; ++i) {
+      const double m = 0.5 * (a + b);
+      if (m <= a || m >= b) break;
+      solver_->Derivative(m, 1, rate.data());
+      (normal.dot(rate) < 0 ? a : b) = m;
+    }
+    solver_->Derivative(0.5 * (a + b), 0, x.data());
+    if (!(model_.Wall(j, discrete_, x.data()) < -options_.accuracy.WallContactTolerance())) continue;
+    double before = t_previous, beyond = 0.5 * (a + b);  // c > 0 at before, < 0 beyond
+    for (int i = 0; i < kHalvings; ++i) {
+      const double m = 0.5 * (before + beyond);
+      if (m <= before || m >= beyond) break;
+      solver_->Derivative(m, 0, x.data());
+      (model_.Wall(j, discrete_, x.data()) > 0 ? before : beyond) = m;
+    }
+    if (first.wall < 0 || beyond < first.t) first = {j, beyond};
+  }
+  return first;
 }
 
 // CVODES cannot see a sign change of a surface that was exactly zero at a restart (it deactivates

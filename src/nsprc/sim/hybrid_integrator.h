@@ -94,6 +94,13 @@ class HybridIntegrator {
   // field points back into the surface.
   bool StartSurfaceSliding(Event e);
   bool CheckSides();                             // fallback for crossings CVODES cannot see
+  // A wall the last step went beyond and came back from (CVODES sees no sign change at the
+  // step's ends): the wall and the time the state reached it, else wall -1.
+  struct MissedLanding {
+    int wall = -1;
+    double t = 0.0;
+  };
+  MissedLanding FindMissedLanding(double t_previous);
   bool CheckChattering();
   // Variational: read U- before the events of this instant, apply their saltation matrices after.
   void LoadVariational();
