@@ -241,6 +241,7 @@ void HybridIntegrator::Restart() {
   solver_->Restart(t_, x_.data());
   if (options_.variational) solver_->RestartSensitivities(variational_.data());
   at_restart_ = true;
+  RememberStepStart();
   solver_->SetRootDirections(RootDirections());
   OpenSegment();
 }
@@ -726,30 +727,41 @@ bool HybridIntegrator::HandleRoots() {
 // A near-tangent approach can take the state beyond a wall and back within one step, and CVODES,
 // which compares c at the step's ends, sees no landing (square-walls with a = 1e-5 went 1.6e-5
 // beyond a wall and came back: three landings in four missed, and a cycle of three turns taken
-// for one). c falling at the step's start and rising at its end brackets a minimum; where c is
-// below the contact tolerance there, the state landed at the first zero before it. Found on the
-// step's interpolant by bisection (each halving one CVodeGetDky), only where the slopes say so.
+// for one). Only a wall nearer the step's ends than twice the way the state moved can have been
+// reached in between (the way is the chord, nearly: a step is short against the path's
+// curvature); there c falling at the step's start and rising at its end brackets a minimum, and
+// where c is below the contact tolerance at the minimum, the state landed at the first zero
+// before it. Found on the step's interpolant by bisection (each halving one CVodeGetDky).
 HybridIntegrator::MissedLanding HybridIntegrator::FindMissedLanding(double t_previous) {
   MissedLanding first;
   const int walls = model_.num_walls();
-  if (walls == 0 || !(t_ > t_previous)) return first;
-  const int n = model_.num_states();
-  work_.resize(n);
-  work2_.resize(n);
-  solver_->Derivative(t_previous, 1, work_.data());
-  solver_->Derivative(t_, 1, work2_.data());
-  Vector x(n), rate(n);
+  if (walls == 0) return first;
+  const double moved = (x_ - step_start_x_).norm();
+  bool slopes = false;  // work_, work2_: dx/dt at the step's start and end
   constexpr int kHalvings = 60;  // from a step to below an ulp of t
   for (int j = 0; j < walls; ++j) {
-    if (discrete_.Sliding(j)) continue;
+    const double c_start = step_start_c_[j];
+    step_start_c_[j] = model_.Wall(j, discrete_, x_.data());  // the next step's start
+    if (discrete_.Sliding(j) || !(t_ > t_previous) ||
+        !(std::min(c_start, step_start_c_[j]) < 2 * moved)) {
+      continue;
+    }
+    if (!slopes) {
+      work_.resize(x_.size());
+      work2_.resize(x_.size());
+      solver_->Derivative(t_previous, 1, work_.data());
+      solver_->Derivative(t_, 1, work2_.data());
+      slopes = true;
+    }
     const Vector& normal = active_.WallNormal(j, discrete_, x_.data());
     if (!(normal.dot(work_) < 0 && normal.dot(work2_) > 0)) continue;
+    Vector x(x_.size());
     double a = t_previous, b = t_;  // c' < 0 at a, > 0 at b
     for (int i = 0; i < kHalvings; ++i) {
       const double m = 0.5 * (a + b);
       if (m <= a || m >= b) break;
-      solver_->Derivative(m, 1, rate.data());
-      (normal.dot(rate) < 0 ? a : b) = m;
+      solver_->Derivative(m, 1, x.data());
+      (normal.dot(x) < 0 ? a : b) = m;
     }
     solver_->Derivative(0.5 * (a + b), 0, x.data());
     if (!(model_.Wall(j, discrete_, x.data()) < -options_.accuracy.WallContactTolerance())) continue;
@@ -762,7 +774,16 @@ HybridIntegrator::MissedLanding HybridIntegrator::FindMissedLanding(double t_pre
     }
     if (first.wall < 0 || beyond < first.t) first = {j, beyond};
   }
+  step_start_x_ = x_;  // a landing found restarts, which sets both anew
   return first;
+}
+
+void HybridIntegrator::RememberStepStart() {
+  const int walls = model_.num_walls();
+  if (walls == 0) return;
+  step_start_x_ = x_;
+  step_start_c_.resize(walls);
+  for (int j = 0; j < walls; ++j) step_start_c_[j] = model_.Wall(j, discrete_, x_.data());
 }
 
 // CVODES cannot see a sign change of a surface that was exactly zero at a restart (it deactivates

@@ -101,6 +101,7 @@ class HybridIntegrator {
     double t = 0.0;
   };
   MissedLanding FindMissedLanding(double t_previous);
+  void RememberStepStart();
   bool CheckChattering();
   // Variational: read U- before the events of this instant, apply their saltation matrices after.
   void LoadVariational();
@@ -132,6 +133,9 @@ class HybridIntegrator {
   Trajectory trajectory_;
   std::vector<double> taylor_;  // workspace for dense-output coefficients
   Vector work_, work2_;
+  // The state and each wall's c where the step being taken began (FindMissedLanding).
+  Vector step_start_x_;
+  std::vector<double> step_start_c_;
   Vector atol_;  // per state (StateAbsoluteTolerances)
   // Root slot of the second exit function of each surface that allows sliding (-1: none): while
   // sliding along surface k, slot k holds n.F- (falls to 0: the state leaves into g < 0) and this
