@@ -50,6 +50,19 @@ TEST_F(CliTest, ADerivativeNearZeroIsComparedWithinItsResolution) {
   EXPECT_THAT(run.output, ::testing::Not(HasSubstr("forward dT/dp within")));
 }
 
+// Linux paths are bytes; summary.json is UTF-8 text. A file name that is not UTF-8 ended the run,
+// its work done, in an internal error (exit 3, nothing written): its bad bytes are written as
+// U+FFFD.
+TEST_F(CliTest, AFileNameThatIsNotUtf8IsRecordedReplaced) {
+  std::ifstream in(std::string(NSPRC_SOURCE_DIR) + "/" + kRelay);
+  std::ofstream(dir_ / "relay_\xff.toml") << in.rdbuf();
+  const CliRun run = RunCli("iprc " + Quoted("relay_\xff.toml") + " --phases 10 --out " +
+                            Quoted("out"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = ReadFile(dir_ / "out" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("relay_\xef\xbf\xbd.toml"));  // U+FFFD in UTF-8
+}
+
 // A state's own atol from the model file is in summary.json beside the options' accuracy.
 TEST_F(CliTest, TheModelsOwnToleranceIsRecorded) {
   std::ifstream in(std::string(NSPRC_SOURCE_DIR) + "/" + kRelay);

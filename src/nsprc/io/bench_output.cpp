@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "nsprc/io/internal/json_text.h"
+
 #include "nsprc/io/internal/output_folder.h"
 #include "nsprc/io/internal/result_json.h"
 #include "nsprc/io/internal/summary_json.h"
@@ -44,7 +46,7 @@ std::filesystem::path WriteBenchJson(const std::filesystem::path& dir, const Hyb
         {"adjoint_ratio", report.file_adjoint_seconds / report.adjoint_seconds}};
   }
   OutputFolder folder(dir);
-  folder.Write("bench.json", bench.dump(2) + "\n");
+  folder.Write("bench.json", JsonFileText(bench) + "\n");
   return folder.files().back();
 }
 

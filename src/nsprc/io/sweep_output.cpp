@@ -273,7 +273,7 @@ SweepWriter::SweepWriter(std::filesystem::path dir, const HybridModel& model,
   EnsureDirectory(dir_);
   RemoveStalePointFiles(dir_ / "iprc");
   WriteFileAtomically(dir_ / "summary.json",
-                      SweepSummary(model_, options_, provenance_).dump(2) + "\n");
+                      JsonFileText(SweepSummary(model_, options_, provenance_)) + "\n");
 }
 
 void SweepWriter::Add(const SweepPoint& point) {

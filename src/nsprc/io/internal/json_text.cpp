@@ -100,6 +100,10 @@ void CheckNameLength(const std::string& name, const std::string& where) {
                    std::to_string(kMaxNameLength) + ")");
 }
 
+std::string JsonFileText(const nlohmann::ordered_json& document, int indent) {
+  return document.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 std::string JsonExcerpt(const nlohmann::json& value) {
   std::string text = value.dump();  // shallow: the depth was checked on parsing
   if (text.size() > kExcerptLength) text = text.substr(0, kExcerptLength) + "...";

@@ -22,6 +22,11 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where);
 // the layers it is passed on to quote a name whole.
 void CheckNameLength(const std::string& name, const std::string& where);
 
+// `document` as the text of a file nsprc writes, indented by `indent`. Text that is not UTF-8 (a
+// path's bytes: Linux allows any) is written with U+FFFD in place of each bad byte, as JSON
+// must be UTF-8; nlohmann's dump throws on it, after the run's work was done.
+std::string JsonFileText(const nlohmann::ordered_json& document, int indent = 2);
+
 // At most a short excerpt of a value, for an error message (never the whole input).
 std::string JsonExcerpt(const nlohmann::json& value);
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+
+#include "nsprc/io/internal/json_text.h"
 #include <utility>
 
 #include "nsprc/io/atomic_file.h"
@@ -26,7 +28,7 @@ void OutputFolder::WriteSummary(nlohmann::ordered_json& summary) {
   }
   std::sort(names.begin(), names.end());
   summary["written"] = names;
-  Write("summary.json", summary.dump(2) + "\n");
+  Write("summary.json", JsonFileText(summary) + "\n");
 }
 
 PlotResult OutputFolder::Plot(PlotSpec spec, const std::string& name) {
