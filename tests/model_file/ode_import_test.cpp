@@ -297,6 +297,11 @@ TEST(OdeImport, StatementErrors) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "t.ode:1:1: no differential equations (x'=... or dx/dt=...)"},
       {"x'=-x\nfoo bar\n", "t.ode:2:1: unknown statement 'foo'"},
+      // XPPAUT's u=g(1) after v=0 reads the new v through g; nsprc's reset would read the old.
+      {"v'=1\nu'=0\ng(x)=x+v\nglobal 1 v-30 {v=0;u=g(1)}\n",
+       "t.ode:4:22: 'u' = ... reads 'v' through 'g', and 'v' is set before it in this reset: "
+       "XPPAUT would read the new value there; write that value into the assignment in place of "
+       "'g'"},
       {"x'=-x\nx'=x\n", "t.ode:2:1: second equation for 'x' (the first is at line 1)"},
       {"par a=1\na=2\nx'=-x\n", "t.ode:2:1: 'a' is already declared at line 1 (as a parameter)"},
       {"par exp=1\n", "t.ode:1:5: 'exp' is reserved (a function or keyword of XPPAUT or nsprc)"},

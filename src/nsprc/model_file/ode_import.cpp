@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <system_error>
 #include <tuple>
 #include <utility>
@@ -93,6 +94,7 @@ struct Reset {
     Source source;
     const LogicalLine* line = nullptr;
     std::string text;
+    std::vector<Reference> references;  // definitions and functions it uses
   };
   std::vector<Assignment> assignments;
 };
@@ -687,7 +689,7 @@ class Importer {
       jobs.push_back({r.guard_source, {&symbols_, nullptr, {}}, &r.guard, nullptr, nullptr,
                       r.guard_line});
       for (auto& a : r.assignments) {
-        jobs.push_back({a.source, {&symbols_, nullptr, {}}, &a.text, nullptr, nullptr, a.line});
+        jobs.push_back({a.source, {&symbols_, nullptr, {}}, &a.text, nullptr, &a.references, a.line});
       }
     }
     for (auto& init : inits_) {
@@ -718,6 +720,7 @@ class Importer {
   void SequenceAssignments() {
     for (Reset& r : resets_) {
       for (size_t j = 1; j < r.assignments.size(); ++j) {
+        RefuseReadThrough(r, j);
         std::string& text = r.assignments[j].text;
         const std::string before = text;
         for (size_t i = 0; i < j; ++i) {
@@ -730,6 +733,45 @@ class Importer {
         }
       }
     }
+  }
+
+  // A later assignment that reads a state an earlier one set through a definition or function
+  // (u = g(1) with g(x) = x + v after v = 0) would need that state replaced inside it, where the
+  // other uses of g read the state before the reset: refused, naming the use.
+  void RefuseReadThrough(const Reset& r, size_t j) const {
+    std::map<std::string, const Definition*> by_name;
+    for (const Definition& d : definitions_) by_name[ToLower(d.name)] = &d;
+    for (const Reference& use : r.assignments[j].references) {
+      // The definitions `use` reaches, itself included.
+      std::vector<const Definition*> reached;
+      std::set<const Definition*> seen;
+      const auto reach = [&](const std::string& name) {
+        const auto it = by_name.find(ToLower(name));
+        if (it != by_name.end() && seen.insert(it->second).second) reached.push_back(it->second);
+      };
+      reach(use.name);
+      for (size_t k = 0; k < reached.size(); ++k) {
+        for (const Reference& next : reached[k]->references) reach(next.name);
+      }
+      for (const Definition* d : reached) {
+        for (size_t i = 0; i < j; ++i) {
+          const std::string& state = r.assignments[i].state;
+          const bool argument =
+              std::find(d->arguments.begin(), d->arguments.end(), state) != d->arguments.end();
+          if (argument || !HasName(d->text, state)) continue;
+          Fail(use.pos, Quote(r.assignments[j].state) + " = ... reads " + Quote(state) +
+                            " through " + Quote(d->name) + ", and " + Quote(state) +
+                            " is set before it in this reset: XPPAUT would read the new value " +
+                            "there; write that value into the assignment in place of " +
+                            Quote(use.name));
+        }
+      }
+    }
+  }
+
+  // Whether `text` has the whole name `name` (not part of a longer name or of a number).
+  static bool HasName(const std::string& text, const std::string& name) {
+    return ReplaceName(text, name, "") != text;
   }
 
   // `text` with every whole name `name` (not part of a longer name or of a number) replaced.
