@@ -587,6 +587,16 @@ TEST(NetworkCoupling, AnInstanceInNoTermIsAGroupOfItsOwn) {
   EXPECT_NE(cycle.message.find("no coupling term connects the instances' groups {a, b}, {c}"),
             std::string::npos)
       << cycle.message;
+  // Its checks say the same, without a search of 500 periods for each.
+  options.check = true;
+  const NetworkCoupling checked = AnalyzeNetworkCoupling(*m, options);
+  ASSERT_FALSE(checked.checks.empty());
+  for (const LockCheck& check : checked.checks) {
+    EXPECT_EQ(check.status, "not_converged");
+    EXPECT_NE(check.message.find("no coupling term connects the instances' groups {a, b}, {c}"),
+              std::string::npos)
+        << check.message;
+  }
 }
 
 // A per-state tolerance names a state of the network ("a.x"): each instance alone takes its own

@@ -9,28 +9,6 @@
 #include "nsprc/prc/network_coupling.h"
 
 namespace nsprc {
-namespace {
-
-// Why a network whose instances form separate groups has no cycle, for the message of a search
-// that failed ("" if it is no such network).
-std::string SeparateGroupsNote(const HybridModel& model) {
-  if (model.network() == nullptr) return "";
-  const auto groups = CoupledGroups(*model.network());
-  if (groups.size() < 2) return "";
-  std::string text = "; no coupling term connects the instances' groups";
-  for (const std::vector<int>& group : groups) {
-    text += &group == &groups.front() ? " {" : ", {";
-    for (int i : group) {
-      text += (i == group.front() ? "" : ", ") + model.network()->instances()[i].name;
-    }
-    text += "}";
-  }
-  return text +
-         ": their relative phases are neutral, so the network has no isolated cycle (analyze each "
-         "group as a network, or a model, of its own)";
-}
-
-}  // namespace
 
 LimitCycle FindModelCycle(const HybridModel& model, const CycleOptions& options) {
   const auto clock_start = std::chrono::steady_clock::now();

@@ -142,4 +142,21 @@ std::vector<std::vector<int>> CoupledGroups(const NetworkView& network) {
   return ConnectedGroups(static_cast<int>(network.instances().size()), links);
 }
 
+std::string SeparateGroupsNote(const HybridModel& model) {
+  if (model.network() == nullptr) return "";
+  const auto groups = CoupledGroups(*model.network());
+  if (groups.size() < 2) return "";
+  std::string text = "; no coupling term connects the instances' groups";
+  for (const std::vector<int>& group : groups) {
+    text += &group == &groups.front() ? " {" : ", {";
+    for (int i : group) {
+      text += (i == group.front() ? "" : ", ") + model.network()->instances()[i].name;
+    }
+    text += "}";
+  }
+  return text +
+         ": their relative phases are neutral, so the network has no isolated cycle (analyze each "
+         "group as a network, or a model, of its own)";
+}
+
 }  // namespace nsprc

@@ -179,6 +179,11 @@ NetworkCoupling AnalyzeNetworkCoupling(const HybridModel& composite,
 // neutral, and the network has no isolated cycle.
 std::vector<std::vector<int>> CoupledGroups(const NetworkView& network);
 
+// Why a network whose instances form groups that no term joins has no cycle, for the message of
+// a search that failed ("; no coupling term connects the instances' groups {a, b}, {c}: ...",
+// to append), or "" if it is no such network (or no network).
+std::string SeparateGroupsNote(const HybridModel& model);
+
 // The network's own cycle sought from x0, near a cycle of about `period` (FindLimitCycle with
 // CycleOptions::near_cycle_period), Newton restarted from where it stopped while it has not
 // converged: the lags relax slowly under weak coupling.

@@ -43,6 +43,12 @@ std::vector<double> MeasuredLags(const NetworkCoupling& run, const HybridModel& 
                                  const CycleOptions& cycles, const std::vector<double>& lags,
                                  std::string& status, double* period = nullptr) {
   const NetworkView& network = *model.network();
+  // Groups that no term joins have no isolated cycle to measure: not sought (500 periods each).
+  if (const std::string separate = SeparateGroupsNote(model); !separate.empty()) {
+    status = std::string(ToString(CycleStatus::kNotConverged)) + ": " + separate.substr(2);
+    if (period != nullptr) *period = 0.0;
+    return std::vector<double>(run.pairs.size(), kNaN);
+  }
   const LimitCycle cycle =
       FindNetworkCycleFrom(model, StateAtPhases(run, model, PhasesFromLags(run, lags)),
                            LongestOwnPeriod(run), cycles);
