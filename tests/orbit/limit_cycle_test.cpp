@@ -154,6 +154,29 @@ TEST(LimitCycle, SquareWallsLandsOnEveryWallWhenItNearlyGrazes) {
   EXPECT_EQ(cycle.trajectory.events.size(), 8u);  // a landing and a liftoff on each wall
 }
 
+// A jump surface 3e-5 inside the Stuart-Landau circle: the cycle crosses it and back within one
+// step at the default tolerances, which the root finding (comparing a step's ends) cannot see.
+// The message says so and what to do, not that the cycle comes within 1e-17 of it "without
+// crossing it"; with tighter tolerances both crossings are located and the cycle is ok.
+TEST(LimitCycle, ACrossingAndBackWithinOneStepIsNamedAsSuch) {
+  const std::string text =
+      "format = \"nsprc-model 1\"\nname = \"sl-graze\"\nt_end = 50\n"
+      "state = [{ name = \"x\", init = 0.5 }, { name = \"y\", init = 0 }]\n"
+      "[parameters]\nw = 2.0\nk = 0.01\nd = 3e-5\n"
+      "[dynamics]\nequations = \"\"\"\nr2 = x^2 + y^2\n"
+      "x' = x - w*y - r2*x + k*heav(y - 1 + d)\ny' = w*x + y - r2*y\n\"\"\"\n"
+      "[phase]\nsurface = \"y\"\ndirection = \"rising\"\n";
+  const auto model = ModelFromText(text, "sl-graze.toml");
+  const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());
+  ASSERT_EQ(cycle.status, CycleStatus::kNearGrazing) << cycle.message;
+  EXPECT_NE(cycle.message.find("and back within one integration step"), std::string::npos)
+      << cycle.message;
+  CycleOptions tight;
+  tight.simulation.accuracy.rtol = tight.simulation.accuracy.atol.all = 1e-13;
+  const LimitCycle located = FindLimitCycle(*model, model->InitialState(), tight);
+  EXPECT_EQ(located.status, CycleStatus::kOk) << located.message;
+}
+
 TEST(LimitCycle, MonodromyMapsTheFlowDirectionToItself) {
   auto model = MakeBuiltinModel("sns-hip");
   const LimitCycle cycle = FindLimitCycle(*model, model->InitialState());

@@ -12,6 +12,7 @@ namespace {
 struct Distance {
   double distance = INFINITY;
   double threshold = 0.0;
+  double beyond = 0.0;  // how far on the other side of the surface than the segment's, or of the wall
 };
 
 class ClearanceFinder {
@@ -38,7 +39,9 @@ class ClearanceFinder {
       for (int p = seg.first_piece; p < seg.end_piece; ++p) {
         for (int k = 0; k <= 4; ++k) {
           const double t = dense.t_begin(p) + (dense.t_end(p) - dense.t_begin(p)) * k / 4;
-          const double d = At(kind, index, seg, p, t).distance;
+          const Distance at = At(kind, index, seg, p, t);
+          best.beyond = std::max(best.beyond, at.beyond);
+          const double d = at.distance;
           if (d < best.distance) {
             best.distance = d;
             best.t = t;
@@ -92,6 +95,8 @@ class ClearanceFinder {
     Distance out;
     if (!(norm > 0)) return out;
     out.distance = std::abs(g) / norm;
+    const double side = kind == Clearance::Kind::kSurface ? seg.discrete.side[index] : 1.0;
+    out.beyond = std::max(-side * g / norm, 0.0);
     double uncertainty = 0;
     for (int i = 0; i < x_.size(); ++i) {
       uncertainty += std::abs(grad_[i]) * (accuracy_.rtol * std::abs(x_[i]) + atol_[i]);

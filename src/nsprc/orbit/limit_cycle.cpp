@@ -406,11 +406,19 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   }
   if (const Clearance* c = cycle.NearGrazing()) {
     std::ostringstream s;
-    s << "the cycle comes within " << c->distance << " of "
-      << (c->kind == Clearance::Kind::kSurface ? "surface '" + spec.surfaces[c->index].name
-                                               : "hard wall '" + spec.walls[c->index].name)
-      << "' at t = " << c->t << " without crossing it, below what the integration resolves ("
-      << c->threshold << "): the iPRC is ill-defined where the cycle nearly grazes it";
+    const std::string what = c->kind == Clearance::Kind::kSurface
+                                 ? "surface '" + spec.surfaces[c->index].name + "'"
+                                 : "hard wall '" + spec.walls[c->index].name + "'";
+    if (c->beyond > c->threshold) {
+      // The recorded path went through it and back between two steps' ends.
+      s << "the cycle crosses " << what << " and back within one integration step near t = "
+        << c->t << " (" << c->beyond << " beyond it), which the event location cannot see: "
+        << "tighten --rtol and --atol so that the crossings are located";
+    } else {
+      s << "the cycle comes within " << c->distance << " of " << what << " at t = " << c->t
+        << " without crossing it, below what the integration resolves (" << c->threshold
+        << "): the iPRC is ill-defined where the cycle nearly grazes it";
+    }
     return finish(CycleStatus::kNearGrazing, s.str());
   }
   return finish(CycleStatus::kOk, "");

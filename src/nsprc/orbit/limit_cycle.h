@@ -63,6 +63,10 @@ struct Clearance {
   // surface cannot be told with the confidence every located crossing is held to, and a
   // perturbation of that size would change the sequence of events.
   double threshold = 0.0;
+  // The farthest the recorded period goes to the surface's other side (or beyond the wall)
+  // between the events located: a crossing and back within one step, which the root finding,
+  // comparing the step's ends, does not see.
+  double beyond = 0.0;
 
   bool near_grazing() const { return distance <= threshold; }
 };
