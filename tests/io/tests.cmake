@@ -7,3 +7,5 @@ nsprc_add_test(io_sensitivity_output_test io/sensitivity_output_test.cpp
                LIBS nsprc_io nlohmann_json::nlohmann_json GTest::gmock)
 nsprc_add_test(io_staged_folder_test io/staged_folder_test.cpp LIBS nsprc_io GTest::gmock)
 nsprc_add_test(io_cycle_output_test io/cycle_output_test.cpp LIBS nsprc_io nlohmann_json::nlohmann_json)
+# The command a run records, quoted for a shell.
+nsprc_add_test(io_provenance_test io/provenance_test.cpp LIBS nsprc_io)

@@ -22,12 +22,35 @@ Provenance MakeProvenance(std::string command) {
   return p;
 }
 
+namespace {
+
+// `word` as a POSIX shell reads it back: as it is if every character is one a shell leaves alone,
+// else in single quotes (a quote in it as '\''; a line break stays inside the quotes), so that
+// the command recorded can be pasted into a shell.
+std::string ShellWord(const std::string& word) {
+  constexpr const char* kPlain =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_@%+=:,./-";
+  if (!word.empty() && word.find_first_not_of(kPlain) == std::string::npos) return word;
+  std::string quoted(1, '\'');
+  for (const char c : word) {
+    if (c == '\'') {
+      quoted.append("'\\''");
+    } else {
+      quoted.push_back(c);
+    }
+  }
+  quoted.push_back('\'');
+  return quoted;
+}
+
+}  // namespace
+
 Provenance MakeProvenance(int argc, const char* const* argv) {
   std::string command;
   for (int i = 0; i < argc; ++i) {
-    std::string word = i == 0 ? std::filesystem::path(argv[0]).filename().string() : argv[i];
-    if (word.find_first_of(" \t\"'") != std::string::npos) word = "'" + word + "'";
-    command += (i ? " " : "") + word;
+    const std::string word = i == 0 ? std::filesystem::path(argv[0]).filename().string() : argv[i];
+    if (i > 0) command.push_back(' ');
+    command.append(ShellWord(word));
   }
   return MakeProvenance(std::move(command));
 }
