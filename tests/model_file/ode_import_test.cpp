@@ -520,6 +520,11 @@ TEST(OdeImport, InitialValues) {
   EXPECT_EQ(States(result), (std::vector<State>{{"x", "2"}}));
   EXPECT_THAT(result.notes, Contains("t.ode:3:1: second initial value for 'x' (the first is at "
                                      "line 2): this one is used"));
+  // So for a second total, which was kept without a word.
+  result = ImportText("x'=-x\n@ total=100, total=5\n");
+  EXPECT_EQ(Parse(result)["t_end"].value_or(0.0), 5.0);
+  EXPECT_THAT(result.notes,
+              Contains("t.ode:2:20: second total (the first is at line 2): this one is used"));
 }
 
 TEST(OdeImport, OptionsAndIgnoredStatements) {

@@ -594,8 +594,12 @@ class Importer {
     // It becomes t_end: a file the reader would refuse is not written.
     const std::string problem = model_file::RunLengthProblem(total);
     if (!problem.empty()) Fail(pos, "total = " + value + " is " + problem);
+    if (has_total_) {
+      Note(pos, "second total (the first is at " + Line(total_pos_) + "): this one is used");
+    }
     t_end_ = total;
     has_total_ = true;
+    total_pos_ = pos;
   }
 
   void ExpectEquals(Lexer& lexer, const std::string& after) {
@@ -1034,6 +1038,7 @@ class Importer {
   std::vector<std::pair<size_t, Pos>> marks_;  // offsets in the model file, and their statements
   double t_end_ = kXppTotal;
   bool has_total_ = false;
+  Pos total_pos_;
 };
 
 }  // namespace
