@@ -147,7 +147,10 @@ TEST_F(SweepShardCliTest, MissingRepeatedAndForeignShardsAreNamed) {
   ExpectMergeRefused(Folders({"shard-1", "shard-2", "shard-3"}),
                      "(shard 2/3): point 4 is ok but its iprc/point_0004.csv is missing");
 
-  // An iPRC file cut short (a copy interrupted), and a point moved off the grid (an edited table).
+  // An iPRC file cut short (a copy interrupted), and a point moved off the grid (an edited table),
+  // with the other shards whole again.
+  std::filesystem::copy(dir_ / "whole" / "iprc" / "point_0004.csv",
+                        dir_ / "shard-2" / "iprc" / "point_0004.csv");
   std::filesystem::copy(dir_ / "shard-1", dir_ / "cut", std::filesystem::copy_options::recursive);
   const std::filesystem::path iprc = dir_ / "cut" / "iprc" / "point_0006.csv";
   const std::string whole = ReadFile(iprc);

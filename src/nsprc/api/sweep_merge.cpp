@@ -139,10 +139,10 @@ std::vector<const SweepShardSummary*> ByIndex(const std::vector<SweepShardSummar
   return by_index;
 }
 
-// A shard's points must be exactly those the assignment gives it, each ok one with its whole iPRC
-// file.
+// A shard's points must be exactly those the assignment gives it, each ok one with its iPRC file
+// (whether it is whole is seen as it is copied: SweepWriter::AddIprcFile).
 void CheckPoints(const SweepShardSummary& s, const std::vector<SweepPoint>& points,
-                 int grid_points, const ModelSpec& spec) {
+                 int grid_points) {
   const std::vector<int> expected = s.shard.Points(grid_points);
   std::vector<int> found;
   for (const SweepPoint& p : points) found.push_back(p.index);
@@ -156,7 +156,14 @@ void CheckPoints(const SweepShardSummary& s, const std::vector<SweepPoint>& poin
     throw InputError(where + ": its sweep.csv lacks point " + std::to_string(expected[k]) +
                      " of the shard");
   }
-  CheckShardIprcFiles(s, points, grid_points, spec);
+  for (const SweepPoint& p : points) {
+    const std::string file = SweepIprcFile(p.index, grid_points);
+    std::error_code ec;
+    if (p.ok() && !std::filesystem::is_regular_file(s.dir / file, ec)) {
+      throw InputError(where + ": point " + std::to_string(p.index) + " is ok but its " + file +
+                       " is missing");
+    }
+  }
 }
 
 }  // namespace
@@ -207,7 +214,7 @@ SweepRun MergeSweepShards(const std::vector<std::filesystem::path>& folders,
   sweep.threads = 1;
   for (const SweepShardSummary& s : shards) {
     std::vector<SweepPoint> points = ReadSweepShardPoints(s, sweep.axes, model->num_states());
-    CheckPoints(s, points, grid_points, model->spec());
+    CheckPoints(s, points, grid_points);
     for (SweepPoint& p : points) sweep.points[p.index] = std::move(p);
     sweep.seconds += s.seconds;
     sweep.threads = std::max(sweep.threads, s.threads);
@@ -225,7 +232,8 @@ SweepRun MergeSweepShards(const std::vector<std::filesystem::path>& folders,
   for (const SweepPoint& p : sweep.points) {
     if (writer && p.ok()) {
       const SweepShardSummary& from = *by_index[p.index % first.shard.count + 1];
-      writer->AddIprcFile(p.index, from.dir / SweepIprcFile(p.index, grid_points));
+      const std::string file = SweepIprcFile(p.index, grid_points);
+      writer->AddIprcFile(p, from.dir / file, from.where + ": its " + file);
     }
     if (context.progress) context.progress(p.index + 1, grid_points);
   }

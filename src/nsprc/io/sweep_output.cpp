@@ -290,11 +290,12 @@ void SweepWriter::Add(const SweepPoint& point) {
   if (std::chrono::steady_clock::now() - last_table_ >= kTableInterval) WriteTable();
 }
 
-void SweepWriter::AddIprcFile(int index, const std::filesystem::path& source) {
-  const std::filesystem::path target = dir_ / SweepIprcFile(index, total_);
-  std::string where = "file ";
-  where += QuoteInput(source.string());
-  WriteFileAtomically(target, ReadInputFile(source, where));
+void SweepWriter::AddIprcFile(const SweepPoint& point, const std::filesystem::path& source,
+                              const std::string& where) {
+  const std::filesystem::path target = dir_ / SweepIprcFile(point.index, total_);
+  const std::string text = ReadInputFile(source, where);
+  CheckSweepIprcFile(text, where, model_.spec(), point);
+  WriteFileAtomically(target, text);
   files_.push_back(target);
 }
 

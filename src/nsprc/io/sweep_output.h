@@ -29,8 +29,10 @@ class SweepWriter {
               const Provenance& provenance);
 
   void Add(const SweepPoint& point);
-  // An ok point's iPRC file as another folder holds it (a shard's, for a merge), copied whole.
-  void AddIprcFile(int index, const std::filesystem::path& source);
+  // An ok point's iPRC file as another folder holds it (a shard's, for a merge), copied whole
+  // once CheckSweepIprcFile finds it whole (InputError naming `where` if not).
+  void AddIprcFile(const SweepPoint& point, const std::filesystem::path& source,
+                   const std::string& where);
   SweepOutput Finish(const ParameterSweep& sweep);
 
  private:

@@ -123,20 +123,4 @@ std::vector<SweepPoint> ReadSweepShardPoints(const SweepShardSummary& summary,
   return ReadSweepTables(read("sweep.csv"), read("shard.csv"), axes, num_states, summary.where);
 }
 
-void CheckShardIprcFiles(const SweepShardSummary& summary, const std::vector<SweepPoint>& points,
-                         int grid_points, const ModelSpec& spec) {
-  const std::string where = summary.where + " (shard " + summary.shard.Text() + ")";
-  for (const SweepPoint& p : points) {
-    if (!p.ok()) continue;
-    const std::string file = SweepIprcFile(p.index, grid_points);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(summary.dir / file, ec)) {
-      throw InputError(where + ": point " + std::to_string(p.index) + " is ok but its " + file +
-                       " is missing");
-    }
-    const std::string what = summary.where + ": its " + file;
-    CheckSweepIprcFile(ReadInputFile(summary.dir / file, what), what, spec, p);
-  }
-}
-
 }  // namespace nsprc

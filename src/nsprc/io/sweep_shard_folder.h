@@ -33,9 +33,4 @@ SweepShardSummary ReadSweepShardSummary(const std::filesystem::path& dir);
 std::vector<SweepPoint> ReadSweepShardPoints(const SweepShardSummary& summary,
                                              const std::vector<SweepAxis>& axes, int num_states);
 
-// Whether each ok point of the shard has its iPRC file, whole (CheckSweepIprcFile). Throws
-// InputError naming the folder, the point and the file.
-void CheckShardIprcFiles(const SweepShardSummary& summary, const std::vector<SweepPoint>& points,
-                         int grid_points, const ModelSpec& spec);
-
 }  // namespace nsprc

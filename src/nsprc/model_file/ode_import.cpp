@@ -722,9 +722,11 @@ class Importer {
   // state an earlier assignment set is replaced, in the later ones, by that assignment's
   // expression (itself already so replaced).
   void SequenceAssignments() {
+    std::map<std::string, const Definition*> by_name;
+    for (const Definition& d : definitions_) by_name[ToLower(d.name)] = &d;
     for (Reset& r : resets_) {
       for (size_t j = 1; j < r.assignments.size(); ++j) {
-        RefuseReadThrough(r, j);
+        RefuseReadThrough(r, j, by_name);
         std::string& text = r.assignments[j].text;
         const std::string before = text;
         for (size_t i = 0; i < j; ++i) {
@@ -742,9 +744,9 @@ class Importer {
   // A later assignment that reads a state an earlier one set through a definition or function
   // (u = g(1) with g(x) = x + v after v = 0) would need that state replaced inside it, where the
   // other uses of g read the state before the reset: refused, naming the use.
-  void RefuseReadThrough(const Reset& r, size_t j) const {
-    std::map<std::string, const Definition*> by_name;
-    for (const Definition& d : definitions_) by_name[ToLower(d.name)] = &d;
+  // `by_name`: the definitions and functions by their lower-case names.
+  void RefuseReadThrough(const Reset& r, size_t j,
+                         const std::map<std::string, const Definition*>& by_name) const {
     for (const Reference& use : r.assignments[j].references) {
       // The definitions `use` reaches, itself included.
       std::vector<const Definition*> reached;

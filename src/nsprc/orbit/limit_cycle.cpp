@@ -349,21 +349,20 @@ LimitCycle FindLimitCycleFrom(const HybridModel& model, const Vector& x0,
   // multiplier off by 1e-4, with the cycle closed to 1e-12). Off by more than a tenth of the
   // tolerance, the monodromy is integrated by CVODES to the accuracy as well, and taken if its
   // trivial multiplier is ten times closer to 1; the adjoint then integrates too (no propagators).
-  const auto set_multipliers = [&] {
-    cycle.multipliers = SortedMultipliers(cycle.monodromy);
-    cycle.trivial_multiplier = *Trivial(cycle.multipliers);
+  const auto set_multipliers = [&](Multipliers mu) {
+    cycle.trivial_multiplier = *Trivial(mu);
     cycle.trivial_multiplier_error = std::abs(cycle.trivial_multiplier - 1.0);
+    cycle.multipliers = std::move(mu);
   };
-  set_multipliers();
+  set_multipliers(SortedMultipliers(cycle.monodromy));
   if (cycle.trivial_multiplier_error > 0.1 * accuracy.InvariantTolerance()) {
     MonodromyResult integrated = MonodromyByLinearFlow(model, cycle.trajectory, accuracy);
-    if (integrated.ok() &&
-        std::abs(*Trivial(SortedMultipliers(integrated.matrix)) - 1.0) <
-            0.1 * cycle.trivial_multiplier_error) {
+    Multipliers mu = integrated.ok() ? SortedMultipliers(integrated.matrix) : Multipliers();
+    if (!mu.empty() && std::abs(*Trivial(mu) - 1.0) < 0.1 * cycle.trivial_multiplier_error) {
       cycle.swept_trivial_multiplier_error = cycle.trivial_multiplier_error;
       cycle.monodromy = std::move(integrated.matrix);
       cycle.propagators = nullptr;
-      set_multipliers();
+      set_multipliers(std::move(mu));
     }
   }
   const auto trivial = std::find(cycle.multipliers.begin(), cycle.multipliers.end(),

@@ -338,11 +338,9 @@ HybridIntegrator::Progress HybridIntegrator::Advance(double t_stop) {
     if (missed.wall >= 0) {
       LoadVariational();
       const int first_new = static_cast<int>(trajectory_.events.size());
-      if (!ApplyEvent(EventKind::kLanding, missed.wall, -1) || !EndSlidingTheJumpsEnd(first_new)) {
+      if (!ApplyEvent(EventKind::kLanding, missed.wall, -1) || !CloseInstant(first_new)) {
         return Progress::kFailed;
       }
-      JumpVariational(first_new);
-      Restart();
       return Progress::kEvent;
     }
     if (t_ - t_previous >= min_step_) {
@@ -716,13 +714,33 @@ bool HybridIntegrator::HandleRoots() {
     if (!ok) return false;
   }
   if (reset >= 0 && !ApplyEvent(EventKind::kCrossing, reset, found[reset])) return false;
-  if (!EndSlidingTheJumpsEnd(first_new)) return false;
   // Restart even at a marker: continuing CVODES past a located root that stays near zero can
   // fail its root check ("root found at and very near t").
+  return CloseInstant(first_new);
+}
+
+bool HybridIntegrator::CloseInstant(int first_new) {
+  if (!EndSlidingTheJumpsEnd(first_new)) return false;
   JumpVariational(first_new);
   if (new_events_ > 0) Restart();
   return true;
 }
+
+namespace {
+
+// The end of [a, b], with holds(a) and not holds(b), where `holds` stops holding: halved until
+// the halves are adjacent doubles (a step's span in some 60 halvings). Returns the first end
+// where it does not hold.
+template <class Holds>
+double Bisect(double a, double b, const Holds& holds) {
+  while (true) {
+    const double m = 0.5 * (a + b);
+    if (m <= a || m >= b) return b;
+    (holds(m) ? a : b) = m;
+  }
+}
+
+}  // namespace
 
 // A near-tangent approach can take the state beyond a wall and back within one step, and CVODES,
 // which compares c at the step's ends, sees no landing (square-walls with a = 1e-5 went 1.6e-5
@@ -738,7 +756,6 @@ HybridIntegrator::MissedLanding HybridIntegrator::FindMissedLanding(double t_pre
   if (walls == 0) return first;
   const double moved = (x_ - step_start_x_).norm();
   bool slopes = false;  // work_, work2_: dx/dt at the step's start and end
-  constexpr int kHalvings = 60;  // from a step to below an ulp of t
   for (int j = 0; j < walls; ++j) {
     const double c_start = step_start_c_[j];
     step_start_c_[j] = model_.Wall(j, discrete_, x_.data());  // the next step's start
@@ -756,22 +773,18 @@ HybridIntegrator::MissedLanding HybridIntegrator::FindMissedLanding(double t_pre
     const Vector& normal = active_.WallNormal(j, discrete_, x_.data());
     if (!(normal.dot(work_) < 0 && normal.dot(work2_) > 0)) continue;
     Vector x(x_.size());
-    double a = t_previous, b = t_;  // c' < 0 at a, > 0 at b
-    for (int i = 0; i < kHalvings; ++i) {
-      const double m = 0.5 * (a + b);
-      if (m <= a || m >= b) break;
-      solver_->Derivative(m, 1, x.data());
-      (normal.dot(x) < 0 ? a : b) = m;
-    }
-    solver_->Derivative(0.5 * (a + b), 0, x.data());
+    const auto falling = [&](double t) {  // c' < 0
+      solver_->Derivative(t, 1, x.data());
+      return normal.dot(x) < 0;
+    };
+    const auto clear = [&](double t) {  // c > 0
+      solver_->Derivative(t, 0, x.data());
+      return model_.Wall(j, discrete_, x.data()) > 0;
+    };
+    const double lowest = Bisect(t_previous, t_, falling);
+    solver_->Derivative(lowest, 0, x.data());
     if (!(model_.Wall(j, discrete_, x.data()) < -options_.accuracy.WallContactTolerance())) continue;
-    double before = t_previous, beyond = 0.5 * (a + b);  // c > 0 at before, < 0 beyond
-    for (int i = 0; i < kHalvings; ++i) {
-      const double m = 0.5 * (before + beyond);
-      if (m <= before || m >= beyond) break;
-      solver_->Derivative(m, 0, x.data());
-      (model_.Wall(j, discrete_, x.data()) > 0 ? before : beyond) = m;
-    }
+    const double beyond = Bisect(t_previous, lowest, clear);  // c < 0 there, within an ulp of 0
     if (first.wall < 0 || beyond < first.t) first = {j, beyond};
   }
   step_start_x_ = x_;  // a landing found restarts, which sets both anew
@@ -812,10 +825,7 @@ bool HybridIntegrator::CheckSides() {
     if (!ApplyEvent(EventKind::kCrossing, k, sign)) return false;
     evaluated = system_->SurfacesAt(x_.data());  // null: the event changed the discrete state
   }
-  if (new_events_ > 0 && !EndSlidingTheJumpsEnd(first_new)) return false;
-  JumpVariational(first_new);
-  if (new_events_ > 0) Restart();
-  return true;
+  return CloseInstant(first_new);
 }
 
 // The discrete state with the sliding ended that the field in `d` no longer supports: a wall

@@ -108,6 +108,9 @@ class HybridIntegrator {
   void JumpVariational(int first_new_event);
   DiscreteState SlidingTheJumpLeaves(const DiscreteState& d);
   bool EndSlidingTheJumpsEnd(int first_new);
+  // The instant's events from first_new on are complete: the sliding the jumps end is ended,
+  // their saltation applied to U, and CVODES restarted after them. False if it failed.
+  bool CloseInstant(int first_new);
   bool Commute(int guard, int other) const;
   bool SimultaneousResets(int first, int second);  // fails, naming them
   bool Fail(SimulationStatus status, std::string message);
